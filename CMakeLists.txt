@@ -1,0 +1,94 @@
+cmake_minimum_required(VERSION 3.25)
+# The version lives here and only here; include/ehs/version.hpp is generated from it.
+project(ehs VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_C_STANDARD 99)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+option(EHS_BUILD_TESTS "Build the test suite" ON)
+option(EHS_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(EHS_BUILD_APPS "Build the ehs command-line tool (needs toml++, CLI11, fmt)" ON)
+option(EHS_BUILD_PYTHON "Build the Python bindings (needs pybind11)" OFF)
+set(EHS_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+
+if(EHS_SANITIZE)
+  add_compile_options(-fsanitize=${EHS_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${EHS_SANITIZE})
+endif()
+
+set(EHS_WARNINGS -Wall -Wextra -Wpedantic)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)
+
+configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/ehs/version.hpp @ONLY)
+
+# One library per layer; each looks only down. Sources are picked up per folder.
+function(ehs_layer name)
+  file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${name}/*.cpp)
+  add_library(ehs_${name} STATIC ${_src})
+  add_library(ehs::${name} ALIAS ehs_${name})
+  set_target_properties(ehs_${name} PROPERTIES EXPORT_NAME ${name})
+  target_include_directories(ehs_${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>
+    $<INSTALL_INTERFACE:include>)
+  target_compile_options(ehs_${name} PRIVATE ${EHS_WARNINGS})
+  target_compile_features(ehs_${name} PUBLIC cxx_std_20)
+endfunction()
+
+ehs_layer(model)
+ehs_layer(rt)
+target_link_libraries(ehs_rt PUBLIC ehs_model PRIVATE Eigen3::Eigen)
+ehs_layer(sim)
+target_link_libraries(ehs_sim PUBLIC ehs_rt PRIVATE Boost::headers Eigen3::Eigen)
+ehs_layer(analysis)
+target_link_libraries(ehs_analysis PUBLIC ehs_sim PRIVATE Eigen3::Eigen)
+set(EHS_INSTALL_TARGETS ehs_model ehs_rt ehs_sim ehs_analysis)
+
+if(EHS_BUILD_APPS)
+  find_package(fmt REQUIRED)
+  find_package(CLI11 REQUIRED)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+  ehs_layer(io)
+  target_link_libraries(ehs_io PUBLIC ehs_analysis PRIVATE PkgConfig::TOMLPP fmt::fmt)
+  file(GLOB EHS_APP_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/ehs/*.cpp)
+  add_executable(ehs ${EHS_APP_SRC})
+  target_link_libraries(ehs PRIVATE ehs_io CLI11::CLI11 fmt::fmt)
+  target_compile_options(ehs PRIVATE ${EHS_WARNINGS})
+  target_compile_definitions(ehs PRIVATE EHS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  list(APPEND EHS_INSTALL_TARGETS ehs_io)
+  install(TARGETS ehs RUNTIME DESTINATION bin)
+  install(DIRECTORY scripts/ DESTINATION share/ehs/scripts)
+  install(DIRECTORY scenarios/ DESTINATION share/ehs/scenarios)
+endif()
+
+# Installed package: find_package(ehs) gives ehs::model, ehs::rt, ehs::sim, ehs::analysis (, ehs::io).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS ${EHS_INSTALL_TARGETS} EXPORT ehsTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ehs DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${CMAKE_BINARY_DIR}/generated/ehs/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ehs)
+install(EXPORT ehsTargets NAMESPACE ehs:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ehs)
+configure_package_config_file(cmake/ehsConfig.cmake.in ${CMAKE_BINARY_DIR}/ehsConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ehs)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/ehsConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/ehsConfig.cmake ${CMAKE_BINARY_DIR}/ehsConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ehs)
+
+if(EHS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(EHS_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,13 @@
+find_package(benchmark REQUIRED)
+# Each bench/bench_*.cpp is one Google Benchmark program in build/bin.
+file(GLOB EHS_BENCH_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+foreach(src ${EHS_BENCH_SRC})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE ehs_analysis benchmark::benchmark Eigen3::Eigen)
+  if(TARGET ehs_io)
+    target_link_libraries(${name} PRIVATE ehs_io)
+  endif()
+  target_compile_definitions(${name} PRIVATE EHS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_compile_options(${name} PRIVATE ${EHS_WARNINGS})
+endforeach()

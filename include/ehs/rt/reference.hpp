@@ -1,0 +1,55 @@
+// Reference generators for (55): the desired position x1d and its first three derivatives.
+//
+// (55) differentiates the reference three times (z3d contains d(z2d)/dt, and u contains
+// d(z3d)/dt), so a step must be smoothed (NOTES item 7). SmoothedStep is the step response of
+// the 4th-order critically damped prefilter w^4/(s + w)^4, in closed form:
+//   r(t) = r0 + A (1 - e^{-wt} (1 + wt + (wt)^2/2 + (wt)^3/6)),   A = r1 - r0, t >= t0
+// whose derivatives are A w^k f_k(wt) e^{-wt} with
+//   f_1 = tau^3/6,  f_2 = tau^2/2 - tau^3/6,  f_3 = tau - tau^2 + tau^3/6.
+// Real-time core: standard library only, no allocation, no exceptions.
+#pragma once
+
+#include <string>
+
+namespace ehs::rt {
+
+/// The reference and its first three time derivatives at one instant.
+struct ReferenceSample {
+  double r = 0.0;     ///< x1d [m]
+  double rd = 0.0;    ///< dx1d/dt [m/s]
+  double rdd = 0.0;   ///< d2x1d/dt2 [m/s^2]
+  double rddd = 0.0;  ///< d3x1d/dt3 [m/s^3]
+};
+
+enum class ReferenceKind { Sine, SmoothedStep };
+
+/// Plain, validated description of a reference. Sine: offset + amplitude sin(2 pi f t + phase).
+/// SmoothedStep: from `offset_m` to `offset_m + amplitude_m` at `step_time_s`, prefilter
+/// bandwidth `filter_bandwidth_rad_s`.
+struct ReferenceParams {
+  ReferenceKind kind = ReferenceKind::Sine;
+  double amplitude_m = 0.02;
+  double frequency_Hz = 0.5;
+  double phase_rad = 0.0;
+  double offset_m = 0.0;
+  double step_time_s = 0.0;
+  double filter_bandwidth_rad_s = 30.0;
+
+  [[nodiscard]] std::string validate() const;
+};
+
+/// Stateless evaluation: the same time gives the same sample, so it can be called from an ODE
+/// right-hand side as well as from a sampled loop.
+class Reference {
+ public:
+  Reference() = default;
+  /// Assumes params.validate() is empty (use make_reference() at setup to check).
+  explicit Reference(const ReferenceParams& params) noexcept : p_(params) {}
+  [[nodiscard]] ReferenceSample at(double t_s) const noexcept;
+  [[nodiscard]] const ReferenceParams& params() const noexcept { return p_; }
+
+ private:
+  ReferenceParams p_{};
+};
+
+}  // namespace ehs::rt

@@ -1,0 +1,47 @@
+// What a simulation run records: one row per output instant, plus how the run ended.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace ehs::sim {
+
+/// One recorded instant. z1..z4 are the true normal-form states (7)-(9) of the simulated plant
+/// (z4 = d, computed with the nominal alpha/beta); z*_hat are the observer's estimates.
+struct TraceRow {
+  double t = 0, x1d = 0, x1 = 0, x2 = 0, x3 = 0, u = 0;
+  double z1 = 0, z2 = 0, z3 = 0, z4 = 0;
+  double z1_hat = 0, z2_hat = 0, z3_hat = 0, z4_hat = 0;
+  double k_d = 0;
+  double y = 0;  ///< the measurement the controller saw (equals x1 in continuous time)
+};
+
+/// Column names, in the order of TraceRow's fields; one place for the CSV header and the writer.
+inline constexpr const char* kTraceColumns[] = {"t", "x1d", "x1", "x2", "x3", "u", "z1", "z2", "z3", "z4",
+                                                "z1_hat", "z2_hat", "z3_hat", "z4_hat", "k_d", "y"};
+inline constexpr std::size_t kTraceColumnCount = sizeof(kTraceColumns) / sizeof(kTraceColumns[0]);
+static_assert(sizeof(TraceRow) == kTraceColumnCount * sizeof(double));
+
+[[nodiscard]] inline double trace_value(const TraceRow& r, std::size_t i) noexcept {
+  const double* fields[] = {&r.t, &r.x1d, &r.x1, &r.x2, &r.x3, &r.u, &r.z1, &r.z2, &r.z3, &r.z4,
+                            &r.z1_hat, &r.z2_hat, &r.z3_hat, &r.z4_hat, &r.k_d, &r.y};
+  return *fields[i];
+}
+
+enum class RunStatus { Completed, Diverged };
+
+struct RunStats {
+  std::size_t steps = 0;
+  std::size_t rejected_steps = 0;
+  std::size_t rhs_evaluations = 0;
+};
+
+struct RunResult {
+  RunStatus status = RunStatus::Completed;
+  std::string message;  ///< why the run stopped early, naming time and state
+  std::vector<TraceRow> trace;
+  RunStats stats;
+};
+
+}  // namespace ehs::sim

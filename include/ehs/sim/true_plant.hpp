@@ -1,0 +1,87 @@
+// The simulated ("true") plant: the EHS model (1)-(6) with the friction of (33), a load force
+// profile and per-parameter uncertainty. The controller and observer never see this; they use
+// the nominal model::Coefficients.
+//
+//   dx1/dt = x2
+//   m dx2/dt = -k x1 - b x2 + A_p x3 - F_L(t) - F_F(x2)                                (5)
+//   dx3/dt = -h2 x2 - h3 x3 + b_u sqrt(P_s - sgn(u) x3) u                              (4),(6)
+//   F_F(v) = f_v v + tanh(s v) [f_c + (f_s - f_c) exp(-(v/c_s)^2)]                     (33)
+//
+// (33) is printed with exp(-(v/c_s)), which grows without bound for v < 0; the Stribeck term is
+// exp(-(v/c_s)^2). The printed tanh(v) has slope s = 1 s/m; s is a setting (NOTES item 3).
+#pragma once
+
+#include <array>
+#include <string>
+
+#include "ehs/model/normal_form.hpp"
+#include "ehs/model/plant_params.hpp"
+
+namespace ehs::sim {
+
+/// Friction (33), corrected. Defaults are the paper's values.
+struct FrictionParams {
+  double fv_Ns_per_m = 121.5;
+  double fc_N = 51.3;
+  double fs_N = 621.4;
+  double cs_m_per_s = 0.07;
+  double tanh_slope_s_per_m = 1.0;
+  [[nodiscard]] std::string validate() const;
+};
+
+/// F_F(v) of (33) and dF_F/dv.
+[[nodiscard]] double friction_force_N(const FrictionParams& f, double v) noexcept;
+[[nodiscard]] double friction_slope_Ns_per_m(const FrictionParams& f, double v) noexcept;
+
+enum class LoadKind { Constant, Step, Sine };
+
+/// External load force F_L(t). Constant: value_N from t = 0. Step: 0 before step_time_s,
+/// value_N after. Sine: value_N + amplitude_N sin(2 pi frequency_Hz t).
+struct LoadParams {
+  LoadKind kind = LoadKind::Constant;
+  double value_N = 1000.0;
+  double step_time_s = 0.0;
+  double amplitude_N = 0.0;
+  double frequency_Hz = 0.0;
+  [[nodiscard]] std::string validate() const;
+};
+
+[[nodiscard]] double load_force_N(const LoadParams& l, double t) noexcept;
+/// dF_L/dt (the step's impulse is left out).
+[[nodiscard]] double load_force_rate_N_per_s(const LoadParams& l, double t) noexcept;
+
+/// Relative deviation of each physical parameter of the *simulated* plant: true = nominal (1 + d).
+/// Each deviation must be > -1.
+struct Uncertainty {
+  model::PlantParams rel{0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+  [[nodiscard]] std::string validate() const;
+  [[nodiscard]] model::PlantParams apply(const model::PlantParams& nominal) const noexcept;
+};
+
+using PlantState = std::array<double, 3>;  ///< x1 [m], x2 [m/s], x3 = P_L [Pa]
+
+/// The true plant.
+class TruePlant {
+ public:
+  TruePlant(const model::PlantParams& true_params, const FrictionParams& friction,
+            const LoadParams& load);
+
+  /// dx/dt of (5)-(6) for valve current u [mA]. sqrt of a negative valve drop is taken as 0
+  /// (the simulator stops before that: |P_L| >= P_s).
+  [[nodiscard]] PlantState derivative(const PlantState& x, double u_mA, double t) const noexcept;
+
+  /// The true normal-form states of (7)-(9) and the lumped disturbance z4 = d, computed as
+  /// NOTES explains: z3 = true acceleration, z4 = dz3/dt - alpha(z) - beta(z,u) u, with alpha
+  /// and beta from the nominal coefficients `nominal`.
+  [[nodiscard]] std::array<double, 4> normal_form(const PlantState& x, double u_mA, double t,
+                                                  const model::Coefficients& nominal) const noexcept;
+
+  [[nodiscard]] const model::Coefficients& coefficients() const noexcept { return c_; }
+
+ private:
+  model::Coefficients c_;
+  FrictionParams f_;
+  LoadParams l_;
+};
+
+}  // namespace ehs::sim

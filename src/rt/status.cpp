@@ -1,0 +1,18 @@
+#include "ehs/rt/axis_controller.hpp"
+
+namespace ehs::rt {
+
+const char* status_name(Status s) noexcept {
+  switch (s) {
+    case Status::Ok: return "ok";
+    case Status::Saturated: return "saturated";
+    case Status::Recovered: return "recovered";
+    case Status::NonFinitePosition: return "non_finite_position";
+    case Status::OutOfStroke: return "out_of_stroke";
+    case Status::TimeNotAdvancing: return "time_not_advancing";
+    case Status::NonFinitePressure: return "non_finite_pressure";
+  }
+  return "unknown";
+}
+
+}  // namespace ehs::rt

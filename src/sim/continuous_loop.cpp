@@ -1,0 +1,145 @@
+#include "ehs/sim/continuous_loop.hpp"
+
+#include <boost/numeric/odeint.hpp>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace ehs::sim {
+namespace odeint = boost::numeric::odeint;
+
+std::string ContinuousSimParams::validate() const {
+  if (!std::isfinite(duration_s) || duration_s <= 0.0) return "sim.duration: must be finite and > 0";
+  if (!std::isfinite(rel_tol) || rel_tol <= 0.0 || rel_tol >= 1.0) return "sim.rel_tol: must be in (0, 1)";
+  if (!std::isfinite(abs_tol) || abs_tol <= 0.0) return "sim.abs_tol: must be finite and > 0";
+  if (!std::isfinite(output_interval_s) || output_interval_s <= 0.0 || output_interval_s > duration_s) {
+    return "sim.output_interval: must be > 0 and <= sim.duration";
+  }
+  if (!std::isfinite(stroke_m) || stroke_m <= 0.0) return "sim.stroke: must be finite and > 0";
+  return {};
+}
+
+namespace {
+
+using State = std::array<double, 7>;
+
+// Per-component scales of the integrated state: a unit of scaled state is a typical magnitude.
+constexpr State kScale{0.02, 0.1, 1.0e6, 0.02, 0.1, 10.0, 1.0e5};
+
+struct Loop {
+  const TruePlant& plant;
+  model::Coefficients nominal;
+  std::array<double, 4> L;
+  rt::BacksteppingGains gains;
+  rt::Reference reference;
+  std::size_t* rhs_count;
+
+  rt::BacksteppingTerms control(const State& x, double t) const noexcept {
+    return rt::backstepping_law(nominal, gains, {x[3], x[4], x[5], x[6]}, reference.at(t));
+  }
+
+  void operator()(const State& q, State& dq, double t) const noexcept {
+    ++*rhs_count;
+    State x;
+    for (int i = 0; i < 7; ++i) x[i] = q[i] * kScale[i];
+    const double u = control(x, t).u_mA;
+    const PlantState dx = plant.derivative({x[0], x[1], x[2]}, u, t);
+    const auto dz = rt::hgeso_derivative(nominal, L, {x[3], x[4], x[5], x[6]}, x[0], u);
+    dq[0] = dx[0] / kScale[0];
+    dq[1] = dx[1] / kScale[1];
+    dq[2] = dx[2] / kScale[2];
+    for (int i = 0; i < 4; ++i) dq[3 + i] = dz[i] / kScale[3 + i];
+  }
+};
+
+std::string describe(double t, const State& x) {
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "t = %.6g s, state x1 = %.6g m, x2 = %.6g m/s, x3 = %.6g Pa, z_hat = (%.6g, %.6g, %.6g, %.6g)", t,
+                x[0], x[1], x[2], x[3], x[4], x[5], x[6]);
+  return buf;
+}
+
+// Empty if the unscaled state is admissible, else the reason.
+std::string check(const State& x, double stroke_m, double Ps) {
+  for (double v : x) {
+    if (!std::isfinite(v)) return "state is not finite";
+  }
+  if (std::abs(x[0]) > stroke_m) return "piston left the stroke (|x1| > sim.stroke)";
+  if (std::abs(x[2]) >= Ps) return "|P_L| reached the supply pressure P_s";
+  return {};
+}
+
+}  // namespace
+
+RunResult simulate_continuous(const ContinuousLoopSpec& spec, const ContinuousSimParams& sim) {
+  for (const std::string& e : {spec.nominal.validate(), spec.true_params.validate(), spec.friction.validate(),
+                               spec.load.validate(), spec.observer.validate(), spec.controller.validate(),
+                               spec.reference.validate(), sim.validate()}) {
+    if (!e.empty()) throw std::invalid_argument(e);
+  }
+  const TruePlant plant(spec.true_params, spec.friction, spec.load);
+  RunResult result;
+  Loop loop{plant, model::derive_coefficients(spec.nominal), spec.observer.injection(), spec.controller,
+            rt::Reference(spec.reference), &result.stats.rhs_evaluations};
+  const double Ps_true = spec.true_params.Ps_Pa;
+
+  State x0{spec.x0[0], spec.x0[1], spec.x0[2], spec.x0[0], 0.0, 0.0, 0.0};
+  State q;
+  for (int i = 0; i < 7; ++i) q[i] = x0[i] / kScale[i];
+
+  const auto n_out = static_cast<std::size_t>(std::floor(sim.duration_s / sim.output_interval_s + 1e-9)) + 1;
+  result.trace.reserve(n_out);
+  auto record = [&](double t, const State& qs) {
+    State x;
+    for (int i = 0; i < 7; ++i) x[i] = qs[i] * kScale[i];
+    const auto terms = loop.control(x, t);
+    const auto z = plant.normal_form({x[0], x[1], x[2]}, terms.u_mA, t, loop.nominal);
+    TraceRow r;
+    r.t = t;
+    r.x1d = loop.reference.at(t).r;
+    r.x1 = x[0];
+    r.x2 = x[1];
+    r.x3 = x[2];
+    r.u = terms.u_mA;
+    r.z1 = z[0];
+    r.z2 = z[1];
+    r.z3 = z[2];
+    r.z4 = z[3];
+    r.z1_hat = x[3];
+    r.z2_hat = x[4];
+    r.z3_hat = x[5];
+    r.z4_hat = x[6];
+    r.k_d = terms.k_d;
+    r.y = x[0];
+    result.trace.push_back(r);
+  };
+
+  auto stepper = odeint::make_dense_output(sim.abs_tol, sim.rel_tol, odeint::runge_kutta_dopri5<State>());
+  stepper.initialize(q, 0.0, 1e-6);
+  record(0.0, q);
+  std::size_t k_out = 1;
+  State qo;
+  while (k_out < n_out) {
+    stepper.do_step(loop);
+    ++result.stats.steps;
+    const double tc = stepper.current_time();
+    while (k_out < n_out) {
+      const double to = static_cast<double>(k_out) * sim.output_interval_s;
+      if (to > tc) break;
+      stepper.calc_state(to, qo);
+      record(to, qo);
+      ++k_out;
+    }
+    State x;
+    for (int i = 0; i < 7; ++i) x[i] = stepper.current_state()[i] * kScale[i];
+    if (auto why = check(x, sim.stroke_m, Ps_true); !why.empty()) {
+      result.status = RunStatus::Diverged;
+      result.message = "simulation stopped: " + why + " at " + describe(tc, x);
+      return result;
+    }
+  }
+  return result;
+}
+
+}  // namespace ehs::sim

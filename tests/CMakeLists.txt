@@ -1,0 +1,21 @@
+find_package(GTest REQUIRED)
+# Every tests/test_*.cpp goes into one GoogleTest binary; ctest lists each test case.
+file(GLOB EHS_TEST_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+add_executable(ehs_tests ${EHS_TEST_SRC})
+target_link_libraries(ehs_tests PRIVATE ehs_analysis GTest::gtest_main GTest::gmock Eigen3::Eigen Boost::headers)
+if(TARGET ehs_io)
+  target_link_libraries(ehs_tests PRIVATE ehs_io)
+  target_compile_definitions(ehs_tests PRIVATE EHS_HAVE_IO=1)
+endif()
+target_compile_options(ehs_tests PRIVATE ${EHS_WARNINGS})
+target_compile_definitions(ehs_tests PRIVATE EHS_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  EHS_BINARY_DIR="${CMAKE_BINARY_DIR}")
+include(GoogleTest)
+gtest_discover_tests(ehs_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# Extra test drivers (CLI end-to-end, C client, installed-package consumer) live in cmake files
+# beside this one, one per topic, so that independent work does not edit the same file.
+file(GLOB EHS_TEST_CMAKE CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
+foreach(f ${EHS_TEST_CMAKE})
+  include(${f})
+endforeach()
