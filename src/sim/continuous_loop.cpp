@@ -1,12 +1,12 @@
 #include "ehs/sim/continuous_loop.hpp"
 
-#include <boost/numeric/odeint.hpp>
+#include "ehs/sim/ode.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
 namespace ehs::sim {
-namespace odeint = boost::numeric::odeint;
 
 std::string ContinuousSimParams::validate() const {
   if (!std::isfinite(duration_s) || duration_s <= 0.0) return "sim.duration: must be finite and > 0";
@@ -88,8 +88,7 @@ RunResult simulate_continuous(const ContinuousLoopSpec& spec, const ContinuousSi
   State q;
   for (int i = 0; i < 7; ++i) q[i] = x0[i] / kScale[i];
 
-  const auto n_out = static_cast<std::size_t>(std::floor(sim.duration_s / sim.output_interval_s + 1e-9)) + 1;
-  result.trace.reserve(n_out);
+  result.trace.reserve(static_cast<std::size_t>(sim.duration_s / sim.output_interval_s) + 2);
   auto record = [&](double t, const State& qs) {
     State x;
     for (int i = 0; i < 7; ++i) x[i] = qs[i] * kScale[i];
@@ -115,30 +114,19 @@ RunResult simulate_continuous(const ContinuousLoopSpec& spec, const ContinuousSi
     result.trace.push_back(r);
   };
 
-  auto stepper = odeint::make_dense_output(sim.abs_tol, sim.rel_tol, odeint::runge_kutta_dopri5<State>());
-  stepper.initialize(q, 0.0, 1e-6);
-  record(0.0, q);
-  std::size_t k_out = 1;
-  State qo;
-  while (k_out < n_out) {
-    stepper.do_step(loop);
-    ++result.stats.steps;
-    const double tc = stepper.current_time();
-    while (k_out < n_out) {
-      const double to = static_cast<double>(k_out) * sim.output_interval_s;
-      if (to > tc) break;
-      stepper.calc_state(to, qo);
-      record(to, qo);
-      ++k_out;
-    }
-    State x;
-    for (int i = 0; i < 7; ++i) x[i] = stepper.current_state()[i] * kScale[i];
-    if (auto why = check(x, sim.stroke_m, Ps_true); !why.empty()) {
-      result.status = RunStatus::Diverged;
-      result.message = "simulation stopped: " + why + " at " + describe(tc, x);
-      return result;
-    }
-  }
+  State x_stop{};
+  std::string why;
+  const OdeTolerances tol{sim.rel_tol, sim.abs_tol, 1e-6};
+  const auto stats = integrate_dense<7>(
+      loop, q, sim.duration_s, sim.output_interval_s, tol, record, [&](double t, const State& qs) {
+        for (int i = 0; i < 7; ++i) x_stop[i] = qs[i] * kScale[i];
+        why = check(x_stop, sim.stroke_m, Ps_true);
+        if (why.empty()) return false;
+        result.status = RunStatus::Diverged;
+        result.message = "simulation stopped: " + why + " at " + describe(t, x_stop);
+        return true;
+      });
+  result.stats.steps = stats.steps;
   return result;
 }
 
