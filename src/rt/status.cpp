@@ -11,6 +11,7 @@ const char* status_name(Status s) noexcept {
     case Status::OutOfStroke: return "out_of_stroke";
     case Status::TimeNotAdvancing: return "time_not_advancing";
     case Status::NonFinitePressure: return "non_finite_pressure";
+    case Status::NonFiniteCommand: return "non_finite_command";
   }
   return "unknown";
 }

@@ -29,6 +29,7 @@ enum class Status : std::int32_t {
   OutOfStroke = -2,       ///< |y| beyond the stroke
   TimeNotAdvancing = -3,  ///< time stamp <= previous accepted time stamp (or non-finite)
   NonFinitePressure = -4, ///< a supplied load pressure is NaN/Inf (only where it is used)
+  NonFiniteCommand = -5,  ///< the law produced NaN (internal error); the held current was applied
 };
 
 [[nodiscard]] constexpr bool is_error(Status s) noexcept { return static_cast<std::int32_t>(s) < 0; }

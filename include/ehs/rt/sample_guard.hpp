@@ -1,0 +1,159 @@
+// SampleGuard: the fault policy of axis_controller.hpp, implemented once for every sampled
+// controller (the proposed HGESO controller and the baselines).
+//
+// Use, per sample (all noexcept, no allocation):
+//
+//   const Status s = guard.check(in);          // Ok, Recovered, or a negative (rejected) Status
+//   if (is_error(s)) {                         // rejected: do not update from this sample
+//     out.current_mA = guard.safe_output();    //   held, then decaying current (see below)
+//     ...  observers only predict with out.current_mA ...
+//     return s;
+//   }
+//   if (guard.first_sample() || guard.needs_reinit()) { ... initialise observer from in ... }
+//   double i = <control law>;
+//   const Status sat = guard.saturate(i);      // clip to +-rated_current_mA -> Ok / Saturated
+//   guard.accept(i);                           // i is now the last good (applied) current
+//   return s == Status::Recovered ? s : sat;   // Recovered takes precedence over Saturated
+//
+// Rules:
+//   - check() rejects, in this order: non-finite position (NonFinitePosition); |y| > stroke_m
+//     (OutOfStroke); a non-finite time stamp or one <= the last accepted time stamp
+//     (TimeNotAdvancing); when `pressure_used`, a non-finite load pressure (NonFinitePressure).
+//     The time stamp of a rejected sample is not recorded.
+//   - safe_output() on the n-th consecutive rejected sample (n = 1, 2, ...) returns
+//     i_last_good * exp(-t_fault / fault_decay_s) with t_fault = (n - 1) * sample_time_s: the
+//     first rejected sample holds the last good current, then it decays to zero. The fault time is
+//     counted in nominal sample periods because the time stamps of bad samples cannot be trusted.
+//     Before any good sample the safe current is 0.
+//   - The first good sample after faults gives Recovered. If more than reinit_after_faults
+//     consecutive samples were rejected, needs_reinit() is true for that sample (until accept()).
+//   - first_sample() is true from construction/reset() until the first accept().
+//   - saturate() clips to +-rated_current_mA (Saturated); a non-finite command (which a correct
+//     law never produces) is replaced by the safe current and reported as NonFiniteCommand.
+// Real-time core: standard library only.
+#pragma once
+
+#include <cmath>
+#include <string>
+
+#include "ehs/rt/axis_controller.hpp"
+
+namespace ehs::rt {
+
+/// Settings of the fault policy. Plain aggregate; validate() before use.
+struct SampleGuardParams {
+  double sample_time_s = 1e-3;      ///< nominal sample period, used to count fault time
+  double stroke_m = 0.043;          ///< a sample with |y| > stroke_m is out of stroke
+  double rated_current_mA = 50.0;   ///< saturation limit of the valve command
+  double fault_decay_s = 0.02;      ///< time constant of the current decay during faults
+  int reinit_after_faults = 20;     ///< more consecutive faults than this: re-initialise
+  bool pressure_used = false;       ///< if true, a non-finite load pressure is a fault
+
+  /// Empty if valid; otherwise the first problem, naming the field and the rule.
+  [[nodiscard]] std::string validate() const {
+    auto pos = [](double v) { return std::isfinite(v) && v > 0.0; };
+    if (!pos(sample_time_s)) return "sample_time_s: must be finite and > 0";
+    if (!pos(stroke_m)) return "stroke_m: must be finite and > 0";
+    if (!pos(rated_current_mA)) return "rated_current_mA: must be finite and > 0";
+    if (!pos(fault_decay_s)) return "fault_decay_s: must be finite and > 0";
+    if (reinit_after_faults < 0) return "reinit_after_faults: must be >= 0";
+    return {};
+  }
+};
+
+class SampleGuard {
+ public:
+  SampleGuard() = default;
+  /// Assumes p.validate() is empty.
+  explicit SampleGuard(const SampleGuardParams& p) noexcept : p_(p) {}
+
+  /// Classifies the sample; see the header comment. Records the time stamp of a good sample.
+  Status check(const AxisInput& in) noexcept {
+    Status s = Status::Ok;
+    if (!std::isfinite(in.position_m)) {
+      s = Status::NonFinitePosition;
+    } else if (std::fabs(in.position_m) > p_.stroke_m) {
+      s = Status::OutOfStroke;
+    } else if (!std::isfinite(in.time_s) || (has_time_ && !(in.time_s > last_time_s_))) {
+      s = Status::TimeNotAdvancing;
+    } else if (p_.pressure_used && !std::isfinite(in.load_pressure_Pa)) {
+      s = Status::NonFinitePressure;
+    }
+    if (is_error(s)) {
+      ++faults_;
+      return s;
+    }
+    prev_time_s_ = has_time_ ? last_time_s_ : in.time_s;
+    last_time_s_ = in.time_s;
+    has_time_ = true;
+    reinit_ = faults_ > p_.reinit_after_faults;
+    const bool recovered = faults_ > 0;
+    faults_ = 0;
+    return recovered ? Status::Recovered : Status::Ok;
+  }
+
+  /// The current to apply on a rejected sample (call once per rejected sample, after check()).
+  double safe_output() noexcept {
+    const double t_fault = faults_ > 0 ? static_cast<double>(faults_ - 1) * p_.sample_time_s : 0.0;
+    applied_mA_ = last_good_mA_ * std::exp(-t_fault / p_.fault_decay_s);
+    return applied_mA_;
+  }
+
+  /// Clips current_mA to +-rated_current_mA. Ok if inside, Saturated if clipped,
+  /// NonFiniteCommand (current_mA replaced by the held current) if it was NaN/Inf.
+  Status saturate(double& current_mA) const noexcept {
+    if (!std::isfinite(current_mA)) {
+      if (std::isinf(current_mA)) {
+        current_mA = std::copysign(p_.rated_current_mA, current_mA);
+        return Status::Saturated;
+      }
+      current_mA = last_good_mA_;
+      return Status::NonFiniteCommand;
+    }
+    if (current_mA > p_.rated_current_mA) {
+      current_mA = p_.rated_current_mA;
+      return Status::Saturated;
+    }
+    if (current_mA < -p_.rated_current_mA) {
+      current_mA = -p_.rated_current_mA;
+      return Status::Saturated;
+    }
+    return Status::Ok;
+  }
+
+  /// Records the (saturated) command of a good sample as the last good and applied current.
+  void accept(double current_mA) noexcept {
+    last_good_mA_ = current_mA;
+    applied_mA_ = current_mA;
+    started_ = true;
+    reinit_ = false;
+  }
+
+  /// Back to the state after construction.
+  void reset() noexcept { *this = SampleGuard(p_); }
+
+  [[nodiscard]] bool first_sample() const noexcept { return !started_; }
+  [[nodiscard]] bool needs_reinit() const noexcept { return reinit_; }
+  [[nodiscard]] int consecutive_faults() const noexcept { return faults_; }
+  [[nodiscard]] double last_good_current_mA() const noexcept { return last_good_mA_; }
+  /// The current most recently returned by safe_output() or passed to accept().
+  [[nodiscard]] double applied_current_mA() const noexcept { return applied_mA_; }
+  /// Time stamp of the last good sample, and the interval to the good sample before it
+  /// (0 for the first good sample).
+  [[nodiscard]] double last_time_s() const noexcept { return last_time_s_; }
+  [[nodiscard]] double last_interval_s() const noexcept { return last_time_s_ - prev_time_s_; }
+  [[nodiscard]] const SampleGuardParams& params() const noexcept { return p_; }
+
+ private:
+  SampleGuardParams p_{};
+  double last_good_mA_ = 0.0;
+  double applied_mA_ = 0.0;
+  double last_time_s_ = 0.0;
+  double prev_time_s_ = 0.0;
+  int faults_ = 0;
+  bool has_time_ = false;
+  bool started_ = false;
+  bool reinit_ = false;
+};
+
+}  // namespace ehs::rt
