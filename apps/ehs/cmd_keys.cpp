@@ -1,0 +1,19 @@
+// ehs keys: the reference of every scenario key (Markdown), from the schema table.
+#include <fmt/format.h>
+
+#include "commands.hpp"
+#include "ehs/io/scenario.hpp"
+
+namespace ehs::app {
+
+void add_keys_command(CLI::App& app, Runner& run) {
+  auto* cmd = app.add_subcommand("keys", "Print every scenario key with unit, default, rule and meaning (Markdown)");
+  cmd->callback([&run] {
+    run = [] {
+      fmt::print("{}", io::keys_markdown());
+      return kExitOk;
+    };
+  });
+}
+
+}  // namespace ehs::app

@@ -1,0 +1,25 @@
+// Subcommands of the `ehs` tool, one file each. Each returns the process exit code:
+// 0 done, 1 anything else, 2 bad input, 3 simulation stopped (diverged).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+
+namespace ehs::app {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitError = 1;
+inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitDiverged = 3;
+
+/// Registers a subcommand on `app`; `run` is set to the function that executes it when chosen.
+using Runner = std::function<int()>;
+void add_run_command(CLI::App& app, Runner& run);
+void add_reproduce_command(CLI::App& app, Runner& run);
+void add_keys_command(CLI::App& app, Runner& run);
+
+/// Where the installed or source-tree scenarios and scripts are.
+[[nodiscard]] std::string data_dir(const std::string& sub);
+
+}  // namespace ehs::app

@@ -1,0 +1,85 @@
+#!/usr/bin/python3
+"""Figures like the paper's from the run directories of `ehs reproduce` (or one `ehs run`).
+
+usage: plot_paper.py RESULTS_DIR
+
+For every directory under RESULTS_DIR (or RESULTS_DIR itself) holding a trace.csv, writes
+  position.png  - position and reference, tracking error, valve current (Figs. 1, 3, 4, 7, 8)
+  estimates.png - estimated against true z1..z4 (Figs. 2, 5)
+Needs Debian's python3-matplotlib and python3-numpy (/usr/bin/python3).
+"""
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def load(path):
+    with open(path) as f:
+        header = f.readline().strip().split(",")
+    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    return {name: data[:, i] for i, name in enumerate(header)}
+
+
+def plot_position(d, title, out):
+    t = d["t"]
+    fig, ax = plt.subplots(3, 1, figsize=(7, 7.5), sharex=True)
+    ax[0].plot(t, d["x1d"] * 1e3, "k--", lw=1.2, label="desired $x_{1d}$")
+    ax[0].plot(t, d["x1"] * 1e3, "C0", lw=1.0, label="actual $x_1$")
+    ax[0].set_ylabel("position [mm]")
+    ax[0].legend(loc="upper right")
+    ax[1].plot(t, (d["x1"] - d["x1d"]) * 1e6, "C3", lw=0.8)
+    ax[1].set_ylabel("error $x_1 - x_{1d}$ [µm]")
+    ax[2].plot(t, d["u"], "C2", lw=0.8)
+    ax[2].set_ylabel("current $u$ [mA]")
+    ax[2].set_xlabel("time [s]")
+    for a in ax:
+        a.grid(True, alpha=0.3)
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(out, dpi=130)
+    plt.close(fig)
+
+
+def plot_estimates(d, title, out):
+    t = d["t"]
+    names = [("z1", "$z_1$ [mm]", 1e3), ("z2", "$z_2$ [mm/s]", 1e3), ("z3", "$z_3$ [m/s²]", 1.0),
+             ("z4", "$z_4 = d$ [m/s³]", 1.0)]
+    fig, ax = plt.subplots(4, 1, figsize=(7, 9), sharex=True)
+    for a, (n, label, scale) in zip(ax, names):
+        a.plot(t, d[n] * scale, "k", lw=1.2, label="actual")
+        a.plot(t, d[n + "_hat"] * scale, "C1--", lw=1.0, label="estimated")
+        a.set_ylabel(label)
+        a.grid(True, alpha=0.3)
+    ax[0].legend(loc="upper right")
+    ax[-1].set_xlabel("time [s]")
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(out, dpi=130)
+    plt.close(fig)
+
+
+def main():
+    if len(sys.argv) != 2:
+        print(__doc__, file=sys.stderr)
+        return 2
+    root = sys.argv[1]
+    dirs = [root] if os.path.exists(os.path.join(root, "trace.csv")) else sorted(
+        os.path.join(root, n) for n in os.listdir(root) if os.path.exists(os.path.join(root, n, "trace.csv")))
+    if not dirs:
+        print(f"plot_paper.py: no trace.csv under {root}", file=sys.stderr)
+        return 2
+    for d in dirs:
+        name = os.path.basename(os.path.normpath(d))
+        data = load(os.path.join(d, "trace.csv"))
+        plot_position(data, name, os.path.join(d, "position.png"))
+        plot_estimates(data, name, os.path.join(d, "estimates.png"))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

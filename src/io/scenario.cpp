@@ -1,0 +1,411 @@
+#include "ehs/io/scenario.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <set>
+#include <fstream>
+#include <sstream>
+#include <toml++/toml.h>
+#include <variant>
+
+namespace ehs::io {
+namespace {
+
+using Value = std::variant<double, std::string>;
+
+// One settable key. `get` renders the current value; `set` assigns or returns an error.
+struct Field {
+  std::string key;
+  std::string unit;
+  std::string rule;
+  std::string meaning;
+  bool is_text = false;
+  std::vector<std::string> choices;  // for text fields with a fixed set of values
+  std::function<Value(const Scenario&)> get;
+  std::function<void(Scenario&, const Value&)> set;
+};
+
+template <class Ref>
+Field real(std::string key, std::string unit, std::string rule, std::string meaning, Ref ref) {
+  Field f{std::move(key), std::move(unit), std::move(rule), std::move(meaning), false, {}, {}, {}};
+  f.get = [ref](const Scenario& s) { return Value{ref(const_cast<Scenario&>(s))}; };
+  f.set = [ref](Scenario& s, const Value& v) { ref(s) = std::get<double>(v); };
+  return f;
+}
+
+template <class E>
+Field choice(std::string key, std::string meaning, std::vector<std::pair<std::string, E>> map,
+             std::function<E&(Scenario&)> ref) {
+  Field f{std::move(key), "-", "", std::move(meaning), true, {}, {}, {}};
+  for (auto& [n, e] : map) f.choices.push_back(n);
+  f.rule = "one of: " + fmt::format("{}", fmt::join(f.choices, ", "));
+  f.get = [map, ref](const Scenario& s) {
+    const E e = ref(const_cast<Scenario&>(s));
+    for (auto& [n, v] : map) {
+      if (v == e) return Value{n};
+    }
+    return Value{std::string("?")};
+  };
+  f.set = [map, ref](Scenario& s, const Value& v) {
+    for (auto& [n, e] : map) {
+      if (n == std::get<std::string>(v)) ref(s) = e;
+    }
+  };
+  return f;
+}
+
+Field text(std::string key, std::string meaning, std::function<std::string&(Scenario&)> ref) {
+  Field f{std::move(key), "-", "any text", std::move(meaning), true, {}, {}, {}};
+  f.get = [ref](const Scenario& s) { return Value{ref(const_cast<Scenario&>(s))}; };
+  f.set = [ref](Scenario& s, const Value& v) { ref(s) = std::get<std::string>(v); };
+  return f;
+}
+
+const std::vector<Field>& fields() {
+  static const std::vector<Field> table = [] {
+    std::vector<Field> t;
+    t.push_back(text("scenario.name", "short name of the run, used in file names and summaries",
+                     [](Scenario& s) -> std::string& { return s.name; }));
+    t.push_back(text("scenario.description", "one line on what the scenario shows",
+                     [](Scenario& s) -> std::string& { return s.description; }));
+    for (const auto& pf : model::kPlantFields) {
+      auto m = pf.member;
+      t.push_back(real(std::string("plant.") + pf.key, pf.unit, "finite, > 0 (k, b, Cil, Cel: >= 0)",
+                       std::string(pf.meaning) + " (nominal: the controller and observer use it; the simulated plant "
+                       "applies uncertainty." + pf.key + ")",
+                       [m](Scenario& s) -> double& { return s.plant.*m; }));
+    }
+    for (const auto& pf : model::kPlantFields) {
+      auto m = pf.member;
+      t.push_back(real(std::string("uncertainty.") + pf.key, "-", "finite, > -1",
+                       std::string("relative deviation of the simulated plant's ") + pf.key +
+                           ": true = nominal * (1 + value)",
+                       [m](Scenario& s) -> double& { return s.uncertainty.rel.*m; }));
+    }
+    t.push_back(real("friction.fv", "N s/m", ">= 0", "viscous friction coefficient f_v of (33)",
+                     [](Scenario& s) -> double& { return s.friction.fv_Ns_per_m; }));
+    t.push_back(real("friction.fc", "N", ">= 0", "Coulomb friction f_c of (33)",
+                     [](Scenario& s) -> double& { return s.friction.fc_N; }));
+    t.push_back(real("friction.fs", "N", ">= 0", "static friction f_s of (33)",
+                     [](Scenario& s) -> double& { return s.friction.fs_N; }));
+    t.push_back(real("friction.cs", "m/s", "> 0", "Stribeck velocity c_s of (33) (exponent squared, see docs)",
+                     [](Scenario& s) -> double& { return s.friction.cs_m_per_s; }));
+    t.push_back(real("friction.tanh_slope", "s/m", ">= 0", "slope of tanh(slope * v) in (33); the paper prints 1",
+                     [](Scenario& s) -> double& { return s.friction.tanh_slope_s_per_m; }));
+    t.push_back(choice<sim::LoadKind>("load.type", "load force profile F_L(t)",
+                                      {{"constant", sim::LoadKind::Constant},
+                                       {"step", sim::LoadKind::Step},
+                                       {"sine", sim::LoadKind::Sine}},
+                                      [](Scenario& s) -> sim::LoadKind& { return s.load.kind; }));
+    t.push_back(real("load.value_N", "N", "finite", "constant value, step height, or sine mean of F_L",
+                     [](Scenario& s) -> double& { return s.load.value_N; }));
+    t.push_back(real("load.step_time_s", "s", ">= 0", "time of the load step (load.type = \"step\")",
+                     [](Scenario& s) -> double& { return s.load.step_time_s; }));
+    t.push_back(real("load.amplitude_N", "N", "finite", "sine amplitude (load.type = \"sine\")",
+                     [](Scenario& s) -> double& { return s.load.amplitude_N; }));
+    t.push_back(real("load.frequency_Hz", "Hz", ">= 0", "sine frequency (load.type = \"sine\")",
+                     [](Scenario& s) -> double& { return s.load.frequency_Hz; }));
+    t.push_back(real("observer.bandwidth_rad_s", "rad/s", "> 0",
+                     "HGESO pole placement: all poles of the error dynamics at -bandwidth (excludes observer.l1..l4, "
+                     "epsilon)",
+                     [](Scenario& s) -> double& { return s.observer_bandwidth_rad_s; }));
+    for (int i = 0; i < 4; ++i) {
+      t.push_back(real(fmt::format("observer.l{}", i + 1), "-", "A_eta Hurwitz",
+                       fmt::format("HGESO gain l{} of (38); L{} = l{} / epsilon^{}", i + 1, i + 1, i + 1, i + 1),
+                       [i](Scenario& s) -> double& { return s.observer_gains.l[static_cast<std::size_t>(i)]; }));
+    }
+    t.push_back(real("observer.epsilon", "-", "> 0", "HGESO epsilon of (38)",
+                     [](Scenario& s) -> double& { return s.observer_gains.epsilon; }));
+    t.push_back(real("controller.k1", "1/s", "> 0", "backstepping gain k1 of (55)",
+                     [](Scenario& s) -> double& { return s.controller.k1; }));
+    t.push_back(real("controller.k2", "1/s", "> 0", "backstepping gain k2 of (55)",
+                     [](Scenario& s) -> double& { return s.controller.k2; }));
+    t.push_back(real("controller.k3", "1/s", "> 0", "backstepping gain k3 of (55) (Table I's \"k4 = 350\")",
+                     [](Scenario& s) -> double& { return s.controller.k3; }));
+    t.push_back(real("controller.k4", "s^2/m", ">= 0", "nonlinear gain factor of (13); 0 disables the nonlinear gain",
+                     [](Scenario& s) -> double& { return s.controller.k4; }));
+    t.push_back(real("controller.v", "m^2/s^6", "> 0", "v of (13)",
+                     [](Scenario& s) -> double& { return s.controller.v; }));
+    t.push_back(real("controller.kd_max_rad_s", "rad/s", ">= 0 (inf = unbounded)",
+                     "upper bound on k_d of (13); unbounded in continuous time",
+                     [](Scenario& s) -> double& { return s.controller.kd_max_rad_s; }));
+    t.push_back(choice<rt::ReferenceKind>("reference.type", "desired position x1d(t)",
+                                          {{"sine", rt::ReferenceKind::Sine}, {"step", rt::ReferenceKind::SmoothedStep}},
+                                          [](Scenario& s) -> rt::ReferenceKind& { return s.reference.kind; }));
+    t.push_back(real("reference.amplitude_m", "m", "finite", "sine amplitude, or step height",
+                     [](Scenario& s) -> double& { return s.reference.amplitude_m; }));
+    t.push_back(real("reference.frequency_Hz", "Hz", ">= 0", "sine frequency (0.02 sin(pi t): 0.5 Hz)",
+                     [](Scenario& s) -> double& { return s.reference.frequency_Hz; }));
+    t.push_back(real("reference.phase_rad", "rad", "finite", "sine phase",
+                     [](Scenario& s) -> double& { return s.reference.phase_rad; }));
+    t.push_back(real("reference.offset_m", "m", "finite", "sine offset, or step start value",
+                     [](Scenario& s) -> double& { return s.reference.offset_m; }));
+    t.push_back(real("reference.step_time_s", "s", ">= 0", "time of the step",
+                     [](Scenario& s) -> double& { return s.reference.step_time_s; }));
+    t.push_back(real("reference.filter_bandwidth_rad_s", "rad/s", "> 0",
+                     "bandwidth of the 4th-order critically damped step prefilter",
+                     [](Scenario& s) -> double& { return s.reference.filter_bandwidth_rad_s; }));
+    t.push_back(choice<SimMode>("sim.mode", "continuous-time loop (the paper's simulations) or sampled-data loop",
+                                {{"continuous", SimMode::Continuous}, {"sampled", SimMode::Sampled}},
+                                [](Scenario& s) -> SimMode& { return s.mode; }));
+    t.push_back(real("sim.duration_s", "s", "> 0", "simulated time",
+                     [](Scenario& s) -> double& { return s.sim.duration_s; }));
+    t.push_back(real("sim.rel_tol", "-", "in (0, 1)", "relative tolerance of the error-controlled integration",
+                     [](Scenario& s) -> double& { return s.sim.rel_tol; }));
+    t.push_back(real("sim.abs_tol", "-", "> 0", "absolute tolerance on the scaled state (see docs)",
+                     [](Scenario& s) -> double& { return s.sim.abs_tol; }));
+    t.push_back(real("sim.output_interval_s", "s", "> 0, <= duration", "interval between rows of trace.csv",
+                     [](Scenario& s) -> double& { return s.sim.output_interval_s; }));
+    t.push_back(real("sim.stroke_m", "m", "> 0", "the run stops when |x1| exceeds this (the rig: +-0.043 m)",
+                     [](Scenario& s) -> double& { return s.sim.stroke_m; }));
+    return t;
+  }();
+  return table;
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t sub = prev[j - 1] + (std::tolower(a[i - 1]) == std::tolower(b[j - 1]) ? 0 : 1);
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+const Field* find_field(const std::string& key) {
+  for (const auto& f : fields()) {
+    if (f.key == key) return &f;
+  }
+  return nullptr;
+}
+
+[[noreturn]] void unknown_key(const std::string& origin, const std::string& key) {
+  const Field* best = nullptr;
+  std::size_t best_d = ~std::size_t{0};
+  for (const auto& f : fields()) {
+    const std::size_t d = edit_distance(key, f.key);
+    if (d < best_d) {
+      best_d = d;
+      best = &f;
+    }
+  }
+  std::string msg = fmt::format("{}: unknown key '{}'", origin, key);
+  if (best) msg += fmt::format("; did you mean '{}'?", best->key);
+  throw ScenarioError(msg + " (`ehs keys` lists every key)");
+}
+
+std::string render(const Value& v) {
+  if (const double* d = std::get_if<double>(&v)) {
+    if (std::isinf(*d)) return *d > 0 ? "inf" : "-inf";
+    if (std::isnan(*d)) return "nan";
+    std::string s = fmt::format("{}", *d);  // shortest round-trip representation
+    if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+    return s;
+  }
+  std::ostringstream os;
+  os << toml::value<std::string>(std::get<std::string>(v));
+  return os.str();
+}
+
+// Converts a TOML node to the field's value type or throws naming the key.
+Value to_value(const Field& f, const toml::node& node, const std::string& origin) {
+  if (f.is_text) {
+    const auto s = node.value<std::string>();
+    if (!s) throw ScenarioError(fmt::format("{}: {} must be a string ({})", origin, f.key, f.rule));
+    if (!f.choices.empty() && std::find(f.choices.begin(), f.choices.end(), *s) == f.choices.end()) {
+      throw ScenarioError(fmt::format("{}: {} = \"{}\" is not allowed; {}", origin, f.key, *s, f.rule));
+    }
+    return *s;
+  }
+  if (node.is_boolean() || !node.is_number()) {
+    throw ScenarioError(fmt::format("{}: {} must be a number in {}", origin, f.key, f.unit));
+  }
+  return *node.value<double>();
+}
+
+struct Given {
+  std::set<std::string> keys;
+  [[nodiscard]] bool any_gain() const {
+    for (const char* k : {"observer.l1", "observer.l2", "observer.l3", "observer.l4", "observer.epsilon"}) {
+      if (keys.count(k)) return true;
+    }
+    return false;
+  }
+  [[nodiscard]] bool bandwidth() const { return keys.count("observer.bandwidth_rad_s") > 0; }
+};
+
+void flatten(const toml::table& t, const std::string& prefix, std::vector<std::pair<std::string, const toml::node*>>& out,
+             const std::string& origin) {
+  for (const auto& [k, node] : t) {
+    const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    if (const auto* sub = node.as_table()) {
+      flatten(*sub, key, out, origin);
+    } else if (node.is_array() || node.is_array_of_tables()) {
+      if (!find_field(key)) unknown_key(origin, key);
+      throw ScenarioError(fmt::format("{}: {} must be a single value, not an array", origin, key));
+    } else {
+      out.emplace_back(key, &node);
+    }
+  }
+}
+
+void decide_observer_design(Scenario& s, const Given& file, const Given& set, const std::string& origin) {
+  auto both = [&](const Given& g, const std::string& where) {
+    if (g.any_gain() && g.bandwidth()) {
+      throw ScenarioError(fmt::format(
+          "{}: observer.bandwidth_rad_s and observer.l1..l4/epsilon are two ways to set the same gains; give one ({})",
+          origin, where));
+    }
+  };
+  both(file, "in the file");
+  both(set, "in --set");
+  if (set.any_gain()) s.observer_design = ObserverDesign::Gains;
+  else if (set.bandwidth()) s.observer_design = ObserverDesign::Bandwidth;
+  else if (file.any_gain()) s.observer_design = ObserverDesign::Gains;
+  else s.observer_design = ObserverDesign::Bandwidth;
+}
+
+}  // namespace
+
+rt::HgesoGains Scenario::resolved_observer() const {
+  if (observer_design == ObserverDesign::Bandwidth) return rt::HgesoGains::from_bandwidth(observer_bandwidth_rad_s);
+  return observer_gains;
+}
+
+std::string Scenario::validate() const {
+  if (name.empty() || name.find_first_of("/\\ \t") != std::string::npos) {
+    return "scenario.name: must be non-empty without spaces or slashes (it names output files)";
+  }
+  if (observer_design == ObserverDesign::Bandwidth &&
+      (!std::isfinite(observer_bandwidth_rad_s) || observer_bandwidth_rad_s <= 0.0)) {
+    return "observer.bandwidth_rad_s: must be finite and > 0";
+  }
+  for (const std::string& e : {plant.validate(), uncertainty.validate(), uncertainty.apply(plant).validate(),
+                               friction.validate(), load.validate(), resolved_observer().validate(),
+                               controller.validate(), reference.validate(), sim.validate()}) {
+    if (!e.empty()) return e;
+  }
+  return {};
+}
+
+Override parse_override(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw ScenarioError("--set " + text + ": expected KEY=VALUE, e.g. --set controller.k4=0");
+  }
+  return {text.substr(0, eq), text.substr(eq + 1)};
+}
+
+Scenario parse_scenario(const std::string& toml_text, const std::string& origin,
+                        const std::vector<Override>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(toml_text, origin);
+  } catch (const toml::parse_error& e) {
+    const auto& b = e.source().begin;
+    throw ScenarioError(fmt::format("{}:{}:{}: TOML syntax error: {}", origin, b.line, b.column, e.description()));
+  }
+  Scenario s;
+  Given file, set;
+  std::vector<std::pair<std::string, const toml::node*>> leaves;
+  flatten(root, "", leaves, origin);
+  for (const auto& [key, node] : leaves) {
+    const Field* f = find_field(key);
+    if (!f) unknown_key(origin, key);
+    f->set(s, to_value(*f, *node, origin));
+    file.keys.insert(key);
+  }
+  for (const auto& o : overrides) {
+    const std::string where = "--set " + o.key;
+    const Field* f = find_field(o.key);
+    if (!f) unknown_key("--set", o.key);
+    Value v;
+    toml::table one;
+    bool parsed = false;
+    try {
+      one = toml::parse("v = " + o.value);
+      parsed = true;
+    } catch (const toml::parse_error&) {
+    }
+    if (parsed && one.get("v")) {
+      v = to_value(*f, *one.get("v"), where);
+    } else if (f->is_text) {
+      toml::table tmp;
+      tmp.insert("v", o.value);
+      v = to_value(*f, *tmp.get("v"), where);
+    } else {
+      throw ScenarioError(fmt::format("{}: '{}' is not a number ({} in {})", where, o.value, f->key, f->unit));
+    }
+    f->set(s, v);
+    set.keys.insert(o.key);
+  }
+  decide_observer_design(s, file, set, origin);
+  if (auto e = s.validate(); !e.empty()) throw ScenarioError(origin + ": " + e);
+  return s;
+}
+
+Scenario load_scenario(const std::string& path, const std::vector<Override>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ScenarioError(fmt::format("{}: cannot open scenario file", path));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_scenario(ss.str(), path, overrides);
+}
+
+std::string to_toml(const Scenario& s) {
+  std::string out = "# Fully resolved scenario written by ehs; `ehs run` of this file reproduces the run.\n";
+  std::string section;
+  for (const auto& f : fields()) {
+    const bool gain_key = f.key.rfind("observer.l", 0) == 0 || f.key == "observer.epsilon";
+    if (s.observer_design == ObserverDesign::Bandwidth && gain_key) continue;
+    if (s.observer_design == ObserverDesign::Gains && f.key == "observer.bandwidth_rad_s") continue;
+    const auto dot = f.key.find('.');
+    const std::string sec = f.key.substr(0, dot);
+    if (sec != section) {
+      out += "\n[" + sec + "]\n";
+      section = sec;
+    }
+    out += fmt::format("{} = {}\n", f.key.substr(dot + 1), render(f.get(s)));
+  }
+  return out;
+}
+
+std::vector<KeyInfo> scenario_keys() {
+  const Scenario defaults;
+  std::vector<KeyInfo> keys;
+  for (const auto& f : fields()) keys.push_back({f.key, f.unit, f.rule, f.meaning, render(f.get(defaults))});
+  return keys;
+}
+
+std::string keys_markdown() {
+  std::string md =
+      "# Scenario keys\n\nGenerated by `ehs keys` from the one table that also drives the loader and `--set`.\n"
+      "SI units, valve current in mA. Unknown keys are errors.\n\n"
+      "| key | unit | default | rule | meaning |\n|---|---|---|---|---|\n";
+  for (const auto& k : scenario_keys()) {
+    md += fmt::format("| `{}` | {} | `{}` | {} | {} |\n", k.key, k.unit, k.default_value, k.rule, k.meaning);
+  }
+  return md;
+}
+
+sim::ContinuousLoopSpec continuous_spec(const Scenario& s) {
+  sim::ContinuousLoopSpec spec;
+  spec.nominal = s.plant;
+  spec.true_params = s.uncertainty.apply(s.plant);
+  spec.friction = s.friction;
+  spec.load = s.load;
+  spec.observer = s.resolved_observer();
+  spec.controller = s.controller;
+  spec.reference = s.reference;
+  return spec;
+}
+
+}  // namespace ehs::io
