@@ -1,0 +1,185 @@
+#!/usr/bin/python3
+"""End-to-end tests of the ehs command line: usage cli_test.py EHS_BINARY SOURCE_DIR."""
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+EHS = None
+SRC = None
+REQUIRED_COLUMNS = ["t", "x1d", "x1", "x2", "x3", "u", "z1", "z2", "z3", "z4", "z1_hat", "z2_hat", "z3_hat",
+                    "z4_hat", "k_d"]
+REQUIRED_METRICS = ["peak_error_m", "steady_peak_error_m", "rms_error_m", "steady_rms_error_m",
+                    "max_abs_current_mA"]
+
+
+def ehs(*args):
+    return subprocess.run([EHS, *args], capture_output=True, text=True, timeout=600)
+
+
+def scenario(name):
+    return os.path.join(SRC, "scenarios", "paper", name + ".toml")
+
+
+class Cli(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="ehs-cli-")
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def out(self, name):
+        return os.path.join(self.tmp, name)
+
+    def run_ok(self, *args):
+        r = ehs(*args)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        return r
+
+    def metrics(self, d):
+        with open(os.path.join(d, "metrics.json")) as f:
+            return json.load(f)
+
+    def assert_nothing_written(self, d):
+        self.assertFalse(os.path.exists(d), f"{d} should not exist")
+        self.assertEqual([n for n in os.listdir(self.tmp) if "staging" in n], [], "staging left behind")
+
+    def test_run_writes_trace_metrics_and_resolved_scenario(self):
+        d = self.out("fig1")
+        self.run_ok("run", scenario("fig1_sine"), "--out", d)
+        with open(os.path.join(d, "trace.csv")) as f:
+            header = f.readline().strip().split(",")
+            rows = f.readlines()
+        for c in REQUIRED_COLUMNS:
+            self.assertIn(c, header)
+        self.assertEqual(len(rows), 4001)  # 4 s at 1 ms, both ends
+        m = self.metrics(d)
+        for k in REQUIRED_METRICS:
+            self.assertIn(k, m)
+        # Issue 2: fig1 steady peak error <= 5 um.
+        self.assertLessEqual(m["steady_peak_error_m"], 5e-6)
+        # The resolved scenario reproduces the run exactly.
+        d2 = self.out("again")
+        self.run_ok("run", os.path.join(d, "scenario.toml"), "--out", d2)
+        with open(os.path.join(d, "trace.csv")) as a, open(os.path.join(d2, "trace.csv")) as b:
+            self.assertEqual(a.read(), b.read())
+
+    def test_nonlinear_gain_earns_its_place(self):
+        with_gain, without = self.out("k4_1"), self.out("k4_0")
+        self.run_ok("run", scenario("fig1_sine"), "--out", with_gain)
+        self.run_ok("run", scenario("fig1_sine"), "--set", "controller.k4=0", "--out", without)
+        self.assertGreater(self.metrics(without)["steady_peak_error_m"],
+                           1.5 * self.metrics(with_gain)["steady_peak_error_m"])
+
+    def test_fast_sine_below_0p1_percent(self):
+        d = self.out("fig3")
+        self.run_ok("run", scenario("fig3_fast_sine"), "--out", d)
+        self.assertLess(self.metrics(d)["steady_peak_error_m"], 20e-6)
+
+    def test_non_hurwitz_observer_refused(self):
+        d = self.out("bad")
+        r = ehs("run", os.path.join(SRC, "scenarios", "examples", "printed_observer_gains.toml"), "--out", d)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("not Hurwitz", r.stderr)
+        self.assert_nothing_written(d)
+        r = ehs("run", scenario("fig1_sine"), "--set", "observer.l2=-2.66e6", "--out", d)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("not Hurwitz", r.stderr)
+
+    def test_unknown_keys_suggest_nearest(self):
+        d = self.out("bad")
+        r = ehs("run", scenario("fig1_sine"), "--set", "controler.k4=0", "--out", d)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("did you mean 'controller.k4'", r.stderr)
+        path = self.out("typo.toml")
+        with open(path, "w") as f:
+            f.write("[plant]\nbeta = 1.8e9\n")
+        r = ehs("run", path, "--out", d)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("unknown key 'plant.beta'", r.stderr)
+        self.assertIn("plant.beta_e", r.stderr)
+        self.assert_nothing_written(d)
+
+    def test_bad_values_name_the_setting_and_rule(self):
+        d = self.out("bad")
+        cases = [
+            (["--set", "plant.m=-1"], "plant.m: must be finite and > 0"),
+            (["--set", "controller.k1=abc"], "controller.k1"),
+            (["--set", "uncertainty.Vt=-1.5"], "uncertainty.Vt"),
+            (["--set", "sim.rel_tol=2"], "sim.rel_tol"),
+            (["--set", "reference.type=ramp"], "one of: sine, step"),
+            (["--set", "observer.bandwidth_rad_s=-5"], "observer.bandwidth_rad_s"),
+            (["--set", "observer.l1=1", "--set", "observer.bandwidth_rad_s=100"], "two ways"),
+            (["--set", "nonsense"], "KEY=VALUE"),
+        ]
+        for args, needle in cases:
+            r = ehs("run", scenario("fig1_sine"), *args, "--out", d)
+            self.assertEqual(r.returncode, 2, (args, r.stderr))
+            self.assertIn(needle, r.stderr, args)
+        self.assert_nothing_written(d)
+        syntax = self.out("syntax.toml")
+        with open(syntax, "w") as f:
+            f.write("[plant\nm = 1\n")
+        r = ehs("run", syntax, "--out", d)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("syntax.toml:1", r.stderr)
+        r = ehs("run", self.out("missing.toml"), "--out", d)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("cannot open", r.stderr)
+
+    def test_divergence_exit_3_and_nothing_half_written(self):
+        d = self.out("div")
+        os.makedirs(d)
+        with open(os.path.join(d, "trace.csv"), "w") as f:
+            f.write("old results\n")
+        r = ehs("run", scenario("fig1_sine"), "--set", "sim.stroke_m=0.005", "--out", d)
+        self.assertEqual(r.returncode, 3, r.stderr)
+        self.assertIn("piston left the stroke", r.stderr)
+        self.assertIn("t = ", r.stderr)
+        self.assertIn("x1 = ", r.stderr)
+        # Nothing lost, nothing half-written.
+        self.assertEqual(sorted(os.listdir(d)), ["trace.csv"])
+        with open(os.path.join(d, "trace.csv")) as f:
+            self.assertEqual(f.read(), "old results\n")
+
+    def test_reproduce_writes_summary_and_figures(self):
+        scen = self.out("scen")
+        os.makedirs(scen)
+        for name in ("fig1_sine", "fig4_step"):
+            with open(scenario(name)) as f:
+                text = f.read()
+            with open(os.path.join(scen, name + ".toml"), "w") as f:
+                f.write(text.replace("duration_s = 4.0", "duration_s = 1.0"))
+        d = self.out("results")
+        self.run_ok("reproduce", "--scenarios", scen, "--out", d)
+        with open(os.path.join(d, "summary.md")) as f:
+            summary = f.read()
+        for name in ("fig1_sine", "fig4_step"):
+            self.assertIn(name, summary)
+            for fn in ("trace.csv", "metrics.json", "scenario.toml", "position.png", "estimates.png"):
+                p = os.path.join(d, name, fn)
+                self.assertTrue(os.path.getsize(p) > 0, p)
+        with open(os.path.join(d, "fig1_sine", "position.png"), "rb") as f:
+            self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+        # A failing reproduction leaves the previous results untouched.
+        with open(os.path.join(scen, "zz_bad.toml"), "w") as f:
+            f.write("[controller]\nk1 = -3\n")
+        r = ehs("reproduce", "--scenarios", scen, "--out", d)
+        self.assertEqual(r.returncode, 2)
+        self.assertTrue(os.path.exists(os.path.join(d, "fig1_sine", "position.png")))
+        self.assertEqual([n for n in os.listdir(self.tmp) if "staging" in n], [])
+
+    def test_keys_reference_is_in_sync_with_docs(self):
+        r = self.run_ok("keys")
+        with open(os.path.join(SRC, "docs", "scenario-keys.md")) as f:
+            self.assertEqual(r.stdout, f.read(), "docs/scenario-keys.md is stale: regenerate with `ehs keys`")
+        for key in ("plant.beta_e", "friction.tanh_slope", "uncertainty.Vt", "observer.l4", "controller.k4"):
+            self.assertIn(f"`{key}`", r.stdout)
+
+
+if __name__ == "__main__":
+    EHS, SRC = sys.argv[1], sys.argv[2]
+    unittest.main(argv=[sys.argv[0], "-v"])
