@@ -64,7 +64,8 @@ struct BacksteppingTerms {
   t.z3d = -g.k2 * t.e2 + t.dz2d;
   t.e3 = z3 - t.z3d;
   t.dz3d = -g.k2 * (z3 - t.dz2d) + ddz2d;  // [D3]
-  const double kd = g.k4 * std::sqrt(dhat * dhat + g.v);  // (13)
+  // (13); k4 = 0 means off, whatever d_hat is (0 * sqrt(inf) would be NaN for a huge d_hat).
+  const double kd = g.k4 > 0.0 ? g.k4 * std::sqrt(dhat * dhat + g.v) : 0.0;
   t.k_d = kd < g.kd_max_rad_s ? kd : g.kd_max_rad_s;
   t.u_n = -model::alpha(c, z1, z2, z3) - g.k3 * t.e3 + t.dz3d - dhat - t.k_d * t.e3;  // (15)
   t.beta_u = model::beta(c, z1, z2, z3, model::sgn(t.u_n));                          // (15)
