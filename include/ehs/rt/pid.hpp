@@ -1,0 +1,102 @@
+// PID position controller: what many hydraulic axes run today, as a baseline.
+//
+// Continuous law (ISA form, derivative on the measurement, first-order derivative filter):
+//   v = kp (r - y) + I + D + kff dr/dt,   dI/dt = ki (r - y) [+ (u - v)/Tt],
+//   Tf dD/dt + D = -kd dy/dt,             u = clamp(v, u_min, u_max)
+// Discretisation at Ts (Astrom & Wittenmark, Computer-Controlled Systems, ch. 8):
+//   D_k     = Tf/(Tf + Ts) D_{k-1} - kd/(Tf + Ts) (y_k - y_{k-1})      backward Euler (stable for
+//                                                                       any Tf >= 0; Tf = 0 is the
+//                                                                       plain backward difference)
+//   v_k     = kp e_k + I_k + D_k + kff r'_k,   e_k = r_k - y_k
+//   u_k     = clamp(v_k, u_min, u_max)
+//   I_{k+1} = I_k + ki Ts e_k + (Ts/Tt)(u_k - v_k)                      forward Euler, back-calculation
+//   or, with conditional integration, I_{k+1} = I_k + ki Ts e_k unless u_k is clipped and e_k
+//   drives further into the limit (then I_{k+1} = I_k).
+// At the first sample (and after reset) y_{k-1} = y_k, D = 0 and I = 0: no derivative kick.
+// The derivative acts on y only, so a reference step gives no derivative kick either.
+// Real-time core: standard library only, no allocation, no exceptions while stepping.
+#pragma once
+
+#include <string>
+
+#include "ehs/rt/axis_controller.hpp"
+#include "ehs/rt/reference.hpp"
+#include "ehs/rt/sample_guard.hpp"
+
+namespace ehs::rt {
+
+enum class AntiWindup { None, BackCalculation, ConditionalIntegration };
+
+/// Discrete PID settings. Units for a position axis: e in m, u in mA.
+struct PidParams {
+  double sample_time_s = 1e-3;       ///< Ts
+  double kp = 3000.0;                ///< proportional gain [mA/m]
+  double ki = 6000.0;                ///< integral gain [mA/(m s)]
+  double kd = 0.0;                   ///< derivative gain [mA s/m]
+  double derivative_filter_s = 2e-3; ///< Tf of the derivative filter [s], >= 0
+  double velocity_feedforward = 0.0; ///< kff [mA/(m/s)] on dr/dt; 0 = plain PID
+  double output_min = -50.0;         ///< lower output limit [mA]
+  double output_max = 50.0;          ///< upper output limit [mA]
+  AntiWindup anti_windup = AntiWindup::BackCalculation;
+  double tracking_time_s = 0.05;     ///< Tt of back-calculation [s] (Astrom: sqrt(Ti Td) or ~Ti)
+
+  /// Empty if valid; else the first problem naming the field and the rule.
+  [[nodiscard]] std::string validate() const;
+};
+
+/// Everything one update computed (for tests and logging).
+struct PidTerms {
+  double p = 0, i = 0, d = 0, ff = 0;  ///< the terms of v_k (i is I_k, before the update)
+  double v = 0;                        ///< unclipped output
+  double u = 0;                        ///< clipped output
+  bool clipped = false;
+};
+
+/// The discrete PID above. Pure math: no fault handling (see PidController).
+class DiscretePid {
+ public:
+  DiscretePid() = default;
+  /// Throws std::invalid_argument with p.validate() if it is not empty.
+  explicit DiscretePid(const PidParams& p);
+
+  /// One sample: reference r, its derivative rd (used by the feedforward only), measurement y.
+  PidTerms update(double r, double rd, double y) noexcept;
+  void reset() noexcept;
+  [[nodiscard]] double integral() const noexcept { return I_; }
+  [[nodiscard]] const PidParams& params() const noexcept { return p_; }
+
+ private:
+  PidParams p_{};
+  double I_ = 0.0, D_ = 0.0, y_prev_ = 0.0;
+  bool started_ = false;
+};
+
+/// The PID as a sampled position controller (AxisController) with the shared fault policy.
+struct PidControllerParams {
+  PidParams pid{};             ///< pid.sample_time_s is the controller's sample time
+  ReferenceParams reference{};
+  /// guard.sample_time_s is replaced by pid.sample_time_s, and the PID's output limits are
+  /// narrowed to +-guard.rated_current_mA (so anti-windup acts on the limit actually applied).
+  SampleGuardParams guard{};
+  [[nodiscard]] std::string validate() const;
+};
+
+class PidController final : public AxisController {
+ public:
+  /// Throws std::invalid_argument with params.validate() if it is not empty.
+  explicit PidController(const PidControllerParams& params);
+  /// A rejected sample leaves the PID state untouched and applies the guard's safe current.
+  /// out.z_hat = (y, 0, 0, 0): the PID has no estimates; out.k_d = 0.
+  Status step(const AxisInput& in, AxisOutput& out) noexcept override;
+  void reset() noexcept override;
+  [[nodiscard]] double sample_time_s() const noexcept override { return p_.pid.sample_time_s; }
+  [[nodiscard]] const DiscretePid& pid() const noexcept { return pid_; }
+
+ private:
+  PidControllerParams p_;
+  DiscretePid pid_;
+  Reference reference_;
+  SampleGuard guard_;
+};
+
+}  // namespace ehs::rt

@@ -1,0 +1,158 @@
+#include "ehs/rt/ladrc.hpp"
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <stdexcept>
+
+#include "ehs/model/normal_form.hpp"
+
+namespace ehs::rt {
+
+std::string LadrcParams::validate() const {
+  auto pos = [](double v) { return std::isfinite(v) && v > 0.0; };
+  if (order < 1 || order > 3) return "ladrc.order: must be 1, 2 or 3";
+  if (!pos(sample_time_s)) return "ladrc.sample_time_s: must be finite and > 0";
+  if (!pos(controller_bandwidth_rad_s)) return "ladrc.controller_bandwidth_rad_s: must be finite and > 0";
+  if (!pos(observer_bandwidth_rad_s)) return "ladrc.observer_bandwidth_rad_s: must be finite and > 0";
+  if (!std::isfinite(b0)) return "ladrc.b0: must be finite (<= 0 selects the model default)";
+  return {};
+}
+
+double ladrc_default_b0(const model::Coefficients& c, int order) noexcept {
+  const double Kq = c.bu * std::sqrt(c.Ps) / c.h2;
+  const double wh = std::sqrt(c.a3 * c.h2);
+  return Kq * std::pow(wh, order - 1);
+}
+
+namespace {
+double factorial(int k) {
+  double f = 1.0;
+  for (int i = 2; i <= k; ++i) f *= i;
+  return f;
+}
+}  // namespace
+
+DiscreteLinearEso::DiscreteLinearEso(int order, double Ts, double b0, double wo) : n_(order) {
+  if (order < 1 || order > 3) throw std::invalid_argument("ladrc.order: must be 1, 2 or 3");
+  if (!(std::isfinite(Ts) && Ts > 0.0)) throw std::invalid_argument("ladrc.sample_time_s: must be finite and > 0");
+  if (!(std::isfinite(b0) && b0 > 0.0)) throw std::invalid_argument("ladrc.b0: must be finite and > 0");
+  if (!(std::isfinite(wo) && wo > 0.0))
+    throw std::invalid_argument("ladrc.observer_bandwidth_rad_s: must be finite and > 0");
+  const int N = order + 1;
+  // Time-scaled coordinates x~_i = x_i Ts^(i-1): Phi~_ij = 1/(j-i)!, independent of Ts, so the
+  // Ackermann computation is well conditioned; Lc_i = Lc~_i / Ts^(i-1).
+  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(N, N);
+  for (int i = 0; i < N; ++i)
+    for (int j = i; j < N; ++j) P(i, j) = 1.0 / factorial(j - i);
+  Eigen::RowVectorXd H = P.row(0);  // C Phi
+  Eigen::MatrixXd O(N, N);
+  Eigen::RowVectorXd row = H;
+  for (int i = 0; i < N; ++i) {
+    O.row(i) = row;
+    row = row * P;
+  }
+  const double beta = std::exp(-wo * Ts);
+  Eigen::MatrixXd pP = Eigen::MatrixXd::Identity(N, N);  // (P - beta I)^N
+  for (int i = 0; i < N; ++i) pP = pP * (P - beta * Eigen::MatrixXd::Identity(N, N));
+  Eigen::VectorXd eN = Eigen::VectorXd::Zero(N);
+  eN(N - 1) = 1.0;
+  const Eigen::VectorXd Ls = pP * O.fullPivLu().solve(eN);
+  for (int i = 0; i < N; ++i) {
+    Lc_[static_cast<std::size_t>(i)] = Ls(i) / std::pow(Ts, i);
+    for (int j = i; j < N; ++j) Phi_[static_cast<std::size_t>(4 * i + j)] = std::pow(Ts, j - i) / factorial(j - i);
+  }
+  for (int i = 0; i < order; ++i) Gamma_[static_cast<std::size_t>(i)] = b0 * std::pow(Ts, order - i) / factorial(order - i);
+}
+
+void DiscreteLinearEso::initialise(double y0) noexcept { x_ = {y0, 0.0, 0.0, 0.0}; }
+
+void DiscreteLinearEso::predict(double u) noexcept {
+  const int N = n_ + 1;
+  std::array<double, 4> x{};
+  for (int i = 0; i < N; ++i) {
+    double s = Gamma_[static_cast<std::size_t>(i)] * u;
+    for (int j = i; j < N; ++j) s += Phi_[static_cast<std::size_t>(4 * i + j)] * x_[static_cast<std::size_t>(j)];
+    x[static_cast<std::size_t>(i)] = s;
+  }
+  x_ = x;
+}
+
+void DiscreteLinearEso::correct(double y) noexcept {
+  const double innov = y - x_[0];
+  for (int i = 0; i <= n_; ++i) x_[static_cast<std::size_t>(i)] += Lc_[static_cast<std::size_t>(i)] * innov;
+}
+
+double ladrc_law(int n, double wc, double b0, const std::array<double, 4>& x, const ReferenceSample& ref,
+                 bool ff) noexcept {
+  const double r[4] = {ref.r, ff ? ref.rd : 0.0, ff ? ref.rdd : 0.0, ff ? ref.rddd : 0.0};
+  // K_i = C(n, i) wc^(n-i)
+  static constexpr double binom[4][3] = {{0, 0, 0}, {1, 0, 0}, {1, 2, 0}, {1, 3, 3}};
+  double u0 = r[n] - x[static_cast<std::size_t>(n)];
+  double w = wc;  // wc^(n-i), built from i = n-1 down to 0
+  for (int i = n - 1; i >= 0; --i, w *= wc) u0 += binom[n][i] * w * (r[i] - x[static_cast<std::size_t>(i)]);
+  return u0 / b0;
+}
+
+std::string LadrcControllerParams::validate() const {
+  if (auto m = plant.validate(); !m.empty()) return m;
+  if (auto m = ladrc.validate(); !m.empty()) return m;
+  if (auto m = reference.validate(); !m.empty()) return m;
+  SampleGuardParams g = guard;
+  g.sample_time_s = ladrc.sample_time_s;
+  if (auto m = g.validate(); !m.empty()) return "guard." + m;
+  return {};
+}
+
+namespace {
+LadrcControllerParams normalised(LadrcControllerParams p) {
+  if (const auto m = p.validate(); !m.empty()) throw std::invalid_argument(m);
+  p.guard.sample_time_s = p.ladrc.sample_time_s;
+  p.guard.pressure_used = false;
+  return p;
+}
+double chosen_b0(const LadrcControllerParams& p) {
+  return p.ladrc.b0 > 0.0 ? p.ladrc.b0 : ladrc_default_b0(model::derive_coefficients(p.plant), p.ladrc.order);
+}
+}  // namespace
+
+LadrcController::LadrcController(const LadrcControllerParams& params)
+    : p_(normalised(params)),
+      b0_(chosen_b0(p_)),
+      eso_(p_.ladrc.order, p_.ladrc.sample_time_s, b0_, p_.ladrc.observer_bandwidth_rad_s),
+      reference_(p_.reference),
+      guard_(p_.guard) {}
+
+void LadrcController::reset() noexcept {
+  guard_.reset();
+  eso_.initialise(0.0);
+}
+
+Status LadrcController::step(const AxisInput& in, AxisOutput& out) noexcept {
+  const double u_prev = guard_.applied_current_mA();  // applied over the period that is ending
+  const Status s = guard_.check(in);
+  const ReferenceSample ref = reference_.at(std::isfinite(in.time_s) ? in.time_s : guard_.last_time_s());
+  out.reference_m = ref.r;
+  out.k_d = 0.0;
+  if (is_error(s)) {
+    out.current_mA = guard_.safe_output();
+    if (!guard_.first_sample()) eso_.predict(u_prev);  // observers only predict
+  } else {
+    if (guard_.first_sample() || guard_.needs_reinit()) {
+      eso_.initialise(in.position_m);
+    } else {
+      eso_.update(in.position_m, u_prev);
+    }
+    double u = ladrc_law(p_.ladrc.order, p_.ladrc.controller_bandwidth_rad_s, b0_, eso_.state(), ref,
+                         p_.ladrc.reference_feedforward);
+    const Status sat = guard_.saturate(u);
+    guard_.accept(u);
+    out.current_mA = u;
+    out.status = s == Status::Recovered ? s : sat;
+  }
+  const auto& x = eso_.state();
+  for (int i = 0; i < 4; ++i) out.z_hat[i] = x[static_cast<std::size_t>(i)];
+  if (is_error(s)) out.status = s;
+  return out.status;
+}
+
+}  // namespace ehs::rt
