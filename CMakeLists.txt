@@ -24,6 +24,9 @@ if(EHS_SANITIZE)
 endif()
 
 set(EHS_WARNINGS -Wall -Wextra -Wpedantic)
+# Nothing in ehs reads errno after a math call; without this, std::sqrt cannot be inlined and
+# sin/cos pairs cannot be fused. It does not relax IEEE semantics (unlike -ffast-math).
+add_compile_options(-fno-math-errno)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)

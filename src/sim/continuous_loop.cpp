@@ -9,13 +9,13 @@
 namespace ehs::sim {
 
 std::string ContinuousSimParams::validate() const {
-  if (!std::isfinite(duration_s) || duration_s <= 0.0) return "sim.duration: must be finite and > 0";
+  if (!std::isfinite(duration_s) || duration_s <= 0.0) return "sim.duration_s: must be finite and > 0";
   if (!std::isfinite(rel_tol) || rel_tol <= 0.0 || rel_tol >= 1.0) return "sim.rel_tol: must be in (0, 1)";
   if (!std::isfinite(abs_tol) || abs_tol <= 0.0) return "sim.abs_tol: must be finite and > 0";
   if (!std::isfinite(output_interval_s) || output_interval_s <= 0.0 || output_interval_s > duration_s) {
-    return "sim.output_interval: must be > 0 and <= sim.duration";
+    return "sim.output_interval_s: must be > 0 and <= sim.duration_s";
   }
-  if (!std::isfinite(stroke_m) || stroke_m <= 0.0) return "sim.stroke: must be finite and > 0";
+  if (!std::isfinite(stroke_m) || stroke_m <= 0.0) return "sim.stroke_m: must be finite and > 0";
   return {};
 }
 
@@ -25,6 +25,7 @@ using State = std::array<double, 7>;
 
 // Per-component scales of the integrated state: a unit of scaled state is a typical magnitude.
 constexpr State kScale{0.02, 0.1, 1.0e6, 0.02, 0.1, 10.0, 1.0e5};
+constexpr State kInvScale{1 / 0.02, 1 / 0.1, 1 / 1.0e6, 1 / 0.02, 1 / 0.1, 1 / 10.0, 1 / 1.0e5};
 
 struct Loop {
   const TruePlant& plant;
@@ -45,10 +46,8 @@ struct Loop {
     const double u = control(x, t).u_mA;
     const PlantState dx = plant.derivative({x[0], x[1], x[2]}, u, t);
     const auto dz = rt::hgeso_derivative(nominal, L, {x[3], x[4], x[5], x[6]}, x[0], u);
-    dq[0] = dx[0] / kScale[0];
-    dq[1] = dx[1] / kScale[1];
-    dq[2] = dx[2] / kScale[2];
-    for (int i = 0; i < 4; ++i) dq[3 + i] = dz[i] / kScale[3 + i];
+    for (int i = 0; i < 3; ++i) dq[i] = dx[i] * kInvScale[i];
+    for (int i = 0; i < 4; ++i) dq[3 + i] = dz[i] * kInvScale[3 + i];
   }
 };
 
@@ -60,14 +59,14 @@ std::string describe(double t, const State& x) {
   return buf;
 }
 
-// Empty if the unscaled state is admissible, else the reason.
-std::string check(const State& x, double stroke_m, double Ps) {
+// nullptr if the unscaled state is admissible, else the reason (checked after every step).
+const char* check(const State& x, double stroke_m, double Ps) noexcept {
   for (double v : x) {
     if (!std::isfinite(v)) return "state is not finite";
   }
-  if (std::abs(x[0]) > stroke_m) return "piston left the stroke (|x1| > sim.stroke)";
+  if (std::abs(x[0]) > stroke_m) return "piston left the stroke (|x1| > sim.stroke_m)";
   if (std::abs(x[2]) >= Ps) return "|P_L| reached the supply pressure P_s";
-  return {};
+  return nullptr;
 }
 
 }  // namespace
@@ -86,7 +85,7 @@ RunResult simulate_continuous(const ContinuousLoopSpec& spec, const ContinuousSi
 
   State x0{spec.x0[0], spec.x0[1], spec.x0[2], spec.x0[0], 0.0, 0.0, 0.0};
   State q;
-  for (int i = 0; i < 7; ++i) q[i] = x0[i] / kScale[i];
+  for (int i = 0; i < 7; ++i) q[i] = x0[i] * kInvScale[i];
 
   result.trace.reserve(static_cast<std::size_t>(sim.duration_s / sim.output_interval_s) + 2);
   auto record = [&](double t, const State& qs) {
@@ -115,15 +114,14 @@ RunResult simulate_continuous(const ContinuousLoopSpec& spec, const ContinuousSi
   };
 
   State x_stop{};
-  std::string why;
   const OdeTolerances tol{sim.rel_tol, sim.abs_tol, 1e-6};
   const auto stats = integrate_dense<7>(
       loop, q, sim.duration_s, sim.output_interval_s, tol, record, [&](double t, const State& qs) {
         for (int i = 0; i < 7; ++i) x_stop[i] = qs[i] * kScale[i];
-        why = check(x_stop, sim.stroke_m, Ps_true);
-        if (why.empty()) return false;
+        const char* why = check(x_stop, sim.stroke_m, Ps_true);
+        if (!why) return false;
         result.status = RunStatus::Diverged;
-        result.message = "simulation stopped: " + why + " at " + describe(t, x_stop);
+        result.message = std::string("simulation stopped: ") + why + " at " + describe(t, x_stop);
         return true;
       });
   result.stats.steps = stats.steps;

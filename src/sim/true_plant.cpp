@@ -33,7 +33,7 @@ double friction_slope_Ns_per_m(const FrictionParams& f, double v) noexcept {
 
 std::string LoadParams::validate() const {
   if (!std::isfinite(value_N)) return "load.value_N: must be finite";
-  if (!std::isfinite(step_time_s) || step_time_s < 0.0) return "load.step_time: must be finite and >= 0";
+  if (!std::isfinite(step_time_s) || step_time_s < 0.0) return "load.step_time_s: must be finite and >= 0";
   if (!std::isfinite(amplitude_N)) return "load.amplitude_N: must be finite";
   if (!std::isfinite(frequency_Hz) || frequency_Hz < 0.0) return "load.frequency_Hz: must be finite and >= 0";
   return {};

@@ -1,0 +1,41 @@
+// Wall time of the paper's continuous-time scenarios (issue 2): fig1 (4 s simulated) and fig3
+// (2 s simulated), at the tolerance of the scenario files, with the steady peak error as a
+// counter so that speed is never quoted without its accuracy. Also the same runs at a tenfold
+// tighter tolerance, for the accuracy comparison (the steady peak error must move < 1 %).
+//
+//   build/bin/bench_continuous --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include <string>
+
+#include "ehs/analysis/metrics.hpp"
+#include "ehs/io/scenario.hpp"
+#include "ehs/sim/continuous_loop.hpp"
+
+namespace {
+
+void run(benchmark::State& state, const std::string& file, double tighten) {
+  const auto s = ehs::io::load_scenario(std::string(EHS_SOURCE_DIR) + "/scenarios/paper/" + file);
+  const auto spec = ehs::io::continuous_spec(s);
+  auto sim = s.sim;
+  sim.rel_tol /= tighten;
+  sim.abs_tol /= tighten;
+  ehs::sim::RunResult r;
+  for (auto _ : state) {
+    r = ehs::sim::simulate_continuous(spec, sim);
+    benchmark::DoNotOptimize(r.trace.data());
+  }
+  const auto m = ehs::analysis::tracking_metrics(r.trace);
+  state.counters["steady_peak_um"] = m.steady_peak_error_m * 1e6;
+  state.counters["steps"] = static_cast<double>(r.stats.steps);
+  state.counters["rhs_evals"] = static_cast<double>(r.stats.rhs_evaluations);
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(run, fig1_sine_4s, "fig1_sine.toml", 1.0)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK_CAPTURE(run, fig3_fast_sine_2s, "fig3_fast_sine.toml", 1.0)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK_CAPTURE(run, fig1_sine_4s_tol_div10, "fig1_sine.toml", 10.0)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK_CAPTURE(run, fig3_fast_sine_2s_tol_div10, "fig3_fast_sine.toml", 10.0)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+
+BENCHMARK_MAIN();

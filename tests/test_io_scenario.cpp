@@ -1,0 +1,110 @@
+// Scenario schema: loader, --set overrides, resolved output, and that every rule names its key.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "ehs/io/output.hpp"
+#include "ehs/io/scenario.hpp"
+
+using namespace ehs::io;
+
+namespace {
+std::string paper(const std::string& name) { return std::string(EHS_SOURCE_DIR) + "/scenarios/paper/" + name + ".toml"; }
+
+std::string error_of(const std::string& toml, const std::vector<Override>& o = {}) {
+  try {
+    (void)parse_scenario(toml, "test.toml", o);
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(Scenario, PaperFilesLoadWithNotesItem5Pattern) {
+  const Scenario s = load_scenario(paper("fig1_sine"));
+  EXPECT_EQ(s.name, "fig1_sine");
+  EXPECT_DOUBLE_EQ(s.uncertainty.rel.m_kg, 0.2);
+  EXPECT_DOUBLE_EQ(s.uncertainty.rel.Cd, -0.2);
+  EXPECT_DOUBLE_EQ(s.uncertainty.rel.Ps_Pa, 0.0);
+  EXPECT_DOUBLE_EQ(s.uncertainty.apply(s.plant).Vt_m3, 6.2e-5 * 1.2);
+  EXPECT_EQ(s.observer_design, ObserverDesign::Bandwidth);
+  EXPECT_DOUBLE_EQ(s.load.value_N, 1000.0);
+  EXPECT_DOUBLE_EQ(s.controller.k3, 350.0);
+  EXPECT_DOUBLE_EQ(s.controller.k4, 1.0);
+}
+
+TEST(Scenario, ResolvedTomlRoundTripsExactly) {
+  for (const char* name : {"fig1_sine", "fig3_fast_sine", "fig4_step"}) {
+    const Scenario a = load_scenario(paper(name), {{"observer.l1", "2100"}, {"controller.k4", "0.5"}});
+    const std::string text = to_toml(a);
+    const Scenario b = parse_scenario(text, "resolved");
+    EXPECT_EQ(to_toml(b), text) << name;
+    EXPECT_EQ(b.observer_design, ObserverDesign::Gains);
+    EXPECT_DOUBLE_EQ(b.observer_gains.l[0], 2100.0);
+    EXPECT_DOUBLE_EQ(b.controller.k4, 0.5);
+  }
+}
+
+TEST(Scenario, IntegersAreAcceptedForRealKeys) {
+  const Scenario s = parse_scenario("[plant]\nm = 12\n", "t");
+  EXPECT_DOUBLE_EQ(s.plant.m_kg, 12.0);
+}
+
+TEST(Scenario, OverrideBeatsFileAndSwitchesObserverDesign) {
+  const std::string file = "[observer]\nbandwidth_rad_s = 3000\n";
+  EXPECT_EQ(parse_scenario(file, "t").resolved_observer().l[0], ehs::rt::HgesoGains::from_bandwidth(3000).l[0]);
+  const Scenario s = parse_scenario(file, "t", {{"observer.l1", "1000"}});
+  EXPECT_EQ(s.observer_design, ObserverDesign::Gains);
+  EXPECT_NE(error_of("[observer]\nbandwidth_rad_s = 3000\nl1 = 5\n").find("two ways"), std::string::npos);
+  EXPECT_NE(error_of("", {{"observer.l1", "5"}, {"observer.bandwidth_rad_s", "10"}}).find("two ways"),
+            std::string::npos);
+}
+
+TEST(Scenario, UnknownKeysSuggestTheNearest) {
+  EXPECT_NE(error_of("[controller]\nk5 = 1\n").find("did you mean 'controller.k"), std::string::npos);
+  EXPECT_NE(error_of("[sim]\nduration = 1\n").find("did you mean 'sim.duration_s'"), std::string::npos);
+  EXPECT_NE(error_of("", {{"frction.fv", "1"}}).find("did you mean 'friction.fv'"), std::string::npos);
+  EXPECT_NE(error_of("[plant]\nm = [1, 2]\n").find("not an array"), std::string::npos);
+  EXPECT_NE(error_of("[plant]\nm = \"heavy\"\n").find("plant.m must be a number"), std::string::npos);
+  EXPECT_NE(error_of("[plant]\nm = true\n").find("plant.m must be a number"), std::string::npos);
+  EXPECT_NE(error_of("[load]\ntype = 3\n").find("load.type must be a string"), std::string::npos);
+  EXPECT_NE(error_of("[scenario]\nname = \"a b\"\n").find("scenario.name"), std::string::npos);
+  EXPECT_NE(error_of("[plant\n").find("test.toml:"), std::string::npos);
+  EXPECT_THROW((void)parse_override("controller.k4"), ScenarioError);
+  EXPECT_EQ(parse_override("reference.type=step").value, "step");
+}
+
+// Every numeric key, set to NaN, is refused with a message that names that very key.
+TEST(Scenario, EveryNumericRuleNamesItsKey) {
+  int checked = 0;
+  for (const auto& k : scenario_keys()) {
+    if (k.unit == "-" && k.rule.rfind("one of", 0) == 0) continue;  // choices
+    if (k.rule == "any text") continue;
+    const std::string msg = error_of("", {{k.key, "nan"}});
+    EXPECT_NE(msg.find(k.key), std::string::npos) << k.key << " -> '" << msg << "'";
+    ++checked;
+  }
+  EXPECT_GT(checked, 50);
+}
+
+TEST(Scenario, DerivedPlantMustStayValid) {
+  // uncertainty.Vt = -1 would make the true volume zero.
+  EXPECT_NE(error_of("[uncertainty]\nVt = -1\n").find("uncertainty.Vt"), std::string::npos);
+}
+
+TEST(Output, JsonAndCsvAreWellFormed) {
+  ehs::sim::TraceRow r;
+  r.t = 0.5;
+  r.x1 = 1e-3;
+  const std::string csv = trace_csv({r});
+  EXPECT_EQ(csv.substr(0, 8), "t,x1d,x1");
+  EXPECT_NE(csv.find("\n0.5,0,0.001,"), std::string::npos);
+  JsonObject j;
+  j.numbers = {{"a", 1.5}, {"inf", INFINITY}};
+  j.strings = {{"s", "x\"y"}};
+  const std::string js = j.dump();
+  EXPECT_NE(js.find("\"a\" : 1.5"), std::string::npos);
+  EXPECT_EQ(js.find("inf"), std::string::npos);
+  EXPECT_NE(js.find("x\\\"y"), std::string::npos);
+}
