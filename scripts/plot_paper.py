@@ -25,6 +25,23 @@ def load(path):
     return {name: data[:, i] for i, name in enumerate(header)}
 
 
+def clip_startup(ax, t, ys, frac=0.05):
+    """Scale the y axis to the run after its start-up transient (the first `frac` of the run)
+    and say so on the axes, so that the steady behaviour is readable."""
+    keep = t >= t[0] + frac * (t[-1] - t[0])
+    if keep.sum() < 2:
+        return
+    lo = min(float(np.min(y[keep])) for y in ys)
+    hi = max(float(np.max(y[keep])) for y in ys)
+    full_lo = min(float(np.min(y)) for y in ys)
+    full_hi = max(float(np.max(y)) for y in ys)
+    pad = 0.15 * (hi - lo if hi > lo else abs(hi) + 1e-12)
+    if full_lo < lo - pad or full_hi > hi + pad:
+        ax.set_ylim(lo - pad, hi + pad)
+        ax.text(0.01, 0.03, f"start-up transient clipped (range {full_lo:.3g} to {full_hi:.3g})",
+                transform=ax.transAxes, fontsize=7, color="0.35")
+
+
 def plot_position(d, title, out):
     t = d["t"]
     fig, ax = plt.subplots(3, 1, figsize=(7, 7.5), sharex=True)
@@ -32,7 +49,9 @@ def plot_position(d, title, out):
     ax[0].plot(t, d["x1"] * 1e3, "C0", lw=1.0, label="actual $x_1$")
     ax[0].set_ylabel("position [mm]")
     ax[0].legend(loc="upper right")
-    ax[1].plot(t, (d["x1"] - d["x1d"]) * 1e6, "C3", lw=0.8)
+    err = (d["x1"] - d["x1d"]) * 1e6
+    ax[1].plot(t, err, "C3", lw=0.8)
+    clip_startup(ax[1], t, [err])
     ax[1].set_ylabel("error $x_1 - x_{1d}$ [µm]")
     ax[2].plot(t, d["u"], "C2", lw=0.8)
     ax[2].set_ylabel("current $u$ [mA]")
@@ -53,6 +72,7 @@ def plot_estimates(d, title, out):
     for a, (n, label, scale) in zip(ax, names):
         a.plot(t, d[n] * scale, "k", lw=1.2, label="actual")
         a.plot(t, d[n + "_hat"] * scale, "C1--", lw=1.0, label="estimated")
+        clip_startup(a, t, [d[n] * scale, d[n + "_hat"] * scale])
         a.set_ylabel(label)
         a.grid(True, alpha=0.3)
     ax[0].legend(loc="upper right")
