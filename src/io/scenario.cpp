@@ -9,12 +9,15 @@
 #include <fstream>
 #include <sstream>
 #include <toml++/toml.h>
+#include <limits>
+#include <type_traits>
 #include <variant>
 
 namespace ehs::io {
 namespace {
 
-using Value = std::variant<double, std::string>;
+using Value = std::variant<double, std::int64_t, bool, std::string>;
+enum class Kind { Real, Integer, Boolean, Text };
 
 // One settable key. `get` renders the current value; `set` assigns or returns an error.
 struct Field {
@@ -22,7 +25,7 @@ struct Field {
   std::string unit;
   std::string rule;
   std::string meaning;
-  bool is_text = false;
+  Kind kind = Kind::Real;
   std::vector<std::string> choices;  // for text fields with a fixed set of values
   std::function<Value(const Scenario&)> get;
   std::function<void(Scenario&, const Value&)> set;
@@ -30,16 +33,37 @@ struct Field {
 
 template <class Ref>
 Field real(std::string key, std::string unit, std::string rule, std::string meaning, Ref ref) {
-  Field f{std::move(key), std::move(unit), std::move(rule), std::move(meaning), false, {}, {}, {}};
+  Field f{std::move(key), std::move(unit), std::move(rule), std::move(meaning), Kind::Real, {}, {}, {}};
   f.get = [ref](const Scenario& s) { return Value{ref(const_cast<Scenario&>(s))}; };
   f.set = [ref](Scenario& s, const Value& v) { ref(s) = std::get<double>(v); };
+  return f;
+}
+
+// An integer setting stored in any integral member (the loader checks that the value fits).
+template <class Ref>
+Field integer(std::string key, std::string unit, std::string rule, std::string meaning, Ref ref) {
+  Field f{std::move(key), std::move(unit), std::move(rule), std::move(meaning), Kind::Integer, {}, {}, {}};
+  f.get = [ref](const Scenario& s) { return Value{static_cast<std::int64_t>(ref(const_cast<Scenario&>(s)))}; };
+  f.set = [ref](Scenario& s, const Value& v) {
+    using T = std::remove_reference_t<decltype(ref(s))>;
+    ref(s) = static_cast<T>(std::get<std::int64_t>(v));
+  };
+  f.choices = {};
+  return f;
+}
+
+template <class Ref>
+Field boolean(std::string key, std::string meaning, Ref ref) {
+  Field f{std::move(key), "-", "true or false", std::move(meaning), Kind::Boolean, {}, {}, {}};
+  f.get = [ref](const Scenario& s) { return Value{static_cast<bool>(ref(const_cast<Scenario&>(s)))}; };
+  f.set = [ref](Scenario& s, const Value& v) { ref(s) = std::get<bool>(v); };
   return f;
 }
 
 template <class E>
 Field choice(std::string key, std::string meaning, std::vector<std::pair<std::string, E>> map,
              std::function<E&(Scenario&)> ref) {
-  Field f{std::move(key), "-", "", std::move(meaning), true, {}, {}, {}};
+  Field f{std::move(key), "-", "", std::move(meaning), Kind::Text, {}, {}, {}};
   for (auto& [n, e] : map) f.choices.push_back(n);
   f.rule = "one of: " + fmt::format("{}", fmt::join(f.choices, ", "));
   f.get = [map, ref](const Scenario& s) {
@@ -58,7 +82,7 @@ Field choice(std::string key, std::string meaning, std::vector<std::pair<std::st
 }
 
 Field text(std::string key, std::string meaning, std::function<std::string&(Scenario&)> ref) {
-  Field f{std::move(key), "-", "any text", std::move(meaning), true, {}, {}, {}};
+  Field f{std::move(key), "-", "any text", std::move(meaning), Kind::Text, {}, {}, {}};
   f.get = [ref](const Scenario& s) { return Value{ref(const_cast<Scenario&>(s))}; };
   f.set = [ref](Scenario& s, const Value& v) { ref(s) = std::get<std::string>(v); };
   return f;
@@ -203,6 +227,8 @@ const Field* find_field(const std::string& key) {
 }
 
 std::string render(const Value& v) {
+  if (const auto* i = std::get_if<std::int64_t>(&v)) return std::to_string(*i);
+  if (const bool* b = std::get_if<bool>(&v)) return *b ? "true" : "false";
   if (const double* d = std::get_if<double>(&v)) {
     if (std::isinf(*d)) return *d > 0 ? "inf" : "-inf";
     if (std::isnan(*d)) return "nan";
@@ -217,7 +243,20 @@ std::string render(const Value& v) {
 
 // Converts a TOML node to the field's value type or throws naming the key.
 Value to_value(const Field& f, const toml::node& node, const std::string& origin) {
-  if (f.is_text) {
+  if (f.kind == Kind::Boolean) {
+    const auto b = node.value_exact<bool>();
+    if (!b) throw ScenarioError(fmt::format("{}: {} must be true or false", origin, f.key));
+    return *b;
+  }
+  if (f.kind == Kind::Integer) {
+    const auto i = node.value_exact<std::int64_t>();
+    if (!i) throw ScenarioError(fmt::format("{}: {} must be an integer ({})", origin, f.key, f.rule));
+    if (*i < std::numeric_limits<int>::min() || *i > std::numeric_limits<int>::max()) {
+      throw ScenarioError(fmt::format("{}: {} = {} is out of range ({})", origin, f.key, *i, f.rule));
+    }
+    return *i;
+  }
+  if (f.kind == Kind::Text) {
     const auto s = node.value<std::string>();
     if (!s) throw ScenarioError(fmt::format("{}: {} must be a string ({})", origin, f.key, f.rule));
     if (!f.choices.empty() && std::find(f.choices.begin(), f.choices.end(), *s) == f.choices.end()) {
@@ -337,7 +376,7 @@ Scenario parse_scenario(const std::string& toml_text, const std::string& origin,
     }
     if (parsed && one.get("v")) {
       v = to_value(*f, *one.get("v"), where);
-    } else if (f->is_text) {
+    } else if (f->kind == Kind::Text) {
       toml::table tmp;
       tmp.insert("v", o.value);
       v = to_value(*f, *tmp.get("v"), where);
