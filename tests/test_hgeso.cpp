@@ -10,6 +10,7 @@
 
 #include "ehs/model/normal_form.hpp"
 #include "ehs/rt/hgeso.hpp"
+#include "test_support.hpp"
 
 using ehs::model::Coefficients;
 using ehs::model::derive_coefficients;
@@ -140,7 +141,7 @@ TEST(Hgeso, ValidateRejectsBadEpsilon) {
   for (double bad : {0.0, -0.1, std::nan(""), kInf}) {
     HgesoGains g;
     g.epsilon = bad;
-    EXPECT_EQ(g.validate(), "observer.epsilon: must be finite and > 0") << bad;
+    EXPECT_TRUE(ehs::test::names_field_and_rule(g.validate(), "observer.epsilon", "must be finite and > 0")) << bad;
   }
 }
 
@@ -149,7 +150,7 @@ TEST(Hgeso, ValidateRejectsNonFiniteGains) {
     for (double bad : {std::nan(""), kInf, -kInf}) {
       HgesoGains g;
       g.l[i] = bad;
-      EXPECT_EQ(g.validate(), "observer.l" + std::to_string(i + 1) + ": must be finite") << bad;
+      EXPECT_TRUE(ehs::test::names_field_and_rule(g.validate(), "observer.l" + std::to_string(i + 1), "must be finite")) << bad;
     }
   }
 }

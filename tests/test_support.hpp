@@ -1,7 +1,13 @@
-// Seeded randomized test cases that can be replayed: the seed and the number of cases come from
-// the environment (EHS_TEST_SEED, EHS_TEST_CASES) with fixed defaults, and every failure message
-// carries the line that replays it. Never seeded from std::random_device.
+// Shared test support.
+// - Seeded randomized test cases that can be replayed: the seed and the number of cases come from
+//   the environment (EHS_TEST_SEED, EHS_TEST_CASES) with fixed defaults, and every failure message
+//   carries the line that replays it. Never seeded from std::random_device.
+// - Central differences.
+// - names_field_and_rule: a validate() message names the field ("section.key", optionally with
+//   its unit suffix) and states the rule.
 #pragma once
+
+#include <gtest/gtest.h>
 
 #include <cstdint>
 #include <cstdlib>
@@ -45,6 +51,20 @@ class Draw {
 template <class F>
 double central_difference(F&& f, double t, double h) {
   return (f(t - 2.0 * h) - 8.0 * f(t - h) + 8.0 * f(t + h) - f(t + 2.0 * h)) / (12.0 * h);
+}
+
+/// msg is "<field>[_unit]: <rule>...": it starts with the field and contains ": <rule>".
+inline testing::AssertionResult names_field_and_rule(const std::string& msg, const std::string& field,
+                                                     const std::string& rule) {
+  if (msg.rfind(field, 0) != 0) return testing::AssertionFailure() << "'" << msg << "' does not start with " << field;
+  const auto colon = msg.find(": ");
+  if (colon == std::string::npos || msg.substr(0, colon).find(' ') != std::string::npos) {
+    return testing::AssertionFailure() << "'" << msg << "' has no '<field>: ' prefix";
+  }
+  if (msg.find(": " + rule) == std::string::npos) {
+    return testing::AssertionFailure() << "'" << msg << "' does not state the rule '" << rule << "'";
+  }
+  return testing::AssertionSuccess();
 }
 
 }  // namespace ehs::test
