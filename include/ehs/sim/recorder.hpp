@@ -35,6 +35,9 @@ struct RunStats {
   std::size_t steps = 0;
   std::size_t rejected_steps = 0;
   std::size_t rhs_evaluations = 0;
+  std::size_t samples = 0;            ///< sampled runs: controller steps taken
+  std::size_t rejected_samples = 0;   ///< sampled runs: controller steps that returned Status < 0
+  std::size_t saturated_samples = 0;  ///< sampled runs: commands clipped by the rated current
 };
 
 struct RunResult {

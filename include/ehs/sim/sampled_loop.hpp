@@ -1,0 +1,117 @@
+// Sampled-data closed loop (issue 3, part 4): the true plant (1)-(6), (33) and the servo-valve
+// spool integrated together between samples, any rt::AxisController stepped at its own sample
+// time Ts, and zero-order hold on the current command:
+//
+//   at t_k = k Ts:  y_k = ADC(x1 + n),  p_k = ADC_P(P_L + n_p)          (sensors.hpp)
+//                   controller.step({t_k, y_k, p_k}) -> u_c,k
+//                   u_k = SAT(DAC(u_c,k))  applied on [t_k, t_k+1)        (or u_k-1 with a
+//                                                                          one-sample delay)
+//   on [t_k, t_k+1): d/dt (x, spool) = f(x, spool, u_k, t), embedded Runge-Kutta with error control
+//
+// The integration state is scaled per component (as in the continuous loop), so one absolute
+// tolerance means the same for metres, pascals and milliamperes. Steps end exactly on the sample
+// instants; the step size is carried from one interval to the next.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "ehs/model/plant_params.hpp"
+#include "ehs/rt/axis_controller.hpp"
+#include "ehs/sim/recorder.hpp"
+#include "ehs/sim/sensors.hpp"
+#include "ehs/sim/true_plant.hpp"
+
+namespace ehs::sim {
+
+/// Embedded Runge-Kutta pair used between samples. Fehlberg 7(8) (13 stages) usually covers a
+/// 1 ms interval in one step at the default tolerance; Dormand-Prince 5(4) (6 stages, FSAL)
+/// needs 2-4 there. Both are error controlled; Dopri5 serves as an independent cross-check.
+enum class SampledIntegrator { Fehlberg78, Dopri5 };
+
+/// Error control of the integration between samples, on the scaled state (see kSampledScale):
+/// a step is accepted when every |error_i| <= abs_tol + rel_tol (|q_i| + dt |dq_i/dt|).
+struct SampledIntegration {
+  SampledIntegrator method = SampledIntegrator::Fehlberg78;
+  double rel_tol = 1e-6;
+  double abs_tol = 1e-6;   ///< on the scaled state: 1e-6 is 20 nm, 0.1 um/s, 1 Pa, 10 uA per step
+  double initial_step_s = 1e-4;
+  [[nodiscard]] std::string validate() const;
+};
+
+/// Typical magnitudes of (x1 [m], x2 [m/s], x3 [Pa], i [mA], di/dt [mA/s]); the integrator
+/// works on x / scale.
+inline constexpr std::array<double, 5> kSampledScale{0.02, 0.1, 1.0e6, 10.0, 1.0e4};
+
+/// Everything a sampled run needs besides the controller. The sample time is the controller's.
+struct SampledLoopSpec {
+  model::PlantParams nominal;      ///< for the true z4 (nominal alpha, beta) and the pressure ADC range
+  model::PlantParams true_params;  ///< the simulated plant
+  FrictionParams friction;
+  LoadParams load;
+  PlantState x0{0.0, 0.0, 0.0};    ///< plant state at t = 0 (NOTES item 6); the spool starts at rest, i = 0
+  double duration_s = 4.0;
+  bool computation_delay = false;  ///< true: the command computed at sample k is applied at k + 1 (0 before)
+  PositionSensorParams position_sensor;
+  PressureSensorParams pressure_sensor;
+  ValveDriveParams valve_drive;
+  SpoolParams spool;
+  std::uint64_t seed = 1;          ///< noise seed: same seed, same run, bit for bit
+  double stroke_m = 0.043;         ///< |x1| beyond this stops the run
+  SampledIntegration integration;
+  /// Empty if valid; else the first problem, naming the setting and the rule.
+  [[nodiscard]] std::string validate() const;
+};
+
+/// The continuous part of the loop: true plant + spool under a held coil current.
+class SampledPlant {
+ public:
+  /// Throws std::invalid_argument if the spec is invalid. Starts at t = 0, x = spec.x0, spool at rest.
+  explicit SampledPlant(const SampledLoopSpec& spec);
+
+  /// Holds the coil current u_mA from time_s() to t_end_s and integrates. Returns false if the
+  /// run must stop (non-finite state, |x1| > stroke, |P_L| >= P_s of the true plant, step-size
+  /// underflow): the state is then the one where that was found, and stop_reason() says why.
+  bool advance(double u_mA, double t_end_s);
+
+  [[nodiscard]] double time_s() const noexcept { return t_; }
+  [[nodiscard]] PlantState state() const noexcept;
+  /// The current that reaches the flow equation (1): the spool output, or u_mA for order 0.
+  [[nodiscard]] double valve_current_mA(double u_mA) const noexcept;
+  /// Spool state (i [mA], di/dt [mA/s]); zeros for order 0.
+  [[nodiscard]] std::array<double, 2> spool_state() const noexcept;
+  [[nodiscard]] const TruePlant& plant() const noexcept { return plant_; }
+  [[nodiscard]] const std::string& stop_reason() const noexcept { return why_; }
+  [[nodiscard]] const RunStats& stats() const noexcept { return stats_; }
+
+ private:
+  /// The integration on the first N scaled states: 3 (ideal spool), 4 (first order), 5 (second order).
+  template <std::size_t N, bool Fehlberg78>
+  bool advance_n(double u_mA, double t_end_s);
+
+  TruePlant plant_;
+  SpoolParams spool_;
+  double omega_ = 0.0;
+  double stroke_m_;
+  double Ps_;
+  SampledIntegration tol_;
+  std::array<double, 5> q_{};
+  double t_ = 0.0;
+  double dt_;
+  std::string why_;
+  RunStats stats_;
+};
+
+/// Runs the sampled loop for spec.duration_s with one TraceRow per sample t_k = k Ts,
+/// k = 0 .. floor(duration / Ts). The controller is reset() first. Row k holds the true state at
+/// t_k, u = the current applied to the valve coil on [t_k, t_k+1) (after DAC, saturation and
+/// delay), the true z1..z4 at t_k (z4 relative to that u, so spool lag is part of d, as an
+/// observer sees it), the controller's reference, estimates and k_d, and y = the measured position.
+/// A controller Status < 0 does not stop the run; it is counted in stats.rejected_samples.
+/// Throws std::invalid_argument on invalid settings (including a controller sample time that is
+/// not finite, <= 0 or > duration). Divergence ends the run with status Diverged and a message
+/// naming time and state.
+[[nodiscard]] RunResult simulate_sampled(const SampledLoopSpec& spec, rt::AxisController& controller);
+
+}  // namespace ehs::sim

@@ -1,0 +1,249 @@
+#include "ehs/sim/sampled_loop.hpp"
+
+#include <boost/numeric/odeint.hpp>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include "ehs/model/normal_form.hpp"
+
+namespace ehs::sim {
+
+std::string SampledIntegration::validate() const {
+  if (!std::isfinite(rel_tol) || rel_tol <= 0.0 || rel_tol >= 1.0) return "sampled.rel_tol: must be in (0, 1)";
+  if (!std::isfinite(abs_tol) || abs_tol <= 0.0) return "sampled.abs_tol: must be finite and > 0";
+  if (!std::isfinite(initial_step_s) || initial_step_s <= 0.0) return "sampled.initial_step_s: must be finite and > 0";
+  return {};
+}
+
+std::string SampledLoopSpec::validate() const {
+  for (const std::string& e : {nominal.validate(), true_params.validate(), friction.validate(), load.validate(),
+                               position_sensor.validate(), pressure_sensor.validate(), valve_drive.validate(),
+                               spool.validate(), integration.validate()}) {
+    if (!e.empty()) return e;
+  }
+  if (!std::isfinite(duration_s) || duration_s <= 0.0) return "sampled.duration_s: must be finite and > 0";
+  if (!std::isfinite(stroke_m) || stroke_m <= 0.0) return "sampled.stroke_m: must be finite and > 0";
+  for (double v : x0) {
+    if (!std::isfinite(v)) return "sampled.x0: must be finite";
+  }
+  if (std::abs(x0[0]) > stroke_m) return "sampled.x0: |x1(0)| must be <= sampled.stroke_m";
+  if (std::abs(x0[2]) >= true_params.Ps_Pa) return "sampled.x0: |P_L(0)| must be < the true plant's P_s";
+  return {};
+}
+
+namespace {
+
+using State = std::array<double, 5>;
+// Multiplying by the inverse scale is cheaper than dividing in the right-hand side.
+constexpr State kInvScale{1.0 / kSampledScale[0], 1.0 / kSampledScale[1], 1.0 / kSampledScale[2],
+                          1.0 / kSampledScale[3], 1.0 / kSampledScale[4]};
+namespace odeint = boost::numeric::odeint;
+
+std::string describe(double t, const PlantState& x, const std::array<double, 2>& s) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "t = %.6g s, state x1 = %.6g m, x2 = %.6g m/s, x3 = %.6g Pa, spool i = %.6g mA", t,
+                x[0], x[1], x[2], s[0]);
+  return buf;
+}
+
+}  // namespace
+
+SampledPlant::SampledPlant(const SampledLoopSpec& spec)
+    : plant_(spec.true_params, spec.friction, spec.load),
+      spool_(spec.spool),
+      omega_(2.0 * std::numbers::pi * spec.spool.bandwidth_Hz),
+      stroke_m_(spec.stroke_m),
+      Ps_(spec.true_params.Ps_Pa),
+      tol_(spec.integration),
+      dt_(spec.integration.initial_step_s) {
+  if (auto e = spec.validate(); !e.empty()) throw std::invalid_argument(e);
+  for (int i = 0; i < 3; ++i) q_[i] = spec.x0[i] / kSampledScale[i];
+}
+
+PlantState SampledPlant::state() const noexcept {
+  return {q_[0] * kSampledScale[0], q_[1] * kSampledScale[1], q_[2] * kSampledScale[2]};
+}
+
+std::array<double, 2> SampledPlant::spool_state() const noexcept {
+  return {q_[3] * kSampledScale[3], q_[4] * kSampledScale[4]};
+}
+
+double SampledPlant::valve_current_mA(double u_mA) const noexcept {
+  return spool_.order == 0 ? u_mA : q_[3] * kSampledScale[3];
+}
+
+bool SampledPlant::advance(double u_mA, double t_end_s) {
+  const bool rk78 = tol_.method == SampledIntegrator::Fehlberg78;
+  switch (spool_.order) {
+    case 1: return rk78 ? advance_n<4, true>(u_mA, t_end_s) : advance_n<4, false>(u_mA, t_end_s);
+    case 2: return rk78 ? advance_n<5, true>(u_mA, t_end_s) : advance_n<5, false>(u_mA, t_end_s);
+    default: return rk78 ? advance_n<3, true>(u_mA, t_end_s) : advance_n<3, false>(u_mA, t_end_s);
+  }
+}
+
+template <std::size_t N, bool Fehlberg78>
+bool SampledPlant::advance_n(double u_mA, double t_end_s) {
+  using StateN = std::array<double, N>;
+  // Right-hand side on the scaled state: the plant (5)-(6) driven by the spool output i, and
+  // the spool driven by the held coil current u_mA.
+  auto rhs = [this, u_mA](const StateN& q, StateN& dq, double t) {
+    ++stats_.rhs_evaluations;
+    const PlantState x{q[0] * kSampledScale[0], q[1] * kSampledScale[1], q[2] * kSampledScale[2]};
+    double i = u_mA;
+    if constexpr (N >= 4) i = q[3] * kSampledScale[3];
+    const PlantState dx = plant_.derivative(x, i, t);
+    dq[0] = dx[0] * kInvScale[0];
+    dq[1] = dx[1] * kInvScale[1];
+    dq[2] = dx[2] * kInvScale[2];
+    if constexpr (N >= 4) {
+      double s[2] = {i, 0.0};
+      if constexpr (N == 5) s[1] = q[4] * kSampledScale[4];
+      double ds[2];
+      spool_derivative(spool_, omega_, s, u_mA, ds);
+      dq[3] = ds[0] * kInvScale[3];
+      if constexpr (N == 5) dq[4] = ds[1] * kInvScale[4];
+    }
+  };
+  auto stepper = [this] {
+    if constexpr (Fehlberg78) {
+      return odeint::make_controlled(tol_.abs_tol, tol_.rel_tol, odeint::runge_kutta_fehlberg78<StateN>());
+    } else {
+      return odeint::make_controlled(tol_.abs_tol, tol_.rel_tol, odeint::runge_kutta_dopri5<StateN>());
+    }
+  }();
+  StateN q;
+  for (std::size_t j = 0; j < N; ++j) q[j] = q_[j];
+  // Dormand-Prince reuses its last stage as the next first one (FSAL); the command changes at
+  // the sample instant, so that derivative is recomputed here.
+  StateN dq{};
+  if constexpr (!Fehlberg78) rhs(q, dq, t_);
+  auto try_step = [&](double& dt) {
+    if constexpr (Fehlberg78) {
+      return stepper.try_step(rhs, q, t_, dt);
+    } else {
+      return stepper.try_step(rhs, q, dq, t_, dt);
+    }
+  };
+  const double t_min_step = 1e-12 * (1.0 + std::abs(t_end_s));
+  const char* why = nullptr;
+  while (t_end_s - t_ > t_min_step) {
+    // Split what is left of the interval into equal steps no longer than the proposed one, so
+    // that the last step is not a sliver that would shrink the next interval's first step.
+    const double left = t_end_s - t_;
+    const double n = std::ceil(left / dt_ * (1.0 - 1e-12));
+    const bool last = n <= 1.0;
+    double dt = last ? left : left / n;
+    if (try_step(dt) == odeint::success) {
+      ++stats_.steps;
+      dt_ = dt;                // the proposal for the next step
+      if (last) t_ = t_end_s;  // land exactly on the sample instant
+      bool finite = true;
+      for (double v : q) finite = finite && std::isfinite(v);
+      if (!finite) {
+        why = "state is not finite";
+      } else if (std::abs(q[0] * kSampledScale[0]) > stroke_m_) {
+        why = "piston left the stroke (|x1| > sampled.stroke_m)";
+      } else if (std::abs(q[2] * kSampledScale[2]) >= Ps_) {
+        why = "|P_L| reached the supply pressure P_s";
+      }
+      if (why != nullptr) break;
+    } else {
+      ++stats_.rejected_steps;
+      dt_ = dt;
+      if (!(dt_ > t_min_step)) {
+        why = "integration step size underflow";
+        break;
+      }
+    }
+  }
+  for (std::size_t j = 0; j < N; ++j) q_[j] = q[j];
+  if (why != nullptr) {
+    why_ = std::string("simulation stopped: ") + why + " at " + describe(t_, state(), spool_state());
+    return false;
+  }
+  t_ = t_end_s;
+  return true;
+}
+
+RunResult simulate_sampled(const SampledLoopSpec& spec, rt::AxisController& controller) {
+  if (auto e = spec.validate(); !e.empty()) throw std::invalid_argument(e);
+  const double Ts = controller.sample_time_s();
+  if (!std::isfinite(Ts) || Ts <= 0.0 || Ts > spec.duration_s) {
+    throw std::invalid_argument("controller.sample_time_s: must be finite, > 0 and <= sampled.duration_s");
+  }
+  SampledPlant plant(spec);
+  const model::Coefficients nominal = model::derive_coefficients(spec.nominal);
+  GaussianNoise position_noise(stream_seed(spec.seed, 0));
+  GaussianNoise pressure_noise(stream_seed(spec.seed, 1));
+  const bool noisy_position = spec.position_sensor.noise_std_m > 0.0;
+  const bool noisy_pressure = spec.pressure_sensor.noise_std_Pa > 0.0;
+
+  const auto n_samples = static_cast<std::size_t>(std::floor(spec.duration_s / Ts + 1e-9));
+  RunResult result;
+  result.trace.reserve(n_samples + 1);
+  controller.reset();
+  double u_held = 0.0;  // the command waiting for its sample under computation_delay
+
+  for (std::size_t k = 0; k <= n_samples; ++k) {
+    const double t = static_cast<double>(k) * Ts;
+    const PlantState x = plant.state();
+    rt::AxisInput in;
+    in.time_s = t;
+    in.position_m = spec.position_sensor.measure(x[0], noisy_position ? position_noise.next() : 0.0);
+    if (spec.pressure_sensor.enabled) {
+      in.load_pressure_Pa =
+          spec.pressure_sensor.measure(x[2], noisy_pressure ? pressure_noise.next() : 0.0, nominal.Ps);
+    }
+    rt::AxisOutput out;
+    const rt::Status status = controller.step(in, out);
+    ++result.stats.samples;
+    if (rt::is_error(status)) ++result.stats.rejected_samples;
+    if (spec.valve_drive.saturates(out.current_mA)) ++result.stats.saturated_samples;
+    const double u_drive = spec.valve_drive.apply(out.current_mA);
+    const double u = spec.computation_delay ? u_held : u_drive;
+    u_held = u_drive;
+
+    // True normal form at t_k: d relative to the coil current u (the observer's view).
+    const double i = plant.valve_current_mA(u);
+    auto z = plant.plant().normal_form(x, i, t, nominal);
+    if (i != u) {
+      z[3] += model::beta(nominal, z[0], z[1], z[2], model::sgn(i)) * i -
+              model::beta(nominal, z[0], z[1], z[2], model::sgn(u)) * u;
+    }
+    TraceRow r;
+    r.t = t;
+    r.x1d = out.reference_m;
+    r.x1 = x[0];
+    r.x2 = x[1];
+    r.x3 = x[2];
+    r.u = u;
+    r.z1 = z[0];
+    r.z2 = z[1];
+    r.z3 = z[2];
+    r.z4 = z[3];
+    r.z1_hat = out.z_hat[0];
+    r.z2_hat = out.z_hat[1];
+    r.z3_hat = out.z_hat[2];
+    r.z4_hat = out.z_hat[3];
+    r.k_d = out.k_d;
+    r.y = in.position_m;
+    result.trace.push_back(r);
+
+    if (k == n_samples) break;
+    if (!plant.advance(u, static_cast<double>(k + 1) * Ts)) {
+      result.status = RunStatus::Diverged;
+      result.message = plant.stop_reason();
+      break;
+    }
+  }
+  const RunStats& s = plant.stats();
+  result.stats.steps = s.steps;
+  result.stats.rejected_steps = s.rejected_steps;
+  result.stats.rhs_evaluations = s.rhs_evaluations;
+  return result;
+}
+
+}  // namespace ehs::sim
