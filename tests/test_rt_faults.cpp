@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "ehs/rt/discrete_hgeso.hpp"
 #include "ehs/rt/sample_guard.hpp"
 
 using namespace ehs::rt;
@@ -174,4 +175,126 @@ TEST(SampleGuard, StatusNamesAreDistinct) {
   EXPECT_STREQ(status_name(Status::TimeNotAdvancing), "time_not_advancing");
   EXPECT_TRUE(is_error(Status::NonFiniteCommand));
   EXPECT_FALSE(is_error(Status::Recovered));
+}
+
+// ---------------------------------------------------------------------------------------------
+// The same policy inside HgesoBacksteppingController, in a closed loop.
+
+#include "ehs/rt/hgeso_controller.hpp"
+
+namespace {
+
+/// A crude plant stand-in: the nominal plant linearised at rest, exactly discretised (the
+/// observer's own ZOH model with d = 0), driven by the applied current.
+struct LinearPlant {
+  DiscreteObserverModel m;
+  double b;
+  std::array<double, 4> z{0, 0, 0, 0};
+  explicit LinearPlant(const ehs::model::Coefficients& c, double Ts)
+      : m(discretise_observer(c, Ts)), b(ehs::model::beta(c, 0, 0, 0, 1.0)) {}
+  void advance(double u) {
+    std::array<double, 4> n{};
+    for (std::size_t i = 0; i < 4; ++i) {
+      n[i] = m.Gamma[i] * b * u;
+      for (std::size_t j = 0; j < 4; ++j) n[i] += m.Phi[4 * i + j] * z[j];
+    }
+    z = n;
+  }
+};
+
+HgesoControllerParams controller_params() {
+  HgesoControllerParams p;
+  p.fault_decay_s = 0.01;
+  p.reinit_after_faults = 5;
+  return p;
+}
+
+}  // namespace
+
+TEST(ControllerFaults, EveryBadSampleGivesItsStatusAndAFiniteHeldDecayingCurrent) {
+  const HgesoControllerParams p = controller_params();
+  HgesoBacksteppingController c(p);
+  LinearPlant plant(ehs::model::derive_coefficients(p.plant), p.sample_time_s);
+  AxisOutput out;
+  int k = 0;
+  for (; k < 300; ++k) {  // settle into tracking
+    ASSERT_FALSE(is_error(c.step({k * 1e-3, plant.z[0], kNaN}, out)));
+    plant.advance(out.current_mA);
+  }
+  const double last_good = out.current_mA;
+  ASSERT_GT(std::fabs(last_good), 0.1);
+  struct Bad {
+    AxisInput in;
+    Status expected;
+  };
+  const double t_last = (k - 1) * 1e-3;
+  const Bad bad[] = {
+      {{t_last + 1e-3, kNaN, kNaN}, Status::NonFinitePosition},
+      {{t_last + 2e-3, kInf, kNaN}, Status::NonFinitePosition},
+      {{t_last + 3e-3, -kInf, kNaN}, Status::NonFinitePosition},
+      {{t_last + 4e-3, 0.05, kNaN}, Status::OutOfStroke},
+      {{t_last, 0.0, kNaN}, Status::TimeNotAdvancing},          // repeated time stamp
+      {{t_last - 1e-3, 0.0, kNaN}, Status::TimeNotAdvancing},   // decreasing time stamp
+  };
+  int n = 0;
+  for (const Bad& b : bad) {
+    ++n;
+    EXPECT_EQ(c.step(b.in, out), b.expected) << "bad sample " << n;
+    EXPECT_EQ(out.status, b.expected);
+    ASSERT_TRUE(std::isfinite(out.current_mA));
+    EXPECT_NEAR(out.current_mA, last_good * std::exp(-(n - 1) * 1e-3 / p.fault_decay_s), 1e-12)
+        << "bad sample " << n;
+    for (double z : out.z_hat) EXPECT_TRUE(std::isfinite(z));
+    EXPECT_TRUE(std::isfinite(out.reference_m));
+    plant.advance(out.current_mA);
+  }
+  // Six faults > reinit_after_faults = 5: the observer restarts from the next good sample.
+  const double t_good = t_last + 7e-3;
+  EXPECT_EQ(c.step({t_good, plant.z[0], kNaN}, out), Status::Recovered);
+  EXPECT_EQ(out.z_hat[0], plant.z[0]);
+  EXPECT_EQ(out.z_hat[1], 0.0);
+  EXPECT_EQ(out.z_hat[3], 0.0);
+  EXPECT_TRUE(std::isfinite(out.current_mA));
+}
+
+TEST(ControllerFaults, ShortFaultKeepsTheObserverAndTrackingRecovers) {
+  HgesoControllerParams p = controller_params();
+  p.reference.frequency_Hz = 0.5;
+  HgesoBacksteppingController c(p);
+  LinearPlant plant(ehs::model::derive_coefficients(p.plant), p.sample_time_s);
+  AxisOutput out;
+  double peak_before = 0.0, peak_after = 0.0;
+  for (int k = 0; k <= 3000; ++k) {
+    const double t = k * 1e-3;
+    const bool fault = k >= 1500 && k < 1503;  // three NaN samples (<= reinit_after_faults)
+    const Status s = c.step({t, fault ? kNaN : plant.z[0], kNaN}, out);
+    if (fault) {
+      EXPECT_EQ(s, Status::NonFinitePosition);
+    } else if (k == 1503) {
+      EXPECT_EQ(s, Status::Recovered);
+      EXPECT_NE(out.z_hat[1], 0.0);  // not re-initialised: the estimate carried on
+    } else {
+      EXPECT_FALSE(is_error(s));
+    }
+    ASSERT_TRUE(std::isfinite(out.current_mA));
+    const double e = std::fabs(plant.z[0] - out.reference_m);
+    if (k >= 1000 && k < 1500) peak_before = std::max(peak_before, e);
+    if (k >= 1700) peak_after = std::max(peak_after, e);
+    plant.advance(out.current_mA);
+  }
+  EXPECT_LT(peak_before, 20e-6);
+  EXPECT_LT(peak_after, 20e-6);  // recovered to the same accuracy
+}
+
+TEST(ControllerFaults, BadSamplesBeforeStartGiveZeroCurrent) {
+  HgesoBacksteppingController c(controller_params());
+  AxisOutput out;
+  EXPECT_EQ(c.step({0.0, kNaN, kNaN}, out), Status::NonFinitePosition);
+  EXPECT_EQ(out.current_mA, 0.0);
+  for (double z : out.z_hat) EXPECT_EQ(z, 0.0);
+  EXPECT_EQ(c.step({kNaN, 0.0, kNaN}, out), Status::TimeNotAdvancing);
+  EXPECT_EQ(out.current_mA, 0.0);
+  EXPECT_EQ(out.reference_m, 0.0);
+  EXPECT_EQ(c.step({0.001, 0.002, kNaN}, out), Status::Recovered);
+  EXPECT_EQ(out.z_hat[0], 0.002);  // first good sample initialises
 }

@@ -1,0 +1,85 @@
+// The proposed method as a sampled controller: discrete HGESO (discrete_hgeso.hpp) +
+// the output-feedback nonlinear-gain backstepping law (55) (backstepping.hpp), at Ts.
+//
+// Per sample k (time stamp t_k, measurement y_k):
+//   1. SampleGuard::check: a rejected sample gives the held/decaying current of the fault
+//      policy (axis_controller.hpp), and the observer only predicts.
+//   2. Observer: predict with the current applied over the last period, correct with y_k
+//      (first good sample, or after a long fault: initialise at (y_k, 0, 0, 0)).
+//   3. Law (55) on the corrected estimate predicted law_lead_samples periods ahead with the
+//      previous current held (0.5 by default: the command is held over [t_k, t_k+1), so its
+//      mean instant is t_k + Ts/2), reference at the same instant, nonlinear gain (13) bounded by
+//        k_d <= kd_max = max(0, kappa / Ts - k3),  i.e. (k3 + k_d) Ts <= kappa
+//      (and by gains.kd_max_rad_s if that is smaller). Why: the e3 loop of (55) is first order,
+//      de3/dt = -(k3 + k_d) e3 + ..., closed through a ZOH and an estimate that is one period
+//      old at the next update; its discrete pole ~ 1 - (k3 + k_d) Ts is stable only below 2 and
+//      well damped only well below 1 (docs/realtime-core.md).
+//   4. Saturation at +-rated_current_mA; the applied (saturated) current is what the observer's
+//      next prediction uses.
+// Status: Ok, Saturated, Recovered (takes precedence), or the guard's negative status.
+// Real-time core: step() never throws, never allocates, never outputs NaN.
+#pragma once
+
+#include <array>
+#include <limits>
+#include <string>
+
+#include "ehs/model/plant_params.hpp"
+#include "ehs/rt/axis_controller.hpp"
+#include "ehs/rt/backstepping.hpp"
+#include "ehs/rt/discrete_hgeso.hpp"
+#include "ehs/rt/reference.hpp"
+#include "ehs/rt/sample_guard.hpp"
+
+namespace ehs::rt {
+
+/// Everything the sampled HGESO controller needs. Plain aggregate with the paper's defaults.
+struct HgesoControllerParams {
+  model::PlantParams plant{};        ///< nominal plant (the controller's model)
+  BacksteppingGains gains{};         ///< k1..k4, v of (55), (13)
+  ReferenceParams reference{};       ///< x1d(t), evaluated at the sample time stamps
+  double sample_time_s = 1e-3;       ///< Ts
+  double observer_bandwidth_rad_s = 2000.0;  ///< omega_o: error eigenvalues at exp(-omega_o Ts)
+  std::array<double, 4> observer_gains{std::numeric_limits<double>::quiet_NaN(),
+                                       std::numeric_limits<double>::quiet_NaN(),
+                                       std::numeric_limits<double>::quiet_NaN(),
+                                       std::numeric_limits<double>::quiet_NaN()};  ///< given Lc; NaN = design
+  double rated_current_mA = 50.0;    ///< valve current saturation
+  double stroke_m = 0.043;           ///< |y| beyond this is rejected as out of stroke
+  double kappa = 0.5;                ///< bound (k3 + k_d) Ts <= kappa on the nonlinear gain
+  double law_lead_samples = 0.5;     ///< evaluate (55) on the estimate predicted this many periods
+                                     ///< ahead (0.5: the mean delay of the zero-order hold), [0, 2]
+  double fault_decay_s = 0.02;       ///< fault policy: decay time constant of the held current
+  int reinit_after_faults = 20;      ///< fault policy: re-initialise after more faults than this
+
+  /// Empty if valid; else the first problem naming the field and the rule.
+  [[nodiscard]] std::string validate() const;
+  /// The bound kd_max = max(0, kappa / Ts - k3), combined with gains.kd_max_rad_s.
+  [[nodiscard]] double kd_bound_rad_s() const noexcept;
+};
+
+class HgesoBacksteppingController final : public AxisController {
+ public:
+  /// Throws std::invalid_argument with params.validate() if it is not empty.
+  explicit HgesoBacksteppingController(const HgesoControllerParams& params);
+
+  Status step(const AxisInput& in, AxisOutput& out) noexcept override;
+  /// Back to the state before the first sample.
+  void reset() noexcept override;
+  [[nodiscard]] double sample_time_s() const noexcept override { return p_.sample_time_s; }
+
+  [[nodiscard]] const HgesoControllerParams& params() const noexcept { return p_; }
+  [[nodiscard]] const DiscreteHgeso& observer() const noexcept { return observer_; }
+  [[nodiscard]] double kd_max_rad_s() const noexcept { return gains_.kd_max_rad_s; }
+
+ private:
+  HgesoControllerParams p_;
+  model::Coefficients c_;
+  BacksteppingGains gains_;  ///< p_.gains with the sampled bound applied
+  Reference reference_;
+  DiscreteHgeso observer_;
+  SampleGuard guard_;
+  double u_applied_mA_ = 0.0;  ///< the current applied over the period that is ending
+};
+
+}  // namespace ehs::rt

@@ -1,0 +1,199 @@
+// HgesoBacksteppingController: parameter rules, the k_d bound, start-up, reset, saturation, and
+// closed-loop tracking on a simulated plant (RK4 between samples, ZOH on the current).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+#include <vector>
+
+#include "ehs/rt/hgeso_controller.hpp"
+#include "ehs/sim/true_plant.hpp"
+
+using namespace ehs;
+using namespace ehs::rt;
+
+namespace {
+
+/// Closed loop of `ctl` with a TruePlant, RK4 with 20 sub-steps per sample, ideal sensor.
+/// Returns max |x1 - x1d| over the second half of the run.
+double steady_peak_error(AxisController& ctl, const sim::TruePlant& plant, double duration_s) {
+  const double Ts = ctl.sample_time_s();
+  const int n = static_cast<int>(std::lround(duration_s / Ts));
+  const int sub = 20;
+  const double h = Ts / sub;
+  sim::PlantState x{0.0, 0.0, 0.0};
+  double peak = 0.0;
+  for (int k = 0; k <= n; ++k) {
+    const double t = k * Ts;
+    AxisInput in;
+    in.time_s = t;
+    in.position_m = x[0];
+    AxisOutput out;
+    const Status s = ctl.step(in, out);
+    EXPECT_FALSE(is_error(s)) << "t = " << t << ": " << status_name(s);
+    if (t >= 0.5 * duration_s) peak = std::max(peak, std::fabs(x[0] - out.reference_m));
+    const double u = out.current_mA;
+    for (int j = 0; j < sub; ++j) {
+      const double tt = t + j * h;
+      const auto k1 = plant.derivative(x, u, tt);
+      sim::PlantState a{}, b{}, c{};
+      for (std::size_t i = 0; i < 3; ++i) a[i] = x[i] + 0.5 * h * k1[i];
+      const auto k2 = plant.derivative(a, u, tt + 0.5 * h);
+      for (std::size_t i = 0; i < 3; ++i) b[i] = x[i] + 0.5 * h * k2[i];
+      const auto k3 = plant.derivative(b, u, tt + 0.5 * h);
+      for (std::size_t i = 0; i < 3; ++i) c[i] = x[i] + h * k3[i];
+      const auto k4 = plant.derivative(c, u, tt + h);
+      for (std::size_t i = 0; i < 3; ++i) x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    }
+    if (!std::isfinite(x[0])) return std::numeric_limits<double>::infinity();
+  }
+  return peak;
+}
+
+sim::TruePlant nominal_plant_without_friction_or_load() {
+  sim::FrictionParams f;
+  f.fv_Ns_per_m = 0.0;
+  f.fc_N = 0.0;
+  f.fs_N = 0.0;
+  sim::LoadParams l;
+  l.value_N = 0.0;
+  return sim::TruePlant(model::PlantParams{}, f, l);
+}
+
+std::string message_of(const HgesoControllerParams& p) {
+  try {
+    HgesoBacksteppingController c(p);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return {};
+}
+
+}  // namespace
+
+TEST(HgesoController, DefaultsAreValid) {
+  HgesoControllerParams p;
+  EXPECT_EQ(p.validate(), "");
+  EXPECT_EQ(p.sample_time_s, 1e-3);
+  EXPECT_EQ(p.rated_current_mA, 50.0);
+  EXPECT_EQ(p.stroke_m, 0.043);
+  EXPECT_EQ(p.kappa, 0.5);
+}
+
+TEST(HgesoController, ValidateNamesFieldAndRuleAndConstructorThrowsIt) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  auto expect = [](auto mutate, const std::string& msg) {
+    HgesoControllerParams p;
+    mutate(p);
+    EXPECT_NE(p.validate().find(msg), std::string::npos) << "got: " << p.validate() << " want: " << msg;
+    EXPECT_EQ(message_of(p), p.validate());
+  };
+  expect([](HgesoControllerParams& p) { p.plant.Vt_m3 = -1.0; }, "plant.Vt: must be finite and > 0");
+  expect([](HgesoControllerParams& p) { p.gains.k1 = 0.0; }, "controller.k1: must be finite and > 0");
+  expect([&](HgesoControllerParams& p) { p.reference.amplitude_m = nan; }, "reference.amplitude");
+  expect([](HgesoControllerParams& p) { p.sample_time_s = 0.0; }, "sample_time_s: must be finite and > 0");
+  expect([](HgesoControllerParams& p) { p.observer_bandwidth_rad_s = -5.0; },
+         "observer_bandwidth_rad_s: must be finite and > 0");
+  expect([&](HgesoControllerParams& p) { p.observer_gains = {1.0, nan, 1.0, 1.0}; },
+         "observer_gains: give all four");
+  expect([](HgesoControllerParams& p) { p.observer_gains = {0.0, 0.0, 0.0, 0.0}; },
+         "observer_gains: the discrete error dynamics (I - Lc C) Phi are not stable");
+  expect([](HgesoControllerParams& p) { p.rated_current_mA = 0.0; }, "rated_current_mA: must be finite and > 0");
+  expect([&](HgesoControllerParams& p) { p.stroke_m = nan; }, "stroke_m: must be finite and > 0");
+  expect([](HgesoControllerParams& p) { p.fault_decay_s = 0.0; }, "fault_decay_s: must be finite and > 0");
+  expect([](HgesoControllerParams& p) { p.reinit_after_faults = -2; }, "reinit_after_faults: must be >= 0");
+  expect([](HgesoControllerParams& p) { p.kappa = 0.0; }, "kappa: must be in (0, 1]");
+  expect([](HgesoControllerParams& p) { p.kappa = 1.5; }, "kappa: must be in (0, 1]");
+  expect([](HgesoControllerParams& p) { p.law_lead_samples = -0.1; }, "law_lead_samples: must be in [0, 2]");
+  expect([](HgesoControllerParams& p) { p.law_lead_samples = 3.0; }, "law_lead_samples: must be in [0, 2]");
+}
+
+TEST(HgesoController, NonlinearGainBoundIsKappaOverTsMinusK3) {
+  HgesoControllerParams p;  // kappa 0.5, Ts 1 ms, k3 350
+  EXPECT_DOUBLE_EQ(p.kd_bound_rad_s(), 150.0);
+  EXPECT_DOUBLE_EQ(HgesoBacksteppingController(p).kd_max_rad_s(), 150.0);
+  p.gains.kd_max_rad_s = 100.0;  // a tighter user bound wins
+  EXPECT_DOUBLE_EQ(p.kd_bound_rad_s(), 100.0);
+  p = HgesoControllerParams{};
+  p.kappa = 0.3;  // kappa / Ts < k3: no nonlinear gain at all
+  EXPECT_DOUBLE_EQ(p.kd_bound_rad_s(), 0.0);
+  p = HgesoControllerParams{};
+  p.sample_time_s = 1e-4;
+  EXPECT_DOUBLE_EQ(p.kd_bound_rad_s(), 5000.0 - 350.0);
+}
+
+TEST(HgesoController, FirstSampleInitialisesObserverAndKdIsBounded) {
+  HgesoBacksteppingController c(HgesoControllerParams{});
+  AxisOutput out;
+  EXPECT_EQ(c.step({0.0, 0.004, std::numeric_limits<double>::quiet_NaN()}, out), Status::Ok);
+  EXPECT_EQ(out.z_hat[0], 0.004);
+  EXPECT_EQ(out.z_hat[1], 0.0);
+  EXPECT_EQ(out.z_hat[2], 0.0);
+  EXPECT_EQ(out.z_hat[3], 0.0);
+  EXPECT_TRUE(std::isfinite(out.current_mA));
+  EXPECT_EQ(out.reference_m, 0.0);  // 0.02 sin(pi * 0)
+  EXPECT_LE(out.k_d, c.kd_max_rad_s());
+  EXPECT_EQ(out.status, Status::Ok);
+}
+
+TEST(HgesoController, SaturatesAtRatedCurrent) {
+  HgesoControllerParams p;
+  p.rated_current_mA = 5.0;
+  HgesoBacksteppingController c(p);
+  AxisOutput out;
+  ASSERT_FALSE(is_error(c.step({0.0, 0.0, 0.0}, out)));
+  // 30 mm behind a reference that starts at 0: a huge command, clipped.
+  EXPECT_EQ(c.step({0.001, -0.03, 0.0}, out), Status::Saturated);
+  EXPECT_EQ(std::fabs(out.current_mA), 5.0);
+  EXPECT_EQ(out.status, Status::Saturated);
+}
+
+TEST(HgesoController, ResetReproducesAFreshController) {
+  HgesoBacksteppingController a(HgesoControllerParams{});
+  HgesoBacksteppingController b(HgesoControllerParams{});
+  auto run = [](HgesoBacksteppingController& c, std::vector<double>& u) {
+    AxisOutput out;
+    for (int k = 0; k < 50; ++k) {
+      c.step({k * 1e-3, 0.001 * std::sin(0.1 * k), 0.0}, out);
+      u.push_back(out.current_mA);
+    }
+  };
+  std::vector<double> ua, ub, ua2;
+  run(a, ua);
+  run(b, ub);
+  a.reset();
+  run(a, ua2);
+  EXPECT_EQ(ua, ub);
+  EXPECT_EQ(ua, ua2);  // bit for bit, including the time stamps restarting at 0
+}
+
+TEST(HgesoController, TracksTheSlowSineOnTheNominalPlant) {
+  HgesoBacksteppingController c(HgesoControllerParams{});
+  const double peak = steady_peak_error(c, nominal_plant_without_friction_or_load(), 4.0);
+  EXPECT_LT(peak, 5e-6) << peak;
+}
+
+// The lead of half a sample compensates the mean delay of the zero-order hold; without it the
+// fast sine error on the nominal plant is several times larger (docs/realtime-core.md).
+TEST(HgesoController, HalfSampleLeadReducesTheSampledTrackingError) {
+  HgesoControllerParams p;
+  p.reference.frequency_Hz = 2.0;
+  HgesoBacksteppingController lead(p);
+  p.law_lead_samples = 0.0;
+  HgesoBacksteppingController no_lead(p);
+  const auto plant = nominal_plant_without_friction_or_load();
+  const double e_lead = steady_peak_error(lead, plant, 2.0);
+  const double e_none = steady_peak_error(no_lead, plant, 2.0);
+  EXPECT_LT(e_lead, 40e-6) << e_lead;
+  EXPECT_GT(e_none, 2.0 * e_lead) << e_none << " vs " << e_lead;
+}
+
+TEST(HgesoController, InterfaceReportsSampleTime) {
+  HgesoControllerParams p;
+  p.sample_time_s = 5e-4;
+  HgesoBacksteppingController c(p);
+  const AxisController& base = c;
+  EXPECT_EQ(base.sample_time_s(), 5e-4);
+}
