@@ -30,11 +30,11 @@ enum class AntiWindup { None, BackCalculation, ConditionalIntegration };
 /// Discrete PID settings. Units for a position axis: e in m, u in mA.
 struct PidParams {
   double sample_time_s = 1e-3;       ///< Ts
-  double kp = 3000.0;                ///< proportional gain [mA/m]
-  double ki = 6000.0;                ///< integral gain [mA/(m s)]
+  double kp = 10000.0;               ///< proportional gain [mA/m] (EHS: crossover ~ kp K_q = 100 rad/s)
+  double ki = 60000.0;               ///< integral gain [mA/(m s)]
   double kd = 0.0;                   ///< derivative gain [mA s/m]
   double derivative_filter_s = 2e-3; ///< Tf of the derivative filter [s], >= 0
-  double velocity_feedforward = 0.0; ///< kff [mA/(m/s)] on dr/dt; 0 = plain PID
+  double velocity_feedforward = 0.0; ///< kff [mA/(m/s)] on dr/dt; 0 = plain PID (EHS: 1/K_q ~ 97)
   double output_min = -50.0;         ///< lower output limit [mA]
   double output_max = 50.0;          ///< upper output limit [mA]
   AntiWindup anti_windup = AntiWindup::BackCalculation;
