@@ -284,6 +284,11 @@ TEST(ConventionalBackstepping, ValidateNamesFieldAndRule) {
   EXPECT_DOUBLE_EQ(v.gains.k2b, 1500.0);
   EXPECT_DOUBLE_EQ(v.gains.k1b, 1300.0);
   EXPECT_DOUBLE_EQ(v.velocity_filter_rad_s, 300.0);
+  EXPECT_DOUBLE_EQ(v.gains.k0b, 10.0);
+  const auto w = tuned_1khz_variant(ConventionalBacksteppingParams{});
+  EXPECT_DOUBLE_EQ(w.gains.k0b, 1.0e5);
+  EXPECT_DOUBLE_EQ(w.gains.k2b, 1500.0);
+  EXPECT_DOUBLE_EQ(w.velocity_filter_rad_s, 300.0);
 }
 
 namespace {

@@ -63,6 +63,12 @@ ConventionalBacksteppingParams sampled_1khz_variant(ConventionalBacksteppingPara
   return p;
 }
 
+ConventionalBacksteppingParams tuned_1khz_variant(ConventionalBacksteppingParams p) noexcept {
+  p = sampled_1khz_variant(p);
+  p.gains.k0b = 1.0e5;
+  return p;
+}
+
 namespace {
 ConventionalBacksteppingParams normalised(ConventionalBacksteppingParams p) {
   if (const auto m = p.validate(); !m.empty()) throw std::invalid_argument(m);

@@ -104,6 +104,12 @@ struct ConventionalBacksteppingParams {
 /// 300 rad/s. Everything else in `p` is kept.
 [[nodiscard]] ConventionalBacksteppingParams sampled_1khz_variant(ConventionalBacksteppingParams p) noexcept;
 
+/// sampled_1khz_variant() with a working integral: k0b = 1e5 instead of 10. The printed k0b puts
+/// the integral mode of e1'' + k1b e1' + k0b e1 = .. at -k0b/k1b = -0.008 rad/s, i.e. no integral
+/// action; k0b = 1e5 puts it at -82 rad/s (the other root at -1218 rad/s). The fairly tuned
+/// baseline of docs/baselines.md.
+[[nodiscard]] ConventionalBacksteppingParams tuned_1khz_variant(ConventionalBacksteppingParams p) noexcept;
+
 class ConventionalBackstepping final : public AxisController {
  public:
   /// Throws std::invalid_argument with params.validate() if it is not empty.
