@@ -1,4 +1,5 @@
-// Tracking metrics of a recorded run. "Steady" means the second half of the run, t >= t_end/2.
+// Tracking metrics of a recorded run. "Steady" means the second half of the recorded span,
+// t >= (t_first + t_last)/2 (t >= t_end/2 for a run that starts at 0).
 #pragma once
 
 #include <vector>
@@ -9,7 +10,7 @@ namespace ehs::analysis {
 
 struct TrackingMetrics {
   double peak_error_m = 0;          ///< max |x1 - x1d|
-  double steady_peak_error_m = 0;   ///< max |x1 - x1d| over t >= t_end/2
+  double steady_peak_error_m = 0;   ///< max |x1 - x1d| over the second half
   double rms_error_m = 0;
   double steady_rms_error_m = 0;
   double max_abs_current_mA = 0;
