@@ -197,3 +197,56 @@ TEST(HgesoController, InterfaceReportsSampleTime) {
   const AxisController& base = c;
   EXPECT_EQ(base.sample_time_s(), 5e-4);
 }
+
+// ---------------------------------------------------------------------------------------------
+// The C ABI (ehs_rt.h) mirrors the C++ API.
+#include "ehs/rt/ehs_rt.h"
+
+TEST(HgesoControllerCApi, DefaultsMatchTheCppDefaultsAndStepsMatch) {
+  ehs_rt_params cp;
+  ehs_rt_default_params(&cp);
+  char err[128] = "x";
+  ehs_rt_controller* h = nullptr;
+  ASSERT_EQ(ehs_rt_create(&cp, &h, err, sizeof err), EHS_RT_OK);
+  EXPECT_STREQ(err, "");
+  HgesoBacksteppingController cpp(HgesoControllerParams{});
+  for (int k = 0; k < 20; ++k) {
+    const double y = (k == 10) ? std::numeric_limits<double>::quiet_NaN() : 1e-4 * k;
+    ehs_rt_input in{k * 1e-3, y, std::numeric_limits<double>::quiet_NaN()};
+    ehs_rt_output out;
+    AxisOutput ref;
+    const ehs_rt_status s = ehs_rt_step(h, &in, &out);
+    const Status r = cpp.step({in.time_s, in.position_m, in.load_pressure_Pa}, ref);
+    EXPECT_EQ(static_cast<int>(s), static_cast<int>(r));
+    EXPECT_EQ(out.current_mA, ref.current_mA);
+    EXPECT_EQ(out.z_hat[3], ref.z_hat[3]);
+  }
+  ehs_rt_reset(h);
+  ehs_rt_destroy(h);
+}
+
+TEST(HgesoControllerCApi, RejectsBadArgumentsWithMessages) {
+  ehs_rt_params cp;
+  ehs_rt_default_params(&cp);
+  char err[256];
+  ehs_rt_controller* h = reinterpret_cast<ehs_rt_controller*>(&cp);  // must be overwritten
+  cp.kappa = 2.0;
+  EXPECT_EQ(ehs_rt_create(&cp, &h, err, sizeof err), EHS_RT_INVALID_PARAMS);
+  EXPECT_EQ(h, nullptr);
+  EXPECT_NE(std::string(err).find("kappa: must be in (0, 1]"), std::string::npos) << err;
+  char tiny[8];
+  EXPECT_EQ(ehs_rt_create(&cp, &h, tiny, sizeof tiny), EHS_RT_INVALID_PARAMS);
+  EXPECT_EQ(std::string(tiny), "kappa: ");  // truncated, NUL-terminated
+  EXPECT_EQ(ehs_rt_create(&cp, &h, nullptr, 0), EHS_RT_INVALID_PARAMS);
+  ehs_rt_default_params(&cp);
+  cp.reference_kind = 7;
+  EXPECT_EQ(ehs_rt_create(&cp, &h, err, sizeof err), EHS_RT_INVALID_PARAMS);
+  EXPECT_NE(std::string(err).find("reference_kind"), std::string::npos);
+  EXPECT_EQ(ehs_rt_create(nullptr, &h, err, sizeof err), EHS_RT_NULL_ARGUMENT);
+  EXPECT_EQ(ehs_rt_create(&cp, nullptr, err, sizeof err), EHS_RT_NULL_ARGUMENT);
+  EXPECT_EQ(ehs_rt_step(nullptr, nullptr, nullptr), EHS_RT_NULL_ARGUMENT);
+  EXPECT_STREQ(ehs_rt_status_name(EHS_RT_OUT_OF_STROKE), "out_of_stroke");
+  EXPECT_STREQ(ehs_rt_status_name(EHS_RT_INVALID_PARAMS), "invalid_params");
+  ehs_rt_reset(nullptr);
+  ehs_rt_destroy(nullptr);
+}

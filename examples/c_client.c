@@ -1,0 +1,103 @@
+/* A plain-C host of the real-time core: creates the HGESO controller through the C ABI, closes the
+ * loop on a crude plant stand-in (the nominal model (1)-(6) without friction or load, midpoint
+ * rule at 10 us) for 1000 samples at 1 kHz, feeds one NaN sample, and prints what happened.
+ * Exits non-zero on any unexpected status or a non-finite / out-of-range command. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "ehs/rt/ehs_rt.h"
+
+typedef struct {
+  double x1, x2, pl; /* position [m], velocity [m/s], load pressure [Pa] */
+} plant_state;
+
+static void plant_rhs(const ehs_rt_params* p, const plant_state* s, double u, plant_state* d) {
+  const double ctl = p->Cil_m5_per_Ns + 0.5 * p->Cel_m5_per_Ns;
+  const double drop = p->Ps_Pa - (u > 0 ? 1.0 : (u < 0 ? -1.0 : 0.0)) * s->pl;
+  const double q = p->Cd * p->w_m * p->kv_m_per_mA * u * sqrt((drop > 0 ? drop : 0) / p->rho_kg_per_m3);
+  d->x1 = s->x2;
+  d->x2 = (-p->k_N_per_m * s->x1 - p->b_Ns_per_m * s->x2 + p->Ap_m2 * s->pl) / p->m_kg;
+  d->pl = 4.0 * p->beta_e_Pa / p->Vt_m3 * (q - p->Ap_m2 * s->x2 - ctl * s->pl);
+}
+
+static void plant_advance(const ehs_rt_params* p, plant_state* s, double u, double dt) {
+  const int n = 100;
+  const double h = dt / n;
+  for (int i = 0; i < n; ++i) {
+    plant_state k1, mid, k2;
+    plant_rhs(p, s, u, &k1);
+    mid.x1 = s->x1 + 0.5 * h * k1.x1;
+    mid.x2 = s->x2 + 0.5 * h * k1.x2;
+    mid.pl = s->pl + 0.5 * h * k1.pl;
+    plant_rhs(p, &mid, u, &k2);
+    s->x1 += h * k2.x1;
+    s->x2 += h * k2.x2;
+    s->pl += h * k2.pl;
+  }
+}
+
+int main(void) {
+  ehs_rt_params p;
+  char err[256];
+  ehs_rt_controller* c = NULL;
+  int failures = 0;
+
+  /* Invalid parameters are refused with a message. */
+  ehs_rt_default_params(&p);
+  p.sample_time_s = -1.0;
+  if (ehs_rt_create(&p, &c, err, sizeof err) != EHS_RT_INVALID_PARAMS || c != NULL ||
+      strstr(err, "sample_time_s") == NULL) {
+    fprintf(stderr, "expected invalid_params for a negative sample time, got '%s'\n", err);
+    ++failures;
+  } else {
+    printf("rejected as expected: %s\n", err);
+  }
+
+  ehs_rt_default_params(&p);
+  if (ehs_rt_create(&p, &c, err, sizeof err) != EHS_RT_OK) {
+    fprintf(stderr, "create failed: %s\n", err);
+    return 1;
+  }
+
+  plant_state x = {0.0, 0.0, 0.0};
+  double peak = 0.0, max_u = 0.0;
+  const int n = 1000, nan_at = 600;
+  for (int k = 0; k < n; ++k) {
+    ehs_rt_input in;
+    ehs_rt_output out;
+    in.time_s = k * p.sample_time_s;
+    in.position_m = k == nan_at ? NAN : x.x1;
+    in.load_pressure_Pa = NAN;
+    const ehs_rt_status s = ehs_rt_step(c, &in, &out);
+    const ehs_rt_status expected =
+        k == nan_at ? EHS_RT_NON_FINITE_POSITION : (k == nan_at + 1 ? EHS_RT_RECOVERED : EHS_RT_OK);
+    if (s != expected && !(expected == EHS_RT_OK && s == EHS_RT_SATURATED)) {
+      fprintf(stderr, "sample %d: status %s, expected %s\n", k, ehs_rt_status_name(s), ehs_rt_status_name(expected));
+      ++failures;
+    }
+    if (!isfinite(out.current_mA) || fabs(out.current_mA) > p.rated_current_mA) {
+      fprintf(stderr, "sample %d: bad current %g\n", k, out.current_mA);
+      ++failures;
+    }
+    if (k == nan_at) printf("NaN sample %d: %s, held current %.3f mA\n", k, ehs_rt_status_name(s), out.current_mA);
+    if (k == nan_at + 1) printf("next sample: %s\n", ehs_rt_status_name(s));
+    if (k >= n / 2) {
+      const double e = fabs(x.x1 - out.reference_m);
+      if (e > peak) peak = e;
+    }
+    if (fabs(out.current_mA) > max_u) max_u = fabs(out.current_mA);
+    plant_advance(&p, &x, out.current_mA, p.sample_time_s);
+  }
+  printf("tracked 0.02 sin(pi t) for %d samples: peak error over the second half %.2f um, max |u| %.2f mA\n", n,
+         peak * 1e6, max_u);
+  if (!(peak < 50e-6)) {
+    fprintf(stderr, "tracking error too large\n");
+    ++failures;
+  }
+  ehs_rt_reset(c);
+  ehs_rt_destroy(c);
+  ehs_rt_destroy(NULL);
+  printf("%s\n", failures ? "FAILED" : "ok");
+  return failures ? 1 : 0;
+}
