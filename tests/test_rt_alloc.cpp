@@ -1,0 +1,73 @@
+// No heap allocation while stepping (Drake's LimitMalloc, in miniature). The global operator
+// new/delete replacement that counts while a flag is set exists once per test binary; it is
+// defined in test_conventional_backstepping.cpp (one definition only, or the binary will not
+// link), and counts only while ehs::test::g_count_allocations is set, i.e. only inside the loops.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <limits>
+
+#include "ehs/rt/discrete_hgeso.hpp"
+#include "ehs/rt/hgeso_controller.hpp"
+
+namespace ehs::test {
+extern std::atomic<bool> g_count_allocations;
+extern std::atomic<long> g_allocations;
+}  // namespace ehs::test
+
+namespace {
+using ehs::test::g_allocations;
+auto& g_counting = ehs::test::g_count_allocations;
+}  // namespace
+
+using namespace ehs;
+using namespace ehs::rt;
+
+TEST(RtAlloc, NoHeapAllocationOver100000ClosedLoopSteps) {
+  HgesoControllerParams p;
+  p.reference.frequency_Hz = 2.0;
+  HgesoBacksteppingController ctl(p);
+  // Plant stand-in: the nominal linear model, exactly discretised, driven by the applied current.
+  const model::Coefficients c = model::derive_coefficients(p.plant);
+  const DiscreteObserverModel m = discretise_observer(c, p.sample_time_s);
+  const double b = model::beta(c, 0.0, 0.0, 0.0, 1.0);
+  double z[4] = {0, 0, 0, 0};
+  AxisOutput out;
+  long faults = 0;
+  double checksum = 0.0;
+
+  g_allocations = 0;
+  g_counting = true;
+  for (int k = 0; k < 100000; ++k) {
+    AxisInput in;
+    in.time_s = k * p.sample_time_s;
+    // Every 10 000th sample is bad, so that the fault path is exercised too.
+    in.position_m = (k % 10000 == 5000) ? std::numeric_limits<double>::quiet_NaN() : z[0];
+    if (is_error(ctl.step(in, out))) ++faults;
+    double n[4];
+    for (int i = 0; i < 4; ++i) {
+      n[i] = m.Gamma[static_cast<std::size_t>(i)] * b * out.current_mA;
+      for (int j = 0; j < 4; ++j) n[i] += m.Phi[static_cast<std::size_t>(4 * i + j)] * z[j];
+    }
+    for (int i = 0; i < 4; ++i) z[i] = n[i];
+    checksum += out.current_mA;
+  }
+  ctl.reset();
+  g_counting = false;
+
+  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(faults, 10);
+  EXPECT_TRUE(std::isfinite(checksum));
+  EXPECT_LT(std::fabs(z[0]), 0.03);  // it tracked a 20 mm sine, not diverged
+}
+
+// The counter itself works (otherwise the test above proves nothing).
+TEST(RtAlloc, CounterSeesAllocations) {
+  g_allocations = 0;
+  g_counting = true;
+  void* v = ::operator new(64);  // a direct call cannot be elided like a new-expression
+  g_counting = false;
+  ::operator delete(v);
+  EXPECT_GE(g_allocations.load(), 1);
+}
