@@ -1,0 +1,77 @@
+// One step of the real-time core: HgesoBacksteppingController::step (guard + discrete HGESO
+// prediction/correction + half-sample lead + law (55) + saturation), in a loop whose measurement is
+// a sine (a cheap plant stand-in that keeps the controller in its normal regime).
+// Goal (issue 3): <= 200 ns median, <= 2 us 99.9th percentile.
+//
+//   build-rt/bin/bench_rt_step --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//
+// BM_Step is the usual Google Benchmark mean per step. BM_StepPercentiles times 1e6 individual
+// steps with std::chrono::steady_clock (clock overhead subtracted, reported as clock_ns) and reports
+// counters median_ns, p99_ns, p999_ns and max_ns.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <vector>
+
+#include "ehs/rt/hgeso_controller.hpp"
+
+using namespace ehs;
+
+namespace {
+
+struct Loop {
+  rt::HgesoBacksteppingController ctl{rt::HgesoControllerParams{}};
+  rt::AxisOutput out;
+  long k = 0;
+  double step() noexcept {
+    const double t = static_cast<double>(k++) * 1e-3;
+    const rt::AxisInput in{t, 0.02 * std::sin(3.14159 * t - 0.001), 0.0};
+    ctl.step(in, out);
+    return out.current_mA;
+  }
+};
+
+void BM_Step(benchmark::State& state) {
+  Loop loop;
+  for (auto _ : state) benchmark::DoNotOptimize(loop.step());
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_Step);
+
+void BM_StepPercentiles(benchmark::State& state) {
+  using clock = std::chrono::steady_clock;
+  constexpr int n = 1000000;
+  std::vector<double> ns(n);
+  Loop loop;
+  for (auto _ : state) {
+    // Clock overhead: the median of back-to-back readings.
+    std::vector<double> overhead(10000);
+    for (auto& o : overhead) {
+      const auto a = clock::now();
+      const auto b = clock::now();
+      o = std::chrono::duration<double, std::nano>(b - a).count();
+    }
+    std::nth_element(overhead.begin(), overhead.begin() + 5000, overhead.end());
+    const double clock_ns = overhead[5000];
+    for (int i = 0; i < n; ++i) {
+      const auto a = clock::now();
+      benchmark::DoNotOptimize(loop.step());
+      const auto b = clock::now();
+      ns[static_cast<std::size_t>(i)] = std::chrono::duration<double, std::nano>(b - a).count() - clock_ns;
+    }
+    std::sort(ns.begin(), ns.end());
+    auto pct = [&](double p) { return ns[static_cast<std::size_t>(p * (n - 1))]; };
+    state.counters["median_ns"] = pct(0.5);
+    state.counters["p99_ns"] = pct(0.99);
+    state.counters["p999_ns"] = pct(0.999);
+    state.counters["max_ns"] = ns.back();
+    state.counters["clock_ns"] = clock_ns;
+  }
+}
+BENCHMARK(BM_StepPercentiles)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
