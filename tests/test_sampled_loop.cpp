@@ -536,15 +536,15 @@ TEST(SampledLoop, ValidateNamesEverySettingAndRule) {
     return s.validate();
   };
   EXPECT_EQ(SampledLoopSpec{}.validate(), "");
-  EXPECT_EQ(msg([](SampledLoopSpec& s) { s.duration_s = 0.0; }), "sampled.duration_s: must be finite and > 0");
-  EXPECT_EQ(msg([](SampledLoopSpec& s) { s.duration_s = NAN; }), "sampled.duration_s: must be finite and > 0");
-  EXPECT_EQ(msg([](SampledLoopSpec& s) { s.stroke_m = -1.0; }), "sampled.stroke_m: must be finite and > 0");
+  EXPECT_EQ(msg([](SampledLoopSpec& s) { s.duration_s = 0.0; }), "sim.duration_s: must be finite and > 0");
+  EXPECT_EQ(msg([](SampledLoopSpec& s) { s.duration_s = NAN; }), "sim.duration_s: must be finite and > 0");
+  EXPECT_EQ(msg([](SampledLoopSpec& s) { s.stroke_m = -1.0; }), "sim.stroke_m: must be finite and > 0");
   EXPECT_EQ(msg([](SampledLoopSpec& s) { s.x0[1] = INFINITY; }), "sampled.x0: must be finite");
-  EXPECT_EQ(msg([](SampledLoopSpec& s) { s.x0[0] = 0.05; }), "sampled.x0: |x1(0)| must be <= sampled.stroke_m");
+  EXPECT_EQ(msg([](SampledLoopSpec& s) { s.x0[0] = 0.05; }), "sampled.x0: |x1(0)| must be <= sim.stroke_m");
   EXPECT_EQ(msg([](SampledLoopSpec& s) { s.x0[2] = -12e6; }), "sampled.x0: |P_L(0)| must be < the true plant's P_s");
-  EXPECT_EQ(msg([](SampledLoopSpec& s) { s.integration.rel_tol = 0.0; }), "sampled.rel_tol: must be in (0, 1)");
-  EXPECT_EQ(msg([](SampledLoopSpec& s) { s.integration.rel_tol = 1.0; }), "sampled.rel_tol: must be in (0, 1)");
-  EXPECT_EQ(msg([](SampledLoopSpec& s) { s.integration.abs_tol = -1.0; }), "sampled.abs_tol: must be finite and > 0");
+  EXPECT_EQ(msg([](SampledLoopSpec& s) { s.integration.rel_tol = 0.0; }), "sim.rel_tol: must be in (0, 1)");
+  EXPECT_EQ(msg([](SampledLoopSpec& s) { s.integration.rel_tol = 1.0; }), "sim.rel_tol: must be in (0, 1)");
+  EXPECT_EQ(msg([](SampledLoopSpec& s) { s.integration.abs_tol = -1.0; }), "sim.abs_tol: must be finite and > 0");
   EXPECT_EQ(msg([](SampledLoopSpec& s) { s.integration.initial_step_s = 0.0; }),
             "sampled.initial_step_s: must be finite and > 0");
   // Component rules surface through the spec.
@@ -572,7 +572,7 @@ TEST(SampledLoop, SimulateRejectsInvalidSpecAndSampleTime) {
       (void)simulate_sampled(spec, *c);
       ADD_FAILURE() << "expected std::invalid_argument";
     } catch (const std::invalid_argument& e) {
-      EXPECT_STREQ(e.what(), "controller.sample_time_s: must be finite, > 0 and <= sampled.duration_s");
+      EXPECT_STREQ(e.what(), "controller.sample_time_s: must be finite, > 0 and <= sim.duration_s");
     }
   }
   spec.spool.order = 1;

@@ -143,7 +143,7 @@ TEST(Sensors, ValidateNamesEverySettingAndRule) {
   EXPECT_EQ(SpoolParams{}.validate(), "");
 
   const std::string bits = "sensors.position.adc_bits: must be in 0..31 (0 = ideal)";
-  const std::string range = "sensors.position.adc_min_m/adc_max_m: must be finite with adc_min_m < adc_max_m";
+  const std::string range = "sensors.position.adc_min_m/sensors.position.adc_max_m: must be finite with adc_min_m < adc_max_m";
   PositionSensorParams p;
   p.adc_bits = -1;
   EXPECT_EQ(p.validate(), bits);
@@ -189,12 +189,13 @@ TEST(Sensors, ValidateNamesEverySettingAndRule) {
   EXPECT_EQ(sp.validate(), "actuator.spool_order: must be 0 (ideal), 1 or 2");
   sp.order = 0;
   sp.bandwidth_Hz = -1.0;
-  EXPECT_EQ(sp.validate(), "");  // not used by the ideal spool
+  // Refused even where the order does not use it: a bad value is never a sensible setting.
+  EXPECT_EQ(sp.validate(), "actuator.spool_bandwidth_Hz: must be finite and > 0");
   sp.order = 1;
   EXPECT_EQ(sp.validate(), "actuator.spool_bandwidth_Hz: must be finite and > 0");
   sp.bandwidth_Hz = 100.0;
   sp.damping = 0.0;
-  EXPECT_EQ(sp.validate(), "");  // damping is used by order 2 only
+  EXPECT_EQ(sp.validate(), "actuator.spool_damping: must be finite and > 0");  // even at order 1
   sp.order = 2;
   EXPECT_EQ(sp.validate(), "actuator.spool_damping: must be finite and > 0");
   sp.damping = nan;

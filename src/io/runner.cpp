@@ -1,11 +1,23 @@
 #include "ehs/io/runner.hpp"
 
 #include <chrono>
+#include <memory>
 #include <stdexcept>
 
+#include "ehs/rt/hgeso_controller.hpp"
 #include "ehs/sim/continuous_loop.hpp"
+#include "ehs/sim/sampled_loop.hpp"
 
 namespace ehs::io {
+
+std::unique_ptr<rt::AxisController> make_controller(const Scenario& s) {
+  switch (s.controller_type) {
+    case ControllerType::Proposed:
+      return std::make_unique<rt::HgesoBacksteppingController>(proposed_controller_params(s));
+    default: break;
+  }
+  throw ScenarioError("controller.type: this controller is not available in this build yet");
+}
 
 RunOutcome run_scenario(const Scenario& s) {
   RunOutcome o;
@@ -13,7 +25,11 @@ RunOutcome run_scenario(const Scenario& s) {
   try {
     switch (s.mode) {
       case SimMode::Continuous: o.result = sim::simulate_continuous(continuous_spec(s), s.sim); break;
-      case SimMode::Sampled: throw ScenarioError("sim.mode = \"sampled\" is not available in this build yet");
+      case SimMode::Sampled: {
+        const auto controller = make_controller(s);
+        o.result = sim::simulate_sampled(sampled_spec(s), *controller);
+        break;
+      }
     }
   } catch (const std::invalid_argument& e) {
     throw ScenarioError(s.name + ": " + e.what());

@@ -185,6 +185,62 @@ const std::vector<Field>& fields() {
                      [](Scenario& s) -> double& { return s.sim.output_interval_s; }));
     t.push_back(real("sim.stroke_m", "m", "> 0", "the run stops when |x1| exceeds this (the rig: +-0.043 m)",
                      [](Scenario& s) -> double& { return s.sim.stroke_m; }));
+    // Sampled-data loop (sim.mode = "sampled"): timing, sensors, valve drive, sampled controller.
+    t.push_back(real("controller.sample_time_s", "s", "> 0, <= duration", "controller sample time Ts (sampled mode)",
+                     [](Scenario& s) -> double& { return s.sampled.sample_time_s; }));
+    t.push_back(choice<sim::SampledIntegrator>(
+        "sim.sampled_integrator", "sampled mode: embedded RK pair between samples (odeint)",
+        {{"fehlberg78", sim::SampledIntegrator::Fehlberg78}, {"dopri5", sim::SampledIntegrator::Dopri5}},
+        [](Scenario& s) -> sim::SampledIntegrator& { return s.sampled.integrator; }));
+    t.push_back(boolean("sim.computation_delay",
+                        "sampled mode: apply the command computed at sample k at k+1 (one-sample delay)",
+                        [](Scenario& s) -> bool& { return s.sampled.computation_delay; }));
+    t.push_back(integer("sim.seed", "-", ">= 0", "seed of every random draw (sensor noise); same seed, same run",
+                        [](Scenario& s) -> std::int64_t& { return s.sampled.seed; }));
+    t.push_back(integer("sensors.position.adc_bits", "bit", "0..31 (0 = ideal)", "position ADC resolution",
+                        [](Scenario& s) -> int& { return s.sampled.position_sensor.adc_bits; }));
+    t.push_back(real("sensors.position.adc_min_m", "m", "< max", "lower end of the position ADC range",
+                     [](Scenario& s) -> double& { return s.sampled.position_sensor.adc_min_m; }));
+    t.push_back(real("sensors.position.adc_max_m", "m", "> min", "upper end of the position ADC range",
+                     [](Scenario& s) -> double& { return s.sampled.position_sensor.adc_max_m; }));
+    t.push_back(real("sensors.position.noise_std_m", "m", ">= 0", "std of additive Gaussian position noise",
+                     [](Scenario& s) -> double& { return s.sampled.position_sensor.noise_std_m; }));
+    t.push_back(boolean("sensors.pressure.enabled", "a load-pressure sensor is fitted (else the controller gets NaN)",
+                        [](Scenario& s) -> bool& { return s.sampled.pressure_sensor.enabled; }));
+    t.push_back(real("sensors.pressure.noise_std_Pa", "Pa", ">= 0", "std of additive Gaussian pressure noise",
+                     [](Scenario& s) -> double& { return s.sampled.pressure_sensor.noise_std_Pa; }));
+    t.push_back(integer("sensors.pressure.adc_bits", "bit", "0..31 (0 = ideal)", "pressure ADC resolution over +-P_s",
+                        [](Scenario& s) -> int& { return s.sampled.pressure_sensor.adc_bits; }));
+    t.push_back(integer("actuator.dac_bits", "bit", "0..31 (0 = ideal)", "current DAC resolution",
+                        [](Scenario& s) -> int& { return s.sampled.valve_drive.dac_bits; }));
+    t.push_back(real("actuator.dac_range_mA", "mA", "> 0", "DAC full scale +-range",
+                     [](Scenario& s) -> double& { return s.sampled.valve_drive.dac_range_mA; }));
+    t.push_back(real("actuator.rated_current_mA", "mA", ">= 0 (0 = none)", "amplifier saturation of the valve current",
+                     [](Scenario& s) -> double& { return s.sampled.valve_drive.rated_current_mA; }));
+    t.push_back(integer("actuator.spool_order", "-", "0, 1 or 2", "servo-valve spool dynamics: 0 ideal (1), 1st or 2nd order",
+                        [](Scenario& s) -> int& { return s.sampled.spool.order; }));
+    t.push_back(real("actuator.spool_bandwidth_Hz", "Hz", "> 0", "spool corner (order 1) or natural (order 2) frequency",
+                     [](Scenario& s) -> double& { return s.sampled.spool.bandwidth_Hz; }));
+    t.push_back(real("actuator.spool_damping", "-", "> 0", "spool damping ratio (order 2)",
+                     [](Scenario& s) -> double& { return s.sampled.spool.damping; }));
+    t.push_back(choice<ControllerType>("controller.type", "controller of a sampled run: the paper's method or a baseline",
+                                       {{"proposed", ControllerType::Proposed},
+                                        {"backstepping", ControllerType::Backstepping},
+                                        {"pid", ControllerType::Pid},
+                                        {"ladrc", ControllerType::Ladrc}},
+                                       [](Scenario& s) -> ControllerType& { return s.controller_type; }));
+    t.push_back(real("controller.rated_current_mA", "mA", "> 0", "sampled controller: command saturation",
+                     [](Scenario& s) -> double& { return s.sampled.rated_current_mA; }));
+    t.push_back(real("controller.kappa", "-", "in (0, 1]", "sampled controller: bound (k3 + k_d) Ts <= kappa on (13)",
+                     [](Scenario& s) -> double& { return s.sampled.kappa; }));
+    t.push_back(real("controller.law_lead_samples", "-", "[0, 2]",
+                     "sampled controller: evaluate (55) on the estimate predicted this many periods ahead",
+                     [](Scenario& s) -> double& { return s.sampled.law_lead_samples; }));
+    t.push_back(real("controller.fault_decay_s", "s", "> 0", "fault policy: decay time constant of the held current",
+                     [](Scenario& s) -> double& { return s.sampled.fault_decay_s; }));
+    t.push_back(integer("controller.reinit_after_faults", "-", ">= 0",
+                        "fault policy: re-initialise the observer after more consecutive faults than this",
+                        [](Scenario& s) -> int& { return s.sampled.reinit_after_faults; }));
     return t;
   }();
   return table;
@@ -319,6 +375,22 @@ rt::HgesoGains Scenario::resolved_observer() const {
   return observer_gains;
 }
 
+namespace {
+// The real-time core names its own struct fields; a scenario user needs the scenario key.
+std::string rt_field_to_key(const std::string& e) {
+  static const std::pair<const char*, const char*> kMap[] = {
+      {"sample_time_s", "controller.sample_time_s"},   {"observer_bandwidth_rad_s", "observer.bandwidth_rad_s"},
+      {"rated_current_mA", "controller.rated_current_mA"}, {"kappa", "controller.kappa"},
+      {"law_lead_samples", "controller.law_lead_samples"}, {"fault_decay_s", "controller.fault_decay_s"},
+      {"reinit_after_faults", "controller.reinit_after_faults"}, {"stroke_m", "sim.stroke_m"}};
+  for (const auto& [field, key] : kMap) {
+    const std::string f = std::string(field) + ":";
+    if (e.rfind(f, 0) == 0) return key + e.substr(f.size() - 1);
+  }
+  return e;
+}
+}  // namespace
+
 std::string Scenario::validate() const {
   if (name.empty() || name.find_first_of("/\\ \t") != std::string::npos) {
     return "scenario.name: must be non-empty without spaces or slashes (it names output files)";
@@ -328,9 +400,30 @@ std::string Scenario::validate() const {
     return "observer.bandwidth_rad_s: must be finite and > 0";
   }
   for (const std::string& e : {plant.validate(), uncertainty.validate(), uncertainty.apply(plant).validate(),
-                               friction.validate(), load.validate(), resolved_observer().validate(),
-                               controller.validate(), reference.validate(), sim.validate()}) {
+                               friction.validate(), load.validate(), controller.validate(), reference.validate(),
+                               sim.validate()}) {
     if (!e.empty()) return e;
+  }
+  // The sampled settings are checked in every mode: a NaN is never a sensible setting.
+  if (sampled.seed < 0) return "sim.seed: must be >= 0";
+  if (!(sampled.sample_time_s > 0.0) || !std::isfinite(sampled.sample_time_s) ||
+      sampled.sample_time_s > sim.duration_s) {
+    return "controller.sample_time_s: must be finite, > 0 and <= sim.duration_s";
+  }
+  if (auto e = sampled_spec(*this).validate(); !e.empty()) return e;
+  if (controller_type == ControllerType::Proposed) {
+    if (auto e = proposed_controller_params(*this).validate(); !e.empty()) return rt_field_to_key(e);
+  }
+  if (mode == SimMode::Continuous) {
+    if (controller_type != ControllerType::Proposed) {
+      return "controller.type: only \"proposed\" runs in sim.mode = \"continuous\"; baselines are sampled "
+             "controllers (set sim.mode = \"sampled\")";
+    }
+    return resolved_observer().validate();
+  }
+  if (observer_design == ObserverDesign::Gains) {
+    return "observer.l1..l4/epsilon: these are the continuous HGESO (38) gains; in sim.mode = \"sampled\" the "
+           "discrete observer is designed from observer.bandwidth_rad_s";
   }
   return {};
 }
@@ -400,20 +493,20 @@ Scenario load_scenario(const std::string& path, const std::vector<Override>& ove
 }
 
 std::string to_toml(const Scenario& s) {
-  std::string out = "# Fully resolved scenario written by ehs; `ehs run` of this file reproduces the run.\n";
-  std::string section;
+  // One [section] per first key component, in the order the sections first appear in the table.
+  std::vector<std::string> order;
+  std::map<std::string, std::string> body;
   for (const auto& f : fields()) {
     const bool gain_key = f.key.rfind("observer.l", 0) == 0 || f.key == "observer.epsilon";
     if (s.observer_design == ObserverDesign::Bandwidth && gain_key) continue;
     if (s.observer_design == ObserverDesign::Gains && f.key == "observer.bandwidth_rad_s") continue;
     const auto dot = f.key.find('.');
     const std::string sec = f.key.substr(0, dot);
-    if (sec != section) {
-      out += "\n[" + sec + "]\n";
-      section = sec;
-    }
-    out += fmt::format("{} = {}\n", f.key.substr(dot + 1), render(f.get(s)));
+    if (!body.count(sec)) order.push_back(sec);
+    body[sec] += fmt::format("{} = {}\n", f.key.substr(dot + 1), render(f.get(s)));
   }
+  std::string out = "# Fully resolved scenario written by ehs; `ehs run` of this file reproduces the run.\n";
+  for (const auto& sec : order) out += "\n[" + sec + "]\n" + body[sec];
   return out;
 }
 
@@ -433,6 +526,42 @@ std::string keys_markdown() {
     md += fmt::format("| `{}` | {} | `{}` | {} | {} |\n", k.key, k.unit, k.default_value, k.rule, k.meaning);
   }
   return md;
+}
+
+sim::SampledLoopSpec sampled_spec(const Scenario& s) {
+  sim::SampledLoopSpec spec;
+  spec.nominal = s.plant;
+  spec.true_params = s.uncertainty.apply(s.plant);
+  spec.friction = s.friction;
+  spec.load = s.load;
+  spec.duration_s = s.sim.duration_s;
+  spec.computation_delay = s.sampled.computation_delay;
+  spec.position_sensor = s.sampled.position_sensor;
+  spec.pressure_sensor = s.sampled.pressure_sensor;
+  spec.valve_drive = s.sampled.valve_drive;
+  spec.spool = s.sampled.spool;
+  spec.seed = static_cast<std::uint64_t>(s.sampled.seed);
+  spec.stroke_m = s.sim.stroke_m;
+  spec.integration.rel_tol = s.sim.rel_tol;
+  spec.integration.abs_tol = s.sim.abs_tol;
+  spec.integration.method = s.sampled.integrator;
+  return spec;
+}
+
+rt::HgesoControllerParams proposed_controller_params(const Scenario& s) {
+  rt::HgesoControllerParams p;
+  p.plant = s.plant;
+  p.gains = s.controller;
+  p.reference = s.reference;
+  p.sample_time_s = s.sampled.sample_time_s;
+  p.observer_bandwidth_rad_s = s.observer_bandwidth_rad_s;
+  p.rated_current_mA = s.sampled.rated_current_mA;
+  p.stroke_m = s.sim.stroke_m;
+  p.kappa = s.sampled.kappa;
+  p.law_lead_samples = s.sampled.law_lead_samples;
+  p.fault_decay_s = s.sampled.fault_decay_s;
+  p.reinit_after_faults = s.sampled.reinit_after_faults;
+  return p;
 }
 
 sim::ContinuousLoopSpec continuous_spec(const Scenario& s) {

@@ -12,8 +12,8 @@
 namespace ehs::sim {
 
 std::string SampledIntegration::validate() const {
-  if (!std::isfinite(rel_tol) || rel_tol <= 0.0 || rel_tol >= 1.0) return "sampled.rel_tol: must be in (0, 1)";
-  if (!std::isfinite(abs_tol) || abs_tol <= 0.0) return "sampled.abs_tol: must be finite and > 0";
+  if (!std::isfinite(rel_tol) || rel_tol <= 0.0 || rel_tol >= 1.0) return "sim.rel_tol: must be in (0, 1)";
+  if (!std::isfinite(abs_tol) || abs_tol <= 0.0) return "sim.abs_tol: must be finite and > 0";
   if (!std::isfinite(initial_step_s) || initial_step_s <= 0.0) return "sampled.initial_step_s: must be finite and > 0";
   return {};
 }
@@ -24,12 +24,12 @@ std::string SampledLoopSpec::validate() const {
                                spool.validate(), integration.validate()}) {
     if (!e.empty()) return e;
   }
-  if (!std::isfinite(duration_s) || duration_s <= 0.0) return "sampled.duration_s: must be finite and > 0";
-  if (!std::isfinite(stroke_m) || stroke_m <= 0.0) return "sampled.stroke_m: must be finite and > 0";
+  if (!std::isfinite(duration_s) || duration_s <= 0.0) return "sim.duration_s: must be finite and > 0";
+  if (!std::isfinite(stroke_m) || stroke_m <= 0.0) return "sim.stroke_m: must be finite and > 0";
   for (double v : x0) {
     if (!std::isfinite(v)) return "sampled.x0: must be finite";
   }
-  if (std::abs(x0[0]) > stroke_m) return "sampled.x0: |x1(0)| must be <= sampled.stroke_m";
+  if (std::abs(x0[0]) > stroke_m) return "sampled.x0: |x1(0)| must be <= sim.stroke_m";
   if (std::abs(x0[2]) >= true_params.Ps_Pa) return "sampled.x0: |P_L(0)| must be < the true plant's P_s";
   return {};
 }
@@ -145,7 +145,7 @@ bool SampledPlant::advance_n(double u_mA, double t_end_s) {
       if (!finite) {
         why = "state is not finite";
       } else if (std::abs(q[0] * kSampledScale[0]) > stroke_m_) {
-        why = "piston left the stroke (|x1| > sampled.stroke_m)";
+        why = "piston left the stroke (|x1| > sim.stroke_m)";
       } else if (std::abs(q[2] * kSampledScale[2]) >= Ps_) {
         why = "|P_L| reached the supply pressure P_s";
       }
@@ -172,7 +172,7 @@ RunResult simulate_sampled(const SampledLoopSpec& spec, rt::AxisController& cont
   if (auto e = spec.validate(); !e.empty()) throw std::invalid_argument(e);
   const double Ts = controller.sample_time_s();
   if (!std::isfinite(Ts) || Ts <= 0.0 || Ts > spec.duration_s) {
-    throw std::invalid_argument("controller.sample_time_s: must be finite, > 0 and <= sampled.duration_s");
+    throw std::invalid_argument("controller.sample_time_s: must be finite, > 0 and <= sim.duration_s");
   }
   SampledPlant plant(spec);
   const model::Coefficients nominal = model::derive_coefficients(spec.nominal);

@@ -23,7 +23,7 @@ bool bits_ok(int b) { return b >= 0 && b <= kMaxConverterBits; }
 std::string PositionSensorParams::validate() const {
   if (!bits_ok(adc_bits)) return "sensors.position.adc_bits: must be in 0..31 (0 = ideal)";
   if (!std::isfinite(adc_min_m) || !std::isfinite(adc_max_m) || adc_min_m >= adc_max_m) {
-    return "sensors.position.adc_min_m/adc_max_m: must be finite with adc_min_m < adc_max_m";
+    return "sensors.position.adc_min_m/sensors.position.adc_max_m: must be finite with adc_min_m < adc_max_m";
   }
   if (!finite_nonneg(noise_std_m)) return "sensors.position.noise_std_m: must be finite and >= 0";
   return {};
@@ -66,10 +66,11 @@ bool ValveDriveParams::saturates(double u_mA) const noexcept {
 
 std::string SpoolParams::validate() const {
   if (order < 0 || order > 2) return "actuator.spool_order: must be 0 (ideal), 1 or 2";
-  if (order >= 1 && (!std::isfinite(bandwidth_Hz) || bandwidth_Hz <= 0.0)) {
+  // Checked whatever the order: a NaN is never a sensible setting, even an unused one.
+  if (!std::isfinite(bandwidth_Hz) || bandwidth_Hz <= 0.0) {
     return "actuator.spool_bandwidth_Hz: must be finite and > 0";
   }
-  if (order == 2 && (!std::isfinite(damping) || damping <= 0.0)) {
+  if (!std::isfinite(damping) || damping <= 0.0) {
     return "actuator.spool_damping: must be finite and > 0";
   }
   return {};

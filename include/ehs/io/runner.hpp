@@ -1,12 +1,14 @@
 // Runs a resolved scenario and turns the result into the files of a run directory.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "ehs/analysis/metrics.hpp"
 #include "ehs/io/output.hpp"
 #include "ehs/io/scenario.hpp"
+#include "ehs/rt/axis_controller.hpp"
 #include "ehs/sim/recorder.hpp"
 
 namespace ehs::io {
@@ -16,6 +18,9 @@ struct RunOutcome {
   analysis::TrackingMetrics metrics;
   double wall_time_s = 0.0;
 };
+
+/// The sampled controller of a scenario (controller.type). Throws ScenarioError on bad settings.
+[[nodiscard]] std::unique_ptr<rt::AxisController> make_controller(const Scenario& s);
 
 /// Simulates the scenario (continuous or sampled, by sim.mode). Throws ScenarioError on settings
 /// the simulator refuses; divergence is reported in result.status, not thrown.

@@ -7,6 +7,7 @@
 // no second hand-kept list. Unknown keys are errors that suggest the nearest valid key.
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -14,9 +15,12 @@
 
 #include "ehs/model/plant_params.hpp"
 #include "ehs/rt/backstepping.hpp"
+#include "ehs/rt/hgeso_controller.hpp"
 #include "ehs/rt/hgeso.hpp"
 #include "ehs/rt/reference.hpp"
 #include "ehs/sim/continuous_loop.hpp"
+#include "ehs/sim/sampled_loop.hpp"
+#include "ehs/sim/sensors.hpp"
 #include "ehs/sim/true_plant.hpp"
 
 namespace ehs::io {
@@ -29,6 +33,25 @@ class ScenarioError : public std::runtime_error {
 
 enum class SimMode { Continuous, Sampled };
 enum class ObserverDesign { Bandwidth, Gains };
+/// Which controller closes a sampled loop: the paper's method or a baseline.
+enum class ControllerType { Proposed, Backstepping, Pid, Ladrc };
+
+/// Settings of the sampled-data loop (sim.mode = "sampled") and of the sampled controller.
+struct SampledSettings {
+  double sample_time_s = 1e-3;
+  bool computation_delay = false;
+  sim::SampledIntegrator integrator = sim::SampledIntegrator::Fehlberg78;
+  std::int64_t seed = 1;
+  sim::PositionSensorParams position_sensor;
+  sim::PressureSensorParams pressure_sensor;
+  sim::ValveDriveParams valve_drive;
+  sim::SpoolParams spool;
+  double rated_current_mA = 50.0;   ///< the controller's own saturation
+  double kappa = 0.5;               ///< (k3 + k_d) Ts <= kappa
+  double law_lead_samples = 0.5;
+  double fault_decay_s = 0.02;
+  int reinit_after_faults = 20;
+};
 
 struct Scenario {
   std::string name = "scenario";
@@ -44,6 +67,8 @@ struct Scenario {
   rt::ReferenceParams reference;
   SimMode mode = SimMode::Continuous;
   sim::ContinuousSimParams sim;
+  SampledSettings sampled;
+  ControllerType controller_type = ControllerType::Proposed;
 
   /// The observer gains actually used (from the bandwidth or as given).
   [[nodiscard]] rt::HgesoGains resolved_observer() const;
@@ -82,5 +107,9 @@ struct KeyInfo {
 
 /// The continuous closed-loop specification of a scenario (uncertainty applied to the plant).
 [[nodiscard]] sim::ContinuousLoopSpec continuous_spec(const Scenario& s);
+/// The sampled-data loop specification of a scenario (the controller is made separately).
+[[nodiscard]] sim::SampledLoopSpec sampled_spec(const Scenario& s);
+/// The parameters of the sampled proposed controller (HGESO + (55)) of a scenario.
+[[nodiscard]] rt::HgesoControllerParams proposed_controller_params(const Scenario& s);
 
 }  // namespace ehs::io
