@@ -79,6 +79,55 @@ class Cli(unittest.TestCase):
         self.run_ok("run", scenario("fig3_fast_sine"), "--out", d)
         self.assertLess(self.metrics(d)["steady_peak_error_m"], 20e-6)
 
+    def test_experiment_1khz_targets(self):
+        # Issue 3: the emulated 1 kHz experiment, through the scenario files and the CLI.
+        for name, limit in (("experiment_1khz", 25e-6), ("experiment_1khz_fast", 200e-6)):
+            d = self.out(name)
+            self.run_ok("run", scenario(name), "--out", d)
+            m = self.metrics(d)
+            self.assertLessEqual(m["steady_peak_error_m"], limit, name)
+            self.assertLessEqual(m["max_abs_current_mA"], 50.0 + 1e-9, name)
+            with open(os.path.join(d, "trace.csv")) as f:
+                header = f.readline().strip().split(",")
+            for c in REQUIRED_COLUMNS:
+                self.assertIn(c, header)
+            # The resolved scenario reproduces the sampled run exactly (same seed, same noise).
+            d2 = self.out(name + "_again")
+            self.run_ok("run", os.path.join(d, "scenario.toml"), "--out", d2)
+            with open(os.path.join(d, "trace.csv")) as a, open(os.path.join(d2, "trace.csv")) as b:
+                self.assertEqual(a.read(), b.read(), name)
+
+    def test_sampled_noise_is_seeded(self):
+        runs = {}
+        for seed in ("1", "1", "2"):
+            d = self.out(f"seed{len(runs)}")
+            self.run_ok("run", scenario("experiment_1khz"), "--set", "sensors.position.noise_std_m=2e-6",
+                        "--set", f"sim.seed={seed}", "--set", "sim.duration_s=0.5", "--out", d)
+            with open(os.path.join(d, "trace.csv")) as f:
+                runs[d] = f.read()
+        a, b, c = runs.values()
+        self.assertEqual(a, b)
+        self.assertNotEqual(a, c)
+
+    def test_sampled_rules_name_the_key(self):
+        d = self.out("bad_sampled")
+        cases = [
+            (["--set", "controller.sample_time_s=0"], "controller.sample_time_s"),
+            (["--set", "controller.sample_time_s=10"], "<= sim.duration_s"),
+            (["--set", "controller.kappa=1.5"], "controller.kappa: must be in (0, 1]"),
+            (["--set", "controller.law_lead_samples=-1"], "controller.law_lead_samples"),
+            (["--set", "sensors.position.adc_bits=40"], "sensors.position.adc_bits: must be in 0..31"),
+            (["--set", "actuator.spool_order=3"], "actuator.spool_order"),
+            (["--set", "sim.seed=-1"], "sim.seed: must be >= 0"),
+            (["--set", "controller.rated_current_mA=0"], "controller.rated_current_mA: must be finite and > 0"),
+            (["--set", "controller.type=lqr"], "one of"),
+        ]
+        for args, needle in cases:
+            r = ehs("run", scenario("experiment_1khz"), *args, "--out", d)
+            self.assertEqual(r.returncode, 2, (args, r.stderr))
+            self.assertIn(needle, r.stderr, args)
+        self.assert_nothing_written(d)
+
     def test_non_hurwitz_observer_refused(self):
         d = self.out("bad")
         r = ehs("run", os.path.join(SRC, "scenarios", "examples", "printed_observer_gains.toml"), "--out", d)

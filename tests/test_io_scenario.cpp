@@ -108,3 +108,17 @@ TEST(Output, JsonAndCsvAreWellFormed) {
   EXPECT_EQ(js.find("inf"), std::string::npos);
   EXPECT_NE(js.find("x\\\"y"), std::string::npos);
 }
+
+// Sampled mode: the continuous gains l1..l4 do not apply, and baselines need a sampled loop.
+TEST(Scenario, SampledModeRules) {
+  EXPECT_NE(error_of("[sim]\nmode = \"sampled\"\n[observer]\nl1 = 5\nl2 = 5\nl3 = 5\nl4 = 5\nepsilon = 0.01\n")
+                .find("in sim.mode = \"sampled\" the discrete observer is designed from observer.bandwidth_rad_s"),
+            std::string::npos);
+  EXPECT_NE(error_of("", {{"controller.type", "pid"}}).find("only \"proposed\" runs in sim.mode = \"continuous\""),
+            std::string::npos);
+  EXPECT_NE(error_of("", {{"controller.sample_time_s", "5"}}).find("controller.sample_time_s: must be finite, > 0 and <= sim.duration_s"),
+            std::string::npos);
+  EXPECT_NE(error_of("", {{"sim.mode", "sampled"}, {"controller.kappa", "2"}}).find("controller.kappa: must be in (0, 1]"),
+            std::string::npos);
+  EXPECT_EQ(error_of("", {{"sim.mode", "sampled"}}), "");
+}
