@@ -4,19 +4,28 @@
 #include <memory>
 #include <stdexcept>
 
+#include "ehs/rt/conventional_backstepping.hpp"
 #include "ehs/rt/hgeso_controller.hpp"
+#include "ehs/rt/ladrc.hpp"
+#include "ehs/rt/pid.hpp"
 #include "ehs/sim/continuous_loop.hpp"
 #include "ehs/sim/sampled_loop.hpp"
 
 namespace ehs::io {
 
 std::unique_ptr<rt::AxisController> make_controller(const Scenario& s) {
+  if (auto e = s.validate(); !e.empty()) throw ScenarioError(s.name + ": " + e);
   switch (s.controller_type) {
     case ControllerType::Proposed:
       return std::make_unique<rt::HgesoBacksteppingController>(proposed_controller_params(s));
-    default: break;
+    case ControllerType::Backstepping:
+    case ControllerType::Backstepping1kHz:
+    case ControllerType::BacksteppingTuned:
+      return std::make_unique<rt::ConventionalBackstepping>(backstepping_params(s));
+    case ControllerType::Pid: return std::make_unique<rt::PidController>(pid_params(s));
+    case ControllerType::Ladrc: return std::make_unique<rt::LadrcController>(ladrc_params(s));
   }
-  throw ScenarioError("controller.type: this controller is not available in this build yet");
+  throw ScenarioError("controller.type: unknown controller");
 }
 
 RunOutcome run_scenario(const Scenario& s) {

@@ -88,6 +88,17 @@ Field text(std::string key, std::string meaning, std::function<std::string&(Scen
   return f;
 }
 
+const std::vector<std::pair<std::string, ControllerType>>& controller_type_map() {
+  static const std::vector<std::pair<std::string, ControllerType>> m = {
+      {"proposed", ControllerType::Proposed},
+      {"backstepping", ControllerType::Backstepping},
+      {"backstepping_1khz", ControllerType::Backstepping1kHz},
+      {"backstepping_tuned", ControllerType::BacksteppingTuned},
+      {"pid", ControllerType::Pid},
+      {"ladrc", ControllerType::Ladrc}};
+  return m;
+}
+
 const std::vector<Field>& fields() {
   static const std::vector<Field> table = [] {
     std::vector<Field> t;
@@ -223,12 +234,11 @@ const std::vector<Field>& fields() {
                      [](Scenario& s) -> double& { return s.sampled.spool.bandwidth_Hz; }));
     t.push_back(real("actuator.spool_damping", "-", "> 0", "spool damping ratio (order 2)",
                      [](Scenario& s) -> double& { return s.sampled.spool.damping; }));
-    t.push_back(choice<ControllerType>("controller.type", "controller of a sampled run: the paper's method or a baseline",
-                                       {{"proposed", ControllerType::Proposed},
-                                        {"backstepping", ControllerType::Backstepping},
-                                        {"pid", ControllerType::Pid},
-                                        {"ladrc", ControllerType::Ladrc}},
-                                       [](Scenario& s) -> ControllerType& { return s.controller_type; }));
+    t.push_back(choice<ControllerType>(
+        "controller.type",
+        "controller of a sampled run: the paper's method (55), the baseline (72) as printed, its 1 kHz variant "
+        "(k2b = 1500, velocity filter 300 rad/s), its tuned variant (also k0b = 1e5), PID or linear ADRC",
+        controller_type_map(), [](Scenario& s) -> ControllerType& { return s.controller_type; }));
     t.push_back(real("controller.rated_current_mA", "mA", "> 0", "sampled controller: command saturation",
                      [](Scenario& s) -> double& { return s.sampled.rated_current_mA; }));
     t.push_back(real("controller.kappa", "-", "in (0, 1]", "sampled controller: bound (k3 + k_d) Ts <= kappa on (13)",
@@ -241,6 +251,57 @@ const std::vector<Field>& fields() {
     t.push_back(integer("controller.reinit_after_faults", "-", ">= 0",
                         "fault policy: re-initialise the observer after more consecutive faults than this",
                         [](Scenario& s) -> int& { return s.sampled.reinit_after_faults; }));
+    // Baselines (controller.type = backstepping*, pid, ladrc); docs/baselines.md.
+    t.push_back(real("backstepping.k0b", "1/s", ">= 0", "integral gain of (72) (printed: 10)",
+                     [](Scenario& s) -> double& { return s.baselines.backstepping.k0b; }));
+    t.push_back(real("backstepping.k1b", "1/s", "> 0", "gain k1b of (72) (printed: 1300)",
+                     [](Scenario& s) -> double& { return s.baselines.backstepping.k1b; }));
+    t.push_back(real("backstepping.k2b", "1/s", "> 0", "gain k2b of (72) (printed: 6000)",
+                     [](Scenario& s) -> double& { return s.baselines.backstepping.k2b; }));
+    t.push_back(real("backstepping.k3b", "1/s", "> 0", "gain k3b of (72) (printed: 120)",
+                     [](Scenario& s) -> double& { return s.baselines.backstepping.k3b; }));
+    t.push_back(real("backstepping.load_force_N", "N", "finite", "the load F_L that (72) compensates (a4 F_L)",
+                     [](Scenario& s) -> double& { return s.baselines.backstepping.load_force_N; }));
+    t.push_back(real("backstepping.velocity_filter_rad_s", "rad/s", ">= 0 (0 = off)",
+                     "low-pass on the forward-difference velocity (the printed controller: off)",
+                     [](Scenario& s) -> double& { return s.baselines.backstepping_velocity_filter_rad_s; }));
+    t.push_back(choice<rt::PressureSource>(
+        "backstepping.pressure", "load pressure x3 of (72): the pressure sensor (sensors.pressure) or the HGESO",
+        {{"sensor", rt::PressureSource::Sensor}, {"observer", rt::PressureSource::Observer}},
+        [](Scenario& s) -> rt::PressureSource& { return s.baselines.backstepping_pressure; }));
+    t.push_back(real("backstepping.observer_bandwidth_rad_s", "rad/s", "> 0",
+                     "bandwidth of the discrete HGESO that estimates x3 (backstepping.pressure = \"observer\")",
+                     [](Scenario& s) -> double& { return s.baselines.backstepping_observer_bandwidth_rad_s; }));
+    t.push_back(real("pid.kp", "mA/m", ">= 0", "PID proportional gain",
+                     [](Scenario& s) -> double& { return s.baselines.pid.kp; }));
+    t.push_back(real("pid.ki", "mA/(m s)", ">= 0", "PID integral gain",
+                     [](Scenario& s) -> double& { return s.baselines.pid.ki; }));
+    t.push_back(real("pid.kd", "mA s/m", ">= 0", "PID derivative gain (on the measurement)",
+                     [](Scenario& s) -> double& { return s.baselines.pid.kd; }));
+    t.push_back(real("pid.derivative_filter_s", "s", ">= 0", "time constant Tf of the derivative filter",
+                     [](Scenario& s) -> double& { return s.baselines.pid.derivative_filter_s; }));
+    t.push_back(real("pid.velocity_feedforward", "mA/(m/s)", "finite", "feedforward gain on dx1d/dt (0 = plain PID)",
+                     [](Scenario& s) -> double& { return s.baselines.pid.velocity_feedforward; }));
+    t.push_back(choice<rt::AntiWindup>("pid.anti_windup",
+                                       "anti-windup at the output limits +-controller.rated_current_mA",
+                                       {{"back_calculation", rt::AntiWindup::BackCalculation},
+                                        {"conditional", rt::AntiWindup::ConditionalIntegration},
+                                        {"none", rt::AntiWindup::None}},
+                                       [](Scenario& s) -> rt::AntiWindup& { return s.baselines.pid.anti_windup; }));
+    t.push_back(real("pid.tracking_time_s", "s", "> 0", "tracking time constant Tt of back-calculation",
+                     [](Scenario& s) -> double& { return s.baselines.pid.tracking_time_s; }));
+    t.push_back(integer("ladrc.order", "-", "1, 2 or 3", "order n of linear ADRC (ESO of order n + 1)",
+                        [](Scenario& s) -> int& { return s.baselines.ladrc.order; }));
+    t.push_back(real("ladrc.controller_bandwidth_rad_s", "rad/s", "> 0", "controller bandwidth omega_c",
+                     [](Scenario& s) -> double& { return s.baselines.ladrc.controller_bandwidth_rad_s; }));
+    t.push_back(real("ladrc.observer_bandwidth_rad_s", "rad/s", "> 0",
+                     "ESO bandwidth omega_o (discrete poles at exp(-omega_o Ts))",
+                     [](Scenario& s) -> double& { return s.baselines.ladrc.observer_bandwidth_rad_s; }));
+    t.push_back(real("ladrc.b0", "m/s^n per mA", "finite (<= 0: model default)",
+                     "input gain b0 of the ESO; <= 0 takes K_q w_h^(n-1) of the nominal plant",
+                     [](Scenario& s) -> double& { return s.baselines.ladrc.b0; }));
+    t.push_back(boolean("ladrc.reference_feedforward", "use the reference derivatives r', .., r^(n)",
+                        [](Scenario& s) -> bool& { return s.baselines.ladrc.reference_feedforward; }));
     return t;
   }();
   return table;
@@ -411,8 +472,26 @@ std::string Scenario::validate() const {
     return "controller.sample_time_s: must be finite, > 0 and <= sim.duration_s";
   }
   if (auto e = sampled_spec(*this).validate(); !e.empty()) return e;
-  if (controller_type == ControllerType::Proposed) {
-    if (auto e = proposed_controller_params(*this).validate(); !e.empty()) return rt_field_to_key(e);
+  if (auto e = guard_params(*this).validate(); !e.empty()) return rt_field_to_key(e);
+  // Every controller's own settings are checked whichever one runs: a file that `ehs compare`
+  // runs with all of them must not fail on the third.
+  if (auto e = proposed_controller_params(*this).validate(); !e.empty()) return rt_field_to_key(e);
+  if (!(baselines.backstepping_observer_bandwidth_rad_s > 0.0) ||
+      !std::isfinite(baselines.backstepping_observer_bandwidth_rad_s)) {
+    return "backstepping.observer_bandwidth_rad_s: must be finite and > 0";
+  }
+  if (auto e = backstepping_params(*this).validate(); !e.empty()) {
+    if (e.rfind("observer.", 0) == 0) return "backstepping.observer_" + e.substr(9);
+    return e;
+  }
+  if (auto e = pid_params(*this).validate(); !e.empty()) return e;
+  if (auto e = ladrc_params(*this).validate(); !e.empty()) return e;
+  const bool backstepping = controller_type == ControllerType::Backstepping ||
+                            controller_type == ControllerType::Backstepping1kHz ||
+                            controller_type == ControllerType::BacksteppingTuned;
+  if (backstepping && baselines.backstepping_pressure == rt::PressureSource::Sensor &&
+      !sampled.pressure_sensor.enabled) {
+    return "backstepping.pressure: \"sensor\" needs sensors.pressure.enabled = true (or use \"observer\")";
   }
   if (mode == SimMode::Continuous) {
     if (controller_type != ControllerType::Proposed) {
@@ -561,6 +640,72 @@ rt::HgesoControllerParams proposed_controller_params(const Scenario& s) {
   p.law_lead_samples = s.sampled.law_lead_samples;
   p.fault_decay_s = s.sampled.fault_decay_s;
   p.reinit_after_faults = s.sampled.reinit_after_faults;
+  return p;
+}
+
+const char* controller_type_name(ControllerType t) noexcept {
+  for (const auto& [n, v] : controller_type_map()) {
+    if (v == t) return n.c_str();
+  }
+  return "?";
+}
+
+ControllerType parse_controller_type(const std::string& name) {
+  std::vector<std::string> names;
+  for (const auto& [n, v] : controller_type_map()) {
+    if (n == name) return v;
+    names.push_back(n);
+  }
+  throw ScenarioError(fmt::format("unknown controller '{}': must be one of: {}", name, fmt::join(names, ", ")));
+}
+
+rt::SampleGuardParams guard_params(const Scenario& s) {
+  rt::SampleGuardParams g;
+  g.sample_time_s = s.sampled.sample_time_s;
+  g.stroke_m = s.sim.stroke_m;
+  g.rated_current_mA = s.sampled.rated_current_mA;
+  g.fault_decay_s = s.sampled.fault_decay_s;
+  g.reinit_after_faults = s.sampled.reinit_after_faults;
+  return g;
+}
+
+rt::ConventionalBacksteppingParams backstepping_params(const Scenario& s) {
+  rt::ConventionalBacksteppingParams p;
+  p.plant = s.plant;
+  p.gains = s.baselines.backstepping;
+  p.reference = s.reference;
+  p.sample_time_s = s.sampled.sample_time_s;
+  p.velocity_filter_rad_s = s.baselines.backstepping_velocity_filter_rad_s;
+  p.pressure_source = s.baselines.backstepping_pressure;
+  p.observer.sample_time_s = s.sampled.sample_time_s;
+  p.observer.bandwidth_rad_s = s.baselines.backstepping_observer_bandwidth_rad_s;
+  p.rated_current_mA = s.sampled.rated_current_mA;
+  p.stroke_m = s.sim.stroke_m;
+  p.fault_decay_s = s.sampled.fault_decay_s;
+  p.reinit_after_faults = s.sampled.reinit_after_faults;
+  if (s.controller_type == ControllerType::Backstepping1kHz) return rt::sampled_1khz_variant(p);
+  if (s.controller_type == ControllerType::BacksteppingTuned) return rt::tuned_1khz_variant(p);
+  return p;
+}
+
+rt::PidControllerParams pid_params(const Scenario& s) {
+  rt::PidControllerParams p;
+  p.pid = s.baselines.pid;
+  p.pid.sample_time_s = s.sampled.sample_time_s;
+  p.pid.output_min = -s.sampled.rated_current_mA;
+  p.pid.output_max = s.sampled.rated_current_mA;
+  p.reference = s.reference;
+  p.guard = guard_params(s);
+  return p;
+}
+
+rt::LadrcControllerParams ladrc_params(const Scenario& s) {
+  rt::LadrcControllerParams p;
+  p.plant = s.plant;
+  p.ladrc = s.baselines.ladrc;
+  p.ladrc.sample_time_s = s.sampled.sample_time_s;
+  p.reference = s.reference;
+  p.guard = guard_params(s);
   return p;
 }
 

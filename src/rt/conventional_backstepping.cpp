@@ -7,11 +7,11 @@ namespace ehs::rt {
 
 std::string ConventionalBacksteppingGains::validate() const {
   auto pos = [](double v) { return std::isfinite(v) && v > 0.0; };
-  if (!std::isfinite(k0b) || k0b < 0.0) return "baseline.k0b: must be finite and >= 0";
-  if (!pos(k1b)) return "baseline.k1b: must be finite and > 0";
-  if (!pos(k2b)) return "baseline.k2b: must be finite and > 0";
-  if (!pos(k3b)) return "baseline.k3b: must be finite and > 0";
-  if (!std::isfinite(load_force_N)) return "baseline.load_force_N: must be finite";
+  if (!std::isfinite(k0b) || k0b < 0.0) return "backstepping.k0b: must be finite and >= 0";
+  if (!pos(k1b)) return "backstepping.k1b: must be finite and > 0";
+  if (!pos(k2b)) return "backstepping.k2b: must be finite and > 0";
+  if (!pos(k3b)) return "backstepping.k3b: must be finite and > 0";
+  if (!std::isfinite(load_force_N)) return "backstepping.load_force_N: must be finite";
   return {};
 }
 
@@ -44,11 +44,11 @@ std::string ConventionalBacksteppingParams::validate() const {
   if (auto m = gains.validate(); !m.empty()) return m;
   if (auto m = reference.validate(); !m.empty()) return m;
   auto pos = [](double v) { return std::isfinite(v) && v > 0.0; };
-  if (!pos(sample_time_s)) return "baseline.sample_time_s: must be finite and > 0";
+  if (!pos(sample_time_s)) return "backstepping.sample_time_s: must be finite and > 0";
   if (!std::isfinite(velocity_filter_rad_s) || velocity_filter_rad_s < 0.0)
-    return "baseline.velocity_filter_rad_s: must be finite and >= 0 (0 = off)";
+    return "backstepping.velocity_filter_rad_s: must be finite and >= 0 (0 = off)";
   SampleGuardParams g{sample_time_s, stroke_m, rated_current_mA, fault_decay_s, reinit_after_faults, false};
-  if (auto m = g.validate(); !m.empty()) return "baseline." + m;
+  if (auto m = g.validate(); !m.empty()) return "backstepping." + m;
   if (pressure_source == PressureSource::Observer) {
     DiscreteHgesoParams o = observer;
     o.sample_time_s = sample_time_s;

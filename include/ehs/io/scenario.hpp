@@ -15,8 +15,11 @@
 
 #include "ehs/model/plant_params.hpp"
 #include "ehs/rt/backstepping.hpp"
+#include "ehs/rt/conventional_backstepping.hpp"
 #include "ehs/rt/hgeso_controller.hpp"
 #include "ehs/rt/hgeso.hpp"
+#include "ehs/rt/ladrc.hpp"
+#include "ehs/rt/pid.hpp"
 #include "ehs/rt/reference.hpp"
 #include "ehs/sim/continuous_loop.hpp"
 #include "ehs/sim/sampled_loop.hpp"
@@ -33,8 +36,26 @@ class ScenarioError : public std::runtime_error {
 
 enum class SimMode { Continuous, Sampled };
 enum class ObserverDesign { Bandwidth, Gains };
-/// Which controller closes a sampled loop: the paper's method or a baseline.
-enum class ControllerType { Proposed, Backstepping, Pid, Ladrc };
+/// Which controller closes a sampled loop: the paper's method or a baseline. The two
+/// backstepping variants start from the backstepping.* settings and change what
+/// rt::sampled_1khz_variant / rt::tuned_1khz_variant change (docs/baselines.md).
+enum class ControllerType { Proposed, Backstepping, Backstepping1kHz, BacksteppingTuned, Pid, Ladrc };
+
+/// The name of a controller type as written in scenario files and `ehs compare --controllers`.
+[[nodiscard]] const char* controller_type_name(ControllerType t) noexcept;
+/// The type of a name; throws ScenarioError naming the valid ones if there is none.
+[[nodiscard]] ControllerType parse_controller_type(const std::string& name);
+
+/// Settings of the baseline controllers (backstepping.*, pid.*, ladrc.*). Their sample time,
+/// rated current, stroke and fault policy are the controller.* settings shared with the proposed one.
+struct BaselineSettings {
+  rt::ConventionalBacksteppingGains backstepping;  ///< printed gains of (72), F_L
+  double backstepping_velocity_filter_rad_s = 0.0;  ///< 0 = the raw forward difference, as printed
+  rt::PressureSource backstepping_pressure = rt::PressureSource::Sensor;
+  double backstepping_observer_bandwidth_rad_s = 2000.0;  ///< its HGESO (pressure = "observer")
+  rt::PidParams pid;
+  rt::LadrcParams ladrc;
+};
 
 /// Settings of the sampled-data loop (sim.mode = "sampled") and of the sampled controller.
 struct SampledSettings {
@@ -69,6 +90,7 @@ struct Scenario {
   sim::ContinuousSimParams sim;
   SampledSettings sampled;
   ControllerType controller_type = ControllerType::Proposed;
+  BaselineSettings baselines;
 
   /// The observer gains actually used (from the bandwidth or as given).
   [[nodiscard]] rt::HgesoGains resolved_observer() const;
@@ -111,5 +133,12 @@ struct KeyInfo {
 [[nodiscard]] sim::SampledLoopSpec sampled_spec(const Scenario& s);
 /// The parameters of the sampled proposed controller (HGESO + (55)) of a scenario.
 [[nodiscard]] rt::HgesoControllerParams proposed_controller_params(const Scenario& s);
+/// The parameters of the baseline (72) for controller type Backstepping / Backstepping1kHz /
+/// BacksteppingTuned (the variant applied according to s.controller_type).
+[[nodiscard]] rt::ConventionalBacksteppingParams backstepping_params(const Scenario& s);
+[[nodiscard]] rt::PidControllerParams pid_params(const Scenario& s);
+[[nodiscard]] rt::LadrcControllerParams ladrc_params(const Scenario& s);
+/// The fault policy shared by every sampled controller of the scenario.
+[[nodiscard]] rt::SampleGuardParams guard_params(const Scenario& s);
 
 }  // namespace ehs::io
