@@ -3,13 +3,14 @@
 
 usage: plot_paper.py RESULTS_DIR
 
-For every directory under RESULTS_DIR (or RESULTS_DIR itself) holding a trace.csv, writes
+For every directory at or below RESULTS_DIR holding a trace.csv, writes
   position.png  - position and reference, tracking error, valve current (Figs. 1, 3, 4, 7, 8)
-  estimates.png - estimated against true z1..z4 (Figs. 2, 5)
+  estimates.png - estimated against true z1..z4 (Figs. 2, 5, 9); runs of the proposed controller only
 Needs Debian's python3-matplotlib and python3-numpy (/usr/bin/python3).
 """
 import os
 import sys
+import tomllib
 
 import matplotlib
 
@@ -83,21 +84,41 @@ def plot_estimates(d, title, out):
     plt.close(fig)
 
 
+def controller_type(run_dir):
+    """controller.type of the run's resolved scenario.toml ("proposed" if absent)."""
+    path = os.path.join(run_dir, "scenario.toml")
+    if not os.path.exists(path):
+        return "proposed"
+    with open(path, "rb") as f:
+        return tomllib.load(f).get("controller", {}).get("type", "proposed")
+
+
+def run_dirs(root):
+    """Every directory at or below root that holds a trace.csv, sorted."""
+    return sorted(d for d, _, files in os.walk(root) if "trace.csv" in files)
+
+
 def main():
     if len(sys.argv) != 2:
         print(__doc__, file=sys.stderr)
         return 2
     root = sys.argv[1]
-    dirs = [root] if os.path.exists(os.path.join(root, "trace.csv")) else sorted(
-        os.path.join(root, n) for n in os.listdir(root) if os.path.exists(os.path.join(root, n, "trace.csv")))
+    dirs = run_dirs(root)
     if not dirs:
         print(f"plot_paper.py: no trace.csv under {root}", file=sys.stderr)
         return 2
     for d in dirs:
-        name = os.path.basename(os.path.normpath(d))
+        rel = os.path.relpath(d, root)
+        name = os.path.basename(os.path.normpath(root if rel == "." else d))
+        if rel != "." and os.sep in rel:
+            name = rel.replace(os.sep, " / ")
         data = load(os.path.join(d, "trace.csv"))
-        plot_position(data, name, os.path.join(d, "position.png"))
-        plot_estimates(data, name, os.path.join(d, "estimates.png"))
+        ctrl = controller_type(d)
+        title = name if ctrl == "proposed" or ctrl in name else f"{name} ({ctrl})"
+        plot_position(data, title, os.path.join(d, "position.png"))
+        # z_hat of a baseline is not an HGESO estimate of z1..z4 (docs/baselines.md): no Fig. 2/5 for it.
+        if ctrl == "proposed":
+            plot_estimates(data, title, os.path.join(d, "estimates.png"))
     return 0
 
 

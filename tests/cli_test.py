@@ -128,6 +128,95 @@ class Cli(unittest.TestCase):
             self.assertIn(needle, r.stderr, args)
         self.assert_nothing_written(d)
 
+    def test_compare_table2(self):
+        # Issue 4: one scenario, every controller, comparison.md/json, per-controller runs and figures.
+        d = self.out("t2")
+        r = self.run_ok("compare", scenario("table2"), "--out", d)
+        with open(os.path.join(d, "comparison.json")) as f:
+            comp = json.load(f)
+        names = [c["controller"] for c in comp["controllers"]]
+        self.assertEqual(names, ["proposed", "backstepping", "backstepping_1khz", "backstepping_tuned", "pid", "ladrc"])
+        fields = ["peak_error_m", "steady_peak_error_m", "rms_error_m", "phase_lag_s", "peak_current_mA",
+                  "current_total_variation_mA"]
+        by = {}
+        for c in comp["controllers"]:
+            self.assertTrue(c["completed"], c)
+            for k in fields:
+                self.assertIn(k, c)
+            by[c["controller"]] = c
+            for fn in ("trace.csv", "metrics.json", "scenario.toml", "position.png"):
+                self.assertTrue(os.path.getsize(os.path.join(d, c["controller"], fn)) > 0, (c["controller"], fn))
+        self.assertTrue(os.path.exists(os.path.join(d, "proposed", "estimates.png")))
+        self.assertFalse(os.path.exists(os.path.join(d, "pid", "estimates.png")))  # a PID has no z1..z4 estimate
+        with open(os.path.join(d, "comparison.png"), "rb") as f:
+            self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+        p, b = by["proposed"], by["backstepping"]
+        # The method beats the printed baseline; the printed gains chatter at 1 kHz (rated current, huge TV).
+        self.assertLess(p["steady_peak_error_m"], 0.5 * b["steady_peak_error_m"])
+        self.assertLess(p["peak_error_m"], b["peak_error_m"])
+        self.assertAlmostEqual(b["peak_current_mA"], 50.0)
+        self.assertGreater(b["current_total_variation_mA"], 50 * p["current_total_variation_mA"])
+        with open(os.path.join(d, "comparison.md")) as f:
+            md = f.read()
+        self.assertIn("| backstepping_tuned |", md)
+        self.assertIn(f"proposed / backstepping: peak {p['peak_error_m'] / b['peak_error_m']:.3f}", md)
+        # A controller's resolved scenario reproduces its run with `ehs run`.
+        d2 = self.out("t2_tuned")
+        self.run_ok("run", os.path.join(d, "backstepping_tuned", "scenario.toml"), "--out", d2)
+        with open(os.path.join(d, "backstepping_tuned", "trace.csv")) as a, open(os.path.join(d2, "trace.csv")) as b2:
+            self.assertEqual(a.read(), b2.read())
+
+    def test_compare_pressure_from_sensor_or_observer(self):
+        res = {}
+        for src in ("sensor", "observer"):
+            d = self.out("p_" + src)
+            # Gains that suit the observer's lag too (docs/baselines.md: "tuned, p from HGESO").
+            gains = ["backstepping.k0b=1e5", "backstepping.k1b=400", "backstepping.k2b=700",
+                     "backstepping.velocity_filter_rad_s=300", "backstepping.observer_bandwidth_rad_s=1000"]
+            sets = [a for g in gains for a in ("--set", g)]
+            self.run_ok("compare", scenario("table2"), "--controllers", "backstepping", "--set",
+                        f"backstepping.pressure={src}", *sets, "--set", "sim.duration_s=2", "--no-plots", "--out", d)
+            with open(os.path.join(d, "comparison.json")) as f:
+                res[src] = json.load(f)["controllers"][0]
+            self.assertTrue(res[src]["completed"])
+            self.assertLess(res[src]["steady_peak_error_m"], 1e-4)
+        self.assertNotEqual(res["sensor"]["steady_peak_error_m"], res["observer"]["steady_peak_error_m"])
+        # Without a pressure sensor, the sensor source is refused; the observer one runs.
+        d = self.out("nosensor")
+        r = ehs("compare", scenario("table2"), "--controllers", "backstepping", "--set",
+                "sensors.pressure.enabled=false", "--no-plots", "--out", d)
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("backstepping.pressure: \"sensor\" needs sensors.pressure.enabled = true", r.stderr)
+        self.assert_nothing_written(d)
+        self.run_ok("compare", scenario("table2"), "--controllers", "backstepping", "--set",
+                    "sensors.pressure.enabled=false", "--set", "backstepping.pressure=observer", "--set",
+                    "sim.duration_s=1", "--no-plots", "--out", d)
+
+    def test_compare_bad_input(self):
+        d = self.out("cmp_bad")
+        os.makedirs(d)
+        with open(os.path.join(d, "keep.txt"), "w") as f:
+            f.write("old\n")
+        cases = [
+            (["--controllers", "proposed,lqr"], "unknown controller 'lqr': must be one of: proposed, backstepping"),
+            (["--controllers", "pid,pid"], "'pid' is listed twice"),
+            (["--controllers", "pid,,ladrc"], "empty name"),
+            (["--set", "sim.mode=continuous"], "a comparison"),
+            (["--set", "pid.kp=-1"], "pid.kp: must be finite and >= 0"),
+            (["--set", "ladrc.order=4"], "ladrc.order: must be 1, 2 or 3"),
+            (["--set", "backstepping.k2b=0"], "backstepping.k2b: must be finite and > 0"),
+            (["--set", "backstepping.observer_bandwidth_rad_s=-1"], "backstepping.observer_bandwidth_rad_s"),
+            (["--set", "pid.anti_windup=clamp"], "one of: back_calculation, conditional, none"),
+        ]
+        for args, needle in cases:
+            r = ehs("compare", scenario("table2"), *args, "--no-plots", "--out", d)
+            self.assertEqual(r.returncode, 2, (args, r.stderr))
+            self.assertIn(needle, r.stderr, args)
+        self.assertEqual(os.listdir(d), ["keep.txt"])
+        r = ehs("compare", scenario("fig1_sine"), "--no-plots", "--out", self.out("cont"))
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("sim.mode", r.stderr)
+
     def test_non_hurwitz_observer_refused(self):
         d = self.out("bad")
         r = ehs("run", os.path.join(SRC, "scenarios", "examples", "printed_observer_gains.toml"), "--out", d)
@@ -197,11 +286,12 @@ class Cli(unittest.TestCase):
     def test_reproduce_writes_summary_and_figures(self):
         scen = self.out("scen")
         os.makedirs(scen)
-        for name in ("fig1_sine", "fig4_step"):
+        for name in ("fig1_sine", "fig4_step", "table2"):
             with open(scenario(name)) as f:
                 text = f.read()
             with open(os.path.join(scen, name + ".toml"), "w") as f:
-                f.write(text.replace("duration_s = 4.0", "duration_s = 1.0"))
+                f.write(text.replace("duration_s = 4.0", "duration_s = 1.0").replace("duration_s = 6.0",
+                                                                                      "duration_s = 1.0"))
         d = self.out("results")
         self.run_ok("reproduce", "--scenarios", scen, "--out", d)
         with open(os.path.join(d, "summary.md")) as f:
@@ -213,6 +303,11 @@ class Cli(unittest.TestCase):
                 self.assertTrue(os.path.getsize(p) > 0, p)
         with open(os.path.join(d, "fig1_sine", "position.png"), "rb") as f:
             self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+        # A scenario with compare.controllers is reproduced as a comparison (Table II, Figs. 7-9).
+        for fn in ("comparison.md", "comparison.json", "comparison.png", "proposed/position.png",
+                   "proposed/estimates.png", "backstepping/position.png", "ladrc/trace.csv"):
+            self.assertTrue(os.path.getsize(os.path.join(d, "table2", fn)) > 0, fn)
+        self.assertIn("table2/backstepping_tuned", summary)
         # A failing reproduction leaves the previous results untouched.
         with open(os.path.join(scen, "zz_bad.toml"), "w") as f:
             f.write("[controller]\nk1 = -3\n")

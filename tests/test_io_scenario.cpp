@@ -4,9 +4,11 @@
 #include <cmath>
 
 #include "ehs/io/output.hpp"
+#include "ehs/io/runner.hpp"
 #include "ehs/io/scenario.hpp"
 
 using namespace ehs::io;
+namespace rt = ehs::rt;
 
 namespace {
 std::string paper(const std::string& name) { return std::string(EHS_SOURCE_DIR) + "/scenarios/paper/" + name + ".toml"; }
@@ -121,4 +123,40 @@ TEST(Scenario, SampledModeRules) {
   EXPECT_NE(error_of("", {{"sim.mode", "sampled"}, {"controller.kappa", "2"}}).find("controller.kappa: must be in (0, 1]"),
             std::string::npos);
   EXPECT_EQ(error_of("", {{"sim.mode", "sampled"}}), "");
+}
+
+// controller.type picks the controller; the variants change exactly what docs/baselines.md says.
+TEST(Scenario, MakeControllerForEveryType) {
+  Scenario s = parse_scenario("[sim]\nmode = \"sampled\"\nduration_s = 1.0\n", "test.toml", {});
+  s.sampled.sample_time_s = 2e-3;
+  s.controller_type = ControllerType::Proposed;
+  EXPECT_NE(dynamic_cast<rt::HgesoBacksteppingController*>(make_controller(s).get()), nullptr);
+  s.controller_type = ControllerType::Pid;
+  auto pid = make_controller(s);
+  EXPECT_NE(dynamic_cast<rt::PidController*>(pid.get()), nullptr);
+  EXPECT_DOUBLE_EQ(pid->sample_time_s(), 2e-3);
+  EXPECT_DOUBLE_EQ(pid_params(s).pid.output_max, s.sampled.rated_current_mA);
+  s.controller_type = ControllerType::Ladrc;
+  EXPECT_NE(dynamic_cast<rt::LadrcController*>(make_controller(s).get()), nullptr);
+  s.controller_type = ControllerType::Backstepping;
+  EXPECT_NE(dynamic_cast<rt::ConventionalBackstepping*>(make_controller(s).get()), nullptr);
+  EXPECT_DOUBLE_EQ(backstepping_params(s).gains.k2b, 6000.0);  // printed
+  EXPECT_DOUBLE_EQ(backstepping_params(s).velocity_filter_rad_s, 0.0);
+  s.controller_type = ControllerType::Backstepping1kHz;
+  EXPECT_DOUBLE_EQ(backstepping_params(s).gains.k2b, 1500.0);
+  EXPECT_DOUBLE_EQ(backstepping_params(s).velocity_filter_rad_s, 300.0);
+  EXPECT_DOUBLE_EQ(backstepping_params(s).gains.k0b, 10.0);
+  s.controller_type = ControllerType::BacksteppingTuned;
+  EXPECT_DOUBLE_EQ(backstepping_params(s).gains.k0b, 1e5);
+  EXPECT_DOUBLE_EQ(backstepping_params(s).gains.k1b, 1300.0);
+  for (const char* n : {"proposed", "backstepping", "backstepping_1khz", "backstepping_tuned", "pid", "ladrc"}) {
+    EXPECT_STREQ(controller_type_name(parse_controller_type(n)), n);
+  }
+  EXPECT_THROW((void)parse_controller_type("lqr"), ScenarioError);
+  EXPECT_EQ(parse_controller_list(" pid , ladrc").size(), 2u);
+  EXPECT_THROW((void)parse_controller_list(""), ScenarioError);
+  EXPECT_NE(error_of("[compare]\ncontrollers = \"pid\"\n").find("compare.controllers: a comparison needs sim.mode"),
+            std::string::npos);
+  EXPECT_NE(error_of("[sim]\nmode = \"sampled\"\n[compare]\ncontrollers = \"pid,x\"\n").find("compare.controllers: unknown"),
+            std::string::npos);
 }

@@ -5,6 +5,9 @@
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <string>
+#include <vector>
+
+#include "ehs/io/output.hpp"
 
 namespace ehs::app {
 
@@ -18,6 +21,19 @@ using Runner = std::function<int()>;
 void add_run_command(CLI::App& app, Runner& run);
 void add_reproduce_command(CLI::App& app, Runner& run);
 void add_keys_command(CLI::App& app, Runner& run);
+void add_compare_command(CLI::App& app, Runner& run);
+
+/// How results directories get their figures: each script is run as `python script DIR`.
+struct PlotOptions {
+  bool enabled = true;
+  std::string python = "/usr/bin/python3";
+  std::vector<std::string> scripts = {"plot_paper.py"};  ///< under data_dir("scripts")
+};
+void add_plot_options(CLI::App& cmd, PlotOptions& plots);
+
+/// Writes `files` into `out` as a whole (staged, plotted, renamed); throws on failure, leaving
+/// an existing `out` untouched.
+void publish_results(const std::string& out, const std::vector<io::OutputFile>& files, const PlotOptions& plots);
 
 /// Where the installed or source-tree scenarios and scripts are.
 [[nodiscard]] std::string data_dir(const std::string& sub);

@@ -106,6 +106,10 @@ const std::vector<Field>& fields() {
                      [](Scenario& s) -> std::string& { return s.name; }));
     t.push_back(text("scenario.description", "one line on what the scenario shows",
                      [](Scenario& s) -> std::string& { return s.description; }));
+    t.push_back(text("compare.controllers",
+                     "comma-separated controller.type names; if set, `ehs reproduce` compares them on this scenario "
+                     "(the default of `ehs compare --controllers`)",
+                     [](Scenario& s) -> std::string& { return s.compare_controllers; }));
     for (const auto& pf : model::kPlantFields) {
       auto m = pf.member;
       t.push_back(real(std::string("plant.") + pf.key, pf.unit, "finite, > 0 (k, b, Cil, Cel: >= 0)",
@@ -486,6 +490,14 @@ std::string Scenario::validate() const {
   }
   if (auto e = pid_params(*this).validate(); !e.empty()) return e;
   if (auto e = ladrc_params(*this).validate(); !e.empty()) return e;
+  if (!compare_controllers.empty()) {
+    try {
+      (void)parse_controller_list(compare_controllers);
+    } catch (const ScenarioError& e) {
+      return std::string("compare.controllers: ") + e.what();
+    }
+    if (mode != SimMode::Sampled) return "compare.controllers: a comparison needs sim.mode = \"sampled\"";
+  }
   const bool backstepping = controller_type == ControllerType::Backstepping ||
                             controller_type == ControllerType::Backstepping1kHz ||
                             controller_type == ControllerType::BacksteppingTuned;
@@ -657,6 +669,24 @@ ControllerType parse_controller_type(const std::string& name) {
     names.push_back(n);
   }
   throw ScenarioError(fmt::format("unknown controller '{}': must be one of: {}", name, fmt::join(names, ", ")));
+}
+
+std::vector<ControllerType> parse_controller_list(const std::string& list) {
+  std::vector<ControllerType> out;
+  std::stringstream ss(list);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    const auto b = item.find_first_not_of(" \t");
+    const auto e = item.find_last_not_of(" \t");
+    if (b == std::string::npos) throw ScenarioError("controllers: empty name in '" + list + "'");
+    const ControllerType t = parse_controller_type(item.substr(b, e - b + 1));
+    for (ControllerType u : out) {
+      if (u == t) throw ScenarioError(fmt::format("controllers: '{}' is listed twice", controller_type_name(t)));
+    }
+    out.push_back(t);
+  }
+  if (out.empty()) throw ScenarioError("controllers: name at least one controller");
+  return out;
 }
 
 rt::SampleGuardParams guard_params(const Scenario& s) {

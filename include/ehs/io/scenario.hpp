@@ -46,6 +46,9 @@ enum class ControllerType { Proposed, Backstepping, Backstepping1kHz, Backsteppi
 /// The type of a name; throws ScenarioError naming the valid ones if there is none.
 [[nodiscard]] ControllerType parse_controller_type(const std::string& name);
 
+/// Parses "proposed,backstepping,pid" (no duplicates, at least one). Throws ScenarioError.
+[[nodiscard]] std::vector<ControllerType> parse_controller_list(const std::string& list);
+
 /// Settings of the baseline controllers (backstepping.*, pid.*, ladrc.*). Their sample time,
 /// rated current, stroke and fault policy are the controller.* settings shared with the proposed one.
 struct BaselineSettings {
@@ -91,6 +94,9 @@ struct Scenario {
   SampledSettings sampled;
   ControllerType controller_type = ControllerType::Proposed;
   BaselineSettings baselines;
+  /// compare.controllers: if not empty, `ehs reproduce` runs this scenario as a comparison of
+  /// these controllers, and it is the default of `ehs compare --controllers`.
+  std::string compare_controllers;
 
   /// The observer gains actually used (from the bandwidth or as given).
   [[nodiscard]] rt::HgesoGains resolved_observer() const;
