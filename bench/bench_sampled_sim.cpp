@@ -115,6 +115,27 @@ void BM_Sampled10s_Hgeso_Adc12(benchmark::State& state) {
   run(state, experiment_spec(), c);
 }
 BENCHMARK(BM_Sampled10s_Hgeso_Adc12)->Unit(benchmark::kMillisecond);
+
+// The same with the Dormand-Prince 5(4) pair between samples (sim.sampled_integrator = "dopri5"),
+// and with the Fehlberg pair at tolerances 1e-8 (the accuracy reference for steady_peak_um).
+void BM_Sampled10s_Hgeso_Adc12_Dopri5(benchmark::State& state) {
+  rt::HgesoControllerParams p;
+  rt::HgesoBacksteppingController c(p);
+  sim::SampledLoopSpec spec = experiment_spec();
+  spec.integration.method = sim::SampledIntegrator::Dopri5;
+  run(state, spec, c);
+}
+BENCHMARK(BM_Sampled10s_Hgeso_Adc12_Dopri5)->Unit(benchmark::kMillisecond);
+
+void BM_Sampled10s_Hgeso_Adc12_Tight(benchmark::State& state) {
+  rt::HgesoControllerParams p;
+  rt::HgesoBacksteppingController c(p);
+  sim::SampledLoopSpec spec = experiment_spec();
+  spec.integration.rel_tol = 1e-8;
+  spec.integration.abs_tol = 1e-8;
+  run(state, spec, c);
+}
+BENCHMARK(BM_Sampled10s_Hgeso_Adc12_Tight)->Unit(benchmark::kMillisecond);
 #endif
 
 }  // namespace
