@@ -50,13 +50,7 @@ class PController final : public rt::AxisController {
 /// The experiment-like plant: NOTES item 5 uncertainty, paper friction, F_L = 1000 N, 12-bit ADC.
 sim::SampledLoopSpec experiment_spec() {
   sim::SampledLoopSpec s;
-  s.true_params.m_kg *= 1.2;
-  s.true_params.k_N_per_m *= 0.8;
-  s.true_params.b_Ns_per_m *= 0.8;
-  s.true_params.beta_e_Pa *= 0.8;
-  s.true_params.Vt_m3 *= 1.2;
-  s.true_params.Cd *= 0.8;
-  s.true_params.w_m *= 0.8;
+  s.true_params = sim::notes_item5_uncertainty().apply(s.nominal);
   s.load.value_N = 1000.0;
   s.duration_s = 10.0;
   s.position_sensor.adc_bits = 12;

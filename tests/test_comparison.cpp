@@ -81,15 +81,7 @@ namespace {
 
 sim::SampledLoopSpec emulated_experiment(bool ideal_sensors = false) {
   sim::SampledLoopSpec s;
-  sim::Uncertainty u;  // NOTES item 5
-  u.rel.m_kg = 0.2;
-  u.rel.k_N_per_m = -0.2;
-  u.rel.b_Ns_per_m = -0.2;
-  u.rel.beta_e_Pa = -0.2;
-  u.rel.Vt_m3 = 0.2;
-  u.rel.Cd = -0.2;
-  u.rel.w_m = -0.2;
-  s.true_params = u.apply(s.nominal);
+  s.true_params = sim::notes_item5_uncertainty().apply(s.nominal);
   s.load.value_N = 1000.0;
   s.duration_s = 6.0;
   s.seed = 7;

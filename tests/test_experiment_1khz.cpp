@@ -20,15 +20,7 @@ namespace {
 sim::SampledLoopSpec experiment(double duration_s) {
   sim::SampledLoopSpec s;
   s.nominal = model::PlantParams{};
-  model::PlantParams& p = s.true_params;
-  p = model::PlantParams{};
-  p.m_kg *= 1.2;
-  p.k_N_per_m *= 0.8;
-  p.b_Ns_per_m *= 0.8;
-  p.beta_e_Pa *= 0.8;
-  p.Vt_m3 *= 1.2;
-  p.Cd *= 0.8;
-  p.w_m *= 0.8;
+  s.true_params = sim::notes_item5_uncertainty().apply(model::PlantParams{});
   s.friction = sim::FrictionParams{};  // (33), the paper's values
   s.load = sim::LoadParams{};          // F_L = 1000 N from t = 0
   s.duration_s = duration_s;

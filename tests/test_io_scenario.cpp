@@ -34,9 +34,28 @@ TEST(Scenario, PaperFilesLoadWithNotesItem5Pattern) {
   EXPECT_DOUBLE_EQ(s.load.value_N, 1000.0);
   EXPECT_DOUBLE_EQ(s.controller.k3, 350.0);
   EXPECT_DOUBLE_EQ(s.controller.k4, 1.0);
+  // Every paper scenario spells out the same pattern as the library's notes_item5_uncertainty().
+  const auto pattern = ehs::sim::notes_item5_uncertainty();
+  for (const char* name : {"fig1_sine", "fig3_fast_sine", "fig4_step", "experiment_1khz", "experiment_1khz_fast",
+                           "table2"}) {
+    const Scenario p = load_scenario(paper(name));
+    for (const auto& f : ehs::model::kPlantFields) {
+      EXPECT_DOUBLE_EQ(p.uncertainty.rel.*f.member, pattern.rel.*f.member) << name << " uncertainty." << f.key;
+    }
+    EXPECT_DOUBLE_EQ(p.load.value_N, 1000.0) << name;
+  }
 }
 
 TEST(Scenario, ResolvedTomlRoundTripsExactly) {
+  for (const char* name : {"experiment_1khz", "experiment_1khz_fast", "table2"}) {  // sampled
+    const Scenario a = load_scenario(paper(name), {{"sim.seed", "12"}, {"pid.anti_windup", "conditional"}});
+    const std::string text = to_toml(a);
+    const Scenario b = parse_scenario(text, "resolved");
+    EXPECT_EQ(to_toml(b), text) << name;
+    EXPECT_EQ(b.sampled.seed, 12);
+    EXPECT_EQ(b.baselines.pid.anti_windup, ehs::rt::AntiWindup::ConditionalIntegration);
+    EXPECT_EQ(b.compare_controllers, a.compare_controllers);
+  }
   for (const char* name : {"fig1_sine", "fig3_fast_sine", "fig4_step"}) {
     const Scenario a = load_scenario(paper(name), {{"observer.l1", "2100"}, {"controller.k4", "0.5"}});
     const std::string text = to_toml(a);

@@ -86,17 +86,7 @@ FrictionParams no_friction() {
 }
 
 /// NOTES item 5: the true plant of the paper scenarios.
-model::PlantParams notes_item5_plant() {
-  model::PlantParams p;
-  p.m_kg *= 1.2;
-  p.k_N_per_m *= 0.8;
-  p.b_Ns_per_m *= 0.8;
-  p.beta_e_Pa *= 0.8;
-  p.Vt_m3 *= 1.2;
-  p.Cd *= 0.8;
-  p.w_m *= 0.8;
-  return p;
-}
+model::PlantParams notes_item5_plant() { return notes_item5_uncertainty().apply(model::PlantParams{}); }
 
 /// The experiment-like plant: NOTES item 5 uncertainty, paper friction, F_L = 1000 N.
 SampledLoopSpec experiment_spec(double duration_s) {

@@ -39,17 +39,7 @@ LoadParams constant_load(double F) {
 }
 
 // The NOTES item 5 pattern: m +20 %, k -20 %, b -20 %, beta_e -20 %, Vt +20 %, Cd -20 %, w -20 %.
-Uncertainty notes_pattern() {
-  Uncertainty u;
-  u.rel.m_kg = 0.2;
-  u.rel.k_N_per_m = -0.2;
-  u.rel.b_Ns_per_m = -0.2;
-  u.rel.beta_e_Pa = -0.2;
-  u.rel.Vt_m3 = 0.2;
-  u.rel.Cd = -0.2;
-  u.rel.w_m = -0.2;
-  return u;
-}
+Uncertainty notes_pattern() { return notes_item5_uncertainty(); }
 
 }  // namespace
 

@@ -70,6 +70,18 @@ model::PlantParams Uncertainty::apply(const model::PlantParams& nominal) const n
   return out;
 }
 
+Uncertainty notes_item5_uncertainty() noexcept {
+  Uncertainty u;
+  u.rel.m_kg = 0.2;
+  u.rel.k_N_per_m = -0.2;
+  u.rel.b_Ns_per_m = -0.2;
+  u.rel.beta_e_Pa = -0.2;
+  u.rel.Vt_m3 = 0.2;
+  u.rel.Cd = -0.2;
+  u.rel.w_m = -0.2;
+  return u;
+}
+
 TruePlant::TruePlant(const model::PlantParams& p, const FrictionParams& f, const LoadParams& l)
     : c_(model::derive_coefficients(p)), f_(f), l_(l) {
   if (auto e = p.validate(); !e.empty()) throw std::invalid_argument(e);

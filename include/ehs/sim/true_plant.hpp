@@ -58,6 +58,11 @@ struct Uncertainty {
   [[nodiscard]] model::PlantParams apply(const model::PlantParams& nominal) const noexcept;
 };
 
+/// The fixed uncertainty pattern of the paper scenarios (NOTES item 5): m +20 %, k -20 %,
+/// b -20 %, beta_e -20 %, V_t +20 %, C_d -20 %, w -20 %, everything else nominal.
+/// scenarios/paper/*.toml spell it out as uncertainty.*; a test checks they agree.
+[[nodiscard]] Uncertainty notes_item5_uncertainty() noexcept;
+
 using PlantState = std::array<double, 3>;  ///< x1 [m], x2 [m/s], x3 = P_L [Pa]
 
 /// The true plant.
