@@ -30,6 +30,8 @@ add_compile_options(-fno-math-errno)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
+# CVODE (BDF) for the continuous loop's stiff-capable integrator (sim.integrator = "cvode_bdf").
+find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense)
 
 configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/ehs/version.hpp @ONLY)
 
@@ -51,7 +53,8 @@ ehs_layer(model)
 ehs_layer(rt)
 target_link_libraries(ehs_rt PUBLIC ehs_model PRIVATE Eigen3::Eigen)
 ehs_layer(sim)
-target_link_libraries(ehs_sim PUBLIC ehs_rt PRIVATE Boost::headers Eigen3::Eigen)
+target_link_libraries(ehs_sim PUBLIC ehs_rt PRIVATE Boost::headers Eigen3::Eigen
+  SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
 ehs_layer(analysis)
 target_link_libraries(ehs_analysis PUBLIC ehs_sim PRIVATE Eigen3::Eigen)
 set(EHS_INSTALL_TARGETS ehs_model ehs_rt ehs_sim ehs_analysis)

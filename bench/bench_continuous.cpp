@@ -1,7 +1,9 @@
 // Wall time of the paper's continuous-time scenarios (issue 2): fig1 (4 s simulated) and fig3
 // (2 s simulated), at the tolerance of the scenario files, with the steady peak error as a
 // counter so that speed is never quoted without its accuracy. Also the same runs at a tenfold
-// tighter tolerance, for the accuracy comparison (the steady peak error must move < 1 %).
+// tighter tolerance, for the accuracy comparison (the steady peak error must move < 1 %). Each
+// run with dopri5 (the default) and with CVODE's BDF (sim.integrator = "cvode_bdf"); the CVODE
+// runs also report Jacobian evaluations. docs/continuous-simulation.md has the numbers.
 //
 //   build/bin/bench_continuous --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
@@ -14,12 +16,15 @@
 
 namespace {
 
-void run(benchmark::State& state, const std::string& file, double tighten) {
+using ehs::sim::ContinuousIntegrator;
+
+void run(benchmark::State& state, const std::string& file, double tighten, ContinuousIntegrator integrator) {
   const auto s = ehs::io::load_scenario(std::string(EHS_SOURCE_DIR) + "/scenarios/paper/" + file);
   const auto spec = ehs::io::continuous_spec(s);
   auto sim = s.sim;
   sim.rel_tol /= tighten;
   sim.abs_tol /= tighten;
+  sim.integrator = integrator;
   ehs::sim::RunResult r;
   for (auto _ : state) {
     r = ehs::sim::simulate_continuous(spec, sim);
@@ -33,9 +38,18 @@ void run(benchmark::State& state, const std::string& file, double tighten) {
 
 }  // namespace
 
-BENCHMARK_CAPTURE(run, fig1_sine_4s, "fig1_sine.toml", 1.0)->Unit(benchmark::kMillisecond)->MinTime(1.0);
-BENCHMARK_CAPTURE(run, fig3_fast_sine_2s, "fig3_fast_sine.toml", 1.0)->Unit(benchmark::kMillisecond)->MinTime(1.0);
-BENCHMARK_CAPTURE(run, fig1_sine_4s_tol_div10, "fig1_sine.toml", 10.0)->Unit(benchmark::kMillisecond)->MinTime(1.0);
-BENCHMARK_CAPTURE(run, fig3_fast_sine_2s_tol_div10, "fig3_fast_sine.toml", 10.0)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+constexpr auto kDopri5 = ContinuousIntegrator::Dopri5;
+constexpr auto kCvode = ContinuousIntegrator::CvodeBdf;
+#define EHS_BENCH(name, file, tighten, integrator) \
+  BENCHMARK_CAPTURE(run, name, file, tighten, integrator)->Unit(benchmark::kMillisecond)->MinTime(1.0)
+
+EHS_BENCH(fig1_sine_4s, "fig1_sine.toml", 1.0, kDopri5);
+EHS_BENCH(fig3_fast_sine_2s, "fig3_fast_sine.toml", 1.0, kDopri5);
+EHS_BENCH(fig1_sine_4s_tol_div10, "fig1_sine.toml", 10.0, kDopri5);
+EHS_BENCH(fig3_fast_sine_2s_tol_div10, "fig3_fast_sine.toml", 10.0, kDopri5);
+EHS_BENCH(cvode_fig1_sine_4s, "fig1_sine.toml", 1.0, kCvode);
+EHS_BENCH(cvode_fig3_fast_sine_2s, "fig3_fast_sine.toml", 1.0, kCvode);
+EHS_BENCH(cvode_fig1_sine_4s_tol_div10, "fig1_sine.toml", 10.0, kCvode);
+EHS_BENCH(cvode_fig3_fast_sine_2s_tol_div10, "fig3_fast_sine.toml", 10.0, kCvode);
 
 BENCHMARK_MAIN();

@@ -79,6 +79,23 @@ class Cli(unittest.TestCase):
         self.run_ok("run", scenario("fig3_fast_sine"), "--out", d)
         self.assertLess(self.metrics(d)["steady_peak_error_m"], 20e-6)
 
+    def test_cvode_integrator_matches_dopri5(self):
+        # sim.integrator = "cvode_bdf": same rows, steady peak error within 1 % of dopri5's, and the
+        # resolved scenario records the choice.
+        a, b = self.out("dopri5"), self.out("cvode")
+        self.run_ok("run", scenario("fig1_sine"), "--out", a)
+        self.run_ok("run", scenario("fig1_sine"), "--set", "sim.integrator=cvode_bdf", "--out", b)
+        with open(os.path.join(b, "trace.csv")) as f:
+            self.assertEqual(len(f.readlines()), 4002)  # header + 4001 rows
+        ea, eb = self.metrics(a)["steady_peak_error_m"], self.metrics(b)["steady_peak_error_m"]
+        self.assertLess(abs(ea - eb), 0.01 * ea)
+        with open(os.path.join(b, "scenario.toml")) as f:
+            self.assertIn("integrator = 'cvode_bdf'", f.read())
+        r = ehs("run", scenario("fig1_sine"), "--set", "sim.integrator=rk4", "--out", self.out("bad"))
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("sim.integrator", r.stderr)
+        self.assertIn("one of: dopri5, cvode_bdf", r.stderr)
+
     def test_experiment_1khz_targets(self):
         # Issue 3: the emulated 1 kHz experiment, through the scenario files and the CLI.
         for name, limit in (("experiment_1khz", 25e-6), ("experiment_1khz_fast", 200e-6)):

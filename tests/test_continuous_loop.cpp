@@ -16,6 +16,7 @@
 #include "ehs/analysis/metrics.hpp"
 #include "ehs/sim/continuous_loop.hpp"
 #include "ehs/sim/ode.hpp"
+#include "ehs/sim/ode_cvode.hpp"
 #include "test_support.hpp"
 
 using namespace ehs::sim;
@@ -54,11 +55,14 @@ ContinuousLoopSpec paper_spec(double frequency_Hz) {
   return s;
 }
 
-ContinuousSimParams sim_for(double duration_s) {
+ContinuousSimParams sim_for(double duration_s, ContinuousIntegrator integrator = ContinuousIntegrator::Dopri5) {
   ContinuousSimParams p;
   p.duration_s = duration_s;
+  p.integrator = integrator;
   return p;
 }
+
+constexpr auto kCvode = ContinuousIntegrator::CvodeBdf;
 
 double steady_peak(const ContinuousLoopSpec& spec, const ContinuousSimParams& sim) {
   const RunResult r = simulate_continuous(spec, sim);
@@ -192,31 +196,86 @@ TEST(ContinuousLoop, LinearOpenLoopMatchesMatrixExponential) {
   const S3 x0{0.01, 0.0, 2e6};
   const Eigen::Vector4d q0(x0[0] / scale[0], x0[1] / scale[1], x0[2] / scale[2], 1.0);
 
-  auto max_error = [&](double tol) {
+  auto max_error = [&](double tol, bool cvode) {
     auto rhs = [&](const S3& q, S3& dq, double t) {
       const S3 dx = plant.derivative({q[0] * scale[0], q[1] * scale[1], q[2] * scale[2]}, 0.0, t);
       for (int i = 0; i < 3; ++i) dq[i] = dx[i] / scale[i];
     };
     double worst = 0.0;
-    (void)integrate_dense<3>(
-        rhs, S3{q0[0], q0[1], q0[2]}, 0.1, 1e-3, OdeTolerances{tol, tol, 1e-6},
-        [&](double t, const S3& q) {
-          const Eigen::Matrix4d At = Aa * t;
-          const Eigen::Vector4d exact = At.exp() * q0;
-          for (int i = 0; i < 3; ++i) worst = std::max(worst, std::abs(q[i] - exact[i]));
-        },
-        [](double, const S3&) { return false; });
+    std::size_t outputs = 0;
+    auto on_output = [&](double t, const S3& q) {
+      ++outputs;
+      const Eigen::Matrix4d At = Aa * t;
+      const Eigen::Vector4d exact = At.exp() * q0;
+      for (int i = 0; i < 3; ++i) worst = std::max(worst, std::abs(q[i] - exact[i]));
+    };
+    auto never = [](double, const S3&) { return false; };
+    const S3 start{q0[0], q0[1], q0[2]};
+    const OdeTolerances ot{tol, tol, 1e-6};
+    if (cvode) {
+      S3 failed{};
+      const CvodeStats st = integrate_dense_cvode<3>(rhs, start, 0.1, 1e-3, ot, CvodeSettings{}, on_output, never, failed);
+      EXPECT_EQ(st.flag, 0) << st.flag_name << " " << st.solver_message;
+      EXPECT_GT(st.steps, 0u);
+    } else {
+      (void)integrate_dense<3>(rhs, start, 0.1, 1e-3, ot, on_output, never);
+    }
+    EXPECT_EQ(outputs, 101u);
     return worst;
   };
-  const double e6 = max_error(1e-6), e8 = max_error(1e-8), e10 = max_error(1e-10);
-  std::printf("[ measured ] linear open loop, max scaled error over 0.1 s: %.2e (tol 1e-6), %.2e (1e-8), "
-              "%.2e (1e-10)\n",
-              e6, e8, e10);
-  EXPECT_LT(e6, 100 * 1e-6);
-  EXPECT_LT(e8, 100 * 1e-8);
-  EXPECT_LT(e10, 100 * 1e-10);
-  EXPECT_LT(e8, e6 / 10.0);
-  EXPECT_LT(e10, e8 / 10.0);
+  for (const bool cvode : {false, true}) {
+    const double e6 = max_error(1e-6, cvode), e8 = max_error(1e-8, cvode), e10 = max_error(1e-10, cvode);
+    std::printf("[ measured ] linear open loop (%s), max scaled error over 0.1 s: %.2e (tol 1e-6), %.2e (1e-8), "
+                "%.2e (1e-10)\n",
+                cvode ? "cvode_bdf" : "dopri5", e6, e8, e10);
+    // A tolerance per method: BDF's global error is further above its local tolerance (measured:
+    // 235x, 295x, 613x) than dopri5's (12x, 15x, 16x).
+    const double factor = cvode ? 2000.0 : 100.0;
+    EXPECT_LT(e6, factor * 1e-6) << cvode;
+    EXPECT_LT(e8, factor * 1e-8) << cvode;
+    EXPECT_LT(e10, factor * 1e-10) << cvode;
+    EXPECT_LT(e8, e6 / 10.0) << cvode;
+    EXPECT_LT(e10, e8 / 10.0) << cvode;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// CVODE (sim.integrator = "cvode_bdf") against dopri5: same outputs, same accuracy.
+
+// Fig. 1 and fig. 3: the steady peak error with CVODE is within 1 % of dopri5's (measured: within
+// 0.05 %), on the same output grid; steps and right-hand-side evaluations are counted.
+TEST(ContinuousLoopCvode, MatchesDopri5OnFig1AndFig3) {
+  for (const double f : {0.5, 2.0}) {
+    const double duration = f < 1.0 ? 4.0 : 2.0;
+    const RunResult a = simulate_continuous(paper_spec(f), sim_for(duration));
+    const RunResult b = simulate_continuous(paper_spec(f), sim_for(duration, kCvode));
+    ASSERT_EQ(a.status, RunStatus::Completed) << a.message;
+    ASSERT_EQ(b.status, RunStatus::Completed) << b.message;
+    ASSERT_EQ(a.trace.size(), b.trace.size());
+    for (std::size_t k = 0; k < b.trace.size(); ++k) ASSERT_EQ(a.trace[k].t, b.trace[k].t) << k;
+    EXPECT_EQ(b.trace.front().x1, 0.0);
+    EXPECT_EQ(b.trace.front().z4_hat, 0.0);
+    const double ea = tracking_metrics(a.trace).steady_peak_error_m, eb = tracking_metrics(b.trace).steady_peak_error_m;
+    std::printf("[ measured ] %g Hz: steady peak error %.4f um (dopri5, %zu steps, %zu rhs), %.4f um (cvode_bdf, "
+                "%zu steps, %zu rhs): %.3f %%\n",
+                f, ea * 1e6, a.stats.steps, a.stats.rhs_evaluations, eb * 1e6, b.stats.steps, b.stats.rhs_evaluations,
+                100.0 * std::abs(ea - eb) / ea);
+    EXPECT_LT(std::abs(ea - eb), 0.01 * ea) << f;
+    EXPECT_GT(b.stats.steps, 0u);
+    EXPECT_GE(b.stats.rhs_evaluations, b.stats.steps);
+    EXPECT_GT(a.stats.rhs_evaluations, a.stats.steps);
+  }
+}
+
+// Tightening CVODE's tolerances tenfold changes the fig1 steady peak error by less than 1 %.
+TEST(ContinuousLoopCvode, Fig1SteadyPeakErrorIsConvergedInTheTolerance) {
+  ContinuousSimParams loose = sim_for(4.0, kCvode), tight = sim_for(4.0, kCvode);
+  tight.rel_tol = loose.rel_tol / 10.0;
+  tight.abs_tol = loose.abs_tol / 10.0;
+  const double a = steady_peak(paper_spec(0.5), loose), b = steady_peak(paper_spec(0.5), tight);
+  std::printf("[ measured ] cvode_bdf fig1 steady peak error %.4f um (tol 1e-6), %.4f um (tol 1e-7): change %.3f %%\n",
+              a * 1e6, b * 1e6, 100.0 * std::abs(a - b) / b);
+  EXPECT_LT(std::abs(a - b), 0.01 * b);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -237,6 +296,61 @@ TEST(ContinuousLoop, LeavingTheStrokeStopsTheRun) {
   double t_msg = -1.0;
   ASSERT_EQ(std::sscanf(r.message.c_str() + r.message.find("t = "), "t = %lf", &t_msg), 1) << r.message;
   EXPECT_NEAR(t_msg, 1.0 / 6.0, 0.01);
+  EXPECT_LE(r.trace.back().t, t_msg);
+}
+
+// The same stop, the same message with CVODE: only the numbers after "t = " may differ.
+TEST(ContinuousLoopCvode, LeavingTheStrokeStopsTheRunWithTheSameMessage) {
+  ContinuousSimParams d = sim_for(4.0), c = sim_for(4.0, kCvode);
+  d.stroke_m = c.stroke_m = 0.01;
+  const RunResult a = simulate_continuous(paper_spec(0.5), d), b = simulate_continuous(paper_spec(0.5), c);
+  ASSERT_EQ(a.status, RunStatus::Diverged);
+  ASSERT_EQ(b.status, RunStatus::Diverged) << b.message;
+  const std::string head = "simulation stopped: piston left the stroke (|x1| > sim.stroke_m) at t = ";
+  EXPECT_EQ(a.message.substr(0, head.size()), head) << a.message;
+  EXPECT_EQ(b.message.substr(0, head.size()), head) << b.message;
+  EXPECT_TRUE(contains(b.message, "x1 = ")) << b.message;
+  EXPECT_TRUE(contains(b.message, "z_hat = ")) << b.message;
+  double t_msg = -1.0;
+  ASSERT_EQ(std::sscanf(b.message.c_str() + b.message.find("t = "), "t = %lf", &t_msg), 1) << b.message;
+  EXPECT_NEAR(t_msg, 1.0 / 6.0, 0.01);
+  ASSERT_FALSE(b.trace.empty());
+  EXPECT_LE(b.trace.back().t, t_msg);
+  EXPECT_NEAR(b.trace.back().t, 1.0 / 6.0, 0.01);
+}
+
+TEST(ContinuousLoopCvode, OverloadStopsTheRunWithTheSameMessage) {
+  ContinuousLoopSpec spec = paper_spec(0.5);
+  spec.load.value_N = 1e4;
+  const RunResult a = simulate_continuous(spec, sim_for(1.0)), b = simulate_continuous(spec, sim_for(1.0, kCvode));
+  std::printf("[ measured ] overload, cvode_bdf: %s\n", b.message.c_str());
+  ASSERT_EQ(a.status, RunStatus::Diverged);
+  ASSERT_EQ(b.status, RunStatus::Diverged) << b.message;
+  const std::string head = "simulation stopped: |P_L| reached the supply pressure P_s at t = ";
+  EXPECT_EQ(a.message.substr(0, head.size()), head) << a.message;
+  EXPECT_EQ(b.message.substr(0, head.size()), head) << b.message;
+  EXPECT_LT(b.trace.size(), 1001u);
+}
+
+// CVODE giving up (here: a tolerance below what double precision can deliver, which CVODE refuses
+// with CV_TOO_MUCH_ACC) ends the run as Diverged, naming the CVODE flag, the time and the state;
+// no exception.
+TEST(ContinuousLoopCvode, SolverFailureEndsTheRunNamingTheFlag) {
+  ContinuousSimParams sim = sim_for(4.0, kCvode);
+  sim.rel_tol = sim.abs_tol = 1e-20;
+  RunResult r;
+  ASSERT_NO_THROW(r = simulate_continuous(paper_spec(0.5), sim));
+  std::printf("[ measured ] %s\n", r.message.c_str());
+  ASSERT_EQ(r.status, RunStatus::Diverged);
+  EXPECT_TRUE(contains(r.message, "simulation stopped: the integrator CVODE failed (CV_TOO_MUCH_ACC) at t = "))
+      << r.message;
+  EXPECT_TRUE(contains(r.message, "x1 = ")) << r.message;
+  EXPECT_TRUE(contains(r.message, "z_hat = ")) << r.message;
+  double t_msg = -1.0;
+  ASSERT_EQ(std::sscanf(r.message.c_str() + r.message.find("t = "), "t = %lf", &t_msg), 1) << r.message;
+  EXPECT_GE(t_msg, 0.0);
+  EXPECT_LT(t_msg, 4.0);
+  ASSERT_FALSE(r.trace.empty());
   EXPECT_LE(r.trace.back().t, t_msg);
 }
 
@@ -311,6 +425,36 @@ TEST(ContinuousLoop, RejectsBadStroke) {
     sim.stroke_m = bad;
     EXPECT_TRUE(ehs::test::names_field_and_rule(thrown_by(paper_spec(0.5), sim), "sim.stroke", "must be")) << bad;
   }
+}
+
+TEST(ContinuousLoop, RejectsBadIntegratorAndCvodeSettings) {
+  const auto bad = [](auto edit) {
+    ContinuousSimParams sim = sim_for(1.0, kCvode);
+    edit(sim);
+    return thrown_by(paper_spec(0.5), sim);
+  };
+  using P = ContinuousSimParams&;
+  EXPECT_TRUE(ehs::test::names_field_and_rule(bad([](P s) { s.integrator = static_cast<ContinuousIntegrator>(7); }),
+                                              "sim.integrator", "must be one of dopri5, cvode_bdf"));
+  for (int order : {0, 6}) {
+    EXPECT_TRUE(ehs::test::names_field_and_rule(bad([order](P s) { s.cvode.max_order = order; }), "cvode.max_order",
+                                                "must be in 1..5"))
+        << order;
+  }
+  for (double h : {-1e-3, kNaN, kInf}) {
+    EXPECT_TRUE(ehs::test::names_field_and_rule(bad([h](P s) { s.cvode.max_step_s = h; }), "cvode.max_step_s",
+                                                "must be finite and >= 0"))
+        << h;
+    EXPECT_TRUE(ehs::test::names_field_and_rule(bad([h](P s) { s.cvode.initial_step_s = h; }),
+                                                "cvode.initial_step_s", "must be finite and >= 0"))
+        << h;
+  }
+  EXPECT_TRUE(ehs::test::names_field_and_rule(bad([](P s) { s.cvode.max_nonlinear_iterations = 0; }),
+                                              "cvode.max_nonlinear_iterations", "must be >= 1"));
+  EXPECT_TRUE(ehs::test::names_field_and_rule(bad([](P s) { s.cvode.jacobian_every_steps = 0; }),
+                                              "cvode.jacobian_every_steps", "must be >= 1"));
+  EXPECT_TRUE(ehs::test::names_field_and_rule(bad([](P s) { s.cvode.setup_every_steps = 0; }),
+                                              "cvode.setup_every_steps", "must be >= 1"));
 }
 
 TEST(ContinuousLoop, RejectsEachInvalidComponentOfTheSpec) {

@@ -200,6 +200,12 @@ const std::vector<Field>& fields() {
                      [](Scenario& s) -> double& { return s.sim.output_interval_s; }));
     t.push_back(real("sim.stroke_m", "m", "> 0", "the run stops when |x1| exceeds this (the rig: +-0.043 m)",
                      [](Scenario& s) -> double& { return s.sim.stroke_m; }));
+    t.push_back(choice<sim::ContinuousIntegrator>(
+        "sim.integrator",
+        "continuous mode: dopri5 (explicit RK, odeint) or cvode_bdf (implicit BDF, SUNDIALS CVODE); "
+        "docs/continuous-simulation.md",
+        {{"dopri5", sim::ContinuousIntegrator::Dopri5}, {"cvode_bdf", sim::ContinuousIntegrator::CvodeBdf}},
+        [](Scenario& s) -> sim::ContinuousIntegrator& { return s.sim.integrator; }));
     // Sampled-data loop (sim.mode = "sampled"): timing, sensors, valve drive, sampled controller.
     t.push_back(real("controller.sample_time_s", "s", "> 0, <= duration", "controller sample time Ts (sampled mode)",
                      [](Scenario& s) -> double& { return s.sampled.sample_time_s; }));

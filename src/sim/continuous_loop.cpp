@@ -1,6 +1,7 @@
 #include "ehs/sim/continuous_loop.hpp"
 
 #include "ehs/sim/ode.hpp"
+#include "ehs/sim/ode_cvode.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -16,6 +17,19 @@ std::string ContinuousSimParams::validate() const {
     return "sim.output_interval_s: must be > 0 and <= sim.duration_s";
   }
   if (!std::isfinite(stroke_m) || stroke_m <= 0.0) return "sim.stroke_m: must be finite and > 0";
+  if (integrator != ContinuousIntegrator::Dopri5 && integrator != ContinuousIntegrator::CvodeBdf) {
+    return "sim.integrator: must be one of dopri5, cvode_bdf";
+  }
+  if (cvode.max_order < 1 || cvode.max_order > 5) return "cvode.max_order: must be in 1..5";
+  if (!std::isfinite(cvode.max_step_s) || cvode.max_step_s < 0.0) {
+    return "cvode.max_step_s: must be finite and >= 0 (0 = none)";
+  }
+  if (!std::isfinite(cvode.initial_step_s) || cvode.initial_step_s < 0.0) {
+    return "cvode.initial_step_s: must be finite and >= 0 (0 = estimated)";
+  }
+  if (cvode.max_nonlinear_iterations < 1) return "cvode.max_nonlinear_iterations: must be >= 1";
+  if (cvode.jacobian_every_steps < 1) return "cvode.jacobian_every_steps: must be >= 1";
+  if (cvode.setup_every_steps < 1) return "cvode.setup_every_steps: must be >= 1";
   return {};
 }
 
@@ -115,16 +129,29 @@ RunResult simulate_continuous(const ContinuousLoopSpec& spec, const ContinuousSi
 
   State x_stop{};
   const OdeTolerances tol{sim.rel_tol, sim.abs_tol, 1e-6};
-  const auto stats = integrate_dense<7>(
-      loop, q, sim.duration_s, sim.output_interval_s, tol, record, [&](double t, const State& qs) {
-        for (int i = 0; i < 7; ++i) x_stop[i] = qs[i] * kScale[i];
-        const char* why = check(x_stop, sim.stroke_m, Ps_true);
-        if (!why) return false;
-        result.status = RunStatus::Diverged;
-        result.message = std::string("simulation stopped: ") + why + " at " + describe(t, x_stop);
-        return true;
-      });
-  result.stats.steps = stats.steps;
+  auto stop = [&](double t, const State& qs) {
+    for (int i = 0; i < 7; ++i) x_stop[i] = qs[i] * kScale[i];
+    const char* why = check(x_stop, sim.stroke_m, Ps_true);
+    if (!why) return false;
+    result.status = RunStatus::Diverged;
+    result.message = std::string("simulation stopped: ") + why + " at " + describe(t, x_stop);
+    return true;
+  };
+  if (sim.integrator == ContinuousIntegrator::Dopri5) {
+    result.stats.steps = integrate_dense<7>(loop, q, sim.duration_s, sim.output_interval_s, tol, record, stop).steps;
+    return result;
+  }
+  State q_failed{};
+  const CvodeStats cs =
+      integrate_dense_cvode<7>(loop, q, sim.duration_s, sim.output_interval_s, tol, sim.cvode, record, stop, q_failed);
+  result.stats.steps = cs.steps;
+  result.stats.rejected_steps = cs.error_test_failures + cs.convergence_failures;
+  if (cs.flag < 0) {
+    for (int i = 0; i < 7; ++i) x_stop[i] = q_failed[i] * kScale[i];
+    result.status = RunStatus::Diverged;
+    result.message = "simulation stopped: the integrator CVODE failed (" + cs.flag_name + ") at " +
+                     describe(cs.t_failed, x_stop) + (cs.solver_message.empty() ? "" : "; CVODE: " + cs.solver_message);
+  }
   return result;
 }
 

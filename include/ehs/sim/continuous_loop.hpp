@@ -1,8 +1,9 @@
 // Continuous-time closed loop: true plant + HGESO (38) + controller (55) integrated as one ODE
 // of 7 states, x = (x1, x2, x3) and z_hat = (z1_hat .. z4_hat). The loop is stiff (k_d reaches
-// 1e5 rad/s) and its right-hand side switches with sgn(u); Boost.Odeint does the integration
-// with error control. The state is scaled per component so that one tolerance means the same
-// for a position in metres and a pressure in pascals.
+// 1e5 rad/s) and its right-hand side switches with sgn(u). Two error-controlled integrators:
+// Boost.Odeint's dopri5 (explicit, the default) and SUNDIALS CVODE's BDF (implicit, stiff-capable);
+// docs/continuous-simulation.md compares them. The state is scaled per component so that one
+// tolerance means the same for a position in metres and a pressure in pascals.
 #pragma once
 
 #include <array>
@@ -13,12 +14,16 @@
 #include "ehs/rt/backstepping.hpp"
 #include "ehs/rt/hgeso.hpp"
 #include "ehs/rt/reference.hpp"
+#include "ehs/sim/ode_cvode.hpp"
 #include "ehs/sim/recorder.hpp"
 #include "ehs/sim/true_plant.hpp"
 
 namespace ehs::sim {
 
-enum class ContinuousIntegrator { Dopri5, Rosenbrock4 };
+/// Dopri5: Boost.Odeint's Dormand-Prince 5(4), explicit; its step is bounded by stability.
+/// CvodeBdf: SUNDIALS CVODE, BDF orders 1..5, Newton with a dense LU and a difference-quotient
+/// Jacobian; its step is bounded by accuracy only.
+enum class ContinuousIntegrator { Dopri5, CvodeBdf };
 
 struct ContinuousSimParams {
   double duration_s = 4.0;
@@ -27,6 +32,7 @@ struct ContinuousSimParams {
   double output_interval_s = 1e-3;
   double stroke_m = 0.043;        ///< |x1| beyond this stops the run
   ContinuousIntegrator integrator = ContinuousIntegrator::Dopri5;
+  CvodeSettings cvode;            ///< used when integrator = CvodeBdf
   [[nodiscard]] std::string validate() const;
 };
 
@@ -44,7 +50,8 @@ struct ContinuousLoopSpec {
 
 /// Runs the loop; throws std::invalid_argument on invalid settings (at setup only).
 /// Divergence (non-finite state, stroke exceeded, |P_L| >= P_s) ends the run with
-/// result.status = Diverged and a message naming the time and the state.
+/// result.status = Diverged and a message naming the time and the state; so does a failure of
+/// CVODE (the message names its flag, e.g. CV_CONV_FAILURE).
 [[nodiscard]] RunResult simulate_continuous(const ContinuousLoopSpec& spec, const ContinuousSimParams& sim);
 
 }  // namespace ehs::sim
