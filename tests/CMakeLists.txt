@@ -1,6 +1,10 @@
 find_package(GTest REQUIRED)
 # Every tests/test_*.cpp goes into one GoogleTest binary; ctest lists each test case.
 file(GLOB EHS_TEST_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+if(NOT TARGET ehs_io)
+  # Without the apps (EHS_BUILD_APPS=OFF) there is no ehs::io: its tests (test_io_*.cpp) go too.
+  list(FILTER EHS_TEST_SRC EXCLUDE REGEX "/test_io_[^/]*\\.cpp$")
+endif()
 add_executable(ehs_tests ${EHS_TEST_SRC})
 target_link_libraries(ehs_tests PRIVATE ehs_analysis GTest::gtest_main GTest::gmock Eigen3::Eigen Boost::headers)
 if(TARGET ehs_io)

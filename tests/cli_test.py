@@ -83,7 +83,7 @@ class Cli(unittest.TestCase):
         # sim.integrator = "cvode_bdf": same rows, steady peak error within 1 % of dopri5's, and the
         # resolved scenario records the choice.
         a, b = self.out("dopri5"), self.out("cvode")
-        self.run_ok("run", scenario("fig1_sine"), "--out", a)
+        self.run_ok("run", scenario("fig1_sine"), "--set", "sim.integrator=dopri5", "--out", a)
         self.run_ok("run", scenario("fig1_sine"), "--set", "sim.integrator=cvode_bdf", "--out", b)
         with open(os.path.join(b, "trace.csv")) as f:
             self.assertEqual(len(f.readlines()), 4002)  # header + 4001 rows
