@@ -114,6 +114,19 @@ class Cli(unittest.TestCase):
             with open(os.path.join(d, "trace.csv")) as a, open(os.path.join(d2, "trace.csv")) as b:
                 self.assertEqual(a.read(), b.read(), name)
 
+    def test_sampled_output_interval_decimates_the_trace_only(self):
+        full, sparse = self.out("full"), self.out("sparse")
+        self.run_ok("run", scenario("experiment_1khz"), "--out", full)
+        self.run_ok("run", scenario("experiment_1khz"), "--set", "sim.output_interval_s=0.01", "--out", sparse)
+        with open(os.path.join(full, "trace.csv")) as f:
+            rows_full = f.readlines()[1:]
+        with open(os.path.join(sparse, "trace.csv")) as f:
+            rows_sparse = f.readlines()[1:]
+        self.assertEqual(len(rows_full), 4001)
+        self.assertEqual(rows_sparse, rows_full[::10])
+        for k in ("steady_peak_error_m", "peak_error_m", "max_abs_current_mA"):
+            self.assertEqual(self.metrics(full)[k], self.metrics(sparse)[k], k)
+
     def test_sampled_noise_is_seeded(self):
         runs = {}
         for seed in ("1", "1", "2"):
@@ -137,6 +150,7 @@ class Cli(unittest.TestCase):
             (["--set", "actuator.spool_order=3"], "actuator.spool_order"),
             (["--set", "sim.seed=-1"], "sim.seed: must be >= 0"),
             (["--set", "controller.rated_current_mA=0"], "controller.rated_current_mA: must be finite and > 0"),
+            (["--set", "sim.output_interval_s=0.0015"], "sim.output_interval_s: in sim.mode = \"sampled\" it must be a whole"),
             (["--set", "controller.type=lqr"], "one of"),
         ]
         for args, needle in cases:

@@ -148,6 +148,7 @@ TEST(Scenario, SampledModeRules) {
 TEST(Scenario, MakeControllerForEveryType) {
   Scenario s = parse_scenario("[sim]\nmode = \"sampled\"\nduration_s = 1.0\n", "test.toml", {});
   s.sampled.sample_time_s = 2e-3;
+  s.sim.output_interval_s = 4e-3;  // a whole multiple of Ts, as sampled mode requires
   s.controller_type = ControllerType::Proposed;
   EXPECT_NE(dynamic_cast<rt::HgesoBacksteppingController*>(make_controller(s).get()), nullptr);
   s.controller_type = ControllerType::Pid;

@@ -1,6 +1,7 @@
 #include "ehs/io/runner.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <memory>
 #include <stdexcept>
 
@@ -49,7 +50,18 @@ RunOutcome run_scenario(const Scenario& s) {
 }
 
 std::vector<OutputFile> run_files(const Scenario& s, const RunOutcome& o, const std::string& prefix) {
-  return {{prefix + "trace.csv", trace_csv(o.result.trace)},
+  // A sampled run records every sample; trace.csv keeps every k-th (k = output interval / Ts,
+  // whole by validate()). The metrics were computed on every sample.
+  std::vector<sim::TraceRow> rows;
+  const std::vector<sim::TraceRow>* trace = &o.result.trace;
+  if (s.mode == SimMode::Sampled) {
+    const auto k = static_cast<std::size_t>(std::llround(s.sim.output_interval_s / s.sampled.sample_time_s));
+    if (k > 1) {
+      for (std::size_t i = 0; i < o.result.trace.size(); i += k) rows.push_back(o.result.trace[i]);
+      trace = &rows;
+    }
+  }
+  return {{prefix + "trace.csv", trace_csv(*trace)},
           {prefix + "metrics.json", metrics_json(o.metrics, o.result.stats, s.name, o.wall_time_s).dump()},
           {prefix + "scenario.toml", to_toml(s)}};
 }

@@ -196,7 +196,7 @@ const std::vector<Field>& fields() {
                      [](Scenario& s) -> double& { return s.sim.rel_tol; }));
     t.push_back(real("sim.abs_tol", "-", "> 0", "absolute tolerance on the scaled state (see docs)",
                      [](Scenario& s) -> double& { return s.sim.abs_tol; }));
-    t.push_back(real("sim.output_interval_s", "s", "> 0, <= duration", "interval between rows of trace.csv",
+    t.push_back(real("sim.output_interval_s", "s", "> 0, <= duration", "interval between rows of trace.csv (sampled mode: a whole multiple of controller.sample_time_s; the metrics always use every sample)",
                      [](Scenario& s) -> double& { return s.sim.output_interval_s; }));
     t.push_back(real("sim.stroke_m", "m", "> 0", "the run stops when |x1| exceeds this (the rig: +-0.043 m)",
                      [](Scenario& s) -> double& { return s.sim.stroke_m; }));
@@ -517,6 +517,12 @@ std::string Scenario::validate() const {
              "controllers (set sim.mode = \"sampled\")";
     }
     return resolved_observer().validate();
+  }
+  {
+    const double k = sim.output_interval_s / sampled.sample_time_s;
+    if (std::abs(k - std::round(k)) > 1e-9 * k) {
+      return "sim.output_interval_s: in sim.mode = \"sampled\" it must be a whole multiple of controller.sample_time_s";
+    }
   }
   if (observer_design == ObserverDesign::Gains) {
     return "observer.l1..l4/epsilon: these are the continuous HGESO (38) gains; in sim.mode = \"sampled\" the "
