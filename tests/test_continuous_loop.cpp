@@ -35,15 +35,7 @@ bool contains(const std::string& s, const std::string& part) { return s.find(par
 // bandwidth 5000 rad/s; gains (300, 500, 350, 1, 0.001); reference 0.02 sin(2 pi f t).
 ContinuousLoopSpec paper_spec(double frequency_Hz) {
   ContinuousLoopSpec s;
-  Uncertainty u;
-  u.rel.m_kg = 0.2;
-  u.rel.k_N_per_m = -0.2;
-  u.rel.b_Ns_per_m = -0.2;
-  u.rel.beta_e_Pa = -0.2;
-  u.rel.Vt_m3 = 0.2;
-  u.rel.Cd = -0.2;
-  u.rel.w_m = -0.2;
-  s.true_params = u.apply(s.nominal);
+  s.true_params = notes_item5_uncertainty().apply(s.nominal);
   s.friction = FrictionParams{};
   s.load.kind = LoadKind::Constant;
   s.load.value_N = 1000.0;
