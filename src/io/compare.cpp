@@ -9,11 +9,6 @@
 namespace ehs::io {
 namespace {
 
-bool is_backstepping(ControllerType t) {
-  return t == ControllerType::Backstepping || t == ControllerType::Backstepping1kHz ||
-         t == ControllerType::BacksteppingTuned;
-}
-
 std::string num(double v, double scale, int decimals) {
   if (!std::isfinite(v)) return "n/a";
   return fmt::format("{:.{}f}", v * scale, decimals);
@@ -30,10 +25,7 @@ std::vector<ComparedRun> compare_controllers(const Scenario& s, const std::vecto
     ComparedRun r;
     r.scenario = s;
     r.scenario.controller_type = t;
-    if (auto e = r.scenario.validate(); !e.empty()) {
-      throw ScenarioError(fmt::format("{} (controller {}): {}", s.name, controller_type_name(t), e));
-    }
-    r.outcome = run_scenario(r.scenario);
+    r.outcome = run_scenario(r.scenario);  // make_controller validates the scenario with this type
     r.metrics = analysis::comparison_metrics(r.outcome.result);
     runs.push_back(std::move(r));
   }

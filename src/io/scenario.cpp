@@ -504,10 +504,7 @@ std::string Scenario::validate() const {
     }
     if (mode != SimMode::Sampled) return "compare.controllers: a comparison needs sim.mode = \"sampled\"";
   }
-  const bool backstepping = controller_type == ControllerType::Backstepping ||
-                            controller_type == ControllerType::Backstepping1kHz ||
-                            controller_type == ControllerType::BacksteppingTuned;
-  if (backstepping && baselines.backstepping_pressure == rt::PressureSource::Sensor &&
+  if (is_backstepping(controller_type) && baselines.backstepping_pressure == rt::PressureSource::Sensor &&
       !sampled.pressure_sensor.enabled) {
     return "backstepping.pressure: \"sensor\" needs sensors.pressure.enabled = true (or use \"observer\")";
   }
@@ -665,6 +662,11 @@ rt::HgesoControllerParams proposed_controller_params(const Scenario& s) {
   p.fault_decay_s = s.sampled.fault_decay_s;
   p.reinit_after_faults = s.sampled.reinit_after_faults;
   return p;
+}
+
+bool is_backstepping(ControllerType t) noexcept {
+  return t == ControllerType::Backstepping || t == ControllerType::Backstepping1kHz ||
+         t == ControllerType::BacksteppingTuned;
 }
 
 const char* controller_type_name(ControllerType t) noexcept {

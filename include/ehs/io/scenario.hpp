@@ -41,6 +41,9 @@ enum class ObserverDesign { Bandwidth, Gains };
 /// rt::sampled_1khz_variant / rt::tuned_1khz_variant change (docs/baselines.md).
 enum class ControllerType { Proposed, Backstepping, Backstepping1kHz, BacksteppingTuned, Pid, Ladrc };
 
+/// True for the three forms of the baseline (72): Backstepping, Backstepping1kHz, BacksteppingTuned.
+[[nodiscard]] bool is_backstepping(ControllerType t) noexcept;
+
 /// The name of a controller type as written in scenario files and `ehs compare --controllers`.
 [[nodiscard]] const char* controller_type_name(ControllerType t) noexcept;
 /// The type of a name; throws ScenarioError naming the valid ones if there is none.
