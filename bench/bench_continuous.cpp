@@ -21,7 +21,7 @@ using ehs::sim::ContinuousIntegrator;
 void run(benchmark::State& state, const std::string& file, double tighten, ContinuousIntegrator integrator) {
   const auto s = ehs::io::load_scenario(std::string(EHS_SOURCE_DIR) + "/scenarios/paper/" + file);
   const auto spec = ehs::io::continuous_spec(s);
-  auto sim = s.sim;
+  auto sim = ehs::io::continuous_sim(s);
   sim.rel_tol /= tighten;
   sim.abs_tol /= tighten;
   sim.integrator = integrator;

@@ -142,14 +142,15 @@ class Cli(unittest.TestCase):
     def test_sampled_rules_name_the_key(self):
         d = self.out("bad_sampled")
         cases = [
-            (["--set", "controller.sample_time_s=0"], "controller.sample_time_s"),
-            (["--set", "controller.sample_time_s=10"], "<= sim.duration_s"),
+            (["--set", "axis.sample_time_s=0"], "axis.sample_time_s"),
+            (["--set", "axis.sample_time_s=10"], "<= sim.duration_s"),
+            (["--set", "controller.sample_time_s=0.001"], "was renamed to 'axis.sample_time_s'"),
             (["--set", "controller.kappa=1.5"], "controller.kappa: must be in (0, 1]"),
             (["--set", "controller.law_lead_samples=-1"], "controller.law_lead_samples"),
             (["--set", "sensors.position.adc_bits=40"], "sensors.position.adc_bits: must be in 0..31"),
-            (["--set", "actuator.spool_order=3"], "actuator.spool_order"),
-            (["--set", "sim.seed=-1"], "sim.seed: must be >= 0"),
-            (["--set", "controller.rated_current_mA=0"], "controller.rated_current_mA: must be finite and > 0"),
+            (["--set", "actuator.spool.order=3"], "actuator.spool.order"),
+            (["--set", "sim.seed=-1"], "sim.seed: must be >= 0 (got -1)"),
+            (["--set", "axis.rated_current_mA=0"], "axis.rated_current_mA: must be finite and > 0 (got 0)"),
             (["--set", "sim.output_interval_s=0.0015"], "sim.output_interval_s: in sim.mode = \"sampled\" it must be a whole"),
             (["--set", "controller.type=lqr"], "one of"),
         ]
@@ -234,7 +235,7 @@ class Cli(unittest.TestCase):
             (["--controllers", "pid,,ladrc"], "empty name"),
             (["--set", "sim.mode=continuous"], "a comparison"),
             (["--set", "pid.kp=-1"], "pid.kp: must be finite and >= 0"),
-            (["--set", "ladrc.order=4"], "ladrc.order: must be 1, 2 or 3"),
+            (["--set", "ladrc.order=4"], "ladrc.order: must be in 1..3 (got 4)"),
             (["--set", "backstepping.k2b=0"], "backstepping.k2b: must be finite and > 0"),
             (["--set", "backstepping.observer_bandwidth_rad_s=-1"], "backstepping.observer_bandwidth_rad_s"),
             (["--set", "pid.anti_windup=clamp"], "one of: back_calculation, conditional, none"),
@@ -304,7 +305,7 @@ class Cli(unittest.TestCase):
         os.makedirs(d)
         with open(os.path.join(d, "trace.csv"), "w") as f:
             f.write("old results\n")
-        r = ehs("run", scenario("fig1_sine"), "--set", "sim.stroke_m=0.005", "--out", d)
+        r = ehs("run", scenario("fig1_sine"), "--set", "axis.stroke_m=0.005", "--out", d)
         self.assertEqual(r.returncode, 3, r.stderr)
         self.assertIn("piston left the stroke", r.stderr)
         self.assertIn("t = ", r.stderr)

@@ -260,13 +260,13 @@ TEST(Backstepping, ValidateRejectsBadK1K2K3) {
   for (double bad : {0.0, -1.0, nan, kInf}) {
     BacksteppingGains g;
     g.k1 = bad;
-    EXPECT_TRUE(ehs::test::names_field_and_rule(g.validate(), "controller.k1", "must be finite and > 0")) << bad;
+    EXPECT_TRUE(ehs::test::names_field_and_rule(g.validate("controller."), "controller.k1", "must be finite and > 0")) << bad;
     g = BacksteppingGains{};
     g.k2 = bad;
-    EXPECT_TRUE(ehs::test::names_field_and_rule(g.validate(), "controller.k2", "must be finite and > 0")) << bad;
+    EXPECT_TRUE(ehs::test::names_field_and_rule(g.validate("controller."), "controller.k2", "must be finite and > 0")) << bad;
     g = BacksteppingGains{};
     g.k3 = bad;
-    EXPECT_TRUE(ehs::test::names_field_and_rule(g.validate(), "controller.k3", "must be finite and > 0")) << bad;
+    EXPECT_TRUE(ehs::test::names_field_and_rule(g.validate("controller."), "controller.k3", "must be finite and > 0")) << bad;
   }
 }
 
@@ -274,7 +274,7 @@ TEST(Backstepping, ValidateRejectsBadK4) {
   for (double bad : {-1e-9, std::nan(""), kInf}) {
     BacksteppingGains g;
     g.k4 = bad;
-    EXPECT_TRUE(ehs::test::names_field_and_rule(g.validate(), "controller.k4", "must be finite and >= 0 (0 disables the nonlinear gain)")) << bad;
+    EXPECT_TRUE(ehs::test::names_field_and_rule(g.validate("controller."), "controller.k4", "must be finite and >= 0")) << bad;
   }
 }
 
@@ -282,7 +282,7 @@ TEST(Backstepping, ValidateRejectsBadV) {
   for (double bad : {0.0, -1e-3, std::nan(""), kInf}) {
     BacksteppingGains g;
     g.v = bad;
-    EXPECT_TRUE(ehs::test::names_field_and_rule(g.validate(), "controller.v", "must be finite and > 0")) << bad;
+    EXPECT_TRUE(ehs::test::names_field_and_rule(g.validate("controller."), "controller.v", "must be finite and > 0")) << bad;
   }
 }
 
@@ -290,7 +290,7 @@ TEST(Backstepping, ValidateRejectsBadKdMax) {
   for (double bad : {-1.0, std::nan("")}) {
     BacksteppingGains g;
     g.kd_max_rad_s = bad;
-    EXPECT_TRUE(ehs::test::names_field_and_rule(g.validate(), "controller.kd_max_rad_s", "must be >= 0")) << bad;
+    EXPECT_TRUE(ehs::test::names_field_and_rule(g.validate("controller."), "controller.kd_max_rad_s", "must be >= 0")) << bad;
   }
   BacksteppingGains g;
   g.kd_max_rad_s = 0.0;

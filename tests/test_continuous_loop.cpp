@@ -380,7 +380,7 @@ TEST(ContinuousLoop, RejectsBadDuration) {
   for (double bad : {0.0, -1.0, kNaN, kInf}) {
     ContinuousSimParams sim = sim_for(1.0);
     sim.duration_s = bad;
-    EXPECT_TRUE(ehs::test::names_field_and_rule(thrown_by(paper_spec(0.5), sim), "sim.duration", "must be"))
+    EXPECT_TRUE(ehs::test::names_field_and_rule(thrown_by(paper_spec(0.5), sim), "duration", "must be"))
         << bad;
   }
 }
@@ -389,7 +389,7 @@ TEST(ContinuousLoop, RejectsBadRelTol) {
   for (double bad : {0.0, -1e-6, 1.0, kNaN}) {
     ContinuousSimParams sim = sim_for(1.0);
     sim.rel_tol = bad;
-    EXPECT_TRUE(ehs::test::names_field_and_rule(thrown_by(paper_spec(0.5), sim), "sim.rel_tol", "must be in (0, 1)"))
+    EXPECT_TRUE(ehs::test::names_field_and_rule(thrown_by(paper_spec(0.5), sim), "rel_tol", "must be in (0, 1)"))
         << bad;
   }
 }
@@ -398,7 +398,7 @@ TEST(ContinuousLoop, RejectsBadAbsTol) {
   for (double bad : {0.0, -1e-6, kNaN, kInf}) {
     ContinuousSimParams sim = sim_for(1.0);
     sim.abs_tol = bad;
-    EXPECT_TRUE(ehs::test::names_field_and_rule(thrown_by(paper_spec(0.5), sim), "sim.abs_tol", "must be")) << bad;
+    EXPECT_TRUE(ehs::test::names_field_and_rule(thrown_by(paper_spec(0.5), sim), "abs_tol", "must be")) << bad;
   }
 }
 
@@ -406,7 +406,7 @@ TEST(ContinuousLoop, RejectsBadOutputInterval) {
   for (double bad : {0.0, -1e-3, 1.5, kNaN}) {  // 1.5 s > the 1 s duration
     ContinuousSimParams sim = sim_for(1.0);
     sim.output_interval_s = bad;
-    EXPECT_TRUE(ehs::test::names_field_and_rule(thrown_by(paper_spec(0.5), sim), "sim.output_interval", "must be"))
+    EXPECT_TRUE(ehs::test::names_field_and_rule(thrown_by(paper_spec(0.5), sim), "output_interval", "must be"))
         << bad;
   }
 }
@@ -415,7 +415,7 @@ TEST(ContinuousLoop, RejectsBadStroke) {
   for (double bad : {0.0, -0.043, kNaN, kInf}) {
     ContinuousSimParams sim = sim_for(1.0);
     sim.stroke_m = bad;
-    EXPECT_TRUE(ehs::test::names_field_and_rule(thrown_by(paper_spec(0.5), sim), "sim.stroke", "must be")) << bad;
+    EXPECT_TRUE(ehs::test::names_field_and_rule(thrown_by(paper_spec(0.5), sim), "stroke", "must be")) << bad;
   }
 }
 
@@ -427,7 +427,7 @@ TEST(ContinuousLoop, RejectsBadIntegratorAndCvodeSettings) {
   };
   using P = ContinuousSimParams&;
   EXPECT_TRUE(ehs::test::names_field_and_rule(bad([](P s) { s.integrator = static_cast<ContinuousIntegrator>(7); }),
-                                              "sim.integrator", "must be one of dopri5, cvode_bdf"));
+                                              "integrator", "must be one of: dopri5, cvode_bdf"));
   for (int order : {0, 6}) {
     EXPECT_TRUE(ehs::test::names_field_and_rule(bad([order](P s) { s.cvode.max_order = order; }), "cvode.max_order",
                                                 "must be in 1..5"))
@@ -457,10 +457,10 @@ TEST(ContinuousLoop, RejectsEachInvalidComponentOfTheSpec) {
   EXPECT_TRUE(contains(thrown_by(s, sim), "not Hurwitz")) << thrown_by(s, sim);
   s = paper_spec(0.5);
   s.nominal.m_kg = -10.0;
-  EXPECT_TRUE(ehs::test::names_field_and_rule(thrown_by(s, sim), "plant.m", "must be finite and > 0"));
+  EXPECT_TRUE(ehs::test::names_field_and_rule(thrown_by(s, sim), "nominal.m", "must be finite and > 0"));
   s = paper_spec(0.5);
   s.true_params.Ps_Pa = 0.0;
-  EXPECT_TRUE(ehs::test::names_field_and_rule(thrown_by(s, sim), "plant.Ps", "must be finite and > 0"));
+  EXPECT_TRUE(ehs::test::names_field_and_rule(thrown_by(s, sim), "true_params.Ps", "must be finite and > 0"));
   s = paper_spec(0.5);
   s.friction.cs_m_per_s = 0.0;
   EXPECT_TRUE(ehs::test::names_field_and_rule(thrown_by(s, sim), "friction.cs", "must be"));

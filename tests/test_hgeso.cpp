@@ -141,7 +141,7 @@ TEST(Hgeso, ValidateRejectsBadEpsilon) {
   for (double bad : {0.0, -0.1, std::nan(""), kInf}) {
     HgesoGains g;
     g.epsilon = bad;
-    EXPECT_TRUE(ehs::test::names_field_and_rule(g.validate(), "observer.epsilon", "must be finite and > 0")) << bad;
+    EXPECT_TRUE(ehs::test::names_field_and_rule(g.validate("observer."), "observer.epsilon", "must be finite and > 0")) << bad;
   }
 }
 
@@ -150,7 +150,7 @@ TEST(Hgeso, ValidateRejectsNonFiniteGains) {
     for (double bad : {std::nan(""), kInf, -kInf}) {
       HgesoGains g;
       g.l[i] = bad;
-      EXPECT_TRUE(ehs::test::names_field_and_rule(g.validate(), "observer.l" + std::to_string(i + 1), "must be finite")) << bad;
+      EXPECT_TRUE(ehs::test::names_field_and_rule(g.validate("observer."), "observer.l" + std::to_string(i + 1), "must be finite")) << bad;
     }
   }
 }

@@ -30,18 +30,21 @@ TEST(Scenario, PaperFilesLoadWithNotesItem5Pattern) {
   EXPECT_DOUBLE_EQ(s.uncertainty.rel.Cd, -0.2);
   EXPECT_DOUBLE_EQ(s.uncertainty.rel.Ps_Pa, 0.0);
   EXPECT_DOUBLE_EQ(s.uncertainty.apply(s.plant).Vt_m3, 6.2e-5 * 1.2);
-  EXPECT_EQ(s.observer_design, ObserverDesign::Bandwidth);
+  EXPECT_FALSE(s.observer.use_gains);
   EXPECT_DOUBLE_EQ(s.load.value_N, 1000.0);
-  EXPECT_DOUBLE_EQ(s.controller.k3, 350.0);
-  EXPECT_DOUBLE_EQ(s.controller.k4, 1.0);
+  EXPECT_DOUBLE_EQ(s.controller.gains.k3, 350.0);
+  EXPECT_DOUBLE_EQ(s.controller.gains.k4, 1.0);
   // Every paper scenario spells out the same pattern as the library's notes_item5_uncertainty().
   const auto pattern = ehs::sim::notes_item5_uncertainty();
   for (const char* name : {"fig1_sine", "fig3_fast_sine", "fig4_step", "experiment_1khz", "experiment_1khz_fast",
                            "table2"}) {
     const Scenario p = load_scenario(paper(name));
-    for (const auto& f : ehs::model::kPlantFields) {
-      EXPECT_DOUBLE_EQ(p.uncertainty.rel.*f.member, pattern.rel.*f.member) << name << " uncertainty." << f.key;
-    }
+    std::vector<double> got, want;
+    ehs::param::for_each_number(const_cast<Scenario&>(p).uncertainty.rel,
+                                [&](const ehs::param::Info&, double& x) { got.push_back(x); });
+    auto pat = pattern;
+    ehs::param::for_each_number(pat.rel, [&](const ehs::param::Info&, double& x) { want.push_back(x); });
+    EXPECT_EQ(got, want) << name;
     EXPECT_DOUBLE_EQ(p.load.value_N, 1000.0) << name;
   }
 }
@@ -52,18 +55,18 @@ TEST(Scenario, ResolvedTomlRoundTripsExactly) {
     const std::string text = to_toml(a);
     const Scenario b = parse_scenario(text, "resolved");
     EXPECT_EQ(to_toml(b), text) << name;
-    EXPECT_EQ(b.sampled.seed, 12);
-    EXPECT_EQ(b.baselines.pid.anti_windup, ehs::rt::AntiWindup::ConditionalIntegration);
-    EXPECT_EQ(b.compare_controllers, a.compare_controllers);
+    EXPECT_EQ(b.sim.seed, 12);
+    EXPECT_EQ(b.pid.anti_windup, ehs::rt::AntiWindup::ConditionalIntegration);
+    EXPECT_EQ(b.compare.controllers, a.compare.controllers);
   }
   for (const char* name : {"fig1_sine", "fig3_fast_sine", "fig4_step"}) {
     const Scenario a = load_scenario(paper(name), {{"observer.l1", "2100"}, {"controller.k4", "0.5"}});
     const std::string text = to_toml(a);
     const Scenario b = parse_scenario(text, "resolved");
     EXPECT_EQ(to_toml(b), text) << name;
-    EXPECT_EQ(b.observer_design, ObserverDesign::Gains);
-    EXPECT_DOUBLE_EQ(b.observer_gains.l[0], 2100.0);
-    EXPECT_DOUBLE_EQ(b.controller.k4, 0.5);
+    EXPECT_TRUE(b.observer.use_gains);
+    EXPECT_DOUBLE_EQ(b.observer.gains.l[0], 2100.0);
+    EXPECT_DOUBLE_EQ(b.controller.gains.k4, 0.5);
   }
 }
 
@@ -74,9 +77,9 @@ TEST(Scenario, IntegersAreAcceptedForRealKeys) {
 
 TEST(Scenario, OverrideBeatsFileAndSwitchesObserverDesign) {
   const std::string file = "[observer]\nbandwidth_rad_s = 3000\n";
-  EXPECT_EQ(parse_scenario(file, "t").resolved_observer().l[0], ehs::rt::HgesoGains::from_bandwidth(3000).l[0]);
+  EXPECT_EQ(parse_scenario(file, "t").observer.resolved().l[0], ehs::rt::HgesoGains::from_bandwidth(3000).l[0]);
   const Scenario s = parse_scenario(file, "t", {{"observer.l1", "1000"}});
-  EXPECT_EQ(s.observer_design, ObserverDesign::Gains);
+  EXPECT_TRUE(s.observer.use_gains);
   EXPECT_NE(error_of("[observer]\nbandwidth_rad_s = 3000\nl1 = 5\n").find("two ways"), std::string::npos);
   EXPECT_NE(error_of("", {{"observer.l1", "5"}, {"observer.bandwidth_rad_s", "10"}}).find("two ways"),
             std::string::npos);
@@ -87,9 +90,9 @@ TEST(Scenario, UnknownKeysSuggestTheNearest) {
   EXPECT_NE(error_of("[sim]\nduration = 1\n").find("did you mean 'sim.duration_s'"), std::string::npos);
   EXPECT_NE(error_of("", {{"frction.fv", "1"}}).find("did you mean 'friction.fv'"), std::string::npos);
   EXPECT_NE(error_of("[plant]\nm = [1, 2]\n").find("not an array"), std::string::npos);
-  EXPECT_NE(error_of("[plant]\nm = \"heavy\"\n").find("plant.m must be a number"), std::string::npos);
-  EXPECT_NE(error_of("[plant]\nm = true\n").find("plant.m must be a number"), std::string::npos);
-  EXPECT_NE(error_of("[load]\ntype = 3\n").find("load.type must be a string"), std::string::npos);
+  EXPECT_NE(error_of("[plant]\nm = \"heavy\"\n").find("plant.m: must be a number"), std::string::npos);
+  EXPECT_NE(error_of("[plant]\nm = true\n").find("plant.m: must be a number"), std::string::npos);
+  EXPECT_NE(error_of("[load]\ntype = 3\n").find("load.type: must be a string"), std::string::npos);
   EXPECT_NE(error_of("[scenario]\nname = \"a b\"\n").find("scenario.name"), std::string::npos);
   EXPECT_NE(error_of("[plant\n").find("test.toml:"), std::string::npos);
   EXPECT_THROW((void)parse_override("controller.k4"), ScenarioError);
@@ -137,7 +140,9 @@ TEST(Scenario, SampledModeRules) {
             std::string::npos);
   EXPECT_NE(error_of("", {{"controller.type", "pid"}}).find("only \"proposed\" runs in sim.mode = \"continuous\""),
             std::string::npos);
-  EXPECT_NE(error_of("", {{"controller.sample_time_s", "5"}}).find("controller.sample_time_s: must be finite, > 0 and <= sim.duration_s"),
+  EXPECT_NE(error_of("", {{"sim.mode", "sampled"}, {"axis.sample_time_s", "5"}}).find("axis.sample_time_s: must be <= sim.duration_s (got 5 > 4)"),
+            std::string::npos);
+  EXPECT_NE(error_of("", {{"controller.sample_time_s", "1e-3"}}).find("'controller.sample_time_s' was renamed to 'axis.sample_time_s'"),
             std::string::npos);
   EXPECT_NE(error_of("", {{"sim.mode", "sampled"}, {"controller.kappa", "2"}}).find("controller.kappa: must be in (0, 1]"),
             std::string::npos);
@@ -147,32 +152,36 @@ TEST(Scenario, SampledModeRules) {
 // controller.type picks the controller; the variants change exactly what docs/baselines.md says.
 TEST(Scenario, MakeControllerForEveryType) {
   Scenario s = parse_scenario("[sim]\nmode = \"sampled\"\nduration_s = 1.0\n", "test.toml", {});
-  s.sampled.sample_time_s = 2e-3;
-  s.sim.output_interval_s = 4e-3;  // a whole multiple of Ts, as sampled mode requires
-  s.controller_type = ControllerType::Proposed;
+  s.axis.sample_time_s = 2e-3;
+  s.sim.run.output_interval_s = 4e-3;  // a whole multiple of Ts, as sampled mode requires
+  s.controller.type = "proposed";
   EXPECT_NE(dynamic_cast<rt::HgesoBacksteppingController*>(make_controller(s).get()), nullptr);
-  s.controller_type = ControllerType::Pid;
+  s.controller.type = "pid";
   auto pid = make_controller(s);
   EXPECT_NE(dynamic_cast<rt::PidController*>(pid.get()), nullptr);
   EXPECT_DOUBLE_EQ(pid->sample_time_s(), 2e-3);
-  EXPECT_DOUBLE_EQ(pid_params(s).pid.output_max, s.sampled.rated_current_mA);
-  s.controller_type = ControllerType::Ladrc;
+  EXPECT_DOUBLE_EQ(pid_params(s).pid.output_max, s.axis.rated_current_mA);
+  s.controller.type = "ladrc";
   EXPECT_NE(dynamic_cast<rt::LadrcController*>(make_controller(s).get()), nullptr);
-  s.controller_type = ControllerType::Backstepping;
+  s.controller.type = "backstepping";
   EXPECT_NE(dynamic_cast<rt::ConventionalBackstepping*>(make_controller(s).get()), nullptr);
   EXPECT_DOUBLE_EQ(backstepping_params(s).gains.k2b, 6000.0);  // printed
   EXPECT_DOUBLE_EQ(backstepping_params(s).velocity_filter_rad_s, 0.0);
-  s.controller_type = ControllerType::Backstepping1kHz;
-  EXPECT_DOUBLE_EQ(backstepping_params(s).gains.k2b, 1500.0);
-  EXPECT_DOUBLE_EQ(backstepping_params(s).velocity_filter_rad_s, 300.0);
-  EXPECT_DOUBLE_EQ(backstepping_params(s).gains.k0b, 10.0);
-  s.controller_type = ControllerType::BacksteppingTuned;
-  EXPECT_DOUBLE_EQ(backstepping_params(s).gains.k0b, 1e5);
-  EXPECT_DOUBLE_EQ(backstepping_params(s).gains.k1b, 1300.0);
-  for (const char* n : {"proposed", "backstepping", "backstepping_1khz", "backstepping_tuned", "pid", "ladrc"}) {
-    EXPECT_STREQ(controller_type_name(parse_controller_type(n)), n);
+  const auto v1k = rt::sampled_1khz_variant(backstepping_params(s));
+  EXPECT_DOUBLE_EQ(v1k.gains.k2b, 1500.0);
+  EXPECT_DOUBLE_EQ(v1k.velocity_filter_rad_s, 300.0);
+  EXPECT_DOUBLE_EQ(v1k.gains.k0b, 10.0);
+  const auto tuned = rt::tuned_1khz_variant(backstepping_params(s));
+  EXPECT_DOUBLE_EQ(tuned.gains.k0b, 1e5);
+  EXPECT_DOUBLE_EQ(tuned.gains.k1b, 1300.0);
+  // Every registry row builds its controller.
+  for (const auto& row : controllers()) {
+    s.controller.type = std::string(row.name);
+    EXPECT_NE(make_controller(s), nullptr) << row.name;
+    EXPECT_EQ(&controller(row.name), &row);
   }
-  EXPECT_THROW((void)parse_controller_type("lqr"), ScenarioError);
+  EXPECT_THROW((void)controller("lqr"), ScenarioError);
+  EXPECT_EQ(default_comparison(), "proposed,backstepping,pid,ladrc");
   EXPECT_EQ(parse_controller_list(" pid , ladrc").size(), 2u);
   EXPECT_THROW((void)parse_controller_list(""), ScenarioError);
   EXPECT_NE(error_of("[compare]\ncontrollers = \"pid\"\n").find("compare.controllers: a comparison needs sim.mode"),

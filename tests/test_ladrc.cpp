@@ -194,7 +194,7 @@ TEST(Ladrc, ValidateNamesFieldAndRule) {
   LadrcControllerParams p;
   EXPECT_EQ(p.validate(), "");
   p.ladrc.order = 4;
-  EXPECT_NE(msg(p).find("ladrc.order: must be 1, 2 or 3"), std::string::npos);
+  EXPECT_NE(msg(p).find("ladrc.order: must be in 1..3 (got 4)"), std::string::npos);
   p = {};
   p.ladrc.order = 0;
   EXPECT_NE(msg(p).find("ladrc.order"), std::string::npos);

@@ -21,8 +21,8 @@ TEST(Model, ValidateNamesFieldAndRule) {
   PlantParams p;
   EXPECT_EQ(p.validate(), "");
   p.Vt_m3 = -1.0;
-  EXPECT_NE(p.validate().find("plant.Vt: must be finite and > 0"), std::string::npos);
+  EXPECT_NE(p.validate("plant.").find("plant.Vt: must be finite and > 0"), std::string::npos);
   p = PlantParams{};
   p.k_N_per_m = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_NE(p.validate().find("plant.k"), std::string::npos);
+  EXPECT_NE(p.validate("plant.").find("plant.k"), std::string::npos);
 }

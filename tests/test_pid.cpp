@@ -136,31 +136,31 @@ TEST(Pid, ValidateNamesFieldAndRule) {
   EXPECT_EQ(PidParams{}.validate(), "");
   PidParams p;
   p.sample_time_s = 0.0;
-  EXPECT_NE(ctor_message(p).find("pid.sample_time_s"), std::string::npos);
+  EXPECT_NE(ctor_message(p).find("sample_time_s"), std::string::npos);
   p = PidParams{};
   p.kp = -1.0;
-  EXPECT_NE(ctor_message(p).find("pid.kp"), std::string::npos);
+  EXPECT_NE(ctor_message(p).find("kp"), std::string::npos);
   p = PidParams{};
   p.ki = NAN;
-  EXPECT_NE(ctor_message(p).find("pid.ki"), std::string::npos);
+  EXPECT_NE(ctor_message(p).find("ki"), std::string::npos);
   p = PidParams{};
   p.kd = -1.0;
-  EXPECT_NE(ctor_message(p).find("pid.kd"), std::string::npos);
+  EXPECT_NE(ctor_message(p).find("kd"), std::string::npos);
   p = PidParams{};
   p.derivative_filter_s = -1.0;
-  EXPECT_NE(ctor_message(p).find("pid.derivative_filter_s"), std::string::npos);
+  EXPECT_NE(ctor_message(p).find("derivative_filter_s"), std::string::npos);
   p = PidParams{};
   p.velocity_feedforward = INFINITY;
-  EXPECT_NE(ctor_message(p).find("pid.velocity_feedforward"), std::string::npos);
+  EXPECT_NE(ctor_message(p).find("velocity_feedforward"), std::string::npos);
   p = PidParams{};
   p.output_min = 5.0;
   p.output_max = 5.0;
-  EXPECT_NE(ctor_message(p).find("pid.output_min: must be < output_max"), std::string::npos);
+  EXPECT_NE(ctor_message(p).find("output_min, output_max: must be finite with output_min < output_max"), std::string::npos);
   p = PidParams{};
   p.tracking_time_s = 0.0;
-  EXPECT_NE(ctor_message(p).find("pid.tracking_time_s"), std::string::npos);
-  p.anti_windup = AntiWindup::ConditionalIntegration;  // Tt unused then
-  EXPECT_EQ(p.validate(), "");
+  EXPECT_NE(ctor_message(p).find("tracking_time_s"), std::string::npos);
+  p.anti_windup = AntiWindup::ConditionalIntegration;  // Tt unused then, but a described field has one rule
+  EXPECT_NE(p.validate().find("tracking_time_s: must be finite and > 0 (got 0)"), std::string::npos);
 
   PidControllerParams cp;
   cp.guard.stroke_m = -1.0;

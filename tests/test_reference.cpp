@@ -162,32 +162,32 @@ TEST(Reference, DefaultsAreValid) {
 // One test per rule of ReferenceParams::validate: the bad value, the field and the rule.
 TEST(Reference, ValidateRejectsNonFiniteAmplitude) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_TRUE(ehs::test::names_field_and_rule(sine(nan, 0.5, 0, 0).validate(), "reference.amplitude", "must be finite"));
-  EXPECT_TRUE(ehs::test::names_field_and_rule(step(kInf, 0, 0, 30).validate(), "reference.amplitude", "must be finite"));
+  EXPECT_TRUE(ehs::test::names_field_and_rule(sine(nan, 0.5, 0, 0).validate("reference."), "reference.amplitude", "must be finite"));
+  EXPECT_TRUE(ehs::test::names_field_and_rule(step(kInf, 0, 0, 30).validate("reference."), "reference.amplitude", "must be finite"));
 }
 
 TEST(Reference, ValidateRejectsNonFiniteOffset) {
-  EXPECT_TRUE(ehs::test::names_field_and_rule(sine(0.02, 0.5, 0, -kInf).validate(), "reference.offset", "must be finite"));
-  EXPECT_TRUE(ehs::test::names_field_and_rule(step(0.02, std::nan(""), 0, 30).validate(), "reference.offset", "must be finite"));
+  EXPECT_TRUE(ehs::test::names_field_and_rule(sine(0.02, 0.5, 0, -kInf).validate("reference."), "reference.offset", "must be finite"));
+  EXPECT_TRUE(ehs::test::names_field_and_rule(step(0.02, std::nan(""), 0, 30).validate("reference."), "reference.offset", "must be finite"));
 }
 
 TEST(Reference, ValidateRejectsNonFinitePhase) {
-  EXPECT_TRUE(ehs::test::names_field_and_rule(sine(0.02, 0.5, std::nan(""), 0).validate(), "reference.phase", "must be finite"));
+  EXPECT_TRUE(ehs::test::names_field_and_rule(sine(0.02, 0.5, std::nan(""), 0).validate("reference."), "reference.phase", "must be finite"));
 }
 
 TEST(Reference, ValidateRejectsBadFrequency) {
-  EXPECT_TRUE(ehs::test::names_field_and_rule(sine(0.02, -0.5, 0, 0).validate(), "reference.frequency_Hz", "must be finite and >= 0"));
-  EXPECT_TRUE(ehs::test::names_field_and_rule(sine(0.02, kInf, 0, 0).validate(), "reference.frequency_Hz", "must be finite and >= 0"));
-  EXPECT_TRUE(ehs::test::names_field_and_rule(sine(0.02, std::nan(""), 0, 0).validate(), "reference.frequency_Hz", "must be finite and >= 0"));
+  EXPECT_TRUE(ehs::test::names_field_and_rule(sine(0.02, -0.5, 0, 0).validate("reference."), "reference.frequency_Hz", "must be finite and >= 0"));
+  EXPECT_TRUE(ehs::test::names_field_and_rule(sine(0.02, kInf, 0, 0).validate("reference."), "reference.frequency_Hz", "must be finite and >= 0"));
+  EXPECT_TRUE(ehs::test::names_field_and_rule(sine(0.02, std::nan(""), 0, 0).validate("reference."), "reference.frequency_Hz", "must be finite and >= 0"));
 }
 
 TEST(Reference, ValidateRejectsBadStepTime) {
-  EXPECT_TRUE(ehs::test::names_field_and_rule(step(0.02, 0, -1e-3, 30).validate(), "reference.step_time", "must be finite and >= 0"));
-  EXPECT_TRUE(ehs::test::names_field_and_rule(step(0.02, 0, kInf, 30).validate(), "reference.step_time", "must be finite and >= 0"));
+  EXPECT_TRUE(ehs::test::names_field_and_rule(step(0.02, 0, -1e-3, 30).validate("reference."), "reference.step_time", "must be finite and >= 0"));
+  EXPECT_TRUE(ehs::test::names_field_and_rule(step(0.02, 0, kInf, 30).validate("reference."), "reference.step_time", "must be finite and >= 0"));
 }
 
 TEST(Reference, ValidateRejectsBadFilterBandwidth) {
-  EXPECT_TRUE(ehs::test::names_field_and_rule(step(0.02, 0, 0, 0.0).validate(), "reference.filter_bandwidth_rad_s", "must be finite and > 0"));
-  EXPECT_TRUE(ehs::test::names_field_and_rule(step(0.02, 0, 0, -30.0).validate(), "reference.filter_bandwidth_rad_s", "must be finite and > 0"));
-  EXPECT_TRUE(ehs::test::names_field_and_rule(step(0.02, 0, 0, std::nan("")).validate(), "reference.filter_bandwidth_rad_s", "must be finite and > 0"));
+  EXPECT_TRUE(ehs::test::names_field_and_rule(step(0.02, 0, 0, 0.0).validate("reference."), "reference.filter_bandwidth_rad_s", "must be finite and > 0"));
+  EXPECT_TRUE(ehs::test::names_field_and_rule(step(0.02, 0, 0, -30.0).validate("reference."), "reference.filter_bandwidth_rad_s", "must be finite and > 0"));
+  EXPECT_TRUE(ehs::test::names_field_and_rule(step(0.02, 0, 0, std::nan("")).validate("reference."), "reference.filter_bandwidth_rad_s", "must be finite and > 0"));
 }

@@ -526,29 +526,30 @@ TEST(SampledLoop, ValidateNamesEverySettingAndRule) {
     return s.validate();
   };
   EXPECT_EQ(SampledLoopSpec{}.validate(), "");
-  EXPECT_EQ(msg([](SampledLoopSpec& s) { s.duration_s = 0.0; }), "sim.duration_s: must be finite and > 0");
-  EXPECT_EQ(msg([](SampledLoopSpec& s) { s.duration_s = NAN; }), "sim.duration_s: must be finite and > 0");
-  EXPECT_EQ(msg([](SampledLoopSpec& s) { s.stroke_m = -1.0; }), "sim.stroke_m: must be finite and > 0");
-  EXPECT_EQ(msg([](SampledLoopSpec& s) { s.x0[1] = INFINITY; }), "sampled.x0: must be finite");
-  EXPECT_EQ(msg([](SampledLoopSpec& s) { s.x0[0] = 0.05; }), "sampled.x0: |x1(0)| must be <= sim.stroke_m");
-  EXPECT_EQ(msg([](SampledLoopSpec& s) { s.x0[2] = -12e6; }), "sampled.x0: |P_L(0)| must be < the true plant's P_s");
-  EXPECT_EQ(msg([](SampledLoopSpec& s) { s.integration.rel_tol = 0.0; }), "sim.rel_tol: must be in (0, 1)");
-  EXPECT_EQ(msg([](SampledLoopSpec& s) { s.integration.rel_tol = 1.0; }), "sim.rel_tol: must be in (0, 1)");
-  EXPECT_EQ(msg([](SampledLoopSpec& s) { s.integration.abs_tol = -1.0; }), "sim.abs_tol: must be finite and > 0");
+  EXPECT_EQ(msg([](SampledLoopSpec& s) { s.duration_s = 0.0; }), "duration_s: must be finite and > 0 (got 0)");
+  EXPECT_EQ(msg([](SampledLoopSpec& s) { s.duration_s = NAN; }), "duration_s: must be finite and > 0 (got nan)");
+  EXPECT_EQ(msg([](SampledLoopSpec& s) { s.stroke_m = -1.0; }), "stroke_m: must be finite and > 0 (got -1)");
+  EXPECT_EQ(msg([](SampledLoopSpec& s) { s.x0[1] = INFINITY; }), "x0: must be finite");
+  EXPECT_EQ(msg([](SampledLoopSpec& s) { s.x0[0] = 0.05; }), "x0: |x1(0)| must be <= stroke_m");
+  EXPECT_EQ(msg([](SampledLoopSpec& s) { s.x0[2] = -12e6; }), "x0: |P_L(0)| must be < the true plant's P_s");
+  EXPECT_EQ(msg([](SampledLoopSpec& s) { s.integration.rel_tol = 0.0; }), "integration.rel_tol: must be in (0, 1) (got 0)");
+  EXPECT_EQ(msg([](SampledLoopSpec& s) { s.integration.rel_tol = 1.0; }), "integration.rel_tol: must be in (0, 1) (got 1)");
+  EXPECT_EQ(msg([](SampledLoopSpec& s) { s.integration.abs_tol = -1.0; }),
+            "integration.abs_tol: must be finite and > 0 (got -1)");
   EXPECT_EQ(msg([](SampledLoopSpec& s) { s.integration.initial_step_s = 0.0; }),
-            "sampled.initial_step_s: must be finite and > 0");
-  // Component rules surface through the spec.
-  EXPECT_NE(msg([](SampledLoopSpec& s) { s.true_params.Vt_m3 = -1.0; }).find("plant.Vt"), std::string::npos);
-  EXPECT_NE(msg([](SampledLoopSpec& s) { s.nominal.m_kg = 0.0; }).find("plant.m"), std::string::npos);
+            "integration.initial_step_s: must be finite and > 0 (got 0)");
+  // Component rules surface through the spec, named by its members.
+  EXPECT_NE(msg([](SampledLoopSpec& s) { s.true_params.Vt_m3 = -1.0; }).find("true_params.Vt"), std::string::npos);
+  EXPECT_NE(msg([](SampledLoopSpec& s) { s.nominal.m_kg = 0.0; }).find("nominal.m"), std::string::npos);
   EXPECT_NE(msg([](SampledLoopSpec& s) { s.friction.cs_m_per_s = 0.0; }).find("friction.cs"), std::string::npos);
   EXPECT_NE(msg([](SampledLoopSpec& s) { s.load.value_N = NAN; }).find("load.value_N"), std::string::npos);
   EXPECT_EQ(msg([](SampledLoopSpec& s) { s.position_sensor.adc_bits = -1; }),
-            "sensors.position.adc_bits: must be in 0..31 (0 = ideal)");
+            "position_sensor.adc_bits: must be in 0..31 (0 = ideal) (got -1)");
   EXPECT_EQ(msg([](SampledLoopSpec& s) { s.pressure_sensor.noise_std_Pa = -1.0; }),
-            "sensors.pressure.noise_std_Pa: must be finite and >= 0");
+            "pressure_sensor.noise_std_Pa: must be finite and >= 0 (got -1)");
   EXPECT_EQ(msg([](SampledLoopSpec& s) { s.valve_drive.dac_range_mA = 0.0; }),
-            "actuator.dac_range_mA: must be finite and > 0");
-  EXPECT_EQ(msg([](SampledLoopSpec& s) { s.spool.order = 3; }), "actuator.spool_order: must be 0 (ideal), 1 or 2");
+            "valve_drive.dac_range_mA: must be finite and > 0 (got 0)");
+  EXPECT_EQ(msg([](SampledLoopSpec& s) { s.spool.order = 3; }), "spool.order: must be in 0..2 (got 3)");
 }
 
 TEST(SampledLoop, SimulateRejectsInvalidSpecAndSampleTime) {
@@ -562,7 +563,7 @@ TEST(SampledLoop, SimulateRejectsInvalidSpecAndSampleTime) {
       (void)simulate_sampled(spec, *c);
       ADD_FAILURE() << "expected std::invalid_argument";
     } catch (const std::invalid_argument& e) {
-      EXPECT_STREQ(e.what(), "controller.sample_time_s: must be finite, > 0 and <= sim.duration_s");
+      EXPECT_STREQ(e.what(), "the controller's sample_time_s: must be finite, > 0 and <= duration_s");
     }
   }
   spec.spool.order = 1;

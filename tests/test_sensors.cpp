@@ -142,62 +142,63 @@ TEST(Sensors, ValidateNamesEverySettingAndRule) {
   EXPECT_EQ(ValveDriveParams{}.validate(), "");
   EXPECT_EQ(SpoolParams{}.validate(), "");
 
-  const std::string bits = "sensors.position.adc_bits: must be in 0..31 (0 = ideal)";
-  const std::string range = "sensors.position.adc_min_m/sensors.position.adc_max_m: must be finite with adc_min_m < adc_max_m";
+  // Standalone the fields are named by their struct; a scenario passes the section's key path.
   PositionSensorParams p;
   p.adc_bits = -1;
-  EXPECT_EQ(p.validate(), bits);
+  EXPECT_EQ(p.validate(), "adc_bits: must be in 0..31 (0 = ideal) (got -1)");
+  EXPECT_EQ(p.validate("sensors.position."), "sensors.position.adc_bits: must be in 0..31 (0 = ideal) (got -1)");
   p.adc_bits = 32;
-  EXPECT_EQ(p.validate(), bits);
+  EXPECT_EQ(p.validate(), "adc_bits: must be in 0..31 (0 = ideal) (got 32)");
   p.adc_bits = 31;
   EXPECT_EQ(p.validate(), "");
   p = {};
   p.adc_min_m = 0.043;
-  EXPECT_EQ(p.validate(), range);
+  EXPECT_EQ(p.validate("sensors.position."),
+            "sensors.position.adc_min_m: must be < sensors.position.adc_max_m (got 0.043 >= 0.043)");
   p = {};
   p.adc_max_m = nan;
-  EXPECT_EQ(p.validate(), range);
+  EXPECT_EQ(p.validate(), "adc_max_m: must be finite (> adc_min_m) (got nan)");
   p = {};
   p.noise_std_m = -1e-6;
-  EXPECT_EQ(p.validate(), "sensors.position.noise_std_m: must be finite and >= 0");
+  EXPECT_EQ(p.validate(), "noise_std_m: must be finite and >= 0 (got -1e-06)");
   p.noise_std_m = INFINITY;
-  EXPECT_EQ(p.validate(), "sensors.position.noise_std_m: must be finite and >= 0");
+  EXPECT_EQ(p.validate(), "noise_std_m: must be finite and >= 0 (got inf)");
 
   PressureSensorParams s;
   s.noise_std_Pa = nan;
-  EXPECT_EQ(s.validate(), "sensors.pressure.noise_std_Pa: must be finite and >= 0");
+  EXPECT_EQ(s.validate("sensors.pressure."), "sensors.pressure.noise_std_Pa: must be finite and >= 0 (got nan)");
   s = {};
   s.adc_bits = 40;
-  EXPECT_EQ(s.validate(), "sensors.pressure.adc_bits: must be in 0..31 (0 = ideal)");
+  EXPECT_EQ(s.validate(), "adc_bits: must be in 0..31 (0 = ideal) (got 40)");
 
   ValveDriveParams d;
   d.dac_bits = -2;
-  EXPECT_EQ(d.validate(), "actuator.dac_bits: must be in 0..31 (0 = ideal)");
+  EXPECT_EQ(d.validate("actuator."), "actuator.dac_bits: must be in 0..31 (0 = ideal) (got -2)");
   d = {};
   d.dac_range_mA = -1.0;
-  EXPECT_EQ(d.validate(), "actuator.dac_range_mA: must be finite and > 0");
+  EXPECT_EQ(d.validate(), "dac_range_mA: must be finite and > 0 (got -1)");
   d = {};
   d.rated_current_mA = -5.0;
-  EXPECT_EQ(d.validate(), "actuator.rated_current_mA: must be finite and >= 0 (0 = no limit)");
+  EXPECT_EQ(d.validate(), "rated_current_mA: must be finite and >= 0 (0 = none) (got -5)");
   d.rated_current_mA = nan;
-  EXPECT_EQ(d.validate(), "actuator.rated_current_mA: must be finite and >= 0 (0 = no limit)");
+  EXPECT_EQ(d.validate(), "rated_current_mA: must be finite and >= 0 (0 = none) (got nan)");
 
   SpoolParams sp;
   sp.order = -1;
-  EXPECT_EQ(sp.validate(), "actuator.spool_order: must be 0 (ideal), 1 or 2");
+  EXPECT_EQ(sp.validate("actuator.spool."), "actuator.spool.order: must be in 0..2 (got -1)");
   sp.order = 3;
-  EXPECT_EQ(sp.validate(), "actuator.spool_order: must be 0 (ideal), 1 or 2");
+  EXPECT_EQ(sp.validate(), "order: must be in 0..2 (got 3)");
   sp.order = 0;
   sp.bandwidth_Hz = -1.0;
   // Refused even where the order does not use it: a bad value is never a sensible setting.
-  EXPECT_EQ(sp.validate(), "actuator.spool_bandwidth_Hz: must be finite and > 0");
+  EXPECT_EQ(sp.validate(), "bandwidth_Hz: must be finite and > 0 (got -1)");
   sp.order = 1;
-  EXPECT_EQ(sp.validate(), "actuator.spool_bandwidth_Hz: must be finite and > 0");
+  EXPECT_EQ(sp.validate(), "bandwidth_Hz: must be finite and > 0 (got -1)");
   sp.bandwidth_Hz = 100.0;
   sp.damping = 0.0;
-  EXPECT_EQ(sp.validate(), "actuator.spool_damping: must be finite and > 0");  // even at order 1
+  EXPECT_EQ(sp.validate(), "damping: must be finite and > 0 (got 0)");  // even at order 1
   sp.order = 2;
-  EXPECT_EQ(sp.validate(), "actuator.spool_damping: must be finite and > 0");
+  EXPECT_EQ(sp.validate(), "damping: must be finite and > 0 (got 0)");
   sp.damping = nan;
-  EXPECT_EQ(sp.validate(), "actuator.spool_damping: must be finite and > 0");
+  EXPECT_EQ(sp.validate(), "damping: must be finite and > 0 (got nan)");
 }

@@ -110,35 +110,35 @@ TEST(Friction, ValidateRejectsBadFv) {
   for (double bad : {-1.0, kNaN, kInf}) {
     FrictionParams f;
     f.fv_Ns_per_m = bad;
-    EXPECT_TRUE(ehs::test::names_field_and_rule(f.validate(), "friction.fv", "must be finite and >= 0")) << bad;
+    EXPECT_TRUE(ehs::test::names_field_and_rule(f.validate("friction."), "friction.fv", "must be finite and >= 0")) << bad;
   }
 }
 TEST(Friction, ValidateRejectsBadFc) {
   for (double bad : {-1.0, kNaN, kInf}) {
     FrictionParams f;
     f.fc_N = bad;
-    EXPECT_TRUE(ehs::test::names_field_and_rule(f.validate(), "friction.fc", "must be finite and >= 0")) << bad;
+    EXPECT_TRUE(ehs::test::names_field_and_rule(f.validate("friction."), "friction.fc", "must be finite and >= 0")) << bad;
   }
 }
 TEST(Friction, ValidateRejectsBadFs) {
   for (double bad : {-1.0, kNaN, kInf}) {
     FrictionParams f;
     f.fs_N = bad;
-    EXPECT_TRUE(ehs::test::names_field_and_rule(f.validate(), "friction.fs", "must be finite and >= 0")) << bad;
+    EXPECT_TRUE(ehs::test::names_field_and_rule(f.validate("friction."), "friction.fs", "must be finite and >= 0")) << bad;
   }
 }
 TEST(Friction, ValidateRejectsBadCs) {
   for (double bad : {0.0, -0.07, kNaN, kInf}) {
     FrictionParams f;
     f.cs_m_per_s = bad;
-    EXPECT_TRUE(ehs::test::names_field_and_rule(f.validate(), "friction.cs", "must be finite and > 0")) << bad;
+    EXPECT_TRUE(ehs::test::names_field_and_rule(f.validate("friction."), "friction.cs", "must be finite and > 0")) << bad;
   }
 }
 TEST(Friction, ValidateRejectsBadTanhSlope) {
   for (double bad : {-1.0, kNaN, kInf}) {
     FrictionParams f;
     f.tanh_slope_s_per_m = bad;
-    EXPECT_TRUE(ehs::test::names_field_and_rule(f.validate(), "friction.tanh_slope", "must be finite and >= 0")) << bad;
+    EXPECT_TRUE(ehs::test::names_field_and_rule(f.validate("friction."), "friction.tanh_slope", "must be finite and >= 0")) << bad;
   }
 }
 
@@ -195,25 +195,25 @@ TEST(Load, SineRateMatchesFiniteDifference) {
 TEST(Load, ValidateRejectsNonFiniteValue) {
   LoadParams l;
   l.value_N = kNaN;
-  EXPECT_TRUE(ehs::test::names_field_and_rule(l.validate(), "load.value_N", "must be finite"));
+  EXPECT_TRUE(ehs::test::names_field_and_rule(l.validate("load."), "load.value_N", "must be finite"));
 }
 TEST(Load, ValidateRejectsBadStepTime) {
   for (double bad : {-0.1, kNaN, kInf}) {
     LoadParams l;
     l.step_time_s = bad;
-    EXPECT_TRUE(ehs::test::names_field_and_rule(l.validate(), "load.step_time", "must be finite and >= 0")) << bad;
+    EXPECT_TRUE(ehs::test::names_field_and_rule(l.validate("load."), "load.step_time", "must be finite and >= 0")) << bad;
   }
 }
 TEST(Load, ValidateRejectsNonFiniteAmplitude) {
   LoadParams l;
   l.amplitude_N = -kInf;
-  EXPECT_TRUE(ehs::test::names_field_and_rule(l.validate(), "load.amplitude_N", "must be finite"));
+  EXPECT_TRUE(ehs::test::names_field_and_rule(l.validate("load."), "load.amplitude_N", "must be finite"));
 }
 TEST(Load, ValidateRejectsBadFrequency) {
   for (double bad : {-1.0, kNaN, kInf}) {
     LoadParams l;
     l.frequency_Hz = bad;
-    EXPECT_TRUE(ehs::test::names_field_and_rule(l.validate(), "load.frequency_Hz", "must be finite and >= 0")) << bad;
+    EXPECT_TRUE(ehs::test::names_field_and_rule(l.validate("load."), "load.frequency_Hz", "must be finite and >= 0")) << bad;
   }
 }
 
@@ -239,20 +239,33 @@ TEST(Uncertainty, ApplyNotesPattern) {
   EXPECT_EQ(t.validate(), "");
 }
 
+// The plant's described fields, by name, in description order (what uncertainty.* walks).
+std::vector<std::pair<std::string, double*>> numbers_of(PlantParams& p) {
+  std::vector<std::pair<std::string, double*>> v;
+  ehs::param::for_each_number(p, [&](const ehs::param::Info& i, double& x) { v.emplace_back(std::string(i.name), &x); });
+  return v;
+}
+
 // Every field is reached: a deviation on one field changes that field only.
 TEST(Uncertainty, ApplyTouchesEachFieldAlone) {
   const PlantParams n;
-  for (const auto& f : ehs::model::kPlantFields) {
-    SCOPED_TRACE(f.key);
+  PlantParams probe;
+  const std::size_t count = numbers_of(probe).size();
+  EXPECT_EQ(count, 13u);
+  for (std::size_t f = 0; f < count; ++f) {
     Uncertainty u;
     EXPECT_EQ(u.validate(), "");
-    u.rel.*f.member = 0.5;
-    const PlantParams t = u.apply(n);
-    for (const auto& g : ehs::model::kPlantFields) {
-      if (g.member == f.member) {
-        EXPECT_DOUBLE_EQ(t.*g.member, 1.5 * (n.*g.member));
+    const auto rel = numbers_of(u.rel);
+    SCOPED_TRACE(rel[f].first);
+    *rel[f].second = 0.5;
+    PlantParams t = u.apply(n);
+    PlantParams nn = n;
+    const auto tv = numbers_of(t), nv = numbers_of(nn);
+    for (std::size_t g = 0; g < count; ++g) {
+      if (g == f) {
+        EXPECT_DOUBLE_EQ(*tv[g].second, 1.5 * *nv[g].second);
       } else {
-        EXPECT_EQ(t.*g.member, n.*g.member) << g.key;
+        EXPECT_EQ(*tv[g].second, *nv[g].second) << tv[g].first;
       }
     }
   }
@@ -260,17 +273,21 @@ TEST(Uncertainty, ApplyTouchesEachFieldAlone) {
 
 // The rule of Uncertainty::validate, for each field.
 TEST(Uncertainty, ValidateRejectsDeviationAtOrBelowMinusOneOrNonFinite) {
-  for (const auto& f : ehs::model::kPlantFields) {
+  PlantParams probe;
+  const std::size_t count = numbers_of(probe).size();
+  for (std::size_t f = 0; f < count; ++f) {
     for (double bad : {-1.0, -1.5, kNaN, kInf}) {
       Uncertainty u;
-      u.rel.*f.member = bad;
-      EXPECT_TRUE(ehs::test::names_field_and_rule(u.validate(), std::string("uncertainty.") + f.key,
-                                                  "relative deviation must be finite and > -1"))
+      const auto rel = numbers_of(u.rel);
+      *rel[f].second = bad;
+      EXPECT_TRUE(ehs::test::names_field_and_rule(u.validate("uncertainty."), "uncertainty." + rel[f].first,
+                                                  "must be finite and > -1"))
           << bad;
     }
     Uncertainty ok;
-    ok.rel.*f.member = -0.999;
-    EXPECT_EQ(ok.validate(), "") << f.key;
+    const auto rel = numbers_of(ok.rel);
+    *rel[f].second = -0.999;
+    EXPECT_EQ(ok.validate(), "") << rel[f].first;
   }
 }
 
@@ -390,7 +407,7 @@ TEST(TruePlant, NormalFormDisturbanceMatchesFiniteDifferenceOfAcceleration) {
   for (int i = 0; i < cases.count; ++i) {
     SCOPED_TRACE(cases.replay(i));
     Uncertainty unc;
-    for (const auto& f : ehs::model::kPlantFields) unc.rel.*f.member = draw(-0.2, 0.2);
+    for (auto& [name, x] : numbers_of(unc.rel)) *x = draw(-0.2, 0.2);
     FrictionParams fr;
     fr.tanh_slope_s_per_m = std::exp(draw(0.0, std::log(1000.0)));
     LoadParams ld;

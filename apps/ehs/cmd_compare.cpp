@@ -22,7 +22,7 @@ void add_compare_command(CLI::App& app, Runner& run) {
   cmd->add_option("--set", opt->sets, "override a key (repeatable)");
   cmd->add_option("--controllers", opt->controllers,
                   "comma-separated controller.type names (default: the scenario's compare.controllers, else "
-                  "proposed,backstepping,pid,ladrc)");
+                  "the registry's default list, " + io::default_comparison() + ")");
   cmd->add_option("--out", opt->out, "output directory (replaced as a whole on success)")->required();
   add_plot_options(*cmd, opt->plots);
   cmd->callback([&run, opt] {
@@ -31,8 +31,8 @@ void add_compare_command(CLI::App& app, Runner& run) {
       for (const auto& s : opt->sets) overrides.push_back(io::parse_override(s));
       const io::Scenario s = io::load_scenario(opt->file, overrides);
       std::string list = opt->controllers;
-      if (list.empty()) list = s.compare_controllers.empty() ? "proposed,backstepping,pid,ladrc" : s.compare_controllers;
-      std::vector<io::ControllerType> types;
+      if (list.empty()) list = s.compare.controllers.empty() ? io::default_comparison() : s.compare.controllers;
+      std::vector<std::string> types;
       try {
         types = io::parse_controller_list(list);
       } catch (const io::ScenarioError& e) {
@@ -43,7 +43,7 @@ void add_compare_command(CLI::App& app, Runner& run) {
         const auto& m = r.metrics;
         fmt::print("{:<20} peak {:8.4f} mm  steady peak {:8.4f} mm  lag {:7.2f} ms  peak current {:6.2f} mA  "
                    "current TV {:9.0f} mA{}\n",
-                   io::controller_type_name(r.scenario.controller_type), m.peak_error_m * 1e3,
+                   r.scenario.controller.type, m.peak_error_m * 1e3,
                    m.steady_peak_error_m * 1e3, m.phase_lag_s * 1e3, m.peak_current_mA, m.current_total_variation_mA,
                    m.completed ? "" : "  (stopped: " + m.message + ")");
       }

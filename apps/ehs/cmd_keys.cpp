@@ -8,9 +8,11 @@ namespace ehs::app {
 
 void add_keys_command(CLI::App& app, Runner& run) {
   auto* cmd = app.add_subcommand("keys", "Print every scenario key with unit, default, rule and meaning (Markdown)");
-  cmd->callback([&run] {
-    run = [] {
-      fmt::print("{}", io::keys_markdown());
+  auto json = std::make_shared<bool>(false);
+  cmd->add_flag("--json", *json, "print the keys and their rules as a JSON array instead");
+  cmd->callback([&run, json] {
+    run = [json] {
+      fmt::print("{}", *json ? io::keys_json() : io::keys_markdown());
       return kExitOk;
     };
   });

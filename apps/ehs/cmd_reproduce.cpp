@@ -75,10 +75,10 @@ void add_reproduce_command(CLI::App& app, Runner& run) {
       std::vector<io::OutputFile> out;
       for (const auto& f : files) {
         const io::Scenario s = io::load_scenario(f.string());
-        if (!s.compare_controllers.empty()) {
-          const auto runs = io::compare_controllers(s, io::parse_controller_list(s.compare_controllers));
+        if (!s.compare.controllers.empty()) {
+          const auto runs = io::compare_controllers(s, io::parse_controller_list(s.compare.controllers));
           for (const auto& r : runs) {
-            const char* c = io::controller_type_name(r.scenario.controller_type);
+            const std::string& c = r.scenario.controller.type;
             fmt::print("{:<24} {:<18} steady peak error {:9.3f} um  max |u| {:6.2f} mA{}\n", s.name, c,
                        r.outcome.metrics.steady_peak_error_m * 1e6, r.outcome.metrics.max_abs_current_mA,
                        r.metrics.completed ? "" : "  (stopped: " + r.metrics.message + ")");

@@ -16,15 +16,15 @@ std::string num(double v, double scale, int decimals) {
 
 }  // namespace
 
-std::vector<ComparedRun> compare_controllers(const Scenario& s, const std::vector<ControllerType>& types) {
-  if (s.mode != SimMode::Sampled) {
+std::vector<ComparedRun> compare_controllers(const Scenario& s, const std::vector<std::string>& types) {
+  if (s.sim.mode != SimMode::Sampled) {
     throw ScenarioError(s.name + ": sim.mode: a comparison runs sampled controllers; set sim.mode = \"sampled\"");
   }
   std::vector<ComparedRun> runs;
-  for (ControllerType t : types) {
+  for (const std::string& t : types) {
     ComparedRun r;
     r.scenario = s;
-    r.scenario.controller_type = t;
+    r.scenario.controller.type = t;
     r.outcome = run_scenario(r.scenario);  // make_controller validates the scenario with this type
     r.metrics = analysis::comparison_metrics(r.outcome.result);
     runs.push_back(std::move(r));
@@ -38,14 +38,14 @@ std::string comparison_markdown(const Scenario& s, const std::vector<ComparedRun
       "Sampled loop, Ts = {} ms; every controller sees the same plant, sensors and noise (seed {}). Steady = the "
       "second half of the run. Phase lag: the time shift that best aligns x1 with x1d (cross-correlation over the "
       "steady part, refined below one sample). Current TV: total variation sum |u_k - u_(k-1)| (chattering).\n\n",
-      s.sampled.sample_time_s * 1e3, s.sampled.seed);
+      s.axis.sample_time_s * 1e3, s.sim.seed);
   md += "| controller | peak error [mm] | steady peak error [mm] | RMS error [mm] | steady RMS [mm] | phase lag [ms] "
         "| peak current [mA] | current TV [mA] | steady current TV [mA] | completed |\n"
         "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : runs) {
     const auto& m = r.metrics;
     md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
-                      controller_type_name(r.scenario.controller_type), num(m.peak_error_m, 1e3, 4),
+                      r.scenario.controller.type, num(m.peak_error_m, 1e3, 4),
                       num(m.steady_peak_error_m, 1e3, 4), num(m.rms_error_m, 1e3, 4),
                       num(m.steady_rms_error_m, 1e3, 4), num(m.phase_lag_s, 1e3, 2), num(m.peak_current_mA, 1, 2),
                       num(m.current_total_variation_mA, 1, 0), num(m.steady_current_total_variation_mA, 1, 0),
@@ -53,17 +53,17 @@ std::string comparison_markdown(const Scenario& s, const std::vector<ComparedRun
   }
   const ComparedRun* proposed = nullptr;
   for (const auto& r : runs) {
-    if (r.scenario.controller_type == ControllerType::Proposed) proposed = &r;
+    if (r.scenario.controller.type == "proposed") proposed = &r;
   }
   bool header = false;
   for (const auto& r : runs) {
-    if (proposed == nullptr || !is_backstepping(r.scenario.controller_type)) continue;
+    if (proposed == nullptr || !is_backstepping(r.scenario.controller.type)) continue;
     if (!header) {
       md += "\nPeak-error ratios, proposed / backstepping (the paper's Table II: 0.39 mm / 1.11 mm = 0.35; "
             "phase lag 0.13 s proposed, 0.17 s backstepping):\n\n";
       header = true;
     }
-    md += fmt::format("- proposed / {}: peak {}, steady peak {}\n", controller_type_name(r.scenario.controller_type),
+    md += fmt::format("- proposed / {}: peak {}, steady peak {}\n", r.scenario.controller.type,
                       num(analysis::peak_error_ratio(proposed->metrics, r.metrics), 1, 3),
                       num(proposed->metrics.steady_peak_error_m / r.metrics.steady_peak_error_m, 1, 3));
   }
@@ -75,12 +75,12 @@ std::string comparison_markdown(const Scenario& s, const std::vector<ComparedRun
 std::string comparison_json(const Scenario& s, const std::vector<ComparedRun>& runs) {
   toml::table root;
   root.insert("scenario", s.name);
-  root.insert("sample_time_s", s.sampled.sample_time_s);
+  root.insert("sample_time_s", s.axis.sample_time_s);
   toml::array list;
   for (const auto& r : runs) {
     const auto& m = r.metrics;
     toml::table t;
-    t.insert("controller", controller_type_name(r.scenario.controller_type));
+    t.insert("controller", r.scenario.controller.type);
     t.insert("completed", m.completed);
     if (!m.completed) t.insert("message", m.message);
     // JSON has no NaN: an undefined value (e.g. the lag of a constant reference) is left out.
@@ -111,7 +111,7 @@ std::vector<OutputFile> comparison_files(const Scenario& s, const std::vector<Co
   std::vector<OutputFile> out{{prefix + "comparison.md", comparison_markdown(s, runs)},
                               {prefix + "comparison.json", comparison_json(s, runs)}};
   for (const auto& r : runs) {
-    const std::string dir = prefix + controller_type_name(r.scenario.controller_type) + "/";
+    const std::string dir = prefix + r.scenario.controller.type + "/";
     for (auto& f : run_files(r.scenario, r.outcome, dir)) out.push_back(std::move(f));
   }
   return out;

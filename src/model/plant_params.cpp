@@ -3,28 +3,21 @@
 #include <cmath>
 
 namespace ehs::model {
-namespace {
-std::string positive(const char* name, double v) {
-  if (!std::isfinite(v) || v <= 0.0) {
-    return std::string("plant.") + name + ": must be finite and > 0 (got " + std::to_string(v) + ")";
+std::string PlantParams::validate(std::string_view prefix) const {
+  if (std::string e = param::check(*this, prefix); !e.empty()) return e;
+  // Individually valid values whose coefficients overflow or vanish (e.g. m = 1e-300).
+  const Coefficients c = derive_coefficients(*this);
+  for (const double x : {c.a1, c.a2, c.a3, c.h2, c.h3, c.bu, c.inv_m}) {
+    if (!std::isfinite(x)) {
+      return param::join(prefix, "m") + ", Ap, beta_e, Vt, Cd, w, kv, rho: the coefficients of (6) are not finite "
+             "(a1 = " + param::format_number(c.a1) + ", a3 = " + param::format_number(c.a3) +
+             ", h2 = " + param::format_number(c.h2) + ", b_u = " + param::format_number(c.bu) + ")";
+    }
   }
-  return {};
-}
-std::string non_negative(const char* name, double v) {
-  if (!std::isfinite(v) || v < 0.0) {
-    return std::string("plant.") + name + ": must be finite and >= 0 (got " + std::to_string(v) + ")";
-  }
-  return {};
-}
-}  // namespace
-
-std::string PlantParams::validate() const {
-  for (auto msg : {positive("m", m_kg), non_negative("k", k_N_per_m), non_negative("b", b_Ns_per_m),
-                   positive("Cd", Cd), positive("Ap", Ap_m2), positive("beta_e", beta_e_Pa),
-                   positive("Vt", Vt_m3), non_negative("Cil", Cil_m5_per_Ns),
-                   non_negative("Cel", Cel_m5_per_Ns), positive("w", w_m), positive("rho", rho_kg_per_m3),
-                   positive("kv", kv_m_per_mA), positive("Ps", Ps_Pa)}) {
-    if (!msg.empty()) return msg;
+  if (!(c.h2 > 0.0) || !(c.bu > 0.0) || !(c.a3 > 0.0)) {
+    return param::join(prefix, "Ap") + ", beta_e, Vt, Cd, w, kv: the coefficients a3, h2, b_u of (6) must be > 0 "
+           "(a3 = " + param::format_number(c.a3) + ", h2 = " + param::format_number(c.h2) +
+           ", b_u = " + param::format_number(c.bu) + ")";
   }
   return {};
 }

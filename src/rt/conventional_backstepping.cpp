@@ -5,16 +5,6 @@
 
 namespace ehs::rt {
 
-std::string ConventionalBacksteppingGains::validate() const {
-  auto pos = [](double v) { return std::isfinite(v) && v > 0.0; };
-  if (!std::isfinite(k0b) || k0b < 0.0) return "backstepping.k0b: must be finite and >= 0";
-  if (!pos(k1b)) return "backstepping.k1b: must be finite and > 0";
-  if (!pos(k2b)) return "backstepping.k2b: must be finite and > 0";
-  if (!pos(k3b)) return "backstepping.k3b: must be finite and > 0";
-  if (!std::isfinite(load_force_N)) return "backstepping.load_force_N: must be finite";
-  return {};
-}
-
 ConventionalBacksteppingTerms conventional_backstepping_law(const model::Coefficients& c,
                                                             const ConventionalBacksteppingGains& g,
                                                             const ConventionalBacksteppingState& x,
@@ -40,9 +30,9 @@ ConventionalBacksteppingTerms conventional_backstepping_law(const model::Coeffic
 }
 
 std::string ConventionalBacksteppingParams::validate() const {
-  if (auto m = plant.validate(); !m.empty()) return m;
-  if (auto m = gains.validate(); !m.empty()) return m;
-  if (auto m = reference.validate(); !m.empty()) return m;
+  if (auto m = plant.validate("plant."); !m.empty()) return m;
+  if (auto m = gains.validate("gains."); !m.empty()) return m;
+  if (auto m = reference.validate("reference."); !m.empty()) return m;
   auto pos = [](double v) { return std::isfinite(v) && v > 0.0; };
   if (!pos(sample_time_s)) return "backstepping.sample_time_s: must be finite and > 0";
   if (!std::isfinite(velocity_filter_rad_s) || velocity_filter_rad_s < 0.0)

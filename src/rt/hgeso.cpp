@@ -19,11 +19,8 @@ std::array<double, 4> HgesoGains::injection() const noexcept {
   return {l[0] / e, l[1] / (e * e), l[2] / (e * e * e), l[3] / (e * e * e * e)};
 }
 
-std::string HgesoGains::validate() const {
-  if (!std::isfinite(epsilon) || epsilon <= 0.0) return "observer.epsilon: must be finite and > 0";
-  for (int i = 0; i < 4; ++i) {
-    if (!std::isfinite(l[i])) return "observer.l" + std::to_string(i + 1) + ": must be finite";
-  }
+std::string HgesoGains::validate(std::string_view prefix) const {
+  if (std::string e = param::check(*this, prefix); !e.empty()) return e;
   // A_eta of (43): first column -l, ones on the superdiagonal.
   Eigen::Matrix4d A = Eigen::Matrix4d::Zero();
   for (int i = 0; i < 4; ++i) A(i, 0) = -l[i];
@@ -38,9 +35,9 @@ std::string HgesoGains::validate() const {
     }
   }
   if (!bad.empty()) {
-    return "observer: A_eta is not Hurwitz (eigenvalue(s) with real part >= 0: " + bad +
+    return param::join(prefix, "l1..l4") + ": A_eta is not Hurwitz (eigenvalue(s) with real part >= 0: " + bad +
            "); choose l1..l4 so that s^4 + l1 s^3 + l2 s^2 + l3 s + l4 has all roots in the open "
-           "left half-plane, or set observer.bandwidth_rad_s";
+           "left half-plane, or design the observer from a bandwidth (pole placement)";
   }
   return {};
 }

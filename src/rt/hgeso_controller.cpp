@@ -37,9 +37,9 @@ const HgesoControllerParams& checked(const HgesoControllerParams& p) {
 }  // namespace
 
 std::string HgesoControllerParams::validate() const {
-  if (std::string e = plant.validate(); !e.empty()) return e;
-  if (std::string e = gains.validate(); !e.empty()) return e;
-  if (std::string e = reference.validate(); !e.empty()) return e;
+  if (std::string e = plant.validate("plant."); !e.empty()) return e;
+  if (std::string e = gains.validate("gains."); !e.empty()) return e;
+  if (std::string e = reference.validate("reference."); !e.empty()) return e;
   if (!std::isfinite(sample_time_s) || sample_time_s <= 0.0) return "sample_time_s: must be finite and > 0";
   // The observer's own rules, reported with this struct's field names.
   if (std::string e = observer_params(*this).validate(model::derive_coefficients(plant)); !e.empty()) {

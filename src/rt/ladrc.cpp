@@ -8,13 +8,11 @@
 
 namespace ehs::rt {
 
-std::string LadrcParams::validate() const {
-  auto pos = [](double v) { return std::isfinite(v) && v > 0.0; };
-  if (order < 1 || order > 3) return "ladrc.order: must be 1, 2 or 3";
-  if (!pos(sample_time_s)) return "ladrc.sample_time_s: must be finite and > 0";
-  if (!pos(controller_bandwidth_rad_s)) return "ladrc.controller_bandwidth_rad_s: must be finite and > 0";
-  if (!pos(observer_bandwidth_rad_s)) return "ladrc.observer_bandwidth_rad_s: must be finite and > 0";
-  if (!std::isfinite(b0)) return "ladrc.b0: must be finite (<= 0 selects the model default)";
+std::string LadrcParams::validate(std::string_view prefix) const {
+  if (auto m = param::check(*this, prefix); !m.empty()) return m;
+  if (!std::isfinite(sample_time_s) || !(sample_time_s > 0.0)) {
+    return param::join(prefix, "sample_time_s") + ": must be finite and > 0 (got " + param::format_number(sample_time_s) + ")";
+  }
   return {};
 }
 
@@ -94,9 +92,9 @@ double ladrc_law(int n, double wc, double b0, const std::array<double, 4>& x, co
 }
 
 std::string LadrcControllerParams::validate() const {
-  if (auto m = plant.validate(); !m.empty()) return m;
-  if (auto m = ladrc.validate(); !m.empty()) return m;
-  if (auto m = reference.validate(); !m.empty()) return m;
+  if (auto m = plant.validate("plant."); !m.empty()) return m;
+  if (auto m = ladrc.validate("ladrc."); !m.empty()) return m;
+  if (auto m = reference.validate("reference."); !m.empty()) return m;
   SampleGuardParams g = guard;
   g.sample_time_s = ladrc.sample_time_s;
   if (auto m = g.validate(); !m.empty()) return "guard." + m;

@@ -5,19 +5,16 @@
 
 namespace ehs::rt {
 
-std::string PidParams::validate() const {
+std::string PidParams::validate(std::string_view prefix) const {
+  if (auto m = param::check(*this, prefix); !m.empty()) return m;
   auto finite = [](double v) { return std::isfinite(v); };
-  auto nonneg = [](double v) { return std::isfinite(v) && v >= 0.0; };
-  if (!finite(sample_time_s) || !(sample_time_s > 0.0)) return "pid.sample_time_s: must be finite and > 0";
-  if (!nonneg(kp)) return "pid.kp: must be finite and >= 0";
-  if (!nonneg(ki)) return "pid.ki: must be finite and >= 0";
-  if (!nonneg(kd)) return "pid.kd: must be finite and >= 0";
-  if (!nonneg(derivative_filter_s)) return "pid.derivative_filter_s: must be finite and >= 0";
-  if (!finite(velocity_feedforward)) return "pid.velocity_feedforward: must be finite";
-  if (!finite(output_min) || !finite(output_max)) return "pid.output_min/output_max: must be finite";
-  if (!(output_min < output_max)) return "pid.output_min: must be < output_max";
-  if (anti_windup == AntiWindup::BackCalculation && (!finite(tracking_time_s) || !(tracking_time_s > 0.0)))
-    return "pid.tracking_time_s: must be finite and > 0 for back-calculation";
+  if (!finite(sample_time_s) || !(sample_time_s > 0.0)) {
+    return param::join(prefix, "sample_time_s") + ": must be finite and > 0 (got " + param::format_number(sample_time_s) + ")";
+  }
+  if (!finite(output_min) || !finite(output_max) || !(output_min < output_max)) {
+    return param::join(prefix, "output_min") + ", output_max: must be finite with output_min < output_max (got " +
+           param::format_number(output_min) + ", " + param::format_number(output_max) + ")";
+  }
   return {};
 }
 
@@ -66,8 +63,8 @@ PidTerms DiscretePid::update(double r, double rd, double y) noexcept {
 }
 
 std::string PidControllerParams::validate() const {
-  if (auto m = pid.validate(); !m.empty()) return m;
-  if (auto m = reference.validate(); !m.empty()) return m;
+  if (auto m = pid.validate("pid."); !m.empty()) return m;
+  if (auto m = reference.validate("reference."); !m.empty()) return m;
   SampleGuardParams g = guard;
   g.sample_time_s = pid.sample_time_s;
   if (auto m = g.validate(); !m.empty()) return "guard." + m;

@@ -5,20 +5,6 @@
 
 namespace ehs::rt {
 
-std::string ReferenceParams::validate() const {
-  auto finite = [](double v) { return std::isfinite(v); };
-  if (!finite(amplitude_m)) return "reference.amplitude_m: must be finite";
-  if (!finite(offset_m)) return "reference.offset_m: must be finite";
-  if (!finite(phase_rad)) return "reference.phase_rad: must be finite";
-  // Every field is checked whatever the kind: a NaN is never a sensible setting.
-  if (!finite(frequency_Hz) || frequency_Hz < 0.0) return "reference.frequency_Hz: must be finite and >= 0";
-  if (!finite(step_time_s) || step_time_s < 0.0) return "reference.step_time_s: must be finite and >= 0";
-  if (!finite(filter_bandwidth_rad_s) || filter_bandwidth_rad_s <= 0.0) {
-    return "reference.filter_bandwidth_rad_s: must be finite and > 0";
-  }
-  return {};
-}
-
 ReferenceSample Reference::at(double t) const noexcept {
   ReferenceSample s;
   if (p_.kind == ReferenceKind::Sine) {

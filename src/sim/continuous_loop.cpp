@@ -9,16 +9,14 @@
 
 namespace ehs::sim {
 
-std::string ContinuousSimParams::validate() const {
-  if (!std::isfinite(duration_s) || duration_s <= 0.0) return "sim.duration_s: must be finite and > 0";
-  if (!std::isfinite(rel_tol) || rel_tol <= 0.0 || rel_tol >= 1.0) return "sim.rel_tol: must be in (0, 1)";
-  if (!std::isfinite(abs_tol) || abs_tol <= 0.0) return "sim.abs_tol: must be finite and > 0";
-  if (!std::isfinite(output_interval_s) || output_interval_s <= 0.0 || output_interval_s > duration_s) {
-    return "sim.output_interval_s: must be > 0 and <= sim.duration_s";
+std::string ContinuousSimParams::validate(std::string_view prefix) const {
+  if (auto e = param::check(*this, prefix); !e.empty()) return e;
+  if (output_interval_s > duration_s) {
+    return param::join(prefix, "output_interval_s") + ": must be <= " + param::join(prefix, "duration_s") + " (got " +
+           param::format_number(output_interval_s) + " > " + param::format_number(duration_s) + ")";
   }
-  if (!std::isfinite(stroke_m) || stroke_m <= 0.0) return "sim.stroke_m: must be finite and > 0";
-  if (integrator != ContinuousIntegrator::Dopri5 && integrator != ContinuousIntegrator::CvodeBdf) {
-    return "sim.integrator: must be one of dopri5, cvode_bdf";
+  if (!std::isfinite(stroke_m) || stroke_m <= 0.0) {
+    return param::join(prefix, "stroke_m") + ": must be finite and > 0 (got " + param::format_number(stroke_m) + ")";
   }
   if (cvode.max_order < 1 || cvode.max_order > 5) return "cvode.max_order: must be in 1..5";
   if (!std::isfinite(cvode.max_step_s) || cvode.max_step_s < 0.0) {
@@ -86,9 +84,10 @@ const char* check(const State& x, double stroke_m, double Ps) noexcept {
 }  // namespace
 
 RunResult simulate_continuous(const ContinuousLoopSpec& spec, const ContinuousSimParams& sim) {
-  for (const std::string& e : {spec.nominal.validate(), spec.true_params.validate(), spec.friction.validate(),
-                               spec.load.validate(), spec.observer.validate(), spec.controller.validate(),
-                               spec.reference.validate(), sim.validate()}) {
+  for (const std::string& e : {spec.nominal.validate("nominal."), spec.true_params.validate("true_params."),
+                               spec.friction.validate("friction."), spec.load.validate("load."),
+                               spec.observer.validate("observer."), spec.controller.validate("controller."),
+                               spec.reference.validate("reference."), sim.validate()}) {
     if (!e.empty()) throw std::invalid_argument(e);
   }
   const TruePlant plant(spec.true_params, spec.friction, spec.load);

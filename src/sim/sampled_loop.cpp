@@ -11,26 +11,35 @@
 
 namespace ehs::sim {
 
-std::string SampledIntegration::validate() const {
-  if (!std::isfinite(rel_tol) || rel_tol <= 0.0 || rel_tol >= 1.0) return "sim.rel_tol: must be in (0, 1)";
-  if (!std::isfinite(abs_tol) || abs_tol <= 0.0) return "sim.abs_tol: must be finite and > 0";
-  if (!std::isfinite(initial_step_s) || initial_step_s <= 0.0) return "sampled.initial_step_s: must be finite and > 0";
+std::string SampledIntegration::validate(std::string_view prefix) const {
+  using param::format_number;
+  using param::join;
+  if (!(rel_tol > 0.0 && rel_tol < 1.0)) return join(prefix, "rel_tol") + ": must be in (0, 1) (got " + format_number(rel_tol) + ")";
+  if (!(abs_tol > 0.0) || !std::isfinite(abs_tol)) {
+    return join(prefix, "abs_tol") + ": must be finite and > 0 (got " + format_number(abs_tol) + ")";
+  }
+  if (!(initial_step_s > 0.0) || !std::isfinite(initial_step_s)) {
+    return join(prefix, "initial_step_s") + ": must be finite and > 0 (got " + format_number(initial_step_s) + ")";
+  }
   return {};
 }
 
 std::string SampledLoopSpec::validate() const {
-  for (const std::string& e : {nominal.validate(), true_params.validate(), friction.validate(), load.validate(),
-                               position_sensor.validate(), pressure_sensor.validate(), valve_drive.validate(),
-                               spool.validate(), integration.validate()}) {
+  using param::format_number;
+  for (const std::string& e : {nominal.validate("nominal."), true_params.validate("true_params."),
+                               friction.validate("friction."), load.validate("load."),
+                               position_sensor.validate("position_sensor."), pressure_sensor.validate("pressure_sensor."),
+                               valve_drive.validate("valve_drive."), spool.validate("spool."),
+                               integration.validate("integration.")}) {
     if (!e.empty()) return e;
   }
-  if (!std::isfinite(duration_s) || duration_s <= 0.0) return "sim.duration_s: must be finite and > 0";
-  if (!std::isfinite(stroke_m) || stroke_m <= 0.0) return "sim.stroke_m: must be finite and > 0";
+  if (!std::isfinite(duration_s) || duration_s <= 0.0) return "duration_s: must be finite and > 0 (got " + format_number(duration_s) + ")";
+  if (!std::isfinite(stroke_m) || stroke_m <= 0.0) return "stroke_m: must be finite and > 0 (got " + format_number(stroke_m) + ")";
   for (double v : x0) {
-    if (!std::isfinite(v)) return "sampled.x0: must be finite";
+    if (!std::isfinite(v)) return "x0: must be finite";
   }
-  if (std::abs(x0[0]) > stroke_m) return "sampled.x0: |x1(0)| must be <= sim.stroke_m";
-  if (std::abs(x0[2]) >= true_params.Ps_Pa) return "sampled.x0: |P_L(0)| must be < the true plant's P_s";
+  if (std::abs(x0[0]) > stroke_m) return "x0: |x1(0)| must be <= stroke_m";
+  if (std::abs(x0[2]) >= true_params.Ps_Pa) return "x0: |P_L(0)| must be < the true plant's P_s";
   return {};
 }
 
@@ -172,7 +181,7 @@ RunResult simulate_sampled(const SampledLoopSpec& spec, rt::AxisController& cont
   if (auto e = spec.validate(); !e.empty()) throw std::invalid_argument(e);
   const double Ts = controller.sample_time_s();
   if (!std::isfinite(Ts) || Ts <= 0.0 || Ts > spec.duration_s) {
-    throw std::invalid_argument("controller.sample_time_s: must be finite, > 0 and <= sim.duration_s");
+    throw std::invalid_argument("the controller's sample_time_s: must be finite, > 0 and <= duration_s");
   }
   SampledPlant plant(spec);
   const model::Coefficients nominal = model::derive_coefficients(spec.nominal);

@@ -15,17 +15,12 @@ double quantize(double x, double lo, double hi, int bits) noexcept {
   return lo + code * q;
 }
 
-namespace {
-bool finite_nonneg(double v) { return std::isfinite(v) && v >= 0.0; }
-bool bits_ok(int b) { return b >= 0 && b <= kMaxConverterBits; }
-}  // namespace
-
-std::string PositionSensorParams::validate() const {
-  if (!bits_ok(adc_bits)) return "sensors.position.adc_bits: must be in 0..31 (0 = ideal)";
-  if (!std::isfinite(adc_min_m) || !std::isfinite(adc_max_m) || adc_min_m >= adc_max_m) {
-    return "sensors.position.adc_min_m/sensors.position.adc_max_m: must be finite with adc_min_m < adc_max_m";
+std::string PositionSensorParams::validate(std::string_view prefix) const {
+  if (auto e = param::check(*this, prefix); !e.empty()) return e;
+  if (!(adc_min_m < adc_max_m)) {
+    return param::join(prefix, "adc_min_m") + ": must be < " + param::join(prefix, "adc_max_m") + " (got " +
+           param::format_number(adc_min_m) + " >= " + param::format_number(adc_max_m) + ")";
   }
-  if (!finite_nonneg(noise_std_m)) return "sensors.position.noise_std_m: must be finite and >= 0";
   return {};
 }
 
@@ -33,21 +28,8 @@ double PositionSensorParams::measure(double x_m, double n) const noexcept {
   return quantize(x_m + noise_std_m * n, adc_min_m, adc_max_m, adc_bits);
 }
 
-std::string PressureSensorParams::validate() const {
-  if (!finite_nonneg(noise_std_Pa)) return "sensors.pressure.noise_std_Pa: must be finite and >= 0";
-  if (!bits_ok(adc_bits)) return "sensors.pressure.adc_bits: must be in 0..31 (0 = ideal)";
-  return {};
-}
-
 double PressureSensorParams::measure(double p_Pa, double n, double Ps_Pa) const noexcept {
   return quantize(p_Pa + noise_std_Pa * n, -Ps_Pa, Ps_Pa, adc_bits);
-}
-
-std::string ValveDriveParams::validate() const {
-  if (!bits_ok(dac_bits)) return "actuator.dac_bits: must be in 0..31 (0 = ideal)";
-  if (!std::isfinite(dac_range_mA) || dac_range_mA <= 0.0) return "actuator.dac_range_mA: must be finite and > 0";
-  if (!finite_nonneg(rated_current_mA)) return "actuator.rated_current_mA: must be finite and >= 0 (0 = no limit)";
-  return {};
 }
 
 double ValveDriveParams::apply(double u_mA) const noexcept {
@@ -62,18 +44,6 @@ double ValveDriveParams::apply(double u_mA) const noexcept {
 bool ValveDriveParams::saturates(double u_mA) const noexcept {
   if (rated_current_mA <= 0.0) return false;
   return std::abs(quantize(u_mA, -dac_range_mA, dac_range_mA, dac_bits)) > rated_current_mA;
-}
-
-std::string SpoolParams::validate() const {
-  if (order < 0 || order > 2) return "actuator.spool_order: must be 0 (ideal), 1 or 2";
-  // Checked whatever the order: a NaN is never a sensible setting, even an unused one.
-  if (!std::isfinite(bandwidth_Hz) || bandwidth_Hz <= 0.0) {
-    return "actuator.spool_bandwidth_Hz: must be finite and > 0";
-  }
-  if (!std::isfinite(damping) || damping <= 0.0) {
-    return "actuator.spool_damping: must be finite and > 0";
-  }
-  return {};
 }
 
 GaussianNoise::GaussianNoise(std::uint64_t seed) noexcept : gen_(seed) {}

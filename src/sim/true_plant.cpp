@@ -6,16 +6,6 @@
 
 namespace ehs::sim {
 
-std::string FrictionParams::validate() const {
-  auto nonneg = [](double v) { return std::isfinite(v) && v >= 0.0; };
-  if (!nonneg(fv_Ns_per_m)) return "friction.fv: must be finite and >= 0";
-  if (!nonneg(fc_N)) return "friction.fc: must be finite and >= 0";
-  if (!nonneg(fs_N)) return "friction.fs: must be finite and >= 0";
-  if (!std::isfinite(cs_m_per_s) || cs_m_per_s <= 0.0) return "friction.cs: must be finite and > 0";
-  if (!nonneg(tanh_slope_s_per_m)) return "friction.tanh_slope: must be finite and >= 0";
-  return {};
-}
-
 double friction_force_N(const FrictionParams& f, double v) noexcept {
   const double q = v / f.cs_m_per_s;
   return f.fv_Ns_per_m * v + std::tanh(f.tanh_slope_s_per_m * v) * (f.fc_N + (f.fs_N - f.fc_N) * std::exp(-q * q));
@@ -29,14 +19,6 @@ double friction_slope_Ns_per_m(const FrictionParams& f, double v) noexcept {
   const double bracket = f.fc_N + (f.fs_N - f.fc_N) * ex;
   const double dbracket = (f.fs_N - f.fc_N) * ex * (-2.0 * q / f.cs_m_per_s);
   return f.fv_Ns_per_m + s * (1.0 - th * th) * bracket + th * dbracket;
-}
-
-std::string LoadParams::validate() const {
-  if (!std::isfinite(value_N)) return "load.value_N: must be finite";
-  if (!std::isfinite(step_time_s) || step_time_s < 0.0) return "load.step_time_s: must be finite and >= 0";
-  if (!std::isfinite(amplitude_N)) return "load.amplitude_N: must be finite";
-  if (!std::isfinite(frequency_Hz) || frequency_Hz < 0.0) return "load.frequency_Hz: must be finite and >= 0";
-  return {};
 }
 
 double load_force_N(const LoadParams& l, double t) noexcept {
@@ -54,19 +36,14 @@ double load_force_rate_N_per_s(const LoadParams& l, double t) noexcept {
   return l.amplitude_N * w * std::cos(w * t);
 }
 
-std::string Uncertainty::validate() const {
-  for (const auto& f : model::kPlantFields) {
-    const double v = rel.*f.member;
-    if (!std::isfinite(v) || v <= -1.0) {
-      return std::string("uncertainty.") + f.key + ": relative deviation must be finite and > -1";
-    }
-  }
-  return {};
-}
-
 model::PlantParams Uncertainty::apply(const model::PlantParams& nominal) const noexcept {
   model::PlantParams out = nominal;
-  for (const auto& f : model::kPlantFields) out.*f.member *= 1.0 + rel.*f.member;
+  // Pairs each nominal field with its deviation: both structs are described in the same order.
+  std::array<double, 16> r{};
+  std::size_t n = 0;
+  param::for_each_number(const_cast<model::PlantParams&>(rel), [&](const param::Info&, double& x) { r[n++] = x; });
+  n = 0;
+  param::for_each_number(out, [&](const param::Info&, double& x) { x *= 1.0 + r[n++]; });
   return out;
 }
 
@@ -84,9 +61,9 @@ Uncertainty notes_item5_uncertainty() noexcept {
 
 TruePlant::TruePlant(const model::PlantParams& p, const FrictionParams& f, const LoadParams& l)
     : c_(model::derive_coefficients(p)), f_(f), l_(l) {
-  if (auto e = p.validate(); !e.empty()) throw std::invalid_argument(e);
-  if (auto e = f.validate(); !e.empty()) throw std::invalid_argument(e);
-  if (auto e = l.validate(); !e.empty()) throw std::invalid_argument(e);
+  if (auto e = p.validate("plant."); !e.empty()) throw std::invalid_argument(e);
+  if (auto e = f.validate("friction."); !e.empty()) throw std::invalid_argument(e);
+  if (auto e = l.validate("load."); !e.empty()) throw std::invalid_argument(e);
 }
 
 PlantState TruePlant::derivative(const PlantState& x, double u, double t) const noexcept {

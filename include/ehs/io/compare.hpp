@@ -23,7 +23,7 @@ struct ComparedRun {
 
 /// Runs `s` once per controller. Throws ScenarioError if the scenario is not sampled
 /// (baselines are sampled controllers) or a controller's settings are invalid.
-[[nodiscard]] std::vector<ComparedRun> compare_controllers(const Scenario& s, const std::vector<ControllerType>& types);
+[[nodiscard]] std::vector<ComparedRun> compare_controllers(const Scenario& s, const std::vector<std::string>& types);
 
 [[nodiscard]] std::string comparison_markdown(const Scenario& s, const std::vector<ComparedRun>& runs);
 [[nodiscard]] std::string comparison_json(const Scenario& s, const std::vector<ComparedRun>& runs);

@@ -19,9 +19,6 @@ struct RunOutcome {
   double wall_time_s = 0.0;
 };
 
-/// The sampled controller of a scenario (controller.type). Throws ScenarioError on bad settings.
-[[nodiscard]] std::unique_ptr<rt::AxisController> make_controller(const Scenario& s);
-
 /// Simulates the scenario (continuous or sampled, by sim.mode). Throws ScenarioError on settings
 /// the simulator refuses; divergence is reported in result.status, not thrown.
 [[nodiscard]] RunOutcome run_scenario(const Scenario& s);

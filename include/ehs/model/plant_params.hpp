@@ -9,12 +9,15 @@
 // it is used by the real-time core, so it includes the standard library only.
 #pragma once
 
-#include <array>
 #include <string>
+#include <string_view>
+
+#include "ehs/model/describe.hpp"
 
 namespace ehs::model {
 
-/// Plant parameters, Table I. Plain aggregate; call validate() before use.
+/// Plant parameters, Table I. Plain aggregate; call validate() before use. Each field is
+/// described once in describe() (key name = the paper's symbol, unit, meaning, rule).
 struct PlantParams {
   double m_kg = 10.0;                      ///< piston + load mass
   double k_N_per_m = 5000.0;               ///< load spring
@@ -30,33 +33,29 @@ struct PlantParams {
   double kv_m_per_mA = 1.33e-5;            ///< torque-motor gain
   double Ps_Pa = 12.0e6;                   ///< supply pressure
 
-  /// Empty if valid; otherwise the first problem, naming the field and the rule.
-  [[nodiscard]] std::string validate() const;
-};
+  template <class V>
+  void describe(V& v) {
+    using namespace param;
+    v.number(m_kg, {"m", "kg", "piston + load mass"}, positive());
+    v.number(k_N_per_m, {"k", "N/m", "load spring"}, non_negative());
+    v.number(b_Ns_per_m, {"b", "N s/m", "viscous damping"}, non_negative());
+    v.number(Cd, {"Cd", "-", "discharge coefficient"}, positive());
+    v.number(Ap_m2, {"Ap", "m^2", "piston area"}, positive());
+    v.number(beta_e_Pa, {"beta_e", "Pa", "effective bulk modulus"}, positive());
+    v.number(Vt_m3, {"Vt", "m^3", "total actuator volume"}, positive());
+    v.number(Cil_m5_per_Ns, {"Cil", "m^5/(N s)", "internal leakage"}, non_negative());
+    v.number(Cel_m5_per_Ns, {"Cel", "m^5/(N s)", "external leakage"}, non_negative());
+    v.number(w_m, {"w", "m", "spool area gradient"}, positive());
+    v.number(rho_kg_per_m3, {"rho", "kg/m^3", "oil density"}, positive());
+    v.number(kv_m_per_mA, {"kv", "m/mA", "torque-motor gain"}, positive());
+    v.number(Ps_Pa, {"Ps", "Pa", "supply pressure"}, positive());
+  }
 
-/// Every field of PlantParams with its scenario key (the paper's symbol), for loaders and
-/// for per-parameter operations such as uncertainty.
-struct PlantField {
-  const char* key;
-  double PlantParams::*member;
-  const char* unit;
-  const char* meaning;
+  /// Empty if valid; otherwise the first problem, naming prefix + the field's key, the rule and
+  /// the value. Besides each field's rule, the coefficients of (6) must be finite and positive
+  /// where the model divides by them.
+  [[nodiscard]] std::string validate(std::string_view prefix = {}) const;
 };
-inline constexpr std::array<PlantField, 13> kPlantFields{{
-    {"m", &PlantParams::m_kg, "kg", "piston + load mass"},
-    {"k", &PlantParams::k_N_per_m, "N/m", "load spring"},
-    {"b", &PlantParams::b_Ns_per_m, "N s/m", "viscous damping"},
-    {"Cd", &PlantParams::Cd, "-", "discharge coefficient"},
-    {"Ap", &PlantParams::Ap_m2, "m^2", "piston area"},
-    {"beta_e", &PlantParams::beta_e_Pa, "Pa", "effective bulk modulus"},
-    {"Vt", &PlantParams::Vt_m3, "m^3", "total actuator volume"},
-    {"Cil", &PlantParams::Cil_m5_per_Ns, "m^5/(N s)", "internal leakage"},
-    {"Cel", &PlantParams::Cel_m5_per_Ns, "m^5/(N s)", "external leakage"},
-    {"w", &PlantParams::w_m, "m", "spool area gradient"},
-    {"rho", &PlantParams::rho_kg_per_m3, "kg/m^3", "oil density"},
-    {"kv", &PlantParams::kv_m_per_mA, "m/mA", "torque-motor gain"},
-    {"Ps", &PlantParams::Ps_Pa, "Pa", "supply pressure"},
-}};
 
 /// Coefficients of (6). Derived once from PlantParams; the hot path only sees these.
 struct Coefficients {

@@ -20,6 +20,9 @@
 #include <array>
 #include <limits>
 #include <string>
+#include <string_view>
+
+#include "ehs/model/describe.hpp"
 
 #include "ehs/model/normal_form.hpp"
 #include "ehs/rt/reference.hpp"
@@ -35,7 +38,20 @@ struct BacksteppingGains {
   double v = 0.001;    ///< (13) [m^2/s^6]
   double kd_max_rad_s = std::numeric_limits<double>::infinity();  ///< bound on k_d (sampled loops)
 
-  [[nodiscard]] std::string validate() const;
+  template <class V>
+  void describe(V& vis) {
+    using namespace param;
+    vis.number(k1, {"k1", "1/s", "backstepping gain k1 of (55)"}, positive());
+    vis.number(k2, {"k2", "1/s", "backstepping gain k2 of (55)"}, positive());
+    vis.number(k3, {"k3", "1/s", "backstepping gain k3 of (55) (Table I's \"k4 = 350\", docs/paper-deviations.md item 1)"},
+               positive());
+    vis.number(k4, {"k4", "s^2/m", "nonlinear gain factor of (13); 0 disables the nonlinear gain"}, non_negative());
+    vis.number(v, {"v", "m^2/s^6", "v of (13)"}, positive());
+    vis.number(kd_max_rad_s, {"kd_max_rad_s", "rad/s", "upper bound on k_d of (13); unbounded in continuous time"},
+               non_negative_or_inf());
+  }
+  /// Empty if valid; else the first problem naming prefix + the field, the rule and the value.
+  [[nodiscard]] std::string validate(std::string_view prefix = {}) const { return param::check(*this, prefix); }
 };
 
 /// Everything (55) computes; u_mA is the command, the rest is for logging and tests.

@@ -12,6 +12,9 @@
 
 #include <array>
 #include <string>
+#include <string_view>
+
+#include "ehs/model/describe.hpp"
 
 #include "ehs/model/normal_form.hpp"
 
@@ -26,8 +29,18 @@ struct HgesoGains {
   [[nodiscard]] static HgesoGains from_bandwidth(double bandwidth_rad_s, double epsilon = 0.1) noexcept;
   /// The injection gains L_i = l_i / eps^i of (38).
   [[nodiscard]] std::array<double, 4> injection() const noexcept;
-  /// Empty if valid; else e.g. "observer: A_eta is not Hurwitz (eigenvalue 1.59e3+0i; ...)".
-  [[nodiscard]] std::string validate() const;
+  template <class V>
+  void describe(V& v) {
+    using namespace param;
+    v.number(l[0], {"l1", "-", "HGESO gain l1 of (38); L1 = l1 / epsilon"}, finite());
+    v.number(l[1], {"l2", "-", "HGESO gain l2 of (38); L2 = l2 / epsilon^2"}, finite());
+    v.number(l[2], {"l3", "-", "HGESO gain l3 of (38); L3 = l3 / epsilon^3"}, finite());
+    v.number(l[3], {"l4", "-", "HGESO gain l4 of (38); L4 = l4 / epsilon^4"}, finite());
+    v.number(epsilon, {"epsilon", "-", "HGESO epsilon of (38)"}, positive());
+  }
+  /// Empty if valid; else the first problem naming prefix + the field, e.g.
+  /// "observer.l1..l4: A_eta is not Hurwitz (eigenvalue(s) with real part >= 0: 1.59e+03+0i) ...".
+  [[nodiscard]] std::string validate(std::string_view prefix = {}) const;
 };
 
 /// The right-hand side of (38). z_hat = (z1_hat, z2_hat, z3_hat, z4_hat = d_hat), u in mA.

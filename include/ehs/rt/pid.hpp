@@ -18,6 +18,9 @@
 #pragma once
 
 #include <string>
+#include <string_view>
+
+#include "ehs/model/describe.hpp"
 
 #include "ehs/rt/axis_controller.hpp"
 #include "ehs/rt/reference.hpp"
@@ -40,8 +43,25 @@ struct PidParams {
   AntiWindup anti_windup = AntiWindup::BackCalculation;
   double tracking_time_s = 0.05;     ///< Tt of back-calculation [s] (Astrom: sqrt(Ti Td) or ~Ti)
 
-  /// Empty if valid; else the first problem naming the field and the rule.
-  [[nodiscard]] std::string validate() const;
+  /// The gains and filter (the sample time and output limits come from the axis settings).
+  template <class V>
+  void describe(V& v) {
+    using namespace param;
+    v.number(kp, {"kp", "mA/m", "PID proportional gain"}, non_negative());
+    v.number(ki, {"ki", "mA/(m s)", "PID integral gain"}, non_negative());
+    v.number(kd, {"kd", "mA s/m", "PID derivative gain (on the measurement)"}, non_negative());
+    v.number(derivative_filter_s, {"derivative_filter_s", "s", "time constant Tf of the derivative filter"},
+             non_negative());
+    v.number(velocity_feedforward, {"velocity_feedforward", "mA/(m/s)", "feedforward gain on dx1d/dt (0 = plain PID)"},
+             finite());
+    v.choice(anti_windup, {"anti_windup", "-", "anti-windup at the output limits +-axis.rated_current_mA"},
+             Choices<AntiWindup>{{{"back_calculation", AntiWindup::BackCalculation},
+                                  {"conditional", AntiWindup::ConditionalIntegration},
+                                  {"none", AntiWindup::None}}});
+    v.number(tracking_time_s, {"tracking_time_s", "s", "tracking time constant Tt of back-calculation"}, positive());
+  }
+  /// Empty if valid; else the first problem naming prefix + the field, the rule and the value.
+  [[nodiscard]] std::string validate(std::string_view prefix = {}) const;
 };
 
 /// Everything one update computed (for tests and logging).

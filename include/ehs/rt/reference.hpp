@@ -10,6 +10,9 @@
 #pragma once
 
 #include <string>
+#include <string_view>
+
+#include "ehs/model/describe.hpp"
 
 namespace ehs::rt {
 
@@ -35,7 +38,21 @@ struct ReferenceParams {
   double step_time_s = 0.0;
   double filter_bandwidth_rad_s = 30.0;
 
-  [[nodiscard]] std::string validate() const;
+  template <class V>
+  void describe(V& v) {
+    using namespace param;
+    v.choice(kind, {"type", "-", "desired position x1d(t)"},
+             Choices<ReferenceKind>{{{"sine", ReferenceKind::Sine}, {"step", ReferenceKind::SmoothedStep}}});
+    v.number(amplitude_m, {"amplitude_m", "m", "sine amplitude, or step height"}, finite());
+    v.number(frequency_Hz, {"frequency_Hz", "Hz", "sine frequency (0.02 sin(pi t): 0.5 Hz)"}, non_negative());
+    v.number(phase_rad, {"phase_rad", "rad", "sine phase"}, finite());
+    v.number(offset_m, {"offset_m", "m", "sine offset, or step start value"}, finite());
+    v.number(step_time_s, {"step_time_s", "s", "time of the step"}, non_negative());
+    v.number(filter_bandwidth_rad_s, {"filter_bandwidth_rad_s", "rad/s",
+                                      "bandwidth of the 4th-order critically damped step prefilter"}, positive());
+  }
+  /// Every field is checked whatever the kind: a NaN is never a sensible setting.
+  [[nodiscard]] std::string validate(std::string_view prefix = {}) const { return param::check(*this, prefix); }
 };
 
 /// Stateless evaluation: the same time gives the same sample, so it can be called from an ODE

@@ -8,33 +8,20 @@
 
 #include <array>
 #include <string>
+#include <string_view>
+
 #include <vector>
 
 #include "ehs/model/plant_params.hpp"
 #include "ehs/rt/backstepping.hpp"
 #include "ehs/rt/hgeso.hpp"
 #include "ehs/rt/reference.hpp"
-#include "ehs/sim/ode_cvode.hpp"
+#include "ehs/sim/continuous_settings.hpp"
 #include "ehs/sim/recorder.hpp"
 #include "ehs/sim/true_plant.hpp"
 
 namespace ehs::sim {
 
-/// Dopri5: Boost.Odeint's Dormand-Prince 5(4), explicit; its step is bounded by stability.
-/// CvodeBdf: SUNDIALS CVODE, BDF orders 1..5, Newton with a dense LU and a difference-quotient
-/// Jacobian; its step is bounded by accuracy only.
-enum class ContinuousIntegrator { Dopri5, CvodeBdf };
-
-struct ContinuousSimParams {
-  double duration_s = 4.0;
-  double rel_tol = 1e-6;          ///< relative tolerance of the error control
-  double abs_tol = 1e-6;          ///< absolute tolerance on the *scaled* state (see scales)
-  double output_interval_s = 1e-3;
-  double stroke_m = 0.043;        ///< |x1| beyond this stops the run
-  ContinuousIntegrator integrator = ContinuousIntegrator::Dopri5;
-  CvodeSettings cvode;            ///< used when integrator = CvodeBdf
-  [[nodiscard]] std::string validate() const;
-};
 
 /// Everything a continuous closed-loop run needs. The controller and observer use `nominal`.
 struct ContinuousLoopSpec {

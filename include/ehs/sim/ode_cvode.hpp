@@ -15,23 +15,10 @@
 #include <string>
 #include <utility>
 
+#include "ehs/sim/continuous_settings.hpp"
 #include "ehs/sim/ode.hpp"
 
 namespace ehs::sim {
-
-// Defaults tuned on the paper's fig1 and fig3 loops (docs/continuous-simulation.md): the loop's
-// Jacobian moves with k_d = k4 sqrt(d_hat^2 + v), and with CVODE's defaults (Jacobian every 51
-// steps, Newton matrix every 20) the stale Newton matrix costs error-test failures at order 1
-// (fig1 at tol 1e-6: 5991 steps, 1435 rejected). Re-factoring every step (a 7x7 LU) and a fresh
-// difference-quotient Jacobian every 5 steps: 1928 steps, 160 rejected.
-struct CvodeSettings {
-  int max_order = 5;                 ///< highest BDF order, 1..5
-  double max_step_s = 0.0;           ///< bound on the internal step; 0: none
-  double initial_step_s = 0.0;       ///< 0: CVODE estimates it
-  int max_nonlinear_iterations = 3;  ///< Newton iterations per step (CVODE's default)
-  long jacobian_every_steps = 5;     ///< re-evaluate the Jacobian at least this often (CVODE: 51)
-  long setup_every_steps = 1;        ///< re-factor the Newton matrix at least this often (CVODE: 20)
-};
 
 struct CvodeStats {
   std::size_t steps = 0;

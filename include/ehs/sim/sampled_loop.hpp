@@ -16,7 +16,9 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <string_view>
 
+#include "ehs/sim/sampled_settings.hpp"
 #include "ehs/model/plant_params.hpp"
 #include "ehs/rt/axis_controller.hpp"
 #include "ehs/sim/recorder.hpp"
@@ -25,20 +27,6 @@
 
 namespace ehs::sim {
 
-/// Embedded Runge-Kutta pair used between samples. Fehlberg 7(8) (13 stages) usually covers a
-/// 1 ms interval in one step at the default tolerance; Dormand-Prince 5(4) (6 stages, FSAL)
-/// needs 2-4 there. Both are error controlled; Dopri5 serves as an independent cross-check.
-enum class SampledIntegrator { Fehlberg78, Dopri5 };
-
-/// Error control of the integration between samples, on the scaled state (see kSampledScale):
-/// a step is accepted when every |error_i| <= abs_tol + rel_tol (|q_i| + dt |dq_i/dt|).
-struct SampledIntegration {
-  SampledIntegrator method = SampledIntegrator::Fehlberg78;
-  double rel_tol = 1e-6;
-  double abs_tol = 1e-6;   ///< on the scaled state: 1e-6 is 20 nm, 0.1 um/s, 1 Pa, 10 uA per step
-  double initial_step_s = 1e-4;
-  [[nodiscard]] std::string validate() const;
-};
 
 /// Typical magnitudes of (x1 [m], x2 [m/s], x3 [Pa], i [mA], di/dt [mA/s]); the integrator
 /// works on x / scale.

@@ -18,6 +18,9 @@
 #include <cstdint>
 #include <random>
 #include <string>
+#include <string_view>
+
+#include "ehs/model/describe.hpp"
 
 namespace ehs::sim {
 
@@ -33,7 +36,16 @@ struct PositionSensorParams {
   double adc_min_m = -0.043;   ///< lower end of the ADC range [m]
   double adc_max_m = 0.043;    ///< upper end of the ADC range [m]
   double noise_std_m = 0.0;    ///< standard deviation of the additive noise [m]; 0 = none
-  [[nodiscard]] std::string validate() const;
+
+  template <class V>
+  void describe(V& v) {
+    using namespace param;
+    v.integer(adc_bits, {"adc_bits", "bit", "position ADC resolution"}, closed(0, kMaxConverterBits, "0 = ideal"));
+    v.number(adc_min_m, {"adc_min_m", "m", "lower end of the position ADC range"}, finite("< adc_max_m"));
+    v.number(adc_max_m, {"adc_max_m", "m", "upper end of the position ADC range"}, finite("> adc_min_m"));
+    v.number(noise_std_m, {"noise_std_m", "m", "std of additive Gaussian position noise"}, non_negative());
+  }
+  [[nodiscard]] std::string validate(std::string_view prefix = {}) const;
   /// The measured value for true position x and a standard normal draw n.
   [[nodiscard]] double measure(double x_m, double n) const noexcept;
 };
@@ -44,7 +56,16 @@ struct PressureSensorParams {
   bool enabled = true;         ///< false: the controller gets NaN ("not measured")
   double noise_std_Pa = 0.0;   ///< standard deviation of the additive noise [Pa]; 0 = none
   int adc_bits = 0;            ///< resolution over [-P_s, P_s]; 0 = ideal
-  [[nodiscard]] std::string validate() const;
+
+  template <class V>
+  void describe(V& v) {
+    using namespace param;
+    v.flag(enabled, {"enabled", "-", "a load-pressure sensor is fitted (else the controller gets NaN)"});
+    v.number(noise_std_Pa, {"noise_std_Pa", "Pa", "std of additive Gaussian pressure noise"}, non_negative());
+    v.integer(adc_bits, {"adc_bits", "bit", "pressure ADC resolution over +-P_s"},
+              closed(0, kMaxConverterBits, "0 = ideal"));
+  }
+  [[nodiscard]] std::string validate(std::string_view prefix = {}) const { return param::check(*this, prefix); }
   [[nodiscard]] double measure(double p_Pa, double n, double Ps_Pa) const noexcept;
 };
 
@@ -53,7 +74,16 @@ struct ValveDriveParams {
   int dac_bits = 0;                ///< DAC resolution over [-dac_range_mA, dac_range_mA]; 0 = ideal
   double dac_range_mA = 50.0;      ///< DAC full scale [mA]
   double rated_current_mA = 0.0;   ///< amplifier saturation [mA]; 0 = none
-  [[nodiscard]] std::string validate() const;
+
+  template <class V>
+  void describe(V& v) {
+    using namespace param;
+    v.integer(dac_bits, {"dac_bits", "bit", "current DAC resolution"}, closed(0, kMaxConverterBits, "0 = ideal"));
+    v.number(dac_range_mA, {"dac_range_mA", "mA", "DAC full scale +-range"}, positive());
+    v.number(rated_current_mA, {"rated_current_mA", "mA", "amplifier saturation of the valve current"},
+             non_negative("0 = none"));
+  }
+  [[nodiscard]] std::string validate(std::string_view prefix = {}) const { return param::check(*this, prefix); }
   /// The current that reaches the valve coil for a controller command u.
   [[nodiscard]] double apply(double u_mA) const noexcept;
   /// True if apply(u) was clipped by the rated current.
@@ -65,7 +95,17 @@ struct SpoolParams {
   int order = 0;                ///< 0 = ideal (i = u), 1 = first order, 2 = second order
   double bandwidth_Hz = 200.0;  ///< f_b: corner (order 1) or natural (order 2) frequency [Hz]
   double damping = 0.7;         ///< zeta, order 2 only [-]
-  [[nodiscard]] std::string validate() const;
+
+  /// Every field is checked whatever the order: a NaN is never a sensible setting.
+  template <class V>
+  void describe(V& v) {
+    using namespace param;
+    v.integer(order, {"order", "-", "servo-valve spool dynamics: 0 ideal (1), 1st or 2nd order"}, closed(0, 2));
+    v.number(bandwidth_Hz, {"bandwidth_Hz", "Hz", "spool corner (order 1) or natural (order 2) frequency"},
+             positive());
+    v.number(damping, {"damping", "-", "spool damping ratio (order 2)"}, positive());
+  }
+  [[nodiscard]] std::string validate(std::string_view prefix = {}) const { return param::check(*this, prefix); }
 };
 
 /// d/dt of the spool state s = (i [mA], di/dt [mA/s]) for coil current u [mA], with

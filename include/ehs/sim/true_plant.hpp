@@ -13,6 +13,9 @@
 
 #include <array>
 #include <string>
+#include <string_view>
+
+#include "ehs/model/describe.hpp"
 
 #include "ehs/model/normal_form.hpp"
 #include "ehs/model/plant_params.hpp"
@@ -26,7 +29,19 @@ struct FrictionParams {
   double fs_N = 621.4;
   double cs_m_per_s = 0.07;
   double tanh_slope_s_per_m = 1.0;
-  [[nodiscard]] std::string validate() const;
+
+  template <class V>
+  void describe(V& v) {
+    using namespace param;
+    v.number(fv_Ns_per_m, {"fv", "N s/m", "viscous friction coefficient f_v of (33)"}, non_negative());
+    v.number(fc_N, {"fc", "N", "Coulomb friction f_c of (33)"}, non_negative());
+    v.number(fs_N, {"fs", "N", "static friction f_s of (33)"}, non_negative());
+    v.number(cs_m_per_s, {"cs", "m/s", "Stribeck velocity c_s of (33) (exponent squared: docs/paper-deviations.md item 3)"},
+             positive());
+    v.number(tanh_slope_s_per_m, {"tanh_slope", "s/m", "slope of tanh(slope * v) in (33); the paper prints 1"},
+             non_negative());
+  }
+  [[nodiscard]] std::string validate(std::string_view prefix = {}) const { return param::check(*this, prefix); }
 };
 
 /// F_F(v) of (33) and dF_F/dv.
@@ -43,7 +58,18 @@ struct LoadParams {
   double step_time_s = 0.0;
   double amplitude_N = 0.0;
   double frequency_Hz = 0.0;
-  [[nodiscard]] std::string validate() const;
+
+  template <class V>
+  void describe(V& v) {
+    using namespace param;
+    v.choice(kind, {"type", "-", "load force profile F_L(t)"},
+             Choices<LoadKind>{{{"constant", LoadKind::Constant}, {"step", LoadKind::Step}, {"sine", LoadKind::Sine}}});
+    v.number(value_N, {"value_N", "N", "constant value, step height, or sine mean of F_L"}, finite());
+    v.number(step_time_s, {"step_time_s", "s", "time of the load step (load.type = \"step\")"}, non_negative());
+    v.number(amplitude_N, {"amplitude_N", "N", "sine amplitude (load.type = \"sine\")"}, finite());
+    v.number(frequency_Hz, {"frequency_Hz", "Hz", "sine frequency (load.type = \"sine\")"}, non_negative());
+  }
+  [[nodiscard]] std::string validate(std::string_view prefix = {}) const { return param::check(*this, prefix); }
 };
 
 [[nodiscard]] double load_force_N(const LoadParams& l, double t) noexcept;
@@ -54,7 +80,17 @@ struct LoadParams {
 /// Each deviation must be > -1.
 struct Uncertainty {
   model::PlantParams rel{0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
-  [[nodiscard]] std::string validate() const;
+
+  /// One relative deviation per plant parameter, named like it (uncertainty.m, ...), > -1.
+  template <class V>
+  void describe(V& v) {
+    param::for_each_number(rel, [&v](const param::Info& i, double& x) {
+      const std::string doc = "relative deviation of the simulated plant's " + std::string(i.name) +
+                              " (" + std::string(i.doc) + "): true = nominal * (1 + value)";
+      v.number(x, {i.name, "-", doc}, param::greater_than(-1.0));
+    });
+  }
+  [[nodiscard]] std::string validate(std::string_view prefix = {}) const { return param::check(*this, prefix); }
   [[nodiscard]] model::PlantParams apply(const model::PlantParams& nominal) const noexcept;
 };
 

@@ -1,0 +1,242 @@
+// The scenario: one run (plant, friction, load, uncertainty, observer, controller, reference,
+// axis, simulation, sensors, actuator, baselines) as a composition of the real parameter structs
+// of model/, rt/ and sim/. Each struct describes its own fields (describe(), beside the struct);
+// Scenario::describe() only names the sections. A scenario key is the path of names:
+// plant.m, controller.k1, sensors.position.adc_bits, ...
+//
+// This header is the lowest part of ehs::io: the schema types. Reading and writing TOML is in
+// scenario.hpp (scenario_toml.cpp), turning a scenario into simulator and controller settings in
+// scenario.hpp (assembly.cpp), the controllers in controllers.hpp.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "ehs/model/describe.hpp"
+#include "ehs/model/plant_params.hpp"
+#include "ehs/rt/backstepping.hpp"
+#include "ehs/rt/conventional_backstepping.hpp"
+#include "ehs/rt/hgeso.hpp"
+#include "ehs/rt/ladrc.hpp"
+#include "ehs/rt/pid.hpp"
+#include "ehs/rt/reference.hpp"
+#include "ehs/sim/continuous_settings.hpp"
+#include "ehs/sim/sampled_settings.hpp"
+#include "ehs/sim/sensors.hpp"
+#include "ehs/sim/true_plant.hpp"
+
+namespace ehs::io {
+
+/// Bad input: the message names the setting and the rule. The CLI maps it to exit code 2.
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The names of the controller registry (controllers.hpp), in registry order.
+[[nodiscard]] std::span<const std::string_view> controller_names() noexcept;
+
+enum class SimMode { Continuous, Sampled };
+
+/// The scenario.* keys. They are Scenario::name and Scenario::description (read everywhere);
+/// this view describes them as one section.
+struct ScenarioInfo {
+  std::string& name;
+  std::string& description;
+  template <class V>
+  void describe(V& v) {
+    v.text(name, {"name", "-", "short name of the run, used in file and directory names"}, param::TextRule::FileName);
+    v.text(description, {"description", "-", "one line on what the scenario shows"}, param::TextRule::Any);
+  }
+};
+
+struct CompareSettings {
+  std::string controllers;  ///< empty: not a comparison
+  template <class V>
+  void describe(V& v) {
+    v.text(controllers,
+           {"controllers", "-",
+            "comma-separated controller.type names; if set, `ehs reproduce` compares them on this scenario (the "
+            "default of `ehs compare --controllers`)"},
+           param::TextRule::List);
+  }
+};
+
+/// The HGESO design: all poles at -bandwidth (pole placement), or the gains l1..l4, epsilon of
+/// (38) as given. Which one is decided by the keys a file gives (use_gains is not a key).
+struct ObserverSettings {
+  double bandwidth_rad_s = 5000.0;
+  rt::HgesoGains gains;
+  bool use_gains = false;
+  template <class V>
+  void describe(V& v) {
+    v.number(bandwidth_rad_s,
+             {"bandwidth_rad_s", "rad/s",
+              "HGESO pole placement: all poles of the error dynamics at -bandwidth (continuous), at "
+              "exp(-bandwidth Ts) (sampled); excludes observer.l1..l4, epsilon"},
+             param::positive());
+    v.inline_fields(gains);
+  }
+  /// The continuous observer gains actually used.
+  [[nodiscard]] rt::HgesoGains resolved() const {
+    return use_gains ? gains : rt::HgesoGains::from_bandwidth(bandwidth_rad_s);
+  }
+};
+
+/// The proposed controller (55) with (13) and, in sampled mode, its sample-rate settings.
+struct ControllerSettings {
+  std::string type = "proposed";  ///< a name of the controller registry
+  rt::BacksteppingGains gains;
+  double kappa = 0.5;             ///< sampled: (k3 + k_d) Ts <= kappa
+  double law_lead_samples = 0.5;  ///< sampled: (55) on the estimate predicted this many periods ahead
+  template <class V>
+  void describe(V& v) {
+    v.keyword(type, {"type", "-", "controller of the run: the paper's method or a baseline (docs/baselines.md)"},
+              param::Names{controller_names()});
+    v.inline_fields(gains);
+    v.number(kappa, {"kappa", "-", "sampled controller: bound (k3 + k_d) Ts <= kappa on (13)"},
+             param::half_open(0.0, 1.0));
+    v.number(law_lead_samples,
+             {"law_lead_samples", "-", "sampled controller: evaluate (55) on the estimate predicted this many periods ahead"},
+             param::closed(0.0, 2.0));
+  }
+};
+
+/// What every sampled controller of the axis shares: sample time, stroke, rated current, fault policy.
+struct AxisSettings {
+  double sample_time_s = 1e-3;
+  double stroke_m = 0.043;
+  double rated_current_mA = 50.0;
+  double fault_decay_s = 0.02;
+  int reinit_after_faults = 20;
+  template <class V>
+  void describe(V& v) {
+    using namespace param;
+    v.number(sample_time_s, {"sample_time_s", "s", "controller sample time Ts (sampled mode)"},
+             positive("<= sim.duration_s"));
+    v.number(stroke_m, {"stroke_m", "m",
+                        "stroke: a sample with |y| beyond it is a fault; the simulation stops when |x1| exceeds it "
+                        "(the rig: +-0.043 m)"},
+             positive());
+    v.number(rated_current_mA, {"rated_current_mA", "mA", "the controller's command saturation"}, positive());
+    v.number(fault_decay_s, {"fault_decay_s", "s", "fault policy: decay time constant of the held current"},
+             positive());
+    v.integer(reinit_after_faults,
+              {"reinit_after_faults", "-", "fault policy: re-initialise the observer after more consecutive faults than this"},
+              at_least(0.0));
+  }
+};
+
+struct SimSettings {
+  SimMode mode = SimMode::Continuous;
+  sim::ContinuousSimParams run;  ///< duration, tolerances, output interval, continuous integrator
+  sim::SampledIntegrator sampled_integrator = sim::SampledIntegrator::Fehlberg78;
+  bool computation_delay = false;
+  std::int64_t seed = 1;
+  template <class V>
+  void describe(V& v) {
+    using namespace param;
+    v.choice(mode, {"mode", "-", "continuous-time loop (the paper's simulations) or sampled-data loop"},
+             Choices<SimMode>{{{"continuous", SimMode::Continuous}, {"sampled", SimMode::Sampled}}});
+    v.inline_fields(run);
+    v.choice(sampled_integrator, {"sampled_integrator", "-", "sampled mode: embedded RK pair between samples (odeint)"},
+             Choices<sim::SampledIntegrator>{{{"fehlberg78", sim::SampledIntegrator::Fehlberg78},
+                                              {"dopri5", sim::SampledIntegrator::Dopri5}}});
+    v.flag(computation_delay,
+           {"computation_delay", "-", "sampled mode: apply the command computed at sample k at k+1 (one-sample delay)"});
+    v.integer(seed, {"seed", "-", "seed of every random draw (sensor noise); same seed, same run"}, at_least(0.0));
+  }
+};
+
+struct SensorSettings {
+  sim::PositionSensorParams position;
+  sim::PressureSensorParams pressure;
+  template <class V>
+  void describe(V& v) {
+    v.section(position, {"position", "-", "position sensor (sampled mode)"});
+    v.section(pressure, {"pressure", "-", "load-pressure sensor (sampled mode)"});
+  }
+};
+
+struct ActuatorSettings {
+  sim::ValveDriveParams drive;
+  sim::SpoolParams spool;
+  template <class V>
+  void describe(V& v) {
+    v.inline_fields(drive);
+    v.section(spool, {"spool", "-", "servo-valve spool dynamics (sampled mode)"});
+  }
+};
+
+/// The baseline (72) (controller.type = backstepping, backstepping_1khz, backstepping_tuned).
+struct BacksteppingSettings {
+  rt::ConventionalBacksteppingGains gains;
+  double velocity_filter_rad_s = 0.0;  ///< 0 = the raw forward difference, as printed
+  rt::PressureSource pressure = rt::PressureSource::Sensor;
+  double observer_bandwidth_rad_s = 2000.0;  ///< its discrete HGESO (pressure = "observer")
+  template <class V>
+  void describe(V& v) {
+    using namespace param;
+    v.inline_fields(gains);
+    v.number(velocity_filter_rad_s,
+             {"velocity_filter_rad_s", "rad/s", "low-pass on the forward-difference velocity (the printed controller: off)"},
+             non_negative("0 = off"));
+    v.choice(pressure, {"pressure", "-", "load pressure x3 of (72): the pressure sensor (sensors.pressure) or the HGESO"},
+             Choices<rt::PressureSource>{{{"sensor", rt::PressureSource::Sensor},
+                                          {"observer", rt::PressureSource::Observer}}});
+    v.number(observer_bandwidth_rad_s,
+             {"observer_bandwidth_rad_s", "rad/s",
+              "bandwidth of the discrete HGESO that estimates x3 (backstepping.pressure = \"observer\")"},
+             positive());
+  }
+};
+
+struct Scenario {
+  std::string name = "scenario";  ///< scenario.name
+  std::string description;        ///< scenario.description
+  CompareSettings compare;
+  model::PlantParams plant;
+  sim::Uncertainty uncertainty;
+  sim::FrictionParams friction;
+  sim::LoadParams load;
+  ObserverSettings observer;
+  ControllerSettings controller;
+  rt::ReferenceParams reference;
+  AxisSettings axis;
+  SimSettings sim;
+  SensorSettings sensors;
+  ActuatorSettings actuator;
+  BacksteppingSettings backstepping;
+  rt::PidParams pid;
+  rt::LadrcParams ladrc;
+
+  template <class V>
+  void describe(V& v) {
+    ScenarioInfo info{name, description};
+    v.section(info, {"scenario", "-", "what the run is"});
+    v.section(compare, {"compare", "-", "comparison of controllers on this scenario"});
+    v.section(plant, {"plant", "-", "nominal plant, Table I (the controller and observer use it)"});
+    v.section(uncertainty, {"uncertainty", "-", "relative deviations of the simulated plant from the nominal one"});
+    v.section(friction, {"friction", "-", "friction (33) of the simulated plant"});
+    v.section(load, {"load", "-", "load force F_L(t) on the simulated plant"});
+    v.section(observer, {"observer", "-", "HGESO (38)"});
+    v.section(controller, {"controller", "-", "controller type and the gains of (55), (13)"});
+    v.section(reference, {"reference", "-", "desired position x1d(t)"});
+    v.section(axis, {"axis", "-", "settings every sampled controller of the axis shares"});
+    v.section(sim, {"sim", "-", "simulation"});
+    v.section(sensors, {"sensors", "-", "sensor models (sampled mode)"});
+    v.section(actuator, {"actuator", "-", "valve drive and spool (sampled mode)"});
+    v.section(backstepping, {"backstepping", "-", "baseline (72), docs/baselines.md"});
+    v.section(pid, {"pid", "-", "baseline PID, docs/baselines.md"});
+    v.section(ladrc, {"ladrc", "-", "baseline linear ADRC, docs/baselines.md"});
+  }
+
+  /// Empty if every setting is valid, alone and together; else the first problem, naming the
+  /// key, the rule and the value.
+  [[nodiscard]] std::string validate() const;
+};
+
+}  // namespace ehs::io

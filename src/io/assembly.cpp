@@ -1,0 +1,221 @@
+// A scenario's settings, together: the rules between sections (Scenario::validate), and the
+// simulator and controller settings assembled from the sections (each section is a real
+// parameter struct and is copied whole).
+#include <fmt/format.h>
+
+#include <array>
+#include <cmath>
+
+#include "ehs/io/scenario.hpp"
+
+namespace ehs::io {
+namespace {
+
+// Calls each section's validate(prefix) where it has one (field rules and its own cross-field
+// rules), else only the field rules; the prefix is the section's key path.
+class SectionValidator {
+ public:
+  std::string error;
+  template <class Sub>
+  void section(Sub& sub, const param::Info& i) {
+    if (!error.empty()) return;
+    const std::string prefix = std::string(i.name) + ".";
+    if constexpr (requires { sub.validate(std::string_view{}); }) {
+      error = sub.validate(prefix);
+    } else {
+      error = param::check(sub, prefix);
+    }
+  }
+};
+
+// uncertainty.X must leave the simulated plant's X valid, named as uncertainty.X.
+std::string check_uncertainty(const Scenario& s) {
+  const model::PlantParams truth = s.uncertainty.apply(s.plant);
+  struct Rule {
+    std::string name;
+    param::Range range;
+  };
+  struct Collect {
+    std::vector<Rule> rules;
+    void number(const double&, const param::Info& i, const param::Range& r) { rules.push_back({std::string(i.name), r}); }
+  } c;
+  param::describe(s.plant, c);
+  std::array<double, 16> t{}, n{}, u{};
+  std::size_t k = 0;
+  param::for_each_number(const_cast<model::PlantParams&>(truth), [&](const param::Info&, double& x) { t[k++] = x; });
+  k = 0;
+  param::for_each_number(const_cast<model::PlantParams&>(s.plant), [&](const param::Info&, double& x) { n[k++] = x; });
+  k = 0;
+  param::for_each_number(const_cast<model::PlantParams&>(s.uncertainty.rel), [&](const param::Info&, double& x) { u[k++] = x; });
+  for (std::size_t i = 0; i < c.rules.size(); ++i) {
+    if (!c.rules[i].range.ok(t[i])) {
+      return fmt::format("uncertainty.{0}: makes the simulated plant's {0} = plant.{0} * (1 + uncertainty.{0}) = {1} "
+                         "* (1 + {2}) = {3}, which must be {4}",
+                         c.rules[i].name, param::format_number(n[i]), param::format_number(u[i]),
+                         param::format_number(t[i]), c.rules[i].range.text());
+    }
+  }
+  if (auto e = truth.validate(); !e.empty()) return "uncertainty: the simulated plant: " + e;
+  return {};
+}
+
+}  // namespace
+
+std::string Scenario::validate() const {
+  SectionValidator v;
+  param::describe(*this, v);
+  if (!v.error.empty()) return v.error;
+  if (auto e = check_uncertainty(*this); !e.empty()) return e;
+  const ControllerRow& row = io::controller(this->controller.type);
+  if (!compare.controllers.empty()) {
+    try {
+      (void)parse_controller_list(compare.controllers);
+    } catch (const ScenarioError& e) {
+      return std::string("compare.controllers: ") + e.what();
+    }
+    if (sim.mode != SimMode::Sampled) return "compare.controllers: a comparison needs sim.mode = \"sampled\"";
+  }
+  if (sim.mode == SimMode::Continuous) {
+    if (!row.continuous) {
+      return fmt::format("controller.type: only \"proposed\" runs in sim.mode = \"continuous\" (got \"{}\"); baselines "
+                         "are sampled controllers (set sim.mode = \"sampled\")",
+                         this->controller.type);
+    }
+    if (observer.use_gains) {
+      if (auto e = observer.gains.validate("observer."); !e.empty()) return e;  // Hurwitz (Theorem 2)
+    }
+    return continuous_sim(*this).validate("sim.");
+  }
+  // Sampled mode.
+  if (axis.sample_time_s > sim.run.duration_s) {
+    return fmt::format("axis.sample_time_s: must be <= sim.duration_s (got {} > {})",
+                       param::format_number(axis.sample_time_s), param::format_number(sim.run.duration_s));
+  }
+  {
+    const double k = sim.run.output_interval_s / axis.sample_time_s;
+    if (std::abs(k - std::round(k)) > 1e-9 * k) {
+      return fmt::format("sim.output_interval_s: in sim.mode = \"sampled\" it must be a whole multiple of "
+                         "axis.sample_time_s (got {} / {} = {})",
+                         param::format_number(sim.run.output_interval_s), param::format_number(axis.sample_time_s),
+                         param::format_number(k));
+    }
+  }
+  if (observer.use_gains) {
+    return "observer.l1..l4/epsilon: these are the continuous HGESO (38) gains; in sim.mode = \"sampled\" the "
+           "discrete observer is designed from observer.bandwidth_rad_s";
+  }
+  if (row.check_selected != nullptr) {
+    if (auto e = row.check_selected(*this); !e.empty()) return e;
+  }
+  // Every controller's assembled settings, whichever one runs: a file that `ehs compare` runs
+  // with all of them must not fail on the third.
+  for (const ControllerRow& c : io::controllers()) {
+    if (auto e = c.check(*this); !e.empty()) return fmt::format("controller.type = \"{}\": {}", c.name, e);
+  }
+  if (auto e = sampled_spec(*this).validate(); !e.empty()) return "sampled loop: " + e;
+  return {};
+}
+
+sim::ContinuousSimParams continuous_sim(const Scenario& s) {
+  sim::ContinuousSimParams p = s.sim.run;
+  p.stroke_m = s.axis.stroke_m;
+  return p;
+}
+
+sim::ContinuousLoopSpec continuous_spec(const Scenario& s) {
+  sim::ContinuousLoopSpec spec;
+  spec.nominal = s.plant;
+  spec.true_params = s.uncertainty.apply(s.plant);
+  spec.friction = s.friction;
+  spec.load = s.load;
+  spec.observer = s.observer.resolved();
+  spec.controller = s.controller.gains;
+  spec.reference = s.reference;
+  return spec;
+}
+
+sim::SampledLoopSpec sampled_spec(const Scenario& s) {
+  sim::SampledLoopSpec spec;
+  spec.nominal = s.plant;
+  spec.true_params = s.uncertainty.apply(s.plant);
+  spec.friction = s.friction;
+  spec.load = s.load;
+  spec.duration_s = s.sim.run.duration_s;
+  spec.computation_delay = s.sim.computation_delay;
+  spec.position_sensor = s.sensors.position;
+  spec.pressure_sensor = s.sensors.pressure;
+  spec.valve_drive = s.actuator.drive;
+  spec.spool = s.actuator.spool;
+  spec.seed = static_cast<std::uint64_t>(s.sim.seed);
+  spec.stroke_m = s.axis.stroke_m;
+  spec.integration.rel_tol = s.sim.run.rel_tol;
+  spec.integration.abs_tol = s.sim.run.abs_tol;
+  spec.integration.method = s.sim.sampled_integrator;
+  return spec;
+}
+
+rt::SampleGuardParams guard_params(const Scenario& s) {
+  rt::SampleGuardParams g;
+  g.sample_time_s = s.axis.sample_time_s;
+  g.stroke_m = s.axis.stroke_m;
+  g.rated_current_mA = s.axis.rated_current_mA;
+  g.fault_decay_s = s.axis.fault_decay_s;
+  g.reinit_after_faults = s.axis.reinit_after_faults;
+  return g;
+}
+
+rt::HgesoControllerParams proposed_controller_params(const Scenario& s) {
+  rt::HgesoControllerParams p;
+  p.plant = s.plant;
+  p.gains = s.controller.gains;
+  p.reference = s.reference;
+  p.sample_time_s = s.axis.sample_time_s;
+  p.observer_bandwidth_rad_s = s.observer.bandwidth_rad_s;
+  p.rated_current_mA = s.axis.rated_current_mA;
+  p.stroke_m = s.axis.stroke_m;
+  p.kappa = s.controller.kappa;
+  p.law_lead_samples = s.controller.law_lead_samples;
+  p.fault_decay_s = s.axis.fault_decay_s;
+  p.reinit_after_faults = s.axis.reinit_after_faults;
+  return p;
+}
+
+rt::ConventionalBacksteppingParams backstepping_params(const Scenario& s) {
+  rt::ConventionalBacksteppingParams p;
+  p.plant = s.plant;
+  p.gains = s.backstepping.gains;
+  p.reference = s.reference;
+  p.sample_time_s = s.axis.sample_time_s;
+  p.velocity_filter_rad_s = s.backstepping.velocity_filter_rad_s;
+  p.pressure_source = s.backstepping.pressure;
+  p.observer.sample_time_s = s.axis.sample_time_s;
+  p.observer.bandwidth_rad_s = s.backstepping.observer_bandwidth_rad_s;
+  p.rated_current_mA = s.axis.rated_current_mA;
+  p.stroke_m = s.axis.stroke_m;
+  p.fault_decay_s = s.axis.fault_decay_s;
+  p.reinit_after_faults = s.axis.reinit_after_faults;
+  return p;
+}
+
+rt::PidControllerParams pid_params(const Scenario& s) {
+  rt::PidControllerParams p;
+  p.pid = s.pid;
+  p.pid.sample_time_s = s.axis.sample_time_s;
+  p.pid.output_min = -s.axis.rated_current_mA;
+  p.pid.output_max = s.axis.rated_current_mA;
+  p.reference = s.reference;
+  p.guard = guard_params(s);
+  return p;
+}
+
+rt::LadrcControllerParams ladrc_params(const Scenario& s) {
+  rt::LadrcControllerParams p;
+  p.plant = s.plant;
+  p.ladrc = s.ladrc;
+  p.ladrc.sample_time_s = s.axis.sample_time_s;
+  p.reference = s.reference;
+  p.guard = guard_params(s);
+  return p;
+}
+
+}  // namespace ehs::io

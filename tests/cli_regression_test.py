@@ -1,0 +1,59 @@
+"""Every paper scenario gives the metrics recorded before the schema refactoring.
+
+tests/data/pre_refactor_metrics.json holds the metrics of `ehs run` (and, for table2, `ehs compare`)
+of every scenarios/paper/*.toml as computed by the code before the settings were described by
+their structs. The refactoring was meant to change no number: each metric must agree to 1e-9
+relative. Where a shipped scenario has since been changed on purpose, PINNED gives the --set
+overrides that restore the recorded settings (with the reason).
+
+usage: cli_regression_test.py EHS SOURCE_DIR
+"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+EHS, SRC = sys.argv[1], sys.argv[2]
+PINNED = {}  # scenario -> ["key=value", ...]
+
+
+def sets(name):
+    return [a for kv in PINNED.get(name, []) for a in ("--set", kv)]
+
+
+class Regression(unittest.TestCase):
+    def test_paper_scenarios_match_recorded_metrics(self):
+        with open(os.path.join(SRC, "tests", "data", "pre_refactor_metrics.json")) as f:
+            recorded = json.load(f)
+        with tempfile.TemporaryDirectory() as tmp:
+            got = {}
+            for name in sorted({k.split("/")[0] for k in recorded}):
+                path = os.path.join(SRC, "scenarios", "paper", name + ".toml")
+                out = os.path.join(tmp, name)
+                if any("/" in k and k.startswith(name + "/") for k in recorded):
+                    cmd = [EHS, "compare", path, "--no-plots", "--out", out, *sets(name)]
+                else:
+                    cmd = [EHS, "run", path, "--out", out, *sets(name)]
+                r = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+                self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+                for key in recorded:
+                    if key == name:
+                        mpath = os.path.join(out, "metrics.json")
+                    elif key.startswith(name + "/"):
+                        mpath = os.path.join(out, key.split("/", 1)[1], "metrics.json")
+                    else:
+                        continue
+                    with open(mpath) as f:
+                        got[key] = json.load(f)
+            self.assertEqual(sorted(got), sorted(recorded))
+            for key, want in recorded.items():
+                for metric, value in want.items():
+                    with self.subTest(run=key, metric=metric):
+                        self.assertLessEqual(abs(got[key][metric] - value), 1e-9 * max(abs(value), 1e-300),
+                                             f"{key} {metric}: {got[key][metric]!r} != {value!r}")
+
+
+if __name__ == "__main__":
+    unittest.main(argv=[sys.argv[0]])
