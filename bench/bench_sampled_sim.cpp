@@ -104,7 +104,7 @@ BENCHMARK(BM_Sampled10s_P_Adc12_Spool2)->Unit(benchmark::kMillisecond);
 // rated current 50 mA) on the experiment-like plant with the 12-bit ADC.
 void BM_Sampled10s_Hgeso_Adc12(benchmark::State& state) {
   rt::HgesoControllerParams p;
-  p.sample_time_s = 1e-3;
+  p.axis.sample_time_s = 1e-3;
   rt::HgesoBacksteppingController c(p);
   run(state, experiment_spec(), c);
 }

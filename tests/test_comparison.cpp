@@ -195,7 +195,7 @@ TEST(TableTwo, PrintedBaselineChattersBecauseOfTheSampleTime) {
   bp.reference = paper_reference();
   rt::ConventionalBackstepping at1ms(bp);
   const auto A = run_and_print("Ts = 1 ms", ideal, at1ms);
-  bp.sample_time_s = 0.5e-3;
+  bp.axis.sample_time_s = 0.5e-3;
   rt::ConventionalBackstepping at05ms(bp);
   const auto B = run_and_print("Ts = 0.5 ms", ideal, at05ms);
   EXPECT_DOUBLE_EQ(A.peak_current_mA, 50.0);

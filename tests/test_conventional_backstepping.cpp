@@ -186,7 +186,7 @@ double run_sampled_nominal(AxisController& c, double duration_s, bool give_press
 TEST(ConventionalBackstepping, SampledBothPressureSourcesTrack) {
   ConventionalBacksteppingParams p;
   p.reference = paper_sine();
-  p.sample_time_s = 1e-4;
+  p.axis.sample_time_s = 1e-4;
   p.pressure_source = PressureSource::Sensor;
   ConventionalBackstepping sensor(p);
   EXPECT_LT(run_sampled_nominal(sensor, 1.0, true), 5e-6);
@@ -266,14 +266,14 @@ TEST(ConventionalBackstepping, ValidateNamesFieldAndRule) {
   p.gains.load_force_N = INFINITY;
   EXPECT_NE(msg(p).find("backstepping.load_force_N"), std::string::npos);
   p = {};
-  p.sample_time_s = 0.0;
-  EXPECT_NE(msg(p).find("backstepping.sample_time_s"), std::string::npos);
+  p.axis.sample_time_s = 0.0;
+  EXPECT_NE(msg(p).find("axis.sample_time_s"), std::string::npos);
   p = {};
   p.velocity_filter_rad_s = -1.0;
   EXPECT_NE(msg(p).find("backstepping.velocity_filter_rad_s"), std::string::npos);
   p = {};
-  p.rated_current_mA = 0.0;
-  EXPECT_NE(msg(p).find("backstepping.rated_current_mA"), std::string::npos);
+  p.axis.rated_current_mA = 0.0;
+  EXPECT_NE(msg(p).find("axis.rated_current_mA"), std::string::npos);
   p = {};
   p.pressure_source = PressureSource::Observer;
   p.observer.bandwidth_rad_s = -1.0;

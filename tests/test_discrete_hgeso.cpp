@@ -91,7 +91,7 @@ TEST(DiscreteHgeso, BandwidthDesignPutsAllEigenvaluesAtExpMinusOmegaTs) {
   for (double wo : {500.0, 1000.0, 2000.0, 5000.0}) {
     DiscreteHgesoParams p;
     p.bandwidth_rad_s = wo;
-    const DiscreteHgeso obs(kNominal, p);
+    const DiscreteHgeso obs(kNominal, p, kTs);
     const double z = std::exp(-wo * kTs);
     // A 4-fold eigenvalue is too sensitive to compare eigenvalues directly: compare the
     // characteristic polynomial with (s - z)^4 instead.
@@ -124,7 +124,7 @@ TEST(DiscreteHgeso, DistinctPolesArePlacedToRelativeTolerance) {
 TEST(DiscreteHgeso, ErrorDecaysAsTheDesignedErrorDynamics) {
   DiscreteHgesoParams p;
   p.bandwidth_rad_s = 1500.0;
-  DiscreteHgeso obs(kNominal, p);
+  DiscreteHgeso obs(kNominal, p, kTs);
   std::array<double, 4> z{0.01, 0.05, 0.0, 2.0e4};  // true state; z4 = d constant
   // Start the observer at the first sample as the controller does: (y0, 0, 0, 0) ...
   obs.initialise(z[0]);
@@ -154,7 +154,7 @@ TEST(DiscreteHgeso, ErrorDecaysAsTheDesignedErrorDynamics) {
 }
 
 TEST(DiscreteHgeso, InitialiseStartsAtFirstSample) {
-  DiscreteHgeso obs(kNominal, DiscreteHgesoParams{});
+  DiscreteHgeso obs(kNominal, DiscreteHgesoParams{}, kTs);
   obs.initialise(0.0123);
   EXPECT_EQ(obs.state()[0], 0.0123);
   EXPECT_EQ(obs.state()[1], 0.0);
@@ -163,29 +163,29 @@ TEST(DiscreteHgeso, InitialiseStartsAtFirstSample) {
 }
 
 TEST(DiscreteHgeso, GivenStableGainsAreUsedAsGiven) {
-  DiscreteHgeso designed(kNominal, DiscreteHgesoParams{});
+  DiscreteHgeso designed(kNominal, DiscreteHgesoParams{}, kTs);
   DiscreteHgesoParams p;
   p.gains = designed.gains();
   EXPECT_TRUE(p.gains_given());
-  EXPECT_EQ(p.validate(kNominal), "");
-  DiscreteHgeso given(kNominal, p);
+  EXPECT_EQ(p.validate(kNominal, kTs), "");
+  DiscreteHgeso given(kNominal, p, kTs);
   EXPECT_EQ(given.gains(), designed.gains());
 }
 
 TEST(DiscreteHgeso, RejectsUnstableGainsNamingEigenvalueAndMagnitude) {
   DiscreteHgesoParams p;
   p.gains = {0.0, 0.0, 0.0, 0.0};  // no correction: the z4 integrator stays at 1
-  const std::string err = p.validate(kNominal);
+  const std::string err = p.validate(kNominal, kTs);
   EXPECT_NE(err.find("observer.gains: the discrete error dynamics (I - Lc C) Phi are not stable"),
             std::string::npos)
       << err;
   EXPECT_NE(err.find("has magnitude 1 >= 1"), std::string::npos) << err;
   p.gains = {2.5, 0.0, 0.0, 0.0};  // over-correction of z1 alone
-  const std::string err2 = p.validate(kNominal);
+  const std::string err2 = p.validate(kNominal, kTs);
   EXPECT_NE(err2.find("eigenvalue"), std::string::npos) << err2;
   EXPECT_NE(err2.find(">= 1"), std::string::npos) << err2;
   try {
-    DiscreteHgeso obs(kNominal, p);
+    DiscreteHgeso obs(kNominal, p, kTs);
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
     EXPECT_EQ(std::string(e.what()), err2);
@@ -195,22 +195,20 @@ TEST(DiscreteHgeso, RejectsUnstableGainsNamingEigenvalueAndMagnitude) {
 TEST(DiscreteHgeso, RejectsBadSettings) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   DiscreteHgesoParams p;
-  EXPECT_EQ(p.validate(kNominal), "");
-  p.sample_time_s = 0.0;
-  EXPECT_EQ(p.validate(kNominal), "observer.sample_time_s: must be finite and > 0");
-  p.sample_time_s = nan;
-  EXPECT_EQ(p.validate(kNominal), "observer.sample_time_s: must be finite and > 0");
+  EXPECT_EQ(p.validate(kNominal, kTs), "");
+  EXPECT_EQ(p.validate(kNominal, 0.0), "axis.sample_time_s: must be finite and > 0");
+  EXPECT_EQ(p.validate(kNominal, nan), "axis.sample_time_s: must be finite and > 0");
   p = DiscreteHgesoParams{};
   p.bandwidth_rad_s = -1.0;
-  EXPECT_EQ(p.validate(kNominal), "observer.bandwidth_rad_s: must be finite and > 0");
+  EXPECT_EQ(p.validate(kNominal, kTs), "observer.bandwidth_rad_s: must be finite and > 0");
   p.bandwidth_rad_s = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(p.validate(kNominal), "observer.bandwidth_rad_s: must be finite and > 0");
+  EXPECT_EQ(p.validate(kNominal, kTs), "observer.bandwidth_rad_s: must be finite and > 0");
   p = DiscreteHgesoParams{};
   p.gains = {1.0, 2.0, nan, 4.0};
-  EXPECT_EQ(p.validate(kNominal), "observer.gains: give all four current-estimator gains Lc1..Lc4 (finite) or none");
-  EXPECT_THROW(DiscreteHgeso(kNominal, p), std::invalid_argument);
+  EXPECT_EQ(p.validate(kNominal, kTs), "observer.gains: give all four current-estimator gains Lc1..Lc4 (finite) or none");
+  EXPECT_THROW(DiscreteHgeso(kNominal, p, kTs), std::invalid_argument);
   try {
-    DiscreteHgeso obs(kNominal, DiscreteHgesoParams{}, -0.5);
+    DiscreteHgeso obs(kNominal, DiscreteHgesoParams{}, kTs, -0.5);
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
     EXPECT_EQ(std::string(e.what()), "observer lead_samples: must be finite and >= 0");
@@ -219,7 +217,7 @@ TEST(DiscreteHgeso, RejectsBadSettings) {
 
 // predict_ahead(u) over lead Ts equals the ZOH model at lead Ts, and does not change the state.
 TEST(DiscreteHgeso, PredictAheadUsesTheLeadHorizon) {
-  DiscreteHgeso obs(kNominal, DiscreteHgesoParams{}, 0.5);
+  DiscreteHgeso obs(kNominal, DiscreteHgesoParams{}, kTs, 0.5);
   obs.initialise(0.01);
   obs.update(0.0101, 5.0);
   const auto z = obs.state();
@@ -232,7 +230,7 @@ TEST(DiscreteHgeso, PredictAheadUsesTheLeadHorizon) {
     EXPECT_NEAR(ahead[i], expected, 1e-12 * (std::fabs(expected) + 1.0));
   }
   EXPECT_EQ(obs.state(), z);
-  DiscreteHgeso no_lead(kNominal, DiscreteHgesoParams{});
+  DiscreteHgeso no_lead(kNominal, DiscreteHgesoParams{}, kTs);
   no_lead.initialise(0.02);
   EXPECT_EQ(no_lead.predict_ahead(10.0), no_lead.state());
 }

@@ -76,9 +76,9 @@ std::string message_of(const HgesoControllerParams& p) {
 TEST(HgesoController, DefaultsAreValid) {
   HgesoControllerParams p;
   EXPECT_EQ(p.validate(), "");
-  EXPECT_EQ(p.sample_time_s, 1e-3);
-  EXPECT_EQ(p.rated_current_mA, 50.0);
-  EXPECT_EQ(p.stroke_m, 0.043);
+  EXPECT_EQ(p.axis.sample_time_s, 1e-3);
+  EXPECT_EQ(p.axis.rated_current_mA, 50.0);
+  EXPECT_EQ(p.axis.stroke_m, 0.043);
   EXPECT_EQ(p.kappa, 0.5);
 }
 
@@ -93,17 +93,17 @@ TEST(HgesoController, ValidateNamesFieldAndRuleAndConstructorThrowsIt) {
   expect([](HgesoControllerParams& p) { p.plant.Vt_m3 = -1.0; }, "plant.Vt: must be finite and > 0");
   expect([](HgesoControllerParams& p) { p.gains.k1 = 0.0; }, "controller.k1: must be finite and > 0");
   expect([&](HgesoControllerParams& p) { p.reference.amplitude_m = nan; }, "reference.amplitude");
-  expect([](HgesoControllerParams& p) { p.sample_time_s = 0.0; }, "sample_time_s: must be finite and > 0");
-  expect([](HgesoControllerParams& p) { p.observer_bandwidth_rad_s = -5.0; },
-         "observer_bandwidth_rad_s: must be finite and > 0");
-  expect([&](HgesoControllerParams& p) { p.observer_gains = {1.0, nan, 1.0, 1.0}; },
-         "observer_gains: give all four");
-  expect([](HgesoControllerParams& p) { p.observer_gains = {0.0, 0.0, 0.0, 0.0}; },
-         "observer_gains: the discrete error dynamics (I - Lc C) Phi are not stable");
-  expect([](HgesoControllerParams& p) { p.rated_current_mA = 0.0; }, "rated_current_mA: must be finite and > 0");
-  expect([&](HgesoControllerParams& p) { p.stroke_m = nan; }, "stroke_m: must be finite and > 0");
-  expect([](HgesoControllerParams& p) { p.fault_decay_s = 0.0; }, "fault_decay_s: must be finite and > 0");
-  expect([](HgesoControllerParams& p) { p.reinit_after_faults = -2; }, "reinit_after_faults: must be >= 0");
+  expect([](HgesoControllerParams& p) { p.axis.sample_time_s = 0.0; }, "axis.sample_time_s: must be finite and > 0");
+  expect([](HgesoControllerParams& p) { p.observer.bandwidth_rad_s = -5.0; },
+         "observer.bandwidth_rad_s: must be finite and > 0");
+  expect([&](HgesoControllerParams& p) { p.observer.gains = {1.0, nan, 1.0, 1.0}; },
+         "observer.gains: give all four");
+  expect([](HgesoControllerParams& p) { p.observer.gains = {0.0, 0.0, 0.0, 0.0}; },
+         "observer.gains: the discrete error dynamics (I - Lc C) Phi are not stable");
+  expect([](HgesoControllerParams& p) { p.axis.rated_current_mA = 0.0; }, "axis.rated_current_mA: must be finite and > 0");
+  expect([&](HgesoControllerParams& p) { p.axis.stroke_m = nan; }, "axis.stroke_m: must be finite and > 0");
+  expect([](HgesoControllerParams& p) { p.axis.fault_decay_s = 0.0; }, "axis.fault_decay_s: must be finite and > 0");
+  expect([](HgesoControllerParams& p) { p.axis.reinit_after_faults = -2; }, "axis.reinit_after_faults: must be >= 0");
   expect([](HgesoControllerParams& p) { p.kappa = 0.0; }, "kappa: must be in (0, 1]");
   expect([](HgesoControllerParams& p) { p.kappa = 1.5; }, "kappa: must be in (0, 1]");
   expect([](HgesoControllerParams& p) { p.law_lead_samples = -0.1; }, "law_lead_samples: must be in [0, 2]");
@@ -120,7 +120,7 @@ TEST(HgesoController, NonlinearGainBoundIsKappaOverTsMinusK3) {
   p.kappa = 0.3;  // kappa / Ts < k3: no nonlinear gain at all
   EXPECT_DOUBLE_EQ(p.kd_bound_rad_s(), 0.0);
   p = HgesoControllerParams{};
-  p.sample_time_s = 1e-4;
+  p.axis.sample_time_s = 1e-4;
   EXPECT_DOUBLE_EQ(p.kd_bound_rad_s(), 5000.0 - 350.0);
 }
 
@@ -140,7 +140,7 @@ TEST(HgesoController, FirstSampleInitialisesObserverAndKdIsBounded) {
 
 TEST(HgesoController, SaturatesAtRatedCurrent) {
   HgesoControllerParams p;
-  p.rated_current_mA = 5.0;
+  p.axis.rated_current_mA = 5.0;
   HgesoBacksteppingController c(p);
   AxisOutput out;
   ASSERT_FALSE(is_error(c.step({0.0, 0.0, 0.0}, out)));
@@ -192,7 +192,7 @@ TEST(HgesoController, HalfSampleLeadReducesTheSampledTrackingError) {
 
 TEST(HgesoController, InterfaceReportsSampleTime) {
   HgesoControllerParams p;
-  p.sample_time_s = 5e-4;
+  p.axis.sample_time_s = 5e-4;
   HgesoBacksteppingController c(p);
   const AxisController& base = c;
   EXPECT_EQ(base.sample_time_s(), 5e-4);

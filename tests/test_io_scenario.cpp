@@ -155,7 +155,7 @@ TEST(Scenario, MakeControllerForEveryType) {
   auto pid = make_controller(s);
   EXPECT_NE(dynamic_cast<rt::PidController*>(pid.get()), nullptr);
   EXPECT_DOUBLE_EQ(pid->sample_time_s(), 2e-3);
-  EXPECT_DOUBLE_EQ(pid_params(s).pid.output_max, s.sampled.rated_current_mA);
+  EXPECT_DOUBLE_EQ(pid_params(s).axis.rated_current_mA, s.sampled.rated_current_mA);
   s.controller_type = ControllerType::Ladrc;
   EXPECT_NE(dynamic_cast<rt::LadrcController*>(make_controller(s).get()), nullptr);
   s.controller_type = ControllerType::Backstepping;

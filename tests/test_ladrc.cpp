@@ -199,8 +199,8 @@ TEST(Ladrc, ValidateNamesFieldAndRule) {
   p.ladrc.order = 0;
   EXPECT_NE(msg(p).find("ladrc.order"), std::string::npos);
   p = {};
-  p.ladrc.sample_time_s = -1e-3;
-  EXPECT_NE(msg(p).find("ladrc.sample_time_s"), std::string::npos);
+  p.axis.sample_time_s = -1e-3;
+  EXPECT_NE(msg(p).find("axis.sample_time_s"), std::string::npos);
   p = {};
   p.ladrc.controller_bandwidth_rad_s = 0.0;
   EXPECT_NE(msg(p).find("ladrc.controller_bandwidth_rad_s"), std::string::npos);
@@ -211,8 +211,8 @@ TEST(Ladrc, ValidateNamesFieldAndRule) {
   p.ladrc.b0 = INFINITY;
   EXPECT_NE(msg(p).find("ladrc.b0"), std::string::npos);
   p = {};
-  p.guard.rated_current_mA = 0.0;
-  EXPECT_NE(msg(p).find("guard.rated_current_mA"), std::string::npos);
+  p.axis.rated_current_mA = 0.0;
+  EXPECT_NE(msg(p).find("axis.rated_current_mA"), std::string::npos);
   p = {};
   p.plant.m_kg = -1.0;
   EXPECT_NE(msg(p).find("plant.m"), std::string::npos);

@@ -10,15 +10,14 @@ using namespace ehs::rt;
 
 namespace {
 
+constexpr double kTs = 1e-3, kLimit = 100.0;  // the axis's Ts and rated current in these tests
+
 PidParams hand_params() {
   PidParams p;
-  p.sample_time_s = 1e-3;
   p.kp = 2.0;
   p.ki = 10.0;
   p.kd = 0.5;
   p.derivative_filter_s = 0.01;
-  p.output_min = -100.0;
-  p.output_max = 100.0;
   p.anti_windup = AntiWindup::BackCalculation;
   p.tracking_time_s = 0.05;
   return p;
@@ -26,7 +25,7 @@ PidParams hand_params() {
 
 std::string ctor_message(const PidParams& p) {
   try {
-    DiscretePid pid(p);
+    DiscretePid pid(p, kTs, kLimit);
   } catch (const std::invalid_argument& e) {
     return e.what();
   }
@@ -37,7 +36,7 @@ std::string ctor_message(const PidParams& p) {
 
 // First samples computed by hand: r = 1 (a step at k = 0), y = 0, 0.1, 0.3.
 TEST(Pid, HandComputedStep) {
-  DiscretePid pid(hand_params());
+  DiscretePid pid(hand_params(), kTs, kLimit);
   // k = 0: no derivative kick at start-up, I_0 = 0.
   PidTerms t = pid.update(1.0, 0.0, 0.0);
   EXPECT_DOUBLE_EQ(t.p, 2.0);
@@ -62,7 +61,7 @@ TEST(Pid, HandComputedStep) {
   // The feedforward term is kff r'.
   PidParams p = hand_params();
   p.velocity_feedforward = 3.0;
-  DiscretePid ff(p);
+  DiscretePid ff(p, kTs, kLimit);
   EXPECT_DOUBLE_EQ(ff.update(0.0, 0.5, 0.0).u, 1.5);
 }
 
@@ -70,9 +69,7 @@ TEST(Pid, HandComputedStep) {
 TEST(Pid, AntiWindupByHand) {
   PidParams p = hand_params();
   p.kd = 0.0;
-  p.output_min = -1.0;
-  p.output_max = 1.0;
-  DiscretePid bc(p);
+  DiscretePid bc(p, kTs, 1.0);  // limits +-1
   PidTerms t = bc.update(1.0, 0.0, 0.0);
   EXPECT_DOUBLE_EQ(t.u, 1.0);
   EXPECT_TRUE(t.clipped);
@@ -87,17 +84,17 @@ TEST(Pid, AntiWindupByHand) {
   EXPECT_FALSE(bc.update(0.0, 0.0, 0.0).clipped);
 
   p.anti_windup = AntiWindup::ConditionalIntegration;
-  DiscretePid ci(p);
+  DiscretePid ci(p, kTs, 1.0);
   for (int k = 0; k < 5000; ++k) (void)ci.update(1.0, 0.0, 0.0);
   EXPECT_DOUBLE_EQ(ci.integral(), 0.0);  // never integrates into the limit
   // Clipped high (by a large feedforward) while e < 0: integrating moves out of the limit.
   p.velocity_feedforward = 1.0;
-  DiscretePid ci2(p);
+  DiscretePid ci2(p, kTs, 1.0);
   EXPECT_TRUE(ci2.update(-0.1, 5.0, 0.0).clipped);
   EXPECT_DOUBLE_EQ(ci2.integral(), -0.001);
 
   p.anti_windup = AntiWindup::None;
-  DiscretePid none(p);
+  DiscretePid none(p, kTs, 1.0);
   for (int k = 0; k < 5000; ++k) (void)none.update(1.0, 0.0, 0.0);
   EXPECT_NEAR(none.integral(), 50.0, 1e-9);  // wound up: ki Ts e per sample
   EXPECT_TRUE(none.update(0.0, 0.0, 0.0).clipped);
@@ -109,13 +106,10 @@ TEST(Pid, AntiWindupByHand) {
 TEST(Pid, PiOnFirstOrderPlantHasDesignedTimeConstantAndNoOffset) {
   const double a = 2.0, b = 1.0, kp = 10.0, ki = kp * a, Ts = 1e-3;
   PidParams p;
-  p.sample_time_s = Ts;
   p.kp = kp;
   p.ki = ki;
   p.kd = 0.0;
-  p.output_min = -1e6;
-  p.output_max = 1e6;
-  DiscretePid pid(p);
+  DiscretePid pid(p, Ts, 1e6);
   const double ad = std::exp(-a * Ts), bd = (1.0 - ad) * b / a;
   double y = 0.0, t63 = -1.0;
   const double tau = 1.0 / (kp * b);
@@ -135,8 +129,8 @@ TEST(Pid, PiOnFirstOrderPlantHasDesignedTimeConstantAndNoOffset) {
 TEST(Pid, ValidateNamesFieldAndRule) {
   EXPECT_EQ(PidParams{}.validate(), "");
   PidParams p;
-  p.sample_time_s = 0.0;
-  EXPECT_NE(ctor_message(p).find("pid.sample_time_s"), std::string::npos);
+  EXPECT_THROW(DiscretePid(p, 0.0, 50.0), std::invalid_argument);   // Ts is the axis's
+  EXPECT_THROW(DiscretePid(p, 1e-3, 0.0), std::invalid_argument);   // so is the output limit
   p = PidParams{};
   p.kp = -1.0;
   EXPECT_NE(ctor_message(p).find("pid.kp"), std::string::npos);
@@ -153,9 +147,6 @@ TEST(Pid, ValidateNamesFieldAndRule) {
   p.velocity_feedforward = INFINITY;
   EXPECT_NE(ctor_message(p).find("pid.velocity_feedforward"), std::string::npos);
   p = PidParams{};
-  p.output_min = 5.0;
-  p.output_max = 5.0;
-  EXPECT_NE(ctor_message(p).find("pid.output_min: must be < output_max"), std::string::npos);
   p = PidParams{};
   p.tracking_time_s = 0.0;
   EXPECT_NE(ctor_message(p).find("pid.tracking_time_s"), std::string::npos);
@@ -163,27 +154,23 @@ TEST(Pid, ValidateNamesFieldAndRule) {
   EXPECT_EQ(p.validate(), "");
 
   PidControllerParams cp;
-  cp.guard.stroke_m = -1.0;
-  EXPECT_NE(cp.validate().find("guard.stroke_m"), std::string::npos);
-  cp = PidControllerParams{};
-  cp.pid.output_min = 60.0;
-  cp.pid.output_max = 70.0;  // entirely above the rated 50 mA
+  cp.axis.stroke_m = -1.0;
+  EXPECT_NE(cp.validate().find("axis.stroke_m"), std::string::npos);
   EXPECT_THROW(PidController{cp}, std::invalid_argument);
 }
 
-// The PID as an AxisController: output limits narrowed to the rated current, Saturated status.
+// The PID as an AxisController: its output limit is the rated current, Saturated status.
 TEST(Pid, AxisControllerSaturatesAtTheRatedCurrent) {
   PidControllerParams cp;
   cp.reference.kind = ReferenceKind::Sine;
   cp.reference.amplitude_m = 0.0;
   cp.reference.offset_m = 0.01;
   cp.pid.kp = 1e4;  // 0.01 m error -> 100 mA
-  cp.guard.rated_current_mA = 20.0;
+  cp.axis.rated_current_mA = 20.0;
   PidController c(cp);
   AxisOutput out;
   EXPECT_EQ(c.step({0.0, 0.0}, out), Status::Saturated);
   EXPECT_DOUBLE_EQ(out.current_mA, 20.0);
   EXPECT_DOUBLE_EQ(out.reference_m, 0.01);
-  EXPECT_DOUBLE_EQ(c.pid().params().output_max, 20.0);
   EXPECT_EQ(c.step({1e-3, 0.01}, out), Status::Ok);
 }

@@ -40,13 +40,13 @@ TEST(SampleGuard, ParamsValidateNamesFieldAndRule) {
     mutate(p);
     EXPECT_EQ(p.validate(), msg);
   };
-  expect([](SampleGuardParams& p) { p.sample_time_s = 0.0; }, "sample_time_s: must be finite and > 0");
-  expect([](SampleGuardParams& p) { p.sample_time_s = kNaN; }, "sample_time_s: must be finite and > 0");
-  expect([](SampleGuardParams& p) { p.stroke_m = -1.0; }, "stroke_m: must be finite and > 0");
-  expect([](SampleGuardParams& p) { p.stroke_m = kInf; }, "stroke_m: must be finite and > 0");
-  expect([](SampleGuardParams& p) { p.rated_current_mA = 0.0; }, "rated_current_mA: must be finite and > 0");
-  expect([](SampleGuardParams& p) { p.fault_decay_s = -0.1; }, "fault_decay_s: must be finite and > 0");
-  expect([](SampleGuardParams& p) { p.reinit_after_faults = -1; }, "reinit_after_faults: must be >= 0");
+  expect([](SampleGuardParams& p) { p.sample_time_s = 0.0; }, "axis.sample_time_s: must be finite and > 0");
+  expect([](SampleGuardParams& p) { p.sample_time_s = kNaN; }, "axis.sample_time_s: must be finite and > 0");
+  expect([](SampleGuardParams& p) { p.stroke_m = -1.0; }, "axis.stroke_m: must be finite and > 0");
+  expect([](SampleGuardParams& p) { p.stroke_m = kInf; }, "axis.stroke_m: must be finite and > 0");
+  expect([](SampleGuardParams& p) { p.rated_current_mA = 0.0; }, "axis.rated_current_mA: must be finite and > 0");
+  expect([](SampleGuardParams& p) { p.fault_decay_s = -0.1; }, "axis.fault_decay_s: must be finite and > 0");
+  expect([](SampleGuardParams& p) { p.reinit_after_faults = -1; }, "axis.reinit_after_faults: must be >= 0");
 }
 
 TEST(SampleGuard, ClassifiesBadSamplesInDocumentedOrder) {
@@ -79,9 +79,7 @@ TEST(SampleGuard, PressureCheckedOnlyWhenUsed) {
   in.load_pressure_Pa = kInf;
   SampleGuard unused(guard_params());
   EXPECT_EQ(unused.check(in), Status::Ok);
-  SampleGuardParams p = guard_params();
-  p.pressure_used = true;
-  SampleGuard used(p);
+  SampleGuard used(guard_params(), /*pressure_used=*/true);
   EXPECT_EQ(used.check(in), Status::NonFinitePressure);
   in.load_pressure_Pa = 1e6;
   EXPECT_EQ(used.check(in), Status::Recovered);
@@ -204,8 +202,8 @@ struct LinearPlant {
 
 HgesoControllerParams controller_params() {
   HgesoControllerParams p;
-  p.fault_decay_s = 0.01;
-  p.reinit_after_faults = 5;
+  p.axis.fault_decay_s = 0.01;
+  p.axis.reinit_after_faults = 5;
   return p;
 }
 
@@ -214,7 +212,7 @@ HgesoControllerParams controller_params() {
 TEST(ControllerFaults, EveryBadSampleGivesItsStatusAndAFiniteHeldDecayingCurrent) {
   const HgesoControllerParams p = controller_params();
   HgesoBacksteppingController c(p);
-  LinearPlant plant(ehs::model::derive_coefficients(p.plant), p.sample_time_s);
+  LinearPlant plant(ehs::model::derive_coefficients(p.plant), p.axis.sample_time_s);
   AxisOutput out;
   int k = 0;
   for (; k < 300; ++k) {  // settle into tracking
@@ -242,7 +240,7 @@ TEST(ControllerFaults, EveryBadSampleGivesItsStatusAndAFiniteHeldDecayingCurrent
     EXPECT_EQ(c.step(b.in, out), b.expected) << "bad sample " << n;
     EXPECT_EQ(out.status, b.expected);
     ASSERT_TRUE(std::isfinite(out.current_mA));
-    EXPECT_NEAR(out.current_mA, last_good * std::exp(-(n - 1) * 1e-3 / p.fault_decay_s), 1e-12)
+    EXPECT_NEAR(out.current_mA, last_good * std::exp(-(n - 1) * 1e-3 / p.axis.fault_decay_s), 1e-12)
         << "bad sample " << n;
     for (double z : out.z_hat) EXPECT_TRUE(std::isfinite(z));
     EXPECT_TRUE(std::isfinite(out.reference_m));
@@ -261,7 +259,7 @@ TEST(ControllerFaults, ShortFaultKeepsTheObserverAndTrackingRecovers) {
   HgesoControllerParams p = controller_params();
   p.reference.frequency_Hz = 0.5;
   HgesoBacksteppingController c(p);
-  LinearPlant plant(ehs::model::derive_coefficients(p.plant), p.sample_time_s);
+  LinearPlant plant(ehs::model::derive_coefficients(p.plant), p.axis.sample_time_s);
   AxisOutput out;
   double peak_before = 0.0, peak_after = 0.0;
   for (int k = 0; k <= 3000; ++k) {

@@ -14,7 +14,7 @@ int main() {
   ehs::rt::HgesoBacksteppingController c(p);
   ehs::rt::AxisOutput out;
   for (int k = 0; k < 5; ++k) {
-    const ehs::rt::Status s = c.step({k * p.sample_time_s, 0.0, std::nan("")}, out);
+    const ehs::rt::Status s = c.step({k * p.axis.sample_time_s, 0.0, std::nan("")}, out);
     std::printf("k=%d status=%s u=%.4f mA\n", k, ehs::rt::status_name(s), out.current_mA);
     if (ehs::rt::is_error(s) || !std::isfinite(out.current_mA)) return 1;
   }

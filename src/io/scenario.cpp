@@ -450,10 +450,10 @@ namespace {
 // The real-time core names its own struct fields; a scenario user needs the scenario key.
 std::string rt_field_to_key(const std::string& e) {
   static const std::pair<const char*, const char*> kMap[] = {
-      {"sample_time_s", "controller.sample_time_s"},   {"observer_bandwidth_rad_s", "observer.bandwidth_rad_s"},
-      {"rated_current_mA", "controller.rated_current_mA"}, {"kappa", "controller.kappa"},
-      {"law_lead_samples", "controller.law_lead_samples"}, {"fault_decay_s", "controller.fault_decay_s"},
-      {"reinit_after_faults", "controller.reinit_after_faults"}, {"stroke_m", "sim.stroke_m"}};
+      {"axis.sample_time_s", "controller.sample_time_s"},   {"axis.rated_current_mA", "controller.rated_current_mA"},
+      {"axis.fault_decay_s", "controller.fault_decay_s"},   {"axis.reinit_after_faults", "controller.reinit_after_faults"},
+      {"axis.stroke_m", "sim.stroke_m"},                    {"kappa", "controller.kappa"},
+      {"law_lead_samples", "controller.law_lead_samples"}};
   for (const auto& [field, key] : kMap) {
     const std::string f = std::string(field) + ":";
     if (e.rfind(f, 0) == 0) return key + e.substr(f.size() - 1);
@@ -650,17 +650,13 @@ sim::SampledLoopSpec sampled_spec(const Scenario& s) {
 
 rt::HgesoControllerParams proposed_controller_params(const Scenario& s) {
   rt::HgesoControllerParams p;
+  p.axis = guard_params(s);
   p.plant = s.plant;
   p.gains = s.controller;
   p.reference = s.reference;
-  p.sample_time_s = s.sampled.sample_time_s;
-  p.observer_bandwidth_rad_s = s.observer_bandwidth_rad_s;
-  p.rated_current_mA = s.sampled.rated_current_mA;
-  p.stroke_m = s.sim.stroke_m;
+  p.observer.bandwidth_rad_s = s.observer_bandwidth_rad_s;
   p.kappa = s.sampled.kappa;
   p.law_lead_samples = s.sampled.law_lead_samples;
-  p.fault_decay_s = s.sampled.fault_decay_s;
-  p.reinit_after_faults = s.sampled.reinit_after_faults;
   return p;
 }
 
@@ -704,7 +700,7 @@ std::vector<ControllerType> parse_controller_list(const std::string& list) {
 }
 
 rt::SampleGuardParams guard_params(const Scenario& s) {
-  rt::SampleGuardParams g;
+  rt::AxisSettings g;
   g.sample_time_s = s.sampled.sample_time_s;
   g.stroke_m = s.sim.stroke_m;
   g.rated_current_mA = s.sampled.rated_current_mA;
@@ -715,18 +711,13 @@ rt::SampleGuardParams guard_params(const Scenario& s) {
 
 rt::ConventionalBacksteppingParams backstepping_params(const Scenario& s) {
   rt::ConventionalBacksteppingParams p;
+  p.axis = guard_params(s);
   p.plant = s.plant;
   p.gains = s.baselines.backstepping;
   p.reference = s.reference;
-  p.sample_time_s = s.sampled.sample_time_s;
   p.velocity_filter_rad_s = s.baselines.backstepping_velocity_filter_rad_s;
   p.pressure_source = s.baselines.backstepping_pressure;
-  p.observer.sample_time_s = s.sampled.sample_time_s;
   p.observer.bandwidth_rad_s = s.baselines.backstepping_observer_bandwidth_rad_s;
-  p.rated_current_mA = s.sampled.rated_current_mA;
-  p.stroke_m = s.sim.stroke_m;
-  p.fault_decay_s = s.sampled.fault_decay_s;
-  p.reinit_after_faults = s.sampled.reinit_after_faults;
   if (s.controller_type == ControllerType::Backstepping1kHz) return rt::sampled_1khz_variant(p);
   if (s.controller_type == ControllerType::BacksteppingTuned) return rt::tuned_1khz_variant(p);
   return p;
@@ -734,22 +725,18 @@ rt::ConventionalBacksteppingParams backstepping_params(const Scenario& s) {
 
 rt::PidControllerParams pid_params(const Scenario& s) {
   rt::PidControllerParams p;
+  p.axis = guard_params(s);
   p.pid = s.baselines.pid;
-  p.pid.sample_time_s = s.sampled.sample_time_s;
-  p.pid.output_min = -s.sampled.rated_current_mA;
-  p.pid.output_max = s.sampled.rated_current_mA;
   p.reference = s.reference;
-  p.guard = guard_params(s);
   return p;
 }
 
 rt::LadrcControllerParams ladrc_params(const Scenario& s) {
   rt::LadrcControllerParams p;
+  p.axis = guard_params(s);
   p.plant = s.plant;
   p.ladrc = s.baselines.ladrc;
-  p.ladrc.sample_time_s = s.sampled.sample_time_s;
   p.reference = s.reference;
-  p.guard = guard_params(s);
   return p;
 }
 

@@ -57,15 +57,15 @@ ehs::rt::HgesoControllerParams to_cpp(const ehs_rt_params& c) {
   p.reference.offset_m = c.reference_offset_m;
   p.reference.step_time_s = c.reference_step_time_s;
   p.reference.filter_bandwidth_rad_s = c.reference_filter_bandwidth_rad_s;
-  p.sample_time_s = c.sample_time_s;
-  p.observer_bandwidth_rad_s = c.observer_bandwidth_rad_s;
-  for (int i = 0; i < 4; ++i) p.observer_gains[static_cast<std::size_t>(i)] = c.observer_gains[i];
-  p.rated_current_mA = c.rated_current_mA;
-  p.stroke_m = c.stroke_m;
+  p.axis.sample_time_s = c.sample_time_s;
+  p.observer.bandwidth_rad_s = c.observer_bandwidth_rad_s;
+  for (int i = 0; i < 4; ++i) p.observer.gains[static_cast<std::size_t>(i)] = c.observer_gains[i];
+  p.axis.rated_current_mA = c.rated_current_mA;
+  p.axis.stroke_m = c.stroke_m;
   p.kappa = c.kappa;
   p.law_lead_samples = c.law_lead_samples;
-  p.fault_decay_s = c.fault_decay_s;
-  p.reinit_after_faults = c.reinit_after_faults;
+  p.axis.fault_decay_s = c.fault_decay_s;
+  p.axis.reinit_after_faults = c.reinit_after_faults;
   return p;
 }
 
@@ -110,15 +110,15 @@ void ehs_rt_default_params(ehs_rt_params* c) {
   c->reference_offset_m = p.reference.offset_m;
   c->reference_step_time_s = p.reference.step_time_s;
   c->reference_filter_bandwidth_rad_s = p.reference.filter_bandwidth_rad_s;
-  c->sample_time_s = p.sample_time_s;
-  c->observer_bandwidth_rad_s = p.observer_bandwidth_rad_s;
-  for (int i = 0; i < 4; ++i) c->observer_gains[i] = p.observer_gains[static_cast<std::size_t>(i)];
-  c->rated_current_mA = p.rated_current_mA;
-  c->stroke_m = p.stroke_m;
+  c->sample_time_s = p.axis.sample_time_s;
+  c->observer_bandwidth_rad_s = p.observer.bandwidth_rad_s;
+  for (int i = 0; i < 4; ++i) c->observer_gains[i] = p.observer.gains[static_cast<std::size_t>(i)];
+  c->rated_current_mA = p.axis.rated_current_mA;
+  c->stroke_m = p.axis.stroke_m;
   c->kappa = p.kappa;
   c->law_lead_samples = p.law_lead_samples;
-  c->fault_decay_s = p.fault_decay_s;
-  c->reinit_after_faults = p.reinit_after_faults;
+  c->fault_decay_s = p.axis.fault_decay_s;
+  c->reinit_after_faults = p.axis.reinit_after_faults;
 }
 
 ehs_rt_status ehs_rt_create(const ehs_rt_params* p, ehs_rt_controller** out, char* err, std::size_t err_size) {

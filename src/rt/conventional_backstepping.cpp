@@ -40,19 +40,14 @@ ConventionalBacksteppingTerms conventional_backstepping_law(const model::Coeffic
 }
 
 std::string ConventionalBacksteppingParams::validate() const {
+  if (auto m = axis.validate(); !m.empty()) return m;
   if (auto m = plant.validate(); !m.empty()) return m;
   if (auto m = gains.validate(); !m.empty()) return m;
   if (auto m = reference.validate(); !m.empty()) return m;
-  auto pos = [](double v) { return std::isfinite(v) && v > 0.0; };
-  if (!pos(sample_time_s)) return "backstepping.sample_time_s: must be finite and > 0";
   if (!std::isfinite(velocity_filter_rad_s) || velocity_filter_rad_s < 0.0)
     return "backstepping.velocity_filter_rad_s: must be finite and >= 0 (0 = off)";
-  SampleGuardParams g{sample_time_s, stroke_m, rated_current_mA, fault_decay_s, reinit_after_faults, false};
-  if (auto m = g.validate(); !m.empty()) return "backstepping." + m;
   if (pressure_source == PressureSource::Observer) {
-    DiscreteHgesoParams o = observer;
-    o.sample_time_s = sample_time_s;
-    if (auto m = o.validate(model::derive_coefficients(plant)); !m.empty()) return m;
+    if (auto m = observer.validate(model::derive_coefficients(plant), axis.sample_time_s); !m.empty()) return m;
   }
   return {};
 }
@@ -70,81 +65,75 @@ ConventionalBacksteppingParams tuned_1khz_variant(ConventionalBacksteppingParams
 }
 
 namespace {
-ConventionalBacksteppingParams normalised(ConventionalBacksteppingParams p) {
-  if (const auto m = p.validate(); !m.empty()) throw std::invalid_argument(m);
-  p.observer.sample_time_s = p.sample_time_s;
-  return p;
-}
+constexpr DiagnosticInfo kDiagnostics[] = {
+    {"x1", "m", "position (72) was evaluated at (the measurement)"},
+    {"x2_hat", "m/s", "velocity estimate: the (filtered) difference of the sampled position"},
+    {"x3_used", "Pa", "load pressure (72) used (sensor, or the HGESO estimate with the known load)"},
+};
 }  // namespace
 
 ConventionalBackstepping::ConventionalBackstepping(const ConventionalBacksteppingParams& params)
-    : p_(normalised(params)),
+    : SampledController(checked(params).axis, params.pressure_source == PressureSource::Sensor, params.reference),
+      p_(params),
       c_(model::derive_coefficients(p_.plant)),
-      reference_(p_.reference),
-      observer_(c_, p_.observer),
-      guard_(SampleGuardParams{p_.sample_time_s, p_.stroke_m, p_.rated_current_mA, p_.fault_decay_s,
-                               p_.reinit_after_faults, p_.pressure_source == PressureSource::Sensor}) {}
+      observer_(c_, p_.observer, p_.axis.sample_time_s) {}
 
-void ConventionalBackstepping::reset() noexcept {
-  guard_.reset();
+std::span<const DiagnosticInfo> ConventionalBackstepping::diagnostics() const noexcept { return kDiagnostics; }
+
+void ConventionalBackstepping::law_reset() noexcept {
   observer_.initialise(0.0);
   terms_ = {};
-  y_prev_ = v_filt_ = e0_ = 0.0;
+  y_prev_ = v_filt_ = e0_ = dt_ = 0.0;
+  x1_ = v_ = x3_ = 0.0;
 }
 
-Status ConventionalBackstepping::step(const AxisInput& in, AxisOutput& out) noexcept {
-  const bool use_observer = p_.pressure_source == PressureSource::Observer;
-  const double u_prev = guard_.applied_current_mA();  // applied over the period that is ending
-  const Status s = guard_.check(in);
-  const ReferenceSample ref = reference_.at(std::isfinite(in.time_s) ? in.time_s : guard_.last_time_s());
-  out.reference_m = ref.r;
-  out.k_d = 0.0;
-  out.z_hat[3] = 0.0;
-  if (is_error(s)) {
-    out.current_mA = guard_.safe_output();
-    if (use_observer && !guard_.first_sample()) observer_.predict(u_prev);  // observers only predict
-    out.status = s;
-    return s;
-  }
+void ConventionalBackstepping::initialise(const AxisInput& in) noexcept {
+  y_prev_ = in.position_m;
+  v_filt_ = 0.0;
+  e0_ = 0.0;
+  dt_ = 0.0;
+  v_ = 0.0;
+  if (p_.pressure_source == PressureSource::Observer) observer_.initialise(in.position_m);
+}
+
+void ConventionalBackstepping::observe(const AxisInput& in, double u_applied_mA, double interval_s) noexcept {
   const double y = in.position_m;
-  const bool start = guard_.first_sample() || guard_.needs_reinit();
-  double dt = guard_.last_interval_s();
-  if (start) {
-    y_prev_ = y;
-    v_filt_ = 0.0;
-    e0_ = 0.0;
-    dt = 0.0;
-    if (use_observer) observer_.initialise(y);
-  } else if (use_observer) {
-    observer_.update(y, u_prev);
-  }
-  double v = 0.0;
-  if (!start) {
-    const double v_raw = (y - y_prev_) / dt;
-    if (p_.velocity_filter_rad_s > 0.0) {
-      v_filt_ += (1.0 - std::exp(-p_.velocity_filter_rad_s * dt)) * (v_raw - v_filt_);
-      v = v_filt_;
-    } else {
-      v = v_raw;
-    }
+  if (p_.pressure_source == PressureSource::Observer) observer_.update(y, u_applied_mA);
+  dt_ = interval_s;
+  const double v_raw = (y - y_prev_) / dt_;
+  if (p_.velocity_filter_rad_s > 0.0) {
+    v_filt_ += (1.0 - std::exp(-p_.velocity_filter_rad_s * dt_)) * (v_raw - v_filt_);
+    v_ = v_filt_;
+  } else {
+    v_ = v_raw;
   }
   y_prev_ = y;
+}
+
+void ConventionalBackstepping::predict_only(double u_applied_mA) noexcept {
+  if (p_.pressure_source == PressureSource::Observer) observer_.predict(u_applied_mA);
+  x1_ = v_ = x3_ = 0.0;  // nothing was evaluated at this sample
+}
+
+LawCommand ConventionalBackstepping::command(const AxisInput& in, const Setpoint& sp, double) noexcept {
+  const ReferenceSample& ref = sp.now();
+  const double y = in.position_m;
   double x3 = in.load_pressure_Pa;
-  if (use_observer) {
+  if (p_.pressure_source == PressureSource::Observer) {
     const auto& z = observer_.state();
     x3 = model::load_pressure_from_z(c_, z[0], z[1], z[2]) + c_.inv_m * p_.gains.load_force_N / c_.a3;
   }
-  e0_ += dt * (ref.r - y);
-  terms_ = conventional_backstepping_law(c_, p_.gains, {y, v, x3, e0_}, ref);
-  double u = terms_.u_mA;
-  const Status sat = guard_.saturate(u);
-  guard_.accept(u);
-  out.current_mA = u;
-  out.z_hat[0] = y;
-  out.z_hat[1] = v;
-  out.z_hat[2] = x3;
-  out.status = s == Status::Recovered ? s : sat;
-  return out.status;
+  e0_ += dt_ * (ref.r - y);
+  terms_ = conventional_backstepping_law(c_, p_.gains, {y, v_, x3, e0_}, ref);
+  x1_ = y;
+  x3_ = x3;
+  return {terms_.u_mA, false, 0.0};
+}
+
+void ConventionalBackstepping::write_diagnostics(double* d) const noexcept {
+  d[0] = x1_;
+  d[1] = v_;
+  d[2] = x3_;
 }
 
 }  // namespace ehs::rt

@@ -92,9 +92,9 @@ std::array<double, 16> error_dynamics(const DiscreteObserverModel& m,
   return E;
 }
 
-std::string DiscreteHgesoParams::validate(const model::Coefficients& c) const {
+std::string DiscreteHgesoParams::validate(const model::Coefficients& c, double sample_time_s) const {
   if (!std::isfinite(sample_time_s) || sample_time_s <= 0.0) {
-    return "observer.sample_time_s: must be finite and > 0";
+    return "axis.sample_time_s: must be finite and > 0";
   }
   int n_finite = 0;
   for (double g : gains) n_finite += std::isfinite(g) ? 1 : 0;
@@ -129,10 +129,10 @@ std::string DiscreteHgesoParams::validate(const model::Coefficients& c) const {
   return {};
 }
 
-DiscreteHgeso::DiscreteHgeso(const model::Coefficients& c, const DiscreteHgesoParams& p,
+DiscreteHgeso::DiscreteHgeso(const model::Coefficients& c, const DiscreteHgesoParams& p, double sample_time_s,
                              double lead_samples)
-    : c_(c), Ts_(p.sample_time_s) {
-  if (const std::string err = p.validate(c); !err.empty()) throw std::invalid_argument(err);
+    : c_(c), Ts_(sample_time_s) {
+  if (const std::string err = p.validate(c, sample_time_s); !err.empty()) throw std::invalid_argument(err);
   if (!std::isfinite(lead_samples) || lead_samples < 0.0) {
     throw std::invalid_argument("observer lead_samples: must be finite and >= 0");
   }

@@ -8,47 +8,22 @@ namespace ehs::rt {
 
 namespace {
 
-DiscreteHgesoParams observer_params(const HgesoControllerParams& p) {
-  DiscreteHgesoParams o;
-  o.sample_time_s = p.sample_time_s;
-  o.bandwidth_rad_s = p.observer_bandwidth_rad_s;
-  o.gains = p.observer_gains;
-  return o;
-}
-
-SampleGuardParams guard_params(const HgesoControllerParams& p) {
-  SampleGuardParams g;
-  g.sample_time_s = p.sample_time_s;
-  g.stroke_m = p.stroke_m;
-  g.rated_current_mA = p.rated_current_mA;
-  g.fault_decay_s = p.fault_decay_s;
-  g.reinit_after_faults = p.reinit_after_faults;
-  g.pressure_used = false;
-  return g;
-}
-
-/// Throws on invalid parameters; used in the member initialiser list so that no member is
-/// built from unchecked settings.
-const HgesoControllerParams& checked(const HgesoControllerParams& p) {
-  if (const std::string err = p.validate(); !err.empty()) throw std::invalid_argument(err);
-  return p;
-}
+constexpr DiagnosticInfo kDiagnostics[] = {
+    {"z1_hat", "m", "observer estimate of the position z1 = x1"},
+    {"z2_hat", "m/s", "observer estimate of the velocity z2"},
+    {"z3_hat", "m/s^2", "observer estimate of the acceleration z3"},
+    {"z4_hat", "m/s^3", "observer estimate of the lumped disturbance d (extended state)"},
+    {"k_d", "rad/s", "nonlinear gain (13) used, after the sampled bound (0 on a rejected sample)"},
+};
 
 }  // namespace
 
 std::string HgesoControllerParams::validate() const {
+  if (std::string e = axis.validate(); !e.empty()) return e;
   if (std::string e = plant.validate(); !e.empty()) return e;
   if (std::string e = gains.validate(); !e.empty()) return e;
   if (std::string e = reference.validate(); !e.empty()) return e;
-  if (!std::isfinite(sample_time_s) || sample_time_s <= 0.0) return "sample_time_s: must be finite and > 0";
-  // The observer's own rules, reported with this struct's field names.
-  if (std::string e = observer_params(*this).validate(model::derive_coefficients(plant)); !e.empty()) {
-    for (auto pos = e.find("observer."); pos != std::string::npos; pos = e.find("observer.", pos)) {
-      e[pos + 8] = '_';  // observer.gains -> observer_gains, the field of this struct
-    }
-    return e;
-  }
-  if (std::string e = guard_params(*this).validate(); !e.empty()) return e;
+  if (std::string e = observer.validate(model::derive_coefficients(plant), axis.sample_time_s); !e.empty()) return e;
   if (!std::isfinite(kappa) || kappa <= 0.0 || kappa > 1.0) {
     return "kappa: must be in (0, 1] (bound (k3 + k_d) Ts <= kappa on the nonlinear gain)";
   }
@@ -59,64 +34,52 @@ std::string HgesoControllerParams::validate() const {
 }
 
 double HgesoControllerParams::kd_bound_rad_s() const noexcept {
-  const double rule = std::max(0.0, kappa / sample_time_s - gains.k3);
+  const double rule = std::max(0.0, kappa / axis.sample_time_s - gains.k3);
   return std::min(rule, gains.kd_max_rad_s);
 }
 
 HgesoBacksteppingController::HgesoBacksteppingController(const HgesoControllerParams& params)
-    : p_(checked(params)),
+    : SampledController(checked(params).axis, false, params.reference),
+      p_(params),
       c_(model::derive_coefficients(p_.plant)),
       gains_(p_.gains),
-      reference_(p_.reference),
-      observer_(c_, observer_params(p_), p_.law_lead_samples),
-      guard_(guard_params(p_)) {
+      observer_(c_, p_.observer, p_.axis.sample_time_s, p_.law_lead_samples) {
   gains_.kd_max_rad_s = p_.kd_bound_rad_s();
 }
 
-void HgesoBacksteppingController::reset() noexcept {
-  guard_.reset();
+std::span<const DiagnosticInfo> HgesoBacksteppingController::diagnostics() const noexcept { return kDiagnostics; }
+
+void HgesoBacksteppingController::law_reset() noexcept {
   observer_.initialise(0.0);
-  u_applied_mA_ = 0.0;
+  k_d_ = 0.0;
 }
 
-Status HgesoBacksteppingController::step(const AxisInput& in, AxisOutput& out) noexcept {
-  const Status s = guard_.check(in);
-  if (is_error(s)) {
-    // The observer only predicts over the period that has just ended (if it has started).
-    if (!guard_.first_sample()) observer_.predict(u_applied_mA_);
-    u_applied_mA_ = guard_.safe_output();
-    out.current_mA = u_applied_mA_;
-    const auto& z = observer_.state();
-    for (std::size_t i = 0; i < 4; ++i) out.z_hat[i] = guard_.first_sample() ? 0.0 : z[i];
-    out.k_d = 0.0;
-    out.reference_m = std::isfinite(in.time_s) ? reference_.at(in.time_s).r : 0.0;
-    out.status = s;
-    return s;
-  }
-  if (guard_.first_sample() || guard_.needs_reinit()) {
-    observer_.initialise(in.position_m);
-  } else {
-    observer_.update(in.position_m, u_applied_mA_);
-    const auto& z = observer_.state();
-    if (!(std::isfinite(z[0]) && std::isfinite(z[1]) && std::isfinite(z[2]) && std::isfinite(z[3]))) {
-      observer_.initialise(in.position_m);  // cannot happen with validated gains; never keep NaN
-    }
-  }
-  const ReferenceSample ref = reference_.at(in.time_s + p_.law_lead_samples * p_.sample_time_s);
-  const BacksteppingTerms t = backstepping_law(c_, gains_, observer_.predict_ahead(u_applied_mA_), ref);
-  double u = t.u_mA;
-  const Status sat = guard_.saturate(u);
-  guard_.accept(u);
-  u_applied_mA_ = u;
+void HgesoBacksteppingController::initialise(const AxisInput& in) noexcept { observer_.initialise(in.position_m); }
 
-  out.current_mA = u;
-  out.reference_m = p_.law_lead_samples > 0.0 ? reference_.at(in.time_s).r : ref.r;
+void HgesoBacksteppingController::observe(const AxisInput& in, double u_applied_mA, double) noexcept {
+  observer_.update(in.position_m, u_applied_mA);
   const auto& z = observer_.state();
-  for (std::size_t i = 0; i < 4; ++i) out.z_hat[i] = z[i];
-  out.k_d = t.k_d;
-  // Recovered takes precedence over Ok/Saturated; NonFiniteCommand over everything.
-  out.status = (s == Status::Recovered && !is_error(sat)) ? s : sat;
-  return out.status;
+  if (!(std::isfinite(z[0]) && std::isfinite(z[1]) && std::isfinite(z[2]) && std::isfinite(z[3]))) {
+    observer_.initialise(in.position_m);  // cannot happen with validated gains; never keep NaN
+  }
+}
+
+void HgesoBacksteppingController::predict_only(double u_applied_mA) noexcept {
+  observer_.predict(u_applied_mA);
+  k_d_ = 0.0;
+}
+
+LawCommand HgesoBacksteppingController::command(const AxisInput&, const Setpoint& sp, double u_applied_mA) noexcept {
+  const ReferenceSample ref = sp.ahead(p_.law_lead_samples * p_.axis.sample_time_s);
+  const BacksteppingTerms t = backstepping_law(c_, gains_, observer_.predict_ahead(u_applied_mA), ref);
+  k_d_ = t.k_d;
+  return {t.u_mA, false, t.k_d};
+}
+
+void HgesoBacksteppingController::write_diagnostics(double* d) const noexcept {
+  const auto& z = observer_.state();
+  for (std::size_t i = 0; i < 4; ++i) d[i] = z[i];
+  d[4] = k_d_;
 }
 
 }  // namespace ehs::rt

@@ -11,7 +11,6 @@ namespace ehs::rt {
 std::string LadrcParams::validate() const {
   auto pos = [](double v) { return std::isfinite(v) && v > 0.0; };
   if (order < 1 || order > 3) return "ladrc.order: must be 1, 2 or 3";
-  if (!pos(sample_time_s)) return "ladrc.sample_time_s: must be finite and > 0";
   if (!pos(controller_bandwidth_rad_s)) return "ladrc.controller_bandwidth_rad_s: must be finite and > 0";
   if (!pos(observer_bandwidth_rad_s)) return "ladrc.observer_bandwidth_rad_s: must be finite and > 0";
   if (!std::isfinite(b0)) return "ladrc.b0: must be finite (<= 0 selects the model default)";
@@ -34,7 +33,7 @@ double factorial(int k) {
 
 DiscreteLinearEso::DiscreteLinearEso(int order, double Ts, double b0, double wo) : n_(order) {
   if (order < 1 || order > 3) throw std::invalid_argument("ladrc.order: must be 1, 2 or 3");
-  if (!(std::isfinite(Ts) && Ts > 0.0)) throw std::invalid_argument("ladrc.sample_time_s: must be finite and > 0");
+  if (!(std::isfinite(Ts) && Ts > 0.0)) throw std::invalid_argument("axis.sample_time_s: must be finite and > 0");
   if (!(std::isfinite(b0) && b0 > 0.0)) throw std::invalid_argument("ladrc.b0: must be finite and > 0");
   if (!(std::isfinite(wo) && wo > 0.0))
     throw std::invalid_argument("ladrc.observer_bandwidth_rad_s: must be finite and > 0");
@@ -94,65 +93,68 @@ double ladrc_law(int n, double wc, double b0, const std::array<double, 4>& x, co
 }
 
 std::string LadrcControllerParams::validate() const {
+  if (auto m = axis.validate(); !m.empty()) return m;
   if (auto m = plant.validate(); !m.empty()) return m;
   if (auto m = ladrc.validate(); !m.empty()) return m;
   if (auto m = reference.validate(); !m.empty()) return m;
-  SampleGuardParams g = guard;
-  g.sample_time_s = ladrc.sample_time_s;
-  if (auto m = g.validate(); !m.empty()) return "guard." + m;
   return {};
 }
 
 namespace {
-LadrcControllerParams normalised(LadrcControllerParams p) {
-  if (const auto m = p.validate(); !m.empty()) throw std::invalid_argument(m);
-  p.guard.sample_time_s = p.ladrc.sample_time_s;
-  p.guard.pressure_used = false;
-  return p;
-}
 double chosen_b0(const LadrcControllerParams& p) {
   return p.ladrc.b0 > 0.0 ? p.ladrc.b0 : ladrc_default_b0(model::derive_coefficients(p.plant), p.ladrc.order);
 }
+
+constexpr DiagnosticInfo kOrder1[] = {
+    {"x1_hat", "m", "ESO estimate of the position y"},
+    {"f_hat", "m/s", "ESO estimate of the total disturbance f of y' = f + b0 u"},
+};
+constexpr DiagnosticInfo kOrder2[] = {
+    {"x1_hat", "m", "ESO estimate of the position y"},
+    {"x2_hat", "m/s", "ESO estimate of the velocity y'"},
+    {"f_hat", "m/s^2", "ESO estimate of the total disturbance f of y'' = f + b0 u"},
+};
+constexpr DiagnosticInfo kOrder3[] = {
+    {"x1_hat", "m", "ESO estimate of the position y"},
+    {"x2_hat", "m/s", "ESO estimate of the velocity y'"},
+    {"x3_hat", "m/s^2", "ESO estimate of the acceleration y''"},
+    {"f_hat", "m/s^3", "ESO estimate of the total disturbance f of y''' = f + b0 u"},
+};
 }  // namespace
 
 LadrcController::LadrcController(const LadrcControllerParams& params)
-    : p_(normalised(params)),
+    : SampledController(checked(params).axis, false, params.reference),
+      p_(params),
       b0_(chosen_b0(p_)),
-      eso_(p_.ladrc.order, p_.ladrc.sample_time_s, b0_, p_.ladrc.observer_bandwidth_rad_s),
-      reference_(p_.reference),
-      guard_(p_.guard) {}
+      eso_(p_.ladrc.order, p_.axis.sample_time_s, b0_, p_.ladrc.observer_bandwidth_rad_s) {}
 
-void LadrcController::reset() noexcept {
-  guard_.reset();
-  eso_.initialise(0.0);
+std::span<const DiagnosticInfo> LadrcController::diagnostics() const noexcept {
+  switch (p_.ladrc.order) {
+    case 1: return kOrder1;
+    case 2: return kOrder2;
+    default: return kOrder3;
+  }
 }
 
-Status LadrcController::step(const AxisInput& in, AxisOutput& out) noexcept {
-  const double u_prev = guard_.applied_current_mA();  // applied over the period that is ending
-  const Status s = guard_.check(in);
-  const ReferenceSample ref = reference_.at(std::isfinite(in.time_s) ? in.time_s : guard_.last_time_s());
-  out.reference_m = ref.r;
-  out.k_d = 0.0;
-  if (is_error(s)) {
-    out.current_mA = guard_.safe_output();
-    if (!guard_.first_sample()) eso_.predict(u_prev);  // observers only predict
-  } else {
-    if (guard_.first_sample() || guard_.needs_reinit()) {
-      eso_.initialise(in.position_m);
-    } else {
-      eso_.update(in.position_m, u_prev);
-    }
-    double u = ladrc_law(p_.ladrc.order, p_.ladrc.controller_bandwidth_rad_s, b0_, eso_.state(), ref,
-                         p_.ladrc.reference_feedforward);
-    const Status sat = guard_.saturate(u);
-    guard_.accept(u);
-    out.current_mA = u;
-    out.status = s == Status::Recovered ? s : sat;
-  }
+void LadrcController::law_reset() noexcept { eso_.initialise(0.0); }
+
+void LadrcController::initialise(const AxisInput& in) noexcept { eso_.initialise(in.position_m); }
+
+void LadrcController::observe(const AxisInput& in, double u_applied_mA, double) noexcept {
+  eso_.update(in.position_m, u_applied_mA);
+}
+
+void LadrcController::predict_only(double u_applied_mA) noexcept { eso_.predict(u_applied_mA); }
+
+LawCommand LadrcController::command(const AxisInput&, const Setpoint& sp, double) noexcept {
+  return {ladrc_law(p_.ladrc.order, p_.ladrc.controller_bandwidth_rad_s, b0_, eso_.state(), sp.now(),
+                    p_.ladrc.reference_feedforward),
+          false, 0.0};
+}
+
+void LadrcController::write_diagnostics(double* d) const noexcept {
   const auto& x = eso_.state();
-  for (int i = 0; i < 4; ++i) out.z_hat[i] = x[static_cast<std::size_t>(i)];
-  if (is_error(s)) out.status = s;
-  return out.status;
+  for (std::size_t i = 0; i < 4; ++i) d[i] = x[i];
 }
 
 }  // namespace ehs::rt

@@ -8,21 +8,22 @@ namespace ehs::rt {
 std::string PidParams::validate() const {
   auto finite = [](double v) { return std::isfinite(v); };
   auto nonneg = [](double v) { return std::isfinite(v) && v >= 0.0; };
-  if (!finite(sample_time_s) || !(sample_time_s > 0.0)) return "pid.sample_time_s: must be finite and > 0";
   if (!nonneg(kp)) return "pid.kp: must be finite and >= 0";
   if (!nonneg(ki)) return "pid.ki: must be finite and >= 0";
   if (!nonneg(kd)) return "pid.kd: must be finite and >= 0";
   if (!nonneg(derivative_filter_s)) return "pid.derivative_filter_s: must be finite and >= 0";
   if (!finite(velocity_feedforward)) return "pid.velocity_feedforward: must be finite";
-  if (!finite(output_min) || !finite(output_max)) return "pid.output_min/output_max: must be finite";
-  if (!(output_min < output_max)) return "pid.output_min: must be < output_max";
   if (anti_windup == AntiWindup::BackCalculation && (!finite(tracking_time_s) || !(tracking_time_s > 0.0)))
     return "pid.tracking_time_s: must be finite and > 0 for back-calculation";
   return {};
 }
 
-DiscretePid::DiscretePid(const PidParams& p) : p_(p) {
+DiscretePid::DiscretePid(const PidParams& p, double sample_time_s, double output_limit_mA)
+    : p_(p), Ts_(sample_time_s), limit_mA_(output_limit_mA) {
   if (const auto m = p.validate(); !m.empty()) throw std::invalid_argument(m);
+  if (!(std::isfinite(Ts_) && Ts_ > 0.0)) throw std::invalid_argument("axis.sample_time_s: must be finite and > 0");
+  if (!(std::isfinite(limit_mA_) && limit_mA_ > 0.0))
+    throw std::invalid_argument("axis.rated_current_mA: must be finite and > 0");
 }
 
 void DiscretePid::reset() noexcept {
@@ -33,7 +34,8 @@ void DiscretePid::reset() noexcept {
 }
 
 PidTerms DiscretePid::update(double r, double rd, double y) noexcept {
-  const double Ts = p_.sample_time_s, Tf = p_.derivative_filter_s;
+  const double Ts = Ts_, Tf = p_.derivative_filter_s;
+  const double u_min = -limit_mA_, u_max = limit_mA_;
   if (!started_) {
     y_prev_ = y;
     started_ = true;
@@ -47,7 +49,7 @@ PidTerms DiscretePid::update(double r, double rd, double y) noexcept {
   t.d = D_;
   t.ff = p_.velocity_feedforward * rd;
   t.v = t.p + t.i + t.d + t.ff;
-  t.u = t.v < p_.output_min ? p_.output_min : (t.v > p_.output_max ? p_.output_max : t.v);
+  t.u = t.v < u_min ? u_min : (t.v > u_max ? u_max : t.v);
   t.clipped = t.u != t.v;
   switch (p_.anti_windup) {
     case AntiWindup::None:
@@ -57,7 +59,7 @@ PidTerms DiscretePid::update(double r, double rd, double y) noexcept {
       I_ += p_.ki * Ts * e + Ts / p_.tracking_time_s * (t.u - t.v);
       break;
     case AntiWindup::ConditionalIntegration: {
-      const bool winding = t.clipped && ((t.v > p_.output_max && e > 0.0) || (t.v < p_.output_min && e < 0.0));
+      const bool winding = t.clipped && ((t.v > u_max && e > 0.0) || (t.v < u_min && e < 0.0));
       if (!winding) I_ += p_.ki * Ts * e;
       break;
     }
@@ -66,60 +68,42 @@ PidTerms DiscretePid::update(double r, double rd, double y) noexcept {
 }
 
 std::string PidControllerParams::validate() const {
+  if (auto m = axis.validate(); !m.empty()) return m;
   if (auto m = pid.validate(); !m.empty()) return m;
   if (auto m = reference.validate(); !m.empty()) return m;
-  SampleGuardParams g = guard;
-  g.sample_time_s = pid.sample_time_s;
-  if (auto m = g.validate(); !m.empty()) return "guard." + m;
   return {};
 }
 
 namespace {
-PidControllerParams normalised(PidControllerParams p) {
-  if (const auto m = p.validate(); !m.empty()) throw std::invalid_argument(m);
-  p.guard.sample_time_s = p.pid.sample_time_s;
-  p.guard.pressure_used = false;
-  // The PID's own limits never exceed the rated current, so that its anti-windup sees the limit
-  // that is actually applied.
-  const double rated = p.guard.rated_current_mA;
-  if (p.pid.output_max > rated) p.pid.output_max = rated;
-  if (p.pid.output_min < -rated) p.pid.output_min = -rated;
-  if (!(p.pid.output_min < p.pid.output_max))
-    throw std::invalid_argument("pid.output_min/output_max: no room inside +-guard.rated_current_mA");
-  return p;
-}
+constexpr DiagnosticInfo kDiagnostics[] = {
+    {"y", "m", "measured position the PID used (0 on a rejected sample)"},
+};
 }  // namespace
 
 PidController::PidController(const PidControllerParams& params)
-    : p_(normalised(params)), pid_(p_.pid), reference_(p_.reference), guard_(p_.guard) {}
+    : SampledController(checked(params).axis, false, params.reference),
+      p_(params),
+      pid_(p_.pid, p_.axis.sample_time_s, p_.axis.rated_current_mA) {}
 
-void PidController::reset() noexcept {
+std::span<const DiagnosticInfo> PidController::diagnostics() const noexcept { return kDiagnostics; }
+
+void PidController::law_reset() noexcept {
   pid_.reset();
-  guard_.reset();
+  y_ = 0.0;
 }
 
-Status PidController::step(const AxisInput& in, AxisOutput& out) noexcept {
-  const Status s = guard_.check(in);
-  const ReferenceSample ref = reference_.at(std::isfinite(in.time_s) ? in.time_s : guard_.last_time_s());
-  out.reference_m = ref.r;
-  out.k_d = 0.0;
-  out.z_hat[1] = out.z_hat[2] = out.z_hat[3] = 0.0;
-  if (is_error(s)) {
-    out.current_mA = guard_.safe_output();
-    out.z_hat[0] = 0.0;
-    out.status = s;
-    return s;
-  }
-  if (guard_.needs_reinit()) pid_.reset();  // a long fault: start over as at start-up
-  out.z_hat[0] = in.position_m;
-  const PidTerms t = pid_.update(ref.r, ref.rd, in.position_m);
-  double u = t.u;
-  Status sat = guard_.saturate(u);
-  if (t.clipped && sat == Status::Ok) sat = Status::Saturated;  // clipped by the PID's own limits
-  guard_.accept(u);
-  out.current_mA = u;
-  out.status = s == Status::Recovered ? s : sat;
-  return out.status;
+void PidController::initialise(const AxisInput&) noexcept { pid_.reset(); }  // start over as at start-up
+
+void PidController::observe(const AxisInput&, double, double) noexcept {}
+
+void PidController::predict_only(double) noexcept { y_ = 0.0; }
+
+LawCommand PidController::command(const AxisInput& in, const Setpoint& sp, double) noexcept {
+  y_ = in.position_m;
+  const PidTerms t = pid_.update(sp.now().r, sp.now().rd, in.position_m);
+  return {t.u, t.clipped, 0.0};
 }
+
+void PidController::write_diagnostics(double* d) const noexcept { d[0] = y_; }
 
 }  // namespace ehs::rt

@@ -3,6 +3,10 @@
 // construct from validated parameters (throws at setup), then `step(input, output)` returns a
 // Status every sample and never throws, never allocates, never writes NaN to the output.
 //
+// Every controller is a SampledController<Law> (sampled_controller.hpp): the guard, the fault
+// policy, the saturation and the status precedence below are written once there; a law supplies
+// only its initialise / observe / predict_only / command steps and its diagnostics.
+//
 // Fault policy, shared by all controllers (implemented once, in SampleGuard):
 //   - A sample whose position is NaN/Inf, or beyond the configured stroke, or whose time stamp
 //     does not advance, is rejected with a named negative Status. The controller's state is not
@@ -11,12 +15,27 @@
 //   - The first good sample after a fault gives Status::Recovered and normal control resumes.
 //     After more than `reinit_after_faults` consecutive rejected samples the observer is
 //     re-initialised from the next good sample, as at start-up.
-//   - Start-up: the first good sample initialises the observer at (y, 0, 0, 0) (NOTES item 6),
-//     so there is no observer peaking.
+//   - Start-up: the first good sample initialises the observer at (y, 0, 0, 0)
+//     (docs/paper-deviations.md), so there is no observer peaking.
+//
+// Status precedence (one status per sample; the first that applies, for every controller):
+//   1. a rejected sample: its negative status (SampleGuard's order: NonFinitePosition,
+//      OutOfStroke, TimeNotAdvancing, NonFinitePressure);
+//   2. NonFiniteCommand: the law produced NaN (the held current was applied) - an error is never
+//      masked by an event;
+//   3. Recovered: the first good sample after rejected ones;
+//   4. Saturated: the command was clipped (to the rated current, or by the law's own limits);
+//   5. Ok.
 #pragma once
 
+#include <array>
+#include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <span>
+#include <string>
+#include <string_view>
 
 namespace ehs::rt {
 
@@ -35,6 +54,34 @@ enum class Status : std::int32_t {
 [[nodiscard]] constexpr bool is_error(Status s) noexcept { return static_cast<std::int32_t>(s) < 0; }
 [[nodiscard]] const char* status_name(Status s) noexcept;
 
+/// The precedence of the header comment, for a good sample: `guard` is the guard's verdict
+/// (Ok or Recovered), `command` the saturation's (Ok, Saturated or NonFiniteCommand).
+[[nodiscard]] constexpr Status combine_status(Status guard, Status command) noexcept {
+  if (is_error(command)) return command;
+  if (guard == Status::Recovered) return guard;
+  return command;
+}
+
+/// The settings every sampled controller shares: one axis, one sample time.
+struct AxisSettings {
+  double sample_time_s = 1e-3;     ///< Ts, the nominal sample period [s]
+  double stroke_m = 0.043;         ///< a sample with |y| > stroke_m is rejected as out of stroke [m]
+  double rated_current_mA = 50.0;  ///< saturation of the valve command [mA]
+  double fault_decay_s = 0.02;     ///< fault policy: decay time constant of the held current [s]
+  int reinit_after_faults = 20;    ///< fault policy: re-initialise after more consecutive faults
+
+  /// Empty if valid; otherwise the first problem, "axis.<field>: <rule>".
+  [[nodiscard]] std::string validate() const {
+    auto pos = [](double v) { return std::isfinite(v) && v > 0.0; };
+    if (!pos(sample_time_s)) return "axis.sample_time_s: must be finite and > 0";
+    if (!pos(stroke_m)) return "axis.stroke_m: must be finite and > 0";
+    if (!pos(rated_current_mA)) return "axis.rated_current_mA: must be finite and > 0";
+    if (!pos(fault_decay_s)) return "axis.fault_decay_s: must be finite and > 0";
+    if (reinit_after_faults < 0) return "axis.reinit_after_faults: must be >= 0";
+    return {};
+  }
+};
+
 /// What the host gives the controller every sample.
 struct AxisInput {
   double time_s = 0.0;       ///< sample time stamp; must strictly increase
@@ -42,12 +89,27 @@ struct AxisInput {
   double load_pressure_Pa = std::numeric_limits<double>::quiet_NaN();  ///< optional; NaN = not measured
 };
 
+/// One diagnostic value of a controller: fixed name, unit and meaning.
+struct DiagnosticInfo {
+  std::string_view name;
+  std::string_view unit;
+  std::string_view meaning;
+};
+
+/// The most diagnostics any controller has (AxisOutput::diagnostics is this long).
+inline constexpr std::size_t kMaxDiagnostics = 6;
+
 /// What the controller returns every sample. Always finite.
 struct AxisOutput {
   double current_mA = 0.0;   ///< valve command, within +-rated current
-  double reference_m = 0.0;  ///< x1d at this sample
-  double z_hat[4] = {0, 0, 0, 0};  ///< estimates (z1, z2, z3, d) where the controller has them
-  double k_d = 0.0;          ///< nonlinear gain used (0 where not applicable)
+  double reference_m = 0.0;  ///< the setpoint x1d at this sample
+  /// The controller's diagnostics, in the order of AxisController::diagnostics() (entries
+  /// beyond its count are 0).
+  std::array<double, kMaxDiagnostics> diagnostics{};
+  /// The first four diagnostics (0 beyond the controller's count), kept for the simulator's
+  /// trace columns z1_hat..z4_hat; for the proposed controller (z1, z2, z3, d) estimates.
+  double z_hat[4] = {0, 0, 0, 0};
+  double k_d = 0.0;          ///< nonlinear gain used (proposed controller; 0 for the others)
   Status status = Status::Ok;
 };
 
@@ -58,6 +120,10 @@ class AxisController {
   virtual Status step(const AxisInput& in, AxisOutput& out) noexcept = 0;
   virtual void reset() noexcept = 0;
   [[nodiscard]] virtual double sample_time_s() const noexcept = 0;
+  /// Names, units and meanings of AxisOutput::diagnostics (static for each controller type;
+  /// for LADRC it depends on the order). Every controller of the core overrides it; the default
+  /// (none) is for hosts' own test controllers.
+  [[nodiscard]] virtual std::span<const DiagnosticInfo> diagnostics() const noexcept { return {}; }
 };
 
 }  // namespace ehs::rt

@@ -44,7 +44,7 @@
 #include "ehs/rt/axis_controller.hpp"
 #include "ehs/rt/discrete_hgeso.hpp"
 #include "ehs/rt/reference.hpp"
-#include "ehs/rt/sample_guard.hpp"
+#include "ehs/rt/sampled_controller.hpp"
 
 namespace ehs::rt {
 
@@ -85,17 +85,13 @@ enum class PressureSource {
 };
 
 struct ConventionalBacksteppingParams {
+  AxisSettings axis{};                      ///< Ts, stroke, rated current, fault policy
   model::PlantParams plant{};               ///< nominal plant (the controller's model)
   ConventionalBacksteppingGains gains{};
   ReferenceParams reference{};
-  double sample_time_s = 1e-3;              ///< Ts
   double velocity_filter_rad_s = 0.0;       ///< w_f of the velocity low-pass; 0 = off (as printed)
   PressureSource pressure_source = PressureSource::Sensor;
-  DiscreteHgesoParams observer{};           ///< used with PressureSource::Observer; its Ts := sample_time_s
-  double rated_current_mA = 50.0;
-  double stroke_m = 0.043;
-  double fault_decay_s = 0.02;
-  int reinit_after_faults = 20;
+  DiscreteHgesoParams observer{};           ///< used with PressureSource::Observer (at axis Ts)
   [[nodiscard]] std::string validate() const;
 };
 
@@ -110,25 +106,25 @@ struct ConventionalBacksteppingParams {
 /// baseline of docs/baselines.md.
 [[nodiscard]] ConventionalBacksteppingParams tuned_1khz_variant(ConventionalBacksteppingParams p) noexcept;
 
-class ConventionalBackstepping final : public AxisController {
+class ConventionalBackstepping final : public SampledController<ConventionalBackstepping> {
  public:
   /// Throws std::invalid_argument with params.validate() if it is not empty.
   explicit ConventionalBackstepping(const ConventionalBacksteppingParams& params);
-  /// out.z_hat = (x1, x2, x3 used, 0) where x3 is the pressure used [Pa]; out.k_d = 0.
-  Status step(const AxisInput& in, AxisOutput& out) noexcept override;
-  void reset() noexcept override;
-  [[nodiscard]] double sample_time_s() const noexcept override { return p_.sample_time_s; }
+  /// x1 (position used), x2 (velocity estimate), x3 (pressure used); k_d = 0.
+  [[nodiscard]] std::span<const DiagnosticInfo> diagnostics() const noexcept override;
   [[nodiscard]] const ConventionalBacksteppingParams& params() const noexcept { return p_; }
   [[nodiscard]] const ConventionalBacksteppingTerms& last_terms() const noexcept { return terms_; }
 
  private:
+  EHS_RT_SAMPLED_LAW_HOOKS(ConventionalBackstepping);
+
   ConventionalBacksteppingParams p_;
   model::Coefficients c_;
-  Reference reference_;
   DiscreteHgeso observer_;
-  SampleGuard guard_;
   ConventionalBacksteppingTerms terms_{};
   double y_prev_ = 0.0, v_filt_ = 0.0, e0_ = 0.0;
+  double dt_ = 0.0;                          ///< interval to the previous good sample (0 at start)
+  double x1_ = 0.0, v_ = 0.0, x3_ = 0.0;     ///< the state (72) was last evaluated at
 };
 
 }  // namespace ehs::rt

@@ -17,7 +17,7 @@
 // discrete pole placement (all four eigenvalues at exp(-omega_o Ts), Ackermann's formula on the
 // pair (Phi, C Phi)), or is given by the user and validated (eigenvalues strictly inside the
 // unit circle).
-// Start-up (NOTES item 6): initialise(y0) sets z = (y0, 0, 0, 0) from the first good sample.
+// Start-up (docs/paper-deviations.md): initialise(y0) sets z = (y0, 0, 0, 0) from the first good sample.
 // Sampling is assumed uniform at Ts; the measured load pressure is not used by this observer.
 // Setup uses Eigen (in the .cpp); the step path is plain arrays, no allocation, no exceptions.
 #pragma once
@@ -32,8 +32,8 @@ namespace ehs::rt {
 
 /// Settings of the discrete observer. Either a bandwidth (poles at exp(-omega_o Ts)) or, when
 /// every entry of `gains` is finite, user-given current-estimator gains Lc.
+/// The sample time is not a field: it is the axis's (AxisSettings::sample_time_s), passed in.
 struct DiscreteHgesoParams {
-  double sample_time_s = 1e-3;         ///< Ts
   double bandwidth_rad_s = 2000.0;     ///< omega_o: all error eigenvalues at exp(-omega_o Ts)
   std::array<double, 4> gains{std::numeric_limits<double>::quiet_NaN(),
                               std::numeric_limits<double>::quiet_NaN(),
@@ -43,8 +43,8 @@ struct DiscreteHgesoParams {
   /// True when Lc is user-given (all four finite).
   [[nodiscard]] bool gains_given() const noexcept;
   /// Empty if valid; otherwise the first problem, naming the field and the rule. Needs the
-  /// nominal coefficients because given gains are checked against Phi.
-  [[nodiscard]] std::string validate(const model::Coefficients& c) const;
+  /// nominal coefficients and Ts because given gains are checked against Phi.
+  [[nodiscard]] std::string validate(const model::Coefficients& c, double sample_time_s) const;
 };
 
 /// Zero-order-hold discretisation of the observer's linear part (row-major 4x4 Phi).
@@ -68,9 +68,10 @@ struct DiscreteObserverModel {
 
 class DiscreteHgeso {
  public:
-  /// Throws std::invalid_argument with p.validate(c) if that is not empty.
+  /// Throws std::invalid_argument with p.validate(c, sample_time_s) if that is not empty.
   /// lead_samples >= 0 sets the horizon of predict_ahead().
-  DiscreteHgeso(const model::Coefficients& c, const DiscreteHgesoParams& p, double lead_samples = 0.0);
+  DiscreteHgeso(const model::Coefficients& c, const DiscreteHgesoParams& p, double sample_time_s,
+                double lead_samples = 0.0);
 
   /// z = (y0, 0, 0, 0).
   void initialise(double y0) noexcept { z_ = {y0, 0.0, 0.0, 0.0}; }

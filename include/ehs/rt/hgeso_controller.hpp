@@ -16,7 +16,7 @@
 //      well damped only well below 1 (docs/realtime-core.md).
 //   4. Saturation at +-rated_current_mA; the applied (saturated) current is what the observer's
 //      next prediction uses.
-// Status: Ok, Saturated, Recovered (takes precedence), or the guard's negative status.
+// Status: the precedence of axis_controller.hpp (SampledController, sampled_controller.hpp).
 // Real-time core: step() never throws, never allocates, never outputs NaN.
 #pragma once
 
@@ -29,28 +29,21 @@
 #include "ehs/rt/backstepping.hpp"
 #include "ehs/rt/discrete_hgeso.hpp"
 #include "ehs/rt/reference.hpp"
-#include "ehs/rt/sample_guard.hpp"
+#include "ehs/rt/sampled_controller.hpp"
 
 namespace ehs::rt {
 
 /// Everything the sampled HGESO controller needs. Plain aggregate with the paper's defaults.
 struct HgesoControllerParams {
+  AxisSettings axis{};               ///< Ts, stroke, rated current, fault policy
   model::PlantParams plant{};        ///< nominal plant (the controller's model)
   BacksteppingGains gains{};         ///< k1..k4, v of (55), (13)
   ReferenceParams reference{};       ///< x1d(t), evaluated at the sample time stamps
-  double sample_time_s = 1e-3;       ///< Ts
-  double observer_bandwidth_rad_s = 2000.0;  ///< omega_o: error eigenvalues at exp(-omega_o Ts)
-  std::array<double, 4> observer_gains{std::numeric_limits<double>::quiet_NaN(),
-                                       std::numeric_limits<double>::quiet_NaN(),
-                                       std::numeric_limits<double>::quiet_NaN(),
-                                       std::numeric_limits<double>::quiet_NaN()};  ///< given Lc; NaN = design
-  double rated_current_mA = 50.0;    ///< valve current saturation
-  double stroke_m = 0.043;           ///< |y| beyond this is rejected as out of stroke
+  /// observer.bandwidth_rad_s = omega_o (error eigenvalues at exp(-omega_o Ts)), or given Lc.
+  DiscreteHgesoParams observer{};
   double kappa = 0.5;                ///< bound (k3 + k_d) Ts <= kappa on the nonlinear gain
   double law_lead_samples = 0.5;     ///< evaluate (55) on the estimate predicted this many periods
                                      ///< ahead (0.5: the mean delay of the zero-order hold), [0, 2]
-  double fault_decay_s = 0.02;       ///< fault policy: decay time constant of the held current
-  int reinit_after_faults = 20;      ///< fault policy: re-initialise after more faults than this
 
   /// Empty if valid; else the first problem naming the field and the rule.
   [[nodiscard]] std::string validate() const;
@@ -58,28 +51,25 @@ struct HgesoControllerParams {
   [[nodiscard]] double kd_bound_rad_s() const noexcept;
 };
 
-class HgesoBacksteppingController final : public AxisController {
+class HgesoBacksteppingController final : public SampledController<HgesoBacksteppingController> {
  public:
   /// Throws std::invalid_argument with params.validate() if it is not empty.
   explicit HgesoBacksteppingController(const HgesoControllerParams& params);
 
-  Status step(const AxisInput& in, AxisOutput& out) noexcept override;
-  /// Back to the state before the first sample.
-  void reset() noexcept override;
-  [[nodiscard]] double sample_time_s() const noexcept override { return p_.sample_time_s; }
-
+  /// z1_hat..z4_hat, k_d (k_d is 0 on a rejected sample).
+  [[nodiscard]] std::span<const DiagnosticInfo> diagnostics() const noexcept override;
   [[nodiscard]] const HgesoControllerParams& params() const noexcept { return p_; }
   [[nodiscard]] const DiscreteHgeso& observer() const noexcept { return observer_; }
   [[nodiscard]] double kd_max_rad_s() const noexcept { return gains_.kd_max_rad_s; }
 
  private:
+  EHS_RT_SAMPLED_LAW_HOOKS(HgesoBacksteppingController);
+
   HgesoControllerParams p_;
   model::Coefficients c_;
   BacksteppingGains gains_;  ///< p_.gains with the sampled bound applied
-  Reference reference_;
   DiscreteHgeso observer_;
-  SampleGuard guard_;
-  double u_applied_mA_ = 0.0;  ///< the current applied over the period that is ending
+  double k_d_ = 0.0;         ///< the nonlinear gain of the last command (0 after a rejection)
 };
 
 }  // namespace ehs::rt

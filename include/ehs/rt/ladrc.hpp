@@ -32,14 +32,14 @@
 #include "ehs/model/plant_params.hpp"
 #include "ehs/rt/axis_controller.hpp"
 #include "ehs/rt/reference.hpp"
-#include "ehs/rt/sample_guard.hpp"
+#include "ehs/rt/sampled_controller.hpp"
 
 namespace ehs::rt {
 
 /// Settings of linear ADRC. b0 <= 0 (the default) means ladrc_default_b0(nominal plant, order).
+/// The sample time is the axis's (AxisSettings::sample_time_s).
 struct LadrcParams {
   int order = 1;                         ///< n, 1..3
-  double sample_time_s = 1e-3;           ///< Ts
   double controller_bandwidth_rad_s = 40.0;   ///< omega_c
   double observer_bandwidth_rad_s = 400.0;    ///< omega_o (discrete poles at exp(-omega_o Ts))
   double b0 = 0.0;                       ///< [m/s^n per mA]; <= 0: model default (header)
@@ -84,31 +84,29 @@ class DiscreteLinearEso {
                                const ReferenceSample& ref, bool feedforward) noexcept;
 
 struct LadrcControllerParams {
+  AxisSettings axis{};          ///< Ts, stroke, rated current, fault policy
   model::PlantParams plant{};   ///< nominal plant, for the default b0
-  LadrcParams ladrc{};          ///< ladrc.sample_time_s is the controller's sample time
+  LadrcParams ladrc{};
   ReferenceParams reference{};
-  SampleGuardParams guard{};    ///< guard.sample_time_s is replaced by ladrc.sample_time_s
   [[nodiscard]] std::string validate() const;
 };
 
 /// Linear ADRC as a sampled position controller, with the shared fault policy. A rejected sample:
-/// the ESO only predicts with the applied (safe) current. out.z_hat = ESO state (y, y', .., f)
-/// in its first n + 1 entries; the predicted/applied current is what the next prediction uses.
-class LadrcController final : public AxisController {
+/// the ESO only predicts with the applied (safe) current. Diagnostics: the ESO state
+/// (y, y', .., f) of dimension n + 1 (names from the order).
+class LadrcController final : public SampledController<LadrcController> {
  public:
   explicit LadrcController(const LadrcControllerParams& params);
-  Status step(const AxisInput& in, AxisOutput& out) noexcept override;
-  void reset() noexcept override;
-  [[nodiscard]] double sample_time_s() const noexcept override { return p_.ladrc.sample_time_s; }
+  [[nodiscard]] std::span<const DiagnosticInfo> diagnostics() const noexcept override;
   [[nodiscard]] double b0() const noexcept { return b0_; }
   [[nodiscard]] const DiscreteLinearEso& observer() const noexcept { return eso_; }
 
  private:
+  EHS_RT_SAMPLED_LAW_HOOKS(LadrcController);
+
   LadrcControllerParams p_;
   double b0_ = 0.0;
   DiscreteLinearEso eso_;
-  Reference reference_;
-  SampleGuard guard_;
 };
 
 }  // namespace ehs::rt

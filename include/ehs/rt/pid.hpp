@@ -2,13 +2,13 @@
 //
 // Continuous law (ISA form, derivative on the measurement, first-order derivative filter):
 //   v = kp (r - y) + I + D + kff dr/dt,   dI/dt = ki (r - y) [+ (u - v)/Tt],
-//   Tf dD/dt + D = -kd dy/dt,             u = clamp(v, u_min, u_max)
+//   Tf dD/dt + D = -kd dy/dt,             u = clamp(v, -u_max, u_max)
 // Discretisation at Ts (Astrom & Wittenmark, Computer-Controlled Systems, ch. 8):
 //   D_k     = Tf/(Tf + Ts) D_{k-1} - kd/(Tf + Ts) (y_k - y_{k-1})      backward Euler (stable for
 //                                                                       any Tf >= 0; Tf = 0 is the
 //                                                                       plain backward difference)
 //   v_k     = kp e_k + I_k + D_k + kff r'_k,   e_k = r_k - y_k
-//   u_k     = clamp(v_k, u_min, u_max)
+//   u_k     = clamp(v_k, -u_max, u_max),  u_max = the axis's rated current
 //   I_{k+1} = I_k + ki Ts e_k + (Ts/Tt)(u_k - v_k)                      forward Euler, back-calculation
 //   or, with conditional integration, I_{k+1} = I_k + ki Ts e_k unless u_k is clipped and e_k
 //   drives further into the limit (then I_{k+1} = I_k).
@@ -21,22 +21,20 @@
 
 #include "ehs/rt/axis_controller.hpp"
 #include "ehs/rt/reference.hpp"
-#include "ehs/rt/sample_guard.hpp"
+#include "ehs/rt/sampled_controller.hpp"
 
 namespace ehs::rt {
 
 enum class AntiWindup { None, BackCalculation, ConditionalIntegration };
 
-/// Discrete PID settings. Units for a position axis: e in m, u in mA.
+/// Discrete PID settings. Units for a position axis: e in m, u in mA. The sample time and the
+/// output limit are the axis's (AxisSettings::sample_time_s, +-rated_current_mA).
 struct PidParams {
-  double sample_time_s = 1e-3;       ///< Ts
   double kp = 10000.0;               ///< proportional gain [mA/m] (EHS: crossover ~ kp K_q = 100 rad/s)
   double ki = 60000.0;               ///< integral gain [mA/(m s)]
   double kd = 0.0;                   ///< derivative gain [mA s/m]
   double derivative_filter_s = 2e-3; ///< Tf of the derivative filter [s], >= 0
   double velocity_feedforward = 0.0; ///< kff [mA/(m/s)] on dr/dt; 0 = plain PID (EHS: 1/K_q ~ 97)
-  double output_min = -50.0;         ///< lower output limit [mA]
-  double output_max = 50.0;          ///< upper output limit [mA]
   AntiWindup anti_windup = AntiWindup::BackCalculation;
   double tracking_time_s = 0.05;     ///< Tt of back-calculation [s] (Astrom: sqrt(Ti Td) or ~Ti)
 
@@ -56,8 +54,9 @@ struct PidTerms {
 class DiscretePid {
  public:
   DiscretePid() = default;
-  /// Throws std::invalid_argument with p.validate() if it is not empty.
-  explicit DiscretePid(const PidParams& p);
+  /// Throws std::invalid_argument with p.validate() if it is not empty, or if Ts or the output
+  /// limit is not finite and > 0. The output is clipped to +-output_limit_mA.
+  DiscretePid(const PidParams& p, double sample_time_s, double output_limit_mA);
 
   /// One sample: reference r, its derivative rd (used by the feedforward only), measurement y.
   PidTerms update(double r, double rd, double y) noexcept;
@@ -67,36 +66,34 @@ class DiscretePid {
 
  private:
   PidParams p_{};
+  double Ts_ = 1e-3, limit_mA_ = 50.0;
   double I_ = 0.0, D_ = 0.0, y_prev_ = 0.0;
   bool started_ = false;
 };
 
 /// The PID as a sampled position controller (AxisController) with the shared fault policy.
 struct PidControllerParams {
-  PidParams pid{};             ///< pid.sample_time_s is the controller's sample time
+  AxisSettings axis{};         ///< Ts, stroke, rated current (= the PID's output limit), faults
+  PidParams pid{};
   ReferenceParams reference{};
-  /// guard.sample_time_s is replaced by pid.sample_time_s, and the PID's output limits are
-  /// narrowed to +-guard.rated_current_mA (so anti-windup acts on the limit actually applied).
-  SampleGuardParams guard{};
   [[nodiscard]] std::string validate() const;
 };
 
-class PidController final : public AxisController {
+class PidController final : public SampledController<PidController> {
  public:
   /// Throws std::invalid_argument with params.validate() if it is not empty.
   explicit PidController(const PidControllerParams& params);
   /// A rejected sample leaves the PID state untouched and applies the guard's safe current.
-  /// out.z_hat = (y, 0, 0, 0): the PID has no estimates; out.k_d = 0.
-  Status step(const AxisInput& in, AxisOutput& out) noexcept override;
-  void reset() noexcept override;
-  [[nodiscard]] double sample_time_s() const noexcept override { return p_.pid.sample_time_s; }
+  /// Diagnostics: y (the measurement used; 0 on a rejected sample); k_d = 0.
+  [[nodiscard]] std::span<const DiagnosticInfo> diagnostics() const noexcept override;
   [[nodiscard]] const DiscretePid& pid() const noexcept { return pid_; }
 
  private:
+  EHS_RT_SAMPLED_LAW_HOOKS(PidController);
+
   PidControllerParams p_;
   DiscretePid pid_;
-  Reference reference_;
-  SampleGuard guard_;
+  double y_ = 0.0;
 };
 
 }  // namespace ehs::rt

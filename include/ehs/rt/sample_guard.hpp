@@ -13,12 +13,14 @@
 //   double i = <control law>;
 //   const Status sat = guard.saturate(i);      // clip to +-rated_current_mA -> Ok / Saturated
 //   guard.accept(i);                           // i is now the last good (applied) current
-//   return s == Status::Recovered ? s : sat;   // Recovered takes precedence over Saturated
+//   return combine_status(s, sat);             // the precedence of axis_controller.hpp
 //
 // Rules:
 //   - check() rejects, in this order: non-finite position (NonFinitePosition); |y| > stroke_m
 //     (OutOfStroke); a non-finite time stamp or one <= the last accepted time stamp
 //     (TimeNotAdvancing); when `pressure_used`, a non-finite load pressure (NonFinitePressure).
+//   SampledController (sampled_controller.hpp) is the only user in the library; it follows
+//   exactly the sequence above.
 //     The time stamp of a rejected sample is not recorded.
 //   - safe_output() on the n-th consecutive rejected sample (n = 1, 2, ...) returns
 //     i_last_good * exp(-t_fault / fault_decay_s) with t_fault = (n - 1) * sample_time_s: the
@@ -40,32 +42,15 @@
 
 namespace ehs::rt {
 
-/// Settings of the fault policy. Plain aggregate; validate() before use.
-struct SampleGuardParams {
-  double sample_time_s = 1e-3;      ///< nominal sample period, used to count fault time
-  double stroke_m = 0.043;          ///< a sample with |y| > stroke_m is out of stroke
-  double rated_current_mA = 50.0;   ///< saturation limit of the valve command
-  double fault_decay_s = 0.02;      ///< time constant of the current decay during faults
-  int reinit_after_faults = 20;     ///< more consecutive faults than this: re-initialise
-  bool pressure_used = false;       ///< if true, a non-finite load pressure is a fault
-
-  /// Empty if valid; otherwise the first problem, naming the field and the rule.
-  [[nodiscard]] std::string validate() const {
-    auto pos = [](double v) { return std::isfinite(v) && v > 0.0; };
-    if (!pos(sample_time_s)) return "sample_time_s: must be finite and > 0";
-    if (!pos(stroke_m)) return "stroke_m: must be finite and > 0";
-    if (!pos(rated_current_mA)) return "rated_current_mA: must be finite and > 0";
-    if (!pos(fault_decay_s)) return "fault_decay_s: must be finite and > 0";
-    if (reinit_after_faults < 0) return "reinit_after_faults: must be >= 0";
-    return {};
-  }
-};
+/// The fault policy's settings are the axis settings (axis_controller.hpp).
+using SampleGuardParams = AxisSettings;
 
 class SampleGuard {
  public:
   SampleGuard() = default;
-  /// Assumes p.validate() is empty.
-  explicit SampleGuard(const SampleGuardParams& p) noexcept : p_(p) {}
+  /// Assumes p.validate() is empty. With `pressure_used`, a non-finite load pressure is a fault.
+  explicit SampleGuard(const AxisSettings& p, bool pressure_used = false) noexcept
+      : p_(p), pressure_used_(pressure_used) {}
 
   /// Classifies the sample; see the header comment. Records the time stamp of a good sample.
   Status check(const AxisInput& in) noexcept {
@@ -76,7 +61,7 @@ class SampleGuard {
       s = Status::OutOfStroke;
     } else if (!std::isfinite(in.time_s) || (has_time_ && !(in.time_s > last_time_s_))) {
       s = Status::TimeNotAdvancing;
-    } else if (p_.pressure_used && !std::isfinite(in.load_pressure_Pa)) {
+    } else if (pressure_used_ && !std::isfinite(in.load_pressure_Pa)) {
       s = Status::NonFinitePressure;
     }
     if (is_error(s)) {
@@ -130,7 +115,7 @@ class SampleGuard {
   }
 
   /// Back to the state after construction.
-  void reset() noexcept { *this = SampleGuard(p_); }
+  void reset() noexcept { *this = SampleGuard(p_, pressure_used_); }
 
   [[nodiscard]] bool first_sample() const noexcept { return !started_; }
   [[nodiscard]] bool needs_reinit() const noexcept { return reinit_; }
@@ -142,10 +127,12 @@ class SampleGuard {
   /// (0 for the first good sample).
   [[nodiscard]] double last_time_s() const noexcept { return last_time_s_; }
   [[nodiscard]] double last_interval_s() const noexcept { return last_time_s_ - prev_time_s_; }
-  [[nodiscard]] const SampleGuardParams& params() const noexcept { return p_; }
+  [[nodiscard]] const AxisSettings& params() const noexcept { return p_; }
+  [[nodiscard]] bool pressure_used() const noexcept { return pressure_used_; }
 
  private:
-  SampleGuardParams p_{};
+  AxisSettings p_{};
+  bool pressure_used_ = false;
   double last_good_mA_ = 0.0;
   double applied_mA_ = 0.0;
   double last_time_s_ = 0.0;

@@ -1,0 +1,206 @@
+// The one sampled-controller frame (sampled_controller.hpp): the status precedence of
+// axis_controller.hpp and the diagnostics, checked for every controller of the core.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "ehs/rt/conventional_backstepping.hpp"
+#include "ehs/rt/hgeso_controller.hpp"
+#include "ehs/rt/ladrc.hpp"
+#include "ehs/rt/pid.hpp"
+
+using namespace ehs::rt;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct Named {
+  std::string name;
+  std::function<std::unique_ptr<AxisController>(const AxisSettings&)> make;
+};
+
+std::vector<Named> every_controller() {
+  return {
+      {"proposed",
+       [](const AxisSettings& a) {
+         HgesoControllerParams p;
+         p.axis = a;
+         return std::make_unique<HgesoBacksteppingController>(p);
+       }},
+      {"backstepping_sensor",
+       [](const AxisSettings& a) {
+         ConventionalBacksteppingParams p;
+         p.axis = a;
+         return std::make_unique<ConventionalBackstepping>(p);
+       }},
+      {"backstepping_observer",
+       [](const AxisSettings& a) {
+         ConventionalBacksteppingParams p;
+         p.axis = a;
+         p.pressure_source = PressureSource::Observer;
+         return std::make_unique<ConventionalBackstepping>(p);
+       }},
+      {"pid",
+       [](const AxisSettings& a) {
+         PidControllerParams p;
+         p.axis = a;
+         return std::make_unique<PidController>(p);
+       }},
+      {"ladrc1",
+       [](const AxisSettings& a) {
+         LadrcControllerParams p;
+         p.axis = a;
+         return std::make_unique<LadrcController>(p);
+       }},
+      {"ladrc3",
+       [](const AxisSettings& a) {
+         LadrcControllerParams p;
+         p.axis = a;
+         p.ladrc.order = 3;
+         return std::make_unique<LadrcController>(p);
+       }},
+  };
+}
+
+AxisInput sample(double t, double y) { return {t, y, 1.0e6}; }  // a finite pressure for (72)'s sensor
+
+}  // namespace
+
+TEST(StatusPrecedence, CombineStatusIsTheDocumentedOrder) {
+  EXPECT_EQ(combine_status(Status::Ok, Status::Ok), Status::Ok);
+  EXPECT_EQ(combine_status(Status::Ok, Status::Saturated), Status::Saturated);
+  EXPECT_EQ(combine_status(Status::Recovered, Status::Ok), Status::Recovered);
+  EXPECT_EQ(combine_status(Status::Recovered, Status::Saturated), Status::Recovered);
+  EXPECT_EQ(combine_status(Status::Recovered, Status::NonFiniteCommand), Status::NonFiniteCommand);
+  EXPECT_EQ(combine_status(Status::Ok, Status::NonFiniteCommand), Status::NonFiniteCommand);
+}
+
+// Every controller, with a rated current so small that every command is clipped:
+// Saturated; a rejected sample keeps its own status; the next good one is Recovered although
+// clipped (Recovered over Saturated); then Saturated again. The same for each rejection kind.
+TEST(StatusPrecedence, SameForEveryController) {
+  AxisSettings a;
+  a.rated_current_mA = 1e-6;
+  for (const auto& c : every_controller()) {
+    SCOPED_TRACE(c.name);
+    auto ctl = c.make(a);
+    AxisOutput out;
+    double t = 0.0;
+    const double y = 0.005;  // 5 mm off the reference: a large command
+    EXPECT_EQ(ctl->step(sample(t, y), out), Status::Saturated);
+    EXPECT_EQ(std::fabs(out.current_mA), a.rated_current_mA);
+    struct Bad {
+      AxisInput in;
+      Status expected;
+    };
+    for (int kind = 0; kind < 3; ++kind) {
+      t += 1e-3;
+      const Bad bad[] = {{sample(t, kNaN), Status::NonFinitePosition},
+                         {sample(t, 0.05), Status::OutOfStroke},
+                         {sample(t - 1e-3, y), Status::TimeNotAdvancing}};
+      EXPECT_EQ(ctl->step(bad[kind].in, out), bad[kind].expected);
+      EXPECT_EQ(out.status, bad[kind].expected);
+      t += 1e-3;
+      EXPECT_EQ(ctl->step(sample(t, y), out), Status::Recovered);
+      EXPECT_EQ(std::fabs(out.current_mA), a.rated_current_mA);  // clipped, reported as Recovered
+      t += 1e-3;
+      EXPECT_EQ(ctl->step(sample(t, y), out), Status::Saturated);
+    }
+  }
+}
+
+// NonFiniteCommand takes precedence over Recovered. Only the PID can be given finite settings
+// whose command is NaN (kp e = +inf and kff r' = -inf); the frame is the same for all.
+TEST(StatusPrecedence, NonFiniteCommandOverRecovered) {
+  PidControllerParams p;
+  p.pid.kp = 1e308;
+  p.pid.velocity_feedforward = -1e308;
+  p.reference.amplitude_m = 1e10;  // finite, absurd: r and r' ~ 1e10 near t = 0
+  p.reference.phase_rad = 0.7;
+  PidController c(p);
+  AxisOutput out;
+  EXPECT_EQ(c.step({0.0, -0.01}, out), Status::NonFiniteCommand);
+  EXPECT_EQ(out.current_mA, 0.0);  // the held (last good) current: none yet
+  EXPECT_EQ(c.step({1e-3, kNaN}, out), Status::NonFinitePosition);
+  EXPECT_EQ(c.step({2e-3, -0.01}, out), Status::NonFiniteCommand);
+  EXPECT_TRUE(std::isfinite(out.current_mA));
+}
+
+TEST(Diagnostics, NamedWithUnitsAndFilledForEveryController) {
+  for (const auto& c : every_controller()) {
+    SCOPED_TRACE(c.name);
+    auto ctl = c.make(AxisSettings{});
+    const auto info = ctl->diagnostics();
+    ASSERT_GE(info.size(), 1u);
+    ASSERT_LE(info.size(), kMaxDiagnostics);
+    std::set<std::string> names;
+    for (const auto& d : info) {
+      EXPECT_FALSE(d.name.empty());
+      EXPECT_FALSE(d.unit.empty());
+      EXPECT_FALSE(d.meaning.empty());
+      names.insert(std::string(d.name));
+    }
+    EXPECT_EQ(names.size(), info.size()) << "names must be unique";
+    AxisOutput out;
+    for (int k = 0; k < 50; ++k) {
+      ctl->step(sample(k * 1e-3, 0.001), out);
+      for (std::size_t i = 0; i < kMaxDiagnostics; ++i) {
+        EXPECT_TRUE(std::isfinite(out.diagnostics[i]));
+        if (i >= info.size()) EXPECT_EQ(out.diagnostics[i], 0.0);
+      }
+      for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(out.z_hat[i], out.diagnostics[i]);
+    }
+  }
+}
+
+// Each diagnostic is what its name says.
+TEST(Diagnostics, ValuesMeanWhatTheNamesSay) {
+  {
+    HgesoBacksteppingController c{HgesoControllerParams{}};
+    AxisOutput out;
+    for (int k = 0; k < 20; ++k) c.step({k * 1e-3, 0.001}, out);
+    ASSERT_EQ(c.diagnostics()[0].name, "z1_hat");
+    ASSERT_EQ(c.diagnostics()[4].name, "k_d");
+    for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(out.diagnostics[i], c.observer().state()[i]);
+    EXPECT_EQ(out.diagnostics[4], out.k_d);
+    EXPECT_GT(out.k_d, 0.0);
+    c.step({0.1, kNaN}, out);
+    EXPECT_EQ(out.diagnostics[4], 0.0);  // no law evaluated on a rejected sample
+  }
+  {
+    ConventionalBacksteppingParams p;
+    ConventionalBackstepping c(p);
+    AxisOutput out;
+    c.step({0.0, 0.001, 2.5e6}, out);
+    c.step({1e-3, 0.002, 2.5e6}, out);
+    ASSERT_EQ(c.diagnostics()[2].name, "x3_used");
+    EXPECT_EQ(out.diagnostics[0], 0.002);
+    EXPECT_DOUBLE_EQ(out.diagnostics[1], 1.0);  // (2 mm - 1 mm) / 1 ms, unfiltered
+    EXPECT_EQ(out.diagnostics[2], 2.5e6);
+  }
+  {
+    PidController c{PidControllerParams{}};
+    AxisOutput out;
+    c.step({0.0, 0.003}, out);
+    EXPECT_EQ(c.diagnostics()[0].name, "y");
+    EXPECT_EQ(out.diagnostics[0], 0.003);
+  }
+  {
+    LadrcControllerParams p;
+    p.ladrc.order = 2;
+    LadrcController c(p);
+    AxisOutput out;
+    for (int k = 0; k < 20; ++k) c.step({k * 1e-3, 0.001}, out);
+    ASSERT_EQ(c.diagnostics().size(), 3u);
+    EXPECT_EQ(c.diagnostics()[2].name, "f_hat");
+    EXPECT_EQ(c.diagnostics()[2].unit, "m/s^2");
+    for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(out.diagnostics[i], c.observer().state()[i]);
+  }
+}
