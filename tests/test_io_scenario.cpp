@@ -160,7 +160,7 @@ TEST(Scenario, MakeControllerForEveryType) {
   auto pid = make_controller(s);
   EXPECT_NE(dynamic_cast<rt::PidController*>(pid.get()), nullptr);
   EXPECT_DOUBLE_EQ(pid->sample_time_s(), 2e-3);
-  EXPECT_DOUBLE_EQ(pid_params(s).pid.output_max, s.axis.rated_current_mA);
+  EXPECT_DOUBLE_EQ(pid_params(s).axis.rated_current_mA, s.axis.rated_current_mA);
   s.controller.type = "ladrc";
   EXPECT_NE(dynamic_cast<rt::LadrcController*>(make_controller(s).get()), nullptr);
   s.controller.type = "backstepping";

@@ -154,67 +154,46 @@ sim::SampledLoopSpec sampled_spec(const Scenario& s) {
   return spec;
 }
 
-rt::SampleGuardParams guard_params(const Scenario& s) {
-  rt::SampleGuardParams g;
-  g.sample_time_s = s.axis.sample_time_s;
-  g.stroke_m = s.axis.stroke_m;
-  g.rated_current_mA = s.axis.rated_current_mA;
-  g.fault_decay_s = s.axis.fault_decay_s;
-  g.reinit_after_faults = s.axis.reinit_after_faults;
-  return g;
-}
+rt::SampleGuardParams guard_params(const Scenario& s) { return s.axis; }
 
 rt::HgesoControllerParams proposed_controller_params(const Scenario& s) {
   rt::HgesoControllerParams p;
+  p.axis = s.axis;
   p.plant = s.plant;
   p.gains = s.controller.gains;
   p.reference = s.reference;
-  p.sample_time_s = s.axis.sample_time_s;
-  p.observer_bandwidth_rad_s = s.observer.bandwidth_rad_s;
-  p.rated_current_mA = s.axis.rated_current_mA;
-  p.stroke_m = s.axis.stroke_m;
+  p.observer.bandwidth_rad_s = s.observer.bandwidth_rad_s;
   p.kappa = s.controller.kappa;
   p.law_lead_samples = s.controller.law_lead_samples;
-  p.fault_decay_s = s.axis.fault_decay_s;
-  p.reinit_after_faults = s.axis.reinit_after_faults;
   return p;
 }
 
 rt::ConventionalBacksteppingParams backstepping_params(const Scenario& s) {
   rt::ConventionalBacksteppingParams p;
+  p.axis = s.axis;
   p.plant = s.plant;
   p.gains = s.backstepping.gains;
   p.reference = s.reference;
-  p.sample_time_s = s.axis.sample_time_s;
   p.velocity_filter_rad_s = s.backstepping.velocity_filter_rad_s;
   p.pressure_source = s.backstepping.pressure;
-  p.observer.sample_time_s = s.axis.sample_time_s;
   p.observer.bandwidth_rad_s = s.backstepping.observer_bandwidth_rad_s;
-  p.rated_current_mA = s.axis.rated_current_mA;
-  p.stroke_m = s.axis.stroke_m;
-  p.fault_decay_s = s.axis.fault_decay_s;
-  p.reinit_after_faults = s.axis.reinit_after_faults;
   return p;
 }
 
 rt::PidControllerParams pid_params(const Scenario& s) {
   rt::PidControllerParams p;
+  p.axis = s.axis;
   p.pid = s.pid;
-  p.pid.sample_time_s = s.axis.sample_time_s;
-  p.pid.output_min = -s.axis.rated_current_mA;
-  p.pid.output_max = s.axis.rated_current_mA;
   p.reference = s.reference;
-  p.guard = guard_params(s);
   return p;
 }
 
 rt::LadrcControllerParams ladrc_params(const Scenario& s) {
   rt::LadrcControllerParams p;
+  p.axis = s.axis;
   p.plant = s.plant;
   p.ladrc = s.ladrc;
-  p.ladrc.sample_time_s = s.axis.sample_time_s;
   p.reference = s.reference;
-  p.guard = guard_params(s);
   return p;
 }
 

@@ -17,6 +17,7 @@
 
 #include "ehs/model/describe.hpp"
 #include "ehs/model/plant_params.hpp"
+#include "ehs/rt/axis_controller.hpp"
 #include "ehs/rt/backstepping.hpp"
 #include "ehs/rt/conventional_backstepping.hpp"
 #include "ehs/rt/hgeso.hpp"
@@ -105,31 +106,6 @@ struct ControllerSettings {
   }
 };
 
-/// What every sampled controller of the axis shares: sample time, stroke, rated current, fault policy.
-struct AxisSettings {
-  double sample_time_s = 1e-3;
-  double stroke_m = 0.043;
-  double rated_current_mA = 50.0;
-  double fault_decay_s = 0.02;
-  int reinit_after_faults = 20;
-  template <class V>
-  void describe(V& v) {
-    using namespace param;
-    v.number(sample_time_s, {"sample_time_s", "s", "controller sample time Ts (sampled mode)"},
-             positive("<= sim.duration_s"));
-    v.number(stroke_m, {"stroke_m", "m",
-                        "stroke: a sample with |y| beyond it is a fault; the simulation stops when |x1| exceeds it "
-                        "(the rig: +-0.043 m)"},
-             positive());
-    v.number(rated_current_mA, {"rated_current_mA", "mA", "the controller's command saturation"}, positive());
-    v.number(fault_decay_s, {"fault_decay_s", "s", "fault policy: decay time constant of the held current"},
-             positive());
-    v.integer(reinit_after_faults,
-              {"reinit_after_faults", "-", "fault policy: re-initialise the observer after more consecutive faults than this"},
-              at_least(0.0));
-  }
-};
-
 struct SimSettings {
   SimMode mode = SimMode::Continuous;
   sim::ContinuousSimParams run;  ///< duration, tolerances, output interval, continuous integrator
@@ -205,7 +181,7 @@ struct Scenario {
   ObserverSettings observer;
   ControllerSettings controller;
   rt::ReferenceParams reference;
-  AxisSettings axis;
+  rt::AxisSettings axis;  ///< shared by every sampled controller of the axis
   SimSettings sim;
   SensorSettings sensors;
   ActuatorSettings actuator;
