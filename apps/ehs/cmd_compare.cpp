@@ -38,6 +38,7 @@ void add_compare_command(CLI::App& app, Runner& run) {
       } catch (const io::ScenarioError& e) {
         throw io::ScenarioError(std::string("--controllers: ") + e.what());
       }
+      io::check_output_dir(opt->out);  // bad --out: exit 2 before the run (after the scenario's own errors)
       const auto runs = io::compare_controllers(s, types);
       for (const auto& r : runs) {
         const auto& m = r.metrics;

@@ -12,24 +12,28 @@ void add_run_command(CLI::App& app, Runner& run) {
     std::vector<std::string> sets;
   };
   auto opt = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("run", "Run one scenario; writes DIR/trace.csv, DIR/metrics.json, DIR/scenario.toml");
+  auto* cmd = app.add_subcommand("run", "Run one scenario; writes DIR/trace.csv, DIR/trace.columns.json, DIR/metrics.json, DIR/scenario.toml");
   cmd->add_option("file", opt->file, "scenario file (TOML)")->required();
   cmd->add_option("--set", opt->sets, "override a key, e.g. --set controller.k4=0 (repeatable)");
-  cmd->add_option("--out", opt->out, "output directory")->required();
+  cmd->add_option("--out", opt->out, "output directory (replaced as a whole on success; docs/outputs.md)")->required();
   cmd->callback([&run, opt] {
     run = [opt] {
       std::vector<io::Override> overrides;
       for (const auto& s : opt->sets) overrides.push_back(io::parse_override(s));
       const io::Scenario s = io::load_scenario(opt->file, overrides);
-      const io::RunOutcome o = io::run_scenario(s);
+      io::check_output_dir(opt->out);  // bad --out: exit 2 before the run (after the scenario's own errors)
+      io::RunOutcome o = io::run_scenario(s);
       if (o.result.status == sim::RunStatus::Diverged) {
         fmt::print(stderr, "ehs: {}: {}\n", s.name, o.result.message);
         return kExitDiverged;
       }
-      io::write_outputs_atomically(opt->out, io::run_files(s, o));
+      PlotOptions no_plots;
+      no_plots.enabled = false;
+      const auto m = o.metrics;
+      const double wall_s = o.wall_time_s;
+      publish_results(opt->out, io::run_files(s, std::move(o)), no_plots);
       fmt::print("{}: steady peak error {:.4g} um, peak {:.4g} um, max |u| {:.4g} mA ({:.3f} s wall) -> {}\n", s.name,
-                 o.metrics.steady_peak_error_m * 1e6, o.metrics.peak_error_m * 1e6, o.metrics.max_abs_current_mA,
-                 o.wall_time_s, opt->out);
+                 m.steady_peak_error_m * 1e6, m.peak_error_m * 1e6, m.max_abs_current_mA, wall_s, opt->out);
       return kExitOk;
     };
   });

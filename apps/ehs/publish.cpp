@@ -1,10 +1,10 @@
-// Writing a results directory as a whole: every file into a staging directory, the figures
-// plotted there, and only then the staging directory renamed over DIR. A failure at any step
-// leaves an existing DIR untouched and no staging directory behind.
+// Writing a results directory as a whole (io::Publication): every file into a staging directory,
+// the figures plotted there, and only then the staging directory swapped in for DIR. A failure at
+// any step leaves an existing DIR untouched and no staging directory behind. The one publication
+// path of `ehs run`, `ehs compare` and `ehs reproduce`.
 #include <fmt/format.h>
 
 #include <cstdlib>
-#include <filesystem>
 #include <stdexcept>
 
 #include "commands.hpp"
@@ -21,22 +21,18 @@ std::string shell_quote(const std::string& s) {
 }  // namespace
 
 void publish_results(const std::string& out, const std::vector<io::OutputFile>& files, const PlotOptions& plots) {
-  const std::string staged = io::make_staging_dir(out);
-  try {
-    io::write_outputs_atomically(staged, files);
-    if (plots.enabled) {
-      for (const auto& script : plots.scripts) {
-        const std::string path = data_dir("scripts") + "/" + script;
-        const std::string cmdline = shell_quote(plots.python) + " " + shell_quote(path) + " " + shell_quote(staged);
-        if (std::system(cmdline.c_str()) != 0) throw std::runtime_error("plotting failed: " + cmdline);
-      }
+  io::Publication pub(out);  // checks --out, stages beside it (see ehs/io/output.hpp)
+  pub.write(files);
+  if (plots.enabled) {
+    for (const auto& script : plots.scripts) {
+      const std::string path = data_dir("scripts") + "/" + script;
+      const std::string cmdline =
+          shell_quote(plots.python) + " " + shell_quote(path) + " " + shell_quote(pub.staging_dir());
+      if (std::system(cmdline.c_str()) != 0) throw std::runtime_error("plotting failed: " + cmdline);
     }
-    io::replace_directory(staged, out);
-  } catch (...) {
-    std::error_code ec;
-    std::filesystem::remove_all(staged, ec);
-    throw;
+    io::test_hook("plotted");
   }
+  pub.commit();  // the staging directory swapped in as a whole, under the lock beside --out
 }
 
 void add_plot_options(CLI::App& cmd, PlotOptions& plots) {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <stdexcept>
 #include <vector>
 
 #include "ehs/analysis/metrics.hpp"
@@ -10,14 +11,27 @@
 namespace ehs::analysis {
 
 ComparisonMetrics comparison_metrics(const sim::RunResult& run, const ComparisonOptions& options) {
-  ComparisonMetrics c;
-  c.completed = run.status == sim::RunStatus::Completed;
-  c.message = run.message;
-  c.phase_lag_s = std::numeric_limits<double>::quiet_NaN();
-  const auto& tr = run.trace;
-  if (tr.empty()) return c;
+  MetricsAccumulator acc(options.lag_on_steady_part ? MetricsAccumulator::Keep::Steady : MetricsAccumulator::Keep::All);
+  if (!run.trace.empty()) {
+    acc.begin(run.trace.front().t, run.trace.back().t);
+    for (const auto& r : run.trace) acc.sample(r);
+  }
+  return comparison_metrics(acc, run.status == sim::RunStatus::Completed, run.message, options);
+}
 
-  const TrackingMetrics m = tracking_metrics(tr);
+ComparisonMetrics comparison_metrics(const MetricsAccumulator& acc, bool completed, const std::string& message,
+                                     const ComparisonOptions& options) {
+  const auto needed = options.lag_on_steady_part ? MetricsAccumulator::Keep::Steady : MetricsAccumulator::Keep::All;
+  if (acc.kept() != needed) {
+    throw std::invalid_argument("comparison_metrics: the accumulator must keep the samples the phase lag is measured on");
+  }
+  ComparisonMetrics c;
+  c.completed = completed;
+  c.message = message;
+  c.phase_lag_s = std::numeric_limits<double>::quiet_NaN();
+  if (acc.count() == 0) return c;
+
+  const TrackingMetrics m = acc.metrics();
   c.duration_s = m.duration_s;
   c.peak_error_m = m.peak_error_m;
   c.steady_peak_error_m = m.steady_peak_error_m;
@@ -25,25 +39,15 @@ ComparisonMetrics comparison_metrics(const sim::RunResult& run, const Comparison
   c.steady_rms_error_m = m.steady_rms_error_m;
   c.peak_current_mA = m.max_abs_current_mA;
   c.current_total_variation_mA = m.current_total_variation_mA;
+  c.steady_current_total_variation_mA = acc.steady_current_total_variation_mA();
 
-  const double t_half = tr.front().t + 0.5 * m.duration_s;
-  std::size_t first_steady = 0;
-  while (first_steady < tr.size() && tr[first_steady].t < t_half) ++first_steady;
-  for (std::size_t i = first_steady + 1; i < tr.size(); ++i)
-    c.steady_current_total_variation_mA += std::fabs(tr[i].u - tr[i - 1].u);
-
-  const std::size_t i0 = options.lag_on_steady_part ? first_steady : 0;
-  const std::size_t n = tr.size() - i0;
-  std::vector<double> t(n), r(n), y(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    t[i] = tr[i0 + i].t;
-    r[i] = tr[i0 + i].x1d;
-    y[i] = tr[i0 + i].x1;
-  }
+  const LagSamples& lag = acc.lag_samples();
+  const auto& t = lag.t_s;
+  const std::size_t n = t.size();
   const double Ts = n > 1 ? (t.back() - t.front()) / static_cast<double>(n - 1) : 0.0;
   // Too short a window for the requested range: leave the lag undefined rather than throw.
   if (n >= 3 && Ts > 0.0 && static_cast<double>(n) - options.max_lag_s / Ts >= 3.0)
-    c.phase_lag_s = phase_lag_s(t, r, y, PhaseLagOptions{options.max_lag_s});
+    c.phase_lag_s = phase_lag_s(t, lag.reference_m, lag.position_m, PhaseLagOptions{options.max_lag_s});
   return c;
 }
 

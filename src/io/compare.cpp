@@ -25,8 +25,10 @@ std::vector<ComparedRun> compare_controllers(const Scenario& s, const std::vecto
     ComparedRun r;
     r.scenario = s;
     r.scenario.controller_type = t;
-    r.outcome = run_scenario(r.scenario);  // make_controller validates the scenario with this type
-    r.metrics = analysis::comparison_metrics(r.outcome.result);
+    RunOptions options;
+    options.comparison = true;  // keeps the steady part's (t, x1d, x1) for the phase lag, nothing else
+    r.outcome = run_scenario(r.scenario, options);  // make_controller validates the scenario with this type
+    r.metrics = r.outcome.comparison;
     runs.push_back(std::move(r));
   }
   return runs;
@@ -67,8 +69,8 @@ std::string comparison_markdown(const Scenario& s, const std::vector<ComparedRun
                       num(analysis::peak_error_ratio(proposed->metrics, r.metrics), 1, 3),
                       num(proposed->metrics.steady_peak_error_m / r.metrics.steady_peak_error_m, 1, 3));
   }
-  md += "\nEach controller's run is in `<controller>/` (trace.csv, metrics.json, scenario.toml: `ehs run` of it "
-        "reproduces the run).\n";
+  md += "\nEach controller's run is in `<controller>/` (trace.csv, trace.columns.json, metrics.json, scenario.toml: "
+        "`ehs run` of it reproduces the run).\n";
   return md;
 }
 

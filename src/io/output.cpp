@@ -1,32 +1,73 @@
 #include "ehs/io/output.hpp"
 
+#include <dirent.h>
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <sys/syscall.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <charconv>
+#include <climits>
 #include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <toml++/toml.h>
 
+#include "ehs/io/scenario.hpp"
+
 namespace ehs::io {
 namespace fs = std::filesystem;
 
-std::string trace_csv(const std::vector<sim::TraceRow>& trace) {
-  std::string out;
-  out.reserve((trace.size() + 1) * sim::kTraceColumnCount * 14);
+// ---------------------------------------------------------------------------------------------
+// trace.csv
+
+void write_trace_csv(const std::vector<sim::TraceRow>& trace, ByteSink& out) {
+  std::string header;
   for (std::size_t i = 0; i < sim::kTraceColumnCount; ++i) {
-    out += sim::kTraceColumns[i];
-    out += i + 1 < sim::kTraceColumnCount ? ',' : '\n';
+    header += sim::kTraceColumns[i];
+    header += i + 1 < sim::kTraceColumnCount ? ',' : '\n';
   }
+  out.write(header);
+  // "%.10g" is at most 17 characters ("-1.234567891e-308"); 32 per value leaves room.
+  constexpr std::size_t kRowMax = sim::kTraceColumnCount * 32;
+  constexpr std::size_t kChunk = std::size_t{1} << 16;
+  std::vector<char> buf(kChunk + kRowMax);
+  char* const begin = buf.data();
+  char* p = begin;
   for (const auto& r : trace) {
     for (std::size_t i = 0; i < sim::kTraceColumnCount; ++i) {
-      fmt::format_to(std::back_inserter(out), "{:.10g}", sim::trace_value(r, i));
-      out += i + 1 < sim::kTraceColumnCount ? ',' : '\n';
+      // chars_format::general with a precision is printf's %.*g (C++20 [charconv.to.chars]).
+      p = std::to_chars(p, p + 32, sim::trace_value(r, i), std::chars_format::general, 10).ptr;
+      *p++ = i + 1 < sim::kTraceColumnCount ? ',' : '\n';
+    }
+    if (static_cast<std::size_t>(p - begin) >= kChunk) {
+      out.write({begin, static_cast<std::size_t>(p - begin)});
+      p = begin;
     }
   }
-  return out;
+  if (p != begin) out.write({begin, static_cast<std::size_t>(p - begin)});
+}
+
+namespace {
+class StringSink final : public ByteSink {
+ public:
+  std::string text;
+  void write(std::string_view b) override { text.append(b); }
+};
+}  // namespace
+
+std::string trace_csv(const std::vector<sim::TraceRow>& trace) {
+  StringSink s;
+  write_trace_csv(trace, s);
+  return std::move(s.text);
 }
 
 std::string JsonObject::dump() const {
@@ -58,60 +99,431 @@ JsonObject metrics_json(const analysis::TrackingMetrics& m, const sim::RunStats&
   return j;
 }
 
-std::string make_staging_dir(const std::string& dir) {
-  fs::path d = fs::absolute(fs::path(dir)).lexically_normal();
-  if (d.filename().empty()) d = d.parent_path();
-  fs::create_directories(d.parent_path());
-  for (int attempt = 0; attempt < 1000; ++attempt) {
-    fs::path staged = d.parent_path() / fmt::format(".{}.staging-{}-{}", d.filename().string(), ::getpid(), attempt);
-    std::error_code ec;
-    if (fs::create_directory(staged, ec)) return staged.string();
+// ---------------------------------------------------------------------------------------------
+// Test hook
+
+void test_hook(const char* step) {
+  if (const char* f = std::getenv("EHS_TEST_FAIL_AT"); f != nullptr && std::strcmp(f, step) == 0) {
+    throw std::runtime_error(std::string("injected failure at publication step '") + step + "' (EHS_TEST_FAIL_AT)");
   }
-  throw std::runtime_error("cannot create a staging directory beside " + d.string());
+  if (const char* k = std::getenv("EHS_TEST_KILL_AT"); k != nullptr && std::strcmp(k, step) == 0) {
+    int sig = SIGKILL;
+    if (const char* s = std::getenv("EHS_TEST_SIGNAL"); s != nullptr) sig = std::atoi(s);
+    std::raise(sig);
+  }
 }
 
-void write_outputs_atomically(const std::string& dir, const std::vector<OutputFile>& files) {
-  const std::string staged = make_staging_dir(dir);
-  try {
-    for (const auto& f : files) {
-      const fs::path p = fs::path(staged) / f.relative_path;
-      fs::create_directories(p.parent_path());
-      std::ofstream out(p, std::ios::binary);
-      out << f.content;
-      out.close();
-      if (!out) throw std::runtime_error("cannot write " + p.string());
+// ---------------------------------------------------------------------------------------------
+// Signal handling: SIGINT / SIGTERM during a publication remove its staging directory (and put a
+// moved-aside DIR back), then the signal takes its default action. Everything the handler uses
+// is async-signal-safe: fixed buffers, open/getdents64/unlinkat/rename.
+
+namespace {
+
+enum Phase : int { kIdle = 0, kStaged = 1, kAside = 2, kSwapped = 3 };
+
+struct SignalState {
+  volatile sig_atomic_t phase = kIdle;
+  char staging[PATH_MAX] = {};
+  char old[PATH_MAX] = {};  // DIR moved aside (fallback swap)
+  char dir[PATH_MAX] = {};
+  struct sigaction previous_int {}, previous_term {}, previous_hup {};
+};
+SignalState g_sig;
+
+// Removes the tree at `path` (relative to directory fd `at`), depth-limited. True if it is gone.
+bool remove_tree_at(int at, const char* path, int depth) noexcept {
+  if (::unlinkat(at, path, 0) == 0 || errno == ENOENT) return true;
+  if (depth > 32) return false;
+  const int fd = ::openat(at, path, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+  if (fd < 0) return false;
+  struct Dirent64 {
+    unsigned long long d_ino;
+    long long d_off;
+    unsigned short d_reclen;
+    unsigned char d_type;
+    char d_name[1];
+  };
+  alignas(8) char buf[4096];
+  // Passes over the directory until it reads empty or a pass removes nothing.
+  for (;;) {
+    bool seen = false, removed = false;
+    ::lseek(fd, 0, SEEK_SET);
+    for (;;) {
+      const long n = ::syscall(SYS_getdents64, fd, buf, sizeof buf);
+      if (n <= 0) break;
+      for (long off = 0; off < n;) {
+        const auto* d = reinterpret_cast<const Dirent64*>(buf + off);
+        off += d->d_reclen;
+        const char* nm = d->d_name;
+        if (nm[0] == '.' && (nm[1] == 0 || (nm[1] == '.' && nm[2] == 0))) continue;
+        seen = true;
+        if (remove_tree_at(fd, nm, depth + 1)) removed = true;
+      }
     }
-    fs::create_directories(dir);
-    for (const auto& f : files) {
-      const fs::path dst = fs::path(dir) / f.relative_path;
-      fs::create_directories(dst.parent_path());
-      fs::rename(fs::path(staged) / f.relative_path, dst);
-    }
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(staged, ec);
-    throw;
+    if (!seen || !removed) break;
   }
+  ::close(fd);
+  return ::unlinkat(at, path, AT_REMOVEDIR) == 0;
+}
+
+void on_signal(int sig) {
+  const int saved = errno;
+  switch (g_sig.phase) {
+    case kStaged: remove_tree_at(AT_FDCWD, g_sig.staging, 0); break;
+    case kAside:
+      ::rename(g_sig.old, g_sig.dir);  // the old result back in place
+      remove_tree_at(AT_FDCWD, g_sig.staging, 0);
+      break;
+    case kSwapped:  // the new result is in place; remove what was DIR
+      remove_tree_at(AT_FDCWD, g_sig.staging, 0);
+      remove_tree_at(AT_FDCWD, g_sig.old, 0);
+      break;
+    default: break;
+  }
+  g_sig.phase = kIdle;
+  errno = saved;
+  struct sigaction dfl {};
+  dfl.sa_handler = SIG_DFL;
+  sigemptyset(&dfl.sa_mask);
+  ::sigaction(sig, &dfl, nullptr);
+  ::raise(sig);
+}
+
+void copy_path(char (&dst)[PATH_MAX], const std::string& src) {
+  if (src.size() >= PATH_MAX) throw std::runtime_error("path too long: " + src);
+  std::memcpy(dst, src.c_str(), src.size() + 1);
+}
+
+void install_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  ::sigaction(SIGINT, &sa, &g_sig.previous_int);
+  ::sigaction(SIGTERM, &sa, &g_sig.previous_term);
+  ::sigaction(SIGHUP, &sa, &g_sig.previous_hup);
+}
+
+void restore_handlers() {
+  ::sigaction(SIGINT, &g_sig.previous_int, nullptr);
+  ::sigaction(SIGTERM, &g_sig.previous_term, nullptr);
+  ::sigaction(SIGHUP, &g_sig.previous_hup, nullptr);
+}
+
+// The phase is changed with the signals blocked, so the handler never sees a half-written path.
+class SignalsBlocked {
+ public:
+  SignalsBlocked() {
+    sigset_t s;
+    sigemptyset(&s);
+    sigaddset(&s, SIGINT);
+    sigaddset(&s, SIGTERM);
+    sigaddset(&s, SIGHUP);
+    ::sigprocmask(SIG_BLOCK, &s, &old_);
+  }
+  ~SignalsBlocked() { ::sigprocmask(SIG_SETMASK, &old_, nullptr); }
+  SignalsBlocked(const SignalsBlocked&) = delete;
+  SignalsBlocked& operator=(const SignalsBlocked&) = delete;
+
+ private:
+  sigset_t old_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// --out rules, names of the siblings
+
+const char* kOutRule =
+    "--out must name a directory to create, or an existing directory that is empty or holds an ehs result "
+    "(trace.csv, metrics.json, comparison.json or summary.md at its top); it is replaced as a whole";
+
+[[noreturn]] void out_error(const std::string& dir, const std::string& why) {
+  throw ScenarioError("--out " + (dir.empty() ? std::string("''") : dir) + ": " + why + "; " + kOutRule);
+}
+
+struct OutPath {
+  fs::path dir;  ///< absolute, normalised; a symlink to a directory resolved to its target
+  fs::path parent;
+  std::string name;
+};
+
+OutPath resolve_out(const std::string& dir) {
+  if (dir.empty()) out_error(dir, "is empty");
   std::error_code ec;
-  fs::remove_all(staged, ec);
+  fs::path d = fs::absolute(fs::path(dir), ec).lexically_normal();
+  if (ec) out_error(dir, "cannot be made absolute (" + ec.message() + ")");
+  if (d.filename().empty()) d = d.parent_path();
+  const auto st = fs::symlink_status(d, ec);
+  if (!ec && fs::is_symlink(st)) {
+    const fs::path target = fs::canonical(d, ec);
+    if (ec) out_error(dir, "is a symbolic link whose target does not exist (dangling)");
+    if (!fs::is_directory(target)) out_error(dir, "is a symbolic link to " + target.string() + ", not a directory");
+    d = target;  // publish where the link points; the link stays
+  }
+  if (d == d.root_path() || d.filename() == "..") out_error(dir, "is the root of the file system");
+  return {d, d.parent_path(), d.filename().string()};
 }
 
-void replace_directory(const std::string& staged, const std::string& dir) {
-  fs::path d = fs::absolute(fs::path(dir)).lexically_normal();
-  if (d.filename().empty()) d = d.parent_path();
-  fs::path old;
-  if (fs::exists(d)) {
-    old = d.parent_path() / fmt::format(".{}.old-{}", d.filename().string(), ::getpid());
-    fs::remove_all(old);
-    fs::rename(d, old);
+bool holds_ehs_result(const fs::path& d) {
+  for (const char* f : {"trace.csv", "metrics.json", "comparison.json", "summary.md"}) {
+    std::error_code ec;
+    if (fs::exists(d / f, ec)) return true;
+  }
+  return false;
+}
+
+// Siblings: .NAME.staging-<pid>-<n>, .NAME.old-<pid>, .NAME.lock
+std::string staging_prefix(const std::string& name) { return "." + name + ".staging-"; }
+std::string old_prefix(const std::string& name) { return "." + name + ".old-"; }
+
+bool pid_alive(long pid) { return pid > 0 && (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM); }
+
+// The pid in ".NAME.staging-<pid>-<n>" (with_attempt) or ".NAME.old-<pid>"; -1 if `entry` is not one.
+long pid_after(const std::string& entry, const std::string& prefix, bool with_attempt) {
+  if (entry.rfind(prefix, 0) != 0) return -1;
+  const char* s = entry.c_str() + prefix.size();
+  const char* end = entry.c_str() + entry.size();
+  long pid = 0;
+  auto r = std::from_chars(s, end, pid);
+  if (r.ec != std::errc() || r.ptr == s) return -1;
+  if (with_attempt) {
+    if (r.ptr == end || *r.ptr != '-') return -1;
+    long attempt = 0;
+    const char* a = r.ptr + 1;
+    r = std::from_chars(a, end, attempt);
+    if (r.ec != std::errc() || r.ptr == a) return -1;
+  }
+  return r.ptr == end ? pid : -1;
+}
+
+class Lock {
+ public:
+  explicit Lock(const OutPath& p) {
+    const fs::path lock = p.parent / ("." + p.name + ".lock");
+    fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw std::runtime_error("cannot open the lock file " + lock.string() + ": " + std::strerror(errno));
+    while (::flock(fd_, LOCK_EX) != 0) {
+      if (errno != EINTR) {
+        const int e = errno;
+        ::close(fd_);
+        throw std::runtime_error("cannot lock " + lock.string() + ": " + std::strerror(e));
+      }
+    }
+  }
+  ~Lock() { ::close(fd_); }  // closing releases the flock
+  Lock(const Lock&) = delete;
+  Lock& operator=(const Lock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+// Under the lock: staging and moved-aside directories of dead processes. A DIR moved aside by a
+// process killed before its staging directory was renamed in is put back first.
+void clean_stale(const OutPath& p) {
+  std::error_code ec;
+  std::vector<std::pair<fs::path, bool>> stale;  // path, is an old DIR
+  for (const auto& e : fs::directory_iterator(p.parent, ec)) {
+    const std::string n = e.path().filename().string();
+    long pid = pid_after(n, staging_prefix(p.name), true);
+    if (pid > 0 && !pid_alive(pid)) stale.emplace_back(e.path(), false);
+    pid = pid_after(n, old_prefix(p.name), false);
+    if (pid > 0 && !pid_alive(pid)) stale.emplace_back(e.path(), true);
+  }
+  for (const auto& [path, is_old] : stale) {
+    std::error_code e2;
+    if (is_old && !fs::exists(fs::symlink_status(p.dir, e2))) {
+      fs::rename(path, p.dir, e2);
+      if (!e2) continue;
+    }
+    fs::remove_all(path, e2);
+  }
+}
+
+// renameat2(RENAME_EXCHANGE): both paths must exist; swaps them in one step.
+bool swap_paths(const fs::path& a, const fs::path& b) {
+#ifdef SYS_renameat2
+  constexpr unsigned kExchange = 1u << 1;  // RENAME_EXCHANGE
+  if (::syscall(SYS_renameat2, AT_FDCWD, a.c_str(), AT_FDCWD, b.c_str(), kExchange) == 0) return true;
+  if (errno == EINVAL || errno == ENOSYS || errno == ENOTSUP) return false;
+  throw std::runtime_error("cannot swap " + a.string() + " and " + b.string() + ": " + std::strerror(errno));
+#else
+  (void)a;
+  (void)b;
+  return false;
+#endif
+}
+
+class FdSink final : public ByteSink {
+ public:
+  FdSink(int fd, std::string path) : fd_(fd), path_(std::move(path)) {}
+  void write(std::string_view b) override {
+    while (!b.empty()) {
+      const ssize_t n = ::write(fd_, b.data(), b.size());
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(errno));
+      }
+      b.remove_prefix(static_cast<std::size_t>(n));
+    }
+  }
+
+ private:
+  int fd_;
+  std::string path_;
+};
+
+}  // namespace
+
+void check_output_dir(const std::string& dir) {
+  const OutPath p = resolve_out(dir);
+  std::error_code ec;
+  const auto st = fs::status(p.dir, ec);
+  if (fs::exists(st)) {
+    if (!fs::is_directory(st)) out_error(dir, "exists and is not a directory");
+    std::error_code e2;
+    const fs::path cwd = fs::current_path(e2);
+    if (!e2) {
+      const auto rel = cwd.lexically_relative(p.dir);
+      if (!rel.empty() && *rel.begin() != "..") out_error(dir, "is the working directory or one of its parents");
+    }
+    if (!fs::is_empty(p.dir, e2) && !holds_ehs_result(p.dir)) {
+      out_error(dir, "is a directory that is neither empty nor an ehs result");
+    }
+    return;
+  }
+  // A new path: its nearest existing ancestor must be a directory.
+  for (fs::path a = p.parent; !a.empty(); a = a.parent_path()) {
+    const auto sa = fs::status(a, ec);
+    if (fs::exists(sa)) {
+      if (!fs::is_directory(sa)) out_error(dir, a.string() + " is not a directory (--out would be below a file)");
+      break;
+    }
+    if (a == a.root_path()) break;
+  }
+}
+
+Publication::Publication(const std::string& dir) {
+  check_output_dir(dir);
+  const OutPath p = resolve_out(dir);
+  dir_ = p.dir.string();
+  parent_ = p.parent.string();
+  name_ = p.name;
+  std::error_code ec;
+  fs::create_directories(p.parent, ec);
+  if (ec) throw std::runtime_error("cannot create " + parent_ + ": " + ec.message());
+  {
+    const Lock lock(p);
+    clean_stale(p);
+  }
+  copy_path(g_sig.dir, dir_);
+  copy_path(g_sig.old, (p.parent / fmt::format("{}{}", old_prefix(name_), ::getpid())).string());
+  {
+    const SignalsBlocked blocked;
+    for (int attempt = 0; attempt < 1000 && staging_.empty(); ++attempt) {
+      const fs::path staged = p.parent / fmt::format("{}{}-{}", staging_prefix(name_), ::getpid(), attempt);
+      if (staged.string().size() >= PATH_MAX) throw std::runtime_error("path too long: " + staged.string());
+      if (::mkdir(staged.c_str(), 0755) == 0) {
+        staging_ = staged.string();
+      } else if (errno != EEXIST) {
+        throw std::runtime_error("cannot create " + staged.string() + ": " + std::strerror(errno));
+      }
+    }
+    if (staging_.empty()) throw std::runtime_error("cannot create a staging directory beside " + dir_);
+    copy_path(g_sig.staging, staging_);
+    install_handlers();
+    g_sig.phase = kStaged;
   }
   try {
-    fs::rename(staged, d);
+    test_hook("staged");
   } catch (...) {
-    if (!old.empty()) fs::rename(old, d);
+    std::error_code e2;
+    fs::remove_all(staging_, e2);
+    g_sig.phase = kIdle;
+    restore_handlers();
     throw;
   }
-  if (!old.empty()) fs::remove_all(old);
+}
+
+Publication::~Publication() {
+  const SignalsBlocked blocked;
+  if (!committed_) {
+    std::error_code ec;
+    if (g_sig.phase == kAside) fs::rename(g_sig.old, dir_, ec);
+    fs::remove_all(staging_, ec);
+  }
+  g_sig.phase = kIdle;
+  restore_handlers();
+}
+
+void Publication::write(const std::vector<OutputFile>& files) {
+  for (const auto& f : files) {
+    const fs::path path = fs::path(staging_) / f.relative_path;
+    if (f.relative_path.empty() || path.lexically_normal().string().rfind(staging_ + "/", 0) != 0) {
+      throw std::runtime_error("output file name '" + f.relative_path + "' leaves the results directory");
+    }
+    std::error_code ec;
+    fs::create_directories(path.parent_path(), ec);
+    if (ec) throw std::runtime_error("cannot create " + path.parent_path().string() + ": " + ec.message());
+    const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+    if (fd < 0) throw std::runtime_error("cannot create " + path.string() + ": " + std::strerror(errno));
+    try {
+      FdSink sink(fd, path.string());
+      if (f.write) {
+        f.write(sink);
+      } else {
+        sink.write(f.content);
+      }
+    } catch (...) {
+      ::close(fd);
+      throw;
+    }
+    if (::close(fd) != 0) throw std::runtime_error("cannot write " + path.string() + ": " + std::strerror(errno));
+  }
+  test_hook("written");
+}
+
+void Publication::commit() {
+  const OutPath p{dir_, parent_, name_};
+  const Lock lock(p);
+  test_hook("locked");
+  // The rules again: DIR may have changed since the run began.
+  check_output_dir(dir_);
+  std::error_code ec;
+  const bool exists = fs::exists(fs::symlink_status(p.dir, ec));
+  bool swapped = false;
+  if (exists) {
+    const SignalsBlocked blocked;
+    swapped = swap_paths(staging_, dir_);  // staging now holds the old DIR
+    if (swapped) g_sig.phase = kSwapped;
+  }
+  if (!swapped) {
+    if (exists) {
+      const SignalsBlocked blocked;
+      if (::rename(dir_.c_str(), g_sig.old) != 0) {
+        throw std::runtime_error("cannot move " + dir_ + " aside: " + std::strerror(errno));
+      }
+      g_sig.phase = kAside;
+    }
+    const SignalsBlocked blocked;
+    if (::rename(staging_.c_str(), dir_.c_str()) != 0) {
+      const int e = errno;
+      if (exists && ::rename(g_sig.old, dir_.c_str()) == 0) g_sig.phase = kStaged;
+      throw std::runtime_error("cannot rename " + staging_ + " to " + dir_ + ": " + std::strerror(e));
+    }
+    g_sig.phase = kSwapped;
+  }
+  committed_ = true;
+  test_hook("swapped");
+  fs::remove_all(staging_, ec);
+  fs::remove_all(g_sig.old, ec);
+  g_sig.phase = kIdle;
+  test_hook("done");
+}
+
+void publish_directory(const std::string& dir, const std::vector<OutputFile>& files) {
+  Publication pub(dir);
+  pub.write(files);
+  pub.commit();
 }
 
 }  // namespace ehs::io

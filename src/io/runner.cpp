@@ -1,10 +1,12 @@
 #include "ehs/io/runner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
 #include <stdexcept>
 
+#include "ehs/io/trace_columns.hpp"
 #include "ehs/rt/conventional_backstepping.hpp"
 #include "ehs/rt/hgeso_controller.hpp"
 #include "ehs/rt/ladrc.hpp"
@@ -29,15 +31,60 @@ std::unique_ptr<rt::AxisController> make_controller(const Scenario& s) {
   throw ScenarioError("controller.type: unknown controller");
 }
 
-RunOutcome run_scenario(const Scenario& s) {
+namespace {
+
+// Feeds a run into an accumulator with a span fixed beforehand (the second pass of a run that
+// stopped early), whatever span the loop announces.
+class FixedSpan final : public sim::SampleSink {
+ public:
+  FixedSpan(analysis::MetricsAccumulator& acc, double t_first_s, double t_last_s)
+      : acc_(acc), t_first_(t_first_s), t_last_(t_last_s) {}
+  void begin(double, double) override { acc_.begin(t_first_, t_last_); }
+  void sample(const sim::TraceRow& r) override { acc_.sample(r); }
+
+ private:
+  analysis::MetricsAccumulator& acc_;
+  double t_first_, t_last_;
+};
+
+}  // namespace
+
+RunOutcome run_scenario(const Scenario& s, const RunOptions& options) {
+  using Keep = analysis::MetricsAccumulator::Keep;
+  const Keep keep = !options.comparison                                 ? Keep::None
+                    : options.comparison_options.lag_on_steady_part ? Keep::Steady
+                                                                    : Keep::All;
+  analysis::MetricsAccumulator acc(keep);
   RunOutcome o;
   const auto t0 = std::chrono::steady_clock::now();
   try {
     switch (s.mode) {
-      case SimMode::Continuous: o.result = sim::simulate_continuous(continuous_spec(s), s.sim); break;
+      case SimMode::Continuous: {
+        // Recorded at the output interval: the trace is the rows trace.csv gets, and the metrics' samples.
+        o.result = sim::simulate_continuous(continuous_spec(s), s.sim);
+        const auto& tr = o.result.trace;
+        if (!tr.empty()) {
+          acc.begin(tr.front().t, tr.back().t);
+          for (const auto& r : tr) acc.sample(r);
+        }
+        break;
+      }
       case SimMode::Sampled: {
+        const sim::SampledLoopSpec spec = sampled_spec(s);
         const auto controller = make_controller(s);
-        o.result = sim::simulate_sampled(sampled_spec(s), *controller);
+        // trace.csv keeps every k-th sample (k = output interval / Ts, whole by validate()).
+        const auto every = static_cast<std::size_t>(
+            std::max(1LL, std::llround(s.sim.output_interval_s / controller->sample_time_s())));
+        o.result = sim::simulate_sampled(spec, *controller, {every, &acc});
+        if (!acc.spans_announced()) {
+          // Stopped early: the steady part is the second half of what was run. Same run again
+          // (same seed, same controller settings: bit for bit), fed with that span, nothing kept.
+          analysis::MetricsAccumulator again(keep);
+          FixedSpan span(again, 0.0, acc.last_time_s());
+          const auto fresh = make_controller(s);
+          (void)sim::simulate_sampled(spec, *fresh, {0, &span});
+          acc = std::move(again);
+        }
         break;
       }
     }
@@ -45,25 +92,36 @@ RunOutcome run_scenario(const Scenario& s) {
     throw ScenarioError(s.name + ": " + e.what());
   }
   o.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  o.metrics = analysis::tracking_metrics(o.result.trace);
+  o.metrics = acc.metrics();
+  if (options.comparison) {
+    o.comparison = analysis::comparison_metrics(acc, o.result.status == sim::RunStatus::Completed, o.result.message,
+                                                options.comparison_options);
+  }
   return o;
 }
 
+namespace {
+
+std::vector<OutputFile> files_of(const Scenario& s, const RunOutcome& o,
+                                 std::shared_ptr<const std::vector<sim::TraceRow>> trace, const std::string& prefix) {
+  std::vector<OutputFile> files;
+  files.emplace_back(prefix + "trace.csv",
+                     std::function<void(ByteSink&)>([trace](ByteSink& out) { write_trace_csv(*trace, out); }));
+  files.emplace_back(prefix + "trace.columns.json", trace_columns_json(s));
+  files.emplace_back(prefix + "metrics.json", metrics_json(o.metrics, o.result.stats, s.name, o.wall_time_s).dump());
+  files.emplace_back(prefix + "scenario.toml", to_toml(s));
+  return files;
+}
+
+}  // namespace
+
 std::vector<OutputFile> run_files(const Scenario& s, const RunOutcome& o, const std::string& prefix) {
-  // A sampled run records every sample; trace.csv keeps every k-th (k = output interval / Ts,
-  // whole by validate()). The metrics were computed on every sample.
-  std::vector<sim::TraceRow> rows;
-  const std::vector<sim::TraceRow>* trace = &o.result.trace;
-  if (s.mode == SimMode::Sampled) {
-    const auto k = static_cast<std::size_t>(std::llround(s.sim.output_interval_s / s.sampled.sample_time_s));
-    if (k > 1) {
-      for (std::size_t i = 0; i < o.result.trace.size(); i += k) rows.push_back(o.result.trace[i]);
-      trace = &rows;
-    }
-  }
-  return {{prefix + "trace.csv", trace_csv(*trace)},
-          {prefix + "metrics.json", metrics_json(o.metrics, o.result.stats, s.name, o.wall_time_s).dump()},
-          {prefix + "scenario.toml", to_toml(s)}};
+  return files_of(s, o, std::make_shared<const std::vector<sim::TraceRow>>(o.result.trace), prefix);
+}
+
+std::vector<OutputFile> run_files(const Scenario& s, RunOutcome&& o, const std::string& prefix) {
+  auto trace = std::make_shared<const std::vector<sim::TraceRow>>(std::move(o.result.trace));
+  return files_of(s, o, std::move(trace), prefix);
 }
 
 }  // namespace ehs::io

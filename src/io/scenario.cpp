@@ -1,4 +1,5 @@
 #include "ehs/io/scenario.hpp"
+#include "ehs/io/input_file.hpp"
 
 #include <fmt/format.h>
 
@@ -585,11 +586,7 @@ Scenario parse_scenario(const std::string& toml_text, const std::string& origin,
 }
 
 Scenario load_scenario(const std::string& path, const std::vector<Override>& overrides) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ScenarioError(fmt::format("{}: cannot open scenario file", path));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_scenario(ss.str(), path, overrides);
+  return parse_scenario(read_scenario_text(path), path, overrides);
 }
 
 std::string to_toml(const Scenario& s) {

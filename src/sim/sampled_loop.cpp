@@ -168,7 +168,7 @@ bool SampledPlant::advance_n(double u_mA, double t_end_s) {
   return true;
 }
 
-RunResult simulate_sampled(const SampledLoopSpec& spec, rt::AxisController& controller) {
+RunResult simulate_sampled(const SampledLoopSpec& spec, rt::AxisController& controller, const Recording& recording) {
   if (auto e = spec.validate(); !e.empty()) throw std::invalid_argument(e);
   const double Ts = controller.sample_time_s();
   if (!std::isfinite(Ts) || Ts <= 0.0 || Ts > spec.duration_s) {
@@ -183,7 +183,9 @@ RunResult simulate_sampled(const SampledLoopSpec& spec, rt::AxisController& cont
 
   const auto n_samples = static_cast<std::size_t>(std::floor(spec.duration_s / Ts + 1e-9));
   RunResult result;
-  result.trace.reserve(n_samples + 1);
+  const std::size_t every = recording.trace_every;
+  if (every > 0) result.trace.reserve(n_samples / every + 1);
+  if (recording.sink != nullptr) recording.sink->begin(0.0, static_cast<double>(n_samples) * Ts);
   controller.reset();
   double u_held = 0.0;  // the command waiting for its sample under computation_delay
 
@@ -230,7 +232,8 @@ RunResult simulate_sampled(const SampledLoopSpec& spec, rt::AxisController& cont
     r.z4_hat = out.z_hat[3];
     r.k_d = out.k_d;
     r.y = in.position_m;
-    result.trace.push_back(r);
+    if (every > 0 && k % every == 0) result.trace.push_back(r);
+    if (recording.sink != nullptr) recording.sink->sample(r);
 
     if (k == n_samples) break;
     if (!plant.advance(u, static_cast<double>(k + 1) * Ts)) {

@@ -8,6 +8,7 @@
 
 #include <string>
 
+#include "ehs/analysis/metrics.hpp"
 #include "ehs/analysis/phase_lag.hpp"
 #include "ehs/sim/recorder.hpp"
 
@@ -36,6 +37,12 @@ struct ComparisonMetrics {
 /// std::invalid_argument only if the trace is not uniformly sampled (see phase_lag_s()).
 [[nodiscard]] ComparisonMetrics comparison_metrics(const sim::RunResult& run,
                                                    const ComparisonOptions& options = {});
+
+/// The same metrics from a run's MetricsAccumulator fed with every sample (kept(): Keep::Steady
+/// when options.lag_on_steady_part, else Keep::All; otherwise std::invalid_argument) and
+/// whether the run completed. comparison_metrics(run) is this with the run's trace fed to it.
+[[nodiscard]] ComparisonMetrics comparison_metrics(const MetricsAccumulator& acc, bool completed,
+                                                   const std::string& message, const ComparisonOptions& options = {});
 
 /// peak error of `method` / peak error of `baseline` (the paper's Table II: 0.39 / 1.11 = 0.35).
 /// NaN if the baseline's peak error is zero.

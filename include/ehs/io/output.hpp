@@ -1,12 +1,26 @@
-// Run outputs: trace.csv, metrics.json, scenario.toml, written atomically.
+// Run outputs (trace.csv, trace.columns.json, metrics.json, scenario.toml) and how a results
+// directory is published: as a whole (docs/outputs.md).
 //
-// Atomic means: every file of a run is first written completely into a staging directory beside
-// the destination, and only when all of them are complete are they moved into place by
-// rename(2). A run that fails (bad input, divergence, a write error) leaves the destination as
-// it was: no partial files, nothing lost.
+// Publication of --out DIR, one path for `ehs run`, `ehs compare` and `ehs reproduce`:
+//   1. check DIR by rule (check_output_dir): a new path, or an existing directory that is empty
+//      or holds an ehs result; never a file, a path below a file, an empty name, a dangling link;
+//   2. remove stale staging siblings of DIR left by killed runs (their pid is dead);
+//   3. write every file into a fresh staging directory beside DIR, .DIR.staging-<pid>-<n>;
+//   4. take an exclusive lock (flock) on the sibling .DIR.lock: a concurrent publication into the
+//      same DIR waits for this one to finish;
+//   5. swap the staging directory in: renameat2(RENAME_EXCHANGE) where the file system has it (DIR
+//      is never absent), else DIR renamed aside to .DIR.old-<pid> and staging renamed to DIR;
+//   6. remove what was DIR, release the lock.
+// A failure at any step, SIGINT or SIGTERM (a handler removes the staging directory) leaves DIR as
+// it was: the complete old result or, after step 5, the complete new one. SIGKILL leaves a
+// staging directory that step 2 of the next publication beside DIR removes. Nothing outside DIR
+// is written or removed except these siblings (and missing parents of DIR, created).
 #pragma once
 
+#include <cstddef>
+#include <functional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -15,7 +29,17 @@
 
 namespace ehs::io {
 
-/// CSV text with a header row of sim::kTraceColumns.
+/// Where a file's bytes go as they are produced (the staged file). write() throws on failure.
+class ByteSink {
+ public:
+  virtual ~ByteSink() = default;
+  virtual void write(std::string_view bytes) = 0;
+};
+
+/// trace.csv: a header row of sim::kTraceColumns, then one row per TraceRow, every value with 10
+/// significant digits (the bytes of printf's "%.10g"), formatted with std::to_chars in chunks.
+void write_trace_csv(const std::vector<sim::TraceRow>& trace, ByteSink& out);
+/// The same bytes as one string.
 [[nodiscard]] std::string trace_csv(const std::vector<sim::TraceRow>& trace);
 
 /// A flat JSON object of named numbers and strings (insertion order kept).
@@ -29,21 +53,51 @@ struct JsonObject {
 [[nodiscard]] JsonObject metrics_json(const analysis::TrackingMetrics& m, const sim::RunStats& stats,
                                       const std::string& scenario_name, double wall_time_s);
 
-/// A file to write: name relative to the destination directory (may contain '/'), and content.
+/// A file to write: name relative to the destination directory (may contain '/'), and content:
+/// `write` if set (it streams the bytes straight into the staged file), else `content`.
 struct OutputFile {
+  OutputFile(std::string path, std::string text) : relative_path(std::move(path)), content(std::move(text)) {}
+  OutputFile(std::string path, std::function<void(ByteSink&)> writer)
+      : relative_path(std::move(path)), write(std::move(writer)) {}
   std::string relative_path;
   std::string content;
+  std::function<void(ByteSink&)> write;
 };
 
-/// Writes all files into `dir` atomically (see header comment). Creates `dir` if needed.
-/// Throws std::runtime_error naming the path on failure, after removing the staging directory.
-void write_outputs_atomically(const std::string& dir, const std::vector<OutputFile>& files);
+/// Checks `dir` as a --out value by the rules above (step 1); throws io::ScenarioError (exit 2)
+/// naming --out, the path and the rule. Called before a run (fail early) and again at publication.
+void check_output_dir(const std::string& dir);
 
-/// Replaces the whole directory `dir` by the directory `staged` (a sibling) in one step: the old
-/// directory, if any, is moved aside, `staged` is renamed to `dir`, and the old one is deleted.
-void replace_directory(const std::string& staged, const std::string& dir);
+/// A publication of the results directory `dir` in progress (steps 1-3 in the constructor,
+/// 4-6 in commit()). The destructor, if commit() did not complete, removes the staging directory.
+/// One publication per process at a time (the signal handler knows one staging directory).
+class Publication {
+ public:
+  explicit Publication(const std::string& dir);
+  ~Publication();
+  Publication(const Publication&) = delete;
+  Publication& operator=(const Publication&) = delete;
 
-/// A fresh, empty staging directory beside `dir` (same file system, so rename(2) works).
-[[nodiscard]] std::string make_staging_dir(const std::string& dir);
+  /// The staging directory (absolute): write files there, run plotting scripts on it.
+  [[nodiscard]] const std::string& staging_dir() const noexcept { return staging_; }
+  /// Writes `files` into the staging directory. Throws std::runtime_error naming the path.
+  void write(const std::vector<OutputFile>& files);
+  /// Steps 4-6. Throws std::runtime_error on failure (DIR then holds the old result).
+  void commit();
+
+ private:
+  std::string dir_, parent_, name_, staging_;
+  bool committed_ = false;
+};
+
+/// Publication of `files` as the whole directory `dir` (no plotting step).
+void publish_directory(const std::string& dir, const std::vector<OutputFile>& files);
+
+/// Test hook: if the environment variable EHS_TEST_FAIL_AT equals `step`, throws
+/// std::runtime_error; if EHS_TEST_KILL_AT equals `step`, raises EHS_TEST_SIGNAL (a signal
+/// number, default SIGKILL) on this process. Steps, in order: staged (staging directory made),
+/// written (files written), plotted (figures made, publish_results only), locked, swapped (new
+/// DIR in place, old not yet removed), done. Unset variables: no effect (one getenv per call).
+void test_hook(const char* step);
 
 }  // namespace ehs::io

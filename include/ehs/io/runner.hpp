@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "ehs/analysis/comparison.hpp"
 #include "ehs/analysis/metrics.hpp"
 #include "ehs/io/output.hpp"
 #include "ehs/io/scenario.hpp"
@@ -13,20 +14,39 @@
 
 namespace ehs::io {
 
+struct RunOptions {
+  /// Also compute outcome.comparison (phase lag, steady current variation): keeps the steady
+  /// part's (t, x1d, x1) at sample resolution during the run.
+  bool comparison = false;
+  analysis::ComparisonOptions comparison_options;
+};
+
 struct RunOutcome {
+  /// result.trace holds the rows trace.csv gets: every output interval (sim.output_interval_s),
+  /// in a sampled run every k-th sample (k = output interval / sample time).
   sim::RunResult result;
+  /// Over every sample of the run (sampled: every controller step), computed as the run went.
   analysis::TrackingMetrics metrics;
   double wall_time_s = 0.0;
+  analysis::ComparisonMetrics comparison;  ///< with RunOptions::comparison only
 };
 
 /// The sampled controller of a scenario (controller.type). Throws ScenarioError on bad settings.
 [[nodiscard]] std::unique_ptr<rt::AxisController> make_controller(const Scenario& s);
 
 /// Simulates the scenario (continuous or sampled, by sim.mode). Throws ScenarioError on settings
-/// the simulator refuses; divergence is reported in result.status, not thrown.
-[[nodiscard]] RunOutcome run_scenario(const Scenario& s);
+/// the simulator refuses; divergence is reported in result.status, not thrown. A sampled run keeps
+/// only the trace rows and streams every sample into the metrics (memory does not grow with the
+/// duration when the trace is decimated); a run that stops early is simulated a second time
+/// (deterministic) so that its "steady" part is the second half of what was run, as in
+/// analysis::tracking_metrics().
+[[nodiscard]] RunOutcome run_scenario(const Scenario& s, const RunOptions& options = {});
 
-/// trace.csv, metrics.json and scenario.toml of a completed run, under `prefix` (e.g. "" or "fig1/").
+/// trace.csv, trace.columns.json, metrics.json and scenario.toml of a completed run, under
+/// `prefix` (e.g. "" or "fig1/"). trace.csv is formatted while it is written; the files own
+/// what they need (a copy of the trace rows), so `o` may go before they are written.
 [[nodiscard]] std::vector<OutputFile> run_files(const Scenario& s, const RunOutcome& o, const std::string& prefix = "");
+/// The same, taking the trace rows out of `o` instead of copying them.
+[[nodiscard]] std::vector<OutputFile> run_files(const Scenario& s, RunOutcome&& o, const std::string& prefix = "");
 
 }  // namespace ehs::io

@@ -29,6 +29,25 @@ static_assert(sizeof(TraceRow) == kTraceColumnCount * sizeof(double));
   return *fields[i];
 }
 
+/// Receives every sample of a run as it is produced (sampled loop: every controller step, whether
+/// or not it is kept in the trace), e.g. a metrics accumulator, so that a run need not keep every
+/// sample in memory to summarise it.
+class SampleSink {
+ public:
+  virtual ~SampleSink() = default;
+  /// Called once before the first sample: the time of the first sample and the time of the last
+  /// one if the run completes (a run that stops early ends before it).
+  virtual void begin(double t_first_s, double t_last_planned_s) = 0;
+  virtual void sample(const TraceRow& row) = 0;
+};
+
+/// What a sampled run keeps: every trace_every-th sample (k = 0, trace_every, 2 trace_every, ..)
+/// in RunResult::trace (0: none), and every sample fed to `sink` (if any).
+struct Recording {
+  std::size_t trace_every = 1;
+  SampleSink* sink = nullptr;
+};
+
 enum class RunStatus { Completed, Diverged };
 
 struct RunStats {

@@ -111,7 +111,9 @@ class SampledPlant {
 /// A controller Status < 0 does not stop the run; it is counted in stats.rejected_samples.
 /// Throws std::invalid_argument on invalid settings (including a controller sample time that is
 /// not finite, <= 0 or > duration). Divergence ends the run with status Diverged and a message
-/// naming time and state.
-[[nodiscard]] RunResult simulate_sampled(const SampledLoopSpec& spec, rt::AxisController& controller);
+/// naming time and state. `recording` chooses which samples are kept in the trace (default: all)
+/// and where every sample is streamed (see Recording).
+[[nodiscard]] RunResult simulate_sampled(const SampledLoopSpec& spec, rt::AxisController& controller,
+                                         const Recording& recording = {});
 
 }  // namespace ehs::sim

@@ -1,0 +1,29 @@
+// trace.columns.json: the unit and meaning of every trace.csv column, written beside trace.csv by
+// every run (docs/outputs.md). trace.csv stays a plain CSV with one header row; the sidecar gives
+// units to any reader:
+//   cols = json.load(open("trace.columns.json"))["columns"]
+//   units = {c["name"]: c["unit"] for c in cols}          # e.g. units["x3"] == "Pa"
+// The estimate columns z1_hat..z4_hat carry what the scenario's controller estimates, so their
+// units and meaning depend on controller.type (and ladrc.order).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "ehs/io/scenario.hpp"
+
+namespace ehs::io {
+
+struct TraceColumn {
+  std::string name;  ///< as in the CSV header (sim::kTraceColumns)
+  std::string unit;  ///< SI-style unit ("m", "m/s^2", "Pa", "mA", "rad/s"); "1" for a value that is always 0
+  std::string meaning;
+};
+
+/// One entry per trace.csv column, in CSV order.
+[[nodiscard]] std::vector<TraceColumn> trace_columns(const Scenario& s);
+
+/// {"file": "trace.csv", "columns": [{"name", "unit", "meaning"}, ...]} (JSON, CSV order).
+[[nodiscard]] std::string trace_columns_json(const Scenario& s);
+
+}  // namespace ehs::io
