@@ -446,11 +446,11 @@ Publication::Publication(const std::string& dir) {
 
 Publication::~Publication() {
   const SignalsBlocked blocked;
-  if (!committed_) {
-    std::error_code ec;
-    if (g_sig.phase == kAside) fs::rename(g_sig.old, dir_, ec);
-    fs::remove_all(staging_, ec);
-  }
+  std::error_code ec;
+  if (!committed_ && g_sig.phase == kAside) fs::rename(g_sig.old, dir_, ec);  // the old result back
+  // Not committed: the new files. Committed: what was DIR (a failure between swap and removal).
+  fs::remove_all(staging_, ec);
+  if (committed_) fs::remove_all(g_sig.old, ec);
   g_sig.phase = kIdle;
   restore_handlers();
 }
