@@ -282,8 +282,9 @@ TEST(Outputs, StaleStagingOfDeadProcessesIsRemoved) {
   ::waitpid(child, nullptr, 0);  // child's pid is now dead
   const fs::path dead = tmp.path / (".res.staging-" + std::to_string(child) + "-0");
   const fs::path live = tmp.path / ".res.staging-1-0";  // pid 1 lives
-  const fs::path other = tmp.path / (".resx.staging-" + std::to_string(child) + "-0");  // another DIR's
-  for (const auto& d : {dead, live, other}) {
+  const fs::path other = tmp.path / (".resx.staging-" + std::to_string(child) + "-0");  // another DIR's, dead too
+  const fs::path other_old = tmp.path / (".resx.old-" + std::to_string(child));  // left to resx's next run
+  for (const auto& d : {dead, live, other, other_old}) {
     fs::create_directories(d / "sub");
     std::ofstream(d / "sub" / "trace.csv") << "partial";
   }
@@ -296,7 +297,8 @@ TEST(Outputs, StaleStagingOfDeadProcessesIsRemoved) {
     io::Publication p((tmp.path / "res").string());
     EXPECT_FALSE(fs::exists(dead));
     EXPECT_TRUE(fs::exists(live));
-    EXPECT_TRUE(fs::exists(other));
+    EXPECT_FALSE(fs::exists(other));
+    EXPECT_TRUE(fs::exists(other_old));
     EXPECT_FALSE(fs::exists(aside));
     EXPECT_EQ(read_file(tmp.path / "res" / "metrics.json"), "old\n");
   }

@@ -317,17 +317,38 @@ class Lock {
   int fd_ = -1;
 };
 
-// Under the lock: staging and moved-aside directories of dead processes. A DIR moved aside by a
-// process killed before its staging directory was renamed in is put back first.
+// A sibling ".X.staging-<pid>-<n>" or ".X.old-<pid>" of any results directory X in the parent:
+// X and the pid (-1 if `entry` is neither).
+struct Sibling {
+  std::string name;
+  long pid = -1;
+  bool old = false;
+};
+Sibling parse_sibling(const std::string& entry) {
+  if (entry.size() < 2 || entry[0] != '.') return {};
+  for (const bool old : {false, true}) {
+    const std::string tag = old ? ".old-" : ".staging-";
+    const auto at = entry.rfind(tag);
+    if (at == std::string::npos || at < 2) continue;
+    const std::string name = entry.substr(1, at - 1);
+    const long pid = pid_after(entry, "." + name + tag, !old);
+    if (pid > 0) return {name, pid, old};
+  }
+  return {};
+}
+
+// Under the lock of DIR: staging directories of dead processes beside DIR, whatever results
+// directory they were for, and moved-aside copies of DIR of dead processes (put back if DIR is
+// missing: a process killed between its two renames; else removed). A moved-aside copy of
+// another directory is left to that directory's next publication (under its own lock).
 void clean_stale(const OutPath& p) {
   std::error_code ec;
-  std::vector<std::pair<fs::path, bool>> stale;  // path, is an old DIR
+  std::vector<std::pair<fs::path, bool>> stale;  // path, is a moved-aside DIR
   for (const auto& e : fs::directory_iterator(p.parent, ec)) {
-    const std::string n = e.path().filename().string();
-    long pid = pid_after(n, staging_prefix(p.name), true);
-    if (pid > 0 && !pid_alive(pid)) stale.emplace_back(e.path(), false);
-    pid = pid_after(n, old_prefix(p.name), false);
-    if (pid > 0 && !pid_alive(pid)) stale.emplace_back(e.path(), true);
+    const Sibling s = parse_sibling(e.path().filename().string());
+    if (s.pid <= 0 || pid_alive(s.pid)) continue;
+    if (s.old && s.name != p.name) continue;
+    stale.emplace_back(e.path(), s.old);
   }
   for (const auto& [path, is_old] : stale) {
     std::error_code e2;
