@@ -26,7 +26,7 @@ Estimates estimates_of(const Scenario& s) {
     case ControllerType::Backstepping1kHz:
     case ControllerType::BacksteppingTuned:
       return {{{"", "m", "measured position the law (72) uses"},
-               {"", "m/s", "velocity the law (72) uses (differentiated, filtered position)"},
+               {"", "m/s", "velocity the law (72) uses (backward difference of the position, optionally filtered)"},
                {"", "Pa", "load pressure P_L the law (72) uses (measured, or from the model)"},
                kUnused}};
     case ControllerType::Pid: return {{{"", "m", "measured position the PID uses"}, kUnused, kUnused, kUnused}};
