@@ -82,6 +82,42 @@ class Outputs(unittest.TestCase):
             self.assertEqual(self.leftovers(), [], step)
             self.result_of(d)
 
+    def test_two_rename_fallback_killed_or_failed_at_every_step(self):
+        # As on a file system without renameat2(RENAME_EXCHANGE): DIR renamed aside, then staging in.
+        d = self.out("res")
+        self.assertEqual(ehs("run", *fig1(0.2), "--out", d).returncode, 0)
+        steps = ["staged", "written", "locked", "aside", "swapped", "done"]
+        for step in steps:
+            old = self.result_of(d)
+            new = 0.3 if old != 0.3 else 0.2
+            env = {"EHS_TEST_NO_EXCHANGE": "1", "EHS_TEST_KILL_AT": step}
+            r = ehs("run", *fig1(new), "--out", d, env=env)
+            self.assertEqual(r.returncode, -signal.SIGKILL, (step, r.stderr))
+            if step == "aside":
+                self.assertFalse(os.path.exists(d))  # the window this path has; the next run repairs it
+            # The next run into the same DIR puts a moved-aside DIR back before anything else.
+            self.assertEqual(ehs("run", *fig1(0.1), "--out", self.out("other"), env={"EHS_TEST_NO_EXCHANGE": "1"}).returncode, 0)
+            if step == "aside":
+                self.assertTrue(os.path.exists(os.path.join(self.tmp, f".res.old-{self.leftover_pid()}")))
+                r = ehs("run", *fig1(new), "--out", d, env={"EHS_TEST_FAIL_AT": "staged"})  # repairs, then fails
+                self.assertEqual(r.returncode, 1)
+                self.assertEqual(self.result_of(d), old)
+                continue
+            self.assertEqual(self.leftovers(), [], step)
+            self.assertEqual(self.result_of(d), old if steps.index(step) < steps.index("swapped") else new, step)
+        for step in ("aside",):
+            for sig in (signal.SIGTERM, signal.SIGINT):
+                old = self.result_of(d)
+                env = {"EHS_TEST_NO_EXCHANGE": "1", "EHS_TEST_KILL_AT": step, "EHS_TEST_SIGNAL": str(int(sig))}
+                r = ehs("run", *fig1(0.3 if old != 0.3 else 0.2), "--out", d, env=env)
+                self.assertEqual(r.returncode, -sig)
+                self.assertEqual(self.result_of(d), old)  # the handler put DIR back
+                self.assertEqual(self.leftovers(), [])
+
+    def leftover_pid(self):
+        (name,) = self.leftovers()
+        return name.rsplit("-", 1)[1]
+
     def test_sigterm_and_sigint_remove_the_staging_directory(self):
         d = self.out("res")
         self.assertEqual(ehs("run", *fig1(0.2), "--out", d).returncode, 0)

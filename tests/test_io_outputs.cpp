@@ -283,8 +283,10 @@ TEST(Outputs, StaleStagingOfDeadProcessesIsRemoved) {
   const fs::path dead = tmp.path / (".res.staging-" + std::to_string(child) + "-0");
   const fs::path live = tmp.path / ".res.staging-1-0";  // pid 1 lives
   const fs::path other = tmp.path / (".resx.staging-" + std::to_string(child) + "-0");  // another DIR's, dead too
-  const fs::path other_old = tmp.path / (".resx.old-" + std::to_string(child));  // left to resx's next run
-  for (const auto& d : {dead, live, other, other_old}) {
+  const fs::path other_old = tmp.path / (".resx.old-" + std::to_string(child));  // resx missing: left to its run
+  const fs::path gone_old = tmp.path / (".resy.old-" + std::to_string(child));  // resy exists: garbage
+  fs::create_directory(tmp.path / "resy");
+  for (const auto& d : {dead, live, other, other_old, gone_old}) {
     fs::create_directories(d / "sub");
     std::ofstream(d / "sub" / "trace.csv") << "partial";
   }
@@ -299,6 +301,8 @@ TEST(Outputs, StaleStagingOfDeadProcessesIsRemoved) {
     EXPECT_TRUE(fs::exists(live));
     EXPECT_FALSE(fs::exists(other));
     EXPECT_TRUE(fs::exists(other_old));
+    EXPECT_FALSE(fs::exists(gone_old));
+    EXPECT_TRUE(fs::exists(tmp.path / "resy"));
     EXPECT_FALSE(fs::exists(aside));
     EXPECT_EQ(read_file(tmp.path / "res" / "metrics.json"), "old\n");
   }

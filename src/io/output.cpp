@@ -347,7 +347,13 @@ void clean_stale(const OutPath& p) {
   for (const auto& e : fs::directory_iterator(p.parent, ec)) {
     const Sibling s = parse_sibling(e.path().filename().string());
     if (s.pid <= 0 || pid_alive(s.pid)) continue;
-    if (s.old && s.name != p.name) continue;
+    if (s.old && s.name != p.name) {
+      // Another directory's moved-aside copy: garbage if that directory exists, else left to its
+      // next publication (which restores it under that directory's lock).
+      std::error_code e1;
+      if (fs::exists(fs::symlink_status(p.parent / s.name, e1))) stale.emplace_back(e.path(), false);
+      continue;
+    }
     stale.emplace_back(e.path(), s.old);
   }
   for (const auto& [path, is_old] : stale) {
@@ -512,18 +518,23 @@ void Publication::commit() {
   std::error_code ec;
   const bool exists = fs::exists(fs::symlink_status(p.dir, ec));
   bool swapped = false;
-  if (exists) {
+  // EHS_TEST_NO_EXCHANGE=1: take the two-rename path, as on a file system without RENAME_EXCHANGE.
+  const char* no_exchange = std::getenv("EHS_TEST_NO_EXCHANGE");
+  if (exists && !(no_exchange != nullptr && std::strcmp(no_exchange, "1") == 0)) {
     const SignalsBlocked blocked;
     swapped = swap_paths(staging_, dir_);  // staging now holds the old DIR
     if (swapped) g_sig.phase = kSwapped;
   }
   if (!swapped) {
     if (exists) {
-      const SignalsBlocked blocked;
-      if (::rename(dir_.c_str(), g_sig.old) != 0) {
-        throw std::runtime_error("cannot move " + dir_ + " aside: " + std::strerror(errno));
+      {
+        const SignalsBlocked blocked;
+        if (::rename(dir_.c_str(), g_sig.old) != 0) {
+          throw std::runtime_error("cannot move " + dir_ + " aside: " + std::strerror(errno));
+        }
+        g_sig.phase = kAside;
       }
-      g_sig.phase = kAside;
+      test_hook("aside");  // DIR absent until the next rename (the fallback's one window)
     }
     const SignalsBlocked blocked;
     if (::rename(staging_.c_str(), dir_.c_str()) != 0) {

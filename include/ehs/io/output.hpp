@@ -96,8 +96,9 @@ void publish_directory(const std::string& dir, const std::vector<OutputFile>& fi
 /// Test hook: if the environment variable EHS_TEST_FAIL_AT equals `step`, throws
 /// std::runtime_error; if EHS_TEST_KILL_AT equals `step`, raises EHS_TEST_SIGNAL (a signal
 /// number, default SIGKILL) on this process. Steps, in order: staged (staging directory made),
-/// written (files written), plotted (figures made, publish_results only), locked, swapped (new
-/// DIR in place, old not yet removed), done. Unset variables: no effect (one getenv per call).
+/// written (files written), plotted (figures made, publish_results only), locked, aside (only
+/// with EHS_TEST_NO_EXCHANGE=1, which takes the two-rename path: DIR moved aside, staging not yet
+/// renamed in), swapped (new DIR in place, old not yet removed), done. Unset variables: no effect.
 void test_hook(const char* step);
 
 }  // namespace ehs::io
