@@ -256,6 +256,22 @@ class Outputs(unittest.TestCase):
             self.assertIn("a scenario file must be a regular file of at most 1048576 bytes", r.stderr)
         self.assertFalse(os.path.exists(d))
 
+    def test_nothing_is_written_outside_out(self):
+        # A scenario named ".." would put its run directory in the parent of --out: refused at
+        # publication, the parent untouched, --out not created.
+        scen = self.out("scen")
+        os.makedirs(scen)
+        with open(os.path.join(scen, "up.toml"), "w") as f:
+            f.write('[scenario]\nname = ".."\n[sim]\nduration_s = 0.05\n')
+        parent = self.out("parent")
+        os.makedirs(parent)
+        before = sorted(os.listdir(parent))
+        r = ehs("reproduce", "--scenarios", scen, "--no-plots", "--out", os.path.join(parent, "results"))
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("leaves the results directory", r.stderr)
+        self.assertEqual(sorted(n for n in os.listdir(parent) if not n.endswith(".lock")), before)
+        self.assertEqual(sorted(os.listdir(self.tmp)), ["parent", "scen"])
+
     def test_trace_columns_sidecar_gives_every_column_a_unit(self):
         d = self.out("res")
         self.assertEqual(ehs("run", *fig1(0.1), "--out", d).returncode, 0)
