@@ -120,6 +120,12 @@ TEST(Outputs, StreamedMetricsOfARunThatStopped) {
   ASSERT_EQ(full.status, sim::RunStatus::Diverged);
   expect_same(o.metrics, analysis::tracking_metrics(full.trace));
   EXPECT_LT(o.metrics.duration_s, 4.0);
+  // Without the second pass the steady part is what was reached of the planned second half.
+  io::RunOptions once;
+  once.exact_metrics_if_stopped = false;
+  const io::RunOutcome q = io::run_scenario(s, once);
+  EXPECT_EQ(q.metrics.duration_s, 4.0);
+  EXPECT_EQ(q.metrics.peak_error_m, o.metrics.peak_error_m);
 }
 
 // ehs compare's metrics (phase lag on the kept steady part only) equal those of the whole trace.

@@ -22,7 +22,9 @@ void add_run_command(CLI::App& app, Runner& run) {
       for (const auto& s : opt->sets) overrides.push_back(io::parse_override(s));
       const io::Scenario s = io::load_scenario(opt->file, overrides);
       io::check_output_dir(opt->out);  // bad --out: exit 2 before the run (after the scenario's own errors)
-      io::RunOutcome o = io::run_scenario(s);
+      io::RunOptions options;
+      options.exact_metrics_if_stopped = false;  // a stopped run exits 3 without its metrics
+      io::RunOutcome o = io::run_scenario(s, options);
       if (o.result.status == sim::RunStatus::Diverged) {
         fmt::print(stderr, "ehs: {}: {}\n", s.name, o.result.message);
         return kExitDiverged;

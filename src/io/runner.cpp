@@ -76,7 +76,7 @@ RunOutcome run_scenario(const Scenario& s, const RunOptions& options) {
         const auto every = static_cast<std::size_t>(
             std::max(1LL, std::llround(s.sim.output_interval_s / controller->sample_time_s())));
         o.result = sim::simulate_sampled(spec, *controller, {every, &acc});
-        if (!acc.spans_announced()) {
+        if (!acc.spans_announced() && options.exact_metrics_if_stopped) {
           // Stopped early: the steady part is the second half of what was run. Same run again
           // (same seed, same controller settings: bit for bit), fed with that span, nothing kept.
           analysis::MetricsAccumulator again(keep);

@@ -19,6 +19,10 @@ struct RunOptions {
   /// part's (t, x1d, x1) at sample resolution during the run.
   bool comparison = false;
   analysis::ComparisonOptions comparison_options;
+  /// A sampled run that stops early is simulated a second time so that its metrics' steady part
+  /// is the second half of what was run. false: not (the steady numbers then cover the part of
+  /// the planned second half that was reached), for callers that drop a stopped run's metrics.
+  bool exact_metrics_if_stopped = true;
 };
 
 struct RunOutcome {
