@@ -164,7 +164,17 @@ TEST(Outputs, TraceCsvHasTheBytesOfPrintf10g) {
     double* v = &r.t;
     for (std::size_t i = 0; i < sim::kTraceColumnCount; ++i) {
       const int e = static_cast<int>(g() % 640) - 320;
-      v[i] = (g() % 9 == 0) ? static_cast<double>(g() % 100000) * 1e-3 : mant(g) * std::pow(10.0, e);
+      const auto pick = g() % 12;
+      if (pick == 0) {
+        v[i] = static_cast<double>(g() % 100000) * 1e-3;
+      } else if (pick == 1 && i > 0) {
+        v[i] = v[g() % i];  // repeats an earlier column of the row (copied, not formatted again)
+      } else if (pick == 2) {
+        const double special[] = {0.0, -0.0, INFINITY, -INFINITY, 1e-320, 9.9999999995, 0.00012345678905};
+        v[i] = special[g() % 7];
+      } else {
+        v[i] = mant(g) * std::pow(10.0, e);
+      }
       char buf[64];
       std::snprintf(buf, sizeof buf, "%.10g", v[i]);
       want += buf;

@@ -8,7 +8,9 @@
 #include <sys/syscall.h>
 #include <unistd.h>
 
+#include <bit>
 #include <cerrno>
+#include <cstdint>
 #include <charconv>
 #include <climits>
 #include <cmath>
@@ -42,10 +44,26 @@ void write_trace_csv(const std::vector<sim::TraceRow>& trace, ByteSink& out) {
   std::vector<char> buf(kChunk + kRowMax);
   char* const begin = buf.data();
   char* p = begin;
+  // Columns often repeat a value of the same row (continuous: z1 = y = x1, z2 = x2): a value with
+  // the same bits as an earlier column's is copied from there instead of formatted again.
+  std::uint64_t bits[sim::kTraceColumnCount];
+  char* at[sim::kTraceColumnCount];
+  std::size_t len[sim::kTraceColumnCount];
   for (const auto& r : trace) {
     for (std::size_t i = 0; i < sim::kTraceColumnCount; ++i) {
-      // chars_format::general with a precision is printf's %.*g (C++20 [charconv.to.chars]).
-      p = std::to_chars(p, p + 32, sim::trace_value(r, i), std::chars_format::general, 10).ptr;
+      const double v = sim::trace_value(r, i);
+      bits[i] = std::bit_cast<std::uint64_t>(v);
+      at[i] = p;
+      std::size_t j = 0;
+      while (j < i && bits[j] != bits[i]) ++j;
+      if (j < i) {
+        std::memcpy(p, at[j], len[j]);
+        p += len[j];
+      } else {
+        // chars_format::general with a precision is printf's %.*g (C++20 [charconv.to.chars]).
+        p = std::to_chars(p, p + 32, v, std::chars_format::general, 10).ptr;
+      }
+      len[i] = static_cast<std::size_t>(p - at[i]);
       *p++ = i + 1 < sim::kTraceColumnCount ? ',' : '\n';
     }
     if (static_cast<std::size_t>(p - begin) >= kChunk) {
