@@ -16,7 +16,7 @@ import threading
 import unittest
 
 EHS = SRC = None
-# Publication steps of EHS_TEST_FAIL_AT / EHS_TEST_KILL_AT, in order (ehs/io/output.hpp).
+# Publication steps of EHS_TEST_FAIL_AT / EHS_TEST_KILL_AT, in order (ehs/io/publication.hpp).
 RUN_STEPS = ["staged", "written", "locked", "swapped", "done"]
 
 

@@ -19,6 +19,7 @@
 #include "ehs/io/compare.hpp"
 #include "ehs/io/input_file.hpp"
 #include "ehs/io/output.hpp"
+#include "ehs/io/publication.hpp"
 #include "ehs/io/runner.hpp"
 #include "ehs/io/scenario.hpp"
 #include "ehs/io/trace_columns.hpp"

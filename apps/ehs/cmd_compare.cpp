@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "ehs/io/publication.hpp"
 #include "ehs/io/compare.hpp"
 
 namespace ehs::app {

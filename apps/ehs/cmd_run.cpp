@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "ehs/io/publication.hpp"
 #include "ehs/io/runner.hpp"
 
 namespace ehs::app {

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "commands.hpp"
+#include "ehs/io/publication.hpp"
 
 namespace ehs::app {
 namespace {
@@ -21,7 +22,7 @@ std::string shell_quote(const std::string& s) {
 }  // namespace
 
 void publish_results(const std::string& out, const std::vector<io::OutputFile>& files, const PlotOptions& plots) {
-  io::Publication pub(out);  // checks --out, stages beside it (see ehs/io/output.hpp)
+  io::Publication pub(out);  // checks --out, stages beside it (see ehs/io/publication.hpp)
   pub.write(files);
   if (plots.enabled) {
     for (const auto& script : plots.scripts) {
