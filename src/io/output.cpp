@@ -1,32 +1,73 @@
 #include "ehs/io/output.hpp"
 
-#include <fmt/format.h>
-#include <unistd.h>
-
+#include <bit>
+#include <charconv>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
+#include <cstdint>
+#include <cstring>
 #include <sstream>
-#include <stdexcept>
 #include <toml++/toml.h>
 
 namespace ehs::io {
-namespace fs = std::filesystem;
 
-std::string trace_csv(const std::vector<sim::TraceRow>& trace) {
-  std::string out;
-  out.reserve((trace.size() + 1) * sim::kTraceColumnCount * 14);
+// ---------------------------------------------------------------------------------------------
+// trace.csv
+
+void write_trace_csv(const std::vector<sim::TraceRow>& trace, ByteSink& out) {
+  std::string header;
   for (std::size_t i = 0; i < sim::kTraceColumnCount; ++i) {
-    out += sim::kTraceColumns[i];
-    out += i + 1 < sim::kTraceColumnCount ? ',' : '\n';
+    header += sim::kTraceColumns[i];
+    header += i + 1 < sim::kTraceColumnCount ? ',' : '\n';
   }
+  out.write(header);
+  // "%.10g" is at most 17 characters ("-1.234567891e-308"); 32 per value leaves room.
+  constexpr std::size_t kRowMax = sim::kTraceColumnCount * 32;
+  constexpr std::size_t kChunk = std::size_t{1} << 16;
+  std::vector<char> buf(kChunk + kRowMax);
+  char* const begin = buf.data();
+  char* p = begin;
+  // Columns often repeat a value of the same row (continuous: z1 = y = x1, z2 = x2): a value with
+  // the same bits as an earlier column's is copied from there instead of formatted again.
+  std::uint64_t bits[sim::kTraceColumnCount];
+  char* at[sim::kTraceColumnCount];
+  std::size_t len[sim::kTraceColumnCount];
   for (const auto& r : trace) {
     for (std::size_t i = 0; i < sim::kTraceColumnCount; ++i) {
-      fmt::format_to(std::back_inserter(out), "{:.10g}", sim::trace_value(r, i));
-      out += i + 1 < sim::kTraceColumnCount ? ',' : '\n';
+      const double v = sim::trace_value(r, i);
+      bits[i] = std::bit_cast<std::uint64_t>(v);
+      at[i] = p;
+      std::size_t j = 0;
+      while (j < i && bits[j] != bits[i]) ++j;
+      if (j < i) {
+        std::memcpy(p, at[j], len[j]);
+        p += len[j];
+      } else {
+        // chars_format::general with a precision is printf's %.*g (C++20 [charconv.to.chars]).
+        p = std::to_chars(p, p + 32, v, std::chars_format::general, 10).ptr;
+      }
+      len[i] = static_cast<std::size_t>(p - at[i]);
+      *p++ = i + 1 < sim::kTraceColumnCount ? ',' : '\n';
+    }
+    if (static_cast<std::size_t>(p - begin) >= kChunk) {
+      out.write({begin, static_cast<std::size_t>(p - begin)});
+      p = begin;
     }
   }
-  return out;
+  if (p != begin) out.write({begin, static_cast<std::size_t>(p - begin)});
+}
+
+namespace {
+class StringSink final : public ByteSink {
+ public:
+  std::string text;
+  void write(std::string_view b) override { text.append(b); }
+};
+}  // namespace
+
+std::string trace_csv(const std::vector<sim::TraceRow>& trace) {
+  StringSink s;
+  write_trace_csv(trace, s);
+  return std::move(s.text);
 }
 
 std::string JsonObject::dump() const {
@@ -56,62 +97,6 @@ JsonObject metrics_json(const analysis::TrackingMetrics& m, const sim::RunStats&
                {"rhs_evaluations", static_cast<double>(stats.rhs_evaluations)},
                {"wall_time_s", wall_time_s}};
   return j;
-}
-
-std::string make_staging_dir(const std::string& dir) {
-  fs::path d = fs::absolute(fs::path(dir)).lexically_normal();
-  if (d.filename().empty()) d = d.parent_path();
-  fs::create_directories(d.parent_path());
-  for (int attempt = 0; attempt < 1000; ++attempt) {
-    fs::path staged = d.parent_path() / fmt::format(".{}.staging-{}-{}", d.filename().string(), ::getpid(), attempt);
-    std::error_code ec;
-    if (fs::create_directory(staged, ec)) return staged.string();
-  }
-  throw std::runtime_error("cannot create a staging directory beside " + d.string());
-}
-
-void write_outputs_atomically(const std::string& dir, const std::vector<OutputFile>& files) {
-  const std::string staged = make_staging_dir(dir);
-  try {
-    for (const auto& f : files) {
-      const fs::path p = fs::path(staged) / f.relative_path;
-      fs::create_directories(p.parent_path());
-      std::ofstream out(p, std::ios::binary);
-      out << f.content;
-      out.close();
-      if (!out) throw std::runtime_error("cannot write " + p.string());
-    }
-    fs::create_directories(dir);
-    for (const auto& f : files) {
-      const fs::path dst = fs::path(dir) / f.relative_path;
-      fs::create_directories(dst.parent_path());
-      fs::rename(fs::path(staged) / f.relative_path, dst);
-    }
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(staged, ec);
-    throw;
-  }
-  std::error_code ec;
-  fs::remove_all(staged, ec);
-}
-
-void replace_directory(const std::string& staged, const std::string& dir) {
-  fs::path d = fs::absolute(fs::path(dir)).lexically_normal();
-  if (d.filename().empty()) d = d.parent_path();
-  fs::path old;
-  if (fs::exists(d)) {
-    old = d.parent_path() / fmt::format(".{}.old-{}", d.filename().string(), ::getpid());
-    fs::remove_all(old);
-    fs::rename(d, old);
-  }
-  try {
-    fs::rename(staged, d);
-  } catch (...) {
-    if (!old.empty()) fs::rename(old, d);
-    throw;
-  }
-  if (!old.empty()) fs::remove_all(old);
 }
 
 }  // namespace ehs::io

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <toml++/toml.h>
 
+#include "ehs/io/input_file.hpp"
 #include "ehs/io/scenario.hpp"
 
 namespace ehs::io {
@@ -420,11 +421,7 @@ Scenario parse_scenario(const std::string& toml_text, const std::string& origin,
 }
 
 Scenario load_scenario(const std::string& path, const std::vector<Override>& overrides) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ScenarioError(fmt::format("{}: cannot open scenario file", path));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_scenario(ss.str(), path, overrides);
+  return parse_scenario(read_scenario_text(path), path, overrides);
 }
 
 std::string to_toml(const Scenario& s) {

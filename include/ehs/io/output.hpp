@@ -1,12 +1,10 @@
-// Run outputs: trace.csv, metrics.json, scenario.toml, written atomically.
-//
-// Atomic means: every file of a run is first written completely into a staging directory beside
-// the destination, and only when all of them are complete are they moved into place by
-// rename(2). A run that fails (bad input, divergence, a write error) leaves the destination as
-// it was: no partial files, nothing lost.
+// Run outputs (trace.csv, trace.columns.json, metrics.json, scenario.toml) as files to write;
+// how a results directory is published: ehs/io/publication.hpp (docs/outputs.md).
 #pragma once
 
+#include <functional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -15,7 +13,17 @@
 
 namespace ehs::io {
 
-/// CSV text with a header row of sim::kTraceColumns.
+/// Where a file's bytes go as they are produced (the staged file). write() throws on failure.
+class ByteSink {
+ public:
+  virtual ~ByteSink() = default;
+  virtual void write(std::string_view bytes) = 0;
+};
+
+/// trace.csv: a header row of sim::kTraceColumns, then one row per TraceRow, every value with 10
+/// significant digits (the bytes of printf's "%.10g"), formatted with std::to_chars in chunks.
+void write_trace_csv(const std::vector<sim::TraceRow>& trace, ByteSink& out);
+/// The same bytes as one string.
 [[nodiscard]] std::string trace_csv(const std::vector<sim::TraceRow>& trace);
 
 /// A flat JSON object of named numbers and strings (insertion order kept).
@@ -29,21 +37,15 @@ struct JsonObject {
 [[nodiscard]] JsonObject metrics_json(const analysis::TrackingMetrics& m, const sim::RunStats& stats,
                                       const std::string& scenario_name, double wall_time_s);
 
-/// A file to write: name relative to the destination directory (may contain '/'), and content.
+/// A file to write: name relative to the destination directory (may contain '/'), and content:
+/// `write` if set (it streams the bytes straight into the staged file), else `content`.
 struct OutputFile {
+  OutputFile(std::string path, std::string text) : relative_path(std::move(path)), content(std::move(text)) {}
+  OutputFile(std::string path, std::function<void(ByteSink&)> writer)
+      : relative_path(std::move(path)), write(std::move(writer)) {}
   std::string relative_path;
   std::string content;
+  std::function<void(ByteSink&)> write;
 };
-
-/// Writes all files into `dir` atomically (see header comment). Creates `dir` if needed.
-/// Throws std::runtime_error naming the path on failure, after removing the staging directory.
-void write_outputs_atomically(const std::string& dir, const std::vector<OutputFile>& files);
-
-/// Replaces the whole directory `dir` by the directory `staged` (a sibling) in one step: the old
-/// directory, if any, is moved aside, `staged` is renamed to `dir`, and the old one is deleted.
-void replace_directory(const std::string& staged, const std::string& dir);
-
-/// A fresh, empty staging directory beside `dir` (same file system, so rename(2) works).
-[[nodiscard]] std::string make_staging_dir(const std::string& dir);
 
 }  // namespace ehs::io
