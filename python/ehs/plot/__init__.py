@@ -1,0 +1,77 @@
+"""ehs.plot: figures of `ehs run`, `ehs compare` and `ehs reproduce` result directories.
+
+    python3 -m ehs.plot DIR [--jobs N]     # every run / comparison directory at or below DIR
+
+From Python, the figures before they are saved (matplotlib Figure objects, Agg, no pyplot):
+
+    from ehs import plot
+    figs = plot.run_figures("out/fig1")          # {"position": Figure, "estimates": Figure}
+    fig = plot.comparison_figure("out/table2")   # needs comparison.json + one run dir per controller
+    plot.save(fig, "out/table2/comparison")      # .png (300 dpi), .pdf, .svg
+
+Sizes: position figures one column wide (3.5 in), estimates and comparisons two columns
+(7.16 in); no text smaller than 8 pt at that size. Panels: docs/figures.md.
+"""
+from ._data import Run, load_trace
+from ._style import FORMATS, MIN_FONT_PT, ONE_COLUMN_IN, TWO_COLUMN_IN, style
+from .comparison import comparison_figure
+from .figures import estimates_figure, position_figure
+
+__all__ = ["Run", "load_trace", "position_figure", "estimates_figure", "comparison_figure", "run_figures",
+           "save", "plot_tree", "FORMATS", "MIN_FONT_PT", "ONE_COLUMN_IN", "TWO_COLUMN_IN"]
+
+
+def run_figures(run_dir, label=None):
+    """The figures of one run directory: position, and (proposed controller only: a baseline's
+    z_hat is not an HGESO estimate of z1..z4, docs/baselines.md) estimates."""
+    run = Run(run_dir)
+    figs = {"position": position_figure(run, label=label)}
+    if run.controller == "proposed":
+        figs["estimates"] = estimates_figure(run, label=label)
+    return figs
+
+
+def save(fig, base, formats=FORMATS):
+    """Writes fig as base.png, base.pdf, base.svg (or `formats`); returns the paths."""
+    paths = []
+    with style():
+        # Lay the figure out once (constrained layout measures every text), then keep it fixed
+        # for all formats instead of laying it out again for each.
+        engine = fig.get_layout_engine()
+        if engine is not None:
+            fig.draw_without_rendering()
+            fig.set_layout_engine("none")
+            _freeze_ticks(fig)
+        for ext in formats:
+            path = f"{base}.{ext}"
+            fig.savefig(path, format=ext)
+            paths.append(path)
+    return paths
+
+
+def _freeze_ticks(fig):
+    """Replaces every axis's locator and formatter by the ticks and labels they chose in the
+    layout pass: the same figure, without recomputing ticks for each output format (a third of
+    the drawing time)."""
+    from matplotlib.ticker import FixedFormatter, FixedLocator, NullLocator
+
+    for ax in fig.axes:
+        for axis in (ax.xaxis, ax.yaxis):
+            ticks = axis.get_major_ticks()
+            locs = axis.get_majorticklocs()
+            fmt = axis.get_major_formatter()
+            labels = [fmt(v, i) for i, v in enumerate(locs)] if len(locs) else []
+            offset = fmt.get_offset() if hasattr(fmt, "get_offset") else ""
+            fixed = FixedFormatter(labels)
+            fixed.set_offset_string(offset)
+            axis.set_major_locator(FixedLocator(locs))
+            axis.set_major_formatter(fixed)
+            axis.set_minor_locator(NullLocator())
+            del ticks
+
+
+def plot_tree(root, jobs=None, progress=None):
+    """Draws every figure under root (see _tree.plot_tree); returns the files written."""
+    from ._tree import plot_tree as _plot_tree
+
+    return _plot_tree(root, jobs=jobs, progress=progress)

@@ -1,0 +1,106 @@
+"""Every figure of a results tree, drawn by a pool of worker processes (one task per figure)."""
+import argparse
+import multiprocessing
+import os
+import sys
+import time
+
+from . import comparison, figures
+from ._data import Run
+
+
+def tasks(root):
+    """[(kind, directory, label)] for every figure under root: position (+ estimates for the
+    proposed controller) per directory with a trace.csv, comparison per comparison.json."""
+    out = []
+    for d, dirs, files in os.walk(root):
+        dirs.sort()
+        parent = os.path.dirname(os.path.normpath(d))
+        label = None
+        if os.path.exists(os.path.join(parent, "comparison.json")):
+            label = os.path.basename(parent) + " / " + os.path.basename(os.path.normpath(d))
+        if "trace.csv" in files:
+            out.append(("position", d, label))
+            if Run.controller_of(d) == "proposed":
+                out.append(("estimates", d, label))
+        if "comparison.json" in files:
+            out.append(("comparison", d, None))
+    # Largest first, so that the pool's two workers finish together.
+    order = {"comparison": 0, "estimates": 1, "position": 2}
+    return sorted(out, key=lambda x: (order[x[0]], x[1]))
+
+
+def draw(task):
+    """Builds and saves one figure; returns (task, paths, seconds)."""
+    from . import save
+
+    kind, d, label = task
+    t0 = time.perf_counter()
+    if kind == "position":
+        fig = figures.position_figure(d, label=label)
+    elif kind == "estimates":
+        fig = figures.estimates_figure(d, label=label)
+    else:
+        fig = comparison.comparison_figure(d)
+    paths = save(fig, os.path.join(d, kind))
+    return task, paths, time.perf_counter() - t0
+
+
+def plot_tree(root, jobs=None, progress=None):
+    """Draws every figure under root with `jobs` worker processes (default: min(2, CPUs); 1 draws
+    in this process). progress(done, total, task, seconds) is called after each figure."""
+    todo = tasks(root)
+    jobs = jobs or min(2, os.cpu_count() or 1)
+    written = []
+    if jobs <= 1 or len(todo) <= 1:
+        results = map(draw, todo)
+        pool = None
+    else:
+        # fork: the workers inherit the imported matplotlib and numpy instead of importing them again.
+        ctx = multiprocessing.get_context("fork")
+        pool = ctx.Pool(min(jobs, len(todo)))
+        results = pool.imap_unordered(draw, todo)
+    try:
+        for i, (task, paths, secs) in enumerate(results, 1):
+            written += paths
+            if progress:
+                progress(i, len(todo), task, secs)
+    finally:
+        if pool is not None:
+            pool.close()
+            pool.join()
+    return written
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(prog="python3 -m ehs.plot",
+                                description="Figures (PNG, PDF, SVG) for every run directory (trace.csv) and "
+                                            "comparison directory (comparison.json) at or below DIR.")
+    p.add_argument("dir", metavar="DIR")
+    p.add_argument("--jobs", type=int, default=None, help="worker processes (default: min(2, CPUs))")
+    p.add_argument("--quiet", action="store_true", help="no progress lines")
+    a = p.parse_args(argv)
+    if not os.path.isdir(a.dir):
+        print(f"ehs.plot: {a.dir}: not a directory", file=sys.stderr)
+        return 2
+    n = len(tasks(a.dir))
+    if n == 0:
+        print(f"ehs.plot: no trace.csv or comparison.json at or below {a.dir}", file=sys.stderr)
+        return 2
+    jobs = a.jobs or min(2, os.cpu_count() or 1)
+    t0 = time.perf_counter()
+    if not a.quiet:
+        print(f"plotting {n} figures (png, pdf, svg) with {min(jobs, n)} worker process(es)", flush=True)
+
+    def progress(i, total, task, secs):
+        if a.quiet:
+            return
+        kind, d, _ = task
+        rel = os.path.relpath(d, a.dir)
+        where = kind if rel == "." else os.path.join(rel, kind)
+        print(f"  [{i:>2}/{total}] {where} ({secs:.2f} s)", flush=True)
+
+    plot_tree(a.dir, jobs=jobs, progress=progress)
+    if not a.quiet:
+        print(f"plotted {n} figures in {time.perf_counter() - t0:.1f} s", flush=True)
+    return 0
