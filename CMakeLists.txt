@@ -74,6 +74,7 @@ if(EHS_BUILD_APPS)
   install(TARGETS ehs RUNTIME DESTINATION bin)
   install(DIRECTORY scripts/ DESTINATION share/ehs/scripts)
   install(DIRECTORY scenarios/ DESTINATION share/ehs/scenarios)
+  install(DIRECTORY python/ehs DESTINATION share/ehs/python PATTERN __pycache__ EXCLUDE)  # ehs.plot, beside scripts/
 endif()
 
 # Installed package: find_package(ehs) gives ehs::model, ehs::rt, ehs::sim, ehs::analysis (, ehs::io).

@@ -1,11 +1,17 @@
 // ehs reproduce --out DIR: runs every scenario of scenarios/paper/ (a scenario with
 // compare.controllers as a comparison of those controllers), plots figures like the paper's with
-// matplotlib, and writes DIR/summary.md. DIR is replaced as a whole, and only when everything
-// succeeded: a failed reproduction leaves an existing DIR untouched.
+// the ehs.plot package (scripts/plot_results.py: PNG, PDF, SVG; docs/figures.md), and writes
+// DIR/summary.md with the paper's value and the target beside each result. DIR is replaced as a
+// whole, and only when everything succeeded: a failed reproduction leaves an existing DIR untouched.
+// Progress goes to stdout one line per step ([i/N] scenario, then the plotting), flushed line by
+// line (main.cpp makes stdout line-buffered), so it reads the same on a terminal and through a pipe.
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
 #include <filesystem>
+#include <string_view>
 
 #include "commands.hpp"
 #include "ehs/io/compare.hpp"
@@ -22,24 +28,64 @@ struct SummaryRow {
   double wall_time_s = 0;
 };
 
+/// What the paper reports for a row of summary.md, and the target this reproduction aims at.
+/// Sources: the paper's text and Table II; the targets are the ones docs/figures.md lists (with
+/// where each comes from); tests/cli_test.py checks the bounds.
+struct PaperValue {
+  std::string_view row;  ///< "scenario" or "scenario/controller"
+  std::string_view paper, target;
+};
+
+constexpr PaperValue kPaperValues[] = {
+    {"fig1_sine", "Figs. 1-2 (figure only, no number)", "steady peak 2.6 um (independent reproduction); <= 5 um"},
+    {"fig3_fast_sine", "steady error < 0.1 % of 20 mm = 20 um (Fig. 3)", "steady peak 15 um (independent reproduction); < 20 um"},
+    {"fig4_step", "Figs. 4-5 (figure only, no number)", "-"},
+    {"experiment_1khz", "experiment on this reference: peak 0.39 mm (Table II), < 2 % of 20 mm", "steady peak < 25 um"},
+    {"experiment_1khz_fast", "no experiment on this reference (0.39 mm on the slow one)", "steady peak < 200 um"},
+    {"table2/proposed", "experiment: peak 0.39 mm, phase lag 0.13 s (Table II)", "peak below (72)'s"},
+    {"table2/backstepping", "experiment: peak 1.11 mm, phase lag 0.17 s (Table II)", "- (baseline)"},
+};
+
+const PaperValue* paper_value(std::string_view row) {
+  for (const auto& p : kPaperValues) {
+    if (p.row == row) return &p;
+  }
+  return nullptr;
+}
+
 std::string summary_markdown(const std::vector<SummaryRow>& rows, const std::vector<std::string>& comparisons) {
   std::string md =
       "# ehs reproduce: summary\n\n"
       "Steady = second half of the run. Errors are max |x1 - x1d| (peak) and RMS. Uncertainty pattern and load:\n"
-      "NOTES item 5 (m +20 %, k -20 %, b -20 %, beta_e -20 %, Vt +20 %, Cd -20 %, w -20 %; F_L = 1000 N).\n\n"
-      "| scenario | description | steady peak error [um] | peak error [um] | steady RMS [um] | max abs current [mA] | "
-      "wall time [ms] |\n|---|---|---|---|---|---|---|\n";
+      "m +20 %, k -20 %, b -20 %, beta_e -20 %, Vt +20 %, Cd -20 %, w -20 % on the simulated plant; F_L = 1000 N\n"
+      "(docs/paper-deviations.md item 5). Paper: what the paper reports for the run; target: what this reproduction\n"
+      "aims at (where each comes from: docs/figures.md).\n\n"
+      "| scenario | steady peak error [um] | peak error [um] | paper | target | steady RMS [um] | max abs current [mA] | "
+      "wall time [ms] |\n|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : rows) {
-    md += fmt::format("| {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.2f} | {:.1f} |\n", r.name, r.description,
-                      r.metrics.steady_peak_error_m * 1e6, r.metrics.peak_error_m * 1e6,
-                      r.metrics.steady_rms_error_m * 1e6, r.metrics.max_abs_current_mA, r.wall_time_s * 1e3);
+    const PaperValue* p = paper_value(r.name);
+    md += fmt::format("| {} | {:.3f} | {:.3f} | {} | {} | {:.3f} | {:.2f} | {:.1f} |\n", r.name,
+                      r.metrics.steady_peak_error_m * 1e6, r.metrics.peak_error_m * 1e6, p ? p->paper : "-",
+                      p ? p->target : "-", r.metrics.steady_rms_error_m * 1e6, r.metrics.max_abs_current_mA,
+                      r.wall_time_s * 1e3);
   }
-  md += "\nFigures: `<scenario>/position.png` (position and reference, error, current; Figs. 1, 3, 4) and\n"
-        "`<scenario>/estimates.png` (estimated against true z1..z4; Figs. 2, 5). Each run directory also holds\n"
-        "trace.csv, metrics.json and the resolved scenario.toml that reproduces it with `ehs run`.\n";
+  md += "\nScenarios:\n\n";
+  std::string last;
+  for (const auto& r : rows) {
+    const std::string base = r.name.substr(0, r.name.find('/'));
+    if (base == last) continue;
+    last = base;
+    md += fmt::format("- `{}`: {}\n", base, r.description);
+  }
+  md += "\nFigures (each as .png, .pdf and .svg; panels explained in docs/figures.md): `<scenario>/position`\n"
+        "(position and reference, error and current, the start-up in panels of its own; Figs. 1, 3, 4, 7, 8) and\n"
+        "`<scenario>/estimates` (true and estimated z1..z4, the estimation errors, and for sampled runs what a rig\n"
+        "measures; Figs. 2, 5, 9). Each run directory also holds trace.csv, metrics.json and the resolved\n"
+        "scenario.toml that reproduces it with `ehs run`.\n";
   for (const auto& c : comparisons) {
     md += fmt::format("\nComparison `{0}` (Table II, Figs. 7-9): `{0}/comparison.md`, `{0}/comparison.json`,\n"
-                      "`{0}/comparison.png` and one run directory per controller (`{0}/<controller>/position.png`).\n",
+                      "`{0}/comparison` (error and current of every controller, one row each) and one run directory\n"
+                      "per controller (`{0}/<controller>/position`).\n",
                       c);
   }
   return md;
@@ -54,13 +100,14 @@ void add_reproduce_command(CLI::App& app, Runner& run) {
   };
   auto opt = std::make_shared<Options>();
   opt->scenarios = data_dir("scenarios/paper");
-  opt->plots.scripts = {"plot_paper.py", "plot_compare.py"};
+  opt->plots.scripts = {"plot_results.py"};  // every figure in one Python process (a pool of 2 workers)
   auto* cmd = app.add_subcommand("reproduce", "Run the paper's scenarios, plot their figures, write DIR/summary.md");
   cmd->add_option("--out", opt->out, "results directory (replaced as a whole on success)")->required();
   cmd->add_option("--scenarios", opt->scenarios, "directory of scenario files")->capture_default_str();
   add_plot_options(*cmd, opt->plots);
   cmd->callback([&run, opt] {
     run = [opt] {
+      const auto t_start = std::chrono::steady_clock::now();
       std::vector<fs::path> files;
       if (!fs::is_directory(opt->scenarios)) {
         throw io::ScenarioError("--scenarios " + opt->scenarios + ": not a directory");
@@ -73,14 +120,19 @@ void add_reproduce_command(CLI::App& app, Runner& run) {
       std::vector<SummaryRow> rows;
       std::vector<std::string> comparisons;
       std::vector<io::OutputFile> out;
-      for (const auto& f : files) {
-        const io::Scenario s = io::load_scenario(f.string());
+      const std::size_t n = files.size();
+      for (std::size_t i = 0; i < n; ++i) {
+        const io::Scenario s = io::load_scenario(files[i].string());
+        const std::string step = fmt::format("[{}/{}]", i + 1, n);
         if (!s.compare_controllers.empty()) {
-          const auto runs = io::compare_controllers(s, io::parse_controller_list(s.compare_controllers));
+          const auto types = io::parse_controller_list(s.compare_controllers);
+          fmt::print("{} {}: comparing {} controllers ({})\n", step, s.name, types.size(), s.compare_controllers);
+          const auto runs = io::compare_controllers(s, types);
           for (const auto& r : runs) {
             const char* c = io::controller_type_name(r.scenario.controller_type);
-            fmt::print("{:<24} {:<18} steady peak error {:9.3f} um  max |u| {:6.2f} mA{}\n", s.name, c,
+            fmt::print("      {:<18} steady peak error {:9.3f} um  max |u| {:6.2f} mA  ({:.0f} ms){}\n", c,
                        r.outcome.metrics.steady_peak_error_m * 1e6, r.outcome.metrics.max_abs_current_mA,
+                       r.outcome.wall_time_s * 1e3,
                        r.metrics.completed ? "" : "  (stopped: " + r.metrics.message + ")");
             rows.push_back({s.name + "/" + c, s.description, r.outcome.metrics, r.outcome.wall_time_s});
           }
@@ -88,19 +140,23 @@ void add_reproduce_command(CLI::App& app, Runner& run) {
           comparisons.push_back(s.name);
           continue;
         }
+        fmt::print("{} {}: {}\n", step, s.name, s.description);
         const io::RunOutcome o = io::run_scenario(s);
         if (o.result.status == sim::RunStatus::Diverged) {
           fmt::print(stderr, "ehs: {}: {}\n", s.name, o.result.message);
           return kExitDiverged;
         }
-        fmt::print("{:<24} steady peak error {:9.3f} um  max |u| {:6.2f} mA  ({:.0f} ms)\n", s.name,
+        fmt::print("      steady peak error {:9.3f} um  max |u| {:6.2f} mA  ({:.0f} ms)\n",
                    o.metrics.steady_peak_error_m * 1e6, o.metrics.max_abs_current_mA, o.wall_time_s * 1e3);
         for (auto& file : io::run_files(s, o, s.name + "/")) out.push_back(std::move(file));
         rows.push_back({s.name, s.description, o.metrics, o.wall_time_s});
       }
       out.push_back({"summary.md", summary_markdown(rows, comparisons)});
+      fmt::print("writing {}{}\n", opt->out, opt->plots.enabled ? " and plotting its figures" : " (no figures)");
+      std::fflush(stdout);  // before the plotting process writes to the same stdout
       publish_results(opt->out, out, opt->plots);
-      fmt::print("wrote {} (summary.md, figures, one directory per scenario)\n", opt->out);
+      const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+      fmt::print("wrote {} (summary.md, figures, one directory per scenario) in {:.1f} s\n", opt->out, secs);
       return kExitOk;
     };
   });

@@ -23,7 +23,10 @@ void add_reproduce_command(CLI::App& app, Runner& run);
 void add_keys_command(CLI::App& app, Runner& run);
 void add_compare_command(CLI::App& app, Runner& run);
 
-/// How results directories get their figures: each script is run as `python script DIR`.
+/// How results directories get their figures: each script is run as `python script DIR`. The
+/// scripts are thin shims over the ehs.plot package (python/ehs/plot, docs/figures.md):
+/// plot_paper.py = run figures, plot_compare.py = comparison figures, plot_results.py = both in
+/// one process with a pool of worker processes (what `ehs reproduce` uses).
 struct PlotOptions {
   bool enabled = true;
   std::string python = "/usr/bin/python3";

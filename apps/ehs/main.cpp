@@ -1,6 +1,7 @@
 // ehs: the command-line tool. See `ehs --help` and README.md.
 #include <fmt/format.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <unistd.h>
 
@@ -26,6 +27,9 @@ std::string data_dir(const std::string& sub) {
 
 int main(int argc, char** argv) {
   using namespace ehs::app;
+  // Progress lines appear as they are printed, also through a pipe, and before the output of
+  // child processes (the plotting) that share stdout.
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
   CLI::App app{"ehs: position control of electro-hydraulic servo actuators (HGESO + nonlinear-gain backstepping)"};
   app.set_version_flag("--version", std::string(EHS_VERSION_STRING));
   app.require_subcommand(1);

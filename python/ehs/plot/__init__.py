@@ -70,8 +70,8 @@ def _freeze_ticks(fig):
             del ticks
 
 
-def plot_tree(root, jobs=None, progress=None):
+def plot_tree(root, jobs=None, progress=None, only=None):
     """Draws every figure under root (see _tree.plot_tree); returns the files written."""
     from ._tree import plot_tree as _plot_tree
 
-    return _plot_tree(root, jobs=jobs, progress=progress)
+    return _plot_tree(root, jobs=jobs, progress=progress, only=only)

@@ -9,9 +9,13 @@ from . import comparison, figures
 from ._data import Run
 
 
-def tasks(root):
+KINDS = ("runs", "comparisons")
+
+
+def tasks(root, only=None):
     """[(kind, directory, label)] for every figure under root: position (+ estimates for the
-    proposed controller) per directory with a trace.csv, comparison per comparison.json."""
+    proposed controller) per directory with a trace.csv ("runs"), comparison per comparison.json
+    ("comparisons"); `only` picks one of the two."""
     out = []
     for d, dirs, files in os.walk(root):
         dirs.sort()
@@ -19,11 +23,11 @@ def tasks(root):
         label = None
         if os.path.exists(os.path.join(parent, "comparison.json")):
             label = os.path.basename(parent) + " / " + os.path.basename(os.path.normpath(d))
-        if "trace.csv" in files:
+        if "trace.csv" in files and only != "comparisons":
             out.append(("position", d, label))
             if Run.controller_of(d) == "proposed":
                 out.append(("estimates", d, label))
-        if "comparison.json" in files:
+        if "comparison.json" in files and only != "runs":
             out.append(("comparison", d, None))
     # Largest first, so that the pool's two workers finish together.
     order = {"comparison": 0, "estimates": 1, "position": 2}
@@ -46,10 +50,10 @@ def draw(task):
     return task, paths, time.perf_counter() - t0
 
 
-def plot_tree(root, jobs=None, progress=None):
+def plot_tree(root, jobs=None, progress=None, only=None):
     """Draws every figure under root with `jobs` worker processes (default: min(2, CPUs); 1 draws
     in this process). progress(done, total, task, seconds) is called after each figure."""
-    todo = tasks(root)
+    todo = tasks(root, only)
     jobs = jobs or min(2, os.cpu_count() or 1)
     written = []
     if jobs <= 1 or len(todo) <= 1:
@@ -78,13 +82,16 @@ def main(argv=None):
                                             "comparison directory (comparison.json) at or below DIR.")
     p.add_argument("dir", metavar="DIR")
     p.add_argument("--jobs", type=int, default=None, help="worker processes (default: min(2, CPUs))")
+    p.add_argument("--only", choices=KINDS, help="only the run figures, or only the comparison figures")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
     a = p.parse_args(argv)
     if not os.path.isdir(a.dir):
         print(f"ehs.plot: {a.dir}: not a directory", file=sys.stderr)
         return 2
-    n = len(tasks(a.dir))
+    n = len(tasks(a.dir, a.only))
     if n == 0:
+        if a.only == "comparisons":
+            return 0  # nothing to compare is not an error (`ehs compare` always asks)
         print(f"ehs.plot: no trace.csv or comparison.json at or below {a.dir}", file=sys.stderr)
         return 2
     jobs = a.jobs or min(2, os.cpu_count() or 1)
@@ -100,7 +107,7 @@ def main(argv=None):
         where = kind if rel == "." else os.path.join(rel, kind)
         print(f"  [{i:>2}/{total}] {where} ({secs:.2f} s)", flush=True)
 
-    plot_tree(a.dir, jobs=jobs, progress=progress)
+    plot_tree(a.dir, jobs=jobs, progress=progress, only=a.only)
     if not a.quiet:
         print(f"plotted {n} figures in {time.perf_counter() - t0:.1f} s", flush=True)
     return 0

@@ -1,0 +1,15 @@
+#!/usr/bin/python3
+"""Every figure of a results directory (what `ehs reproduce` runs): `python3 -m ehs.plot DIR` with
+the package found beside this script (source tree: python/; installed: share/ehs/python/).
+
+usage: plot_results.py DIR [--jobs N] [--only runs|comparisons] [--quiet]
+Needs Debian's python3-matplotlib and python3-numpy (/usr/bin/python3). docs/figures.md.
+"""
+import os
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "python"))
+from ehs.plot._tree import main  # noqa: E402
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
