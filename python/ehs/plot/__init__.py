@@ -35,16 +35,18 @@ def save(fig, base, formats=FORMATS):
     """Writes fig as base.png, base.pdf, base.svg (or `formats`); returns the paths."""
     paths = []
     with style():
-        # Lay the figure out once (constrained layout measures every text), then keep it fixed
-        # for all formats instead of laying it out again for each.
+        # Lay the figure out once if it has a layout engine (constrained layout measures every
+        # text), and fix the ticks, instead of doing both again for each format.
         engine = fig.get_layout_engine()
         if engine is not None:
-            fig.draw_without_rendering()
-            fig.set_layout_engine("none")
-            _freeze_ticks(fig)
+            engine.execute(fig)
+            fig.set_layout_engine(None)  # not "none": a placeholder engine makes savefig draw twice
+        _freeze_ticks(fig)
         for ext in formats:
             path = f"{base}.{ext}"
-            fig.savefig(path, format=ext)
+            # PNG: zlib level 1; the default (6) spends as long compressing as drawing.
+            extra = {"pil_kwargs": {"compress_level": 1}} if ext == "png" else {}
+            fig.savefig(path, format=ext, **extra)
             paths.append(path)
     return paths
 
@@ -57,17 +59,17 @@ def _freeze_ticks(fig):
 
     for ax in fig.axes:
         for axis in (ax.xaxis, ax.yaxis):
-            ticks = axis.get_major_ticks()
+            if isinstance(axis.get_major_locator(), FixedLocator):
+                continue
             locs = axis.get_majorticklocs()
             fmt = axis.get_major_formatter()
-            labels = [fmt(v, i) for i, v in enumerate(locs)] if len(locs) else []
+            labels = fmt.format_ticks(locs) if len(locs) else []
             offset = fmt.get_offset() if hasattr(fmt, "get_offset") else ""
             fixed = FixedFormatter(labels)
             fixed.set_offset_string(offset)
             axis.set_major_locator(FixedLocator(locs))
             axis.set_major_formatter(fixed)
             axis.set_minor_locator(NullLocator())
-            del ticks
 
 
 def plot_tree(root, jobs=None, progress=None, only=None):

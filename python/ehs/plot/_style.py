@@ -104,7 +104,49 @@ def minmax_decimate(t, y, bins=600):
     return t[idx], y[idx]
 
 
-def line(ax, t, y, *args, bins=600, **kw):
-    """ax.plot of a possibly dense series through minmax_decimate."""
+def line(ax, t, y, fmt=None, bins=600, **kw):
+    """ax.plot of a possibly dense series. A smooth one goes through minmax_decimate; a noisy one
+    (within-bin spread above 3 % of its range, e.g. quantisation noise or a chattering current) is
+    drawn as its min-max band, which looks the same as the dense line at the figure's resolution
+    and costs a fraction to render (a solid line only; dashed ones stay lines)."""
+    import numpy as np
+
+    n = len(t)
+    dashed = fmt is not None and any(c in fmt for c in "-:") and fmt.count("-") != 1
+    if n > 2 * bins and not dashed and kw.get("linestyle", "-") == "-":
+        k = -(-n // bins)
+        nb = -(-n // k)
+        pad = nb * k - n
+        ty = np.concatenate([y, np.full(pad, y[-1])]).reshape(nb, k)
+        lo, hi = ty.min(axis=1), ty.max(axis=1)
+        rng = float(np.max(hi) - np.min(lo))
+        if rng > 0 and float(np.median(hi - lo)) > 0.03 * rng:
+            tb = np.concatenate([t, np.full(pad, t[-1])]).reshape(nb, k)
+            tt = tb[:, [0, -1]].ravel()
+            lo2, hi2 = np.repeat(lo, 2), np.repeat(hi, 2)
+            color = kw.pop("color", None) or (fmt if fmt and fmt.startswith("C") else "k")
+            lw = kw.pop("lw", kw.pop("linewidth", 0.5))
+            kw.pop("label", None)
+            return ax.fill_between(tt, lo2, hi2, color=color, lw=0.3 * lw, **kw)
     tt, yy = minmax_decimate(t, y, bins)
-    return ax.plot(tt, yy, *args, **kw)
+    return ax.plot(tt, yy, *([fmt] if fmt else []), **kw)
+
+
+LINE_IN = 8.0 * 1.25 / 72.0  # one 8 pt text line, in inches
+
+
+def fixed_grid(fig, nrows, ncols, *, left, right, top, bottom, wgap, hgap, width_ratios=None, height_ratios=None):
+    """A GridSpec with margins and gaps in inches (a fixed layout: no layout engine, whose text
+    measuring costs as much as drawing the figure once)."""
+    w, h = fig.get_size_inches()
+    width_ratios = width_ratios or [1] * ncols
+    height_ratios = height_ratios or [1] * nrows
+    inner_w = w - left - right - wgap * (ncols - 1)
+    inner_h = h - top - bottom - hgap * (nrows - 1)
+    return fig.add_gridspec(nrows, ncols, left=left / w, right=1 - right / w, bottom=bottom / h, top=1 - top / h,
+                            wspace=wgap / (inner_w / ncols), hspace=hgap / (inner_h / nrows),
+                            width_ratios=width_ratios, height_ratios=height_ratios)
+
+
+def title_height_in(title):
+    return LINE_IN * (title.count("\n") + 1) + 0.06

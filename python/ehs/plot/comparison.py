@@ -9,7 +9,12 @@ from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
 from ._data import Run, startup_window_s, title_segments
-from ._style import line, TWO_COLUMN_IN, pack_title, style
+from ._style import TWO_COLUMN_IN, fixed_grid, line, pack_title, style, title_height_in
+
+
+def _short(v):
+    """3320 -> '3.3e3', 196.4 -> '196'."""
+    return f"{v:.3g}" if abs(v) < 1e3 else f"{v:.2g}".replace("e+0", "e").replace("e+", "e")
 
 
 def comparison_runs(comp_dir):
@@ -31,9 +36,17 @@ def comparison_figure(comp_dir, width_in=TWO_COLUMN_IN):
     n = len(runs)
     # One start-up window for all rows (the longest), so that the columns share a time axis.
     ts = max(startup_window_s(r.trace["t"], r.trace["x1"] - r.trace["x1d"]) for _, r in runs)
+    base = runs[0][1]
+    segs = title_segments(base, comp.get("scenario", base.name))
+    segs[0] = f"{comp.get('scenario', base.name)}: controller comparison, error x1 - x1d and current u"
+    title = pack_title(segs, width_in)
+    th = title_height_in(title) + 0.2
+    row_h, gap = 0.78, 0.24
+    height = th + n * row_h + (n - 1) * gap + 0.36
     with style():
-        fig = Figure(figsize=(width_in, 0.9 * n + 1.0), layout="constrained")
-        gs = fig.add_gridspec(n, 3, width_ratios=(1.0, 2.0, 2.0))
+        fig = Figure(figsize=(width_in, height))
+        gs = fixed_grid(fig, n, 3, left=0.55, right=0.1, top=th, bottom=0.36, wgap=0.5, hgap=gap,
+                        width_ratios=(1.0, 2.0, 2.0))
         first = [None, None, None]
         for i, (c, run) in enumerate(runs):
             d = run.trace
@@ -51,13 +64,14 @@ def comparison_figure(comp_dir, width_in=TWO_COLUMN_IN):
             line(a1, t[m1], e[m1], color)
             line(a2, t, d["u"], color, lw=0.5)
             name = c["controller"] + ("" if c.get("completed", True) else " (stopped)")
-            a0.set_ylabel(f"{name}\nerror [µm]")
+            a0.set_title(name, loc="left", fontweight="bold")
+            a0.set_ylabel("error [µm]")
             peak = c.get("peak_error_m", float("nan")) * 1e6
             steady = c.get("steady_peak_error_m", float("nan")) * 1e6
-            a1.set_title(f"{name}: peak {peak:.3g} µm, steady peak {steady:.3g} µm", loc="left")
+            a1.set_title(f"peak {peak:.3g} µm, steady peak {steady:.3g} µm", loc="left")
             umax = c.get("peak_current_mA", float(np.max(np.abs(d["u"]))))
             tv = c.get("steady_current_total_variation_mA")
-            a2.set_title(f"max |u| {umax:.3g} mA" + (f", steady TV {tv:.4g} mA" if tv is not None else ""),
+            a2.set_title(f"max |u| {umax:.3g} mA" + (f", steady TV {_short(tv)} mA" if tv is not None else ""),
                          loc="left")
             a2.set_ylabel("u [mA]")
             for a in (a0, a1, a2):
@@ -70,8 +84,5 @@ def comparison_figure(comp_dir, width_in=TWO_COLUMN_IN):
         first[0].set_xlim(runs[0][1].trace["t"][0], runs[0][1].trace["t"][0] + ts)
         first[1].set_xlim(runs[0][1].trace["t"][0] + ts, max(r.trace["t"][-1] for _, r in runs))
         first[2].set_xlim(runs[0][1].trace["t"][0], max(r.trace["t"][-1] for _, r in runs))
-        base = runs[0][1]
-        segs = title_segments(base, comp.get("scenario", base.name))
-        segs[0] = f"{comp.get('scenario', base.name)}: controller comparison (start-up: first {ts:.3g} s; error x1 - x1d)"
-        fig.suptitle(pack_title(segs, width_in))
+        fig.suptitle(title, y=1 - 0.03 / height, va="top")
     return fig

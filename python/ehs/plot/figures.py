@@ -8,7 +8,7 @@ from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
 from ._data import Run, startup_window_s, title_segments
-from ._style import ONE_COLUMN_IN, TWO_COLUMN_IN, line, pack_title, style
+from ._style import ONE_COLUMN_IN, TWO_COLUMN_IN, fixed_grid, line, pack_title, style, title_height_in
 
 STARTUP_RATIO = (1.0, 2.4)
 SMOOTH_S = 0.02  # moving-average window of the sampled runs' estimate column
@@ -45,10 +45,16 @@ def position_figure(run, width_in=ONE_COLUMN_IN, label=None):
     m0 = t <= t[0] + ts
     m1 = t >= t[0] + ts
     met = run.metrics
+    title = pack_title(title_segments(run, label), width_in)
+    th = title_height_in(title) + 0.04
+    pos_h, row_h, mid = 1.15, 1.05, 0.56
+    height = th + pos_h + mid + 2 * row_h + 0.1 + 0.36
     with style():
-        fig = Figure(figsize=(width_in, 0.9 * width_in + 1.5), layout="constrained")
-        gs = fig.add_gridspec(3, 2, width_ratios=STARTUP_RATIO, height_ratios=(1.1, 1, 1))
-        ax = fig.add_subplot(gs[0, :])
+        fig = Figure(figsize=(width_in, height))
+        top = fixed_grid(fig, 1, 1, left=0.52, right=0.1, top=th, bottom=height - th - pos_h, wgap=0, hgap=0)
+        gs = fixed_grid(fig, 2, 2, left=0.52, right=0.1, top=th + pos_h + mid, bottom=0.36, wgap=0.42, hgap=0.1,
+                        width_ratios=STARTUP_RATIO)
+        ax = fig.add_subplot(top[0, 0])
         line(ax, t, d["x1d"] * 1e3, "k--", lw=1.0, label="desired x₁d")
         line(ax, t, d["x1"] * 1e3, "C0", lw=0.8, label="actual x₁")
         ax.axvspan(t[0], t[0] + ts, color="0.88", lw=0, zorder=0)
@@ -58,10 +64,10 @@ def position_figure(run, width_in=ONE_COLUMN_IN, label=None):
         ax.set_xlim(t[0], t[-1])
         ax.set_xlabel("time [s] (grey: start-up, left column below)", labelpad=1)
         _locators(ax, 6, 3)
-        e0 = fig.add_subplot(gs[1, 0])
-        e1 = fig.add_subplot(gs[1, 1])
-        u0 = fig.add_subplot(gs[2, 0], sharex=e0)
-        u1 = fig.add_subplot(gs[2, 1], sharex=e1)
+        e0 = fig.add_subplot(gs[0, 0])
+        e1 = fig.add_subplot(gs[0, 1])
+        u0 = fig.add_subplot(gs[1, 0], sharex=e0)
+        u1 = fig.add_subplot(gs[1, 1], sharex=e1)
         line(e0, t[m0], err_um[m0], "C3")
         line(e1, t[m1], err_um[m1], "C3")
         line(u0, t[m0], d["u"][m0], "C2")
@@ -86,7 +92,7 @@ def position_figure(run, width_in=ONE_COLUMN_IN, label=None):
         e1.set_xlim(t[0] + ts, t[-1])
         u0.set_xlabel("time [s]")
         u1.set_xlabel("time [s]")
-        fig.suptitle(pack_title(title_segments(run, label), width_in))
+        fig.suptitle(title, y=1 - 0.03 / height, va="top")
     return fig
 
 
@@ -141,9 +147,22 @@ def estimates_figure(run, width_in=TWO_COLUMN_IN, label=None):
         n_avg = max(1, int(round(SMOOTH_S / float(np.median(np.diff(t))))))
     m0 = t <= t[0] + ts
     m1 = t >= t[0] + ts
+    segs = title_segments(run, label)
+    segs[0] += ": HGESO estimates"
+    if run.observer_bandwidth_rad_s:
+        segs.append(f"observer bandwidth {run.observer_bandwidth_rad_s:g} rad/s")
+    key = "black: true; orange dashed: HGESO estimate"
+    if rig is not None:
+        key += "; grey: rig (y and its forward differences, as in the paper's experiment)"
+    segs.append((key,))
+    title = pack_title(segs, width_in)
+    th = title_height_in(title) + 0.2
+    row_h, gap = 1.3, 0.16
+    height = th + 4 * row_h + 3 * gap + 0.36
     with style():
-        fig = Figure(figsize=(width_in, 0.92 * width_in), layout="constrained")
-        gs = fig.add_gridspec(4, 3, width_ratios=(1.0, 2.2, 2.2))
+        fig = Figure(figsize=(width_in, height))
+        gs = fixed_grid(fig, 4, 3, left=0.55, right=0.1, top=th, bottom=0.36, wgap=0.5, hgap=gap,
+                        width_ratios=(1.0, 2.2, 2.2))
         first = [None, None, None]
         axes = []
         for row, (n, ylabel, k) in enumerate(_STATES):
@@ -189,19 +208,11 @@ def estimates_figure(run, width_in=TWO_COLUMN_IN, label=None):
         axes[0][0].set_title("start-up", loc="left")
         axes[0][1].set_title("after start-up" + (f", {SMOOTH_S * 1e3:g} ms moving average" if n_avg > 1 else ""),
                              loc="left")
-        axes[0][2].set_title("estimation error ẑ − z (red), after start-up", loc="left")
+        axes[0][2].set_title("error ẑ − z (red), after start-up", loc="left")
         axes[0][0].set_xlim(t[0], t[0] + ts)
         axes[0][1].set_xlim(t[0] + ts, t[-1])
         axes[0][2].set_xlim(t[0] + ts, t[-1])
         for a in axes[-1]:
             a.set_xlabel("time [s]")
-        segs = title_segments(run, label)
-        segs[0] += ": HGESO estimates"
-        if run.observer_bandwidth_rad_s:
-            segs.append(f"observer bandwidth {run.observer_bandwidth_rad_s:g} rad/s")
-        key = "black: true; orange dashed: HGESO estimate"
-        if rig is not None:
-            key += "; grey: rig (y and its forward differences, as in the paper's experiment)"
-        segs.append((key,))
-        fig.suptitle(pack_title(segs, width_in))
+        fig.suptitle(title, y=1 - 0.03 / height, va="top")
     return fig
