@@ -7,7 +7,7 @@ From Python, the figures before they are saved (matplotlib Figure objects, Agg, 
     from ehs import plot
     figs = plot.run_figures("out/fig1")          # {"position": Figure, "estimates": Figure}
     fig = plot.comparison_figure("out/table2")   # needs comparison.json + one run dir per controller
-    plot.save(fig, "out/table2/comparison")      # .png (300 dpi), .pdf, .svg
+    plot.save(fig, "out/table2/comparison")      # .png (150 dpi), .pdf, .svg
 
 Sizes: position figures one column wide (3.5 in), estimates and comparisons two columns
 (7.16 in); no text smaller than 8 pt at that size. Panels: docs/figures.md.

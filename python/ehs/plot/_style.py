@@ -7,7 +7,7 @@ ONE_COLUMN_IN = 3.5
 TWO_COLUMN_IN = 7.16
 MIN_FONT_PT = 8.0
 FORMATS = ("png", "pdf", "svg")
-PNG_DPI = 200
+PNG_DPI = 150  # PNG is the preview; the PDF and SVG are vector (docs/figures.md)
 
 STYLE = {
     "font.size": 8,
@@ -18,6 +18,7 @@ STYLE = {
     "legend.fontsize": 8,
     "figure.titlesize": 8,
     "axes.titlepad": 3,
+    "axes.titley": 1.0,  # a fixed title position: no tick-label bounding boxes measured per draw
     "axes.labelpad": 2,
     "axes.linewidth": 0.6,
     "lines.linewidth": 0.8,

@@ -24,30 +24,59 @@ def tasks(root, only=None):
         if os.path.exists(os.path.join(parent, "comparison.json")):
             label = os.path.basename(parent) + " / " + os.path.basename(os.path.normpath(d))
         if "trace.csv" in files and only != "comparisons":
-            out.append(("position", d, label))
-            if Run.controller_of(d) == "proposed":
-                out.append(("estimates", d, label))
+            kinds = ("position", "estimates") if Run.controller_of(d) == "proposed" else ("position",)
+            out.append((kinds, d, label))
         if "comparison.json" in files and only != "runs":
-            out.append(("comparison", d, None))
-    # Largest first, so that the pool's two workers finish together.
-    order = {"comparison": 0, "estimates": 1, "position": 2}
-    return sorted(out, key=lambda x: (order[x[0]], x[1]))
+            out.append((("comparison",), d, None))
+    # Largest first, so that the pool's workers finish together.
+    return sorted(out, key=lambda x: (-_cost(x[0]), x[1]))
+
+
+def _cost(kinds):
+    return sum({"comparison": 3, "estimates": 2, "position": 1}[k] for k in kinds)
+
+
+def n_figures(todo):
+    return sum(len(k) for k, _, _ in todo)
 
 
 def draw(task):
-    """Builds and saves one figure; returns (task, paths, seconds)."""
+    """Builds and saves the figures of one task (one directory); returns (task, paths, seconds)."""
     from . import save
 
-    kind, d, label = task
+    kinds, d, label = task
     t0 = time.perf_counter()
-    if kind == "position":
-        fig = figures.position_figure(d, label=label)
-    elif kind == "estimates":
-        fig = figures.estimates_figure(d, label=label)
+    paths = []
+    if kinds == ("comparison",):
+        paths += save(comparison.comparison_figure(d), os.path.join(d, "comparison"))
     else:
-        fig = comparison.comparison_figure(d)
-    paths = save(fig, os.path.join(d, kind))
+        run = Run(d)
+        for kind in kinds:
+            make = figures.position_figure if kind == "position" else figures.estimates_figure
+            paths += save(make(run, label=label), os.path.join(d, kind))
     return task, paths, time.perf_counter() - t0
+
+
+def warm_up():
+    """Loads the PDF and SVG backends and the fonts once, before the workers fork, so that each
+    of them does not."""
+    import io
+
+    import matplotlib.backends.backend_pdf  # noqa: F401
+    import matplotlib.backends.backend_svg  # noqa: F401
+    from matplotlib.figure import Figure
+
+    from . import save
+    from ._style import style
+
+    with style():
+        fig = Figure(figsize=(1, 1))
+        ax = fig.add_subplot()
+        ax.plot([0, 1], [0, 1])
+        ax.set_title("µ ² ³ ₁ − ẑ ḋ ω₀ β π")
+        for ext in ("png", "pdf", "svg"):
+            fig.savefig(io.BytesIO(), format=ext)
+    del save
 
 
 def plot_tree(root, jobs=None, progress=None, only=None):
@@ -60,6 +89,7 @@ def plot_tree(root, jobs=None, progress=None, only=None):
         results = map(draw, todo)
         pool = None
     else:
+        warm_up()
         # fork: the workers inherit the imported matplotlib and numpy instead of importing them again.
         ctx = multiprocessing.get_context("fork")
         pool = ctx.Pool(min(jobs, len(todo)))
@@ -88,7 +118,7 @@ def main(argv=None):
     if not os.path.isdir(a.dir):
         print(f"ehs.plot: {a.dir}: not a directory", file=sys.stderr)
         return 2
-    n = len(tasks(a.dir, a.only))
+    n = n_figures(tasks(a.dir, a.only))
     if n == 0:
         if a.only == "comparisons":
             return 0  # nothing to compare is not an error (`ehs compare` always asks)
@@ -102,9 +132,9 @@ def main(argv=None):
     def progress(i, total, task, secs):
         if a.quiet:
             return
-        kind, d, _ = task
+        kinds, d, _ = task
         rel = os.path.relpath(d, a.dir)
-        where = kind if rel == "." else os.path.join(rel, kind)
+        where = ", ".join(k if rel == "." else os.path.join(rel, k) for k in kinds)
         print(f"  [{i:>2}/{total}] {where} ({secs:.2f} s)", flush=True)
 
     plot_tree(a.dir, jobs=jobs, progress=progress, only=a.only)
