@@ -45,7 +45,7 @@ def comparison_figure(comp_dir, width_in=TWO_COLUMN_IN):
     height = th + n * row_h + (n - 1) * gap + 0.36
     with style():
         fig = Figure(figsize=(width_in, height))
-        gs = fixed_grid(fig, n, 3, left=0.55, right=0.1, top=th, bottom=0.36, wgap=0.5, hgap=gap,
+        gs = fixed_grid(fig, n, 3, left=0.55, right=0.2, top=th, bottom=0.36, wgap=0.5, hgap=gap,
                         width_ratios=(1.0, 2.0, 2.0))
         first = [None, None, None]
         for i, (c, run) in enumerate(runs):

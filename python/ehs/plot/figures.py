@@ -51,8 +51,8 @@ def position_figure(run, width_in=ONE_COLUMN_IN, label=None):
     height = th + pos_h + mid + 2 * row_h + 0.1 + 0.36
     with style():
         fig = Figure(figsize=(width_in, height))
-        top = fixed_grid(fig, 1, 1, left=0.52, right=0.1, top=th, bottom=height - th - pos_h, wgap=0, hgap=0)
-        gs = fixed_grid(fig, 2, 2, left=0.52, right=0.1, top=th + pos_h + mid, bottom=0.36, wgap=0.42, hgap=0.1,
+        top = fixed_grid(fig, 1, 1, left=0.52, right=0.2, top=th, bottom=height - th - pos_h, wgap=0, hgap=0)
+        gs = fixed_grid(fig, 2, 2, left=0.52, right=0.2, top=th + pos_h + mid, bottom=0.36, wgap=0.42, hgap=0.1,
                         width_ratios=STARTUP_RATIO)
         ax = fig.add_subplot(top[0, 0])
         line(ax, t, d["x1d"] * 1e3, "k--", lw=1.0, label="desired x₁d")
@@ -161,7 +161,7 @@ def estimates_figure(run, width_in=TWO_COLUMN_IN, label=None):
     height = th + 4 * row_h + 3 * gap + 0.36
     with style():
         fig = Figure(figsize=(width_in, height))
-        gs = fixed_grid(fig, 4, 3, left=0.55, right=0.1, top=th, bottom=0.36, wgap=0.5, hgap=gap,
+        gs = fixed_grid(fig, 4, 3, left=0.55, right=0.2, top=th, bottom=0.36, wgap=0.5, hgap=gap,
                         width_ratios=(1.0, 2.2, 2.2))
         first = [None, None, None]
         axes = []
@@ -197,7 +197,7 @@ def estimates_figure(run, width_in=TWO_COLUMN_IN, label=None):
             if lag is not None and n == "z3":
                 line(a2, t[m1], lag[m1], "k:", lw=1.0, zorder=4)
                 lims.append(lag[m1])
-                note += "; dotted: −6ḋ/ω₀², the observer's lag"
+                note += "\ndotted: −6ḋ/ω₀², the observer's lag"
             _set_ylim(a2, lims, top=0.3)
             _note(a2, note)
             a0.set_ylabel(ylabel)
