@@ -78,7 +78,7 @@ def position_figure(run, width_in=ONE_COLUMN_IN, label=None):
         _set_ylim(e1, [err_um[m1]], top=0.3)
         _set_ylim(u1, [d["u"][m1]], top=0.3)
         e0.set_title("start-up", loc="left")
-        e1.set_title("after start-up", loc="left")
+        e1.set_title("after start-up")
         steady = met.get("steady_peak_error_m")
         if steady is not None:
             _note(e1, f"steady peak {steady * 1e6:.3g} µm")
@@ -206,9 +206,9 @@ def estimates_figure(run, width_in=TWO_COLUMN_IN, label=None):
                 if row < len(_STATES) - 1:
                     a.tick_params(labelbottom=False)
         axes[0][0].set_title("start-up", loc="left")
-        axes[0][1].set_title("after start-up" + (f", {SMOOTH_S * 1e3:g} ms moving average" if n_avg > 1 else ""),
-                             loc="left")
-        axes[0][2].set_title("error ẑ − z (red), after start-up", loc="left")
+        # Centred, so that an axis offset text (e.g. "1e-7", top left) cannot run into them.
+        axes[0][1].set_title("after start-up" + (f", {SMOOTH_S * 1e3:g} ms moving average" if n_avg > 1 else ""))
+        axes[0][2].set_title("error ẑ − z (red), after start-up")
         axes[0][0].set_xlim(t[0], t[0] + ts)
         axes[0][1].set_xlim(t[0] + ts, t[-1])
         axes[0][2].set_xlim(t[0] + ts, t[-1])
