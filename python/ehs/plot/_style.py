@@ -151,3 +151,18 @@ def fixed_grid(fig, nrows, ncols, *, left, right, top, bottom, wgap, hgap, width
 
 def title_height_in(title):
     return LINE_IN * (title.count("\n") + 1) + 0.06
+
+
+def set_labels(ax, xlabel=None, ylabel=None, ylabel_in=0.42, xlabel_in=0.2):
+    """Axis labels at fixed distances from the axes [in] (the y label's centre left of it, the
+    x label's top below it), so that matplotlib does not measure every tick label of the axes and
+    its siblings to place them on each draw."""
+    fig = ax.get_figure()
+    w_in, h_in = fig.get_size_inches()
+    pos = ax.get_position()
+    if ylabel is not None:
+        ax.set_ylabel(ylabel, va="center")
+        ax.yaxis.set_label_coords(-ylabel_in / (pos.width * w_in), 0.5)
+    if xlabel is not None:
+        ax.set_xlabel(xlabel, va="top")
+        ax.xaxis.set_label_coords(0.5, -xlabel_in / (pos.height * h_in))

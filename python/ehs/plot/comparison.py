@@ -9,7 +9,7 @@ from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
 from ._data import Run, startup_window_s, title_segments
-from ._style import TWO_COLUMN_IN, fixed_grid, line, pack_title, style, title_height_in
+from ._style import TWO_COLUMN_IN, fixed_grid, line, pack_title, set_labels, style, title_height_in
 
 
 def _short(v):
@@ -65,7 +65,7 @@ def comparison_figure(comp_dir, width_in=TWO_COLUMN_IN):
             line(a2, t, d["u"], color, lw=0.5)
             name = c["controller"] + ("" if c.get("completed", True) else " (stopped)")
             a0.set_title(name, loc="left", fontweight="bold")
-            a0.set_ylabel("error [µm]")
+            set_labels(a0, ylabel="error [µm]", ylabel_in=0.45)
             peak = c.get("peak_error_m", float("nan")) * 1e6
             steady = c.get("steady_peak_error_m", float("nan")) * 1e6
             a1.set_title(f"peak {peak:.3g} µm, steady peak {steady:.3g} µm", loc="left")
@@ -73,14 +73,14 @@ def comparison_figure(comp_dir, width_in=TWO_COLUMN_IN):
             tv = c.get("steady_current_total_variation_mA")
             a2.set_title(f"max |u| {umax:.3g} mA" + (f", steady TV {_short(tv)} mA" if tv is not None else ""),
                          loc="left")
-            a2.set_ylabel("u [mA]")
+            set_labels(a2, ylabel="u [mA]", ylabel_in=0.36)
             for a in (a0, a1, a2):
                 a.xaxis.set_major_locator(MaxNLocator(3 if a is a0 else 6))
                 a.yaxis.set_major_locator(MaxNLocator(3))
                 if i < n - 1:
                     a.tick_params(labelbottom=False)
                 else:
-                    a.set_xlabel("time [s]")
+                    set_labels(a, xlabel="time [s]")
         first[0].set_xlim(runs[0][1].trace["t"][0], runs[0][1].trace["t"][0] + ts)
         first[1].set_xlim(runs[0][1].trace["t"][0] + ts, max(r.trace["t"][-1] for _, r in runs))
         first[2].set_xlim(runs[0][1].trace["t"][0], max(r.trace["t"][-1] for _, r in runs))

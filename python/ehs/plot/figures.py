@@ -8,7 +8,8 @@ from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
 from ._data import Run, startup_window_s, title_segments
-from ._style import ONE_COLUMN_IN, TWO_COLUMN_IN, fixed_grid, line, pack_title, style, title_height_in
+from ._style import (ONE_COLUMN_IN, TWO_COLUMN_IN, fixed_grid, line, pack_title, set_labels, style,
+                     title_height_in)
 
 STARTUP_RATIO = (1.0, 2.4)
 SMOOTH_S = 0.02  # moving-average window of the sampled runs' estimate column
@@ -58,11 +59,11 @@ def position_figure(run, width_in=ONE_COLUMN_IN, label=None):
         line(ax, t, d["x1d"] * 1e3, "k--", lw=1.0, label="desired x₁d")
         line(ax, t, d["x1"] * 1e3, "C0", lw=0.8, label="actual x₁")
         ax.axvspan(t[0], t[0] + ts, color="0.88", lw=0, zorder=0)
-        ax.set_ylabel("position [mm]")
+        set_labels(ax, ylabel="position [mm]")
         _set_ylim(ax, [d["x1d"] * 1e3, d["x1"] * 1e3], top=0.35)
-        ax.legend(loc="upper center", ncol=2)
+        _note(ax, "dashed: desired x₁d; blue: actual x₁")
         ax.set_xlim(t[0], t[-1])
-        ax.set_xlabel("time [s] (grey: start-up, left column below)", labelpad=1)
+        set_labels(ax, xlabel="time [s] (grey: start-up, left column below)")
         _locators(ax, 6, 3)
         e0 = fig.add_subplot(gs[0, 0])
         e1 = fig.add_subplot(gs[0, 1])
@@ -84,14 +85,14 @@ def position_figure(run, width_in=ONE_COLUMN_IN, label=None):
             _note(e1, f"steady peak {steady * 1e6:.3g} µm")
         umax = met.get("max_abs_current_mA", float(np.max(np.abs(d["u"]))))
         _note(u1, f"max |u| {umax:.3g} mA (whole run)")
-        e0.set_ylabel("error x₁ − x₁d [µm]")
-        u0.set_ylabel("current u [mA]")
+        set_labels(e0, ylabel="error x₁ − x₁d [µm]")
+        set_labels(u0, ylabel="current u [mA]")
         for a in (e0, u0, e1, u1):
             _locators(a, 2 if a in (e0, u0) else 4, 3)
         e0.set_xlim(t[0], t[0] + ts)
         e1.set_xlim(t[0] + ts, t[-1])
-        u0.set_xlabel("time [s]")
-        u1.set_xlabel("time [s]")
+        set_labels(u0, xlabel="time [s]")
+        set_labels(u1, xlabel="time [s]")
         fig.suptitle(title, y=1 - 0.03 / height, va="top")
     return fig
 
@@ -200,7 +201,7 @@ def estimates_figure(run, width_in=TWO_COLUMN_IN, label=None):
                 note += "\ndotted: −6ḋ/ω₀², the observer's lag"
             _set_ylim(a2, lims, top=0.3)
             _note(a2, note)
-            a0.set_ylabel(ylabel)
+            set_labels(a0, ylabel=ylabel, ylabel_in=0.45)
             for a in (a0, a1, a2):
                 _locators(a, 2 if a is a0 else 4, 3)
                 if row < len(_STATES) - 1:
@@ -213,6 +214,6 @@ def estimates_figure(run, width_in=TWO_COLUMN_IN, label=None):
         axes[0][1].set_xlim(t[0] + ts, t[-1])
         axes[0][2].set_xlim(t[0] + ts, t[-1])
         for a in axes[-1]:
-            a.set_xlabel("time [s]")
+            set_labels(a, xlabel="time [s]")
         fig.suptitle(title, y=1 - 0.03 / height, va="top")
     return fig
