@@ -118,7 +118,8 @@ def main(argv=None):
     if not os.path.isdir(a.dir):
         print(f"ehs.plot: {a.dir}: not a directory", file=sys.stderr)
         return 2
-    n = n_figures(tasks(a.dir, a.only))
+    todo = tasks(a.dir, a.only)
+    n = n_figures(todo)
     if n == 0:
         if a.only == "comparisons":
             return 0  # nothing to compare is not an error (`ehs compare` always asks)
@@ -127,7 +128,8 @@ def main(argv=None):
     jobs = a.jobs or min(2, os.cpu_count() or 1)
     t0 = time.perf_counter()
     if not a.quiet:
-        print(f"plotting {n} figures (png, pdf, svg) with {min(jobs, n)} worker process(es)", flush=True)
+        print(f"plotting {n} figures (png, pdf, svg) of {len(todo)} directories with "
+              f"{min(jobs, len(todo))} worker process(es)", flush=True)
 
     def progress(i, total, task, secs):
         if a.quiet:
