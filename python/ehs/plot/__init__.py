@@ -13,7 +13,7 @@ Sizes: position figures one column wide (3.5 in), estimates and comparisons two 
 (7.16 in); no text smaller than 8 pt at that size. Panels: docs/figures.md.
 """
 from ._data import Run, load_trace
-from ._style import FORMATS, MIN_FONT_PT, ONE_COLUMN_IN, TWO_COLUMN_IN, style
+from ._style import FORMATS, MIN_FONT_PT, ONE_COLUMN_IN, TWO_COLUMN_IN, cache_pdf_glyphs, style
 from .comparison import comparison_figure
 from .figures import estimates_figure, position_figure
 
@@ -34,6 +34,7 @@ def run_figures(run_dir, label=None):
 def save(fig, base, formats=FORMATS):
     """Writes fig as base.png, base.pdf, base.svg (or `formats`); returns the paths."""
     paths = []
+    cache_pdf_glyphs()
     with style():
         # Lay the figure out once if it has a layout engine (constrained layout measures every
         # text), and fix the ticks, instead of doing both again for each format.

@@ -166,3 +166,31 @@ def set_labels(ax, xlabel=None, ylabel=None, ylabel_in=0.42, xlabel_in=0.2):
     if xlabel is not None:
         ax.set_xlabel(xlabel, va="top")
         ax.xaxis.set_label_coords(0.5, -xlabel_in / (pos.height * h_in))
+
+
+def cache_pdf_glyphs():
+    """Memoises matplotlib's Type 3 glyph programs per (font, glyph), so that a process writing
+    many PDFs converts each glyph outline once instead of once per PDF (about 0.1 s a PDF).
+    The result is byte-for-byte what matplotlib writes; without that private function (another
+    matplotlib version) nothing changes."""
+    try:
+        from matplotlib.backends import backend_pdf
+
+        orig = backend_pdf._get_pdf_charprocs
+    except (ImportError, AttributeError):
+        return
+    if getattr(orig, "_ehs_cached", False):
+        return
+    cache = {}
+
+    def charprocs(font_path, glyph_ids):
+        out = {}
+        for g in glyph_ids:
+            key = (font_path, g)
+            if key not in cache:
+                cache[key] = orig(font_path, [g])
+            out.update(cache[key])
+        return out
+
+    charprocs._ehs_cached = True
+    backend_pdf._get_pdf_charprocs = charprocs

@@ -66,17 +66,19 @@ def warm_up():
     import matplotlib.backends.backend_svg  # noqa: F401
     from matplotlib.figure import Figure
 
-    from . import save
-    from ._style import style
+    from ._style import cache_pdf_glyphs, style
 
+    cache_pdf_glyphs()
     with style():
         fig = Figure(figsize=(1, 1))
         ax = fig.add_subplot()
         ax.plot([0, 1], [0, 1])
-        ax.set_title("µ ² ³ ₁ − ẑ ḋ ω₀ β π")
+        # The glyphs the figures use, so that their PDF glyph programs are cached before the fork.
+        ax.set_title("µ ² ³ ₁₂₃₄ − ẑ ḋ ω₀ β π · |")
+        ax.text(0, 0, "abcdefghijklmnopqrstuvwxyz ABCDEFGHIJKLMNOPQRSTUVWXYZ 0123456789 .,;:()[]%+-=/'_")
+        ax.text(0, 1, "abcdefghijklmnopqrstuvwxyz", fontweight="bold")
         for ext in ("png", "pdf", "svg"):
             fig.savefig(io.BytesIO(), format=ext)
-    del save
 
 
 def plot_tree(root, jobs=None, progress=None, only=None):
