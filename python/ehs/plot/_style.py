@@ -2,6 +2,7 @@
 import os
 
 import matplotlib
+import numpy as np
 
 ONE_COLUMN_IN = 3.5
 TWO_COLUMN_IN = 7.16
@@ -57,7 +58,8 @@ def style():
 
 
 def pack_title(segments, width_in):
-    """Joins title segments with ', ' into lines that fit `width_in` at 8 pt (about 16 chars/in)."""
+    """Joins title segments with '; ' into lines that fit `width_in` at 8 pt (about 16 chars/in);
+    a segment given as a 1-tuple starts a new line."""
     max_chars = int(16.5 * width_in)
     lines, cur = [], ""
     for seg in segments:
@@ -84,7 +86,6 @@ def minmax_decimate(t, y, bins=600):
     """(t, y) reduced to each bin's minimum and maximum in time order: what a dense line looks
     like at the figure's resolution (a bin is about one PNG pixel column of a panel), with a
     fraction of the points to stroke. Shorter series are returned as they are."""
-    import numpy as np
 
     n = len(t)
     if n <= 2 * bins:
@@ -110,10 +111,9 @@ def line(ax, t, y, fmt=None, bins=600, **kw):
     (within-bin spread above 3 % of its range, e.g. quantisation noise or a chattering current) is
     drawn as its min-max band, which looks the same as the dense line at the figure's resolution
     and costs a fraction to render (a solid line only; dashed ones stay lines)."""
-    import numpy as np
 
     n = len(t)
-    dashed = fmt is not None and any(c in fmt for c in "-:") and fmt.count("-") != 1
+    dashed = fmt is not None and ("--" in fmt or ":" in fmt or "-." in fmt)
     if n > 2 * bins and not dashed and kw.get("linestyle", "-") == "-":
         k = -(-n // bins)
         nb = -(-n // k)
