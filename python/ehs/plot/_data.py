@@ -114,6 +114,9 @@ def loop_text(run):
     noise = float(run.get("sensors.position.noise_std_m", default=0.0))
     if noise:
         parts.append(f"{_g(noise * 1e6)} µm position noise")
+    p_noise = float(run.get("sensors.pressure.noise_std_Pa", default=0.0))
+    if p_noise and run.get("sensors.pressure.enabled", default=True):
+        parts.append(f"{_g(p_noise / 1e6)} MPa pressure noise")
     if run.get("sim.computation_delay", default=False):
         parts.append("1-sample delay")
     order = int(run.get("actuator.spool_order", default=0))
