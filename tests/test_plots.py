@@ -193,6 +193,31 @@ class Plots(unittest.TestCase):
         self.assertGreater(np.corrcoef(e3, pred[late])[0, 1], 0.99)
         self.assertLess(np.abs(e3 - pred[late]).max(), 0.2 * np.abs(e3).max())
 
+    def test_reproduce_summary_has_the_paper_value_and_the_target_beside_each_row(self):
+        scen = os.path.join(self.tmp, "scen")
+        os.makedirs(scen, exist_ok=True)
+        for name in ("fig1_sine", "table2"):
+            with open(scenario(name)) as f:
+                text = f.read().replace("duration_s = 4.0", "duration_s = 1.0").replace("duration_s = 6.0",
+                                                                                       "duration_s = 1.0")
+            with open(os.path.join(scen, name + ".toml"), "w") as f:
+                f.write(text)
+        out = os.path.join(self.tmp, "repro")
+        r = ehs("reproduce", "--scenarios", scen, "--no-plots", "--out", out)
+        self.assertIn("[1/2] fig1_sine", r.stdout)
+        self.assertIn("[2/2] table2: comparing 6 controllers", r.stdout)
+        with open(os.path.join(out, "summary.md")) as f:
+            md = f.read()
+        header = next(line for line in md.splitlines() if line.startswith("| scenario |"))
+        cols = [c.strip() for c in header.strip("|").split("|")]
+        self.assertEqual(cols[1:5], ["steady peak error [um]", "peak error [um]", "paper", "target"])
+        rows = {line.split("|")[1].strip(): [c.strip() for c in line.strip("|").split("|")]
+                for line in md.splitlines() if line.startswith("| ") and not line.startswith("| scenario")}
+        self.assertIn("2.6 um", rows["fig1_sine"][4])
+        self.assertIn("0.39 mm", rows["table2/proposed"][3])
+        self.assertIn("1.11 mm", rows["table2/backstepping"][3])
+        self.assertIn("docs/figures.md", md)
+
     def test_comparison_has_a_row_per_controller_with_its_own_current_scale(self):
         import numpy as np
 
