@@ -304,7 +304,8 @@ class Cli(unittest.TestCase):
         os.makedirs(d)
         with open(os.path.join(d, "trace.csv"), "w") as f:
             f.write("old results\n")
-        r = ehs("run", scenario("fig1_sine"), "--set", "sim.stroke_m=0.005", "--out", d)
+        # A stroke equal to the amplitude: allowed (a reference beyond the stroke is refused), left by the tracking error.
+        r = ehs("run", scenario("fig1_sine"), "--set", "sim.stroke_m=0.02", "--out", d)
         self.assertEqual(r.returncode, 3, r.stderr)
         self.assertIn("piston left the stroke", r.stderr)
         self.assertIn("t = ", r.stderr)

@@ -1,7 +1,12 @@
 // ehs: the command-line tool. See `ehs --help` and README.md.
 #include <fmt/format.h>
 
+#include <fmt/ranges.h>
+
+#include <algorithm>
 #include <filesystem>
+#include <string>
+#include <vector>
 #include <unistd.h>
 
 #include "commands.hpp"
@@ -22,6 +27,45 @@ std::string data_dir(const std::string& sub) {
   return (fs::path(EHS_SOURCE_DIR) / sub).string();
 }
 
+namespace {
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+// Empty if `first` (argv[1]) is a command or an option of the top level; else the message.
+std::string unknown_command_message(const CLI::App& app, const std::string& first) {
+  std::vector<std::string> names;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+    if (sub->get_name() == first) return {};
+    names.push_back(sub->get_name());
+  }
+  if (first == "--help" || first == "-h" || first == "--version") return {};
+  std::string best;
+  std::size_t best_d = ~std::size_t{0};
+  for (const auto& n : names) {
+    const std::size_t d = edit_distance(first, n);
+    if (d < best_d) {
+      best_d = d;
+      best = n;
+    }
+  }
+  const bool option = !first.empty() && first[0] == '-';
+  std::string msg = fmt::format("unknown {} '{}'", option ? "option" : "command", first);
+  if (!option && best_d <= 2) msg += fmt::format("; did you mean '{}'?", best);
+  return msg + fmt::format(" (commands: {})", fmt::join(names, ", "));
+}
+
+}  // namespace
 }  // namespace ehs::app
 
 int main(int argc, char** argv) {
@@ -34,6 +78,13 @@ int main(int argc, char** argv) {
   add_reproduce_command(app, run);
   add_keys_command(app, run);
   add_compare_command(app, run);
+  // CLI11 reports a mistyped command as "A subcommand is required": name it instead.
+  if (argc > 1) {
+    if (const std::string bad = unknown_command_message(app, argv[1]); !bad.empty()) {
+      fmt::print(stderr, "ehs: error: {}\nRun with --help for more information.\n", bad);
+      return kExitBadInput;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

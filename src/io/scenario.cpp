@@ -1,4 +1,6 @@
 #include "ehs/io/scenario.hpp"
+#include "ehs/io/scenario_rules.hpp"
+#include "ehs/io/toml_limits.hpp"
 
 #include <fmt/format.h>
 
@@ -206,6 +208,17 @@ const std::vector<Field>& fields() {
         "docs/continuous-simulation.md",
         {{"dopri5", sim::ContinuousIntegrator::Dopri5}, {"cvode_bdf", sim::ContinuousIntegrator::CvodeBdf}},
         [](Scenario& s) -> sim::ContinuousIntegrator& { return s.sim.integrator; }));
+    t.push_back(real("sim.max_steps_per_s", "1/s", "finite, > 0",
+                     "step budget: the run stops (exit 3) after more than this many integrator steps (accepted and "
+                     "rejected) per simulated second, plus 1000",
+                     [](Scenario& s) -> double& { return s.sim.max_steps_per_s; }));
+    t.push_back(real("sim.max_wall_time_s", "s", "> 0 (inf = none)",
+                     "wall-time budget: the run stops (exit 3) when its integration takes longer than this",
+                     [](Scenario& s) -> double& { return s.sim.max_wall_time_s; }));
+    t.push_back(integer("sim.max_trace_rows", "-", ">= 1",
+                        "trace budget: a run with more output rows (sampled mode: samples) than this is refused "
+                        "before it starts",
+                        [](Scenario& s) -> std::int64_t& { return s.sim.max_trace_rows; }));
     // Sampled-data loop (sim.mode = "sampled"): timing, sensors, valve drive, sampled controller.
     t.push_back(real("controller.sample_time_s", "s", "> 0, <= duration", "controller sample time Ts (sampled mode)",
                      [](Scenario& s) -> double& { return s.sampled.sample_time_s; }));
@@ -513,7 +526,8 @@ std::string Scenario::validate() const {
       return "controller.type: only \"proposed\" runs in sim.mode = \"continuous\"; baselines are sampled "
              "controllers (set sim.mode = \"sampled\")";
     }
-    return resolved_observer().validate();
+    if (auto e = resolved_observer().validate(); !e.empty()) return e;
+    return joint_rules(*this);
   }
   {
     const double k = sim.output_interval_s / sampled.sample_time_s;
@@ -525,7 +539,7 @@ std::string Scenario::validate() const {
     return "observer.l1..l4/epsilon: these are the continuous HGESO (38) gains; in sim.mode = \"sampled\" the "
            "discrete observer is designed from observer.bandwidth_rad_s";
   }
-  return {};
+  return joint_rules(*this);
 }
 
 Override parse_override(const std::string& text) {
@@ -539,6 +553,7 @@ Override parse_override(const std::string& text) {
 Scenario parse_scenario(const std::string& toml_text, const std::string& origin,
                         const std::vector<Override>& overrides) {
   toml::table root;
+  if (auto e = check_toml_limits(toml_text, origin); !e.empty()) throw ScenarioError(e);
   try {
     root = toml::parse(toml_text, origin);
   } catch (const toml::parse_error& e) {
@@ -560,19 +575,11 @@ Scenario parse_scenario(const std::string& toml_text, const std::string& origin,
     const Field* f = find_field(o.key);
     if (!f) unknown_key("--set", o.key);
     Value v;
-    toml::table one;
-    bool parsed = false;
-    try {
-      one = toml::parse("v = " + o.value);
-      parsed = true;
-    } catch (const toml::parse_error&) {
-    }
-    if (parsed && one.get("v")) {
+    const OverrideValue parsed = parse_override_value(o.key, o.value);  // one TOML value (toml_limits.hpp)
+    if (parsed.kind != OverrideValue::Kind::Raw || f->kind == Kind::Text) {
+      toml::table one;
+      std::visit([&one](const auto& x) { one.insert("v", x); }, parsed.value);
       v = to_value(*f, *one.get("v"), where);
-    } else if (f->kind == Kind::Text) {
-      toml::table tmp;
-      tmp.insert("v", o.value);
-      v = to_value(*f, *tmp.get("v"), where);
     } else {
       throw ScenarioError(fmt::format("{}: '{}' is not a number ({} in {})", where, o.value, f->key, f->unit));
     }
@@ -645,6 +652,9 @@ sim::SampledLoopSpec sampled_spec(const Scenario& s) {
   spec.integration.rel_tol = s.sim.rel_tol;
   spec.integration.abs_tol = s.sim.abs_tol;
   spec.integration.method = s.sampled.integrator;
+  spec.integration.max_steps_per_s = s.sim.max_steps_per_s;
+  spec.integration.max_wall_time_s = s.sim.max_wall_time_s;
+  spec.max_trace_rows = s.sim.max_trace_rows;
   return spec;
 }
 

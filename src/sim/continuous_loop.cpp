@@ -2,6 +2,7 @@
 
 #include "ehs/sim/ode.hpp"
 #include "ehs/sim/ode_cvode.hpp"
+#include "ehs/sim/run_budget.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -30,6 +31,20 @@ std::string ContinuousSimParams::validate() const {
   if (cvode.max_nonlinear_iterations < 1) return "cvode.max_nonlinear_iterations: must be >= 1";
   if (cvode.jacobian_every_steps < 1) return "cvode.jacobian_every_steps: must be >= 1";
   if (cvode.setup_every_steps < 1) return "cvode.setup_every_steps: must be >= 1";
+  if (!std::isfinite(max_steps_per_s) || max_steps_per_s <= 0.0) return "sim.max_steps_per_s: must be finite and > 0";
+  if (std::isnan(max_wall_time_s) || max_wall_time_s <= 0.0) return "sim.max_wall_time_s: must be > 0 (inf = none)";
+  if (max_trace_rows < 1) return "sim.max_trace_rows: must be >= 1";
+  // The trace is kept in memory: its size is bounded before the run (no overflowing row count).
+  if (const double rows = std::floor(duration_s / output_interval_s + 1e-9) + 1.0;
+      !(rows <= static_cast<double>(max_trace_rows))) {
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "sim.output_interval_s: sim.duration_s / sim.output_interval_s = %.6g / %.6g gives %.6g trace rows, "
+                  "more than sim.max_trace_rows = %lld (lengthen sim.output_interval_s, shorten sim.duration_s or "
+                  "raise sim.max_trace_rows)",
+                  duration_s, output_interval_s, rows, static_cast<long long>(max_trace_rows));
+    return buf;
+  }
   return {};
 }
 
@@ -91,6 +106,13 @@ RunResult simulate_continuous(const ContinuousLoopSpec& spec, const ContinuousSi
                                spec.reference.validate(), sim.validate()}) {
     if (!e.empty()) throw std::invalid_argument(e);
   }
+  for (double v : spec.x0) {
+    if (!std::isfinite(v)) throw std::invalid_argument("x0: the initial state must be finite");
+  }
+  if (std::abs(spec.x0[0]) > sim.stroke_m) throw std::invalid_argument("x0: |x1(0)| must be <= sim.stroke_m");
+  if (std::abs(spec.x0[2]) >= spec.true_params.Ps_Pa) {
+    throw std::invalid_argument("x0: the initial load pressure |P_L(0)| must be < the true plant's P_s");
+  }
   const TruePlant plant(spec.true_params, spec.friction, spec.load);
   RunResult result;
   Loop loop{plant, model::derive_coefficients(spec.nominal), spec.observer.injection(), spec.controller,
@@ -129,12 +151,15 @@ RunResult simulate_continuous(const ContinuousLoopSpec& spec, const ContinuousSi
 
   State x_stop{};
   const OdeTolerances tol{sim.rel_tol, sim.abs_tol, 1e-6};
+  RunBudget budget(sim.max_steps_per_s, sim.max_wall_time_s, sim.duration_s);
+  std::size_t steps = 0;  // stop() runs once per integrator step (dopri5: accepted; CVODE: internal)
   auto stop = [&](double t, const State& qs) {
     for (int i = 0; i < 7; ++i) x_stop[i] = qs[i] * kScale[i];
     const char* why = check(x_stop, sim.stroke_m, Ps_true);
-    if (!why) return false;
+    if (!why && !budget.exhausted(++steps)) return false;
     result.status = RunStatus::Diverged;
-    result.message = std::string("simulation stopped: ") + why + " at " + describe(t, x_stop);
+    result.message = std::string("simulation stopped: ") + (why ? why : budget.message().c_str()) + " at " +
+                     describe(t, x_stop);
     return true;
   };
   if (sim.integrator == ContinuousIntegrator::Dopri5) {

@@ -15,6 +15,8 @@ std::string SampledIntegration::validate() const {
   if (!std::isfinite(rel_tol) || rel_tol <= 0.0 || rel_tol >= 1.0) return "sim.rel_tol: must be in (0, 1)";
   if (!std::isfinite(abs_tol) || abs_tol <= 0.0) return "sim.abs_tol: must be finite and > 0";
   if (!std::isfinite(initial_step_s) || initial_step_s <= 0.0) return "sampled.initial_step_s: must be finite and > 0";
+  if (!std::isfinite(max_steps_per_s) || max_steps_per_s <= 0.0) return "sim.max_steps_per_s: must be finite and > 0";
+  if (std::isnan(max_wall_time_s) || max_wall_time_s <= 0.0) return "sim.max_wall_time_s: must be > 0 (inf = none)";
   return {};
 }
 
@@ -26,6 +28,7 @@ std::string SampledLoopSpec::validate() const {
   }
   if (!std::isfinite(duration_s) || duration_s <= 0.0) return "sim.duration_s: must be finite and > 0";
   if (!std::isfinite(stroke_m) || stroke_m <= 0.0) return "sim.stroke_m: must be finite and > 0";
+  if (max_trace_rows < 1) return "sim.max_trace_rows: must be >= 1";
   for (double v : x0) {
     if (!std::isfinite(v)) return "sampled.x0: must be finite";
   }
@@ -58,7 +61,8 @@ SampledPlant::SampledPlant(const SampledLoopSpec& spec)
       stroke_m_(spec.stroke_m),
       Ps_(spec.true_params.Ps_Pa),
       tol_(spec.integration),
-      dt_(spec.integration.initial_step_s) {
+      dt_(spec.integration.initial_step_s),
+      budget_(spec.integration.max_steps_per_s, spec.integration.max_wall_time_s, spec.duration_s) {
   if (auto e = spec.validate(); !e.empty()) throw std::invalid_argument(e);
   for (int i = 0; i < 3; ++i) q_[i] = spec.x0[i] / kSampledScale[i];
 }
@@ -158,6 +162,11 @@ bool SampledPlant::advance_n(double u_mA, double t_end_s) {
         break;
       }
     }
+    if (budget_.exhausted(stats_.steps + stats_.rejected_steps)) {
+      budget_why_ = budget_.message();
+      why = budget_why_.c_str();
+      break;
+    }
   }
   for (std::size_t j = 0; j < N; ++j) q_[j] = q[j];
   if (why != nullptr) {
@@ -173,6 +182,17 @@ RunResult simulate_sampled(const SampledLoopSpec& spec, rt::AxisController& cont
   const double Ts = controller.sample_time_s();
   if (!std::isfinite(Ts) || Ts <= 0.0 || Ts > spec.duration_s) {
     throw std::invalid_argument("controller.sample_time_s: must be finite, > 0 and <= sim.duration_s");
+  }
+  // One TraceRow per sample is kept: the count is bounded before it is converted (no overflow).
+  if (const double rows = std::floor(spec.duration_s / Ts + 1e-9) + 1.0;
+      !(rows <= static_cast<double>(spec.max_trace_rows))) {
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "controller.sample_time_s: sim.duration_s / controller.sample_time_s = %.6g / %.6g gives %.6g "
+                  "samples, more than sim.max_trace_rows = %lld (lengthen controller.sample_time_s, shorten "
+                  "sim.duration_s or raise sim.max_trace_rows)",
+                  spec.duration_s, Ts, rows, static_cast<long long>(spec.max_trace_rows));
+    throw std::invalid_argument(buf);
   }
   SampledPlant plant(spec);
   const model::Coefficients nominal = model::derive_coefficients(spec.nominal);

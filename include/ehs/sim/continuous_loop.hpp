@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,11 @@ struct ContinuousSimParams {
   double stroke_m = 0.043;        ///< |x1| beyond this stops the run
   ContinuousIntegrator integrator = ContinuousIntegrator::Dopri5;
   CvodeSettings cvode;            ///< used when integrator = CvodeBdf
+  /// Budgets (RunBudget, ode.hpp): spending the step or wall-time budget stops the run
+  /// (status Diverged); more than max_trace_rows output rows are refused by validate().
+  double max_steps_per_s = 1.0e6;
+  double max_wall_time_s = 300.0;  ///< inf: none
+  std::int64_t max_trace_rows = 1'000'000;
   [[nodiscard]] std::string validate() const;
 };
 

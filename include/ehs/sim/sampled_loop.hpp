@@ -19,6 +19,7 @@
 
 #include "ehs/model/plant_params.hpp"
 #include "ehs/rt/axis_controller.hpp"
+#include "ehs/sim/run_budget.hpp"
 #include "ehs/sim/recorder.hpp"
 #include "ehs/sim/sensors.hpp"
 #include "ehs/sim/true_plant.hpp"
@@ -37,6 +38,9 @@ struct SampledIntegration {
   double rel_tol = 1e-6;
   double abs_tol = 1e-6;   ///< on the scaled state: 1e-6 is 20 nm, 0.1 um/s, 1 Pa, 10 uA per step
   double initial_step_s = 1e-4;
+  /// Budgets (RunBudget, ode.hpp) over the whole run: spending one stops it (status Diverged).
+  double max_steps_per_s = 1.0e6;
+  double max_wall_time_s = 300.0;  ///< inf: none
   [[nodiscard]] std::string validate() const;
 };
 
@@ -60,6 +64,8 @@ struct SampledLoopSpec {
   std::uint64_t seed = 1;          ///< noise seed: same seed, same run, bit for bit
   double stroke_m = 0.043;         ///< |x1| beyond this stops the run
   SampledIntegration integration;
+  /// Every sample is one TraceRow in memory: more than this many (duration / Ts + 1) is refused.
+  std::int64_t max_trace_rows = 1'000'000;
   /// Empty if valid; else the first problem, naming the setting and the rule.
   [[nodiscard]] std::string validate() const;
 };
@@ -101,6 +107,8 @@ class SampledPlant {
   double dt_;
   std::string why_;
   RunStats stats_;
+  RunBudget budget_;
+  std::string budget_why_;
 };
 
 /// Runs the sampled loop for spec.duration_s with one TraceRow per sample t_k = k Ts,

@@ -1,0 +1,307 @@
+#include "ehs/io/toml_limits.hpp"
+
+#include <fmt/format.h>
+
+#include <toml++/toml.h>
+
+#include "ehs/io/scenario.hpp"
+
+namespace ehs::io {
+namespace {
+
+// A one-pass scanner of TOML's lexical structure, just enough to measure nesting (see the
+// header). It never recurses deeper than `stop` levels: it stops as soon as that depth is seen.
+class DepthScanner {
+ public:
+  DepthScanner(std::string_view text, int stop) : s_(text), stop_(stop < 1 ? 1 : stop) {}
+
+  void run() {
+    while (!eof() && !done()) {
+      skip_blank_lines();
+      if (eof()) break;
+      bool ok = peek() == '[' ? header() : key_value();
+      if (ok) {
+        skip_ws();
+        skip_comment();
+        ok = eof() || peek() == '\n' || peek() == '\r';
+      }
+      if (!ok) to_next_line();
+    }
+  }
+
+  [[nodiscard]] int depth() const noexcept { return max_; }
+  [[nodiscard]] std::size_t line() const noexcept { return max_line_; }
+
+ private:
+  [[nodiscard]] bool eof() const noexcept { return i_ >= s_.size(); }
+  [[nodiscard]] char peek(std::size_t k = 0) const noexcept { return i_ + k < s_.size() ? s_[i_ + k] : '\0'; }
+  [[nodiscard]] bool done() const noexcept { return max_ >= stop_; }
+  void advance() noexcept {
+    if (eof()) return;
+    if (s_[i_] == '\n') ++line_;
+    ++i_;
+  }
+  void note(long d) noexcept {
+    const int di = d > stop_ ? stop_ : static_cast<int>(d);
+    if (di > max_) {
+      max_ = di;
+      max_line_ = line_;
+    }
+  }
+  void skip_ws() noexcept {
+    while (peek() == ' ' || peek() == '\t') advance();
+  }
+  void skip_comment() noexcept {
+    if (peek() != '#') return;
+    while (!eof() && peek() != '\n') advance();
+  }
+  void skip_blank_lines() noexcept {  // whitespace, comments and newlines
+    for (;;) {
+      skip_ws();
+      skip_comment();
+      if (peek() == '\n' || peek() == '\r') {
+        advance();
+      } else {
+        return;
+      }
+    }
+  }
+  void to_next_line() noexcept {
+    while (!eof() && peek() != '\n') advance();
+  }
+  [[nodiscard]] static bool bare(char c) noexcept {
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+  }
+
+  // A quoted key or single-line string at the current quote; false if it does not end on its line.
+  bool single_line_string() noexcept {
+    const char q = peek();
+    advance();
+    while (!eof() && peek() != q) {
+      if (peek() == '\n') return false;
+      if (q == '"' && peek() == '\\') advance();  // the escaped character is skipped too
+      if (peek() == '\n') return false;
+      advance();
+    }
+    if (eof()) return false;
+    advance();
+    return true;
+  }
+
+  // Any string value at the current quote, multi-line ones included.
+  bool string_value() noexcept {
+    const char q = peek();
+    if (peek(1) != q || peek(2) != q) return single_line_string();
+    for (int k = 0; k < 3; ++k) advance();
+    while (!eof()) {
+      if (q == '"' && peek() == '\\') {
+        advance();
+        advance();
+        continue;
+      }
+      if (peek() == q && peek(1) == q && peek(2) == q) {
+        for (int k = 0; k < 3; ++k) advance();
+        for (int k = 0; k < 2 && peek() == q; ++k) advance();  // up to two quotes end the content
+        return true;
+      }
+      advance();
+    }
+    return false;
+  }
+
+  // A (dotted) key; the number of its components, 0 if there is none.
+  long key() noexcept {
+    long n = 0;
+    for (;;) {
+      skip_ws();
+      const char c = peek();
+      if (c == '"' || c == '\'') {
+        if (!single_line_string()) return 0;
+      } else if (bare(c)) {
+        while (bare(peek())) advance();
+      } else {
+        return 0;
+      }
+      ++n;
+      skip_ws();
+      if (peek() != '.') return n;
+      advance();
+    }
+  }
+
+  bool header() noexcept {
+    advance();
+    const bool array = peek() == '[';
+    if (array) advance();
+    const long n = key();
+    if (n == 0) return false;
+    note(n);
+    table_ = n;
+    skip_ws();
+    if (peek() != ']') return false;
+    advance();
+    if (array) {
+      if (peek() != ']') return false;
+      advance();
+    }
+    return true;
+  }
+
+  bool key_value() noexcept {
+    const long n = key();
+    if (n == 0) return false;
+    note(table_ + n);
+    if (done()) return false;
+    skip_ws();
+    if (peek() != '=') return false;
+    advance();
+    skip_ws();
+    return value(table_ + n);
+  }
+
+  // A value whose key is at depth `depth`; arrays and inline tables open one more level each.
+  bool value(long depth) noexcept {
+    const char c = peek();
+    if (c == '"' || c == '\'') return string_value();
+    if (c == '[') {
+      const long d = depth + 1;
+      note(d);
+      if (done()) return false;
+      advance();
+      for (;;) {
+        skip_blank_lines();
+        if (eof()) return false;
+        if (peek() == ']') {
+          advance();
+          return true;
+        }
+        if (!value(d)) return false;
+        skip_blank_lines();
+        if (peek() == ',') {
+          advance();
+          continue;
+        }
+        if (peek() != ']') return false;
+        advance();
+        return true;
+      }
+    }
+    if (c == '{') {
+      const long d = depth + 1;
+      note(d);
+      if (done()) return false;
+      advance();
+      for (;;) {
+        skip_ws();
+        if (peek() == '}') {
+          advance();
+          return true;
+        }
+        const long n = key();
+        if (n == 0) return false;
+        note(d + n);
+        if (done()) return false;
+        skip_ws();
+        if (peek() != '=') return false;
+        advance();
+        skip_ws();
+        if (!value(d + n)) return false;
+        skip_ws();
+        if (peek() == ',') {
+          advance();
+          continue;
+        }
+        if (peek() != '}') return false;
+        advance();
+        return true;
+      }
+    }
+    // A number, boolean or date: up to the next delimiter.
+    const std::size_t start = i_;
+    while (!eof()) {
+      const char k = peek();
+      if (k == ',' || k == ']' || k == '}' || k == '#' || k == '\n' || k == '\r') break;
+      advance();
+    }
+    return i_ > start;
+  }
+
+  std::string_view s_;
+  int stop_;
+  std::size_t i_ = 0;
+  std::size_t line_ = 1;
+  int max_ = 0;
+  std::size_t max_line_ = 0;
+  long table_ = 0;  // components of the current [table] header
+};
+
+}  // namespace
+
+int toml_nesting_depth(std::string_view text, int stop_at) {
+  DepthScanner s(text, stop_at);
+  s.run();
+  return s.depth();
+}
+
+std::string check_toml_limits(std::string_view text, const std::string& origin, std::size_t max_bytes, int max_depth) {
+  if (text.size() > max_bytes) {
+    return fmt::format("{}: the text is {} bytes, more than the limit of {} bytes of a scenario", origin, text.size(),
+                       max_bytes);
+  }
+  DepthScanner s(text, max_depth + 1);
+  s.run();
+  if (s.depth() > max_depth) {
+    return fmt::format(
+        "{}:{}: nesting deeper than {} levels (table headers, dotted keys, arrays and inline tables; scenario keys "
+        "have at most 3), refused before parsing",
+        origin, s.line(), max_depth);
+  }
+  return {};
+}
+
+OverrideValue parse_override_value(const std::string& key, const std::string& value) {
+  const std::string where = "--set " + key;
+  if (value.size() > kMaxOverrideValueBytes) {
+    throw ScenarioError(fmt::format("{}: the value is {} bytes, more than the limit of {} bytes", where, value.size(),
+                                    kMaxOverrideValueBytes));
+  }
+  if (value.find_first_of("\n\r") != std::string::npos) {
+    throw ScenarioError(where +
+                        ": the value must be one line: one TOML value (a number, true/false or a string), "
+                        "not a newline that starts more TOML");
+  }
+  const std::string doc = "v = " + value;
+  if (toml_nesting_depth(doc) > kMaxTomlDepth) {
+    throw ScenarioError(fmt::format("{}: the value nests deeper than {} levels", where, kMaxTomlDepth));
+  }
+  OverrideValue out;
+  out.value = value;
+  toml::table t;
+  try {
+    t = toml::parse(doc, std::string_view{"--set"});
+  } catch (const toml::parse_error&) {
+    return out;  // not TOML: a string for text keys
+  }
+  const toml::node* n = t.get("v");
+  if (t.size() != 1 || n == nullptr) return out;  // one line of "v = ..." defines only v
+  if (n->is_array() || n->is_table()) {
+    throw ScenarioError(where + ": the value must be one value (a number, true/false or a string), not an " +
+                        (n->is_array() ? "array" : "inline table"));
+  }
+  if (const auto i = n->value_exact<std::int64_t>()) {
+    out.kind = OverrideValue::Kind::Integer;
+    out.value = *i;
+  } else if (const auto d = n->value_exact<double>()) {
+    out.kind = OverrideValue::Kind::Real;
+    out.value = *d;
+  } else if (const auto b = n->value_exact<bool>()) {
+    out.kind = OverrideValue::Kind::Boolean;
+    out.value = *b;
+  } else if (const auto s = n->value_exact<std::string>()) {
+    out.kind = OverrideValue::Kind::String;
+    out.value = *s;
+  }
+  return out;  // a date or time stays Raw: its text
+}
+
+}  // namespace ehs::io
