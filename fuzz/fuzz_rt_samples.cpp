@@ -1,0 +1,127 @@
+// Fuzz target: arbitrary sample sequences for every controller of the real-time core, each made
+// by io::make_controller from the shipped 1 kHz scenario with one controller.type. The bytes are
+// decoded into samples whose time stamps advance, repeat, go back or jump, and whose position and
+// pressure are normal, NaN, Inf, huge or denormal values or raw bit patterns. After every step
+// every output field must be finite, the current within the rated current, and the status one
+// of rt::Status (named by rt::status_name).
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ehs/io/runner.hpp"
+#include "ehs/io/scenario.hpp"
+#include "ehs/rt/axis_controller.hpp"
+#include "fuzz_common.hpp"
+
+namespace {
+
+struct Axis {
+  std::string type;
+  std::unique_ptr<ehs::rt::AxisController> controller;
+  double rated_mA = 0.0;
+};
+
+std::vector<Axis> make_axes() {
+  const std::string text = ehs::fuzz::read_source_file("scenarios/paper/table2.toml");
+  std::vector<Axis> axes;
+  for (const char* type : {"proposed", "backstepping", "backstepping_1khz", "backstepping_tuned", "pid", "ladrc"}) {
+    const ehs::io::Scenario s = ehs::io::parse_scenario(text, "table2.toml", {{"controller.type", type}});
+    axes.push_back({type, ehs::io::make_controller(s), s.sampled.rated_current_mA});
+  }
+  return axes;
+}
+
+class Bytes {
+ public:
+  Bytes(const std::uint8_t* d, std::size_t n) : d_(d), n_(n) {}
+  [[nodiscard]] bool empty() const { return i_ >= n_; }
+  std::uint8_t byte() { return i_ < n_ ? d_[i_++] : 0; }
+  double raw_double() {
+    std::uint64_t bits = 0;
+    for (int k = 0; k < 8; ++k) bits = (bits << 8) | byte();
+    double v;
+    std::memcpy(&v, &bits, sizeof v);
+    return v;
+  }
+  double unit() { return (byte() - 127.5) / 127.5; }  // in [-1, 1]
+
+ private:
+  const std::uint8_t* d_;
+  std::size_t n_;
+  std::size_t i_ = 0;
+};
+
+// One value by mode: 0..3 a plausible one (scale * unit), else a special or raw one.
+double value(Bytes& b, std::uint8_t mode, double scale) {
+  switch (mode % 10) {
+    case 0:
+    case 1:
+    case 2:
+    case 3: return scale * b.unit();
+    case 4: return std::numeric_limits<double>::quiet_NaN();
+    case 5: return (b.byte() & 1 ? 1.0 : -1.0) * std::numeric_limits<double>::infinity();
+    case 6: return (b.byte() & 1 ? 1.0 : -1.0) * std::numeric_limits<double>::max();
+    case 7: return (b.byte() & 1 ? 1.0 : -1.0) * std::numeric_limits<double>::denorm_min() * b.byte();
+    case 8: return scale * 1e6 * b.unit();
+    default: return b.raw_double();
+  }
+}
+
+void check_output(const Axis& a, const ehs::rt::AxisOutput& out, ehs::rt::Status st, const ehs::rt::AxisInput& in,
+                  std::size_t k) {
+  const char* name = ehs::rt::status_name(st);
+  EHS_FUZZ_CHECK(std::string(name) != "unknown", "%s: undefined status %d at sample %zu", a.type.c_str(),
+                 static_cast<int>(st), k);
+  EHS_FUZZ_CHECK(out.status == st, "%s: out.status %d differs from the returned %d", a.type.c_str(),
+                 static_cast<int>(out.status), static_cast<int>(st));
+  const double fields[] = {out.current_mA, out.reference_m, out.z_hat[0], out.z_hat[1], out.z_hat[2], out.z_hat[3],
+                           out.k_d};
+  const char* names[] = {"current_mA", "reference_m", "z_hat[0]", "z_hat[1]", "z_hat[2]", "z_hat[3]", "k_d"};
+  for (int i = 0; i < 7; ++i) {
+    EHS_FUZZ_CHECK(std::isfinite(fields[i]),
+                   "%s: output %s = %g at sample %zu (status %s; input t = %g, y = %g, p = %g)", a.type.c_str(),
+                   names[i], fields[i], k, name, in.time_s, in.position_m, in.load_pressure_Pa);
+  }
+  EHS_FUZZ_CHECK(std::abs(out.current_mA) <= a.rated_mA * (1.0 + 1e-12), "%s: |current| %g mA beyond %g mA",
+                 a.type.c_str(), out.current_mA, a.rated_mA);
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  static std::vector<Axis> axes = make_axes();
+  constexpr double kTs = 1e-3;
+  for (Axis& a : axes) {
+    a.controller->reset();
+    Bytes b(data, size);
+    double t = 0.0;
+    for (std::size_t k = 0; !b.empty() && k < 4096; ++k) {
+      const std::uint8_t m = b.byte();
+      ehs::rt::AxisInput in;
+      switch ((m >> 4) % 8) {  // time stamp
+        case 0:
+        case 1:
+        case 2: t += kTs; break;                            // regular
+        case 3: t += kTs * (1.0 + 0.5 * b.unit()); break;   // jitter
+        case 4: break;                                      // repeated
+        case 5: t -= kTs * (1 + b.byte()); break;           // back in time
+        case 6: t += kTs * std::ldexp(1.0, b.byte() % 64); break;  // a forward jump up to 2^63 Ts
+        default: t = value(b, b.byte(), 10.0); break;       // anything
+      }
+      in.time_s = t;
+      in.position_m = value(b, m & 0x0f, 0.05);
+      const std::uint8_t pm = b.byte();
+      if (pm % 3 != 0) in.load_pressure_Pa = value(b, pm / 3, 1.2e7);
+      ehs::rt::AxisOutput out;
+      const ehs::rt::Status st = a.controller->step(in, out);
+      check_output(a, out, st, in, k);
+      if (!std::isfinite(t)) t = 0.0;
+    }
+  }
+  return 0;
+}

@@ -1,0 +1,84 @@
+// Fuzz target: arbitrary bytes as a scenario file, through the path of `ehs run`
+// (io::parse_scenario with its checks, then io::run_scenario and io::run_files), with the run
+// cut short by overrides so that one input takes milliseconds. Bad input must end in
+// io::ScenarioError; anything else escaping (another exception, a crash, a sanitizer report) is a
+// finding. Checked as well: the resolved scenario (io::to_toml) loads again and resolves to the
+// same text, and a run either completes with a finite trace or stops with a message.
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ehs/io/runner.hpp"
+#include "ehs/io/scenario.hpp"
+#include "fuzz_common.hpp"
+
+namespace {
+
+using ehs::io::Override;
+using ehs::io::Scenario;
+using ehs::io::ScenarioError;
+
+std::string fmt_double(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+// Overrides that bound one run: at most 20 ms simulated, a small step budget and wall time.
+std::vector<Override> short_run(const Scenario& s) {
+  const bool sampled = s.mode == ehs::io::SimMode::Sampled;
+  double duration = std::min(s.sim.duration_s, 0.02);
+  if (sampled) duration = std::max(duration, s.sampled.sample_time_s);
+  std::vector<Override> o = {{"sim.duration_s", fmt_double(duration)},
+                             {"sim.max_steps_per_s", "1e5"},
+                             {"sim.max_wall_time_s", "2"},
+                             {"sim.max_trace_rows", "20001"}};
+  if (s.sim.output_interval_s > duration) o.push_back({"sim.output_interval_s", fmt_double(duration)});
+  return o;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  Scenario s;
+  try {
+    s = ehs::io::parse_scenario(text, "fuzz.toml");
+  } catch (const ScenarioError&) {
+    return 0;  // refused with a message: the expected outcome for most inputs
+  }
+  // The resolved scenario loads again and resolves to the same text.
+  const std::string resolved = ehs::io::to_toml(s);
+  try {
+    const Scenario again = ehs::io::parse_scenario(resolved, "resolved.toml");
+    EHS_FUZZ_CHECK(ehs::io::to_toml(again) == resolved, "to_toml does not round-trip");
+  } catch (const ScenarioError& e) {
+    EHS_FUZZ_CHECK(false, "the resolved scenario does not load: %s", e.what());
+  }
+  Scenario short_s;
+  try {
+    short_s = ehs::io::parse_scenario(text, "fuzz.toml", short_run(s));
+  } catch (const ScenarioError&) {
+    return 0;  // e.g. a sample time that no longer fits the shortened run
+  }
+  try {
+    const ehs::io::RunOutcome o = ehs::io::run_scenario(short_s);
+    if (o.result.status == ehs::sim::RunStatus::Diverged) {
+      EHS_FUZZ_CHECK(!o.result.message.empty(), "a stopped run without a message");
+      return 0;
+    }
+    EHS_FUZZ_CHECK(!o.result.trace.empty(), "a completed run without a trace");
+    for (const auto& r : o.result.trace) {
+      EHS_FUZZ_CHECK(std::isfinite(r.t) && std::isfinite(r.x1) && std::isfinite(r.u), "non-finite trace row at t = %g",
+                     r.t);
+    }
+    const auto files = ehs::io::run_files(short_s, o);
+    EHS_FUZZ_CHECK(files.size() == 3, "run_files gave %zu files", files.size());
+  } catch (const ScenarioError&) {
+    return 0;  // refused at setup (e.g. a controller's own rule)
+  }
+  return 0;
+}

@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# Fuzzing with libFuzzer: builds the targets of fuzz/ with clang-14 (AddressSanitizer,
+# UndefinedBehaviorSanitizer, coverage) into build-fuzz/ and runs each for SECONDS (default 60)
+# on its committed seed corpus fuzz/corpus/<target>/. Fails on the first finding (crash,
+# sanitizer report, failed check, uncaught exception, an input slower than 10 s, more than 2 GB).
+#   scripts/fuzz.sh [SECONDS]         every target
+#   EHS_FUZZ_TARGETS="fuzz_override" scripts/fuzz.sh 600
+# New interesting inputs go to build-fuzz/fuzz-corpus/<target>/, findings to
+# build-fuzz/fuzz-findings/<target>/ (replay: build-fuzz/bin/<target> FILE); the last lines of
+# each log are printed, among them libFuzzer's "#N DONE cov: ..." line. README: "Fuzzing".
+set -euo pipefail
+cd "$(dirname "$0")/.."
+secs="${1:-60}"
+build="${EHS_FUZZ_BUILD_DIR:-build-fuzz}"
+targets="${EHS_FUZZ_TARGETS:-fuzz_scenario fuzz_rt_samples fuzz_override}"
+launcher=()
+if command -v ccache >/dev/null; then
+  launcher=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+fi
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang-14 \
+  -DCMAKE_CXX_COMPILER=clang++-14 -DEHS_BUILD_FUZZERS=ON -DEHS_BUILD_TESTS=OFF -DEHS_BUILD_BENCHMARKS=OFF \
+  "${launcher[@]}" >/dev/null
+# shellcheck disable=SC2086
+cmake --build "$build" -j"$(nproc)" --target $targets
+
+declare -A max_len=([fuzz_scenario]=16384 [fuzz_rt_samples]=4096 [fuzz_override]=1024)
+dict=()
+failed=()
+for t in $targets; do
+  mkdir -p "$build/fuzz-corpus/$t" "$build/fuzz-findings/$t"
+  dict=()
+  [[ -f "fuzz/$t.dict" ]] && dict=(-dict="fuzz/$t.dict")
+  log="$build/fuzz-$t.log"
+  echo "fuzz: $t for ${secs} s (log: $log)"
+  if ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:allocator_may_return_null=0 \
+     UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+     "$build/bin/$t" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -max_len="${max_len[$t]:-4096}" \
+       -print_final_stats=1 -artifact_prefix="$build/fuzz-findings/$t/" "${dict[@]}" \
+       "$build/fuzz-corpus/$t" "fuzz/corpus/$t" >"$log" 2>&1; then
+    grep -E "^#[0-9]+ +DONE" "$log" | tail -1 | sed "s/^/fuzz: $t: /"
+    grep -E "^stat::number_of_executed_units" "$log" | sed "s/^/fuzz: $t: /"
+  else
+    echo "fuzz: $t: FINDING (see $log and $build/fuzz-findings/$t/)"
+    grep -E "ERROR|SUMMARY|fuzz check failed|runtime error|Test unit written" "$log" | head -20 | sed "s/^/  /"
+    failed+=("$t")
+  fi
+done
+if ((${#failed[@]})); then
+  echo "fuzz: findings in: ${failed[*]}"
+  exit 1
+fi
+echo "fuzz: no findings"
