@@ -3,8 +3,10 @@
 // decoded into samples whose time stamps advance, repeat, go back or jump, and whose position and
 // pressure are normal, NaN, Inf, huge or denormal values or raw bit patterns. After every step
 // every output field must be finite, the current within the rated current, and the status one
-// of rt::Status (named by rt::status_name).
+// of rt::Status (named by rt::status_name); and no sequence may lock a controller out (below).
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -91,36 +93,66 @@ void check_output(const Axis& a, const ehs::rt::AxisOutput& out, ehs::rt::Status
                  a.type.c_str(), out.current_mA, a.rated_mA);
 }
 
+// Recovery: after any disturbance, a run of this many clean samples (time advancing by Ts +- 50 %
+// from the previous one, a position inside the stroke, a finite or no pressure) must end with a
+// command (status >= 0): no input sequence may lock the controller out.
+constexpr std::size_t kRecoverWithin = 200;
+
+// To explore beyond a known finding (both unset by default, as in CI):
+// EHS_FUZZ_RT_MAX_ABS_TIME_S clips the time stamps to +- this; EHS_FUZZ_RT_SKIP_LOCKOUT=1 skips
+// the recovery check.
+double max_abs_time_s() {
+  const char* v = std::getenv("EHS_FUZZ_RT_MAX_ABS_TIME_S");
+  return v && *v ? std::strtod(v, nullptr) : std::numeric_limits<double>::infinity();
+}
+bool skip_lockout_check() {
+  const char* v = std::getenv("EHS_FUZZ_RT_SKIP_LOCKOUT");
+  return v && std::string(v) == "1";
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static std::vector<Axis> axes = make_axes();
+  static const double t_clip = max_abs_time_s();
+  static const bool skip_lockout = skip_lockout_check();
   constexpr double kTs = 1e-3;
   for (Axis& a : axes) {
     a.controller->reset();
     Bytes b(data, size);
-    double t = 0.0;
+    double t = 0.0;  // the host's time line
+    std::size_t clean = 0;
     for (std::size_t k = 0; !b.empty() && k < 4096; ++k) {
       const std::uint8_t m = b.byte();
+      const double t_prev = t;
       ehs::rt::AxisInput in;
-      switch ((m >> 4) % 8) {  // time stamp
-        case 0:
-        case 1:
-        case 2: t += kTs; break;                            // regular
-        case 3: t += kTs * (1.0 + 0.5 * b.unit()); break;   // jitter
-        case 4: break;                                      // repeated
-        case 5: t -= kTs * (1 + b.byte()); break;           // back in time
-        case 6: t += kTs * std::ldexp(1.0, b.byte() % 64); break;  // a forward jump up to 2^63 Ts
-        default: t = value(b, b.byte(), 10.0); break;       // anything
+      bool glitch = false;
+      switch (m >> 4) {  // time stamp
+        case 6: t += kTs * (1.0 + 0.5 * b.unit()); break;               // jitter
+        case 7: break;                                                  // repeated
+        case 8: t -= kTs * (1 + b.byte()); break;                       // back in time
+        case 9: t += kTs * std::ldexp(1.0, b.byte() % 64); break;       // a forward jump up to 2^63 Ts
+        case 10: glitch = true; break;                                  // one wild stamp, time line kept
+        case 11: t = value(b, b.byte(), 10.0); break;                   // the time line moves anywhere
+        default: t += kTs; break;                                       // regular
       }
-      in.time_s = t;
+      if (!std::isfinite(t)) t = 0.0;
+      in.time_s = glitch ? value(b, b.byte(), 1e9) : t;
+      if (std::isfinite(in.time_s)) in.time_s = std::clamp(in.time_s, -t_clip, t_clip);
       in.position_m = value(b, m & 0x0f, 0.05);
       const std::uint8_t pm = b.byte();
       if (pm % 3 != 0) in.load_pressure_Pa = value(b, pm / 3, 1.2e7);
       ehs::rt::AxisOutput out;
       const ehs::rt::Status st = a.controller->step(in, out);
       check_output(a, out, st, in, k);
-      if (!std::isfinite(t)) t = 0.0;
+      const double dt = in.time_s - t_prev;
+      const bool pressure_ok = std::isnan(in.load_pressure_Pa) ? pm % 3 == 0 : std::isfinite(in.load_pressure_Pa);
+      const bool is_clean = !glitch && std::abs(dt - kTs) <= 0.5 * kTs && std::abs(in.position_m) < 0.04 &&
+                            pressure_ok && std::abs(in.time_s) < 1e6;
+      clean = is_clean ? clean + 1 : 0;
+      EHS_FUZZ_CHECK(skip_lockout || clean < kRecoverWithin || !ehs::rt::is_error(st),
+                     "%s: locked out: status %s after %zu clean samples (t = %.17g)", a.type.c_str(),
+                     ehs::rt::status_name(st), clean, in.time_s);
     }
   }
   return 0;

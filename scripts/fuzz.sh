@@ -37,7 +37,7 @@ for t in $targets; do
      "$build/bin/$t" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -max_len="${max_len[$t]:-4096}" \
        -print_final_stats=1 -artifact_prefix="$build/fuzz-findings/$t/" "${dict[@]}" \
        "$build/fuzz-corpus/$t" "fuzz/corpus/$t" >"$log" 2>&1; then
-    grep -E "^#[0-9]+ +DONE" "$log" | tail -1 | sed "s/^/fuzz: $t: /"
+    grep -E "^#[0-9]+[[:space:]]+DONE" "$log" | tail -1 | sed "s/^/fuzz: $t: /"
     grep -E "^stat::number_of_executed_units" "$log" | sed "s/^/fuzz: $t: /"
   else
     echo "fuzz: $t: FINDING (see $log and $build/fuzz-findings/$t/)"

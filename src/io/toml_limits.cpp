@@ -235,6 +235,40 @@ class DepthScanner {
   long table_ = 0;  // components of the current [table] header
 };
 
+// The offset of the first byte that is not part of well-formed UTF-8 (no overlong forms, no
+// surrogates, at most U+10FFFF), or npos.
+std::size_t invalid_utf8_at(std::string_view s) noexcept {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    std::size_t n = 0;
+    unsigned lo = 0x80, hi = 0xBF;  // the allowed range of the second byte
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if (c >= 0xC2 && c <= 0xDF) {
+      n = 1;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      n = 2;
+      if (c == 0xE0) lo = 0xA0;
+      if (c == 0xED) hi = 0x9F;
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      n = 3;
+      if (c == 0xF0) lo = 0x90;
+      if (c == 0xF4) hi = 0x8F;
+    } else {
+      return i;
+    }
+    for (std::size_t k = 1; k <= n; ++k) {
+      if (i + k >= s.size()) return i;
+      const auto d = static_cast<unsigned char>(s[i + k]);
+      if (d < (k == 1 ? lo : 0x80u) || d > (k == 1 ? hi : 0xBFu)) return i;
+    }
+    i += n + 1;
+  }
+  return std::string_view::npos;
+}
+
 }  // namespace
 
 int toml_nesting_depth(std::string_view text, int stop_at) {
@@ -269,6 +303,10 @@ OverrideValue parse_override_value(const std::string& key, const std::string& va
     throw ScenarioError(where +
                         ": the value must be one line: one TOML value (a number, true/false or a string), "
                         "not a newline that starts more TOML");
+  }
+  if (const std::size_t at = invalid_utf8_at(value); at != std::string_view::npos) {
+    throw ScenarioError(fmt::format("{}: the value is not valid UTF-8 (byte 0x{:02X} at offset {})", where,
+                                    static_cast<unsigned char>(value[at]), at));
   }
   const std::string doc = "v = " + value;
   if (toml_nesting_depth(doc) > kMaxTomlDepth) {

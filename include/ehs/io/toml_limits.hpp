@@ -49,8 +49,9 @@ struct OverrideValue {
 };
 
 /// Parses `value` as one TOML value. Throws ScenarioError (message "--set KEY: ...") when it is
-/// longer than kMaxOverrideValueBytes, has a newline or carriage return, or is an array or an
-/// inline table (no key takes one).
+/// longer than kMaxOverrideValueBytes, is not valid UTF-8 (a TOML file cannot hold it, so the
+/// resolved scenario would not reproduce it), has a newline or carriage return, or is an array or
+/// an inline table (no key takes one).
 [[nodiscard]] OverrideValue parse_override_value(const std::string& key, const std::string& value);
 
 }  // namespace ehs::io
