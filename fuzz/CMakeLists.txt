@@ -22,3 +22,4 @@ foreach(target fuzz_scenario fuzz_rt_samples fuzz_override)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer ${EHS_FUZZ_SANITIZE})
   target_compile_definitions(${target} PRIVATE EHS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endforeach()
+target_link_libraries(fuzz_scenario PRIVATE tomlplusplus::tomlplusplus)  # the scanner against the parser

@@ -2,7 +2,7 @@
 // (io::parse_scenario with its checks, then io::run_scenario and io::run_files), with the run
 // cut short by overrides so that one input takes milliseconds. Bad input must end in
 // io::ScenarioError; anything else escaping (another exception, a crash, a sanitizer report) is a
-// finding. Checked as well: the resolved scenario (io::to_toml) loads again and resolves to the
+// finding. Checked as well: the nesting scanner counts at least the depth toml++ builds; the resolved scenario (io::to_toml) loads again and resolves to the
 // same text, and a run either completes with a finite trace or stops with a message.
 #include <algorithm>
 #include <cmath>
@@ -11,8 +11,11 @@
 #include <string>
 #include <vector>
 
+#include <toml++/toml.h>
+
 #include "ehs/io/runner.hpp"
 #include "ehs/io/scenario.hpp"
+#include "ehs/io/toml_limits.hpp"
 #include "fuzz_common.hpp"
 
 namespace {
@@ -42,8 +45,28 @@ std::vector<Override> short_run(const Scenario& s) {
 
 }  // namespace
 
+// Nodes on the longest path below `n` (a leaf counts one, as the scanner counts it).
+int tree_depth(const toml::node& n) {
+  int below = 0;
+  if (const auto* t = n.as_table()) {
+    for (const auto& [k, v] : *t) below = std::max(below, tree_depth(v));
+  } else if (const auto* a = n.as_array()) {
+    for (const auto& v : *a) below = std::max(below, tree_depth(v));
+  }
+  return 1 + below;
+}
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
+  // The scanner never under-counts what the TOML parser builds (else deep input could get past it).
+  if (const int scanned = ehs::io::toml_nesting_depth(text); scanned <= ehs::io::kMaxTomlDepth) {
+    try {
+      const toml::table parsed = toml::parse(text);
+      const int built = tree_depth(parsed) - 1;  // the root table is not a level
+      EHS_FUZZ_CHECK(built <= scanned, "the scanner counted %d levels, the parser built %d", scanned, built);
+    } catch (const toml::parse_error&) {
+    }
+  }
   Scenario s;
   try {
     s = ehs::io::parse_scenario(text, "fuzz.toml");

@@ -63,7 +63,8 @@ TEST(ScenarioRules, SampleCountOverflowIsRefusedNamingTheKeys) {
 TEST(ScenarioRules, TraceRowsOfAContinuousRunAreBounded) {
   EXPECT_TRUE(refused("fig1_sine", {{"sim.duration_s", "1e9"}}, {"sim.output_interval_s:", "1e+12 trace rows"}));
   EXPECT_TRUE(refused("fig1_sine", {{"sim.output_interval_s", "1e-9"}}, {"sim.output_interval_s:", "4e+09 trace rows"}));
-  EXPECT_TRUE(refused("fig1_sine", {{"sim.max_trace_rows", "0"}}, {"sim.max_trace_rows: must be >= 1"}));
+  EXPECT_TRUE(refused("fig1_sine", {{"sim.max_trace_rows", "2000000000"}}, {"sim.max_trace_rows: must be in"}));
+  EXPECT_TRUE(refused("fig1_sine", {{"sim.max_trace_rows", "0"}}, {"sim.max_trace_rows: must be in 1..100000000"}));
 }
 
 TEST(ScenarioRules, ImplausibleFrictionAndUncertaintyAreRefusedByName) {

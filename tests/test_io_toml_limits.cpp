@@ -35,6 +35,8 @@ TEST(TomlLimits, DepthCountsHeadersDottedKeysArraysAndInlineTables) {
   EXPECT_EQ(ehs::io::toml_nesting_depth("\"a.b.c\" = 'x.y[z'  # [q.r.s.t]\n"), 1);
   EXPECT_EQ(ehs::io::toml_nesting_depth("a = \"\"\"\n[x.y.z.w]\n\"\"\"\nb = '''[[[['''\n"), 1);
   EXPECT_EQ(ehs::io::toml_nesting_depth("a = \"esc \\\" [x.y]\"\n"), 1);
+  // A byte order mark does not hide the first line.
+  EXPECT_EQ(ehs::io::toml_nesting_depth("\xEF\xBB\xBF[a.b.c.d.e]\n"), 5);
   // Numbers with dots are not levels either.
   EXPECT_EQ(ehs::io::toml_nesting_depth("x = 1.5e3\ny = [1.0, 2.5]\n"), 2);
 }

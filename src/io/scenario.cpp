@@ -215,7 +215,7 @@ const std::vector<Field>& fields() {
     t.push_back(real("sim.max_wall_time_s", "s", "> 0 (inf = none)",
                      "wall-time budget: the run stops (exit 3) when its integration takes longer than this",
                      [](Scenario& s) -> double& { return s.sim.max_wall_time_s; }));
-    t.push_back(integer("sim.max_trace_rows", "-", ">= 1",
+    t.push_back(integer("sim.max_trace_rows", "-", "1..100000000",
                         "trace budget: a run with more output rows (sampled mode: samples) than this is refused "
                         "before it starts",
                         [](Scenario& s) -> std::int64_t& { return s.sim.max_trace_rows; }));

@@ -16,6 +16,7 @@ class DepthScanner {
   DepthScanner(std::string_view text, int stop) : s_(text), stop_(stop < 1 ? 1 : stop) {}
 
   void run() {
+    if (s_.substr(0, 3) == "\xEF\xBB\xBF") i_ = 3;  // a UTF-8 byte order mark, which TOML parsers skip
     while (!eof() && !done()) {
       skip_blank_lines();
       if (eof()) break;

@@ -33,7 +33,9 @@ std::string ContinuousSimParams::validate() const {
   if (cvode.setup_every_steps < 1) return "cvode.setup_every_steps: must be >= 1";
   if (!std::isfinite(max_steps_per_s) || max_steps_per_s <= 0.0) return "sim.max_steps_per_s: must be finite and > 0";
   if (std::isnan(max_wall_time_s) || max_wall_time_s <= 0.0) return "sim.max_wall_time_s: must be > 0 (inf = none)";
-  if (max_trace_rows < 1) return "sim.max_trace_rows: must be >= 1";
+  if (max_trace_rows < 1 || max_trace_rows > 100'000'000) {
+    return "sim.max_trace_rows: must be in 1..100000000 (a row is 128 bytes in memory)";
+  }
   // The trace is kept in memory: its size is bounded before the run (no overflowing row count).
   if (const double rows = std::floor(duration_s / output_interval_s + 1e-9) + 1.0;
       !(rows <= static_cast<double>(max_trace_rows))) {
