@@ -124,6 +124,22 @@ TEST(ScenarioRules, RatedCurrentThatCannotTrackTheReferenceIsRefused) {
   EXPECT_EQ(refusal("experiment_1khz_fast", {{"controller.rated_current_mA", "30"}}), "");
 }
 
+TEST(ScenarioRules, TextSettingsAreOneLineOfPrintableText) {
+  // A multi-line description containing three single quotes made the resolved scenario.toml unloadable.
+  const std::string text = "[scenario]\nname = \"s\"\ndescription = \"\"\"two\nlines ''' x\"\"\"\n";
+  try {
+    (void)ehs::io::parse_scenario(text, "t.toml");
+    FAIL() << "accepted";
+  } catch (const ehs::io::ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("scenario.description: must be one line of printable text (control "
+                                         "character 0x0A at offset 3)"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_TRUE(refused("fig1_sine", {{"scenario.name", "\"a\\u0007b\""}}, {"scenario.name: must be one line"}));
+  EXPECT_EQ(refusal("fig1_sine", {{"scenario.description", "\"it's \\\"quoted\\\" and 'single'\""}}), "");
+}
+
 TEST(ScenarioRules, SampleTimeLongerThanTheRunIsRefused) {
   EXPECT_TRUE(refused("experiment_1khz", {{"controller.sample_time_s", "5"}}, {"controller.sample_time_s",
                  "<= sim.duration_s"}));

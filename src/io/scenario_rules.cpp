@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 #include "ehs/model/plant_params.hpp"
 #include "ehs/rt/reference.hpp"
@@ -95,6 +96,20 @@ double min_abs_load_N(const sim::LoadParams& l) {
 }  // namespace
 
 std::string joint_rules(const Scenario& s) {
+  // Text settings are one line of printable text: a control character (a newline above all) has
+  // no place in a name or a one-line description, and multi-line strings are where a TOML
+  // writer's quoting breaks (the resolved scenario must load again).
+  for (const auto& [key, value] : {std::pair<const char*, const std::string*>{"scenario.name", &s.name},
+                                   {"scenario.description", &s.description},
+                                   {"compare.controllers", &s.compare_controllers}}) {
+    for (std::size_t i = 0; i < value->size(); ++i) {
+      const auto c = static_cast<unsigned char>((*value)[i]);
+      if (c < 0x20 || c == 0x7F) {
+        return fmt::format("{}: must be one line of printable text (control character 0x{:02X} at offset {})", key,
+                           static_cast<unsigned>(c), i);
+      }
+    }
+  }
   const model::PlantParams& nominal = s.plant;
   const model::PlantParams true_plant = s.uncertainty.apply(s.plant);
 
