@@ -17,9 +17,12 @@ launcher=()
 if command -v ccache >/dev/null; then
   launcher=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 fi
+# -O1 with line tables only: sanitizer builds of the Eigen-heavy setup code compile much faster
+# than at -O2 -g, and stack traces still name file and line.
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang-14 \
-  -DCMAKE_CXX_COMPILER=clang++-14 -DEHS_BUILD_FUZZERS=ON -DEHS_BUILD_TESTS=OFF -DEHS_BUILD_BENCHMARKS=OFF \
-  "${launcher[@]}" >/dev/null
+  -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" \
+  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" -DEHS_BUILD_FUZZERS=ON -DEHS_BUILD_TESTS=OFF \
+  -DEHS_BUILD_BENCHMARKS=OFF "${launcher[@]}" >/dev/null
 # shellcheck disable=SC2086
 cmake --build "$build" -j"$(nproc)" --target $targets
 
