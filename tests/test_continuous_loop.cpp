@@ -298,7 +298,7 @@ TEST(ContinuousLoopCvode, LeavingTheStrokeStopsTheRunWithTheSameMessage) {
   const RunResult a = simulate_continuous(paper_spec(0.5), d), b = simulate_continuous(paper_spec(0.5), c);
   ASSERT_EQ(a.status, RunStatus::Diverged);
   ASSERT_EQ(b.status, RunStatus::Diverged) << b.message;
-  const std::string head = "simulation stopped: piston left the stroke (|x1| > sim.stroke_m) at t = ";
+  const std::string head = "simulation stopped: piston left the stroke (|x1| > stroke_m) at t = ";
   EXPECT_EQ(a.message.substr(0, head.size()), head) << a.message;
   EXPECT_EQ(b.message.substr(0, head.size()), head) << b.message;
   EXPECT_TRUE(contains(b.message, "x1 = ")) << b.message;

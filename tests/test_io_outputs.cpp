@@ -114,7 +114,8 @@ TEST(Outputs, StreamedMetricsEqualTheWholeTraceContinuous) {
 // A run that stops early: "steady" is the second half of what was run, as for the whole trace.
 TEST(Outputs, StreamedMetricsOfARunThatStopped) {
   const io::Scenario s = io::load_scenario(paper("experiment_1khz"),
-                                           {{"axis.stroke_m", "0.01"}, {"sim.output_interval_s", "0.01"}});
+                                           {{"axis.stroke_m", "0.01"}, {"reference.amplitude_m", "0.009"}, {"reference.frequency_Hz", "2"},
+                                            {"controller.k1", "3000"}, {"sim.output_interval_s", "0.01"}});
   const io::RunOutcome o = io::run_scenario(s);
   ASSERT_EQ(o.result.status, sim::RunStatus::Diverged);
   const sim::RunResult full = full_sampled_trace(s);

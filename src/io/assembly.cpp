@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "ehs/io/scenario.hpp"
+#include "ehs/io/scenario_rules.hpp"
 
 namespace ehs::io {
 namespace {
@@ -84,7 +85,8 @@ std::string Scenario::validate() const {
     if (observer.use_gains) {
       if (auto e = observer.gains.validate("observer."); !e.empty()) return e;  // Hurwitz (Theorem 2)
     }
-    return continuous_sim(*this).validate("sim.");
+    if (auto e = continuous_sim(*this).validate("sim."); !e.empty()) return e;
+    return joint_rules(*this);
   }
   // Sampled mode.
   if (axis.sample_time_s > sim.run.duration_s) {
@@ -113,7 +115,7 @@ std::string Scenario::validate() const {
     if (auto e = c.check(*this); !e.empty()) return fmt::format("controller.type = \"{}\": {}", c.name, e);
   }
   if (auto e = sampled_spec(*this).validate(); !e.empty()) return "sampled loop: " + e;
-  return {};
+  return joint_rules(*this);
 }
 
 sim::ContinuousSimParams continuous_sim(const Scenario& s) {
@@ -151,6 +153,9 @@ sim::SampledLoopSpec sampled_spec(const Scenario& s) {
   spec.integration.rel_tol = s.sim.run.rel_tol;
   spec.integration.abs_tol = s.sim.run.abs_tol;
   spec.integration.method = s.sim.sampled_integrator;
+  spec.integration.max_steps_per_s = s.sim.run.max_steps_per_s;
+  spec.integration.max_wall_time_s = s.sim.run.max_wall_time_s;
+  spec.max_trace_rows = s.sim.run.max_trace_rows;
   return spec;
 }
 

@@ -13,6 +13,7 @@
 
 #include "ehs/io/input_file.hpp"
 #include "ehs/io/scenario.hpp"
+#include "ehs/io/toml_limits.hpp"
 
 namespace ehs::io {
 namespace {
@@ -347,20 +348,16 @@ std::map<std::string, Given> override_values(const std::vector<Override>& overri
     const std::string where = "--set";
     const KeyRecord* k = find_key(o.key);
     if (!k) unknown_key("--set", o.key);
-    toml::table one;
-    bool parsed = false;
-    try {
-      one = toml::parse("v = " + o.value);
-      parsed = one.get("v") != nullptr;
-    } catch (const toml::parse_error&) {
+    // One TOML value, or a bare word for a text setting (toml_limits.hpp).
+    const OverrideValue parsed = parse_override_value(o.key, o.value);
+    if (parsed.kind == OverrideValue::Kind::Raw && k->kind != Kind::Choice && k->kind != Kind::Text) {
+      throw ScenarioError(fmt::format("{}: {}: '{}' is not a {} (in {})", where, o.key, o.value, kind_name(k->kind), k->unit));
     }
-    if (!parsed) {
-      if (k->kind != Kind::Choice && k->kind != Kind::Text) {
-        throw ScenarioError(fmt::format("{}: '{}' is not a {} ({} in {})", where, o.value, kind_name(k->kind), o.key,
-                                        k->unit));
-      }
-      one = toml::table{};
-      one.insert("v", o.value);  // a bare word for a text setting
+    toml::table one;
+    if (parsed.kind == OverrideValue::Kind::Raw) {
+      one.insert("v", o.value);
+    } else {
+      std::visit([&one](const auto& x) { one.insert("v", x); }, parsed.value);
     }
     docs.push_back(std::move(one));
     given[o.key] = Given{docs.back().get("v"), where};
@@ -393,6 +390,7 @@ void apply_overrides(Scenario& s, const std::vector<Override>& overrides) {
 }
 
 Scenario parse_scenario(const std::string& toml_text, const std::string& origin, const std::vector<Override>& overrides) {
+  if (auto e = check_toml_limits(toml_text, origin); !e.empty()) throw ScenarioError(e);
   toml::table root;
   try {
     root = toml::parse(toml_text, origin);

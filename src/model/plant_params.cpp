@@ -5,19 +5,32 @@
 namespace ehs::model {
 std::string PlantParams::validate(std::string_view prefix) const {
   if (std::string e = param::check(*this, prefix); !e.empty()) return e;
-  // Individually valid values whose coefficients overflow or vanish (e.g. m = 1e-300).
+  // Individually valid values whose coefficients overflow or vanish (e.g. m = 1e-300): each
+  // coefficient of (6) must be finite, and those the model divides by or relies on positive.
   const Coefficients c = derive_coefficients(*this);
-  for (const double x : {c.a1, c.a2, c.a3, c.h2, c.h3, c.bu, c.inv_m}) {
-    if (!std::isfinite(x)) {
-      return param::join(prefix, "m") + ", Ap, beta_e, Vt, Cd, w, kv, rho: the coefficients of (6) are not finite "
-             "(a1 = " + param::format_number(c.a1) + ", a3 = " + param::format_number(c.a3) +
-             ", h2 = " + param::format_number(c.h2) + ", b_u = " + param::format_number(c.bu) + ")";
+  struct Derived {
+    const char* fields;  // the fields it is made of, as "k, m"
+    const char* formula;
+    double value;
+    bool positive;
+  };
+  const Derived derived[] = {{"k, m", "a1 = k/m", c.a1, false},
+                             {"b, m", "a2 = b/m", c.a2, false},
+                             {"Ap, m", "a3 = Ap/m", c.a3, true},
+                             {"beta_e, Ap, Vt", "h2 = 4 beta_e Ap / Vt", c.h2, true},
+                             {"beta_e, Cil, Cel, Vt", "h3 = 4 beta_e (Cil + Cel/2) / Vt", c.h3, false},
+                             {"beta_e, Cd, w, kv, Vt, rho", "b_u = 4 beta_e Cd w kv / (Vt sqrt(rho))", c.bu, true}};
+  for (const auto& d : derived) {
+    if (std::isfinite(d.value) && (!d.positive || d.value > 0.0)) continue;
+    std::string keys;
+    std::string_view rest = d.fields;
+    while (!rest.empty()) {
+      const auto comma = rest.find(", ");
+      keys += (keys.empty() ? "" : ", ") + param::join(prefix, rest.substr(0, comma));
+      rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 2);
     }
-  }
-  if (!(c.h2 > 0.0) || !(c.bu > 0.0) || !(c.a3 > 0.0)) {
-    return param::join(prefix, "Ap") + ", beta_e, Vt, Cd, w, kv: the coefficients a3, h2, b_u of (6) must be > 0 "
-           "(a3 = " + param::format_number(c.a3) + ", h2 = " + param::format_number(c.h2) +
-           ", b_u = " + param::format_number(c.bu) + ")";
+    return keys + ": " + d.formula + " of (6) = " + param::format_number(d.value) + " must be finite" +
+           (d.positive ? " and > 0" : "");
   }
   return {};
 }

@@ -2,6 +2,7 @@
 
 #include "ehs/sim/ode.hpp"
 #include "ehs/sim/ode_cvode.hpp"
+#include "ehs/sim/run_budget.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -28,6 +29,17 @@ std::string ContinuousSimParams::validate(std::string_view prefix) const {
   if (cvode.max_nonlinear_iterations < 1) return "cvode.max_nonlinear_iterations: must be >= 1";
   if (cvode.jacobian_every_steps < 1) return "cvode.jacobian_every_steps: must be >= 1";
   if (cvode.setup_every_steps < 1) return "cvode.setup_every_steps: must be >= 1";
+  // The trace is kept in memory: its size is bounded before the run (no overflowing row count).
+  if (const double rows = std::floor(duration_s / output_interval_s + 1e-9) + 1.0;
+      !(rows <= static_cast<double>(max_trace_rows))) {
+    const std::string d = param::join(prefix, "duration_s"), o = param::join(prefix, "output_interval_s"),
+                      m = param::join(prefix, "max_trace_rows");
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "%.6g / %.6g gives %.6g trace rows, more than %lld", duration_s, output_interval_s,
+                  rows, static_cast<long long>(max_trace_rows));
+    return o + ": " + d + " / " + o + " = " + buf + " = " + m + " (lengthen " + o + ", shorten " + d + " or raise " +
+           m + ")";
+  }
   return {};
 }
 
@@ -76,7 +88,7 @@ const char* check(const State& x, double stroke_m, double Ps) noexcept {
   for (double v : x) {
     if (!std::isfinite(v)) return "state is not finite";
   }
-  if (std::abs(x[0]) > stroke_m) return "piston left the stroke (|x1| > sim.stroke_m)";
+  if (std::abs(x[0]) > stroke_m) return "piston left the stroke (|x1| > stroke_m)";
   if (std::abs(x[2]) >= Ps) return "|P_L| reached the supply pressure P_s";
   return nullptr;
 }
@@ -89,6 +101,13 @@ RunResult simulate_continuous(const ContinuousLoopSpec& spec, const ContinuousSi
                                spec.observer.validate("observer."), spec.controller.validate("controller."),
                                spec.reference.validate("reference."), sim.validate()}) {
     if (!e.empty()) throw std::invalid_argument(e);
+  }
+  for (double v : spec.x0) {
+    if (!std::isfinite(v)) throw std::invalid_argument("x0: the initial state must be finite");
+  }
+  if (std::abs(spec.x0[0]) > sim.stroke_m) throw std::invalid_argument("x0: |x1(0)| must be <= stroke_m");
+  if (std::abs(spec.x0[2]) >= spec.true_params.Ps_Pa) {
+    throw std::invalid_argument("x0: the initial load pressure |P_L(0)| must be < the true plant's P_s");
   }
   const TruePlant plant(spec.true_params, spec.friction, spec.load);
   RunResult result;
@@ -128,12 +147,15 @@ RunResult simulate_continuous(const ContinuousLoopSpec& spec, const ContinuousSi
 
   State x_stop{};
   const OdeTolerances tol{sim.rel_tol, sim.abs_tol, 1e-6};
+  RunBudget budget(sim.max_steps_per_s, sim.max_wall_time_s, sim.duration_s);
+  std::size_t steps = 0;  // stop() runs once per integrator step (dopri5: accepted; CVODE: internal)
   auto stop = [&](double t, const State& qs) {
     for (int i = 0; i < 7; ++i) x_stop[i] = qs[i] * kScale[i];
     const char* why = check(x_stop, sim.stroke_m, Ps_true);
-    if (!why) return false;
+    if (!why && !budget.exhausted(++steps)) return false;
     result.status = RunStatus::Diverged;
-    result.message = std::string("simulation stopped: ") + why + " at " + describe(t, x_stop);
+    result.message = std::string("simulation stopped: ") + (why ? why : budget.message().c_str()) + " at " +
+                     describe(t, x_stop);
     return true;
   };
   if (sim.integrator == ContinuousIntegrator::Dopri5) {

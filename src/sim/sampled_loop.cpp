@@ -21,6 +21,12 @@ std::string SampledIntegration::validate(std::string_view prefix) const {
   if (!(initial_step_s > 0.0) || !std::isfinite(initial_step_s)) {
     return join(prefix, "initial_step_s") + ": must be finite and > 0 (got " + format_number(initial_step_s) + ")";
   }
+  if (!std::isfinite(max_steps_per_s) || max_steps_per_s <= 0.0) {
+    return join(prefix, "max_steps_per_s") + ": must be finite and > 0 (got " + format_number(max_steps_per_s) + ")";
+  }
+  if (std::isnan(max_wall_time_s) || max_wall_time_s <= 0.0) {
+    return join(prefix, "max_wall_time_s") + ": must be > 0 (inf = none) (got " + format_number(max_wall_time_s) + ")";
+  }
   return {};
 }
 
@@ -35,6 +41,7 @@ std::string SampledLoopSpec::validate() const {
   }
   if (!std::isfinite(duration_s) || duration_s <= 0.0) return "duration_s: must be finite and > 0 (got " + format_number(duration_s) + ")";
   if (!std::isfinite(stroke_m) || stroke_m <= 0.0) return "stroke_m: must be finite and > 0 (got " + format_number(stroke_m) + ")";
+  if (max_trace_rows < 1) return "max_trace_rows: must be >= 1 (got " + std::to_string(max_trace_rows) + ")";
   for (double v : x0) {
     if (!std::isfinite(v)) return "x0: must be finite";
   }
@@ -67,7 +74,8 @@ SampledPlant::SampledPlant(const SampledLoopSpec& spec)
       stroke_m_(spec.stroke_m),
       Ps_(spec.true_params.Ps_Pa),
       tol_(spec.integration),
-      dt_(spec.integration.initial_step_s) {
+      dt_(spec.integration.initial_step_s),
+      budget_(spec.integration.max_steps_per_s, spec.integration.max_wall_time_s, spec.duration_s) {
   if (auto e = spec.validate(); !e.empty()) throw std::invalid_argument(e);
   for (int i = 0; i < 3; ++i) q_[i] = spec.x0[i] / kSampledScale[i];
 }
@@ -154,7 +162,7 @@ bool SampledPlant::advance_n(double u_mA, double t_end_s) {
       if (!finite) {
         why = "state is not finite";
       } else if (std::abs(q[0] * kSampledScale[0]) > stroke_m_) {
-        why = "piston left the stroke (|x1| > sim.stroke_m)";
+        why = "piston left the stroke (|x1| > stroke_m)";
       } else if (std::abs(q[2] * kSampledScale[2]) >= Ps_) {
         why = "|P_L| reached the supply pressure P_s";
       }
@@ -166,6 +174,11 @@ bool SampledPlant::advance_n(double u_mA, double t_end_s) {
         why = "integration step size underflow";
         break;
       }
+    }
+    if (budget_.exhausted(stats_.steps + stats_.rejected_steps)) {
+      budget_why_ = budget_.message();
+      why = budget_why_.c_str();
+      break;
     }
   }
   for (std::size_t j = 0; j < N; ++j) q_[j] = q[j];
@@ -182,6 +195,17 @@ RunResult simulate_sampled(const SampledLoopSpec& spec, rt::AxisController& cont
   const double Ts = controller.sample_time_s();
   if (!std::isfinite(Ts) || Ts <= 0.0 || Ts > spec.duration_s) {
     throw std::invalid_argument("the controller's sample_time_s: must be finite, > 0 and <= duration_s");
+  }
+  // One TraceRow per sample is kept: the count is bounded before it is converted (no overflow).
+  if (const double rows = std::floor(spec.duration_s / Ts + 1e-9) + 1.0;
+      !(rows <= static_cast<double>(spec.max_trace_rows))) {
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "the controller's sample_time_s: duration_s / sample_time_s = %.6g / %.6g gives %.6g "
+                  "samples, more than max_trace_rows = %lld (lengthen the sample time, shorten duration_s or "
+                  "raise max_trace_rows)",
+                  spec.duration_s, Ts, rows, static_cast<long long>(spec.max_trace_rows));
+    throw std::invalid_argument(buf);
   }
   SampledPlant plant(spec);
   const model::Coefficients nominal = model::derive_coefficients(spec.nominal);

@@ -77,7 +77,7 @@ struct Range {
     const bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
     std::string t;
     if (integer && has_lo && has_hi) {
-      t = "in " + format_number(lo) + ".." + format_number(hi);
+      t = "in " + std::to_string(static_cast<long long>(lo)) + ".." + std::to_string(static_cast<long long>(hi));
     } else if (has_lo && has_hi) {
       t = std::string("in ") + (lo_closed ? "[" : "(") + format_number(lo) + ", " + format_number(hi) +
           (hi_closed ? "]" : ")");

@@ -3,6 +3,8 @@
 // them without either.
 #pragma once
 
+#include <cstdint>
+#include <limits>
 #include <string>
 #include <string_view>
 
@@ -37,6 +39,12 @@ struct ContinuousSimParams {
   double stroke_m = 0.043;        ///< |x1| beyond this stops the run
   ContinuousIntegrator integrator = ContinuousIntegrator::Dopri5;
   CvodeSettings cvode;            ///< used when integrator = CvodeBdf
+  /// Budgets (RunBudget, run_budget.hpp): spending the step or wall-time budget stops the run
+  /// (status Diverged); more than max_trace_rows output rows are refused by validate(). In a
+  /// sampled run the same settings bound the integration between samples and the samples kept.
+  double max_steps_per_s = 1.0e6;
+  double max_wall_time_s = 300.0;  ///< inf: none
+  std::int64_t max_trace_rows = 1'000'000;
 
   /// The settings a scenario gives (stroke_m comes from the axis settings, cvode from its defaults).
   template <class V>
@@ -55,6 +63,17 @@ struct ContinuousSimParams {
                           "docs/continuous-simulation.md"},
              Choices<ContinuousIntegrator>{{{"dopri5", ContinuousIntegrator::Dopri5},
                                             {"cvode_bdf", ContinuousIntegrator::CvodeBdf}}});
+    v.number(max_steps_per_s, {"max_steps_per_s", "1/s",
+                               "step budget: the run stops (exit 3) after more than this many integrator steps "
+                               "(accepted and rejected) per simulated second, plus 1000"},
+             positive());
+    v.number(max_wall_time_s, {"max_wall_time_s", "s",
+                               "wall-time budget: the run stops (exit 3) when its integration takes longer than this"},
+             {0.0, std::numeric_limits<double>::infinity(), false, true, true, ""});
+    v.integer(max_trace_rows, {"max_trace_rows", "-",
+                               "trace budget: a run with more output rows (sampled mode: samples) than this is "
+                               "refused before it starts"},
+              closed(1.0, 1e8));
   }
   /// Empty if valid; else the first problem naming prefix + the field, the rule and the value.
   [[nodiscard]] std::string validate(std::string_view prefix = {}) const;

@@ -21,6 +21,7 @@
 #include "ehs/sim/sampled_settings.hpp"
 #include "ehs/model/plant_params.hpp"
 #include "ehs/rt/axis_controller.hpp"
+#include "ehs/sim/run_budget.hpp"
 #include "ehs/sim/recorder.hpp"
 #include "ehs/sim/sensors.hpp"
 #include "ehs/sim/true_plant.hpp"
@@ -48,6 +49,8 @@ struct SampledLoopSpec {
   std::uint64_t seed = 1;          ///< noise seed: same seed, same run, bit for bit
   double stroke_m = 0.043;         ///< |x1| beyond this stops the run
   SampledIntegration integration;
+  /// Every sample is one TraceRow in memory: more than this many (duration / Ts + 1) is refused.
+  std::int64_t max_trace_rows = 1'000'000;
   /// Empty if valid; else the first problem, naming the setting and the rule.
   [[nodiscard]] std::string validate() const;
 };
@@ -89,6 +92,8 @@ class SampledPlant {
   double dt_;
   std::string why_;
   RunStats stats_;
+  RunBudget budget_;
+  std::string budget_why_;
 };
 
 /// Runs the sampled loop for spec.duration_s with one TraceRow per sample t_k = k Ts,

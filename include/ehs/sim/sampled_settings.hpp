@@ -21,6 +21,9 @@ struct SampledIntegration {
   double rel_tol = 1e-6;
   double abs_tol = 1e-6;   ///< on the scaled state: 1e-6 is 20 nm, 0.1 um/s, 1 Pa, 10 uA per step
   double initial_step_s = 1e-4;
+  /// Budgets (RunBudget, run_budget.hpp) over the whole run: spending one stops it (status Diverged).
+  double max_steps_per_s = 1.0e6;
+  double max_wall_time_s = 300.0;  ///< inf: none
   [[nodiscard]] std::string validate(std::string_view prefix = {}) const;
 };
 
