@@ -56,7 +56,7 @@ ehs_layer(sim)
 target_link_libraries(ehs_sim PUBLIC ehs_rt PRIVATE Boost::headers Eigen3::Eigen
   SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
 ehs_layer(analysis)
-target_link_libraries(ehs_analysis PUBLIC ehs_sim PRIVATE Eigen3::Eigen)
+target_link_libraries(ehs_analysis PUBLIC ehs_sim PRIVATE Boost::headers Eigen3::Eigen)
 set(EHS_INSTALL_TARGETS ehs_model ehs_rt ehs_sim ehs_analysis)
 
 if(EHS_BUILD_APPS)

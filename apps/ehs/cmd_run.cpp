@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "ehs/io/design.hpp"
 #include "ehs/io/runner.hpp"
 
 namespace ehs::app {
@@ -22,11 +23,16 @@ void add_run_command(CLI::App& app, Runner& run) {
       for (const auto& s : opt->sets) overrides.push_back(io::parse_override(s));
       const io::Scenario s = io::load_scenario(opt->file, overrides);
       const io::RunOutcome o = io::run_scenario(s);
+      std::string warning;  // the pre-flight check's verdict (docs/design-tools.md)
+      const std::string verdict = io::run_check_verdict(s, o.result, warning);
+      if (!warning.empty()) fmt::print(stderr, "ehs: warning: {}\n", warning);
       if (o.result.status == sim::RunStatus::Diverged) {
         fmt::print(stderr, "ehs: {}: {}\n", s.name, o.result.message);
         return kExitDiverged;
       }
-      io::write_outputs_atomically(opt->out, io::run_files(s, o));
+      auto files = io::run_files(s, o);
+      io::add_check_verdict(files, verdict);
+      io::write_outputs_atomically(opt->out, files);
       fmt::print("{}: steady peak error {:.4g} um, peak {:.4g} um, max |u| {:.4g} mA ({:.3f} s wall) -> {}\n", s.name,
                  o.metrics.steady_peak_error_m * 1e6, o.metrics.peak_error_m * 1e6, o.metrics.max_abs_current_mA,
                  o.wall_time_s, opt->out);

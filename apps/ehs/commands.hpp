@@ -15,6 +15,9 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitError = 1;
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitDiverged = 3;
+/// ehs check verdicts (0 = stable): docs/design-tools.md.
+inline constexpr int kExitCheckMarginal = 4;
+inline constexpr int kExitCheckUnstable = 5;
 
 /// Registers a subcommand on `app`; `run` is set to the function that executes it when chosen.
 using Runner = std::function<int()>;
@@ -22,6 +25,7 @@ void add_run_command(CLI::App& app, Runner& run);
 void add_reproduce_command(CLI::App& app, Runner& run);
 void add_keys_command(CLI::App& app, Runner& run);
 void add_compare_command(CLI::App& app, Runner& run);
+void add_check_command(CLI::App& app, Runner& run);
 
 /// How results directories get their figures: each script is run as `python script DIR`.
 struct PlotOptions {
