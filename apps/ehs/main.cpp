@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   add_keys_command(app, run);
   add_compare_command(app, run);
   add_check_command(app, run);
+  add_montecarlo_command(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

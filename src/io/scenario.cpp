@@ -411,6 +411,7 @@ struct Given {
 void flatten(const toml::table& t, const std::string& prefix, std::vector<std::pair<std::string, const toml::node*>>& out,
              const std::string& origin) {
   for (const auto& [k, node] : t) {
+    if (prefix.empty() && k.str() == "montecarlo") continue;  // the Monte Carlo box: io/design.hpp reads it
     const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
     if (const auto* sub = node.as_table()) {
       flatten(*sub, key, out, origin);
