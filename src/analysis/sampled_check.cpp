@@ -92,10 +92,14 @@ struct SampledLoopLinearisation::Layout {
 };
 
 SampledLoopLinearisation::SampledLoopLinearisation(const rt::HgesoControllerParams& p, const sim::SampledLoopSpec& spec,
-                                                   bool along_reference)
+                                                   bool along_reference, bool simulate)
     : p_(p), spec_(spec), c_(model::derive_coefficients(p.plant)) {
-  rt::HgesoBacksteppingController controller(p_);
-  run_ = sim::simulate_sampled(spec_, controller);
+  if (simulate || !along_reference) {
+    rt::HgesoBacksteppingController controller(p_);
+    run_ = sim::simulate_sampled(spec_, controller);
+  } else if (auto e = spec_.validate(); !e.empty()) {
+    throw std::invalid_argument(e);
+  }
   prepare(along_reference);
 }
 
@@ -388,7 +392,7 @@ SampledCheckReport check_on(const SampledLoopLinearisation& lin, const rt::Hgeso
 
 SampledCheckReport check_sampled_loop(const rt::HgesoControllerParams& p, const sim::SampledLoopSpec& spec,
                                       const SampledCheckOptions& o) {
-  return check_on(SampledLoopLinearisation(p, spec, o.along_reference), p, spec, o);
+  return check_on(SampledLoopLinearisation(p, spec, o.along_reference, o.simulate), p, spec, o);
 }
 
 SampledCheckReport check_sampled_loop(const rt::HgesoControllerParams& p, const sim::SampledLoopSpec& spec,
@@ -413,6 +417,9 @@ SampledCheckReport check_on(const SampledLoopLinearisation& lin, const rt::Hgeso
   const std::size_t usable = lin.usable_samples();
   // After the first tenth: the start-up transient is the observer converging, not the design.
   const std::size_t first = std::max<std::size_t>(1, lin.points().size() / 10);
+  for (std::size_t k = first; k < lin.points().size(); ++k) {
+    r.max_current_mA = std::max(r.max_current_mA, std::abs(lin.points()[k].u));
+  }
   for (std::size_t k = std::max<std::size_t>(1, run.trace.size() / 10); k < run.trace.size(); ++k) r.max_current_mA = std::max(r.max_current_mA, std::abs(run.trace[k].u));
 
   std::vector<std::size_t> pts;

@@ -211,6 +211,8 @@ WorstCase worst_case_check(const std::string& path, const std::vector<Override>&
   analysis::SampledCheckOptions quick;
   quick.margins = false;
   quick.points = 100;
+  quick.window = 1;
+  quick.simulate = false;  // the radius along the reference needs no simulation
   auto score = [](const analysis::SampledCheckReport& r) {
     return r.trajectory_completed ? r.max_spectral_radius : std::numeric_limits<double>::infinity();
   };

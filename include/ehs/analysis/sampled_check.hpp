@@ -33,7 +33,7 @@ enum class CheckVerdict { Stable, Marginal, Unstable };
 
 struct SampledCheckOptions {
   std::size_t points = 200;          ///< trajectory windows linearised (evenly spread)
-  std::size_t window = 10;           ///< samples per window: radius of the product of their Jacobians
+  std::size_t window = 1;            ///< samples per window: radius of the product of their Jacobians (1 = frozen time)
   std::size_t margin_points = 40;    ///< of which this many are used for the margins
   double relative_step = 1e-6;       ///< central-difference step, relative to each state's typical size
   double marginal_radius = 0.97;     ///< radius in [this, 1): marginal
@@ -44,6 +44,9 @@ struct SampledCheckOptions {
   /// plant follow it exactly, the observer at the true normal-form state) or along the simulated
   /// trajectory (which, for a bad design, is already the limit cycle or the divergence).
   bool along_reference = true;
+  /// Simulate the scenario too (trajectory_completed, steady_peak_error_m, current); along the
+  /// reference the radius does not need it.
+  bool simulate = true;
 };
 
 /// Delay margins are searched up to this many sample periods beyond the configured delay.
@@ -64,7 +67,7 @@ struct SampledCheckReport {
   double delay_margin_s = 0.0;            ///< extra command delay (beyond the configured one) until radius >= 1
   double gain_margin_low = 0.0;           ///< smallest factor on the plant's b_u with radius < 1 (1 if none)
   double gain_margin_high = 0.0;          ///< largest factor on the plant's b_u with radius < 1
-  double max_current_mA = 0.0;            ///< max |u| along the trajectory (after the first tenth)
+  double max_current_mA = 0.0;            ///< max |u| after the first tenth: simulated, or along the reference if larger
   double rated_current_mA = 0.0;
   std::size_t saturated_samples = 0;
   double kd_bound_rad_s = 0.0;
@@ -78,7 +81,7 @@ class SampledLoopLinearisation {
  public:
   /// Simulates the trajectory (throws std::invalid_argument on invalid settings).
   SampledLoopLinearisation(const rt::HgesoControllerParams& p, const sim::SampledLoopSpec& spec,
-                           bool along_reference = true);
+                           bool along_reference = true, bool simulate = true);
   /// With the trajectory of a run already simulated with exactly these settings.
   SampledLoopLinearisation(const rt::HgesoControllerParams& p, const sim::SampledLoopSpec& spec, sim::RunResult run,
                            bool along_reference = true);

@@ -1,0 +1,211 @@
+#!/usr/bin/python3
+"""End-to-end tests of the design tools: usage cli_design_test.py EHS_BINARY SOURCE_DIR."""
+import csv
+import json
+import os
+import shlex
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+EHS = None
+SRC = None
+STABLE, MARGINAL, UNSTABLE = 0, 4, 5
+
+
+def ehs(*args):
+    return subprocess.run([EHS, *args], capture_output=True, text=True, timeout=600)
+
+
+def read_csv(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def scenario(name):
+    return os.path.join(SRC, "scenarios", "paper", name + ".toml")
+
+
+class Design(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="ehs-design-")
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def out(self, name):
+        return os.path.join(self.tmp, name)
+
+    def write(self, name, text):
+        p = self.out(name)
+        with open(p, "w") as f:
+            f.write(text)
+        return p
+
+    def short_experiment(self, extra="", duration=1.0):
+        with open(scenario("experiment_1khz")) as f:
+            text = f.read()
+        text = text.replace("duration_s = 4.0", f"duration_s = {duration}")
+        return self.write("short.toml", text + extra)
+
+    # -- ehs check -----------------------------------------------------------------------------
+
+    def test_check_agrees_with_simulation(self):
+        """Five designs the simulation runs well and five it does not; the check must say so."""
+        short = ["--set", "sim.duration_s=2"]
+        cases = [  # (scenario, settings, simulation is good)
+            ("experiment_1khz", [], True),
+            ("experiment_1khz_fast", [], True),
+            ("experiment_1khz", ["--set", "observer.bandwidth_rad_s=2500"], True),
+            ("experiment_1khz", ["--set", "sim.computation_delay=true"], True),
+            ("experiment_1khz", ["--set", "controller.law_lead_samples=0"], True),
+            ("experiment_1khz", ["--set", "observer.bandwidth_rad_s=500"], False),
+            ("experiment_1khz", ["--set", "observer.bandwidth_rad_s=1000"], False),
+            ("experiment_1khz", ["--set", "controller.sample_time_s=0.002", "--set", "sim.output_interval_s=0.002"],
+             False),
+            ("experiment_1khz", ["--set", "controller.law_lead_samples=1.0"], False),
+            ("experiment_1khz_fast", ["--set", "observer.bandwidth_rad_s=1000"], False),
+        ]
+        for name, sets, good in cases:
+            with self.subTest(name=name, sets=sets):
+                d = self.out("run")
+                r = ehs("run", scenario(name), *sets, *short, "--out", d)
+                if r.returncode == 0:
+                    with open(os.path.join(d, "metrics.json")) as f:
+                        m = json.load(f)
+                    # the shipped designs give 18 / 91.5 um; the bad ones millimetres or divergence
+                    sim_good = m["steady_peak_error_m"] < 150e-6
+                    self.assertEqual(m["check_verdict"] == "stable", good, m)
+                else:
+                    self.assertEqual(r.returncode, 3, r.stderr)
+                    sim_good = False
+                    self.assertIn("warning: the pre-flight check finds this design", r.stderr)
+                self.assertEqual(sim_good, good, f"simulation of {name} {sets}: {r.stdout} {r.stderr}")
+                c = ehs("check", scenario(name), *sets, *short, "--json", self.out("check.json"))
+                self.assertEqual(c.returncode == STABLE, good, c.stdout + c.stderr)
+                if not good:
+                    self.assertIn(c.returncode, (MARGINAL, UNSTABLE), c.stdout + c.stderr)
+                    self.assertIn("reason:", c.stdout)
+                with open(self.out("check.json")) as f:
+                    j = json.load(f)
+                self.assertEqual(j["check"]["verdict"] == "stable", good)
+
+    def test_check_reports_margins_and_current(self):
+        r = ehs("check", scenario("experiment_1khz"), "--set", "sim.duration_s=1", "--json", self.out("c.json"))
+        self.assertEqual(r.returncode, STABLE, r.stdout + r.stderr)
+        with open(self.out("c.json")) as f:
+            c = json.load(f)["check"]
+        self.assertLess(c["max_spectral_radius"], 1.0)
+        self.assertGreater(c["delay_margin_s"], 0.0)
+        self.assertLess(c["gain_margin_low"], 1.0)
+        self.assertGreater(c["gain_margin_high"], 1.0)
+        self.assertGreater(c["max_current_mA"], 1.0)
+        self.assertEqual(c["rated_current_mA"], 50.0)
+        self.assertAlmostEqual(c["kd_bound_rad_s"], 150.0)
+        self.assertIn("delay margin", r.stdout)
+
+    def test_check_refuses_what_it_cannot_analyse(self):
+        r = ehs("check", scenario("fig1_sine"))
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("sim.mode", r.stderr)
+        r = ehs("check", scenario("experiment_1khz"), "--set", "controller.type=ladrc")
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("controller.type", r.stderr)
+
+    def test_check_worst_case_names_a_combination(self):
+        f = self.short_experiment('\n[montecarlo]\ndefault_relative = 0.0\n[montecarlo.ranges]\n'
+                                  '"uncertainty.Ap" = { distribution = "uniform", relative = 0.2 }\n'
+                                  '"uncertainty.kv" = { distribution = "uniform", relative = 0.2 }\n')
+        r = ehs("check", f, "--worst-case", "--random-points", "2", "--json", self.out("w.json"))
+        self.assertIn(r.returncode, (STABLE, MARGINAL, UNSTABLE), r.stderr)
+        self.assertIn("worst:", r.stdout)
+        with open(self.out("w.json")) as fh:
+            w = json.load(fh)["worst_case"]
+        self.assertEqual(w["points_evaluated"], 4 + 4 + 2)  # screening, 2^2 vertices, random
+        self.assertIn("uncertainty.", w["combination"])
+        self.assertTrue(w["replay"].startswith("ehs check "))
+
+    # -- ehs montecarlo --------------------------------------------------------------------------
+
+    def montecarlo(self, f, d, *args):
+        r = ehs("montecarlo", f, "--out", d, "--no-plots", *args)
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        return r
+
+    def test_montecarlo_is_independent_of_the_thread_count(self):
+        f = self.short_experiment(duration=0.5)
+        self.montecarlo(f, self.out("t1"), "--runs", "6", "--seed", "7", "--threads", "1")
+        self.montecarlo(f, self.out("t2"), "--runs", "6", "--seed", "7", "--threads", "2")
+        with open(self.out("t1/runs.csv"), "rb") as a, open(self.out("t2/runs.csv"), "rb") as b:
+            ta, tb = a.read(), b.read()
+        self.assertEqual(ta, tb)
+        rows = list(read_csv(self.out("t1/runs.csv")))
+        self.assertEqual([int(r["draw"]) for r in rows], list(range(6)))
+        # Different seed, different draws.
+        self.montecarlo(f, self.out("t3"), "--runs", "6", "--seed", "8", "--threads", "2")
+        with open(self.out("t3/runs.csv"), "rb") as c:
+            self.assertNotEqual(ta, c.read())
+
+    def test_montecarlo_replay_line_reproduces_its_row(self):
+        f = self.short_experiment(duration=0.5)
+        d = self.out("mc")
+        self.montecarlo(f, d, "--runs", "3", "--seed", "3", "--threads", "2", "--set", "controller.kappa=0.45")
+        with open(os.path.join(d, "summary.md")) as fh:
+            md = fh.read()
+        lines = [l.strip() for l in md.splitlines() if l.strip().startswith("ehs run ")]
+        self.assertGreaterEqual(len(lines), 1)
+        rows = {r["draw"]: r for r in read_csv(os.path.join(d, "runs.csv"))}
+        for line in lines[:2]:
+            argv = shlex.split(line)
+            self.assertIn("controller.kappa=0.45", argv)  # the study's own --set is part of the replay
+            draw = argv[argv.index("--out") + 1].split("/")[-1]
+            argv[argv.index("--out") + 1] = self.out("replay")
+            r = ehs(*argv[1:])
+            self.assertEqual(r.returncode, 0, r.stderr)
+            with open(self.out("replay/metrics.json")) as fh:
+                m = json.load(fh)
+            for k in ("steady_peak_error_m", "peak_error_m", "rms_error_m", "steady_rms_error_m", "max_abs_current_mA"):
+                self.assertEqual(float(rows[draw][k]), m[k], k)
+
+    def test_montecarlo_summary_and_box(self):
+        f = self.short_experiment(
+            '\n[montecarlo]\ndefault_relative = 0.1\n[montecarlo.ranges]\n'
+            '"load.value_N" = { distribution = "normal", absolute = 50.0 }\n'
+            '"friction.cs" = { distribution = "normal", absolute = 1.0 }\n', duration=0.5)
+        d = self.out("mc")
+        self.montecarlo(f, d, "--runs", "8", "--seed", "1", "--threads", "2")
+        with open(os.path.join(d, "summary.json")) as fh:
+            s = json.load(fh)
+        o = s["outcomes"]
+        self.assertEqual(o["ok"] + o["diverged"] + o["refused"], 8)
+        self.assertGreater(o["refused"], 0)  # friction.cs < 0 for about half the draws: refused, named
+        for k in ("steady_peak_error_m", "rms_error_m", "max_abs_current_mA"):
+            self.assertLessEqual(s[k]["p50"], s[k]["max"])
+        box = {b["key"]: b for b in s["box"]}
+        self.assertEqual(box["load.value_N"]["distribution"], "normal")
+        self.assertEqual(box["load.value_N"]["width"], 50.0)
+        self.assertAlmostEqual(box["uncertainty.Ap"]["width"], 0.1)
+        self.assertEqual(box["uncertainty.Ap"]["center"], 0.0)
+        rows = list(read_csv(os.path.join(d, "runs.csv")))
+        refused = [r for r in rows if r["outcome"] == "refused"]
+        self.assertTrue(all("friction.cs" in r["message"] for r in refused))
+        self.assertTrue(all(-0.1 <= float(r["uncertainty.Ap"]) <= 0.1 for r in rows))
+        self.assertFalse(os.path.exists(os.path.join(d, "traces")))
+
+    def test_montecarlo_bad_table_is_bad_input(self):
+        f = self.short_experiment('\n[montecarlo.ranges]\n"plant.nope" = { relative = 0.1 }\n')
+        r = ehs("montecarlo", f, "--runs", "2", "--out", self.out("bad"), "--no-plots")
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("plant.nope", r.stderr)
+        self.assertFalse(os.path.exists(self.out("bad")))
+        f = self.short_experiment('\n[montecarlo.ranges]\n"load.value_N" = { distribution = "cauchy", relative = 0.1 }\n')
+        r = ehs("montecarlo", f, "--runs", "2", "--out", self.out("bad"), "--no-plots")
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("distribution", r.stderr)
+
+
+if __name__ == "__main__":
+    EHS, SRC = sys.argv[1], sys.argv[2]
+    unittest.main(argv=sys.argv[:1], verbosity=2)
