@@ -127,6 +127,39 @@ class Design(unittest.TestCase):
         self.assertIn("uncertainty.", w["combination"])
         self.assertTrue(w["replay"].startswith("ehs check "))
 
+    # -- ehs tune ------------------------------------------------------------------------------
+
+    def test_tune_prints_a_scenario_fragment_that_runs(self):
+        import math
+        import tomllib
+        wn = math.sqrt(300.0 * 500.0)
+        zeta = 800.0 / (2.0 * wn)
+        r = ehs("tune", scenario("experiment_1khz"), "--wn", repr(wn), "--zeta", repr(zeta), "--json", self.out("t.json"))
+        self.assertEqual(r.returncode, 0, r.stderr)
+        frag = tomllib.loads(r.stdout)
+        self.assertAlmostEqual(frag["controller"]["k1"], 300.0, places=6)
+        self.assertAlmostEqual(frag["controller"]["k2"], 500.0, places=6)
+        with open(self.out("t.json")) as f:
+            j = json.load(f)
+        self.assertAlmostEqual(j["k1"] * j["k2"], wn * wn, delta=1e-9 * wn * wn)
+        self.assertAlmostEqual(j["k1"] + j["k2"], 2 * zeta * wn, delta=1e-9 * wn)
+        self.assertEqual((j["k1_alt"], j["k2_alt"]), (j["k2"], j["k1"]))
+        self.assertAlmostEqual(j["kd_bound_rad_s"], 150.0)
+        self.assertEqual(len(j["P_eta"]), 16)
+        self.assertIn("(49)", r.stdout)
+        sets = []
+        for section, table in frag.items():
+            for k, v in table.items():
+                sets += ["--set", f"{section}.{k}={v!r}"]
+        run = ehs("run", scenario("experiment_1khz"), *sets, "--out", self.out("tuned"))
+        self.assertEqual(run.returncode, 0, run.stderr)
+        with open(self.out("tuned/metrics.json")) as f:
+            m = json.load(f)
+        self.assertAlmostEqual(m["steady_peak_error_m"], 18.27e-6, delta=0.3e-6)
+        bad = ehs("tune", "--wn", "100", "--zeta", "0.7")
+        self.assertEqual(bad.returncode, 2)
+        self.assertIn("--zeta", bad.stderr)
+
     # -- ehs montecarlo --------------------------------------------------------------------------
 
     def montecarlo(self, f, d, *args):

@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   add_compare_command(app, run);
   add_check_command(app, run);
   add_montecarlo_command(app, run);
+  add_tune_command(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
