@@ -160,6 +160,41 @@ class Design(unittest.TestCase):
         self.assertEqual(bad.returncode, 2)
         self.assertIn("--zeta", bad.stderr)
 
+    # -- ehs sweep -----------------------------------------------------------------------------
+
+    def test_sweep_grid_rows_match_single_runs(self):
+        f = self.short_experiment(duration=0.5)
+        d = self.out("sw")
+        r = ehs("sweep", f, "--key", "controller.kappa", "--values", "0.3,0.5", "--key2", "observer.bandwidth_rad_s",
+                "--values2", "1500:2000:2", "--threads", "2", "--out", d, "--no-plots")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        rows = read_csv(os.path.join(d, "sweep.csv"))
+        self.assertEqual([(float(x["controller.kappa"]), float(x["observer.bandwidth_rad_s"])) for x in rows],
+                         [(0.3, 1500.0), (0.5, 1500.0), (0.3, 2000.0), (0.5, 2000.0)])
+        one = ehs("run", f, "--set", "controller.kappa=0.3", "--set", "observer.bandwidth_rad_s=2000", "--out", self.out("one"))
+        self.assertEqual(one.returncode, 0, one.stderr)
+        with open(self.out("one/metrics.json")) as fh:
+            m = json.load(fh)
+        self.assertEqual(float(rows[2]["steady_peak_error_m"]), m["steady_peak_error_m"])
+        bad = ehs("sweep", f, "--key", "controller.kappa", "--values", "0.3,x", "--out", self.out("bad"), "--no-plots")
+        self.assertEqual(bad.returncode, 2)
+        self.assertIn("--values", bad.stderr)
+
+    def test_sweep_frequency_gives_the_frequency_response(self):
+        f = self.short_experiment(duration=2.0)
+        d = self.out("fr")
+        r = ehs("sweep", f, "--key", "reference.frequency_Hz", "--values", "0.5:2:2:log", "--out", d)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        rows = read_csv(os.path.join(d, "sweep.csv"))
+        self.assertEqual(len(rows), 2)
+        for x in rows:
+            self.assertLess(abs(float(x["phase_lag_deg"])), 5.0)
+            self.assertAlmostEqual(float(x["error_to_amplitude"]), float(x["steady_peak_error_m"]) / 0.02)
+            self.assertGreater(float(x["sensitivity_27_normalised"]), 0.99)  # w_n = 387 rad/s >> 2 pi 2 Hz
+        self.assertLess(float(rows[0]["steady_peak_error_m"]), float(rows[1]["steady_peak_error_m"]))
+        for png in ("sweep.png", "frequency_response.png"):
+            self.assertTrue(os.path.exists(os.path.join(d, png)), png)
+
     # -- ehs montecarlo --------------------------------------------------------------------------
 
     def montecarlo(self, f, d, *args):

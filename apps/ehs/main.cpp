@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   add_check_command(app, run);
   add_montecarlo_command(app, run);
   add_tune_command(app, run);
+  add_sweep_command(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,52 @@
+// ehs sweep FILE --key KEY --values v1,v2,.. [--key2 KEY --values2 ..] --out DIR: one run per
+// value (or pair); sweep.csv, sweep.md and a plot (docs/design-tools.md).
+#include <fmt/format.h>
+
+#include <thread>
+
+#include "commands.hpp"
+#include "ehs/io/sweep.hpp"
+
+namespace ehs::app {
+
+void add_sweep_command(CLI::App& app, Runner& run) {
+  struct Options {
+    std::string file, out, key, values, key2, values2;
+    std::vector<std::string> sets;
+    unsigned threads = 0;
+    PlotOptions plots;
+  };
+  auto opt = std::make_shared<Options>();
+  opt->plots.scripts = {"plot_sweep.py"};
+  auto* cmd = app.add_subcommand("sweep", "One run per value of a scenario key (or a grid of two); writes DIR/sweep.csv, "
+                                          "sweep.md and sweep.png");
+  cmd->add_option("file", opt->file, "scenario file (TOML)")->required();
+  cmd->add_option("--key", opt->key, "the key to sweep, e.g. reference.frequency_Hz")->required();
+  cmd->add_option("--values", opt->values, "v1,v2,.. or start:stop:n or start:stop:n:log")->required();
+  cmd->add_option("--key2", opt->key2, "a second key (grid)");
+  cmd->add_option("--values2", opt->values2, "values of --key2");
+  cmd->add_option("--set", opt->sets, "override a key for every run (repeatable)");
+  cmd->add_option("--threads", opt->threads, "worker threads (0 = all cores)")->capture_default_str();
+  cmd->add_option("--out", opt->out, "output directory")->required();
+  add_plot_options(*cmd, opt->plots);
+  cmd->callback([&run, opt] {
+    run = [opt] {
+      std::vector<io::Override> overrides;
+      for (const auto& s : opt->sets) overrides.push_back(io::parse_override(s));
+      const auto values = io::parse_sweep_values(opt->values, "--values");
+      std::vector<double> values2;
+      if (opt->key2.empty() != opt->values2.empty()) throw io::ScenarioError("--key2 and --values2 go together");
+      if (!opt->key2.empty()) values2 = io::parse_sweep_values(opt->values2, "--values2");
+      const unsigned threads = opt->threads > 0 ? opt->threads : std::max(1u, std::thread::hardware_concurrency());
+      const io::SweepResult r = io::run_sweep(opt->file, overrides, opt->key, values, opt->key2, values2, threads);
+      publish_results(opt->out, io::sweep_files(r), opt->plots);
+      std::size_t bad = 0;
+      for (const auto& p : r.points) bad += p.outcome != io::DrawOutcome::Ok;
+      fmt::print("{}: {} runs of {}{}, {} diverged or refused -> {}\n", opt->file, r.points.size(), opt->key,
+                 opt->key2.empty() ? "" : " x " + opt->key2, bad, opt->out);
+      return kExitOk;
+    };
+  });
+}
+
+}  // namespace ehs::app

@@ -1,0 +1,42 @@
+// One run per value of one scenario key (or per pair of two keys' values): `ehs sweep`
+// (docs/design-tools.md). Sweeping reference.frequency_Hz gives the tracking error's frequency
+// response (steady peak error / amplitude, phase lag) beside the sensitivity function (27).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "ehs/analysis/metrics.hpp"
+#include "ehs/io/montecarlo.hpp"
+#include "ehs/io/output.hpp"
+#include "ehs/io/scenario.hpp"
+
+namespace ehs::io {
+
+/// "1,2,5" or a range "start:stop:n" (n values, linear) or "start:stop:n:log". Throws ScenarioError.
+[[nodiscard]] std::vector<double> parse_sweep_values(const std::string& text, const std::string& option);
+
+struct SweepPoint {
+  double value = 0, value2 = 0;
+  DrawOutcome outcome = DrawOutcome::Ok;
+  std::string message;
+  analysis::TrackingMetrics metrics;
+  double phase_lag_s = 0;  ///< output behind the reference over the steady half (NaN if not a sine)
+  double reference_frequency_Hz = 0, reference_amplitude_m = 0;
+  double k1 = 0, k2 = 0;   ///< of that run's controller, for (27)
+};
+
+struct SweepResult {
+  std::string file, key, key2;
+  std::vector<Override> base_overrides;
+  std::vector<SweepPoint> points;  ///< key2-major: for each value2, every value
+};
+
+[[nodiscard]] SweepResult run_sweep(const std::string& file, const std::vector<Override>& base, const std::string& key,
+                                    const std::vector<double>& values, const std::string& key2,
+                                    const std::vector<double>& values2, unsigned threads);
+
+/// sweep.csv and sweep.md.
+[[nodiscard]] std::vector<OutputFile> sweep_files(const SweepResult& r);
+
+}  // namespace ehs::io
