@@ -47,7 +47,10 @@ void add_montecarlo_command(CLI::App& app, Runner& run) {
       const bool tty = isatty(fileno(stdout)) != 0;
       const auto t0 = std::chrono::steady_clock::now();
       std::size_t last_line = 0;
+      bool finished = false;  // the reporter thread and the final call may both see done == total
       o.progress = [&](std::size_t done, std::size_t total) {
+        if (finished) return;
+        finished = done == total;
         const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const double rate = el > 0 ? static_cast<double>(done) / el : 0.0;
         const double left = rate > 0 ? static_cast<double>(total - done) / rate : 0.0;
