@@ -28,9 +28,10 @@ Loop experiment(double duration_s = 1.0) {
 }
 
 TEST(SampledCheck, OneSampleMapReproducesTheSimulatedLoop) {
-  for (bool delay : {false, true}) {
+  for (const auto& [delay, spool] : {std::pair{false, 0}, {true, 0}, {false, 2}}) {
     Loop s = experiment(0.5);
     s.spec.computation_delay = delay;
+    s.spec.spool.order = spool;  // second-order spool at 200 Hz: its state is part of the map
     const ehs::analysis::SampledLoopLinearisation lin(s.p, s.spec, /*along_reference=*/false);
     ASSERT_EQ(lin.trajectory().status, ehs::sim::RunStatus::Completed);
     for (std::size_t k : {50u, 200u, 400u}) {
@@ -40,11 +41,15 @@ TEST(SampledCheck, OneSampleMapReproducesTheSimulatedLoop) {
       EXPECT_NEAR(next[0], want[0], 1e-9) << "x1, k = " << k;
       EXPECT_NEAR(next[1], want[1], 1e-7) << "x2, k = " << k;
       EXPECT_NEAR(next[2], want[2], 1e-1 + 1e-7 * std::abs(want[2])) << "x3, k = " << k;
-      for (std::size_t i = 3; i < 7; ++i) {
-        EXPECT_NEAR(next[i], want[i], 1e-6 * (1.0 + std::abs(want[i]))) << "z_hat " << i - 3 << ", k = " << k;
+      const std::size_t obs = 3 + static_cast<std::size_t>(spool);
+      for (std::size_t i = 3; i < obs; ++i) {
+        EXPECT_NEAR(next[i], want[i], 1e-6 * (1.0 + std::abs(want[i]))) << "spool " << i - 3 << ", k = " << k;
+      }
+      for (std::size_t i = obs; i < obs + 4; ++i) {
+        EXPECT_NEAR(next[i], want[i], 1e-6 * (1.0 + std::abs(want[i]))) << "z_hat " << i - obs << ", k = " << k;
       }
       // The command the law computes: the controller's own (unsaturated here: |u| << 50 mA).
-      EXPECT_NEAR(next[7], want[7], 1e-6 * (1.0 + std::abs(want[7]))) << "command, k = " << k;
+      EXPECT_NEAR(next[obs + 4], want[obs + 4], 1e-6 * (1.0 + std::abs(want[obs + 4]))) << "command, k = " << k;
     }
   }
 }
