@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "ehs/io/design.hpp"
 #include "ehs/io/publication.hpp"
 #include "ehs/io/runner.hpp"
 
@@ -26,6 +27,9 @@ void add_run_command(CLI::App& app, Runner& run) {
       io::RunOptions options;
       options.exact_metrics_if_stopped = false;  // a stopped run exits 3 without its metrics
       io::RunOutcome o = io::run_scenario(s, options);
+      std::string warning;  // the pre-flight check's verdict (docs/design-tools.md)
+      const std::string verdict = io::run_check_verdict(s, o.result, warning);
+      if (!warning.empty()) fmt::print(stderr, "ehs: warning: {}\n", warning);
       if (o.result.status == sim::RunStatus::Diverged) {
         fmt::print(stderr, "ehs: {}: {}\n", s.name, o.result.message);
         return kExitDiverged;
@@ -34,7 +38,9 @@ void add_run_command(CLI::App& app, Runner& run) {
       no_plots.enabled = false;
       const auto m = o.metrics;
       const double wall_s = o.wall_time_s;
-      publish_results(opt->out, io::run_files(s, std::move(o)), no_plots);
+      auto files = io::run_files(s, std::move(o));
+      io::add_check_verdict(files, verdict);
+      publish_results(opt->out, files, no_plots);
       fmt::print("{}: steady peak error {:.4g} um, peak {:.4g} um, max |u| {:.4g} mA ({:.3f} s wall) -> {}\n", s.name,
                  m.steady_peak_error_m * 1e6, m.peak_error_m * 1e6, m.max_abs_current_mA, wall_s, opt->out);
       return kExitOk;

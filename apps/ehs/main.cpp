@@ -82,6 +82,10 @@ int main(int argc, char** argv) {
   add_reproduce_command(app, run);
   add_keys_command(app, run);
   add_compare_command(app, run);
+  add_check_command(app, run);
+  add_montecarlo_command(app, run);
+  add_tune_command(app, run);
+  add_sweep_command(app, run);
   // CLI11 reports a mistyped command as "A subcommand is required": name it instead.
   if (argc > 1) {
     if (const std::string bad = unknown_command_message(app, argv[1]); !bad.empty()) {
