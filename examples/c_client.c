@@ -1,6 +1,7 @@
 /* A plain-C host of the real-time core: creates the HGESO controller through the C ABI, closes the
  * loop on a crude plant stand-in (the nominal model (1)-(6) without friction or load, midpoint
- * rule at 10 us) for 1000 samples at 1 kHz, feeds one NaN sample, and prints what happened.
+ * rule at 10 us) for 1000 samples at 1 kHz, feeds one NaN sample and one time stamp of 1e9, a NULL
+ * input and absurd settings, and prints what happened.
  * Exits non-zero on any unexpected status or a non-finite / out-of-range command. */
 #include <math.h>
 #include <stdio.h>
@@ -54,6 +55,24 @@ int main(void) {
     printf("rejected as expected: %s\n", err);
   }
 
+  /* Individually valid but absurd settings are refused too, naming the field. */
+  {
+    int i;
+    for (i = 0; i < 3; ++i) {
+      const char* field = i == 0 ? "axis.sample_time_s" : (i == 1 ? "plant.m_kg" : "plant.beta_e_Pa");
+      ehs_rt_default_params(&p);
+      if (i == 0) p.sample_time_s = 1e-300;
+      if (i == 1) p.m_kg = 1e-300;
+      if (i == 2) p.beta_e_Pa = 1e308;
+      if (ehs_rt_create(&p, &c, err, sizeof err) != EHS_RT_INVALID_PARAMS || c != NULL || strstr(err, field) == NULL) {
+        fprintf(stderr, "expected invalid_params naming %s, got '%s'\n", field, err);
+        ++failures;
+      } else {
+        printf("rejected as expected: %s\n", err);
+      }
+    }
+  }
+
   ehs_rt_default_params(&p);
   if (ehs_rt_create(&p, &c, err, sizeof err) != EHS_RT_OK) {
     fprintf(stderr, "create failed: %s\n", err);
@@ -62,26 +81,30 @@ int main(void) {
 
   plant_state x = {0.0, 0.0, 0.0};
   double peak = 0.0, max_u = 0.0;
-  const int n = 1000, nan_at = 600;
+  const int n = 1000, nan_at = 600, jump_at = 700;
   for (int k = 0; k < n; ++k) {
     ehs_rt_input in;
     ehs_rt_output out;
-    in.time_s = k * p.sample_time_s;
+    in.time_s = k == jump_at ? 1e9 : k * p.sample_time_s; /* one glitch of the host's clock */
     in.position_m = k == nan_at ? NAN : x.x1;
     in.load_pressure_Pa = NAN;
     const ehs_rt_status s = ehs_rt_step(c, &in, &out);
     const ehs_rt_status expected =
-        k == nan_at ? EHS_RT_NON_FINITE_POSITION : (k == nan_at + 1 ? EHS_RT_RECOVERED : EHS_RT_OK);
+        k == nan_at ? EHS_RT_NON_FINITE_POSITION
+                    : (k == jump_at ? EHS_RT_TIME_JUMP
+                                    : (k == nan_at + 1 || k == jump_at + 1 ? EHS_RT_RECOVERED : EHS_RT_OK));
     if (s != expected && !(expected == EHS_RT_OK && s == EHS_RT_SATURATED)) {
       fprintf(stderr, "sample %d: status %s, expected %s\n", k, ehs_rt_status_name(s), ehs_rt_status_name(expected));
       ++failures;
     }
-    if (!isfinite(out.current_mA) || fabs(out.current_mA) > p.rated_current_mA) {
+    if (!isfinite(out.current_mA) || fabs(out.current_mA) > p.rated_current_mA || !isfinite(out.reference_m)) {
       fprintf(stderr, "sample %d: bad current %g\n", k, out.current_mA);
       ++failures;
     }
     if (k == nan_at) printf("NaN sample %d: %s, held current %.3f mA\n", k, ehs_rt_status_name(s), out.current_mA);
     if (k == nan_at + 1) printf("next sample: %s\n", ehs_rt_status_name(s));
+    if (k == jump_at) printf("time stamp 1e9 at sample %d: %s\n", k, ehs_rt_status_name(s));
+    if (k == jump_at + 1) printf("next sample: %s (not locked out)\n", ehs_rt_status_name(s));
     if (k >= n / 2) {
       const double e = fabs(x.x1 - out.reference_m);
       if (e > peak) peak = e;
@@ -94,6 +117,19 @@ int main(void) {
   if (!(peak < 50e-6)) {
     fprintf(stderr, "tracking error too large\n");
     ++failures;
+  }
+  /* A NULL input still writes the output. */
+  {
+    ehs_rt_output out;
+    out.status = EHS_RT_OK;
+    out.current_mA = 123.0;
+    if (ehs_rt_step(c, NULL, &out) != EHS_RT_NULL_ARGUMENT || out.status != EHS_RT_NULL_ARGUMENT ||
+        out.current_mA != 0.0) {
+      fprintf(stderr, "NULL input: output not written (status %d, current %g)\n", (int)out.status, out.current_mA);
+      ++failures;
+    } else {
+      printf("NULL input: %s, %g mA\n", ehs_rt_status_name(out.status), out.current_mA);
+    }
   }
   ehs_rt_reset(c);
   ehs_rt_destroy(c);

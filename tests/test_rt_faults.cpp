@@ -130,10 +130,49 @@ TEST(SampleGuard, RejectedTimeStampIsNotRecorded) {
   ASSERT_EQ(g.check(sample(1.0, 0.0)), Status::Ok);
   g.accept(0.0);
   EXPECT_DOUBLE_EQ(g.last_interval_s(), 0.0);
-  EXPECT_EQ(g.check(sample(2.0, kNaN)), Status::NonFinitePosition);  // t = 2 rejected
-  EXPECT_EQ(g.check(sample(1.5, 0.0)), Status::Recovered);            // 1.5 > 1.0 is fine
-  EXPECT_DOUBLE_EQ(g.last_time_s(), 1.5);
-  EXPECT_DOUBLE_EQ(g.last_interval_s(), 0.5);
+  EXPECT_EQ(g.check(sample(1.002, kNaN)), Status::NonFinitePosition);  // t = 1.002 rejected
+  EXPECT_EQ(g.check(sample(1.0015, 0.0)), Status::Recovered);           // 1.0015 > 1.0 is fine
+  EXPECT_DOUBLE_EQ(g.last_time_s(), 1.0015);
+  EXPECT_NEAR(g.last_interval_s(), 0.0015, 1e-15);
+}
+
+// One glitch of the host's clock costs one sample: a forward jump beyond 10.5 periods is rejected
+// as TimeJump, its time stamp is not recorded, and the next normal sample is accepted.
+TEST(SampleGuard, ForwardTimeJumpIsRejectedWithoutLockingOut) {
+  SampleGuard g(guard_params());
+  ASSERT_EQ(g.check(sample(0.0, 0.0)), Status::Ok);
+  g.accept(5.0);
+  EXPECT_EQ(g.check(sample(1e9, 0.0)), Status::TimeJump);
+  EXPECT_EQ(g.check(sample(1e300, 0.0)), Status::TimeJump);
+  EXPECT_EQ(g.check(sample(0.0 + 11e-3, 0.0)), Status::TimeJump);  // 11 periods: beyond 10.5
+  EXPECT_EQ(g.check(sample(4e-3, 0.0)), Status::Recovered);         // the next normal sample
+  EXPECT_FALSE(g.needs_reinit());                                   // 3 faults: not more than 3
+  g.accept(5.0);
+  EXPECT_EQ(g.check(sample(5e-3, 0.0)), Status::Ok);
+  g.accept(5.0);
+  EXPECT_EQ(g.check(sample(15e-3, 0.0)), Status::LateSample);  // 10 periods: still accepted
+  g.accept(5.0);
+  EXPECT_EQ(g.check(sample(15.4e-3, 0.0)), Status::EarlySample);
+  g.accept(5.0);
+  EXPECT_EQ(g.check(sample(16.4e-3, 0.0)), Status::Ok);
+  EXPECT_EQ(status_name(Status::TimeJump), std::string("time_jump"));
+}
+
+// A clock that moved for good (reset to 0, or jumped and stays there) is adopted after more than
+// reinit_after_faults consecutive time rejections: the axis restarts, it is not locked out.
+TEST(SampleGuard, MovedTimeBaseIsAdoptedAfterTheReinitCount) {
+  for (double offset : {-10.0, 1e9}) {
+    SampleGuard g(guard_params());  // reinit_after_faults = 3
+    ASSERT_EQ(g.check(sample(5.0, 0.0)), Status::Ok);
+    g.accept(1.0);
+    double t = 5.0 + offset;
+    const Status expected = offset < 0 ? Status::TimeNotAdvancing : Status::TimeJump;
+    for (int k = 0; k < 4; ++k) EXPECT_EQ(g.check(sample(t += 1e-3, 0.0)), expected);
+    EXPECT_EQ(g.check(sample(t += 1e-3, 0.0)), Status::Recovered);
+    EXPECT_TRUE(g.needs_reinit());  // restarts as at start-up
+    g.accept(1.0);
+    EXPECT_EQ(g.check(sample(t += 1e-3, 0.0)), Status::Ok);
+  }
 }
 
 TEST(SampleGuard, SaturatesAtRatedCurrent) {

@@ -204,3 +204,87 @@ TEST(Diagnostics, ValuesMeanWhatTheNamesSay) {
     for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(out.diagnostics[i], c.observer().state()[i]);
   }
 }
+
+// ---------------------------------------------------------------------------------------------
+// Hardening of the core, for every controller.
+
+// One time stamp of 1e9 (or 1e300, or NaN) in a normal stream is rejected by name and costs one
+// sample; every output field stays finite, reference_m included.
+TEST(RtHardening, TimeGlitchCostsOneSampleAndOutputsStayFinite) {
+  for (const auto& c : every_controller()) {
+    SCOPED_TRACE(c.name);
+    auto ctl = c.make(AxisSettings{});
+    AxisOutput out;
+    auto all_finite = [&] {
+      bool ok = std::isfinite(out.current_mA) && std::isfinite(out.reference_m) && std::isfinite(out.k_d);
+      for (double d : out.diagnostics) ok = ok && std::isfinite(d);
+      for (double z : out.z_hat) ok = ok && std::isfinite(z);
+      return ok;
+    };
+    int k = 0;
+    for (; k < 100; ++k) {
+      EXPECT_FALSE(is_error(ctl->step(sample(k * 1e-3, 0.001), out)));
+      EXPECT_TRUE(all_finite());
+    }
+    for (double glitch : {1e9, 1e300, std::numeric_limits<double>::infinity(), kNaN}) {
+      const Status s = ctl->step(sample(glitch, 0.001), out);
+      EXPECT_EQ(s, std::isfinite(glitch) ? Status::TimeJump : Status::TimeNotAdvancing);
+      EXPECT_TRUE(all_finite()) << glitch;
+      ++k;  // the glitch took the place of sample k
+      EXPECT_EQ(ctl->step(sample(++k * 1e-3, 0.001), out), Status::Recovered);
+      EXPECT_TRUE(all_finite());
+      for (int j = 0; j < 10; ++j) {
+        EXPECT_FALSE(is_error(ctl->step(sample(++k * 1e-3, 0.001), out)));
+        EXPECT_TRUE(all_finite());
+      }
+    }
+  }
+}
+
+// A first sample at a huge time stamp: the built-in sine is NaN there, yet every output is finite;
+// when the host's clock then starts from 0 it is adopted after reinit_after_faults + 1 samples.
+TEST(RtHardening, HugeFirstTimeStampNeverGivesNaNAndIsNotALockOut) {
+  for (const auto& c : every_controller()) {
+    SCOPED_TRACE(c.name);
+    AxisSettings a;
+    auto ctl = c.make(a);
+    AxisOutput out;
+    ctl->step(sample(1e308, 0.001), out);
+    EXPECT_TRUE(std::isfinite(out.current_mA));
+    EXPECT_TRUE(std::isfinite(out.reference_m));
+    int k = 0;
+    for (; k <= a.reinit_after_faults; ++k) {
+      EXPECT_EQ(ctl->step(sample(k * 1e-3, 0.001), out), Status::TimeNotAdvancing);
+      EXPECT_TRUE(std::isfinite(out.reference_m));
+    }
+    EXPECT_EQ(ctl->step(sample(k * 1e-3, 0.001), out), Status::Recovered);
+    EXPECT_FALSE(is_error(ctl->step(sample(++k * 1e-3, 0.001), out)));
+  }
+}
+
+// Individually valid but jointly absurd settings are refused at setup, naming the field.
+TEST(RtHardening, ImplausibleSettingsAreRefusedByName) {
+  auto msg = [](auto mutate) {
+    HgesoControllerParams p;
+    mutate(p);
+    return p.validate();
+  };
+  EXPECT_NE(msg([](HgesoControllerParams& p) { p.axis.sample_time_s = 1e-300; }).find("axis.sample_time_s"),
+            std::string::npos);
+  EXPECT_NE(msg([](HgesoControllerParams& p) { p.axis.sample_time_s = 5.0; }).find("axis.sample_time_s"),
+            std::string::npos);
+  const std::string m = msg([](HgesoControllerParams& p) { p.plant.m_kg = 1e-300; });
+  EXPECT_NE(m.find("plant.m_kg"), std::string::npos) << m;
+  const std::string b = msg([](HgesoControllerParams& p) { p.plant.beta_e_Pa = 1e308; });
+  EXPECT_NE(b.find("plant.beta_e_Pa"), std::string::npos) << b;
+  // The baselines that use the plant model refuse it too.
+  ConventionalBacksteppingParams bp;
+  bp.plant.beta_e_Pa = 1e308;
+  EXPECT_NE(bp.validate().find("plant.beta_e_Pa"), std::string::npos);
+  LadrcControllerParams lp;
+  lp.plant.m_kg = 1e-300;
+  EXPECT_NE(lp.validate().find("plant.m_kg"), std::string::npos);
+  PidControllerParams pp;
+  pp.axis.sample_time_s = 1e-300;
+  EXPECT_NE(pp.validate().find("axis.sample_time_s"), std::string::npos);
+}

@@ -19,6 +19,10 @@ static_assert(EHS_RT_OUT_OF_STROKE == static_cast<int>(Status::OutOfStroke));
 static_assert(EHS_RT_TIME_NOT_ADVANCING == static_cast<int>(Status::TimeNotAdvancing));
 static_assert(EHS_RT_NON_FINITE_PRESSURE == static_cast<int>(Status::NonFinitePressure));
 static_assert(EHS_RT_NON_FINITE_COMMAND == static_cast<int>(Status::NonFiniteCommand));
+static_assert(EHS_RT_LATE_SAMPLE == static_cast<int>(Status::LateSample));
+static_assert(EHS_RT_EARLY_SAMPLE == static_cast<int>(Status::EarlySample));
+static_assert(EHS_RT_DISABLED == static_cast<int>(Status::Disabled));
+static_assert(EHS_RT_TIME_JUMP == static_cast<int>(Status::TimeJump));
 
 struct ehs_rt_controller {
   explicit ehs_rt_controller(const ehs::rt::HgesoControllerParams& p) : impl(p) {}
@@ -150,7 +154,13 @@ ehs_rt_status ehs_rt_create(const ehs_rt_params* p, ehs_rt_controller** out, cha
 }
 
 ehs_rt_status ehs_rt_step(ehs_rt_controller* c, const ehs_rt_input* in, ehs_rt_output* out) {
-  if (c == nullptr || in == nullptr || out == nullptr) return EHS_RT_NULL_ARGUMENT;
+  if (c == nullptr || in == nullptr || out == nullptr) {
+    if (out != nullptr) {
+      std::memset(out, 0, sizeof *out);
+      out->status = EHS_RT_NULL_ARGUMENT;
+    }
+    return EHS_RT_NULL_ARGUMENT;
+  }
   ehs::rt::AxisInput ai;
   ai.time_s = in->time_s;
   ai.position_m = in->position_m;

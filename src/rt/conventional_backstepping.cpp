@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "ehs/rt/plausibility.hpp"
+
 namespace ehs::rt {
 
 std::string ConventionalBacksteppingGains::validate() const {
@@ -42,6 +44,7 @@ ConventionalBacksteppingTerms conventional_backstepping_law(const model::Coeffic
 std::string ConventionalBacksteppingParams::validate() const {
   if (auto m = axis.validate(); !m.empty()) return m;
   if (auto m = plant.validate(); !m.empty()) return m;
+  if (auto m = check_model_coefficients(plant); !m.empty()) return m;
   if (auto m = gains.validate(); !m.empty()) return m;
   if (auto m = reference.validate(); !m.empty()) return m;
   if (!std::isfinite(velocity_filter_rad_s) || velocity_filter_rad_s < 0.0)

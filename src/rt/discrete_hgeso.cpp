@@ -96,6 +96,22 @@ std::string DiscreteHgesoParams::validate(const model::Coefficients& c, double s
   if (!std::isfinite(sample_time_s) || sample_time_s <= 0.0) {
     return "axis.sample_time_s: must be finite and > 0";
   }
+  {
+    // The exact discretisation must be finite (it is not for absurd but individually valid
+    // plant settings, or a sample time far beyond the plant's time scales).
+    const DiscreteObserverModel m = discretise_observer(c, sample_time_s);
+    bool finite = true;
+    for (double v : m.Phi) finite = finite && std::isfinite(v);
+    for (double v : m.Gamma) finite = finite && std::isfinite(v);
+    if (!finite) {
+      char buf[300];
+      std::snprintf(buf, sizeof buf,
+                    "axis.sample_time_s: the observer's exact discretisation at Ts = %g s is not finite "
+                    "(hydraulic natural frequency %g rad/s); choose a plausible plant and sample time",
+                    sample_time_s, model::hydraulic_natural_frequency_rad_s(c));
+      return buf;
+    }
+  }
   int n_finite = 0;
   for (double g : gains) n_finite += std::isfinite(g) ? 1 : 0;
   if (n_finite != 0 && n_finite != 4) {
@@ -104,6 +120,18 @@ std::string DiscreteHgesoParams::validate(const model::Coefficients& c, double s
   if (n_finite == 0) {
     if (!std::isfinite(bandwidth_rad_s) || bandwidth_rad_s <= 0.0) {
       return "observer.bandwidth_rad_s: must be finite and > 0";
+    }
+    const double pole = std::exp(-bandwidth_rad_s * sample_time_s);
+    const auto Lc = place_current_estimator(discretise_observer(c, sample_time_s), {pole, pole, pole, pole},
+                                            sample_time_s);
+    for (double g : Lc) {
+      if (!std::isfinite(g)) {
+        char buf[200];
+        std::snprintf(buf, sizeof buf,
+                      "observer.bandwidth_rad_s: the designed gains are not finite at %g rad/s and Ts = %g s",
+                      bandwidth_rad_s, sample_time_s);
+        return buf;
+      }
     }
     return {};
   }

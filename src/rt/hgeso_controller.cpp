@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "ehs/rt/plausibility.hpp"
+
 namespace ehs::rt {
 
 namespace {
@@ -21,6 +23,7 @@ constexpr DiagnosticInfo kDiagnostics[] = {
 std::string HgesoControllerParams::validate() const {
   if (std::string e = axis.validate(); !e.empty()) return e;
   if (std::string e = plant.validate(); !e.empty()) return e;
+  if (std::string e = check_model_coefficients(plant); !e.empty()) return e;
   if (std::string e = gains.validate(); !e.empty()) return e;
   if (std::string e = reference.validate(); !e.empty()) return e;
   if (std::string e = observer.validate(model::derive_coefficients(plant), axis.sample_time_s); !e.empty()) return e;

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "ehs/model/normal_form.hpp"
+#include "ehs/rt/plausibility.hpp"
 
 namespace ehs::rt {
 
@@ -95,6 +96,7 @@ double ladrc_law(int n, double wc, double b0, const std::array<double, 4>& x, co
 std::string LadrcControllerParams::validate() const {
   if (auto m = axis.validate(); !m.empty()) return m;
   if (auto m = plant.validate(); !m.empty()) return m;
+  if (auto m = check_model_coefficients(plant); !m.empty()) return m;
   if (auto m = ladrc.validate(); !m.empty()) return m;
   if (auto m = reference.validate(); !m.empty()) return m;
   return {};

@@ -20,18 +20,21 @@
 //
 // Status precedence (one status per sample; the first that applies, for every controller):
 //   1. a rejected sample: its negative status (SampleGuard's order: NonFinitePosition,
-//      OutOfStroke, TimeNotAdvancing, NonFinitePressure);
-//   2. NonFiniteCommand: the law produced NaN (the held current was applied) - an error is never
+//      OutOfStroke, TimeNotAdvancing, TimeJump, NonFinitePressure);
+//   2. Disabled: the host disabled the axis (the output is 0 whatever the law computed);
+//   3. NonFiniteCommand: the law produced NaN (the held current was applied) - an error is never
 //      masked by an event;
-//   3. Recovered: the first good sample after rejected ones;
-//   4. Saturated: the command was clipped (to the rated current, or by the law's own limits);
-//   5. Ok.
+//   4. Recovered: the first good sample after rejected ones;
+//   5. LateSample, then EarlySample: the sample's interval was off the nominal period;
+//   6. Saturated: the command was clipped (to the rated current, or by the law's own limits);
+//   7. Ok.
 #pragma once
 
 #include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <span>
 #include <string>
@@ -44,26 +47,33 @@ enum class Status : std::int32_t {
   Ok = 0,
   Saturated = 1,          ///< command computed, then clipped to the rated current
   Recovered = 2,          ///< first good sample after one or more rejected ones
+  LateSample = 3,         ///< accepted; the interval was longer than 1.5 periods (missed cycles)
+  EarlySample = 4,        ///< accepted; the interval was shorter than 0.5 periods
+  Disabled = 5,           ///< the host disabled the axis: output 0, the observer keeps tracking
   NonFinitePosition = -1, ///< y is NaN or Inf
   OutOfStroke = -2,       ///< |y| beyond the stroke
   TimeNotAdvancing = -3,  ///< time stamp <= previous accepted time stamp (or non-finite)
   NonFinitePressure = -4, ///< a supplied load pressure is NaN/Inf (only where it is used)
   NonFiniteCommand = -5,  ///< the law produced NaN (internal error); the held current was applied
+  TimeJump = -6,          ///< the time stamp is more than 10.5 periods after the last accepted one
 };
 
 [[nodiscard]] constexpr bool is_error(Status s) noexcept { return static_cast<std::int32_t>(s) < 0; }
 [[nodiscard]] const char* status_name(Status s) noexcept;
 
 /// The precedence of the header comment, for a good sample: `guard` is the guard's verdict
-/// (Ok or Recovered), `command` the saturation's (Ok, Saturated or NonFiniteCommand).
+/// (Ok, Recovered, LateSample or EarlySample), `command` the saturation's (Ok, Saturated or
+/// NonFiniteCommand).
 [[nodiscard]] constexpr Status combine_status(Status guard, Status command) noexcept {
   if (is_error(command)) return command;
-  if (guard == Status::Recovered) return guard;
+  if (guard != Status::Ok) return guard;
   return command;
 }
 
 /// The settings every sampled controller shares: one axis, one sample time.
 struct AxisSettings {
+  static constexpr double kMinSampleTime_s = 1e-6;  ///< plausible range of Ts: 1 MHz ..
+  static constexpr double kMaxSampleTime_s = 1.0;   ///< .. 1 Hz
   double sample_time_s = 1e-3;     ///< Ts, the nominal sample period [s]
   double stroke_m = 0.043;         ///< a sample with |y| > stroke_m is rejected as out of stroke [m]
   double rated_current_mA = 50.0;  ///< saturation of the valve command [mA]
@@ -74,6 +84,12 @@ struct AxisSettings {
   [[nodiscard]] std::string validate() const {
     auto pos = [](double v) { return std::isfinite(v) && v > 0.0; };
     if (!pos(sample_time_s)) return "axis.sample_time_s: must be finite and > 0";
+    if (sample_time_s < kMinSampleTime_s || sample_time_s > kMaxSampleTime_s) {
+      char buf[120];
+      std::snprintf(buf, sizeof buf, "axis.sample_time_s: must be in [1e-6, 1] s for a hydraulic position loop (got %g s)",
+                    sample_time_s);
+      return buf;
+    }
     if (!pos(stroke_m)) return "axis.stroke_m: must be finite and > 0";
     if (!pos(rated_current_mA)) return "axis.rated_current_mA: must be finite and > 0";
     if (!pos(fault_decay_s)) return "axis.fault_decay_s: must be finite and > 0";

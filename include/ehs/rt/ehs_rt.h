@@ -32,11 +32,15 @@ typedef enum ehs_rt_status {
   EHS_RT_OK = 0,
   EHS_RT_SATURATED = 1,             /* command clipped to the rated current */
   EHS_RT_RECOVERED = 2,             /* first good sample after rejected ones */
+  EHS_RT_LATE_SAMPLE = 3,           /* accepted; interval > 1.5 periods (missed cycles) */
+  EHS_RT_EARLY_SAMPLE = 4,          /* accepted; interval < 0.5 periods */
+  EHS_RT_DISABLED = 5,              /* the axis is disabled: output 0, the observer keeps tracking */
   EHS_RT_NON_FINITE_POSITION = -1,  /* position NaN or Inf */
   EHS_RT_OUT_OF_STROKE = -2,        /* |position| > stroke */
   EHS_RT_TIME_NOT_ADVANCING = -3,   /* time stamp <= last accepted one, or not finite */
   EHS_RT_NON_FINITE_PRESSURE = -4,  /* (not used by this controller) */
   EHS_RT_NON_FINITE_COMMAND = -5,   /* internal: the law gave NaN, the held current was output */
+  EHS_RT_TIME_JUMP = -6,            /* time stamp > 10.5 periods after the last accepted one (rejected) */
   EHS_RT_INVALID_PARAMS = -100,     /* ehs_rt_create: parameters rejected, see the message */
   EHS_RT_NULL_ARGUMENT = -101,      /* a required pointer was NULL */
   EHS_RT_OUT_OF_MEMORY = -102       /* ehs_rt_create: allocation failed */
@@ -94,7 +98,8 @@ void ehs_rt_default_params(ehs_rt_params* p);
  * set to NULL. */
 ehs_rt_status ehs_rt_create(const ehs_rt_params* p, ehs_rt_controller** out, char* err, size_t err_size);
 
-/* One sample. Never allocates; returns the status also written to out->status. */
+/* One sample. Never allocates; returns the status also written to out->status. If c or in is NULL
+ * and out is not, out is still written: current 0 mA, every field 0, status EHS_RT_NULL_ARGUMENT. */
 ehs_rt_status ehs_rt_step(ehs_rt_controller* c, const ehs_rt_input* in, ehs_rt_output* out);
 
 /* Back to the state before the first sample. */

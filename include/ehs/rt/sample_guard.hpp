@@ -18,10 +18,19 @@
 // Rules:
 //   - check() rejects, in this order: non-finite position (NonFinitePosition); |y| > stroke_m
 //     (OutOfStroke); a non-finite time stamp or one <= the last accepted time stamp
-//     (TimeNotAdvancing); when `pressure_used`, a non-finite load pressure (NonFinitePressure).
-//   SampledController (sampled_controller.hpp) is the only user in the library; it follows
-//   exactly the sequence above.
-//     The time stamp of a rejected sample is not recorded.
+//     (TimeNotAdvancing); an interval to the last accepted time stamp longer than
+//     kMaxIntervalPeriods sample periods (TimeJump: a glitch of the host's clock); when
+//     `pressure_used`, a non-finite load pressure (NonFinitePressure).
+//     The time stamp of a rejected sample is not recorded, so one bad time stamp costs one
+//     sample, never more.
+//   - A moved time base is adopted, not fought: after more than reinit_after_faults consecutive
+//     samples rejected for their (finite) time stamp alone, the next sample with a finite
+//     time stamp is accepted whatever its time, as a restart (Recovered, needs_reinit()), so a
+//     host whose clock was reset or jumped for good is never locked out.
+//   - A good sample's timing: the interval to the last good sample is on time within
+//     [kEarlyPeriods, kLatePeriods] periods (Ok); longer is LateSample (missed cycles), shorter is
+//     EarlySample. Both are accepted; the laws propagate over the actual interval
+//     (sampled_controller.hpp). Recovered takes precedence over both.
 //   - safe_output() on the n-th consecutive rejected sample (n = 1, 2, ...) returns
 //     i_last_good * exp(-t_fault / fault_decay_s) with t_fault = (n - 1) * sample_time_s: the
 //     first rejected sample holds the last good current, then it decays to zero. The fault time is
@@ -32,6 +41,8 @@
 //   - first_sample() is true from construction/reset() until the first accept().
 //   - saturate() clips to +-rated_current_mA (Saturated); a non-finite command (which a correct
 //     law never produces) is replaced by the safe current and reported as NonFiniteCommand.
+// SampledController (sampled_controller.hpp) is the only user in the library; it follows
+// exactly the sequence above.
 // Real-time core: standard library only.
 #pragma once
 
@@ -52,29 +63,49 @@ class SampleGuard {
   explicit SampleGuard(const AxisSettings& p, bool pressure_used = false) noexcept
       : p_(p), pressure_used_(pressure_used) {}
 
+  /// Timing classes of a good sample, in sample periods (header comment).
+  static constexpr double kEarlyPeriods = 0.5;
+  static constexpr double kLatePeriods = 1.5;
+  /// A longer interval than this many periods is rejected as TimeJump.
+  static constexpr double kMaxIntervalPeriods = 10.5;
+
   /// Classifies the sample; see the header comment. Records the time stamp of a good sample.
   Status check(const AxisInput& in) noexcept {
     Status s = Status::Ok;
+    const bool adopt_time = time_faults_ > p_.reinit_after_faults;  // the time base has moved
+    const bool finite_time = std::isfinite(in.time_s);
+    const bool timed = has_time_ && !adopt_time;
     if (!std::isfinite(in.position_m)) {
       s = Status::NonFinitePosition;
     } else if (std::fabs(in.position_m) > p_.stroke_m) {
       s = Status::OutOfStroke;
-    } else if (!std::isfinite(in.time_s) || (has_time_ && !(in.time_s > last_time_s_))) {
+    } else if (!finite_time || (timed && !(in.time_s > last_time_s_))) {
       s = Status::TimeNotAdvancing;
+    } else if (timed && in.time_s - last_time_s_ > kMaxIntervalPeriods * p_.sample_time_s) {
+      s = Status::TimeJump;
     } else if (pressure_used_ && !std::isfinite(in.load_pressure_Pa)) {
       s = Status::NonFinitePressure;
     }
     if (is_error(s)) {
-      ++faults_;
+      if (faults_ < kFaultCountCap) ++faults_;
+      const bool time_fault = finite_time && (s == Status::TimeNotAdvancing || s == Status::TimeJump);
+      if (time_fault && time_faults_ < kFaultCountCap) ++time_faults_;
       return s;
     }
-    prev_time_s_ = has_time_ ? last_time_s_ : in.time_s;
+    const bool restart = !timed;
+    prev_time_s_ = restart ? in.time_s : last_time_s_;
     last_time_s_ = in.time_s;
     has_time_ = true;
     reinit_ = faults_ > p_.reinit_after_faults;
     const bool recovered = faults_ > 0;
     faults_ = 0;
-    return recovered ? Status::Recovered : Status::Ok;
+    time_faults_ = 0;
+    if (recovered) return Status::Recovered;
+    if (restart) return Status::Ok;
+    const double interval = last_time_s_ - prev_time_s_;
+    if (interval > kLatePeriods * p_.sample_time_s) return Status::LateSample;
+    if (interval < kEarlyPeriods * p_.sample_time_s) return Status::EarlySample;
+    return Status::Ok;
   }
 
   /// The current to apply on a rejected sample (call once per rejected sample, after check()).
@@ -137,7 +168,9 @@ class SampleGuard {
   double applied_mA_ = 0.0;
   double last_time_s_ = 0.0;
   double prev_time_s_ = 0.0;
+  static constexpr int kFaultCountCap = 1 << 30;  ///< counters saturate (no overflow in years)
   int faults_ = 0;
+  int time_faults_ = 0;  ///< consecutive rejections for a finite time stamp (TimeNotAdvancing/TimeJump)
   bool has_time_ = false;
   bool started_ = false;
   bool reinit_ = false;

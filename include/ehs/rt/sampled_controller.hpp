@@ -21,6 +21,8 @@
 //      observe(in, u applied, interval since the last good sample); command(in, setpoint, u);
 //      saturation at +-rated_current_mA; status by combine_status() (axis_controller.hpp);
 //   3. the setpoint, the diagnostics (also into z_hat) and k_d are written; every field finite.
+//      On a rejected sample (whose time stamp cannot be trusted) reference_m is the setpoint of
+//      the last accepted sample; a non-finite setpoint is never written (the last finite one is).
 // A law declares its hooks with EHS_RT_SAMPLED_LAW_HOOKS(Class) and checks its settings with
 // checked(params) in its constructor.
 // Real-time core: standard library only; step() never throws, never allocates.
@@ -86,9 +88,6 @@ class SampledController : public AxisController {
     Law& law = static_cast<Law&>(*this);
     const double u_applied = guard_.applied_current_mA();  // applied over the period that ended
     const Status s = guard_.check(in);
-    const double t = std::isfinite(in.time_s) ? in.time_s : guard_.last_time_s();
-    const ReferenceSample ref = reference_.at(t);
-    if (std::isfinite(ref.r)) last_reference_m_ = ref.r;
     double k_d = 0.0;
     Status status = s;
     if (is_error(s)) {
@@ -100,6 +99,8 @@ class SampledController : public AxisController {
       } else {
         law.observe(in, u_applied, guard_.last_interval_s());
       }
+      const ReferenceSample ref = reference_.at(in.time_s);
+      if (std::isfinite(ref.r)) last_reference_m_ = ref.r;
       const LawCommand c = law.command(in, Setpoint(reference_, in.time_s, ref), u_applied);
       double u = c.current_mA;
       Status sat = guard_.saturate(u);
