@@ -153,7 +153,9 @@ TEST(Diagnostics, NamedWithUnitsAndFilledForEveryController) {
       ctl->step(sample(k * 1e-3, 0.001), out);
       for (std::size_t i = 0; i < kMaxDiagnostics; ++i) {
         EXPECT_TRUE(std::isfinite(out.diagnostics[i]));
-        if (i >= info.size()) EXPECT_EQ(out.diagnostics[i], 0.0);
+        if (i >= info.size()) {
+          EXPECT_EQ(out.diagnostics[i], 0.0);
+        }
       }
       for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(out.z_hat[i], out.diagnostics[i]);
     }

@@ -101,7 +101,10 @@ void ConventionalBackstepping::initialise(const AxisInput& in) noexcept {
 
 void ConventionalBackstepping::observe(const AxisInput& in, double u_applied_mA, double interval_s) noexcept {
   const double y = in.position_m;
-  if (p_.pressure_source == PressureSource::Observer) observer_.update(y, u_applied_mA);
+  if (p_.pressure_source == PressureSource::Observer) {
+    observer_.predict_over(u_applied_mA, interval_s);  // the actual interval (late/early samples)
+    observer_.correct(y);
+  }
   dt_ = interval_s;
   const double v_raw = (y - y_prev_) / dt_;
   if (p_.velocity_filter_rad_s > 0.0) {

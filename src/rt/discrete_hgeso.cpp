@@ -171,6 +171,9 @@ DiscreteHgeso::DiscreteHgeso(const model::Coefficients& c, const DiscreteHgesoPa
     lead_.Phi = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
     lead_.Gamma = {0, 0, 0, 0};
   }
+  for (std::size_t j = 0; j < eighths_.size(); ++j) {
+    eighths_[j] = discretise_observer(c, static_cast<double>(j + 1) * Ts_ / 8.0);
+  }
   if (p.gains_given()) {
     Lc_ = p.gains;
   } else {
@@ -179,14 +182,28 @@ DiscreteHgeso::DiscreteHgeso(const model::Coefficients& c, const DiscreteHgesoPa
   }
 }
 
-void DiscreteHgeso::predict(double u_mA) noexcept {
+void DiscreteHgeso::predict_with(const DiscreteObserverModel& m, double u_mA) noexcept {
   const double bu = model::beta(c_, z_[0], z_[1], z_[2], model::sgn(u_mA)) * u_mA;
   std::array<double, 4> n{};
   for (std::size_t i = 0; i < 4; ++i) {
-    const double* row = &m_.Phi[4 * i];
-    n[i] = row[0] * z_[0] + row[1] * z_[1] + row[2] * z_[2] + row[3] * z_[3] + m_.Gamma[i] * bu;
+    const double* row = &m.Phi[4 * i];
+    n[i] = row[0] * z_[0] + row[1] * z_[1] + row[2] * z_[2] + row[3] * z_[3] + m.Gamma[i] * bu;
   }
   z_ = n;
+}
+
+void DiscreteHgeso::predict(double u_mA) noexcept { predict_with(m_, u_mA); }
+
+void DiscreteHgeso::predict_over(double u_mA, double interval_s) noexcept {
+  const double periods = interval_s / Ts_;
+  if (periods >= 0.5 && periods <= 1.5) {
+    predict_with(m_, u_mA);
+    return;
+  }
+  const double q8 = std::round((periods < 11.0 ? periods : 11.0) * 8.0);
+  const int q = q8 > 0.0 ? static_cast<int>(q8) : 0;
+  for (int k = 0; k < q / 8; ++k) predict_with(m_, u_mA);
+  if (q % 8 != 0) predict_with(eighths_[static_cast<std::size_t>(q % 8 - 1)], u_mA);
 }
 
 std::array<double, 4> DiscreteHgeso::predict_ahead(double u_mA) const noexcept {

@@ -59,8 +59,9 @@ void HgesoBacksteppingController::law_reset() noexcept {
 
 void HgesoBacksteppingController::initialise(const AxisInput& in) noexcept { observer_.initialise(in.position_m); }
 
-void HgesoBacksteppingController::observe(const AxisInput& in, double u_applied_mA, double) noexcept {
-  observer_.update(in.position_m, u_applied_mA);
+void HgesoBacksteppingController::observe(const AxisInput& in, double u_applied_mA, double interval_s) noexcept {
+  observer_.predict_over(u_applied_mA, interval_s);  // the actual interval (late/early samples)
+  observer_.correct(in.position_m);
   const auto& z = observer_.state();
   if (!(std::isfinite(z[0]) && std::isfinite(z[1]) && std::isfinite(z[2]) && std::isfinite(z[3]))) {
     observer_.initialise(in.position_m);  // cannot happen with validated gains; never keep NaN

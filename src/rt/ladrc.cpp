@@ -32,7 +32,7 @@ double factorial(int k) {
 }
 }  // namespace
 
-DiscreteLinearEso::DiscreteLinearEso(int order, double Ts, double b0, double wo) : n_(order) {
+DiscreteLinearEso::DiscreteLinearEso(int order, double Ts, double b0, double wo) : n_(order), Ts_(Ts), b0_(b0) {
   if (order < 1 || order > 3) throw std::invalid_argument("ladrc.order: must be 1, 2 or 3");
   if (!(std::isfinite(Ts) && Ts > 0.0)) throw std::invalid_argument("axis.sample_time_s: must be finite and > 0");
   if (!(std::isfinite(b0) && b0 > 0.0)) throw std::invalid_argument("ladrc.b0: must be finite and > 0");
@@ -72,6 +72,23 @@ void DiscreteLinearEso::predict(double u) noexcept {
   for (int i = 0; i < N; ++i) {
     double s = Gamma_[static_cast<std::size_t>(i)] * u;
     for (int j = i; j < N; ++j) s += Phi_[static_cast<std::size_t>(4 * i + j)] * x_[static_cast<std::size_t>(j)];
+    x[static_cast<std::size_t>(i)] = s;
+  }
+  x_ = x;
+}
+
+void DiscreteLinearEso::predict_over(double u, double dt) noexcept {
+  if (dt >= 0.5 * Ts_ && dt <= 1.5 * Ts_) {
+    predict(u);
+    return;
+  }
+  const int N = n_ + 1;
+  double pw[5] = {1.0, 0.0, 0.0, 0.0, 0.0};  // dt^k / k!
+  for (int k = 1; k < 5; ++k) pw[k] = pw[k - 1] * dt / k;
+  std::array<double, 4> x{};
+  for (int i = 0; i < N; ++i) {
+    double s = i < n_ ? b0_ * pw[n_ - i] * u : 0.0;
+    for (int j = i; j < N; ++j) s += pw[j - i] * x_[static_cast<std::size_t>(j)];
     x[static_cast<std::size_t>(i)] = s;
   }
   x_ = x;
@@ -142,8 +159,9 @@ void LadrcController::law_reset() noexcept { eso_.initialise(0.0); }
 
 void LadrcController::initialise(const AxisInput& in) noexcept { eso_.initialise(in.position_m); }
 
-void LadrcController::observe(const AxisInput& in, double u_applied_mA, double) noexcept {
-  eso_.update(in.position_m, u_applied_mA);
+void LadrcController::observe(const AxisInput& in, double u_applied_mA, double interval_s) noexcept {
+  eso_.predict_over(u_applied_mA, interval_s);  // the actual interval (late/early samples)
+  eso_.correct(in.position_m);
 }
 
 void LadrcController::predict_only(double u_applied_mA) noexcept { eso_.predict(u_applied_mA); }

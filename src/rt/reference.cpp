@@ -13,6 +13,9 @@ std::string ReferenceParams::validate() const {
   // Every field is checked whatever the kind: a NaN is never a sensible setting.
   if (!finite(frequency_Hz) || frequency_Hz < 0.0) return "reference.frequency_Hz: must be finite and >= 0";
   if (!finite(step_time_s) || step_time_s < 0.0) return "reference.step_time_s: must be finite and >= 0";
+  if (!finite(shaper_bandwidth_rad_s) || shaper_bandwidth_rad_s <= 0.0) {
+    return "reference.shaper_bandwidth_rad_s: must be finite and > 0";
+  }
   if (!finite(filter_bandwidth_rad_s) || filter_bandwidth_rad_s <= 0.0) {
     return "reference.filter_bandwidth_rad_s: must be finite and > 0";
   }

@@ -99,10 +99,29 @@ struct AxisSettings {
 };
 
 /// What the host gives the controller every sample.
+///
+/// Setpoint: with setpoint_m NaN (the default) the controller follows its built-in reference
+/// (ReferenceParams). With setpoint_m finite the setpoint is streamed: the given derivatives are
+/// used as they are, and every derivative not given (NaN) comes from the setpoint shaper
+/// (setpoint_shaper.hpp), which runs on setpoint_m at reference.shaper_bandwidth_rad_s. The
+/// shaper starts bumplessly (from the current built-in reference sample, or from (y, 0, 0, 0)
+/// at start-up) when streaming begins.
+/// Enable: `enabled = false` gives 0 mA and Status::Disabled while the observer keeps tracking;
+/// on enabling, the command continues from the last output (0) and the difference to the law's
+/// command decays as exp(-t / axis.fault_decay_s): no jump (bumpless transfer). While disabled a
+/// streamed setpoint's shaper is held at the measured position at rest, so after enabling the
+/// setpoint moves from where the axis is to the stream (with the built-in reference, which is a
+/// function of time, only the command is bumpless).
 struct AxisInput {
+  static constexpr double kNotGiven = std::numeric_limits<double>::quiet_NaN();
   double time_s = 0.0;       ///< sample time stamp; must strictly increase
   double position_m = 0.0;   ///< measured piston position y
-  double load_pressure_Pa = std::numeric_limits<double>::quiet_NaN();  ///< optional; NaN = not measured
+  double load_pressure_Pa = kNotGiven;  ///< optional; NaN = not measured
+  double setpoint_m = kNotGiven;                  ///< streamed x1d [m]; NaN = built-in reference
+  double setpoint_velocity_m_s = kNotGiven;       ///< its derivative [m/s]; NaN = from the shaper
+  double setpoint_acceleration_m_s2 = kNotGiven;  ///< [m/s^2]; NaN = from the shaper
+  double setpoint_jerk_m_s3 = kNotGiven;          ///< [m/s^3]; NaN = from the shaper
+  bool enabled = true;                            ///< false: 0 mA, observer keeps tracking
 };
 
 /// One diagnostic value of a controller: fixed name, unit and meaning.

@@ -82,6 +82,12 @@ class DiscreteHgeso {
   /// The estimate `lead` periods ahead (lead_samples of the constructor) with u_mA held,
   /// without changing the state: Phi(lead Ts) z + Gamma(lead Ts) beta(z, sgn u) u.
   [[nodiscard]] std::array<double, 4> predict_ahead(double u_mA) const noexcept;
+  /// Prediction over an interval that is not one period (a late or an early sample), u_mA held
+  /// throughout: the interval is rounded to the nearest eighth of a period, q = n + j/8, and the
+  /// state is propagated n whole periods (Phi, Gamma) then j/8 of a period (the exact ZOH model
+  /// at j Ts/8, precomputed for j = 1..7), re-evaluating beta at each piece; n is capped at 11.
+  /// Within 0.5 .. 1.5 periods it is exactly predict(u_mA) (jitter is not modelled).
+  void predict_over(double u_mA, double interval_s) noexcept;
   /// predict(u_prev_mA) then correct(y).
   void update(double y, double u_prev_mA) noexcept {
     predict(u_prev_mA);
@@ -97,6 +103,8 @@ class DiscreteHgeso {
   model::Coefficients c_;
   DiscreteObserverModel m_;
   DiscreteObserverModel lead_;  ///< ZOH model over lead_samples * Ts
+  std::array<DiscreteObserverModel, 7> eighths_{};  ///< ZOH models over j Ts / 8, j = 1..7
+  void predict_with(const DiscreteObserverModel& m, double u_mA) noexcept;
   std::array<double, 4> Lc_{};
   std::array<double, 4> z_{};
   double Ts_ = 0.0;

@@ -62,6 +62,10 @@ class DiscreteLinearEso {
   void initialise(double y0) noexcept;
   void predict(double u_prev) noexcept;  ///< x = Phi x + Gamma u_prev
   void correct(double y) noexcept;       ///< x = x + Lc (y - x_1)
+  /// Prediction over the actual interval dt of a late or early sample, exact for the integrator
+  /// chain: Phi_ij(dt) = dt^(j-i)/(j-i)!, Gamma_i(dt) = b0 dt^(n+1-i)/(n+1-i)! (computed here, no
+  /// allocation). Within 0.5 .. 1.5 periods it is exactly predict(u_prev).
+  void predict_over(double u_prev, double dt) noexcept;
   void update(double y, double u_prev) noexcept {
     predict(u_prev);
     correct(y);
@@ -75,6 +79,7 @@ class DiscreteLinearEso {
 
  private:
   int n_ = 1;
+  double Ts_ = 1e-3, b0_ = 0.0;
   std::array<double, 16> Phi_{};
   std::array<double, 4> Gamma_{}, Lc_{}, x_{};
 };

@@ -34,6 +34,9 @@ struct ReferenceParams {
   double offset_m = 0.0;
   double step_time_s = 0.0;
   double filter_bandwidth_rad_s = 30.0;
+  /// Bandwidth w of the setpoint shaper w^4/(s + w)^4 applied to a streamed position setpoint
+  /// (setpoint_shaper.hpp); its ramp lag is 4/w.
+  double shaper_bandwidth_rad_s = 100.0;
 
   [[nodiscard]] std::string validate() const;
 };

@@ -35,6 +35,7 @@
 #include "ehs/rt/axis_controller.hpp"
 #include "ehs/rt/reference.hpp"
 #include "ehs/rt/sample_guard.hpp"
+#include "ehs/rt/setpoint_shaper.hpp"
 
 namespace ehs::rt {
 
@@ -46,14 +47,22 @@ struct LawCommand {
 };
 
 /// The setpoint of the sample being processed: x1d and its derivatives at the sample's time
-/// stamp, and the setpoint a short time ahead (for a law evaluated at a later instant).
+/// stamp, and the setpoint a short time ahead (for a law evaluated at a later instant): the
+/// built-in reference evaluated there, or a streamed setpoint extrapolated with its derivatives
+/// (cubic Taylor polynomial).
 class Setpoint {
  public:
-  Setpoint(const Reference& ref, double t_s, const ReferenceSample& now) noexcept
-      : ref_(&ref), t_s_(t_s), now_(now) {}
+  /// reference = nullptr: a streamed setpoint.
+  Setpoint(const Reference* reference, double t_s, const ReferenceSample& now) noexcept
+      : ref_(reference), t_s_(t_s), now_(now) {}
   [[nodiscard]] const ReferenceSample& now() const noexcept { return now_; }
-  /// The setpoint h_s seconds after the sample (h_s = 0 gives now()).
-  [[nodiscard]] ReferenceSample ahead(double h_s) const noexcept { return ref_->at(t_s_ + h_s); }
+  /// The setpoint h_s seconds after the sample.
+  [[nodiscard]] ReferenceSample ahead(double h_s) const noexcept {
+    if (ref_ != nullptr) return ref_->at(t_s_ + h_s);
+    const ReferenceSample& s = now_;
+    return {s.r + h_s * (s.rd + h_s * (0.5 * s.rdd + h_s * s.rddd / 6.0)), s.rd + h_s * (s.rdd + 0.5 * h_s * s.rddd),
+            s.rdd + h_s * s.rddd, s.rddd};
+  }
 
  private:
   const Reference* ref_;
@@ -94,23 +103,39 @@ class SampledController : public AxisController {
       if (!guard_.first_sample()) law.predict_only(u_applied);
       out.current_mA = guard_.safe_output();
     } else {
-      if (guard_.first_sample() || guard_.needs_reinit()) {
+      const bool start = guard_.first_sample() || guard_.needs_reinit();
+      const double interval = guard_.last_interval_s();
+      if (start) {
         law.initialise(in);
       } else {
-        law.observe(in, u_applied, guard_.last_interval_s());
+        law.observe(in, u_applied, interval);
       }
-      const ReferenceSample ref = reference_.at(in.time_s);
-      if (std::isfinite(ref.r)) last_reference_m_ = ref.r;
-      const LawCommand c = law.command(in, Setpoint(reference_, in.time_s, ref), u_applied);
-      double u = c.current_mA;
-      Status sat = guard_.saturate(u);
-      if (c.clipped && sat == Status::Ok) sat = Status::Saturated;
-      guard_.accept(u);
-      out.current_mA = u;
-      k_d = std::isfinite(c.k_d) ? c.k_d : 0.0;
-      status = combine_status(s, sat);
+      const Setpoint sp = setpoint(in, start, interval);
+      if (!in.enabled) {
+        guard_.accept(0.0);  // the observer keeps tracking with the current actually applied
+        out.current_mA = 0.0;
+        enabled_ = false;
+        status = Status::Disabled;
+      } else {
+        const LawCommand c = law.command(in, sp, u_applied);
+        double u = c.current_mA;
+        if (!enabled_) {  // bumpless enable: continue from the last output, then converge
+          bumpless_mA_ = std::isfinite(u) ? u_applied - u : 0.0;
+          enabled_ = true;
+        } else if (bumpless_mA_ != 0.0) {
+          bumpless_mA_ *= bumpless_decay_;
+          if (std::fabs(bumpless_mA_) < 1e-12) bumpless_mA_ = 0.0;
+        }
+        if (bumpless_mA_ != 0.0) u += bumpless_mA_;
+        Status sat = guard_.saturate(u);
+        if (c.clipped && sat == Status::Ok) sat = Status::Saturated;
+        guard_.accept(u);
+        out.current_mA = u;
+        k_d = std::isfinite(c.k_d) ? c.k_d : 0.0;
+        status = combine_status(s, sat);
+      }
     }
-    out.reference_m = last_reference_m_;
+    out.reference_m = last_setpoint_.r;
     out.diagnostics = {};
     law.write_diagnostics(out.diagnostics.data());
     for (double& d : out.diagnostics) {
@@ -124,7 +149,10 @@ class SampledController : public AxisController {
 
   void reset() noexcept final {
     guard_.reset();
-    last_reference_m_ = 0.0;
+    last_setpoint_ = {};
+    streaming_ = false;
+    enabled_ = true;
+    bumpless_mA_ = 0.0;
     static_cast<Law&>(*this).law_reset();
   }
 
@@ -134,14 +162,57 @@ class SampledController : public AxisController {
 
  protected:
   /// Assumes axis.validate() and reference.validate() are empty (the law's constructor checks).
-  SampledController(const AxisSettings& axis, bool pressure_used, const ReferenceParams& reference) noexcept
-      : axis_(axis), guard_(axis, pressure_used), reference_(reference) {}
+  SampledController(const AxisSettings& axis, bool pressure_used, const ReferenceParams& reference)
+      : axis_(axis),
+        guard_(axis, pressure_used),
+        reference_(reference),
+        shaper_(reference.shaper_bandwidth_rad_s, axis.sample_time_s),
+        bumpless_decay_(std::exp(-axis.sample_time_s / axis.fault_decay_s)) {}
 
  private:
+  /// The setpoint of a good sample (AxisInput's comment); records it as last_setpoint_.
+  Setpoint setpoint(const AxisInput& in, bool start, double interval_s) noexcept {
+    if (!std::isfinite(in.setpoint_m)) {  // the built-in reference
+      streaming_ = false;
+      const ReferenceSample r = reference_.at(in.time_s);
+      if (std::isfinite(r.r) && std::isfinite(r.rd) && std::isfinite(r.rdd) && std::isfinite(r.rddd)) {
+        last_setpoint_ = r;
+      }
+      return Setpoint(&reference_, in.time_s, r);
+    }
+    if (!in.enabled) {
+      // Disabled: the streamed setpoint starts from where the axis is, at rest, when enabled.
+      shaper_.initialise({in.position_m, 0.0, 0.0, 0.0});
+      streaming_ = true;
+    } else if (start || !streaming_) {
+      // Bumpless start of the stream: at start-up from the measured position at rest, else
+      // from the setpoint used at the last sample.
+      shaper_.initialise(start ? ReferenceSample{in.position_m, 0.0, 0.0, 0.0} : last_setpoint_);
+      streaming_ = true;
+    } else {
+      const double n = std::round(interval_s / axis_.sample_time_s);  // whole periods (late samples)
+      shaper_.advance(in.setpoint_m, n > 0.0 ? static_cast<int>(n < 11.0 ? n : 11.0) : 0);
+    }
+    const bool all_given = std::isfinite(in.setpoint_velocity_m_s) && std::isfinite(in.setpoint_acceleration_m_s2) &&
+                           std::isfinite(in.setpoint_jerk_m_s3);
+    ReferenceSample r = shaper_.sample();
+    if (all_given) r.r = in.setpoint_m;
+    if (std::isfinite(in.setpoint_velocity_m_s)) r.rd = in.setpoint_velocity_m_s;
+    if (std::isfinite(in.setpoint_acceleration_m_s2)) r.rdd = in.setpoint_acceleration_m_s2;
+    if (std::isfinite(in.setpoint_jerk_m_s3)) r.rddd = in.setpoint_jerk_m_s3;
+    last_setpoint_ = r;
+    return Setpoint(nullptr, in.time_s, r);
+  }
+
   AxisSettings axis_;
   SampleGuard guard_;
   Reference reference_;
-  double last_reference_m_ = 0.0;
+  SetpointShaper shaper_;
+  double bumpless_decay_;              ///< exp(-Ts / fault_decay_s) per sample
+  ReferenceSample last_setpoint_{};    ///< the setpoint of the last good sample (finite)
+  bool streaming_ = false;
+  bool enabled_ = true;
+  double bumpless_mA_ = 0.0;           ///< output minus law command, decaying after an enable
 };
 
 }  // namespace ehs::rt
