@@ -1,7 +1,8 @@
 // One step of the real-time core: HgesoBacksteppingController::step (guard + discrete HGESO
 // prediction/correction + half-sample lead + law (55) + saturation), in a loop whose measurement is
 // a sine (a cheap plant stand-in that keeps the controller in its normal regime).
-// Goal (issue 3): <= 200 ns median, <= 2 us 99.9th percentile.
+// Goals: <= 200 ns median, <= 2 us 99.9th percentile; with the setpoint shaper (BM_StepShaper*,
+// a position-only streamed setpoint) <= 150 ns median.
 //
 //   build-rt/bin/bench_rt_step --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //
@@ -21,30 +22,37 @@ using namespace ehs;
 
 namespace {
 
+/// streamed = false: the built-in sine reference; true: the same sine streamed as a position
+/// setpoint only, so that the setpoint shaper produces its derivatives every step.
+template <bool streamed>
 struct Loop {
   rt::HgesoBacksteppingController ctl{rt::HgesoControllerParams{}};
   rt::AxisOutput out;
   long k = 0;
   double step() noexcept {
     const double t = static_cast<double>(k++) * 1e-3;
-    const rt::AxisInput in{t, 0.02 * std::sin(3.14159 * t - 0.001), 0.0};
+    rt::AxisInput in{t, 0.02 * std::sin(3.14159 * t - 0.001), 0.0};
+    if constexpr (streamed) in.setpoint_m = 0.02 * std::sin(3.14159 * t);
     ctl.step(in, out);
     return out.current_mA;
   }
 };
 
+template <bool streamed>
 void BM_Step(benchmark::State& state) {
-  Loop loop;
+  Loop<streamed> loop;
   for (auto _ : state) benchmark::DoNotOptimize(loop.step());
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_Step);
+BENCHMARK(BM_Step<false>)->Name("BM_Step");
+BENCHMARK(BM_Step<true>)->Name("BM_StepShaper");
 
+template <bool streamed>
 void BM_StepPercentiles(benchmark::State& state) {
   using clock = std::chrono::steady_clock;
   constexpr int n = 1000000;
   std::vector<double> ns(n);
-  Loop loop;
+  Loop<streamed> loop;
   for (auto _ : state) {
     // Clock overhead: the median of back-to-back readings.
     std::vector<double> overhead(10000);
@@ -70,7 +78,8 @@ void BM_StepPercentiles(benchmark::State& state) {
     state.counters["clock_ns"] = clock_ns;
   }
 }
-BENCHMARK(BM_StepPercentiles)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_StepPercentiles<false>)->Name("BM_StepPercentiles")->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_StepPercentiles<true>)->Name("BM_StepShaperPercentiles")->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
