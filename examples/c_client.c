@@ -38,6 +38,62 @@ static void plant_advance(const ehs_rt_params* p, plant_state* s, double u, doub
   }
 }
 
+/* The version-1.0 layouts, as a client compiled against the previous header declared them: the
+ * same field lists without the fields appended in version 1.1. */
+typedef struct {
+  size_t struct_size;
+  EHS_RT_PLANT_FIELDS(EHS_RT_DECLARE_FIELD)
+  EHS_RT_PROPOSED_FIELDS(EHS_RT_DECLARE_FIELD)
+  EHS_RT_REFERENCE_FIELDS(EHS_RT_DECLARE_FIELD)
+  EHS_RT_AXIS_FIELDS(EHS_RT_DECLARE_FIELD)
+} params_v1_0;
+typedef struct {
+  size_t struct_size;
+  double time_s, position_m, load_pressure_Pa;
+} input_v1_0;
+
+/* An old client runs with the defaults of the new fields: its controller steps exactly as one
+ * created from the current defaults. Returns the number of failures. */
+static int old_layout_client(void) {
+  ehs_rt_params now;
+  params_v1_0 old;
+  ehs_rt_controller *a = NULL, *b = NULL;
+  char err[256];
+  int k, failures = 0;
+  ehs_rt_default_params(&now);
+  memcpy(&old, &now, sizeof old); /* the old client's defaults were the same for its fields */
+  old.struct_size = sizeof old;
+  if ((ehs_rt_abi_version() >> 16) != (EHS_RT_ABI_VERSION >> 16)) return 1;
+  if (sizeof old >= sizeof now || ehs_rt_create((const ehs_rt_params*)(const void*)&old, &a, err, sizeof err) != EHS_RT_OK ||
+      ehs_rt_create(&now, &b, err, sizeof err) != EHS_RT_OK) {
+    fprintf(stderr, "old-layout client: create failed: %s\n", err);
+    return 1;
+  }
+  for (k = 0; k < 100; ++k) {
+    input_v1_0 in_old;
+    ehs_rt_input in_now;
+    ehs_rt_output oa, ob;
+    in_old.struct_size = sizeof in_old;
+    in_old.time_s = k * 1e-3;
+    in_old.position_m = 1e-5 * k;
+    in_old.load_pressure_Pa = NAN;
+    ehs_rt_default_input(&in_now);
+    in_now.time_s = in_old.time_s;
+    in_now.position_m = in_old.position_m;
+    oa.struct_size = ob.struct_size = sizeof oa;
+    if (ehs_rt_step(a, (const ehs_rt_input*)(const void*)&in_old, &oa) != ehs_rt_step(b, &in_now, &ob) ||
+        oa.current_mA != ob.current_mA) {
+      ++failures;
+    }
+  }
+  printf("old-layout client (params %u bytes, input %u bytes; now %u, %u): %s\n", (unsigned)sizeof old,
+         (unsigned)sizeof(input_v1_0), (unsigned)sizeof now, (unsigned)sizeof(ehs_rt_input),
+         failures ? "DIFFERS" : "same commands with the defaults of the new fields");
+  ehs_rt_destroy(a);
+  ehs_rt_destroy(b);
+  return failures;
+}
+
 int main(void) {
   ehs_rt_params p;
   char err[256];
@@ -85,6 +141,8 @@ int main(void) {
   for (int k = 0; k < n; ++k) {
     ehs_rt_input in;
     ehs_rt_output out;
+    ehs_rt_default_input(&in);
+    out.struct_size = sizeof out;
     in.time_s = k == jump_at ? 1e9 : k * p.sample_time_s; /* one glitch of the host's clock */
     in.position_m = k == nan_at ? NAN : x.x1;
     in.load_pressure_Pa = NAN;
@@ -121,6 +179,7 @@ int main(void) {
   /* A NULL input still writes the output. */
   {
     ehs_rt_output out;
+    out.struct_size = sizeof out;
     out.status = EHS_RT_OK;
     out.current_mA = 123.0;
     if (ehs_rt_step(c, NULL, &out) != EHS_RT_NULL_ARGUMENT || out.status != EHS_RT_NULL_ARGUMENT ||
@@ -134,6 +193,8 @@ int main(void) {
   ehs_rt_reset(c);
   ehs_rt_destroy(c);
   ehs_rt_destroy(NULL);
+  failures += old_layout_client();
+  printf("ABI version 0x%08x\n", (unsigned)ehs_rt_abi_version());
   printf("%s\n", failures ? "FAILED" : "ok");
   return failures ? 1 : 0;
 }

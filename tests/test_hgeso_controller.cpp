@@ -212,15 +212,24 @@ TEST(HgesoControllerCApi, DefaultsMatchTheCppDefaultsAndStepsMatch) {
   HgesoBacksteppingController cpp(HgesoControllerParams{});
   for (int k = 0; k < 20; ++k) {
     const double y = (k == 10) ? std::numeric_limits<double>::quiet_NaN() : 1e-4 * k;
-    ehs_rt_input in{k * 1e-3, y, std::numeric_limits<double>::quiet_NaN()};
+    ehs_rt_input in;
+    ehs_rt_default_input(&in);
+    in.time_s = k * 1e-3;
+    in.position_m = y;
     ehs_rt_output out;
+    out.struct_size = sizeof out;
     AxisOutput ref;
     const ehs_rt_status s = ehs_rt_step(h, &in, &out);
     const Status r = cpp.step({in.time_s, in.position_m, in.load_pressure_Pa}, ref);
     EXPECT_EQ(static_cast<int>(s), static_cast<int>(r));
     EXPECT_EQ(out.current_mA, ref.current_mA);
     EXPECT_EQ(out.z_hat[3], ref.z_hat[3]);
+    for (int i = 0; i < EHS_RT_MAX_DIAGNOSTICS; ++i) EXPECT_EQ(out.diagnostics[i], ref.diagnostics[static_cast<std::size_t>(i)]);
   }
+  EXPECT_EQ(ehs_rt_diagnostic_count(h), 5);
+  EXPECT_STREQ(ehs_rt_diagnostic_name(h, 4), "k_d");
+  EXPECT_STREQ(ehs_rt_diagnostic_unit(h, 4), "rad/s");
+  EXPECT_STREQ(ehs_rt_diagnostic_name(h, 5), "");
   ehs_rt_reset(h);
   ehs_rt_destroy(h);
 }

@@ -1,147 +1,103 @@
-// C ABI (ehs_rt.h) over HgesoBacksteppingController. No exception crosses the boundary.
+// C ABI (ehs_rt.h) over every sampled controller of the core. No exception crosses the boundary.
+// The C<->C++ mapping expands the header's field lists (EHS_RT_*_FIELDS): one list per struct.
 #include "ehs/rt/ehs_rt.h"
 
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <memory>
 #include <new>
 #include <stdexcept>
+#include <string>
+#include <type_traits>
 
+#include "ehs/rt/conventional_backstepping.hpp"
 #include "ehs/rt/hgeso_controller.hpp"
+#include "ehs/rt/ladrc.hpp"
+#include "ehs/rt/pid.hpp"
 
 using ehs::rt::Status;
 
 static_assert(EHS_RT_OK == static_cast<int>(Status::Ok));
 static_assert(EHS_RT_SATURATED == static_cast<int>(Status::Saturated));
 static_assert(EHS_RT_RECOVERED == static_cast<int>(Status::Recovered));
+static_assert(EHS_RT_LATE_SAMPLE == static_cast<int>(Status::LateSample));
+static_assert(EHS_RT_EARLY_SAMPLE == static_cast<int>(Status::EarlySample));
+static_assert(EHS_RT_DISABLED == static_cast<int>(Status::Disabled));
 static_assert(EHS_RT_NON_FINITE_POSITION == static_cast<int>(Status::NonFinitePosition));
 static_assert(EHS_RT_OUT_OF_STROKE == static_cast<int>(Status::OutOfStroke));
 static_assert(EHS_RT_TIME_NOT_ADVANCING == static_cast<int>(Status::TimeNotAdvancing));
 static_assert(EHS_RT_NON_FINITE_PRESSURE == static_cast<int>(Status::NonFinitePressure));
 static_assert(EHS_RT_NON_FINITE_COMMAND == static_cast<int>(Status::NonFiniteCommand));
-static_assert(EHS_RT_LATE_SAMPLE == static_cast<int>(Status::LateSample));
-static_assert(EHS_RT_EARLY_SAMPLE == static_cast<int>(Status::EarlySample));
-static_assert(EHS_RT_DISABLED == static_cast<int>(Status::Disabled));
 static_assert(EHS_RT_TIME_JUMP == static_cast<int>(Status::TimeJump));
+static_assert(EHS_RT_MAX_DIAGNOSTICS == ehs::rt::kMaxDiagnostics);
 
 struct ehs_rt_controller {
-  explicit ehs_rt_controller(const ehs::rt::HgesoControllerParams& p) : impl(p) {}
-  ehs::rt::HgesoBacksteppingController impl;
+  std::unique_ptr<ehs::rt::AxisController> impl;
 };
 
 namespace {
 
-ehs::rt::HgesoControllerParams to_cpp(const ehs_rt_params& c) {
-  ehs::rt::HgesoControllerParams p;
-  auto& q = p.plant;
-  q.m_kg = c.m_kg;
-  q.k_N_per_m = c.k_N_per_m;
-  q.b_Ns_per_m = c.b_Ns_per_m;
-  q.Cd = c.Cd;
-  q.Ap_m2 = c.Ap_m2;
-  q.beta_e_Pa = c.beta_e_Pa;
-  q.Vt_m3 = c.Vt_m3;
-  q.Cil_m5_per_Ns = c.Cil_m5_per_Ns;
-  q.Cel_m5_per_Ns = c.Cel_m5_per_Ns;
-  q.w_m = c.w_m;
-  q.rho_kg_per_m3 = c.rho_kg_per_m3;
-  q.kv_m_per_mA = c.kv_m_per_mA;
-  q.Ps_Pa = c.Ps_Pa;
-  p.gains.k1 = c.k1;
-  p.gains.k2 = c.k2;
-  p.gains.k3 = c.k3;
-  p.gains.k4 = c.k4;
-  p.gains.v = c.v;
-  p.gains.kd_max_rad_s = c.kd_max_rad_s;
-  p.reference.kind = c.reference_kind == EHS_RT_REFERENCE_SMOOTHED_STEP ? ehs::rt::ReferenceKind::SmoothedStep
-                                                                         : ehs::rt::ReferenceKind::Sine;
-  p.reference.amplitude_m = c.reference_amplitude_m;
-  p.reference.frequency_Hz = c.reference_frequency_Hz;
-  p.reference.phase_rad = c.reference_phase_rad;
-  p.reference.offset_m = c.reference_offset_m;
-  p.reference.step_time_s = c.reference_step_time_s;
-  p.reference.filter_bandwidth_rad_s = c.reference_filter_bandwidth_rad_s;
-  p.axis.sample_time_s = c.sample_time_s;
-  p.observer.bandwidth_rad_s = c.observer_bandwidth_rad_s;
-  for (int i = 0; i < 4; ++i) p.observer.gains[static_cast<std::size_t>(i)] = c.observer_gains[i];
-  p.axis.rated_current_mA = c.rated_current_mA;
-  p.axis.stroke_m = c.stroke_m;
-  p.kappa = c.kappa;
-  p.law_lead_samples = c.law_lead_samples;
-  p.axis.fault_decay_s = c.fault_decay_s;
-  p.axis.reinit_after_faults = c.reinit_after_faults;
-  return p;
+// C value -> C++ field (enums and bools from int), and back.
+template <class Cpp, class C>
+void assign(Cpp& cpp, const C& c) {
+  if constexpr (std::is_enum_v<Cpp>) {
+    cpp = static_cast<Cpp>(c);
+  } else if constexpr (std::is_same_v<Cpp, bool>) {
+    cpp = c != 0;
+  } else {
+    cpp = static_cast<Cpp>(c);
+  }
 }
+template <class C, class Cpp>
+C to_c(const Cpp& cpp) {
+  if constexpr (std::is_enum_v<Cpp>) {
+    return static_cast<C>(static_cast<int>(cpp));
+  } else {
+    return static_cast<C>(cpp);
+  }
+}
+
+/// True if the field at `offset` of `size` bytes lies within the client's struct_size (rule 3).
+bool present(std::size_t struct_size, std::size_t offset, std::size_t size) { return offset + size <= struct_size; }
+
+#define EHS_RT_READ(type, name, path) \
+  if (present(c.struct_size, offsetof(CStruct, name), sizeof(type))) assign(p.path, c.name);
+#define EHS_RT_WRITE(type, name, path) c.name = to_c<type>(p.path);
 
 void write_error(char* err, std::size_t n, const char* msg) {
   if (err == nullptr || n == 0) return;
   std::snprintf(err, n, "%s", msg);
 }
 
-}  // namespace
-
-extern "C" {
-
-void ehs_rt_default_params(ehs_rt_params* c) {
-  if (c == nullptr) return;
-  const ehs::rt::HgesoControllerParams p;
-  const auto& q = p.plant;
-  std::memset(c, 0, sizeof *c);
-  c->m_kg = q.m_kg;
-  c->k_N_per_m = q.k_N_per_m;
-  c->b_Ns_per_m = q.b_Ns_per_m;
-  c->Cd = q.Cd;
-  c->Ap_m2 = q.Ap_m2;
-  c->beta_e_Pa = q.beta_e_Pa;
-  c->Vt_m3 = q.Vt_m3;
-  c->Cil_m5_per_Ns = q.Cil_m5_per_Ns;
-  c->Cel_m5_per_Ns = q.Cel_m5_per_Ns;
-  c->w_m = q.w_m;
-  c->rho_kg_per_m3 = q.rho_kg_per_m3;
-  c->kv_m_per_mA = q.kv_m_per_mA;
-  c->Ps_Pa = q.Ps_Pa;
-  c->k1 = p.gains.k1;
-  c->k2 = p.gains.k2;
-  c->k3 = p.gains.k3;
-  c->k4 = p.gains.k4;
-  c->v = p.gains.v;
-  c->kd_max_rad_s = p.gains.kd_max_rad_s;
-  c->reference_kind = p.reference.kind == ehs::rt::ReferenceKind::SmoothedStep ? EHS_RT_REFERENCE_SMOOTHED_STEP
-                                                                                : EHS_RT_REFERENCE_SINE;
-  c->reference_amplitude_m = p.reference.amplitude_m;
-  c->reference_frequency_Hz = p.reference.frequency_Hz;
-  c->reference_phase_rad = p.reference.phase_rad;
-  c->reference_offset_m = p.reference.offset_m;
-  c->reference_step_time_s = p.reference.step_time_s;
-  c->reference_filter_bandwidth_rad_s = p.reference.filter_bandwidth_rad_s;
-  c->sample_time_s = p.axis.sample_time_s;
-  c->observer_bandwidth_rad_s = p.observer.bandwidth_rad_s;
-  for (int i = 0; i < 4; ++i) c->observer_gains[i] = p.observer.gains[static_cast<std::size_t>(i)];
-  c->rated_current_mA = p.axis.rated_current_mA;
-  c->stroke_m = p.axis.stroke_m;
-  c->kappa = p.kappa;
-  c->law_lead_samples = p.law_lead_samples;
-  c->fault_decay_s = p.axis.fault_decay_s;
-  c->reinit_after_faults = p.axis.reinit_after_faults;
+// Enumerations given as int are checked before the cast.
+std::string check_reference_kind(int k) {
+  return k == EHS_RT_REFERENCE_SINE || k == EHS_RT_REFERENCE_SMOOTHED_STEP
+             ? std::string()
+             : "reference_kind: must be 0 (sine) or 1 (smoothed step) (got " + std::to_string(k) + ")";
 }
 
-ehs_rt_status ehs_rt_create(const ehs_rt_params* p, ehs_rt_controller** out, char* err, std::size_t err_size) {
-  if (out != nullptr) *out = nullptr;
-  if (p == nullptr || out == nullptr) {
-    write_error(err, err_size, "ehs_rt_create: params and out must not be NULL");
-    return EHS_RT_NULL_ARGUMENT;
-  }
-  if (p->reference_kind != EHS_RT_REFERENCE_SINE && p->reference_kind != EHS_RT_REFERENCE_SMOOTHED_STEP) {
-    write_error(err, err_size, "reference_kind: must be 0 (sine) or 1 (smoothed step)");
+template <class Controller, class Params>
+ehs_rt_status create(const Params& p, const std::string& pre_check, ehs_rt_controller** out, char* err,
+                     std::size_t err_size) {
+  if (!pre_check.empty()) {
+    write_error(err, err_size, pre_check.c_str());
     return EHS_RT_INVALID_PARAMS;
   }
   try {
-    const ehs::rt::HgesoControllerParams cpp = to_cpp(*p);
-    if (const std::string e = cpp.validate(); !e.empty()) {
+    if (const std::string e = p.validate(); !e.empty()) {
       write_error(err, err_size, e.c_str());
       return EHS_RT_INVALID_PARAMS;
     }
-    *out = new ehs_rt_controller(cpp);
+    auto* c = new ehs_rt_controller;
+    try {
+      c->impl = std::make_unique<Controller>(p);
+    } catch (...) {
+      delete c;
+      throw;
+    }
+    *out = c;
   } catch (const std::bad_alloc&) {
     write_error(err, err_size, "ehs_rt_create: out of memory");
     return EHS_RT_OUT_OF_MEMORY;
@@ -153,30 +109,167 @@ ehs_rt_status ehs_rt_create(const ehs_rt_params* p, ehs_rt_controller** out, cha
   return EHS_RT_OK;
 }
 
-ehs_rt_status ehs_rt_step(ehs_rt_controller* c, const ehs_rt_input* in, ehs_rt_output* out) {
-  if (c == nullptr || in == nullptr || out == nullptr) {
-    if (out != nullptr) {
-      std::memset(out, 0, sizeof *out);
-      out->status = EHS_RT_NULL_ARGUMENT;
-    }
+/// The common checks of every create function: pointers and struct_size (rules 1, 4).
+template <class CStruct>
+ehs_rt_status check_args(const CStruct* p, ehs_rt_controller** out, std::size_t min_size, char* err,
+                         std::size_t err_size) {
+  if (out != nullptr) *out = nullptr;
+  if (p == nullptr || out == nullptr) {
+    write_error(err, err_size, "ehs_rt_create: params and out must not be NULL");
     return EHS_RT_NULL_ARGUMENT;
   }
-  ehs::rt::AxisInput ai;
-  ai.time_s = in->time_s;
-  ai.position_m = in->position_m;
-  ai.load_pressure_Pa = in->load_pressure_Pa;
+  if (p->struct_size < min_size) {
+    const std::string m = "struct_size: must be at least " + std::to_string(min_size) +
+                          " (the first version of the struct; set it to sizeof the struct) (got " +
+                          std::to_string(p->struct_size) + ")";
+    write_error(err, err_size, m.c_str());
+    return EHS_RT_BAD_STRUCT_SIZE;
+  }
+  return EHS_RT_OK;
+}
+
+}  // namespace
+
+extern "C" {
+
+uint32_t ehs_rt_abi_version(void) { return EHS_RT_ABI_VERSION; }
+
+void ehs_rt_default_params(ehs_rt_params* out) {
+  if (out == nullptr) return;
+  const ehs::rt::HgesoControllerParams p;
+  auto& c = *out;
+  std::memset(&c, 0, sizeof c);
+  c.struct_size = sizeof c;
+  EHS_RT_PARAMS_FIELDS(EHS_RT_WRITE)
+}
+
+void ehs_rt_default_backstepping_params(ehs_rt_backstepping_params* out, ehs_rt_backstepping_variant variant) {
+  if (out == nullptr) return;
+  ehs::rt::ConventionalBacksteppingParams p;
+  if (variant == EHS_RT_BACKSTEPPING_1KHZ) p = ehs::rt::sampled_1khz_variant(p);
+  if (variant == EHS_RT_BACKSTEPPING_TUNED) p = ehs::rt::tuned_1khz_variant(p);
+  auto& c = *out;
+  std::memset(&c, 0, sizeof c);
+  c.struct_size = sizeof c;
+  EHS_RT_BACKSTEPPING_PARAMS_FIELDS(EHS_RT_WRITE)
+}
+
+void ehs_rt_default_pid_params(ehs_rt_pid_params* out) {
+  if (out == nullptr) return;
+  const ehs::rt::PidControllerParams p;
+  ehs_rt_pid_params& c = *out;
+  std::memset(&c, 0, sizeof c);
+  c.struct_size = sizeof c;
+  EHS_RT_PID_PARAMS_FIELDS(EHS_RT_WRITE)
+}
+
+void ehs_rt_default_ladrc_params(ehs_rt_ladrc_params* out) {
+  if (out == nullptr) return;
+  const ehs::rt::LadrcControllerParams p;
+  ehs_rt_ladrc_params& c = *out;
+  std::memset(&c, 0, sizeof c);
+  c.struct_size = sizeof c;
+  EHS_RT_LADRC_PARAMS_FIELDS(EHS_RT_WRITE)
+}
+
+void ehs_rt_default_input(ehs_rt_input* out) {
+  if (out == nullptr) return;
+  const ehs::rt::AxisInput p;
+  ehs_rt_input& c = *out;
+  std::memset(&c, 0, sizeof c);
+  c.struct_size = sizeof c;
+  EHS_RT_INPUT_FIELDS(EHS_RT_WRITE)
+}
+
+ehs_rt_status ehs_rt_create(const ehs_rt_params* cp, ehs_rt_controller** out, char* err, std::size_t err_size) {
+  if (auto s = check_args(cp, out, EHS_RT_PARAMS_MIN_SIZE, err, err_size); s != EHS_RT_OK) return s;
+  using CStruct = ehs_rt_params;
+  const CStruct& c = *cp;
+  ehs::rt::HgesoControllerParams p;
+  EHS_RT_PARAMS_FIELDS(EHS_RT_READ)
+  return create<ehs::rt::HgesoBacksteppingController>(p, check_reference_kind(c.reference_kind), out, err, err_size);
+}
+
+ehs_rt_status ehs_rt_create_backstepping(const ehs_rt_backstepping_params* cp, ehs_rt_controller** out, char* err,
+                                         std::size_t err_size) {
+  if (auto s = check_args(cp, out, EHS_RT_BACKSTEPPING_PARAMS_MIN_SIZE, err, err_size); s != EHS_RT_OK) return s;
+  using CStruct = ehs_rt_backstepping_params;
+  const CStruct& c = *cp;
+  ehs::rt::ConventionalBacksteppingParams p;
+  EHS_RT_BACKSTEPPING_PARAMS_FIELDS(EHS_RT_READ)
+  std::string pre = check_reference_kind(c.reference_kind);
+  if (pre.empty() && c.pressure_source != 0 && c.pressure_source != 1) {
+    pre = "pressure_source: must be 0 (sensor) or 1 (observer) (got " + std::to_string(c.pressure_source) + ")";
+  }
+  return create<ehs::rt::ConventionalBackstepping>(p, pre, out, err, err_size);
+}
+
+ehs_rt_status ehs_rt_create_pid(const ehs_rt_pid_params* cp, ehs_rt_controller** out, char* err,
+                                std::size_t err_size) {
+  if (auto s = check_args(cp, out, EHS_RT_PID_PARAMS_MIN_SIZE, err, err_size); s != EHS_RT_OK) return s;
+  using CStruct = ehs_rt_pid_params;
+  const CStruct& c = *cp;
+  ehs::rt::PidControllerParams p;
+  EHS_RT_PID_PARAMS_FIELDS(EHS_RT_READ)
+  std::string pre = check_reference_kind(c.reference_kind);
+  if (pre.empty() && (c.anti_windup < 0 || c.anti_windup > 2)) {
+    pre = "anti_windup: must be 0 (none), 1 (back-calculation) or 2 (conditional integration) (got " +
+          std::to_string(c.anti_windup) + ")";
+  }
+  return create<ehs::rt::PidController>(p, pre, out, err, err_size);
+}
+
+ehs_rt_status ehs_rt_create_ladrc(const ehs_rt_ladrc_params* cp, ehs_rt_controller** out, char* err,
+                                  std::size_t err_size) {
+  if (auto s = check_args(cp, out, EHS_RT_LADRC_PARAMS_MIN_SIZE, err, err_size); s != EHS_RT_OK) return s;
+  using CStruct = ehs_rt_ladrc_params;
+  const CStruct& c = *cp;
+  ehs::rt::LadrcControllerParams p;
+  EHS_RT_LADRC_PARAMS_FIELDS(EHS_RT_READ)
+  return create<ehs::rt::LadrcController>(p, check_reference_kind(c.reference_kind), out, err, err_size);
+}
+
+ehs_rt_status ehs_rt_step(ehs_rt_controller* ctl, const ehs_rt_input* in, ehs_rt_output* out) {
+  const bool out_ok = out != nullptr && out->struct_size >= EHS_RT_OUTPUT_MIN_SIZE;
+  ehs_rt_status bad = EHS_RT_OK;
+  if (ctl == nullptr || in == nullptr || out == nullptr) {
+    bad = EHS_RT_NULL_ARGUMENT;
+  } else if (in->struct_size < EHS_RT_INPUT_MIN_SIZE || !out_ok) {
+    bad = EHS_RT_BAD_STRUCT_SIZE;
+  }
+  if (bad != EHS_RT_OK) {
+    if (out != nullptr) {
+      const std::size_t n = out->struct_size < sizeof *out ? out->struct_size : sizeof *out;
+      const std::size_t keep = out->struct_size;
+      if (n >= EHS_RT_OUTPUT_MIN_SIZE) {
+        std::memset(out, 0, n);
+        out->struct_size = keep;
+        out->status = bad;
+      }
+    }
+    return bad;
+  }
+  using CStruct = ehs_rt_input;
+  const CStruct& c = *in;
+  ehs::rt::AxisInput p;
+  EHS_RT_INPUT_FIELDS(EHS_RT_READ)
   ehs::rt::AxisOutput ao;
-  const Status s = c->impl.step(ai, ao);
+  const Status s = ctl->impl->step(p, ao);
   out->current_mA = ao.current_mA;
   out->reference_m = ao.reference_m;
   for (int i = 0; i < 4; ++i) out->z_hat[i] = ao.z_hat[i];
   out->k_d = ao.k_d;
   out->status = static_cast<ehs_rt_status>(static_cast<int>(s));
+  for (std::size_t i = 0; i < ehs::rt::kMaxDiagnostics; ++i) {
+    if (present(out->struct_size, offsetof(ehs_rt_output, diagnostics) + i * sizeof(double), sizeof(double))) {
+      out->diagnostics[i] = ao.diagnostics[i];
+    }
+  }
   return out->status;
 }
 
 void ehs_rt_reset(ehs_rt_controller* c) {
-  if (c != nullptr) c->impl.reset();
+  if (c != nullptr) c->impl->reset();
 }
 
 void ehs_rt_destroy(ehs_rt_controller* c) { delete c; }
@@ -186,8 +279,21 @@ const char* ehs_rt_status_name(ehs_rt_status s) {
     case EHS_RT_INVALID_PARAMS: return "invalid_params";
     case EHS_RT_NULL_ARGUMENT: return "null_argument";
     case EHS_RT_OUT_OF_MEMORY: return "out_of_memory";
+    case EHS_RT_BAD_STRUCT_SIZE: return "bad_struct_size";
     default: return ehs::rt::status_name(static_cast<Status>(static_cast<int>(s)));
   }
+}
+
+int ehs_rt_diagnostic_count(const ehs_rt_controller* c) {
+  return c == nullptr ? 0 : static_cast<int>(c->impl->diagnostics().size());
+}
+const char* ehs_rt_diagnostic_name(const ehs_rt_controller* c, int i) {
+  if (c == nullptr || i < 0 || i >= ehs_rt_diagnostic_count(c)) return "";
+  return c->impl->diagnostics()[static_cast<std::size_t>(i)].name.data();  // literals: NUL-terminated
+}
+const char* ehs_rt_diagnostic_unit(const ehs_rt_controller* c, int i) {
+  if (c == nullptr || i < 0 || i >= ehs_rt_diagnostic_count(c)) return "";
+  return c->impl->diagnostics()[static_cast<std::size_t>(i)].unit.data();
 }
 
 }  // extern "C"

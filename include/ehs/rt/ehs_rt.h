@@ -1,32 +1,59 @@
-/* C ABI of the real-time core: the proposed HGESO + nonlinear-gain backstepping controller
- * (ehs::rt::HgesoBacksteppingController) for PLC and embedded hosts. Plain C99.
+/* C ABI of the real-time core for PLC and embedded hosts: every sampled controller of ehs::rt
+ * (the proposed HGESO + nonlinear-gain backstepping, the conventional backstepping (72) and its
+ * 1 kHz variants, PID, LADRC) behind one opaque handle. Plain C99.
  *
  *   ehs_rt_params p;
- *   ehs_rt_default_params(&p);            // the paper's settings, Ts = 1 ms
+ *   ehs_rt_default_params(&p);            // the paper's settings, Ts = 1 ms; sets p.struct_size
  *   p.reference_frequency_Hz = 2.0;
  *   char err[256];
  *   ehs_rt_controller* c = NULL;
  *   if (ehs_rt_create(&p, &c, err, sizeof err) != EHS_RT_OK) { puts(err); return 1; }
  *   for (;;) {                            // every Ts, in the real-time task
- *     ehs_rt_input in = {t, y, NAN};       // time stamp [s], position [m], load pressure (unused)
+ *     ehs_rt_input in;
+ *     ehs_rt_default_input(&in);          // sets struct_size; no setpoint streamed, enabled
+ *     in.time_s = t; in.position_m = y;   // time stamp [s], position [m]
  *     ehs_rt_output out;
+ *     out.struct_size = sizeof out;
  *     ehs_rt_status s = ehs_rt_step(c, &in, &out);   // never blocks, allocates or fails hard
  *     write_valve_current(out.current_mA);           // always finite, within +-rated current
  *   }
  *   ehs_rt_destroy(c);
  *
+ * VERSIONING RULES (ABI version EHS_RT_ABI_VERSION, queried at run time by ehs_rt_abi_version()):
+ *   1. Every struct passed across the ABI begins with `size_t struct_size`, which the client sets
+ *      to sizeof the struct as it was compiled (the ehs_rt_default_* functions do it).
+ *   2. Fields are only ever appended at the end of a struct; none is removed, reordered or
+ *      changes type or meaning within a major ABI version.
+ *   3. The library reads (params, input) and writes (output) only the fields that lie entirely
+ *      within struct_size. A field a client does not know takes its default: the default of the
+ *      C++ parameter struct for params, "not given" for input, not written for output. So a client
+ *      compiled against an older header keeps working with a newer library.
+ *   4. A struct_size smaller than the struct's first version (EHS_RT_*_MIN_SIZE) is refused with
+ *      EHS_RT_BAD_STRUCT_SIZE (create) or written as that status (step).
+ *   5. ehs_rt_abi_version() >> 16 is the major version: a client must refuse a library whose major
+ *      version differs from the header's EHS_RT_ABI_VERSION >> 16.
+ * History: 0x00010000 the first versioned ABI; 0x00010001 appended reference_shaper_bandwidth_rad_s
+ * to every params struct (the fields after the marker "version 1.1" below).
+ *
  * Status codes mirror ehs::rt::Status (>= 0: a command was computed; < 0: the sample was rejected
  * and the safe current of the fault policy was output), plus setup errors below -99.
  * Link with the static libraries ehs_rt and ehs_model and the C++ runtime (-lstdc++ -lm).
+ *
+ * Field lists: each struct is declared from X-macro lists (EHS_RT_*_FIELDS), which the library
+ * also expands for the mapping to the C++ parameter structs: one list, no hand-mirrored copy.
+ * X(type, C field name, C++ field path) - the third column is only used by the library.
  */
 #ifndef EHS_RT_H
 #define EHS_RT_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+#define EHS_RT_ABI_VERSION 0x00010001u
 
 typedef enum ehs_rt_status {
   EHS_RT_OK = 0,
@@ -38,12 +65,13 @@ typedef enum ehs_rt_status {
   EHS_RT_NON_FINITE_POSITION = -1,  /* position NaN or Inf */
   EHS_RT_OUT_OF_STROKE = -2,        /* |position| > stroke */
   EHS_RT_TIME_NOT_ADVANCING = -3,   /* time stamp <= last accepted one, or not finite */
-  EHS_RT_NON_FINITE_PRESSURE = -4,  /* (not used by this controller) */
+  EHS_RT_NON_FINITE_PRESSURE = -4,  /* the pressure a (72) controller with sensor needs is NaN/Inf */
   EHS_RT_NON_FINITE_COMMAND = -5,   /* internal: the law gave NaN, the held current was output */
   EHS_RT_TIME_JUMP = -6,            /* time stamp > 10.5 periods after the last accepted one (rejected) */
-  EHS_RT_INVALID_PARAMS = -100,     /* ehs_rt_create: parameters rejected, see the message */
+  EHS_RT_INVALID_PARAMS = -100,     /* create: parameters rejected, see the message */
   EHS_RT_NULL_ARGUMENT = -101,      /* a required pointer was NULL */
-  EHS_RT_OUT_OF_MEMORY = -102       /* ehs_rt_create: allocation failed */
+  EHS_RT_OUT_OF_MEMORY = -102,      /* create: allocation failed */
+  EHS_RT_BAD_STRUCT_SIZE = -103     /* struct_size smaller than the struct's first version */
 } ehs_rt_status;
 
 typedef enum ehs_rt_reference_kind {
@@ -51,55 +79,152 @@ typedef enum ehs_rt_reference_kind {
   EHS_RT_REFERENCE_SMOOTHED_STEP = 1  /* offset -> offset + amplitude at step_time, 4th-order filter */
 } ehs_rt_reference_kind;
 
-/* All settings, SI units, current in mA. Fill with ehs_rt_default_params() first. */
-typedef struct ehs_rt_params {
-  /* nominal plant, Table I */
-  double m_kg, k_N_per_m, b_Ns_per_m, Cd, Ap_m2, beta_e_Pa, Vt_m3, Cil_m5_per_Ns, Cel_m5_per_Ns, w_m,
-      rho_kg_per_m3, kv_m_per_mA, Ps_Pa;
-  /* law (55) and nonlinear gain (13) */
-  double k1, k2, k3, k4, v, kd_max_rad_s;
-  /* reference */
-  int reference_kind; /* ehs_rt_reference_kind */
-  double reference_amplitude_m, reference_frequency_Hz, reference_phase_rad, reference_offset_m,
-      reference_step_time_s, reference_filter_bandwidth_rad_s;
-  /* sampling, observer, limits, fault policy */
-  double sample_time_s;
-  double observer_bandwidth_rad_s;
-  double observer_gains[4]; /* current-estimator gains Lc; all NaN = design from the bandwidth */
-  double rated_current_mA;
-  double stroke_m;
-  double kappa;             /* (k3 + k_d) Ts <= kappa */
-  double law_lead_samples;  /* law evaluated this many periods ahead (0.5: ZOH mean delay) */
-  double fault_decay_s;
-  int reinit_after_faults;
+typedef enum ehs_rt_backstepping_variant {
+  EHS_RT_BACKSTEPPING_PRINTED = 0, /* (72) with the printed gains */
+  EHS_RT_BACKSTEPPING_1KHZ = 1,    /* k2b = 1500, velocity filter 300 rad/s (docs/baselines.md) */
+  EHS_RT_BACKSTEPPING_TUNED = 2    /* the 1 kHz variant with k0b = 1e5 */
+} ehs_rt_backstepping_variant;
+
+/* Shared blocks. Units in the names (SI, current in mA). */
+#define EHS_RT_PLANT_FIELDS(X)                                                              \
+  X(double, m_kg, plant.m_kg) X(double, k_N_per_m, plant.k_N_per_m)                        \
+  X(double, b_Ns_per_m, plant.b_Ns_per_m) X(double, Cd, plant.Cd) X(double, Ap_m2, plant.Ap_m2) \
+  X(double, beta_e_Pa, plant.beta_e_Pa) X(double, Vt_m3, plant.Vt_m3)                      \
+  X(double, Cil_m5_per_Ns, plant.Cil_m5_per_Ns) X(double, Cel_m5_per_Ns, plant.Cel_m5_per_Ns) \
+  X(double, w_m, plant.w_m) X(double, rho_kg_per_m3, plant.rho_kg_per_m3)                  \
+  X(double, kv_m_per_mA, plant.kv_m_per_mA) X(double, Ps_Pa, plant.Ps_Pa)
+/* reference_kind: ehs_rt_reference_kind */
+#define EHS_RT_REFERENCE_FIELDS(X)                                                          \
+  X(int, reference_kind, reference.kind) X(double, reference_amplitude_m, reference.amplitude_m) \
+  X(double, reference_frequency_Hz, reference.frequency_Hz)                                \
+  X(double, reference_phase_rad, reference.phase_rad) X(double, reference_offset_m, reference.offset_m) \
+  X(double, reference_step_time_s, reference.step_time_s)                                  \
+  X(double, reference_filter_bandwidth_rad_s, reference.filter_bandwidth_rad_s)
+/* sampling and fault policy (ehs::rt::AxisSettings) */
+#define EHS_RT_AXIS_FIELDS(X)                                                               \
+  X(double, sample_time_s, axis.sample_time_s) X(double, stroke_m, axis.stroke_m)          \
+  X(double, rated_current_mA, axis.rated_current_mA) X(double, fault_decay_s, axis.fault_decay_s) \
+  X(int, reinit_after_faults, axis.reinit_after_faults)
+/* version 1.1: appended to every params struct */
+#define EHS_RT_V11_FIELDS(X) X(double, reference_shaper_bandwidth_rad_s, reference.shaper_bandwidth_rad_s)
+
+/* The proposed controller: (55) + (13) gains, the discrete HGESO (Lc1..Lc4 all NaN = designed
+ * from observer_bandwidth_rad_s), the bound (k3 + k_d) Ts <= kappa, the law's lead. */
+#define EHS_RT_PROPOSED_FIELDS(X)                                                           \
+  X(double, k1, gains.k1) X(double, k2, gains.k2) X(double, k3, gains.k3) X(double, k4, gains.k4) \
+  X(double, v, gains.v) X(double, kd_max_rad_s, gains.kd_max_rad_s)                        \
+  X(double, observer_bandwidth_rad_s, observer.bandwidth_rad_s)                            \
+  X(double, observer_Lc1, observer.gains[0]) X(double, observer_Lc2, observer.gains[1])    \
+  X(double, observer_Lc3, observer.gains[2]) X(double, observer_Lc4, observer.gains[3])    \
+  X(double, kappa, kappa) X(double, law_lead_samples, law_lead_samples)
+/* (72): gains, velocity filter (0 = off), pressure_source 0 = sensor (input.load_pressure_Pa),
+ * 1 = the HGESO estimate (observer_bandwidth_rad_s). */
+#define EHS_RT_BACKSTEPPING_FIELDS(X)                                                       \
+  X(double, k0b, gains.k0b) X(double, k1b, gains.k1b) X(double, k2b, gains.k2b)            \
+  X(double, k3b, gains.k3b) X(double, load_force_N, gains.load_force_N)                    \
+  X(double, velocity_filter_rad_s, velocity_filter_rad_s) X(int, pressure_source, pressure_source) \
+  X(double, observer_bandwidth_rad_s, observer.bandwidth_rad_s)
+/* PID: anti_windup 0 = none, 1 = back-calculation, 2 = conditional integration; the output limit
+ * is +-rated_current_mA. */
+#define EHS_RT_PID_FIELDS(X)                                                                \
+  X(double, kp, pid.kp) X(double, ki, pid.ki) X(double, kd, pid.kd)                        \
+  X(double, derivative_filter_s, pid.derivative_filter_s)                                  \
+  X(double, velocity_feedforward, pid.velocity_feedforward) X(int, anti_windup, pid.anti_windup) \
+  X(double, tracking_time_s, pid.tracking_time_s)
+/* LADRC of order 1..3; b0 <= 0 = the model default; reference_feedforward 0/1. */
+#define EHS_RT_LADRC_FIELDS(X)                                                              \
+  X(int, order, ladrc.order) X(double, controller_bandwidth_rad_s, ladrc.controller_bandwidth_rad_s) \
+  X(double, observer_bandwidth_rad_s, ladrc.observer_bandwidth_rad_s) X(double, b0, ladrc.b0) \
+  X(int, reference_feedforward, ladrc.reference_feedforward)
+
+#define EHS_RT_DECLARE_FIELD(type, name, path) type name;
+
+/* Each params struct: its lists in order (struct_size first, then these). */
+#define EHS_RT_PARAMS_FIELDS(X) EHS_RT_PLANT_FIELDS(X) EHS_RT_PROPOSED_FIELDS(X) EHS_RT_REFERENCE_FIELDS(X) EHS_RT_AXIS_FIELDS(X) EHS_RT_V11_FIELDS(X)
+#define EHS_RT_BACKSTEPPING_PARAMS_FIELDS(X) EHS_RT_PLANT_FIELDS(X) EHS_RT_BACKSTEPPING_FIELDS(X) EHS_RT_REFERENCE_FIELDS(X) EHS_RT_AXIS_FIELDS(X) EHS_RT_V11_FIELDS(X)
+#define EHS_RT_PID_PARAMS_FIELDS(X) EHS_RT_PID_FIELDS(X) EHS_RT_REFERENCE_FIELDS(X) EHS_RT_AXIS_FIELDS(X) EHS_RT_V11_FIELDS(X)
+#define EHS_RT_LADRC_PARAMS_FIELDS(X) EHS_RT_PLANT_FIELDS(X) EHS_RT_LADRC_FIELDS(X) EHS_RT_REFERENCE_FIELDS(X) EHS_RT_AXIS_FIELDS(X) EHS_RT_V11_FIELDS(X)
+
+typedef struct ehs_rt_params { /* the proposed controller */
+  size_t struct_size;
+  EHS_RT_PARAMS_FIELDS(EHS_RT_DECLARE_FIELD)
 } ehs_rt_params;
 
+typedef struct ehs_rt_backstepping_params {
+  size_t struct_size;
+  EHS_RT_BACKSTEPPING_PARAMS_FIELDS(EHS_RT_DECLARE_FIELD)
+} ehs_rt_backstepping_params;
+
+typedef struct ehs_rt_pid_params {
+  size_t struct_size;
+  EHS_RT_PID_PARAMS_FIELDS(EHS_RT_DECLARE_FIELD)
+} ehs_rt_pid_params;
+
+typedef struct ehs_rt_ladrc_params {
+  size_t struct_size;
+  EHS_RT_LADRC_PARAMS_FIELDS(EHS_RT_DECLARE_FIELD)
+} ehs_rt_ladrc_params;
+
+/* One sample's input (ehs::rt::AxisInput). NaN = not given. setpoint_m NaN: the built-in
+ * reference; finite: a streamed setpoint whose missing derivatives come from the shaper. */
+#define EHS_RT_INPUT_FIELDS(X)                                                              \
+  X(double, time_s, time_s) X(double, position_m, position_m)                              \
+  X(double, load_pressure_Pa, load_pressure_Pa) X(double, setpoint_m, setpoint_m)          \
+  X(double, setpoint_velocity_m_s, setpoint_velocity_m_s)                                  \
+  X(double, setpoint_acceleration_m_s2, setpoint_acceleration_m_s2)                        \
+  X(double, setpoint_jerk_m_s3, setpoint_jerk_m_s3) X(int, enabled, enabled)
 typedef struct ehs_rt_input {
-  double time_s;           /* sample time stamp, strictly increasing */
-  double position_m;       /* measured piston position */
-  double load_pressure_Pa; /* optional, NaN = not measured (ignored by this controller) */
+  size_t struct_size;
+  EHS_RT_INPUT_FIELDS(EHS_RT_DECLARE_FIELD)
 } ehs_rt_input;
 
+/* One sample's output (ehs::rt::AxisOutput), always finite. z_hat: the first four diagnostics
+ * (for the proposed controller the observer estimates z1..z4); diagnostics: the controller's
+ * named diagnostics (ehs_rt_diagnostic_name). */
+#define EHS_RT_MAX_DIAGNOSTICS 6
 typedef struct ehs_rt_output {
+  size_t struct_size;
   double current_mA;  /* valve command, finite, within +-rated_current_mA */
-  double reference_m; /* x1d at this sample */
-  double z_hat[4];    /* observer estimates z1, z2, z3, d */
-  double k_d;         /* nonlinear gain used */
+  double reference_m; /* the setpoint x1d at this sample */
+  double z_hat[4];
+  double k_d;         /* nonlinear gain used (proposed controller) */
   ehs_rt_status status;
+  double diagnostics[EHS_RT_MAX_DIAGNOSTICS];
 } ehs_rt_output;
+
+/* The first versions' sizes (rule 4). */
+#define EHS_RT_PARAMS_MIN_SIZE offsetof(ehs_rt_params, reference_shaper_bandwidth_rad_s)
+#define EHS_RT_BACKSTEPPING_PARAMS_MIN_SIZE offsetof(ehs_rt_backstepping_params, reference_shaper_bandwidth_rad_s)
+#define EHS_RT_PID_PARAMS_MIN_SIZE offsetof(ehs_rt_pid_params, reference_shaper_bandwidth_rad_s)
+#define EHS_RT_LADRC_PARAMS_MIN_SIZE offsetof(ehs_rt_ladrc_params, reference_shaper_bandwidth_rad_s)
+#define EHS_RT_INPUT_MIN_SIZE (offsetof(ehs_rt_input, load_pressure_Pa) + sizeof(double))
+#define EHS_RT_OUTPUT_MIN_SIZE (offsetof(ehs_rt_output, status) + sizeof(ehs_rt_status))
 
 typedef struct ehs_rt_controller ehs_rt_controller; /* opaque */
 
-/* Fills p with the defaults of ehs::rt::HgesoControllerParams. */
+/* The library's ABI version (compare its major part with EHS_RT_ABI_VERSION >> 16). */
+uint32_t ehs_rt_abi_version(void);
+
+/* Fill with the defaults of the C++ parameter structs and set struct_size = sizeof *p. */
 void ehs_rt_default_params(ehs_rt_params* p);
+void ehs_rt_default_backstepping_params(ehs_rt_backstepping_params* p, ehs_rt_backstepping_variant variant);
+void ehs_rt_default_pid_params(ehs_rt_pid_params* p);
+void ehs_rt_default_ladrc_params(ehs_rt_ladrc_params* p);
+/* time 0, position 0, nothing else given, enabled; struct_size = sizeof *in. */
+void ehs_rt_default_input(ehs_rt_input* in);
 
-/* Validates p and creates a controller. On EHS_RT_INVALID_PARAMS the message naming the field and
- * the rule is written to err (NUL-terminated, truncated to err_size; err may be NULL) and *out is
- * set to NULL. */
+/* Validate p and create a controller. On EHS_RT_INVALID_PARAMS / EHS_RT_BAD_STRUCT_SIZE the message
+ * naming the field and the rule is written to err (NUL-terminated, truncated to err_size; err may
+ * be NULL) and *out is set to NULL. */
 ehs_rt_status ehs_rt_create(const ehs_rt_params* p, ehs_rt_controller** out, char* err, size_t err_size);
+ehs_rt_status ehs_rt_create_backstepping(const ehs_rt_backstepping_params* p, ehs_rt_controller** out, char* err,
+                                         size_t err_size);
+ehs_rt_status ehs_rt_create_pid(const ehs_rt_pid_params* p, ehs_rt_controller** out, char* err, size_t err_size);
+ehs_rt_status ehs_rt_create_ladrc(const ehs_rt_ladrc_params* p, ehs_rt_controller** out, char* err, size_t err_size);
 
-/* One sample. Never allocates; returns the status also written to out->status. If c or in is NULL
- * and out is not, out is still written: current 0 mA, every field 0, status EHS_RT_NULL_ARGUMENT. */
+/* One sample. Never allocates; returns the status also written to out->status. If c or in is NULL,
+ * or in->struct_size is too small, and out is valid, out is still written: current 0 mA, every
+ * field 0, status EHS_RT_NULL_ARGUMENT / EHS_RT_BAD_STRUCT_SIZE. */
 ehs_rt_status ehs_rt_step(ehs_rt_controller* c, const ehs_rt_input* in, ehs_rt_output* out);
 
 /* Back to the state before the first sample. */
@@ -110,6 +235,11 @@ void ehs_rt_destroy(ehs_rt_controller* c);
 
 /* "ok", "saturated", ..., "invalid_params"; never NULL. */
 const char* ehs_rt_status_name(ehs_rt_status s);
+
+/* The number of diagnostics of c, and the name / unit of diagnostic i ("" when out of range). */
+int ehs_rt_diagnostic_count(const ehs_rt_controller* c);
+const char* ehs_rt_diagnostic_name(const ehs_rt_controller* c, int i);
+const char* ehs_rt_diagnostic_unit(const ehs_rt_controller* c, int i);
 
 #ifdef __cplusplus
 }
