@@ -66,7 +66,8 @@ TEST(RtAlloc, NoHeapAllocationOver100000ClosedLoopSteps) {
 }
 
 // Every controller of the core (one frame, four laws): 20 000 steps each on a measured sine,
-// with rejected samples of every kind, a reset in the middle; not one allocation.
+// with rejected samples of every kind, a streamed setpoint, late samples, disable/enable and a
+// reset in the middle; not one allocation.
 TEST(RtAlloc, NoHeapAllocationForEveryController) {
   ConventionalBacksteppingParams bo;
   bo.pressure_source = PressureSource::Observer;
@@ -94,6 +95,10 @@ TEST(RtAlloc, NoHeapAllocationForEveryController) {
       if (k % 1000 == 300) in.time_s = 0.0;      // not advancing
       if (k % 1000 == 400) in.load_pressure_Pa = std::numeric_limits<double>::infinity();
       if (k == 10000) c->reset();
+      if (k >= 5000 && k < 15000) in.setpoint_m = 0.005;  // streamed, through the shaper
+      if (k % 1000 == 600) in.time_s += 3e-3;              // a late sample
+      in.enabled = (k % 3000) < 2800;                      // disable / bumpless enable
+
       c->step(in, out);
       checksum += out.current_mA + out.diagnostics[0];
     }

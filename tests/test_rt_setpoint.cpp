@@ -197,3 +197,47 @@ TEST(TimingFaults, DroppedSamplesAndABurstKeepTheLoopBounded) {
     EXPECT_LT(peak[1], 3.0 * peak[0] + 20e-6);
   }
 }
+
+// Streaming the built-in sine with its exact derivatives gives the same loop as the built-in
+// reference for every law evaluated at the sample (bit-identical), and for the proposed law
+// (evaluated half a period ahead: a cubic extrapolation instead of the sine there) the same
+// steady peak error to a fraction of a micrometre.
+TEST(StreamedSetpoint, ExactSineStreamMatchesTheBuiltInReference) {
+  ReferenceParams rp;
+  rp.amplitude_m = 0.02;
+  rp.frequency_Hz = 2.0;
+  const Reference sine(rp);
+  auto run = [&](AxisController& c, bool streamed) {
+    LinearPlant plant(kC, 1e-3);
+    AxisOutput out;
+    double peak = 0.0;
+    std::vector<double> u;
+    for (int k = 0; k <= 2000; ++k) {
+      const double t = k * 1e-3;
+      AxisInput in{t, plant.z[0], 0.0};
+      if (streamed) {
+        const ReferenceSample r = sine.at(t);
+        in.setpoint_m = r.r;
+        in.setpoint_velocity_m_s = r.rd;
+        in.setpoint_acceleration_m_s2 = r.rdd;
+        in.setpoint_jerk_m_s3 = r.rddd;
+      }
+      c.step(in, out);
+      u.push_back(out.current_mA);
+      if (k >= 1000) peak = std::max(peak, std::fabs(plant.z[0] - sine.at(t).r));
+      plant.advance(out.current_mA);
+    }
+    return std::make_pair(peak, u);
+  };
+  HgesoControllerParams hp;
+  hp.reference = rp;
+  HgesoBacksteppingController a(hp), b(hp);
+  const auto built_in = run(a, false), streamed = run(b, true);
+  std::printf("[ measured ] proposed, 2 Hz sine: steady peak %.4f um built-in, %.4f um streamed\n",
+              built_in.first * 1e6, streamed.first * 1e6);
+  EXPECT_NEAR(streamed.first, built_in.first, 0.05e-6);
+  LadrcControllerParams lp;
+  lp.reference = rp;
+  LadrcController la(lp), lb(lp);
+  EXPECT_EQ(run(la, false).second, run(lb, true).second);  // bit-identical commands
+}
