@@ -83,7 +83,7 @@ class Harden(unittest.TestCase):
     # Derived quantities: sample counts and trace rows, refused before the run.
     def test_sample_count_overflow_is_refused(self):
         self.assert_refused(2, ["run", scenario("experiment_1khz"), "--set", "axis.sample_time_s=1e-300"],
-                            "axis.sample_time_s:", "sim.max_trace_rows")
+                            "axis.sample_time_s:", "must be in [1e-06, 1]")
         self.assert_refused(2, ["run", scenario("experiment_1khz"), "--set", "sim.duration_s=1e300"],
                             "axis.sample_time_s:", "sim.duration_s", "sim.max_trace_rows")
 

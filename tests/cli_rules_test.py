@@ -18,7 +18,8 @@ BASE = os.path.join(SRC, "scenarios", "paper", "experiment_1khz.toml")  # sample
 
 
 def fmt(x):
-    return format(x, ".17g")
+    """The shortest text that reads back to x (what ehs prints)."""
+    return str(int(x)) if float(x).is_integer() else repr(float(x))
 
 
 def violation(k):

@@ -140,7 +140,7 @@ TEST(Scenario, SampledModeRules) {
             std::string::npos);
   EXPECT_NE(error_of("", {{"controller.type", "pid"}}).find("only \"proposed\" runs in sim.mode = \"continuous\""),
             std::string::npos);
-  EXPECT_NE(error_of("", {{"sim.mode", "sampled"}, {"axis.sample_time_s", "5"}}).find("axis.sample_time_s: must be <= sim.duration_s (got 5 > 4)"),
+  EXPECT_NE(error_of("", {{"sim.mode", "sampled"}, {"sim.duration_s", "0.2"}, {"axis.sample_time_s", "0.5"}}).find("axis.sample_time_s: must be <= sim.duration_s (got 0.5 > 0.2)"),
             std::string::npos);
   EXPECT_NE(error_of("", {{"controller.sample_time_s", "1e-3"}}).find("'controller.sample_time_s' was renamed to 'axis.sample_time_s'"),
             std::string::npos);

@@ -53,7 +53,7 @@ TEST(ScenarioRules, EveryShippedScenarioPasses) {
 
 TEST(ScenarioRules, SampleCountOverflowIsRefusedNamingTheKeys) {
   EXPECT_TRUE(refused("experiment_1khz", {{"axis.sample_time_s", "1e-300"}}, {"axis.sample_time_s:",
-                 "4e+300 samples", "sim.max_trace_rows = 1000000"}));
+                 "must be in [1e-06, 1]", "got 1e-300"}));
   EXPECT_TRUE(refused("experiment_1khz", {{"sim.duration_s", "1e300"}}, {"axis.sample_time_s:", "sim.duration_s",
                  "sim.max_trace_rows"}));
   // Within the budget once it is raised (and the output interval is long enough).

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "ehs/rt/plausibility.hpp"
+
 namespace ehs::rt {
 
 ConventionalBacksteppingTerms conventional_backstepping_law(const model::Coefficients& c,
@@ -32,6 +34,7 @@ ConventionalBacksteppingTerms conventional_backstepping_law(const model::Coeffic
 std::string ConventionalBacksteppingParams::validate() const {
   if (auto m = axis.validate("axis."); !m.empty()) return m;
   if (auto m = plant.validate("plant."); !m.empty()) return m;
+  if (auto m = check_model_coefficients(plant); !m.empty()) return m;
   if (auto m = gains.validate("gains."); !m.empty()) return m;
   if (auto m = reference.validate("reference."); !m.empty()) return m;
   if (!std::isfinite(velocity_filter_rad_s) || velocity_filter_rad_s < 0.0)
@@ -88,7 +91,10 @@ void ConventionalBackstepping::initialise(const AxisInput& in) noexcept {
 
 void ConventionalBackstepping::observe(const AxisInput& in, double u_applied_mA, double interval_s) noexcept {
   const double y = in.position_m;
-  if (p_.pressure_source == PressureSource::Observer) observer_.update(y, u_applied_mA);
+  if (p_.pressure_source == PressureSource::Observer) {
+    observer_.predict_over(u_applied_mA, interval_s);  // the actual interval (late/early samples)
+    observer_.correct(y);
+  }
   dt_ = interval_s;
   const double v_raw = (y - y_prev_) / dt_;
   if (p_.velocity_filter_rad_s > 0.0) {

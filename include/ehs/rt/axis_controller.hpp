@@ -20,12 +20,14 @@
 //
 // Status precedence (one status per sample; the first that applies, for every controller):
 //   1. a rejected sample: its negative status (SampleGuard's order: NonFinitePosition,
-//      OutOfStroke, TimeNotAdvancing, NonFinitePressure);
-//   2. NonFiniteCommand: the law produced NaN (the held current was applied) - an error is never
+//      OutOfStroke, TimeNotAdvancing, TimeJump, NonFinitePressure);
+//   2. Disabled: the host disabled the axis (the output is 0 whatever the law computed);
+//   3. NonFiniteCommand: the law produced NaN (the held current was applied) - an error is never
 //      masked by an event;
-//   3. Recovered: the first good sample after rejected ones;
-//   4. Saturated: the command was clipped (to the rated current, or by the law's own limits);
-//   5. Ok.
+//   4. Recovered: the first good sample after rejected ones;
+//   5. LateSample, then EarlySample: the sample's interval was off the nominal period;
+//   6. Saturated: the command was clipped (to the rated current, or by the law's own limits);
+//   7. Ok.
 #pragma once
 
 #include "ehs/model/describe.hpp"
@@ -34,6 +36,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <span>
 #include <string>
@@ -46,26 +49,33 @@ enum class Status : std::int32_t {
   Ok = 0,
   Saturated = 1,          ///< command computed, then clipped to the rated current
   Recovered = 2,          ///< first good sample after one or more rejected ones
+  LateSample = 3,         ///< accepted; the interval was longer than 1.5 periods (missed cycles)
+  EarlySample = 4,        ///< accepted; the interval was shorter than 0.5 periods
+  Disabled = 5,           ///< the host disabled the axis: output 0, the observer keeps tracking
   NonFinitePosition = -1, ///< y is NaN or Inf
   OutOfStroke = -2,       ///< |y| beyond the stroke
   TimeNotAdvancing = -3,  ///< time stamp <= previous accepted time stamp (or non-finite)
   NonFinitePressure = -4, ///< a supplied load pressure is NaN/Inf (only where it is used)
   NonFiniteCommand = -5,  ///< the law produced NaN (internal error); the held current was applied
+  TimeJump = -6,          ///< the time stamp is more than 10.5 periods after the last accepted one
 };
 
 [[nodiscard]] constexpr bool is_error(Status s) noexcept { return static_cast<std::int32_t>(s) < 0; }
 [[nodiscard]] const char* status_name(Status s) noexcept;
 
 /// The precedence of the header comment, for a good sample: `guard` is the guard's verdict
-/// (Ok or Recovered), `command` the saturation's (Ok, Saturated or NonFiniteCommand).
+/// (Ok, Recovered, LateSample or EarlySample), `command` the saturation's (Ok, Saturated or
+/// NonFiniteCommand).
 [[nodiscard]] constexpr Status combine_status(Status guard, Status command) noexcept {
   if (is_error(command)) return command;
-  if (guard == Status::Recovered) return guard;
+  if (guard != Status::Ok) return guard;
   return command;
 }
 
 /// The settings every sampled controller shares: one axis, one sample time.
 struct AxisSettings {
+  static constexpr double kMinSampleTime_s = 1e-6;  ///< plausible range of Ts: 1 MHz ..
+  static constexpr double kMaxSampleTime_s = 1.0;   ///< .. 1 Hz
   double sample_time_s = 1e-3;     ///< Ts, the nominal sample period [s]
   double stroke_m = 0.043;         ///< a sample with |y| > stroke_m is rejected as out of stroke [m]
   double rated_current_mA = 50.0;  ///< saturation of the valve command [mA]
@@ -76,7 +86,7 @@ struct AxisSettings {
   void describe(V& v) {
     using namespace param;
     v.number(sample_time_s, {"sample_time_s", "s", "controller sample time Ts (sampled mode)"},
-             positive("<= sim.duration_s"));
+             closed(kMinSampleTime_s, kMaxSampleTime_s, "<= sim.duration_s"));
     v.number(stroke_m, {"stroke_m", "m",
                         "stroke: a sample with |y| beyond it is a fault; the simulation stops when |x1| exceeds it "
                         "(the rig: +-0.043 m)"},
@@ -93,10 +103,29 @@ struct AxisSettings {
 };
 
 /// What the host gives the controller every sample.
+///
+/// Setpoint: with setpoint_m NaN (the default) the controller follows its built-in reference
+/// (ReferenceParams). With setpoint_m finite the setpoint is streamed: the given derivatives are
+/// used as they are, and every derivative not given (NaN) comes from the setpoint shaper
+/// (setpoint_shaper.hpp), which runs on setpoint_m at reference.shaper_bandwidth_rad_s. The
+/// shaper starts bumplessly (from the current built-in reference sample, or from (y, 0, 0, 0)
+/// at start-up) when streaming begins.
+/// Enable: `enabled = false` gives 0 mA and Status::Disabled while the observer keeps tracking;
+/// on enabling, the command continues from the last output (0) and the difference to the law's
+/// command decays as exp(-t / axis.fault_decay_s): no jump (bumpless transfer). While disabled a
+/// streamed setpoint's shaper is held at the measured position at rest, so after enabling the
+/// setpoint moves from where the axis is to the stream (with the built-in reference, which is a
+/// function of time, only the command is bumpless).
 struct AxisInput {
+  static constexpr double kNotGiven = std::numeric_limits<double>::quiet_NaN();
   double time_s = 0.0;       ///< sample time stamp; must strictly increase
   double position_m = 0.0;   ///< measured piston position y
-  double load_pressure_Pa = std::numeric_limits<double>::quiet_NaN();  ///< optional; NaN = not measured
+  double load_pressure_Pa = kNotGiven;  ///< optional; NaN = not measured
+  double setpoint_m = kNotGiven;                  ///< streamed x1d [m]; NaN = built-in reference
+  double setpoint_velocity_m_s = kNotGiven;       ///< its derivative [m/s]; NaN = from the shaper
+  double setpoint_acceleration_m_s2 = kNotGiven;  ///< [m/s^2]; NaN = from the shaper
+  double setpoint_jerk_m_s3 = kNotGiven;          ///< [m/s^3]; NaN = from the shaper
+  bool enabled = true;                            ///< false: 0 mA, observer keeps tracking
 };
 
 /// One diagnostic value of a controller: fixed name, unit and meaning.

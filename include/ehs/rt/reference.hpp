@@ -37,6 +37,9 @@ struct ReferenceParams {
   double offset_m = 0.0;
   double step_time_s = 0.0;
   double filter_bandwidth_rad_s = 30.0;
+  /// Bandwidth w of the setpoint shaper w^4/(s + w)^4 applied to a streamed position setpoint
+  /// (setpoint_shaper.hpp); its ramp lag is 4/w.
+  double shaper_bandwidth_rad_s = 100.0;
 
   template <class V>
   void describe(V& v) {
@@ -50,6 +53,9 @@ struct ReferenceParams {
     v.number(step_time_s, {"step_time_s", "s", "time of the step"}, non_negative());
     v.number(filter_bandwidth_rad_s, {"filter_bandwidth_rad_s", "rad/s",
                                       "bandwidth of the 4th-order critically damped step prefilter"}, positive());
+    v.number(shaper_bandwidth_rad_s, {"shaper_bandwidth_rad_s", "rad/s",
+                                      "bandwidth w of the shaper w^4/(s+w)^4 of a streamed position setpoint"},
+             positive());
   }
   /// Every field is checked whatever the kind: a NaN is never a sensible setting.
   [[nodiscard]] std::string validate(std::string_view prefix = {}) const { return param::check(*this, prefix); }
