@@ -30,7 +30,10 @@ TEST(TomlLimits, DepthCountsHeadersDottedKeysArraysAndInlineTables) {
   EXPECT_EQ(ehs::io::toml_nesting_depth("[sensors.position]\nadc_bits = 12\n"), 3);
   EXPECT_EQ(ehs::io::toml_nesting_depth("a.b.c.d = 1\n"), 4);
   EXPECT_EQ(ehs::io::toml_nesting_depth("[a]\nb.c = [[1], {d.e = 2}]\n"), 7);  // a.b.c + [ + { + d.e
-  EXPECT_EQ(ehs::io::toml_nesting_depth("[[a.b]]\nc = 1\n"), 3);
+  // After an array of tables, each component may hide one more level (toml++ builds 2 for [[s]]).
+  EXPECT_EQ(ehs::io::toml_nesting_depth("[[a.b]]\nc = 1\n"), 6);
+  EXPECT_EQ(ehs::io::toml_nesting_depth("[[s]]\n"), 2);
+  EXPECT_EQ(ehs::io::toml_nesting_depth("x.y = 1\n[[s]]\n"), 2);
   // Dots and brackets inside strings, quoted keys and comments are not levels.
   EXPECT_EQ(ehs::io::toml_nesting_depth("\"a.b.c\" = 'x.y[z'  # [q.r.s.t]\n"), 1);
   EXPECT_EQ(ehs::io::toml_nesting_depth("a = \"\"\"\n[x.y.z.w]\n\"\"\"\nb = '''[[[['''\n"), 1);

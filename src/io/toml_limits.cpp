@@ -130,12 +130,18 @@ class DepthScanner {
     }
   }
 
+  // Levels of a key of n components: once an array of tables exists ([[x]]), any component may
+  // name one and step through it and its last table, two levels.
+  [[nodiscard]] long levels(long n) const noexcept { return aot_ ? 2 * n : n; }
+
   bool header() noexcept {
     advance();
     const bool array = peek() == '[';
     if (array) advance();
-    const long n = key();
-    if (n == 0) return false;
+    const long n0 = key();
+    if (n0 == 0) return false;
+    if (array) aot_ = true;
+    const long n = levels(n0);
     note(n);
     table_ = n;
     skip_ws();
@@ -149,8 +155,9 @@ class DepthScanner {
   }
 
   bool key_value() noexcept {
-    const long n = key();
-    if (n == 0) return false;
+    const long n0 = key();
+    if (n0 == 0) return false;
+    const long n = levels(n0);
     note(table_ + n);
     if (done()) return false;
     skip_ws();
@@ -198,8 +205,9 @@ class DepthScanner {
           advance();
           return true;
         }
-        const long n = key();
-        if (n == 0) return false;
+        const long n0 = key();
+        if (n0 == 0) return false;
+        const long n = levels(n0);
         note(d + n);
         if (done()) return false;
         skip_ws();
@@ -233,7 +241,8 @@ class DepthScanner {
   std::size_t line_ = 1;
   int max_ = 0;
   std::size_t max_line_ = 0;
-  long table_ = 0;  // components of the current [table] header
+  long table_ = 0;  // levels of the current [table] header
+  bool aot_ = false;  // an array of tables has been seen
 };
 
 // The offset of the first byte that is not part of well-formed UTF-8 (no overlong forms, no

@@ -8,7 +8,9 @@
 //
 // Depth counts every level a key opens: the components of a [table] or [[array]] header, the
 // components of a dotted key added to those of the table it is in, and each array or inline
-// table a value opens (with the keys inside an inline table). The scanner knows TOML's strings
+// table a value opens (with the keys inside an inline table); after the first [[array]] header
+// each key component counts two (it may step through an array of tables and its last table).
+// The scanner knows TOML's strings
 // (basic, literal, multi-line), comments and quoted keys, so a '.' or '[' inside them is not a
 // level. On text it cannot read it moves to the next line; the TOML parser then reports the
 // syntax error.
