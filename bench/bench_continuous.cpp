@@ -1,4 +1,4 @@
-// Wall time of the paper's continuous-time scenarios (issue 2): fig1 (4 s simulated) and fig3
+// Wall time of the paper's continuous-time scenarios: fig1 (4 s simulated) and fig3
 // (2 s simulated), at the tolerance of the scenario files, with the steady peak error as a
 // counter so that speed is never quoted without its accuracy. Also the same runs at a tenfold
 // tighter tolerance, for the accuracy comparison (the steady peak error must move < 1 %). Each

@@ -1,4 +1,4 @@
-// Sampled-data simulation speed (issue 3): 10 s at 1 kHz, plant integrated with error control
+// Sampled-data simulation speed: 10 s at 1 kHz, plant integrated with error control
 // between samples. Goal: >= 1000x faster than real time, i.e. <= 10 ms wall per run.
 //
 //   build-sim/bin/bench_sampled_sim --benchmark_repetitions=15 --benchmark_report_aggregates_only=true
@@ -47,10 +47,10 @@ class PController final : public rt::AxisController {
   rt::Reference ref_;
 };
 
-/// The experiment-like plant: NOTES item 5 uncertainty, paper friction, F_L = 1000 N, 12-bit ADC.
+/// The experiment-like plant: docs/paper-deviations.md item 5 uncertainty, paper friction, F_L = 1000 N, 12-bit ADC.
 sim::SampledLoopSpec experiment_spec() {
   sim::SampledLoopSpec s;
-  s.true_params = sim::notes_item5_uncertainty().apply(s.nominal);
+  s.true_params = sim::paper_uncertainty_pattern().apply(s.nominal);
   s.load.value_N = 1000.0;
   s.duration_s = 10.0;
   s.position_sensor.adc_bits = 12;

@@ -59,7 +59,7 @@ class Cli(unittest.TestCase):
         m = self.metrics(d)
         for k in REQUIRED_METRICS:
             self.assertIn(k, m)
-        # Issue 2: fig1 steady peak error <= 5 um.
+        # fig1 steady peak error <= 5 um.
         self.assertLessEqual(m["steady_peak_error_m"], 5e-6)
         # The resolved scenario reproduces the run exactly.
         d2 = self.out("again")
@@ -97,7 +97,7 @@ class Cli(unittest.TestCase):
         self.assertIn("one of: dopri5, cvode_bdf", r.stderr)
 
     def test_experiment_1khz_targets(self):
-        # Issue 3: the emulated 1 kHz experiment, through the scenario files and the CLI.
+        # The emulated 1 kHz experiment, through the scenario files and the CLI.
         for name, limit in (("experiment_1khz", 25e-6), ("experiment_1khz_fast", 200e-6)):
             d = self.out(name)
             self.run_ok("run", scenario(name), "--out", d)
@@ -161,7 +161,7 @@ class Cli(unittest.TestCase):
         self.assert_nothing_written(d)
 
     def test_compare_table2(self):
-        # Issue 4: one scenario, every controller, comparison.md/json, per-controller runs and figures.
+        # One scenario, every controller, comparison.md/json, per-controller runs and figures.
         d = self.out("t2")
         r = self.run_ok("compare", scenario("table2"), "--out", d)
         with open(os.path.join(d, "comparison.json")) as f:

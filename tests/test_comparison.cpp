@@ -63,8 +63,8 @@ TEST(Comparison, RatioAndIncompleteRuns) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// The emulated experiment of Table II (issue 4, item 5): Ts = 1 ms, 12-bit position ADC on
-// +-0.043 m, the NOTES item 5 uncertainty pattern on the simulated plant, F_L = 1000 N, a noisy
+// The emulated experiment of Table II: Ts = 1 ms, 12-bit position ADC on
+// +-0.043 m, the docs/paper-deviations.md item 5 uncertainty pattern on the simulated plant, F_L = 1000 N, a noisy
 // pressure sensor (0.1 MPa std, 12-bit over +-P_s), 50 mA rated current, x1d = 0.02 sin(pi t).
 // The numbers are printed (docs/baselines.md quotes them); the assertions are what the
 // comparison shows, with margins.
@@ -81,7 +81,7 @@ namespace {
 
 sim::SampledLoopSpec emulated_experiment(bool ideal_sensors = false) {
   sim::SampledLoopSpec s;
-  s.true_params = sim::notes_item5_uncertainty().apply(s.nominal);
+  s.true_params = sim::paper_uncertainty_pattern().apply(s.nominal);
   s.load.value_N = 1000.0;
   s.duration_s = 6.0;
   s.seed = 7;
@@ -118,7 +118,7 @@ analysis::ComparisonMetrics run_and_print(const char* name, const sim::SampledLo
 
 TEST(TableTwo, EmulatedExperimentProposedVersusBaselines) {
   const auto spec = emulated_experiment();
-  std::printf("emulated experiment (Ts = 1 ms, 12-bit ADC, NOTES item 5, F_L = 1000 N, 6 s; "
+  std::printf("emulated experiment (Ts = 1 ms, 12-bit ADC, docs/paper-deviations.md item 5, F_L = 1000 N, 6 s; "
               "steady = t >= 3 s):\n");
   rt::HgesoControllerParams hp;
   hp.reference = paper_reference();

@@ -30,12 +30,12 @@ const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
-// NOTES item 5: m +20 %, k -20 %, b -20 %, beta_e -20 %, Vt +20 %, Cd -20 %, w -20 % on the
+// docs/paper-deviations.md item 5: m +20 %, k -20 %, b -20 %, beta_e -20 %, Vt +20 %, Cd -20 %, w -20 % on the
 // simulated plant; F_L = 1000 N from t = 0; friction (33) with the paper's values; observer
 // bandwidth 5000 rad/s; gains (300, 500, 350, 1, 0.001); reference 0.02 sin(2 pi f t).
 ContinuousLoopSpec paper_spec(double frequency_Hz) {
   ContinuousLoopSpec s;
-  s.true_params = notes_item5_uncertainty().apply(s.nominal);
+  s.true_params = paper_uncertainty_pattern().apply(s.nominal);
   s.friction = FrictionParams{};
   s.load.kind = LoadKind::Constant;
   s.load.value_N = 1000.0;
@@ -65,7 +65,7 @@ double steady_peak(const ContinuousLoopSpec& spec, const ContinuousSimParams& si
 }  // namespace
 
 // Fig. 1: 0.02 sin(pi t) for 4 s. Steady peak error (max |x1 - x1d| over the second half)
-// <= 5 um (the reproduction in NOTES: 2.6 um), and larger without the nonlinear gain (8.4 um).
+// <= 5 um (the independent reproduction quoted in docs/paper-deviations.md: 2.6 um), and larger without the nonlinear gain (8.4 um).
 TEST(ContinuousLoop, Fig1SteadyPeakErrorAndTheNonlinearGain) {
   const ContinuousLoopSpec spec = paper_spec(0.5);
   const double with_gain = steady_peak(spec, sim_for(4.0));
@@ -112,7 +112,7 @@ TEST(ContinuousLoop, Fig1TraceEstimatesFollowTheTruth) {
   ASSERT_EQ(r.status, RunStatus::Completed) << r.message;
   ASSERT_EQ(r.trace.size(), 4001u);
   EXPECT_GT(r.stats.steps, 0u);
-  // NOTES item 6: plant at rest, observer at (y(0), 0, 0, 0).
+  // docs/paper-deviations.md item 6: plant at rest, observer at (y(0), 0, 0, 0).
   const TraceRow& first = r.trace.front();
   EXPECT_EQ(first.t, 0.0);
   EXPECT_EQ(first.x1, 0.0);

@@ -131,7 +131,7 @@ TEST(ConventionalBackstepping, LawByHand) {
 }
 
 // Continuous time, exact states, nominal plant: (72) cancels the model, so the tracking error
-// decays to (almost) nothing. Confirms the sign conventions and the symbol mapping of NOTES item 4.
+// decays to (almost) nothing. Confirms the sign conventions and the symbol mapping of docs/paper-deviations.md item 4.
 TEST(ConventionalBackstepping, TracksTheNominalPlantInContinuousTime) {
   const ConventionalBacksteppingGains g;
   const Reference ref(paper_sine());

@@ -1,6 +1,6 @@
-// The paper's emulated experiment at 1 kHz (issue 3), through the C++ API: the proposed
+// The paper's emulated experiment at 1 kHz, through the C++ API: the proposed
 // controller (HgesoBacksteppingController, default settings) on the sampled-data simulator with
-// the NOTES item 5 plant (m +20 %, k -20 %, b -20 %, beta_e -20 %, V_t +20 %, C_d -20 %, w -20 %),
+// the docs/paper-deviations.md item 5 plant (m +20 %, k -20 %, b -20 %, beta_e -20 %, V_t +20 %, C_d -20 %, w -20 %),
 // friction (33) with the paper's values, F_L = 1000 N, Ts = 1 ms and a 12-bit ADC over +-0.043 m.
 //   0.02 sin(pi t), 4 s:   steady peak error (max |x1 - x1d| over the second half) <= 25 um
 //   0.02 sin(4 pi t), 2 s: <= 200 um
@@ -20,7 +20,7 @@ namespace {
 sim::SampledLoopSpec experiment(double duration_s) {
   sim::SampledLoopSpec s;
   s.nominal = model::PlantParams{};
-  s.true_params = sim::notes_item5_uncertainty().apply(model::PlantParams{});
+  s.true_params = sim::paper_uncertainty_pattern().apply(model::PlantParams{});
   s.friction = sim::FrictionParams{};  // (33), the paper's values
   s.load = sim::LoadParams{};          // F_L = 1000 N from t = 0
   s.duration_s = duration_s;

@@ -55,7 +55,7 @@ HgesoGains gains(double l1, double l2, double l3, double l4, double eps) {
 
 }  // namespace
 
-// NOTES item 2: the gains printed in Table I give s^4 + 296 s^3 - 2.66e6 s^2 - 5.16e8 s - 2.59e7,
+// docs/paper-deviations.md item 2: the gains printed in Table I give s^4 + 296 s^3 - 2.66e6 s^2 - 5.16e8 s - 2.59e7,
 // which has negative coefficients, so A_eta is not Hurwitz. They must be refused, saying so.
 TEST(Hgeso, TableIPrintedGainsAreRefusedAsNotHurwitz) {
   const std::string msg = gains(2.96e2, -2.66e6, -5.16e8, -2.59e7, 0.1).validate();

@@ -34,8 +34,8 @@ TEST(Scenario, PaperFilesLoadWithNotesItem5Pattern) {
   EXPECT_DOUBLE_EQ(s.load.value_N, 1000.0);
   EXPECT_DOUBLE_EQ(s.controller.gains.k3, 350.0);
   EXPECT_DOUBLE_EQ(s.controller.gains.k4, 1.0);
-  // Every paper scenario spells out the same pattern as the library's notes_item5_uncertainty().
-  const auto pattern = ehs::sim::notes_item5_uncertainty();
+  // Every paper scenario spells out the same pattern as the library's paper_uncertainty_pattern().
+  const auto pattern = ehs::sim::paper_uncertainty_pattern();
   for (const char* name : {"fig1_sine", "fig3_fast_sine", "fig4_step", "experiment_1khz", "experiment_1khz_fast",
                            "table2"}) {
     const Scenario p = load_scenario(paper(name));

@@ -5,7 +5,7 @@
 
 using namespace ehs::model;
 
-// NOTES: the derived coefficients of (6) for Table I.
+// The derived coefficients of (6) for Table I.
 TEST(Model, DerivedCoefficientsMatchTableI) {
   const Coefficients c = derive_coefficients(PlantParams{});
   EXPECT_DOUBLE_EQ(c.a1, 500.0);

@@ -34,7 +34,7 @@ Signals delayed_sine(double Ts, double duration, double f_Hz, double delay_s, do
 
 }  // namespace
 
-// The promise of issue 4: a known delay of a synthetic delayed sine, including fractional
+// What the phase lag promises: a known delay of a synthetic delayed sine, including fractional
 // samples, is recovered to within a tenth of a sample.
 TEST(PhaseLag, RecoversKnownDelayWithinATenthOfASample) {
   const double Ts = 1e-3;

@@ -20,7 +20,7 @@ struct Loop {
 Loop experiment(double duration_s = 1.0) {
   Loop s;
   s.spec.nominal = s.p.plant;
-  s.spec.true_params = ehs::sim::notes_item5_uncertainty().apply(s.p.plant);
+  s.spec.true_params = ehs::sim::paper_uncertainty_pattern().apply(s.p.plant);
   s.spec.duration_s = duration_s;
   s.spec.integration.rel_tol = 1e-10;
   s.spec.integration.abs_tol = 1e-10;

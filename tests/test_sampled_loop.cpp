@@ -85,10 +85,10 @@ FrictionParams no_friction() {
   return f;
 }
 
-/// NOTES item 5: the true plant of the paper scenarios.
-model::PlantParams notes_item5_plant() { return notes_item5_uncertainty().apply(model::PlantParams{}); }
+/// docs/paper-deviations.md item 5: the true plant of the paper scenarios.
+model::PlantParams notes_item5_plant() { return paper_uncertainty_pattern().apply(model::PlantParams{}); }
 
-/// The experiment-like plant: NOTES item 5 uncertainty, paper friction, F_L = 1000 N.
+/// The experiment-like plant: docs/paper-deviations.md item 5 uncertainty, paper friction, F_L = 1000 N.
 SampledLoopSpec experiment_spec(double duration_s) {
   SampledLoopSpec s;
   s.true_params = notes_item5_plant();
@@ -203,7 +203,7 @@ TEST(SampledLoop, OpenLoopZeroCurrentMatchesMatrixExponential) {
 }
 
 // The accuracy claim of the default integration settings (Fehlberg 7(8), tolerances 1e-6): on
-// the experiment-like plant (NOTES item 5, paper friction, F_L = 1000 N) under a closed sampled
+// the experiment-like plant (docs/paper-deviations.md item 5, paper friction, F_L = 1000 N) under a closed sampled
 // loop whose command jumps every sample (PD on a noisy measurement), the trace agrees with
 // (a) the simulator's Dormand-Prince 5(4) at tolerances 1e-12 and (b) an independent piecewise
 // integrate_dense at 1e-12, to 1 nm in x1, 1 um/s in x2 and 20 Pa in x3 (the experiment's ADC

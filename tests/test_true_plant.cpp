@@ -1,4 +1,4 @@
-// sim::TruePlant and its parts: friction (33) as corrected in NOTES item 3, load profiles,
+// sim::TruePlant and its parts: friction (33) as corrected in docs/paper-deviations.md item 3, load profiles,
 // uncertainty, the plant derivative (5)-(6) and the true normal form (7)-(9) with z4 = d.
 #include <gtest/gtest.h>
 
@@ -38,8 +38,8 @@ LoadParams constant_load(double F) {
   return l;
 }
 
-// The NOTES item 5 pattern: m +20 %, k -20 %, b -20 %, beta_e -20 %, Vt +20 %, Cd -20 %, w -20 %.
-Uncertainty notes_pattern() { return notes_item5_uncertainty(); }
+// The docs/paper-deviations.md item 5 pattern: m +20 %, k -20 %, b -20 %, beta_e -20 %, Vt +20 %, Cd -20 %, w -20 %.
+Uncertainty notes_pattern() { return paper_uncertainty_pattern(); }
 
 }  // namespace
 

@@ -47,7 +47,7 @@ model::PlantParams Uncertainty::apply(const model::PlantParams& nominal) const n
   return out;
 }
 
-Uncertainty notes_item5_uncertainty() noexcept {
+Uncertainty paper_uncertainty_pattern() noexcept {
   Uncertainty u;
   u.rel.m_kg = 0.2;
   u.rel.k_N_per_m = -0.2;

@@ -29,7 +29,7 @@
 
 namespace ehs::rt {
 
-/// Gains of (55) and (13). The paper's Table I, read as NOTES item 1: k3 = 350, k4 = 1.
+/// Gains of (55) and (13). The paper's Table I, read as docs/paper-deviations.md item 1: k3 = 350, k4 = 1.
 struct BacksteppingGains {
   double k1 = 300.0;   ///< [1/s]
   double k2 = 500.0;   ///< [1/s]

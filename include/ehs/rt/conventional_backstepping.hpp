@@ -1,5 +1,5 @@
 // The conventional backstepping controller (72) of the paper's experiment, the baseline of
-// Table II, as a sampled controller. Symbols follow (6) (NOTES item 4: (72)'s h1, h2, h3 are
+// Table II, as a sampled controller. Symbols follow (6) (docs/paper-deviations.md item 4: (72)'s h1, h2, h3 are
 // h2, h3, b_u here; a4 = 1/m multiplies the load F_L; errors are desired minus actual and
 // "e2 = x2d - dx2/dt", "e3 = x3d - dx3/dt" are misprints for x2 and x3):
 //
@@ -19,7 +19,7 @@
 //   x3d' = (k2b (x2d' - A) + x2d'' + a1 x2 + a2 A + e1') / a3                              [B2]
 // Neither needs u, so (72) is explicit. Unit-tested against finite differences along the model.
 //
-// Sampled form (the experiment, NOTES item 4), at each good sample k with time step
+// Sampled form (the experiment, docs/paper-deviations.md item 4), at each good sample k with time step
 // dt = t_k - t_{k-1} (the interval between good samples):
 //   x1 = y_k;  x2 = (y_k - y_{k-1}) / dt  (first-order difference of the sampled position),
 //     optionally low-pass filtered: x2f_k = x2f_{k-1} + (1 - exp(-w_f dt)) (x2_k - x2f_{k-1})

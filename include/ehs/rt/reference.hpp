@@ -1,7 +1,7 @@
 // Reference generators for (55): the desired position x1d and its first three derivatives.
 //
 // (55) differentiates the reference three times (z3d contains d(z2d)/dt, and u contains
-// d(z3d)/dt), so a step must be smoothed (NOTES item 7). SmoothedStep is the step response of
+// d(z3d)/dt), so a step must be smoothed (docs/paper-deviations.md item 7). SmoothedStep is the step response of
 // the 4th-order critically damped prefilter w^4/(s + w)^4, in closed form:
 //   r(t) = r0 + A (1 - e^{-wt} (1 + wt + (wt)^2/2 + (wt)^3/6)),   A = r1 - r0, t >= t0
 // whose derivatives are A w^k f_k(wt) e^{-wt} with

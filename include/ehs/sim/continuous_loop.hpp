@@ -33,7 +33,7 @@ struct ContinuousLoopSpec {
   rt::HgesoGains observer;
   rt::BacksteppingGains controller;
   rt::ReferenceParams reference;
-  PlantState x0{0.0, 0.0, 0.0};  ///< NOTES item 6; the observer starts at (y(0), 0, 0, 0)
+  PlantState x0{0.0, 0.0, 0.0};  ///< docs/paper-deviations.md item 6; the observer starts at (y(0), 0, 0, 0)
 };
 
 /// Runs the loop; throws std::invalid_argument on invalid settings (at setup only).

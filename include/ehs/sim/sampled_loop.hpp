@@ -1,4 +1,4 @@
-// Sampled-data closed loop (issue 3, part 4): the true plant (1)-(6), (33) and the servo-valve
+// Sampled-data closed loop: the true plant (1)-(6), (33) and the servo-valve
 // spool integrated together between samples, any rt::AxisController stepped at its own sample
 // time Ts, and zero-order hold on the current command:
 //
@@ -39,7 +39,7 @@ struct SampledLoopSpec {
   model::PlantParams true_params;  ///< the simulated plant
   FrictionParams friction;
   LoadParams load;
-  PlantState x0{0.0, 0.0, 0.0};    ///< plant state at t = 0 (NOTES item 6); the spool starts at rest, i = 0
+  PlantState x0{0.0, 0.0, 0.0};    ///< plant state at t = 0 (docs/paper-deviations.md item 6); the spool starts at rest, i = 0
   double duration_s = 4.0;
   bool computation_delay = false;  ///< true: the command computed at sample k is applied at k + 1 (0 before)
   PositionSensorParams position_sensor;

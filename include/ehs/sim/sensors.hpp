@@ -1,4 +1,4 @@
-// Sensor and actuator models of the sampled-data simulation (issue 3, part 4). Each model is a
+// Sensor and actuator models of the sampled-data simulation. Each model is a
 // plain struct whose defaults mean "ideal", with validate() naming the setting and the rule.
 //
 //   position:  y = ADC(x1 + n_y),          n_y ~ N(0, noise_std_m^2)

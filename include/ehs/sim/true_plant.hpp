@@ -8,7 +8,7 @@
 //   F_F(v) = f_v v + tanh(s v) [f_c + (f_s - f_c) exp(-(v/c_s)^2)]                     (33)
 //
 // (33) is printed with exp(-(v/c_s)), which grows without bound for v < 0; the Stribeck term is
-// exp(-(v/c_s)^2). The printed tanh(v) has slope s = 1 s/m; s is a setting (NOTES item 3).
+// exp(-(v/c_s)^2). The printed tanh(v) has slope s = 1 s/m; s is a setting (docs/paper-deviations.md item 3).
 #pragma once
 
 #include <array>
@@ -94,10 +94,10 @@ struct Uncertainty {
   [[nodiscard]] model::PlantParams apply(const model::PlantParams& nominal) const noexcept;
 };
 
-/// The fixed uncertainty pattern of the paper scenarios (NOTES item 5): m +20 %, k -20 %,
+/// The fixed uncertainty pattern of the paper scenarios (docs/paper-deviations.md item 5): m +20 %, k -20 %,
 /// b -20 %, beta_e -20 %, V_t +20 %, C_d -20 %, w -20 %, everything else nominal.
 /// scenarios/paper/*.toml spell it out as uncertainty.*; a test checks they agree.
-[[nodiscard]] Uncertainty notes_item5_uncertainty() noexcept;
+[[nodiscard]] Uncertainty paper_uncertainty_pattern() noexcept;
 
 using PlantState = std::array<double, 3>;  ///< x1 [m], x2 [m/s], x3 = P_L [Pa]
 
@@ -112,7 +112,7 @@ class TruePlant {
   [[nodiscard]] PlantState derivative(const PlantState& x, double u_mA, double t) const noexcept;
 
   /// The true normal-form states of (7)-(9) and the lumped disturbance z4 = d, computed as
-  /// NOTES explains: z3 = true acceleration, z4 = dz3/dt - alpha(z) - beta(z,u) u, with alpha
+  /// docs/paper-deviations.md item 9 explains: z3 = true acceleration, z4 = dz3/dt - alpha(z) - beta(z,u) u, with alpha
   /// and beta from the nominal coefficients `nominal`.
   [[nodiscard]] std::array<double, 4> normal_form(const PlantState& x, double u_mA, double t,
                                                   const model::Coefficients& nominal) const noexcept;
