@@ -15,7 +15,18 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 option(EHS_BUILD_TESTS "Build the test suite" ON)
 option(EHS_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(EHS_BUILD_APPS "Build the ehs command-line tool (needs toml++, CLI11, fmt)" ON)
-option(EHS_BUILD_PYTHON "Build the Python bindings (needs pybind11)" OFF)
+# The Python module ehs._core (python/): on by default when pybind11 (Debian's pybind11-dev) is found.
+# The interpreter is the system's (/usr/bin/python3, where Debian's numpy/pandas are), not a pyenv
+# shim on PATH; pass -DPython_EXECUTABLE=... for another.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(Python 3 COMPONENTS Interpreter Development.Module QUIET)
+if(Python_FOUND)
+  find_package(pybind11 CONFIG QUIET)
+endif()
+option(EHS_BUILD_PYTHON "Build the Python module ehs._core (needs pybind11 and the apps' libraries)" ${pybind11_FOUND})
 set(EHS_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
 option(EHS_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (clang only; scripts/fuzz.sh)" OFF)
 
@@ -91,6 +102,16 @@ configure_package_config_file(cmake/ehsConfig.cmake.in ${CMAKE_BINARY_DIR}/ehsCo
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/ehsConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_BINARY_DIR}/ehsConfig.cmake ${CMAKE_BINARY_DIR}/ehsConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ehs)
+
+if(EHS_BUILD_PYTHON)
+  if(NOT pybind11_FOUND)
+    message(FATAL_ERROR "EHS_BUILD_PYTHON=ON needs pybind11 (Debian: pybind11-dev python3-dev)")
+  endif()
+  if(NOT TARGET ehs_io)
+    message(FATAL_ERROR "EHS_BUILD_PYTHON=ON needs EHS_BUILD_APPS=ON (the module wraps ehs::io)")
+  endif()
+  add_subdirectory(python)
+endif()
 
 if(EHS_BUILD_TESTS)
   enable_testing()

@@ -1,0 +1,224 @@
+// ehs._core: the compiled part of the Python package (python/ehs). Thin wrappers over the io
+// layer's entry points (io::load_scenario, io::parse_scenario, io::apply_overrides, io::to_toml,
+// io::scenario_keys, io::run_scenario, io::make_controller), so that Python sees the same keys,
+// rules and messages as the `ehs` CLI. The friendlier API (keyword overrides, DataFrames) is in
+// python/ehs/__init__.py.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ehs/io/controllers.hpp"
+#include "ehs/io/runner.hpp"
+#include "ehs/io/scenario.hpp"
+#include "ehs/rt/axis_controller.hpp"
+#include "ehs/sim/recorder.hpp"
+
+namespace py = pybind11;
+using namespace ehs;
+
+namespace {
+
+using OverrideList = std::vector<std::pair<std::string, std::string>>;
+
+std::vector<io::Override> to_overrides(const OverrideList& list) {
+  std::vector<io::Override> out;
+  out.reserve(list.size());
+  for (const auto& [k, v] : list) out.push_back(io::Override{k, v});
+  return out;
+}
+
+/// The outcome of io::run_scenario as Python values (built with the GIL held).
+struct PyRunResult {
+  std::string status;   ///< "completed" or "diverged"
+  std::string message;  ///< why a run stopped early (empty if it completed)
+  py::dict metrics;
+  py::dict trace;
+  double wall_time_s = 0.0;
+  std::size_t samples = 0;
+  std::size_t rejected_samples = 0;
+  std::size_t saturated_samples = 0;
+};
+
+PyRunResult run(const io::Scenario& s) {
+  io::RunOutcome o;
+  {
+    py::gil_scoped_release release;
+    o = io::run_scenario(s);
+  }
+  PyRunResult r;
+  r.status = o.result.status == sim::RunStatus::Completed ? "completed" : "diverged";
+  r.message = o.result.message;
+  const auto& m = o.metrics;
+  r.metrics["peak_error_m"] = m.peak_error_m;
+  r.metrics["steady_peak_error_m"] = m.steady_peak_error_m;
+  r.metrics["rms_error_m"] = m.rms_error_m;
+  r.metrics["steady_rms_error_m"] = m.steady_rms_error_m;
+  r.metrics["max_abs_current_mA"] = m.max_abs_current_mA;
+  r.metrics["current_total_variation_mA"] = m.current_total_variation_mA;
+  r.metrics["duration_s"] = m.duration_s;
+  const auto& rows = o.result.trace;
+  const auto n = static_cast<py::ssize_t>(rows.size());
+  for (std::size_t c = 0; c < sim::kTraceColumnCount; ++c) {
+    py::array_t<double> col(n);
+    auto w = col.mutable_unchecked<1>();
+    for (py::ssize_t i = 0; i < n; ++i) w(i) = sim::trace_value(rows[static_cast<std::size_t>(i)], c);
+    r.trace[py::str(sim::kTraceColumns[c])] = std::move(col);
+  }
+  r.wall_time_s = o.wall_time_s;
+  r.samples = o.result.stats.samples;
+  r.rejected_samples = o.result.stats.rejected_samples;
+  r.saturated_samples = o.result.stats.saturated_samples;
+  return r;
+}
+
+/// A sampled controller of a scenario (any controller.type), stepped from Python.
+class PyController {
+ public:
+  explicit PyController(const io::Scenario& s) : type_(s.controller.type), c_(io::make_controller(s)) {}
+
+  py::dict step(double time_s, double position_m, double load_pressure_Pa) {
+    rt::AxisInput in;  // every other field at its default (built-in reference, enabled)
+    in.time_s = time_s;
+    in.position_m = position_m;
+    in.load_pressure_Pa = load_pressure_Pa;
+    rt::AxisOutput out;
+    const rt::Status st = c_->step(in, out);
+    py::dict d;
+    d["current_mA"] = out.current_mA;
+    d["reference_m"] = out.reference_m;
+    d["status"] = std::string(rt::status_name(st));
+    return d;
+  }
+
+  py::array_t<double> step_many(const py::array_t<double, py::array::c_style | py::array::forcecast>& times_s,
+                                const py::array_t<double, py::array::c_style | py::array::forcecast>& positions_m,
+                                const py::object& load_pressures_Pa) {
+    if (times_s.ndim() != 1 || positions_m.ndim() != 1 || times_s.shape(0) != positions_m.shape(0))
+      throw py::value_error("step_many: times_s and positions_m must be 1-D arrays of the same length");
+    const py::ssize_t n = times_s.shape(0);
+    py::array_t<double, py::array::c_style | py::array::forcecast> pressures;
+    const bool have_p = !load_pressures_Pa.is_none();
+    if (have_p) {
+      pressures = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(load_pressures_Pa);
+      if (!pressures || pressures.ndim() != 1 || pressures.shape(0) != n)
+        throw py::value_error("step_many: load_pressures_Pa must be a 1-D array as long as times_s");
+    }
+    py::array_t<double> currents(n);
+    const double* t = times_s.data();
+    const double* y = positions_m.data();
+    const double* p = have_p ? pressures.data() : nullptr;
+    double* u = currents.mutable_data();
+    {
+      py::gil_scoped_release release;
+      rt::AxisInput in;
+      rt::AxisOutput out;
+      for (py::ssize_t i = 0; i < n; ++i) {
+        in.time_s = t[i];
+        in.position_m = y[i];
+        in.load_pressure_Pa = p != nullptr ? p[i] : rt::AxisInput::kNotGiven;
+        (void)c_->step(in, out);
+        u[i] = out.current_mA;
+      }
+    }
+    return currents;
+  }
+
+  void reset() { c_->reset(); }
+  [[nodiscard]] double sample_time_s() const { return c_->sample_time_s(); }
+  [[nodiscard]] const std::string& type() const { return type_; }
+
+ private:
+  std::string type_;
+  std::unique_ptr<rt::AxisController> c_;
+};
+
+}  // namespace
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "ehs compiled core: scenarios, runs and real-time controllers (see the ehs package)";
+  py::register_exception<io::ScenarioError>(m, "ScenarioError", PyExc_ValueError);
+
+  py::class_<io::Scenario>(m, "Scenario", "A resolved, validated scenario (one TOML file's run).")
+      .def_property_readonly("name", [](const io::Scenario& s) { return s.name; }, "scenario.name")
+      .def_property_readonly("controller_type", [](const io::Scenario& s) { return s.controller.type; },
+                             "controller.type")
+      .def("to_toml", [](const io::Scenario& s) { return io::to_toml(s); },
+           "The fully resolved scenario as TOML text (what scenario.toml of a run holds).")
+      .def("copy", [](const io::Scenario& s) { return io::Scenario(s); }, "An independent copy.")
+      .def("__repr__", [](const io::Scenario& s) { return "<ehs.Scenario '" + s.name + "'>"; });
+
+  m.def(
+      "load_scenario",
+      [](const std::string& path, const OverrideList& o) { return io::load_scenario(path, to_overrides(o)); },
+      py::arg("path"), py::arg("overrides") = OverrideList{},
+      "Loads a scenario file and applies (key, value) overrides as --set does.");
+  m.def(
+      "parse_scenario",
+      [](const std::string& text, const std::string& origin, const OverrideList& o) {
+        return io::parse_scenario(text, origin, to_overrides(o));
+      },
+      py::arg("text"), py::arg("origin") = "<string>", py::arg("overrides") = OverrideList{},
+      "Parses TOML text as a scenario file named `origin` in messages.");
+  m.def(
+      "apply_overrides",
+      [](const io::Scenario& s, const OverrideList& o) {
+        io::Scenario c = s;
+        io::apply_overrides(c, to_overrides(o));
+        return c;
+      },
+      py::arg("scenario"), py::arg("overrides"), "A copy of the scenario with (key, value) overrides applied.");
+  m.def(
+      "scenario_keys",
+      [] {
+        py::list out;
+        for (const auto& k : io::scenario_keys()) {
+          py::dict d;
+          d["name"] = k.key;
+          d["unit"] = k.unit;
+          d["rule"] = k.rule;
+          d["meaning"] = k.meaning;
+          d["default"] = k.default_value;
+          d["kind"] = k.kind;
+          out.append(std::move(d));
+        }
+        return out;
+      },
+      "Every scenario key: dicts with name, unit, rule, meaning, default, kind (as `ehs keys`).");
+
+  py::class_<PyRunResult>(m, "RunResult", "The outcome of one run.")
+      .def_readonly("status", &PyRunResult::status, "'completed' or 'diverged'")
+      .def_readonly("message", &PyRunResult::message, "why the run stopped early (empty if completed)")
+      .def_readonly("metrics", &PyRunResult::metrics, "tracking metrics (the numbers of metrics.json)")
+      .def_readonly("trace", &PyRunResult::trace, "trace columns (as trace.csv) as numpy arrays")
+      .def_readonly("wall_time_s", &PyRunResult::wall_time_s)
+      .def_readonly("samples", &PyRunResult::samples)
+      .def_readonly("rejected_samples", &PyRunResult::rejected_samples)
+      .def_readonly("saturated_samples", &PyRunResult::saturated_samples);
+  m.def("run", &run, py::arg("scenario"),
+        "Simulates the scenario (the GIL is released while it runs). Raises ScenarioError on settings "
+        "the simulator refuses; divergence is reported in .status.");
+  m.attr("trace_columns") = [] {
+    py::list l;
+    for (const char* c : sim::kTraceColumns) l.append(c);
+    return l;
+  }();
+
+  py::class_<PyController>(m, "Controller", "The sampled controller of a scenario (any controller.type).")
+      .def(py::init<const io::Scenario&>(), py::arg("scenario"))
+      .def("step", &PyController::step, py::arg("time_s"), py::arg("position_m"),
+           py::arg("load_pressure_Pa") = rt::AxisInput::kNotGiven,
+           "One sample: returns dict(current_mA, reference_m, status).")
+      .def("step_many", &PyController::step_many, py::arg("times_s"), py::arg("positions_m"),
+           py::arg("load_pressures_Pa") = py::none(),
+           "Steps over arrays of samples (GIL released); returns the currents [mA] as a numpy array.")
+      .def("reset", &PyController::reset, "Back to the state before the first sample.")
+      .def_property_readonly("sample_time_s", &PyController::sample_time_s)
+      .def_property_readonly("type", &PyController::type);
+}
