@@ -186,11 +186,12 @@ PYBIND11_MODULE(_core, m) {
           d["meaning"] = k.meaning;
           d["default"] = k.default_value;
           d["kind"] = k.kind;
+          d["choices"] = k.choices;
           out.append(std::move(d));
         }
         return out;
       },
-      "Every scenario key: dicts with name, unit, rule, meaning, default, kind (as `ehs keys`).");
+      "Every scenario key: dicts with name, unit, rule, meaning, default, kind, choices (as `ehs keys`).");
 
   py::class_<PyRunResult>(m, "RunResult", "The outcome of one run.")
       .def_readonly("status", &PyRunResult::status, "'completed' or 'diverged'")

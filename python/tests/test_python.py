@@ -1,0 +1,204 @@
+"""Tests of the Python module ehs (ehs._core): run by tests/python.cmake with
+PYTHONPATH=<build>/python, EHS_CLI=<the ehs binary> and EHS_SOURCE_DIR=<the source tree>.
+
+Run by hand: PYTHONPATH=build/python EHS_CLI=build/bin/ehs EHS_SOURCE_DIR=. \
+    /usr/bin/python3 -m pytest -q python/tests/test_python.py
+"""
+import glob
+import json
+import math
+import os
+import subprocess
+import tempfile
+import threading
+import time
+import tomllib
+
+import numpy as np
+import pytest
+
+import ehs
+
+SOURCE = os.environ.get("EHS_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+CLI = os.environ.get("EHS_CLI", os.path.join(SOURCE, "build", "bin", "ehs"))
+PAPER = sorted(glob.glob(os.path.join(SOURCE, "scenarios", "paper", "*.toml")))
+METRICS = ["peak_error_m", "steady_peak_error_m", "rms_error_m", "steady_rms_error_m",
+           "max_abs_current_mA", "current_total_variation_mA", "duration_s"]
+
+
+def single_run_scenarios():
+    out = []
+    for f in PAPER:
+        with open(f, "rb") as fh:
+            if not tomllib.load(fh).get("compare", {}).get("controllers"):
+                out.append(f)
+    return out
+
+
+def cli(*args):
+    return subprocess.run([CLI, *args], capture_output=True, text=True)
+
+
+def cli_error(*args):
+    """The CLI's message for bad input: stderr after 'ehs: error: ' (exit 2)."""
+    with tempfile.TemporaryDirectory() as d:
+        p = cli("run", *args, "--out", os.path.join(d, "out"))
+    assert p.returncode == 2, p.stderr
+    first = p.stderr.splitlines()[0]
+    assert first.startswith("ehs: error: "), p.stderr
+    return first[len("ehs: error: "):]
+
+
+def test_paper_scenarios_found():
+    assert len(single_run_scenarios()) >= 5, PAPER
+
+
+@pytest.mark.parametrize("path", single_run_scenarios(), ids=os.path.basename)
+def test_metrics_equal_cli(path):
+    with tempfile.TemporaryDirectory() as d:
+        p = cli("run", path, "--out", os.path.join(d, "out"))
+        assert p.returncode == 0, p.stderr
+        with open(os.path.join(d, "out", "metrics.json")) as fh:
+            expected = json.load(fh)
+    r = ehs.run(ehs.load(path))
+    assert r.status == "completed" and r.message == ""
+    assert set(r.metrics) == set(METRICS)
+    for k in METRICS:
+        assert r.metrics[k] == pytest.approx(expected[k], rel=1e-12, abs=0.0), k
+    # The trace: one numpy array per trace.csv column, all as long as the time axis.
+    assert list(r.trace) == list(ehs._core.trace_columns)
+    n = len(r.trace["t"])
+    assert n > 100 and all(isinstance(v, np.ndarray) and v.shape == (n,) for v in r.trace.values())
+    df = r.dataframe()
+    assert list(df.columns) == list(r.trace) and len(df) == n
+    assert np.array_equal(df["x1"].to_numpy(), r.trace["x1"])
+
+
+def test_overrides_kwargs_dict_and_cli_agree():
+    path = os.path.join(SOURCE, "scenarios", "paper", "fig1_sine.toml")
+    a = ehs.load(path, controller__k4=0.0, sim__duration_s=1.0)
+    b = ehs.load(path, {"controller.k4": 0, "sim.duration_s": 1})
+    c = ehs.load(ehs.load(path), {"controller": {"k4": 0.0}}, sim__duration_s=1.0)
+    assert a.to_toml() == b.to_toml() == c.to_toml()
+    assert a.to_toml() != ehs.load(path).to_toml()
+    assert a.name == "fig1_sine"
+    # TOML text and a dict of keys load too; to_toml() round-trips.
+    assert ehs.load(a.to_toml()).to_toml() == a.to_toml()
+    assert ehs.load({"controller": {"k4": 1.5}}).to_toml() == ehs.load("[controller]\nk4 = 1.5\n").to_toml()
+    with tempfile.TemporaryDirectory() as d:
+        p = cli("run", path, "--set", "controller.k4=0", "--set", "sim.duration_s=1", "--out", os.path.join(d, "o"))
+        assert p.returncode == 0, p.stderr
+        with open(os.path.join(d, "o", "metrics.json")) as fh:
+            expected = json.load(fh)
+    r = ehs.run(a)
+    for k in METRICS:
+        assert r.metrics[k] == pytest.approx(expected[k], rel=1e-12, abs=0.0), k
+
+
+def test_keys_match_cli():
+    keys = ehs.keys()
+    p = cli("keys", "--json")
+    if p.returncode == 0 and p.stdout.lstrip().startswith("["):
+        names = [k.get("key", k.get("name")) for k in json.loads(p.stdout)]
+        assert [k["name"] for k in keys] == names
+    by_name = {k["name"]: k for k in keys}
+    k4 = by_name["controller.k4"]
+    assert set(k4) >= {"name", "unit", "rule", "meaning", "default"} and k4["meaning"]
+    assert "proposed" in by_name["controller.type"]["choices"]
+
+
+BAD = [
+    ("bad_value", "fig1_sine.toml", {"controller.k4": "-1"}),
+    ("unknown_key", "fig1_sine.toml", {"controller.k5": "1"}),
+    ("bad_choice", "fig1_sine.toml", {"controller.type": "nonesuch"}),
+    ("not_a_number", "fig4_step.toml", {"sim.duration_s": "abc"}),
+    ("missing_file", "no_such_file.toml", {}),
+]
+
+
+@pytest.mark.parametrize("name,file,sets", BAD, ids=[b[0] for b in BAD])
+def test_bad_input_raises_with_cli_message(name, file, sets):
+    path = os.path.join(SOURCE, "scenarios", "paper", file)
+    args = [path]
+    for k, v in sets.items():
+        args += ["--set", f"{k}={v}"]
+    expected = cli_error(*args)
+    with pytest.raises(ehs.ScenarioError) as e:
+        ehs.load(path, sets)
+    assert isinstance(e.value, ValueError)
+    assert str(e.value) == expected
+
+
+def test_toml_syntax_error_has_cli_message():
+    with tempfile.TemporaryDirectory() as d:
+        path = os.path.join(d, "bad.toml")
+        with open(path, "w") as fh:
+            fh.write("[controller]\nk4 = [\n")
+        expected = cli_error(path)
+        with pytest.raises(ehs.ScenarioError) as e:
+            ehs.load(path)
+    assert str(e.value) == expected and "TOML syntax error" in expected
+
+
+def test_other_thread_runs_during_a_long_run():
+    """ehs.run releases the GIL: a Python thread keeps counting while a long simulation runs."""
+    s = ehs.load(os.path.join(SOURCE, "scenarios", "paper", "experiment_1khz.toml"),
+                 sim__duration_s=600.0, sim__output_interval_s=0.01)
+    count = [0]
+    stop = threading.Event()
+
+    def counter():
+        while not stop.is_set():
+            count[0] += 1
+
+    th = threading.Thread(target=counter)
+    th.start()
+    try:
+        time.sleep(0.2)  # the counter's rate with the GIL free (the main thread sleeps)
+        c0 = count[0]
+        time.sleep(0.2)
+        free_rate = (count[0] - c0) / 0.2
+        c1 = count[0]
+        t0 = time.perf_counter()
+        r = ehs.run(s)
+        wall = time.perf_counter() - t0
+        during = count[0] - c1
+    finally:
+        stop.set()
+        th.join()
+    assert r.status == "completed"
+    assert wall > 0.3, wall  # long enough to tell
+    # Holding the GIL for the run would let the counter run for at most one switch interval
+    # (5 ms) of it; released, it counts at a good part of its free rate.
+    assert during > 0.2 * free_rate * wall, (during, free_rate, wall)
+
+
+@pytest.mark.parametrize("ctype", [t for t in ehs.keys() if t["name"] == "controller.type"][0]["choices"])
+def test_step_many_equals_step_loop(ctype):
+    s = ehs.load(os.path.join(SOURCE, "scenarios", "paper", "experiment_1khz.toml"), controller__type=ctype)
+    c = ehs.Controller(s)
+    ts = c.sample_time_s
+    n = 2000
+    t = np.arange(n) * ts
+    y = 0.01 * np.sin(2 * np.pi * 0.5 * t) + 1e-6 * np.sin(977.0 * t)
+    y[700] = math.nan  # a rejected sample and the recovery after it
+    y[701:704] = 0.5   # out of stroke
+    p = np.full(n, 1e5)
+    u_many = c.step_many(t, y, p)
+    c.reset()
+    loop = [c.step(t[i], y[i], p[i]) for i in range(n)]
+    u_loop = np.array([o["current_mA"] for o in loop])
+    assert np.array_equal(u_many, u_loop)
+    assert np.all(np.isfinite(u_many)) and np.any(u_many != 0.0)
+    statuses = {o["status"] for o in loop}
+    assert "ok" in statuses or "saturated" in statuses
+    assert any(st.startswith("non_finite") for st in statuses) and "out_of_stroke" in statuses
+    # After reset the same samples give the same currents again.
+    c.reset()
+    assert np.array_equal(c.step_many(t, y, p), u_many)
+
+
+def test_step_many_rejects_mismatched_arrays():
+    c = ehs.Controller(ehs.load(os.path.join(SOURCE, "scenarios", "paper", "experiment_1khz.toml")))
+    with pytest.raises(ValueError):
+        c.step_many(np.zeros(3), np.zeros(4))

@@ -1,0 +1,7 @@
+# The Python module (python/ehs, ehs._core): pytest of python/tests/test_python.py against the CLI.
+if(TARGET ehs_python AND TARGET ehs)
+  add_test(NAME python
+    COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/python/tests/test_python.py)
+  set_tests_properties(python PROPERTIES TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;EHS_CLI=$<TARGET_FILE:ehs>;EHS_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+endif()
