@@ -19,7 +19,7 @@ import pytest
 
 import ehs
 
-SOURCE = os.environ.get("EHS_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+SOURCE = os.path.abspath(os.environ.get("EHS_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", "..")))
 CLI = os.environ.get("EHS_CLI", os.path.join(SOURCE, "build", "bin", "ehs"))
 PAPER = sorted(glob.glob(os.path.join(SOURCE, "scenarios", "paper", "*.toml")))
 METRICS = ["peak_error_m", "steady_peak_error_m", "rms_error_m", "steady_rms_error_m",
@@ -202,3 +202,34 @@ def test_step_many_rejects_mismatched_arrays():
     c = ehs.Controller(ehs.load(os.path.join(SOURCE, "scenarios", "paper", "experiment_1khz.toml")))
     with pytest.raises(ValueError):
         c.step_many(np.zeros(3), np.zeros(4))
+
+
+def test_stubs_cover_the_module():
+    """python/ehs/_core.pyi names every public name of ehs._core, and every class's members."""
+    import ast
+    import inspect
+    with open(os.path.join(os.path.dirname(ehs.__file__), "_core.pyi")) as fh:
+        tree = ast.parse(fh.read())
+    stub = {}
+    for node in tree.body:
+        if isinstance(node, (ast.FunctionDef, ast.ClassDef)):
+            stub[node.name] = {n.name if hasattr(n, "name") else n.target.id for n in node.body
+                               if isinstance(n, (ast.FunctionDef, ast.AnnAssign))} if isinstance(node, ast.ClassDef) else set()
+        elif isinstance(node, ast.AnnAssign):
+            stub[node.target.id] = set()
+    public = {n for n in dir(ehs._core) if not n.startswith("_")}
+    assert public == set(stub), public ^ set(stub)
+    for name, members in stub.items():
+        obj = getattr(ehs._core, name)
+        if inspect.isclass(obj) and not issubclass(obj, BaseException):
+            have = {n for n in dir(obj) if not n.startswith("_")}
+            assert have == {m for m in members if not m.startswith("_")}, (name, have ^ members)
+
+
+def test_pure_python_package_imports_without_the_compiled_module():
+    src = os.path.join(SOURCE, "python")
+    code = ("import ehs, ehs.plot, importlib.util as u; assert u.find_spec('ehs._core') is None; "
+            "print(ehs.plot.__name__)")
+    p = subprocess.run(["/usr/bin/python3", "-c", code], capture_output=True, text=True,
+                       env={**os.environ, "PYTHONPATH": src}, cwd=tempfile.gettempdir())
+    assert p.returncode == 0 and p.stdout.strip() == "ehs.plot", p.stderr
