@@ -14,6 +14,7 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(EHS_BUILD_TESTS "Build the test suite" ON)
 option(EHS_BUILD_BENCHMARKS "Build the benchmarks" ON)
+set(EHS_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
 option(EHS_BUILD_APPS "Build the ehs command-line tool (needs toml++, CLI11, fmt)" ON)
 # The Python module ehs._core (python/): on by default when pybind11 (Debian's pybind11-dev) is found.
 # The interpreter is the system's (/usr/bin/python3, where Debian's numpy/pandas are), not a pyenv
@@ -26,8 +27,12 @@ find_package(Python 3 COMPONENTS Interpreter Development.Module QUIET)
 if(Python_FOUND)
   find_package(pybind11 CONFIG QUIET)
 endif()
-option(EHS_BUILD_PYTHON "Build the Python module ehs._core (needs pybind11 and the apps' libraries)" ${pybind11_FOUND})
-set(EHS_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+# Not by default under sanitizers: /usr/bin/python3 cannot load an ASan-instrumented module.
+set(_ehs_python_default OFF)
+if(pybind11_FOUND AND NOT EHS_SANITIZE)
+  set(_ehs_python_default ON)
+endif()
+option(EHS_BUILD_PYTHON "Build the Python module ehs._core (needs pybind11 and the apps' libraries)" ${_ehs_python_default})
 option(EHS_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (clang only; scripts/fuzz.sh)" OFF)
 
 if(EHS_SANITIZE)
