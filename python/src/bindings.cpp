@@ -211,7 +211,9 @@ PYBIND11_MODULE(_core, m) {
     return l;
   }();
 
-  py::class_<PyController>(m, "Controller", "The sampled controller of a scenario (any controller.type).")
+  py::class_<PyController>(m, "Controller",
+                           "The sampled controller of a scenario (any controller.type). One thread at a time "
+                           "per controller (step_many runs without the GIL).")
       .def(py::init<const io::Scenario&>(), py::arg("scenario"))
       .def("step", &PyController::step, py::arg("time_s"), py::arg("position_m"),
            py::arg("load_pressure_Pa") = rt::AxisInput::kNotGiven,

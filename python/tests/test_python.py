@@ -233,3 +233,16 @@ def test_pure_python_package_imports_without_the_compiled_module():
     p = subprocess.run(["/usr/bin/python3", "-c", code], capture_output=True, text=True,
                        env={**os.environ, "PYTHONPATH": src}, cwd=tempfile.gettempdir())
     assert p.returncode == 0 and p.stdout.strip() == "ehs.plot", p.stderr
+
+
+def test_diverged_run_reports_status_and_cli_message():
+    path = os.path.join(SOURCE, "scenarios", "paper", "experiment_1khz.toml")
+    with tempfile.TemporaryDirectory() as d:
+        p = cli("run", path, "--set", "controller.k1=1e7", "--out", os.path.join(d, "o"))
+    assert p.returncode == 3, p.stderr
+    prefix = "ehs: experiment_1khz: "
+    expected = [ln[len(prefix):] for ln in p.stderr.splitlines() if ln.startswith(prefix)]
+    assert len(expected) == 1, p.stderr
+    r = ehs.run(path, controller__k1=1e7)
+    assert r.status == "diverged" and r.message == expected[0]
+    assert r.trace["t"][-1] < 4.0 and np.all(np.isfinite(r.trace["u"]))
