@@ -30,19 +30,6 @@ std::string data_dir(const std::string& sub) {
 
 namespace {
 
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
-    }
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
-
 // Empty if `first` (argv[1]) is a command or an option of the top level; else the message.
 std::string unknown_command_message(const CLI::App& app, const std::string& first) {
   std::vector<std::string> names;
@@ -51,15 +38,7 @@ std::string unknown_command_message(const CLI::App& app, const std::string& firs
     names.push_back(sub->get_name());
   }
   if (first == "--help" || first == "-h" || first == "--version") return {};
-  std::string best;
-  std::size_t best_d = ~std::size_t{0};
-  for (const auto& n : names) {
-    const std::size_t d = edit_distance(first, n);
-    if (d < best_d) {
-      best_d = d;
-      best = n;
-    }
-  }
+  const auto [best, best_d] = ehs::io::nearest_name(first, names);
   const bool option = !first.empty() && first[0] == '-';
   std::string msg = fmt::format("unknown {} '{}'", option ? "option" : "command", first);
   if (!option && best_d <= 2) msg += fmt::format("; did you mean '{}'?", best);

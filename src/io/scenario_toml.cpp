@@ -142,34 +142,6 @@ constexpr std::pair<const char*, const char*> kRenamed[] = {
     {"actuator.spool_damping", "actuator.spool.damping"},
 };
 
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t sub = prev[j - 1] + (std::tolower(a[i - 1]) == std::tolower(b[j - 1]) ? 0 : 1);
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
-    }
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
-
-template <class Names>
-std::string nearest(const std::string& s, const Names& names) {
-  std::string best;
-  std::size_t best_d = ~std::size_t{0};
-  for (const auto& n : names) {
-    const std::size_t d = edit_distance(s, n);
-    if (d < best_d) {
-      best_d = d;
-      best = n;
-    }
-  }
-  return best;
-}
-
 [[noreturn]] void unknown_key(const std::string& origin, const std::string& key) {
   for (const auto& [old_key, new_key] : kRenamed) {
     if (key == old_key) {
@@ -179,7 +151,7 @@ std::string nearest(const std::string& s, const Names& names) {
   std::vector<std::string> names;
   for (const auto& k : default_keys().keys) names.push_back(k.key);
   throw ScenarioError(fmt::format("{}: unknown key '{}'; did you mean '{}'? (`ehs keys` lists every key)", origin,
-                                  key, nearest(key, names)));
+                                  key, nearest_name(key, names).name));
 }
 
 bool is_foreign(const std::string& path) {
@@ -247,7 +219,7 @@ class Assigner {
     s = text_of(*g, i, n.text());
     if (!n.contains(s)) {
       std::vector<std::string> names(n.items.begin(), n.items.end());
-      fail(*g, i, fmt::format("\"{}\" is not allowed; {} (did you mean \"{}\"?)", s, n.text(), nearest(s, names)));
+      fail(*g, i, fmt::format("\"{}\" is not allowed; {} (did you mean \"{}\"?)", s, n.text(), nearest_name(s, names).name));
     }
   }
   template <class Sub>
@@ -317,7 +289,7 @@ void check_tables(const std::vector<std::string>& tables, const std::string& ori
     if (std::find(sections.begin(), sections.end(), t) != sections.end()) continue;
     if (find_key(t)) continue;  // a key written as a table: reported as a wrong value type below
     throw ScenarioError(fmt::format("{}: unknown section [{}]; did you mean [{}]? (`ehs keys` lists every key)", origin,
-                                    t, nearest(t, sections)));
+                                    t, nearest_name(t, sections).name));
   }
 }
 
@@ -371,6 +343,36 @@ void assign(Scenario& s, std::map<std::string, Given>& given, std::set<std::stri
 }
 
 }  // namespace
+
+namespace {
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t sub = prev[j - 1] + (std::tolower(a[i - 1]) == std::tolower(b[j - 1]) ? 0 : 1);
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+}  // namespace
+
+NearestName nearest_name(const std::string& s, const std::vector<std::string>& names) {
+  std::string best;
+  std::size_t best_d = ~std::size_t{0};
+  for (const auto& n : names) {
+    const std::size_t d = edit_distance(s, n);
+    if (d < best_d) {
+      best_d = d;
+      best = n;
+    }
+  }
+  return {best, best_d};
+}
+
 
 Override parse_override(const std::string& text) {
   const auto eq = text.find('=');

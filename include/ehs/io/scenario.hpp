@@ -30,6 +30,13 @@ struct Override {
 /// Parses "KEY=VALUE"; throws ScenarioError if there is no '='.
 [[nodiscard]] Override parse_override(const std::string& text);
 
+/// The name of `names` nearest to `s` by edit distance (case-insensitive), for "did you mean".
+struct NearestName {
+  std::string name;
+  std::size_t distance = 0;
+};
+[[nodiscard]] NearestName nearest_name(const std::string& s, const std::vector<std::string>& names);
+
 /// Loads a scenario file and applies overrides; validates the result. Throws ScenarioError.
 [[nodiscard]] Scenario load_scenario(const std::string& path, const std::vector<Override>& overrides = {});
 /// The same from TOML text (`origin` names it in messages).
