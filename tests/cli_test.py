@@ -355,6 +355,10 @@ class Cli(unittest.TestCase):
             self.assertEqual(r.stdout, f.read(), "docs/scenario-keys.md is stale: regenerate with `ehs keys`")
         for key in ("plant.beta_e", "friction.tanh_slope", "uncertainty.Vt", "observer.l4", "controller.k4"):
             self.assertIn(f"`{key}`", r.stdout)
+        r = self.run_ok("keys", "--rules")
+        with open(os.path.join(SRC, "docs", "input-rules.md")) as f:
+            self.assertEqual(r.stdout, f.read(), "docs/input-rules.md is stale: regenerate with `ehs keys --rules`")
+        self.assertNotIn("(not refused from this base)", r.stdout)
 
 
 if __name__ == "__main__":

@@ -9,10 +9,12 @@ namespace ehs::app {
 void add_keys_command(CLI::App& app, Runner& run) {
   auto* cmd = app.add_subcommand("keys", "Print every scenario key with unit, default, rule and meaning (Markdown)");
   auto json = std::make_shared<bool>(false);
+  auto rules = std::make_shared<bool>(false);
   cmd->add_flag("--json", *json, "print the keys and their rules as a JSON array instead");
-  cmd->callback([&run, json] {
-    run = [json] {
-      fmt::print("{}", *json ? io::keys_json() : io::keys_markdown());
+  cmd->add_flag("--rules", *rules, "print docs/input-rules.md: each rule, a value breaking it and its message");
+  cmd->callback([&run, json, rules] {
+    run = [json, rules] {
+      fmt::print("{}", *json ? io::keys_json() : *rules ? io::input_rules_markdown() : io::keys_markdown());
       return kExitOk;
     };
   });

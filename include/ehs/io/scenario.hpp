@@ -72,6 +72,9 @@ struct KeyInfo {
 [[nodiscard]] std::string keys_markdown();
 /// The same as JSON: an array of objects with every KeyInfo field (for tools and tests).
 [[nodiscard]] std::string keys_json();
+/// docs/input-rules.md: every key with its rule, a value that breaks it and the message that gives
+/// (obtained by loading it), plus the rules between settings (input_rules.cpp).
+[[nodiscard]] std::string input_rules_markdown();
 
 // ---- assembly: simulator and controller settings of a scenario (assembly.cpp)
 
