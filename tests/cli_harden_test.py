@@ -99,6 +99,15 @@ class Harden(unittest.TestCase):
         self.assert_refused(3, ["run", scenario("table2"), "--set", "plant.Cil=1e-3", "--set", "sim.duration_s=0.05"],
                             "integrator step budget spent", "sim.max_steps_per_s")
 
+    def test_compare_where_every_controller_stops_exits_3(self):
+        # The comparison is written (each row says why it stopped), but a run that went badly is not exit 0.
+        out = os.path.join(self.tmp, "cmp_all_stopped")
+        r = self.ehs("compare", scenario("table2"), "--set", "plant.Cil=1e-3", "--set", "sim.duration_s=0.05",
+                     "--controllers", "proposed,pid", "--no-plots", "--out", out)
+        self.assertEqual(r.returncode, 3, r.stderr + r.stdout)
+        self.assertIn("every controller stopped", r.stderr)
+        self.assertTrue(os.path.exists(os.path.join(out, "comparison.md")))
+
     def test_stiff_continuous_run_stops_on_the_step_budget(self):
         self.assert_refused(3, ["run", scenario("fig3_fast_sine"), "--set", "plant.Cil=1e-3", "--set",
                                 "sim.integrator=\"dopri5\"", "--set", "sim.duration_s=0.5"],

@@ -3,6 +3,8 @@
 // run directory per controller (with its position.png, like the paper's Figs. 7 and 8).
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "commands.hpp"
 #include "ehs/io/publication.hpp"
 #include "ehs/io/compare.hpp"
@@ -51,6 +53,12 @@ void add_compare_command(CLI::App& app, Runner& run) {
       }
       publish_results(opt->out, io::comparison_files(s, runs), opt->plots);
       fmt::print("wrote {} (comparison.md, comparison.json, figures, one directory per controller)\n", opt->out);
+      // A comparison in which no controller finished the run is a run that went badly.
+      const bool any = std::any_of(runs.begin(), runs.end(), [](const auto& r) { return r.metrics.completed; });
+      if (!any) {
+        fmt::print(stderr, "ehs: {}: every controller stopped before the end of the run (see comparison.md)\n", s.name);
+        return kExitDiverged;
+      }
       return kExitOk;
     };
   });

@@ -11,41 +11,28 @@ namespace {
 
 struct Estimates {
   TraceColumn z[4];
+  TraceColumn k_d;
 };
 
 const TraceColumn kUnused{"", "1", "not estimated by this controller (always 0)"};
 
+// The z*_hat columns are the controller's first four diagnostics (AxisOutput::z_hat) and k_d its
+// diagnostic "k_d": their names, units and meanings come from the controller itself (the proposed
+// controller's in continuous time too, whose HGESO (38) gives the same estimates).
 Estimates estimates_of(const Scenario& s) {
-  const std::string& type = s.controller.type;
-  if (type == "proposed") {
-      return {{{"", "m", "HGESO estimate of z1 (position), (38)"},
-               {"", "m/s", "HGESO estimate of z2 (velocity), (38)"},
-               {"", "m/s^2", "HGESO estimate of z3 (acceleration), (38)"},
-               {"", "m/s^3", "HGESO estimate of the lumped disturbance d, (38)"}}};
+  const auto c = controller(s.controller.type).make(s);
+  const auto d = c->diagnostics();
+  Estimates e{{kUnused, kUnused, kUnused, kUnused}, kUnused};
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    const TraceColumn col{"", std::string(d[i].unit),
+                          std::string(d[i].meaning) + " (diagnostic " + std::string(d[i].name) + ")"};
+    if (d[i].name == "k_d") {
+      e.k_d = col;
+    } else if (i < 4) {
+      e.z[i] = col;
+    }
   }
-  if (is_backstepping(type)) {
-      return {{{"", "m", "measured position the law (72) uses"},
-               {"", "m/s", "velocity the law (72) uses (backward difference of the position, optionally filtered)"},
-               {"", "Pa", "load pressure P_L the law (72) uses (measured, or from the model)"},
-               kUnused}};
-  }
-  if (type == "pid") return {{{"", "m", "measured position the PID uses"}, kUnused, kUnused, kUnused}};
-  if (type == "ladrc") {
-      // ESO state (y, y', .., y^(n-1), f) of order n: the i-th derivative is in m/s^i, f in m/s^n.
-      const int n = ladrc_params(s).ladrc.order;
-      const char* units[] = {"m", "m/s", "m/s^2", "m/s^3"};
-      const char* names[] = {"position", "velocity", "acceleration", "jerk"};
-      Estimates e{{kUnused, kUnused, kUnused, kUnused}};
-      for (int i = 0; i <= n && i < 4; ++i) {
-        if (i < n) {
-          e.z[i] = {"", units[i], std::string("LADRC ESO estimate of the ") + names[i]};
-        } else {
-          e.z[i] = {"", units[i], "LADRC ESO estimate of the total disturbance f (y^(n) = f + b0 u)"};
-        }
-      }
-      return e;
-  }
-  throw std::logic_error("trace_columns: unknown controller type");
+  return e;
 }
 
 }  // namespace
@@ -69,8 +56,7 @@ std::vector<TraceColumn> trace_columns(const Scenario& s) {
       {"z2_hat", e.z[1].unit, e.z[1].meaning},
       {"z3_hat", e.z[2].unit, e.z[2].meaning},
       {"z4_hat", e.z[3].unit, e.z[3].meaning},
-      {"k_d", s.controller.type == "proposed" ? "rad/s" : "1",
-       s.controller.type == "proposed" ? "nonlinear gain k_d, (13)" : kUnused.meaning},
+      {"k_d", e.k_d.unit, e.k_d.meaning},
       {"y", "m", sampled ? "measured position the controller saw (ADC, noise)" : "measured position (= x1)"},
   };
   if (c.size() != sim::kTraceColumnCount) throw std::logic_error("trace_columns: out of step with the CSV");
