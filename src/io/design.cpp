@@ -194,11 +194,17 @@ analysis::SampledCheckReport check_scenario(const Scenario& s, const analysis::S
   }
 }
 
-analysis::SampledCheckReport quick_check(const Scenario& s, const sim::RunResult& run) {
+// The check `ehs run` makes: along the reference (no second simulation), over at most the first
+// kQuickCheckHorizon_s of it, so that its cost and memory do not grow with the run's duration.
+constexpr double kQuickCheckHorizon_s = 10.0;
+analysis::SampledCheckReport quick_check(const Scenario& s, const sim::RunResult&) {
   analysis::SampledCheckOptions o;
   o.margins = false;
   o.window = 1;  // along the reference the frozen-time radius and the windowed one agree (docs/design-tools.md)
-  return analysis::check_sampled_loop(proposed_controller_params(s), sampled_spec(s), run, o);
+  o.simulate = false;
+  Scenario horizon = s;
+  horizon.sim.run.duration_s = std::min(s.sim.run.duration_s, kQuickCheckHorizon_s);
+  return analysis::check_sampled_loop(proposed_controller_params(horizon), sampled_spec(horizon), o);
 }
 
 WorstCase worst_case_check(const std::string& path, const std::vector<Override>& overrides, std::size_t random_points,
