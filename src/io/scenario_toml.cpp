@@ -62,7 +62,34 @@ struct KeyRecord {
   param::TextRule text_rule = param::TextRule::Any;
 };
 
-class Lister {
+// The key path of a walk through the descriptions: a section adds "<name>.", inlined fields
+// nothing. Self (CRTP) gets entered(path) for each section it enters.
+template <class Self>
+class PathVisitor {
+ public:
+  template <class Sub>
+  void section(Sub& sub, const Info& i) {
+    const std::string saved = prefix_;
+    prefix_ += std::string(i.name);
+    static_cast<Self&>(*this).entered(prefix_);
+    prefix_ += ".";
+    param::describe(sub, static_cast<Self&>(*this));
+    prefix_ = saved;
+  }
+  template <class Sub>
+  void inline_fields(Sub& sub) {
+    param::describe(sub, static_cast<Self&>(*this));
+  }
+  void entered(const std::string&) {}
+
+ protected:
+  [[nodiscard]] std::string key_of(const Info& i) const { return prefix_ + std::string(i.name); }
+
+ private:
+  std::string prefix_;
+};
+
+class Lister : public PathVisitor<Lister> {
  public:
   std::vector<KeyRecord> keys;
   std::vector<std::string> sections;
@@ -91,26 +118,13 @@ class Lister {
     add(i, Kind::Choice, n.text(), quoted(s));
     for (const auto name : n.items) keys.back().choices.emplace_back(name);
   }
-  template <class Sub>
-  void section(Sub& sub, const Info& i) {
-    const std::string saved = prefix_;
-    prefix_ += std::string(i.name);
-    sections.push_back(prefix_);
-    prefix_ += ".";
-    param::describe(sub, *this);
-    prefix_ = saved;
-  }
-  template <class Sub>
-  void inline_fields(Sub& sub) {
-    param::describe(sub, *this);
-  }
+  void entered(const std::string& path) { sections.push_back(path); }
 
  private:
   void add(const Info& i, Kind k, std::string rule, std::string value) {
-    keys.push_back({prefix_ + std::string(i.name), k, std::string(i.unit), std::move(rule), std::string(i.doc),
+    keys.push_back({key_of(i), k, std::string(i.unit), std::move(rule), std::string(i.doc),
                     std::move(value)});
   }
-  std::string prefix_;
 };
 
 const Lister& default_keys() {
@@ -170,7 +184,7 @@ struct Given {
 
 // Assigns every given value to its field, converting the TOML value to the field's type or
 // throwing a message that names the key, the rule and the value.
-class Assigner {
+class Assigner : public PathVisitor<Assigner> {
  public:
   Assigner(std::map<std::string, Given>& given, std::set<std::string>& applied) : given_(given), applied_(applied) {}
 
@@ -222,21 +236,10 @@ class Assigner {
       fail(*g, i, fmt::format("\"{}\" is not allowed; {} (did you mean \"{}\"?)", s, n.text(), nearest_name(s, names).name));
     }
   }
-  template <class Sub>
-  void section(Sub& sub, const Info& i) {
-    const std::string saved = prefix_;
-    prefix_ += std::string(i.name) + ".";
-    param::describe(sub, *this);
-    prefix_ = saved;
-  }
-  template <class Sub>
-  void inline_fields(Sub& sub) {
-    param::describe(sub, *this);
-  }
 
  private:
   const Given* take(const Info& i) {
-    key_ = prefix_ + std::string(i.name);
+    key_ = key_of(i);
     const auto it = given_.find(key_);
     if (it == given_.end()) return nullptr;
     applied_.insert(key_);
@@ -261,7 +264,7 @@ class Assigner {
   }
   std::map<std::string, Given>& given_;
   std::set<std::string>& applied_;
-  std::string prefix_, key_;
+  std::string key_;
   Given current_{nullptr, {}};
 };
 
