@@ -209,7 +209,7 @@ def estimates_figure(run, width_in=TWO_COLUMN_IN, label=None):
         axes[0][0].set_title("start-up", loc="left")
         # Centred, so that an axis offset text (e.g. "1e-7", top left) cannot run into them.
         axes[0][1].set_title("after start-up" + (f", {SMOOTH_S * 1e3:g} ms moving average" if n_avg > 1 else ""))
-        axes[0][2].set_title("error ẑ − z (red), after start-up")
+        axes[0][2].set_title("error ẑ − z (red), after start-up", loc="right")
         axes[0][0].set_xlim(t[0], t[0] + ts)
         axes[0][1].set_xlim(t[0] + ts, t[-1])
         axes[0][2].set_xlim(t[0] + ts, t[-1])
