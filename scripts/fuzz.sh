@@ -10,6 +10,18 @@
 # each log are printed, among them libFuzzer's "#N DONE cov: ..." line. README: "Fuzzing".
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# What it needs, installed if missing (idempotent): Debian's clang-14 and its fuzzer/sanitizer runtime.
+need=()
+for p in clang-14 libclang-rt-14-dev; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || need+=("$p")
+done
+if ((${#need[@]})); then
+  SUDO=""
+  if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+  echo "fuzz: installing ${need[*]}"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${need[@]}"
+fi
 secs="${1:-60}"
 build="${EHS_FUZZ_BUILD_DIR:-build-fuzz}"
 targets="${EHS_FUZZ_TARGETS:-fuzz_scenario fuzz_rt_samples fuzz_override}"
