@@ -26,6 +26,7 @@ struct Axis {
   std::string type;
   std::unique_ptr<ehs::rt::AxisController> controller;
   double rated_mA = 0.0;
+  bool needs_pressure = false;  ///< a missing (NaN) load pressure is a fault for it (the (72) forms with the sensor)
 };
 
 std::vector<Axis> make_axes() {
@@ -33,7 +34,9 @@ std::vector<Axis> make_axes() {
   std::vector<Axis> axes;
   for (const char* type : {"proposed", "backstepping", "backstepping_1khz", "backstepping_tuned", "pid", "ladrc"}) {
     const ehs::io::Scenario s = ehs::io::parse_scenario(text, "table2.toml", {{"controller.type", type}});
-    axes.push_back({type, ehs::io::make_controller(s), s.axis.rated_current_mA});
+    const bool needs_pressure =
+        ehs::io::is_backstepping(type) && s.backstepping.pressure == ehs::rt::PressureSource::Sensor;
+    axes.push_back({type, ehs::io::make_controller(s), s.axis.rated_current_mA, needs_pressure});
   }
   return axes;
 }
@@ -146,7 +149,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       const ehs::rt::Status st = a.controller->step(in, out);
       check_output(a, out, st, in, k);
       const double dt = in.time_s - t_prev;
-      const bool pressure_ok = std::isnan(in.load_pressure_Pa) ? pm % 3 == 0 : std::isfinite(in.load_pressure_Pa);
+      // A clean sample gives a finite pressure, or none (NaN) to a controller that does not need one.
+      const bool pressure_ok = std::isfinite(in.load_pressure_Pa) ||
+                               (!a.needs_pressure && std::isnan(in.load_pressure_Pa) && pm % 3 == 0);
       const bool is_clean = !glitch && std::abs(dt - kTs) <= 0.5 * kTs && std::abs(in.position_m) < 0.04 &&
                             pressure_ok && std::abs(in.time_s) < 1e6;
       clean = is_clean ? clean + 1 : 0;

@@ -99,7 +99,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                      r.t);
     }
     const auto files = ehs::io::run_files(short_s, o);
-    EHS_FUZZ_CHECK(files.size() == 3, "run_files gave %zu files", files.size());
+    EHS_FUZZ_CHECK(files.size() == 4, "run_files gave %zu files (trace.csv, trace.columns.json, metrics.json, scenario.toml)", files.size());
   } catch (const ScenarioError&) {
     return 0;  // refused at setup (e.g. a controller's own rule)
   }
