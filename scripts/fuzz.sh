@@ -23,6 +23,8 @@ if ((${#need[@]})); then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${need[@]}"
 fi
 secs="${1:-60}"
+# A fixed seed (EHS_FUZZ_SEED, default 1) makes a CI run replayable; a long session can vary it.
+seed="${EHS_FUZZ_SEED:-1}"
 build="${EHS_FUZZ_BUILD_DIR:-build-fuzz}"
 targets="${EHS_FUZZ_TARGETS:-fuzz_scenario fuzz_rt_samples fuzz_override}"
 launcher=()
@@ -49,7 +51,7 @@ for t in $targets; do
   echo "fuzz: $t for ${secs} s (log: $log)"
   if ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:allocator_may_return_null=0 \
      UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-     "$build/bin/$t" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -max_len="${max_len[$t]:-4096}" \
+     "$build/bin/$t" -seed="$seed" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -max_len="${max_len[$t]:-4096}" \
        -print_final_stats=1 -artifact_prefix="$build/fuzz-findings/$t/" "${dict[@]}" \
        "$build/fuzz-corpus/$t" "fuzz/corpus/$t" >"$log" 2>&1; then
     grep -E "^#[0-9]+[[:space:]]+DONE" "$log" | tail -1 | sed "s/^/fuzz: $t: /"

@@ -56,7 +56,7 @@ enum class Status : std::int32_t {
   OutOfStroke = -2,       ///< |y| beyond the stroke
   TimeNotAdvancing = -3,  ///< time stamp <= previous accepted time stamp (or non-finite)
   NonFinitePressure = -4, ///< a supplied load pressure is NaN/Inf (only where it is used)
-  NonFiniteCommand = -5,  ///< the law produced NaN (internal error); the held current was applied
+  NonFiniteCommand = -5,  ///< the law produced NaN (internal error); the held current was applied and the law is re-initialised at the next good sample
   TimeJump = -6,          ///< the time stamp is more than 10.5 periods after the last accepted one
 };
 

@@ -103,7 +103,9 @@ class SampledController : public AxisController {
       if (!guard_.first_sample()) law.predict_only(u_applied);
       out.current_mA = guard_.safe_output();
     } else {
-      const bool start = guard_.first_sample() || guard_.needs_reinit();
+      // A law whose last command was not finite cannot trust its own state: it starts again.
+      const bool start = guard_.first_sample() || guard_.needs_reinit() || restart_law_;
+      restart_law_ = false;
       const double interval = guard_.last_interval_s();
       if (start) {
         law.initialise(in);
@@ -128,6 +130,7 @@ class SampledController : public AxisController {
         }
         if (bumpless_mA_ != 0.0) u += bumpless_mA_;
         Status sat = guard_.saturate(u);
+        if (sat == Status::NonFiniteCommand) restart_law_ = true;
         if (c.clipped && sat == Status::Ok) sat = Status::Saturated;
         guard_.accept(u);
         out.current_mA = u;
@@ -153,6 +156,7 @@ class SampledController : public AxisController {
     streaming_ = false;
     enabled_ = true;
     bumpless_mA_ = 0.0;
+    restart_law_ = false;
     static_cast<Law&>(*this).law_reset();
   }
 
@@ -212,6 +216,7 @@ class SampledController : public AxisController {
   ReferenceSample last_setpoint_{};    ///< the setpoint of the last good sample (finite)
   bool streaming_ = false;
   bool enabled_ = true;
+  bool restart_law_ = false;           ///< the last command was not finite: initialise the law at the next good sample
   double bumpless_mA_ = 0.0;           ///< output minus law command, decaying after an enable
 };
 
