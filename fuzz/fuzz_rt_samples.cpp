@@ -150,7 +150,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       check_output(a, out, st, in, k);
       const double dt = in.time_s - t_prev;
       // A clean sample gives a finite pressure, or none (NaN) to a controller that does not need one.
-      const bool pressure_ok = std::isfinite(in.load_pressure_Pa) ||
+      // A clean sample gives a physically possible pressure (|P_L| < P_s = 12 MPa), or none (NaN) to a
+      // controller that does not need one.
+      const bool pressure_ok = std::fabs(in.load_pressure_Pa) < 1.2e7 ||
                                (!a.needs_pressure && std::isnan(in.load_pressure_Pa) && pm % 3 == 0);
       const bool is_clean = !glitch && std::abs(dt - kTs) <= 0.5 * kTs && std::abs(in.position_m) < 0.04 &&
                             pressure_ok && std::abs(in.time_s) < 1e6;
