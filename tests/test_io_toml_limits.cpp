@@ -114,7 +114,7 @@ TEST(OverrideValue, RefusesNewlinesArraysTablesDepthAndSize) {
   EXPECT_NE(msg(repeat("[", 100) + repeat("]", 100)).find("nests deeper"), std::string::npos);
   EXPECT_NE(msg(std::string(5000, '1')).find("more than the limit of 4096 bytes"), std::string::npos);
   // Not UTF-8: a TOML file cannot hold it, so the resolved scenario would not reproduce it.
-  EXPECT_NE(msg("a\xff\xffb").find("not valid UTF-8 (byte 0xFF at offset 1)"), std::string::npos);
+  EXPECT_NE(msg("a\xff\xff" "b").find("not valid UTF-8 (byte 0xFF at offset 1)"), std::string::npos);
   EXPECT_NE(msg("\xc0\xaf").find("not valid UTF-8"), std::string::npos);      // overlong '/'
   EXPECT_NE(msg("\xed\xa0\x80").find("not valid UTF-8"), std::string::npos);  // a surrogate
   EXPECT_NE(msg("\xe2\x82").find("not valid UTF-8"), std::string::npos);      // truncated
