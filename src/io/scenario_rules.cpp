@@ -46,34 +46,6 @@ ReferenceBounds reference_bounds(const rt::ReferenceParams& r, double duration_s
 namespace {
 
 // The plant keys each coefficient of (6) is derived from, for messages.
-std::string coefficient_problem(const model::PlantParams& p, const char* which) {
-  const model::Coefficients c = model::derive_coefficients(p);
-  struct Item {
-    const char* name;
-    double value;
-    bool must_be_positive;
-    const char* keys;
-  };
-  const Item items[] = {
-      {"a1 = k/m", c.a1, false, "plant.k, plant.m"},
-      {"a2 = b/m", c.a2, false, "plant.b, plant.m"},
-      {"a3 = Ap/m", c.a3, true, "plant.Ap, plant.m"},
-      {"h2 = 4 beta_e Ap/Vt", c.h2, true, "plant.beta_e, plant.Ap, plant.Vt"},
-      {"h3 = 4 beta_e (Cil + Cel/2)/Vt", c.h3, false, "plant.beta_e, plant.Cil, plant.Cel, plant.Vt"},
-      {"b_u = 4 beta_e Cd w kv/(Vt sqrt(rho))", c.bu, true,
-       "plant.beta_e, plant.Cd, plant.w, plant.kv, plant.Vt, plant.rho"},
-      {"1/m", c.inv_m, true, "plant.m"},
-  };
-  for (const Item& it : items) {
-    if (!std::isfinite(it.value) || (it.must_be_positive && !(it.value > 0.0))) {
-      return fmt::format("{}: the {} coefficient {} of (6) is {} (it must be finite{}); the values are out of any "
-                         "physical range",
-                         it.keys, which, it.name, it.value, it.must_be_positive ? " and > 0" : "");
-    }
-  }
-  return {};
-}
-
 double max_abs_load_N(const sim::LoadParams& l, double duration_s) {
   switch (l.kind) {
     case sim::LoadKind::Constant: return std::abs(l.value_N);
@@ -127,11 +99,8 @@ std::string joint_rules(const Scenario& s) {
     });
     if (!e.empty()) return e;
   }
-  // Coefficients of (6) derived from the plant: finite (no overflow of products and quotients).
-  if (auto e = coefficient_problem(nominal, "nominal"); !e.empty()) return e;
-  if (auto e = coefficient_problem(true_plant, "simulated (plant.* with uncertainty.*)"); !e.empty()) {
-    return "uncertainty.*, " + e;
-  }
+  // The coefficients of (6) of the nominal and the simulated plant are PlantParams::validate()'s
+  // rules, checked (by key) before these.
 
   // Friction against the piston's largest force Ps Ap.
   const double piston_force_N = nominal.Ps_Pa * nominal.Ap_m2;

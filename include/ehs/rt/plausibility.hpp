@@ -14,10 +14,10 @@ namespace ehs::rt {
 /// 10 Hz .. 1 kHz).
 inline constexpr double kMaxHydraulicFrequency_rad_s = 1e5;
 
-/// Empty if every coefficient of the normal form (6) derived from `plant` is finite and has the
-/// sign physics requires (a3, h2, b_u, 1/m, P_s > 0; a1, a2, h3 >= 0) and the hydraulic natural
-/// frequency is at most kMaxHydraulicFrequency_rad_s; else a message naming the coefficient, its formula and the plant fields
-/// to check, with the offending value.
+/// Empty if the hydraulic natural frequency derived from `plant` is at most
+/// kMaxHydraulicFrequency_rad_s (and finite); else a message naming it, the plant fields to check
+/// and the value. Assumes plant.validate() is empty: that checks each coefficient of (6) (finite,
+/// with the sign physics requires) by the keys it is made of.
 [[nodiscard]] std::string check_model_coefficients(const model::PlantParams& plant);
 
 }  // namespace ehs::rt
