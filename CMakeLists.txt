@@ -118,6 +118,8 @@ if(EHS_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
 
+add_subdirectory(tools)  # ehs_gen_c_abi: the C ABI's params structs from the descriptions
+
 if(EHS_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

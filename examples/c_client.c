@@ -39,13 +39,10 @@ static void plant_advance(const ehs_rt_params* p, plant_state* s, double u, doub
 }
 
 /* The version-1.0 layouts, as a client compiled against the previous header declared them: the
- * same field lists without the fields appended in version 1.1. */
+ * version-1.0 field list of ehs_rt_params.h, without the fields appended in version 1.1. */
 typedef struct {
   size_t struct_size;
-  EHS_RT_PLANT_FIELDS(EHS_RT_DECLARE_FIELD)
-  EHS_RT_PROPOSED_FIELDS(EHS_RT_DECLARE_FIELD)
-  EHS_RT_REFERENCE_FIELDS(EHS_RT_DECLARE_FIELD)
-  EHS_RT_AXIS_FIELDS(EHS_RT_DECLARE_FIELD)
+  EHS_RT_PARAMS_FIELDS_V1_0(EHS_RT_DECLARE_PARAM)
 } params_v1_0;
 typedef struct {
   size_t struct_size;

@@ -1,5 +1,6 @@
 // C ABI (ehs_rt.h) over every sampled controller of the core. No exception crosses the boundary.
-// The C<->C++ mapping expands the header's field lists (EHS_RT_*_FIELDS): one list per struct.
+// The C<->C++ mapping of the params structs walks the C++ structs' descriptions (c_abi_fields.hpp)
+// against the generated table (c_abi_table.inc); the input struct expands its field list.
 #include "ehs/rt/ehs_rt.h"
 
 #include <cmath>
@@ -8,10 +9,12 @@
 #include <exception>
 #include <memory>
 #include <new>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
 
+#include "c_abi_fields.hpp"
 #include "ehs/rt/conventional_backstepping.hpp"
 #include "ehs/rt/hgeso_controller.hpp"
 #include "ehs/rt/ladrc.hpp"
@@ -39,12 +42,126 @@ struct ehs_rt_controller {
 
 namespace {
 
-// C value -> C++ field (enums and bools from int), and back.
+#include "c_abi_table.inc"
+
+using ehs::rt::c_abi::CType;
+using ehs::rt::c_abi::Slot;
+
+/// True if the field at `offset` of `size` bytes lies within the client's struct_size (rule 3).
+bool present(std::size_t struct_size, std::size_t offset, std::size_t size) { return offset + size <= struct_size; }
+
+/// Walks a C++ params struct's descriptions (describe_c) and visits, for its i-th field, the C
+/// field of slots[i]. A table that does not match the walk (not regenerated) is an error.
+class SlotWalk {
+ public:
+  explicit SlotWalk(std::span<const Slot> slots) : slots_(slots) {}
+  /// The slot of the next field, after checking its name and C type.
+  const Slot* next(const ehs::param::Info& i, CType type) {
+    const Slot* s = index_ < slots_.size() ? &slots_[index_] : nullptr;
+    ++index_;
+    if (s == nullptr || i.name != s->c_name || s->type != type) {
+      if (error.empty()) error = "ehs_rt: the C ABI table is stale at " + std::string(i.name) + " (regenerate with ehs_gen_c_abi)";
+      return nullptr;
+    }
+    return s;
+  }
+  [[nodiscard]] bool complete() const { return index_ == slots_.size(); }
+  std::string error;
+
+ private:
+  std::span<const Slot> slots_;
+  std::size_t index_ = 0;
+};
+
+/// C -> C++: every field that lies within the client's struct_size (rule 3); an int given for an
+/// enumeration is checked against its described values first.
+class FromC : public SlotWalk {
+ public:
+  FromC(const void* c, std::size_t struct_size, std::span<const Slot> slots)
+      : SlotWalk(slots), c_(static_cast<const unsigned char*>(c)), size_(struct_size) {}
+  void number(double& x, const ehs::param::Info& i, const ehs::param::Range&) { read(i, CType::Double, x); }
+  template <class Int>
+  void integer(Int& x, const ehs::param::Info& i, const ehs::param::Range&) {
+    int v = 0;
+    if (read(i, CType::Int, v)) x = static_cast<Int>(v);
+  }
+  void flag(bool& b, const ehs::param::Info& i) {
+    int v = 0;
+    if (read(i, CType::Int, v)) b = v != 0;
+  }
+  template <class E>
+  void choice(E& e, const ehs::param::Info& i, const ehs::param::Choices<E>& c) {
+    int v = 0;
+    if (!read(i, CType::Int, v)) return;
+    if (c.name_of(static_cast<E>(v)) != nullptr) {
+      e = static_cast<E>(v);
+    } else if (error.empty()) {
+      std::string rule;
+      for (const auto& [name, value] : c.items) {
+        rule += (rule.empty() ? "" : ", ") + std::to_string(static_cast<int>(value)) + " (" + name + ")";
+      }
+      error = std::string(i.name) + ": must be one of " + rule + " (got " + std::to_string(v) + ")";
+    }
+  }
+
+ private:
+  template <class T>
+  bool read(const ehs::param::Info& i, CType type, T& out) {
+    const Slot* s = next(i, type);
+    if (s == nullptr || !present(size_, s->offset, sizeof(T))) return false;
+    std::memcpy(&out, c_ + s->offset, sizeof(T));
+    return true;
+  }
+  const unsigned char* c_;
+  std::size_t size_;
+};
+
+/// C++ -> C: every field (the defaults of ehs_rt_default_*).
+class ToC : public SlotWalk {
+ public:
+  ToC(void* c, std::span<const Slot> slots) : SlotWalk(slots), c_(static_cast<unsigned char*>(c)) {}
+  void number(double& x, const ehs::param::Info& i, const ehs::param::Range&) { write(i, CType::Double, x); }
+  template <class Int>
+  void integer(Int& x, const ehs::param::Info& i, const ehs::param::Range&) {
+    write(i, CType::Int, static_cast<int>(x));
+  }
+  void flag(bool& b, const ehs::param::Info& i) { write(i, CType::Int, b ? 1 : 0); }
+  template <class E>
+  void choice(E& e, const ehs::param::Info& i, const ehs::param::Choices<E>&) {
+    write(i, CType::Int, static_cast<int>(e));
+  }
+
+ private:
+  template <class T>
+  void write(const ehs::param::Info& i, CType type, const T& v) {
+    if (const Slot* s = next(i, type)) std::memcpy(c_ + s->offset, &v, sizeof(T));
+  }
+  unsigned char* c_;
+};
+
+/// Fills a C params struct from the C++ one: zeroed, struct_size = sizeof, every described field.
+template <class CStruct, class Params>
+void params_to_c(Params p, CStruct& c) {
+  std::memset(&c, 0, sizeof c);
+  c.struct_size = sizeof c;
+  ToC w(&c, slots_of(&c));
+  ehs::rt::c_abi::describe_c(p, w);
+}
+
+/// Reads a C params struct into the C++ one (fields beyond struct_size keep p's defaults);
+/// returns the first problem (an enumeration value out of range), or empty.
+template <class CStruct, class Params>
+std::string params_from_c(const CStruct& c, Params& p) {
+  FromC r(&c, c.struct_size, slots_of(&c));
+  ehs::rt::c_abi::describe_c(p, r);
+  if (r.error.empty() && !r.complete()) r.error = "ehs_rt: the C ABI table is stale (regenerate with ehs_gen_c_abi)";
+  return r.error;
+}
+
+// The input struct: its X-macro list (EHS_RT_INPUT_FIELDS), C value -> C++ field.
 template <class Cpp, class C>
 void assign(Cpp& cpp, const C& c) {
-  if constexpr (std::is_enum_v<Cpp>) {
-    cpp = static_cast<Cpp>(c);
-  } else if constexpr (std::is_same_v<Cpp, bool>) {
+  if constexpr (std::is_same_v<Cpp, bool>) {
     cpp = c != 0;
   } else {
     cpp = static_cast<Cpp>(c);
@@ -52,16 +169,8 @@ void assign(Cpp& cpp, const C& c) {
 }
 template <class C, class Cpp>
 C to_c(const Cpp& cpp) {
-  if constexpr (std::is_enum_v<Cpp>) {
-    return static_cast<C>(static_cast<int>(cpp));
-  } else {
-    return static_cast<C>(cpp);
-  }
+  return static_cast<C>(cpp);
 }
-
-/// True if the field at `offset` of `size` bytes lies within the client's struct_size (rule 3).
-bool present(std::size_t struct_size, std::size_t offset, std::size_t size) { return offset + size <= struct_size; }
-
 #define EHS_RT_READ(type, name, path) \
   if (present(c.struct_size, offsetof(CStruct, name), sizeof(type))) assign(p.path, c.name);
 #define EHS_RT_WRITE(type, name, path) c.name = to_c<type>(p.path);
@@ -69,13 +178,6 @@ bool present(std::size_t struct_size, std::size_t offset, std::size_t size) { re
 void write_error(char* err, std::size_t n, const char* msg) {
   if (err == nullptr || n == 0) return;
   std::snprintf(err, n, "%s", msg);
-}
-
-// Enumerations given as int are checked before the cast.
-std::string check_reference_kind(int k) {
-  return k == EHS_RT_REFERENCE_SINE || k == EHS_RT_REFERENCE_SMOOTHED_STEP
-             ? std::string()
-             : "reference_kind: must be 0 (sine) or 1 (smoothed step) (got " + std::to_string(k) + ")";
 }
 
 template <class Controller, class Params>
@@ -135,12 +237,7 @@ extern "C" {
 uint32_t ehs_rt_abi_version(void) { return EHS_RT_ABI_VERSION; }
 
 void ehs_rt_default_params(ehs_rt_params* out) {
-  if (out == nullptr) return;
-  const ehs::rt::HgesoControllerParams p;
-  auto& c = *out;
-  std::memset(&c, 0, sizeof c);
-  c.struct_size = sizeof c;
-  EHS_RT_PARAMS_FIELDS(EHS_RT_WRITE)
+  if (out != nullptr) params_to_c(ehs::rt::HgesoControllerParams{}, *out);
 }
 
 void ehs_rt_default_backstepping_params(ehs_rt_backstepping_params* out, ehs_rt_backstepping_variant variant) {
@@ -148,28 +245,15 @@ void ehs_rt_default_backstepping_params(ehs_rt_backstepping_params* out, ehs_rt_
   ehs::rt::ConventionalBacksteppingParams p;
   if (variant == EHS_RT_BACKSTEPPING_1KHZ) p = ehs::rt::sampled_1khz_variant(p);
   if (variant == EHS_RT_BACKSTEPPING_TUNED) p = ehs::rt::tuned_1khz_variant(p);
-  auto& c = *out;
-  std::memset(&c, 0, sizeof c);
-  c.struct_size = sizeof c;
-  EHS_RT_BACKSTEPPING_PARAMS_FIELDS(EHS_RT_WRITE)
+  params_to_c(p, *out);
 }
 
 void ehs_rt_default_pid_params(ehs_rt_pid_params* out) {
-  if (out == nullptr) return;
-  const ehs::rt::PidControllerParams p;
-  ehs_rt_pid_params& c = *out;
-  std::memset(&c, 0, sizeof c);
-  c.struct_size = sizeof c;
-  EHS_RT_PID_PARAMS_FIELDS(EHS_RT_WRITE)
+  if (out != nullptr) params_to_c(ehs::rt::PidControllerParams{}, *out);
 }
 
 void ehs_rt_default_ladrc_params(ehs_rt_ladrc_params* out) {
-  if (out == nullptr) return;
-  const ehs::rt::LadrcControllerParams p;
-  ehs_rt_ladrc_params& c = *out;
-  std::memset(&c, 0, sizeof c);
-  c.struct_size = sizeof c;
-  EHS_RT_LADRC_PARAMS_FIELDS(EHS_RT_WRITE)
+  if (out != nullptr) params_to_c(ehs::rt::LadrcControllerParams{}, *out);
 }
 
 void ehs_rt_default_input(ehs_rt_input* out) {
@@ -183,50 +267,33 @@ void ehs_rt_default_input(ehs_rt_input* out) {
 
 ehs_rt_status ehs_rt_create(const ehs_rt_params* cp, ehs_rt_controller** out, char* err, std::size_t err_size) {
   if (auto s = check_args(cp, out, EHS_RT_PARAMS_MIN_SIZE, err, err_size); s != EHS_RT_OK) return s;
-  using CStruct = ehs_rt_params;
-  const CStruct& c = *cp;
   ehs::rt::HgesoControllerParams p;
-  EHS_RT_PARAMS_FIELDS(EHS_RT_READ)
-  return create<ehs::rt::HgesoBacksteppingController>(p, check_reference_kind(c.reference_kind), out, err, err_size);
+  const std::string pre = params_from_c(*cp, p);
+  return create<ehs::rt::HgesoBacksteppingController>(p, pre, out, err, err_size);
 }
 
 ehs_rt_status ehs_rt_create_backstepping(const ehs_rt_backstepping_params* cp, ehs_rt_controller** out, char* err,
                                          std::size_t err_size) {
   if (auto s = check_args(cp, out, EHS_RT_BACKSTEPPING_PARAMS_MIN_SIZE, err, err_size); s != EHS_RT_OK) return s;
-  using CStruct = ehs_rt_backstepping_params;
-  const CStruct& c = *cp;
   ehs::rt::ConventionalBacksteppingParams p;
-  EHS_RT_BACKSTEPPING_PARAMS_FIELDS(EHS_RT_READ)
-  std::string pre = check_reference_kind(c.reference_kind);
-  if (pre.empty() && c.pressure_source != 0 && c.pressure_source != 1) {
-    pre = "pressure_source: must be 0 (sensor) or 1 (observer) (got " + std::to_string(c.pressure_source) + ")";
-  }
+  const std::string pre = params_from_c(*cp, p);
   return create<ehs::rt::ConventionalBackstepping>(p, pre, out, err, err_size);
 }
 
 ehs_rt_status ehs_rt_create_pid(const ehs_rt_pid_params* cp, ehs_rt_controller** out, char* err,
                                 std::size_t err_size) {
   if (auto s = check_args(cp, out, EHS_RT_PID_PARAMS_MIN_SIZE, err, err_size); s != EHS_RT_OK) return s;
-  using CStruct = ehs_rt_pid_params;
-  const CStruct& c = *cp;
   ehs::rt::PidControllerParams p;
-  EHS_RT_PID_PARAMS_FIELDS(EHS_RT_READ)
-  std::string pre = check_reference_kind(c.reference_kind);
-  if (pre.empty() && (c.anti_windup < 0 || c.anti_windup > 2)) {
-    pre = "anti_windup: must be 0 (none), 1 (back-calculation) or 2 (conditional integration) (got " +
-          std::to_string(c.anti_windup) + ")";
-  }
+  const std::string pre = params_from_c(*cp, p);
   return create<ehs::rt::PidController>(p, pre, out, err, err_size);
 }
 
 ehs_rt_status ehs_rt_create_ladrc(const ehs_rt_ladrc_params* cp, ehs_rt_controller** out, char* err,
                                   std::size_t err_size) {
   if (auto s = check_args(cp, out, EHS_RT_LADRC_PARAMS_MIN_SIZE, err, err_size); s != EHS_RT_OK) return s;
-  using CStruct = ehs_rt_ladrc_params;
-  const CStruct& c = *cp;
   ehs::rt::LadrcControllerParams p;
-  EHS_RT_LADRC_PARAMS_FIELDS(EHS_RT_READ)
-  return create<ehs::rt::LadrcController>(p, check_reference_kind(c.reference_kind), out, err, err_size);
+  const std::string pre = params_from_c(*cp, p);
+  return create<ehs::rt::LadrcController>(p, pre, out, err, err_size);
 }
 
 ehs_rt_status ehs_rt_step(ehs_rt_controller* ctl, const ehs_rt_input* in, ehs_rt_output* out) {

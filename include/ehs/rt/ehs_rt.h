@@ -39,9 +39,11 @@
  * and the safe current of the fault policy was output), plus setup errors below -99.
  * Link with the static libraries ehs_rt and ehs_model and the C++ runtime (-lstdc++ -lm).
  *
- * Field lists: each struct is declared from X-macro lists (EHS_RT_*_FIELDS), which the library
- * also expands for the mapping to the C++ parameter structs: one list, no hand-mirrored copy.
- * X(type, C field name, C++ field path) - the third column is only used by the library.
+ * Params structs: generated (ehs_rt_params.h) by tools/gen_c_abi.cpp from the descriptions of the
+ * C++ parameter structs (describe(), beside each struct), which also give the library's mapping
+ * table: no hand-mirrored field list. A new described field is appended at the end of its struct.
+ * The input struct is declared from its X-macro list EHS_RT_INPUT_FIELDS(type, C name, C++ field),
+ * which the library also expands.
  */
 #ifndef EHS_RT_H
 #define EHS_RT_H
@@ -85,85 +87,15 @@ typedef enum ehs_rt_backstepping_variant {
   EHS_RT_BACKSTEPPING_TUNED = 2    /* the 1 kHz variant with k0b = 1e5 */
 } ehs_rt_backstepping_variant;
 
-/* Shared blocks. Units in the names (SI, current in mA). */
-#define EHS_RT_PLANT_FIELDS(X)                                                              \
-  X(double, m_kg, plant.m_kg) X(double, k_N_per_m, plant.k_N_per_m)                        \
-  X(double, b_Ns_per_m, plant.b_Ns_per_m) X(double, Cd, plant.Cd) X(double, Ap_m2, plant.Ap_m2) \
-  X(double, beta_e_Pa, plant.beta_e_Pa) X(double, Vt_m3, plant.Vt_m3)                      \
-  X(double, Cil_m5_per_Ns, plant.Cil_m5_per_Ns) X(double, Cel_m5_per_Ns, plant.Cel_m5_per_Ns) \
-  X(double, w_m, plant.w_m) X(double, rho_kg_per_m3, plant.rho_kg_per_m3)                  \
-  X(double, kv_m_per_mA, plant.kv_m_per_mA) X(double, Ps_Pa, plant.Ps_Pa)
-/* reference_kind: ehs_rt_reference_kind */
-#define EHS_RT_REFERENCE_FIELDS(X)                                                          \
-  X(int, reference_kind, reference.kind) X(double, reference_amplitude_m, reference.amplitude_m) \
-  X(double, reference_frequency_Hz, reference.frequency_Hz)                                \
-  X(double, reference_phase_rad, reference.phase_rad) X(double, reference_offset_m, reference.offset_m) \
-  X(double, reference_step_time_s, reference.step_time_s)                                  \
-  X(double, reference_filter_bandwidth_rad_s, reference.filter_bandwidth_rad_s)
-/* sampling and fault policy (ehs::rt::AxisSettings) */
-#define EHS_RT_AXIS_FIELDS(X)                                                               \
-  X(double, sample_time_s, axis.sample_time_s) X(double, stroke_m, axis.stroke_m)          \
-  X(double, rated_current_mA, axis.rated_current_mA) X(double, fault_decay_s, axis.fault_decay_s) \
-  X(int, reinit_after_faults, axis.reinit_after_faults)
-/* version 1.1: appended to every params struct */
-#define EHS_RT_V11_FIELDS(X) X(double, reference_shaper_bandwidth_rad_s, reference.shaper_bandwidth_rad_s)
-
-/* The proposed controller: (55) + (13) gains, the discrete HGESO (Lc1..Lc4 all NaN = designed
- * from observer_bandwidth_rad_s), the bound (k3 + k_d) Ts <= kappa, the law's lead. */
-#define EHS_RT_PROPOSED_FIELDS(X)                                                           \
-  X(double, k1, gains.k1) X(double, k2, gains.k2) X(double, k3, gains.k3) X(double, k4, gains.k4) \
-  X(double, v, gains.v) X(double, kd_max_rad_s, gains.kd_max_rad_s)                        \
-  X(double, observer_bandwidth_rad_s, observer.bandwidth_rad_s)                            \
-  X(double, observer_Lc1, observer.gains[0]) X(double, observer_Lc2, observer.gains[1])    \
-  X(double, observer_Lc3, observer.gains[2]) X(double, observer_Lc4, observer.gains[3])    \
-  X(double, kappa, kappa) X(double, law_lead_samples, law_lead_samples)
-/* (72): gains, velocity filter (0 = off), pressure_source 0 = sensor (input.load_pressure_Pa),
- * 1 = the HGESO estimate (observer_bandwidth_rad_s). */
-#define EHS_RT_BACKSTEPPING_FIELDS(X)                                                       \
-  X(double, k0b, gains.k0b) X(double, k1b, gains.k1b) X(double, k2b, gains.k2b)            \
-  X(double, k3b, gains.k3b) X(double, load_force_N, gains.load_force_N)                    \
-  X(double, velocity_filter_rad_s, velocity_filter_rad_s) X(int, pressure_source, pressure_source) \
-  X(double, observer_bandwidth_rad_s, observer.bandwidth_rad_s)
-/* PID: anti_windup 0 = none, 1 = back-calculation, 2 = conditional integration; the output limit
- * is +-rated_current_mA. */
-#define EHS_RT_PID_FIELDS(X)                                                                \
-  X(double, kp, pid.kp) X(double, ki, pid.ki) X(double, kd, pid.kd)                        \
-  X(double, derivative_filter_s, pid.derivative_filter_s)                                  \
-  X(double, velocity_feedforward, pid.velocity_feedforward) X(int, anti_windup, pid.anti_windup) \
-  X(double, tracking_time_s, pid.tracking_time_s)
-/* LADRC of order 1..3; b0 <= 0 = the model default; reference_feedforward 0/1. */
-#define EHS_RT_LADRC_FIELDS(X)                                                              \
-  X(int, order, ladrc.order) X(double, controller_bandwidth_rad_s, ladrc.controller_bandwidth_rad_s) \
-  X(double, observer_bandwidth_rad_s, ladrc.observer_bandwidth_rad_s) X(double, b0, ladrc.b0) \
-  X(int, reference_feedforward, ladrc.reference_feedforward)
+/* The params structs (ehs_rt_params, ehs_rt_backstepping_params, ehs_rt_pid_params,
+ * ehs_rt_ladrc_params) and their first versions' sizes EHS_RT_*_PARAMS_MIN_SIZE, generated from the
+ * descriptions of the C++ parameter structs: each field with its unit, rule and default. */
+#include "ehs_rt_params.h"
+#if EHS_RT_PARAMS_LAYOUT_VERSION > EHS_RT_ABI_VERSION
+#error "a params field was appended (ehs_rt_params.h): raise EHS_RT_ABI_VERSION to EHS_RT_PARAMS_LAYOUT_VERSION"
+#endif
 
 #define EHS_RT_DECLARE_FIELD(type, name, path) type name;
-
-/* Each params struct: its lists in order (struct_size first, then these). */
-#define EHS_RT_PARAMS_FIELDS(X) EHS_RT_PLANT_FIELDS(X) EHS_RT_PROPOSED_FIELDS(X) EHS_RT_REFERENCE_FIELDS(X) EHS_RT_AXIS_FIELDS(X) EHS_RT_V11_FIELDS(X)
-#define EHS_RT_BACKSTEPPING_PARAMS_FIELDS(X) EHS_RT_PLANT_FIELDS(X) EHS_RT_BACKSTEPPING_FIELDS(X) EHS_RT_REFERENCE_FIELDS(X) EHS_RT_AXIS_FIELDS(X) EHS_RT_V11_FIELDS(X)
-#define EHS_RT_PID_PARAMS_FIELDS(X) EHS_RT_PID_FIELDS(X) EHS_RT_REFERENCE_FIELDS(X) EHS_RT_AXIS_FIELDS(X) EHS_RT_V11_FIELDS(X)
-#define EHS_RT_LADRC_PARAMS_FIELDS(X) EHS_RT_PLANT_FIELDS(X) EHS_RT_LADRC_FIELDS(X) EHS_RT_REFERENCE_FIELDS(X) EHS_RT_AXIS_FIELDS(X) EHS_RT_V11_FIELDS(X)
-
-typedef struct ehs_rt_params { /* the proposed controller */
-  size_t struct_size;
-  EHS_RT_PARAMS_FIELDS(EHS_RT_DECLARE_FIELD)
-} ehs_rt_params;
-
-typedef struct ehs_rt_backstepping_params {
-  size_t struct_size;
-  EHS_RT_BACKSTEPPING_PARAMS_FIELDS(EHS_RT_DECLARE_FIELD)
-} ehs_rt_backstepping_params;
-
-typedef struct ehs_rt_pid_params {
-  size_t struct_size;
-  EHS_RT_PID_PARAMS_FIELDS(EHS_RT_DECLARE_FIELD)
-} ehs_rt_pid_params;
-
-typedef struct ehs_rt_ladrc_params {
-  size_t struct_size;
-  EHS_RT_LADRC_PARAMS_FIELDS(EHS_RT_DECLARE_FIELD)
-} ehs_rt_ladrc_params;
 
 /* One sample's input (ehs::rt::AxisInput). NaN = not given. setpoint_m NaN: the built-in
  * reference; finite: a streamed setpoint whose missing derivatives come from the shaper. */
@@ -192,11 +124,7 @@ typedef struct ehs_rt_output {
   double diagnostics[EHS_RT_MAX_DIAGNOSTICS];
 } ehs_rt_output;
 
-/* The first versions' sizes (rule 4). */
-#define EHS_RT_PARAMS_MIN_SIZE offsetof(ehs_rt_params, reference_shaper_bandwidth_rad_s)
-#define EHS_RT_BACKSTEPPING_PARAMS_MIN_SIZE offsetof(ehs_rt_backstepping_params, reference_shaper_bandwidth_rad_s)
-#define EHS_RT_PID_PARAMS_MIN_SIZE offsetof(ehs_rt_pid_params, reference_shaper_bandwidth_rad_s)
-#define EHS_RT_LADRC_PARAMS_MIN_SIZE offsetof(ehs_rt_ladrc_params, reference_shaper_bandwidth_rad_s)
+/* The first versions' sizes (rule 4); the params structs' are in ehs_rt_params.h. */
 #define EHS_RT_INPUT_MIN_SIZE (offsetof(ehs_rt_input, load_pressure_Pa) + sizeof(double))
 #define EHS_RT_OUTPUT_MIN_SIZE (offsetof(ehs_rt_output, status) + sizeof(ehs_rt_status))
 

@@ -1,0 +1,284 @@
+// Writes the C ABI's params structs from the descriptions (src/rt/c_abi_fields.hpp):
+//   include/ehs/rt/ehs_rt_params.h  the C declarations, each field with its unit, rule, default
+//                                   and meaning as a comment, and the EHS_RT_*_MIN_SIZE sizes;
+//   src/rt/c_abi_table.inc          the mapping table: the C field of every described field, in
+//                                   the order of the walk (src/rt/c_api.cpp);
+//   tools/c_abi_layout.txt          the committed layout: which ABI version added each field.
+// The layout keeps the ABI (ehs_rt.h, versioning rules 2-3): the fields already in it keep their
+// place, type and name; a described field that is not in it yet is appended at the end of its
+// struct, under the next ABI minor version (bump EHS_RT_ABI_VERSION in ehs_rt.h to it); a field
+// that is in it but no longer described is refused (fields are never removed).
+//
+//   ehs_gen_c_abi --write SOURCE_DIR   regenerate the three files
+//   ehs_gen_c_abi --check SOURCE_DIR   exit 1 naming every file that is stale (ctest c_abi_generated)
+// Built from the rt headers alone (tools/CMakeLists.txt).
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "c_abi_fields.hpp"
+
+namespace {
+
+using namespace ehs;
+using namespace ehs::rt::c_abi;
+
+struct Field {
+  std::string c_name, c_type, unit, doc, rule, default_value;
+  std::uint32_t version = 0;
+};
+
+std::string hex(std::uint32_t v) {
+  char b[16];
+  std::snprintf(b, sizeof b, "0x%08x", static_cast<unsigned>(v));
+  return b;
+}
+
+std::string version_text(std::uint32_t v) {
+  return std::to_string(v >> 16) + "." + std::to_string(v & 0xffffu);
+}
+
+/// Every described field of one C struct, in the order of the walk.
+class Collector {
+ public:
+  std::vector<Field> fields;
+  void number(double& x, const param::Info& i, const param::Range& r) { add(i, "double", r.text(), param::format_number(x)); }
+  template <class Int>
+  void integer(Int& x, const param::Info& i, const param::Range& r) {
+    add(i, "int", r.text(true), std::to_string(static_cast<long long>(x)));
+  }
+  void flag(bool& b, const param::Info& i) { add(i, "int", "0 or 1", b ? "1" : "0"); }
+  template <class E>
+  void choice(E& e, const param::Info& i, const param::Choices<E>& c) {
+    std::string rule = "one of: ";
+    bool first = true;
+    for (const auto& [name, value] : c.items) {
+      rule += (first ? "" : ", ") + std::to_string(static_cast<int>(value)) + " = " + name;
+      first = false;
+    }
+    add(i, "int", rule, std::to_string(static_cast<int>(e)));
+  }
+
+ private:
+  void add(const param::Info& i, const char* type, std::string rule, std::string def) {
+    fields.push_back({std::string(i.name), type, std::string(i.unit), std::string(i.doc), std::move(rule), std::move(def)});
+  }
+};
+
+struct CStruct {
+  const char* name;
+  const char* what;
+  std::vector<Field> walk;  ///< described fields, walk order
+};
+
+template <class Params>
+CStruct collect(const char* name, const char* what, Params p) {
+  Collector c;
+  describe_c(p, c);
+  return {name, what, std::move(c.fields)};
+}
+
+std::vector<CStruct> described_structs() {
+  return {
+      collect("ehs_rt_params", "the proposed controller: (55) + (13) gains, the discrete HGESO, the bound (k3 + k_d) Ts <= kappa",
+              rt::HgesoControllerParams{}),
+      collect("ehs_rt_backstepping_params", "the baseline (72) (defaults: the printed variant)",
+              rt::ConventionalBacksteppingParams{}),
+      collect("ehs_rt_pid_params", "PID; the output limit is +-rated_current_mA", rt::PidControllerParams{}),
+      collect("ehs_rt_ladrc_params", "linear ADRC of order 1..3", rt::LadrcControllerParams{}),
+  };
+}
+
+struct LayoutEntry {
+  std::uint32_t version;
+  std::string type, name;
+};
+using Layout = std::map<std::string, std::vector<LayoutEntry>>;
+
+Layout read_layout(const std::string& path) {
+  Layout l;
+  std::ifstream f(path);
+  std::string line;
+  while (std::getline(f, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream is(line);
+    std::string s, v, t, n;
+    is >> s >> v >> t >> n;
+    l[s].push_back({static_cast<std::uint32_t>(std::stoul(v, nullptr, 16)), t, n});
+  }
+  return l;
+}
+
+/// The C layout of each struct: the committed fields in their order, then the new ones.
+/// Returns an error text if a committed field is gone or changed type.
+std::string resolve(std::vector<CStruct>& structs, const Layout& layout, std::vector<std::vector<Field>>& out,
+                    std::uint32_t& newest) {
+  newest = 0x00010000u;
+  for (const auto& [s, entries] : layout) {
+    for (const auto& e : entries) newest = std::max(newest, e.version);
+  }
+  bool appended = false;
+  const std::uint32_t next = newest + 1;
+  for (auto& st : structs) {
+    std::vector<Field> fields;
+    std::set<std::string> placed;
+    const auto it = layout.find(st.name);
+    if (it != layout.end()) {
+      for (const auto& e : it->second) {
+        const Field* f = nullptr;
+        for (const auto& w : st.walk) {
+          if (w.c_name == e.name) f = &w;
+        }
+        if (f == nullptr) {
+          return std::string(st.name) + "." + e.name + " is in the layout but no longer described: fields are never removed (ehs_rt.h rule 2)";
+        }
+        if (f->c_type != e.type) {
+          return std::string(st.name) + "." + e.name + " changed type from " + e.type + " to " + f->c_type + " (ehs_rt.h rule 2)";
+        }
+        fields.push_back(*f);
+        fields.back().version = e.version;
+        placed.insert(e.name);
+      }
+    }
+    for (const auto& w : st.walk) {
+      if (placed.count(w.c_name)) continue;
+      fields.push_back(w);
+      fields.back().version = it == layout.end() ? 0x00010000u : next;
+      appended = appended || it != layout.end();
+    }
+    out.push_back(std::move(fields));
+  }
+  if (appended) newest = next;
+  return {};
+}
+
+std::string comment_safe(std::string s) {
+  for (std::size_t p; (p = s.find("*/")) != std::string::npos;) s.replace(p, 2, "* /");
+  return s;
+}
+
+std::string upper(std::string s) {
+  for (auto& ch : s) ch = static_cast<char>(ch >= 'a' && ch <= 'z' ? ch - 'a' + 'A' : ch);
+  return s;
+}
+
+std::string min_size_macro(const std::string& name) { return upper(name) + "_MIN_SIZE"; }
+
+std::string header(const std::vector<CStruct>& structs, const std::vector<std::vector<Field>>& layout,
+                   std::uint32_t newest) {
+  std::string h =
+      "/* The params structs of the C ABI (ehs_rt.h, which includes this file). GENERATED by\n"
+      " * tools/gen_c_abi.cpp from the field descriptions (describe(), beside each C++ parameter struct;\n"
+      " * src/rt/c_abi_fields.hpp): do not edit; regenerate with `ehs_gen_c_abi --write .`.\n"
+      " * Each field: [unit] meaning; rule; default (of ehs_rt_default_*). Fields are only appended. */\n"
+      "#ifndef EHS_RT_PARAMS_H\n#define EHS_RT_PARAMS_H\n\n#include <stddef.h>\n\n"
+      "/* The newest ABI version that added a params field (EHS_RT_ABI_VERSION is at least this). */\n"
+      "#define EHS_RT_PARAMS_LAYOUT_VERSION " + hex(newest) + "u\n"
+      "/* Declares a field of an X(type, name) list below. */\n#define EHS_RT_DECLARE_PARAM(type, name) type name;\n";
+  for (std::size_t s = 0; s < structs.size(); ++s) {
+    const std::string name = structs[s].name;
+    h += "\n/* " + comment_safe(structs[s].what) + " */\ntypedef struct " + name + " {\n  size_t struct_size;\n";
+    std::uint32_t v = 0;
+    std::string first_later;
+    for (const auto& f : layout[s]) {
+      if (f.version != v) {
+        v = f.version;
+        h += "  /* version " + version_text(v) + " */\n";
+        if (v != 0x00010000u && first_later.empty()) first_later = f.c_name;
+      }
+      h += "  " + f.c_type + " " + f.c_name + "; /* [" + f.unit + "] " + comment_safe(f.doc) + "; " +
+           comment_safe(f.rule) + "; default " + f.default_value + " */\n";
+    }
+    h += "} " + name + ";\n";
+    // Each version's fields as an X(type, name) list, e.g. for a client that declares an older layout.
+    for (std::uint32_t ver = 0x00010000u; ver <= newest; ++ver) {
+      std::string list;
+      for (const auto& f : layout[s]) {
+        if (f.version == ver) list += " \\\n  X(" + f.c_type + ", " + f.c_name + ")";
+      }
+      if (list.empty()) continue;
+      std::string v = version_text(ver);
+      v.replace(v.find('.'), 1, "_");
+      h += "#define " + upper(name) + "_FIELDS_V" + v + "(X)" + list + "\n";
+    }
+    h += "#define " + min_size_macro(name) + " " +
+         (first_later.empty() ? "sizeof(" + name + ")" : "offsetof(" + name + ", " + first_later + ")") +
+         " /* the first version's size (rule 4) */\n";
+  }
+  h += "\n#endif /* EHS_RT_PARAMS_H */\n";
+  return h;
+}
+
+std::string table(const std::vector<CStruct>& structs) {
+  std::string t =
+      "// GENERATED by tools/gen_c_abi.cpp from the descriptions (src/rt/c_abi_fields.hpp): do not edit.\n"
+      "// For each C params struct, the C field of every described field, in the order of the walk\n"
+      "// describe_c(); src/rt/c_api.cpp maps C <-> C++ with it.\n";
+  for (const auto& st : structs) {
+    t += "\ninline constexpr ehs::rt::c_abi::Slot kSlots_" + std::string(st.name) + "[] = {\n";
+    for (const auto& f : st.walk) {
+      t += "    {\"" + f.c_name + "\", offsetof(" + st.name + ", " + f.c_name + "), ehs::rt::c_abi::CType::" +
+           (f.c_type == "double" ? "Double" : "Int") + "},\n";
+    }
+    t += "};\n[[maybe_unused]] inline std::span<const ehs::rt::c_abi::Slot> slots_of(const " + std::string(st.name) +
+         "*) { return kSlots_" + st.name + "; }\n";
+  }
+  return t;
+}
+
+std::string layout_text(const std::vector<CStruct>& structs, const std::vector<std::vector<Field>>& layout) {
+  std::string l =
+      "# The layout of every params struct of the C ABI (ehs_rt.h), one field a line: struct, the ABI\n"
+      "# version that added the field, C type, C name. Written by tools/gen_c_abi.cpp; fields are only appended.\n";
+  for (std::size_t s = 0; s < structs.size(); ++s) {
+    for (const auto& f : layout[s]) l += std::string(structs[s].name) + " " + hex(f.version) + " " + f.c_type + " " + f.c_name + "\n";
+  }
+  return l;
+}
+
+std::string read(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::ostringstream os;
+  os << f.rdbuf();
+  return os.str();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string mode = argc == 3 ? argv[1] : "";
+  if (mode != "--write" && mode != "--check") {
+    std::cerr << "usage: ehs_gen_c_abi --write|--check SOURCE_DIR\n";
+    return 2;
+  }
+  const std::string src = argv[2];
+  const std::string layout_path = src + "/tools/c_abi_layout.txt";
+  auto structs = described_structs();
+  std::vector<std::vector<Field>> layout;
+  std::uint32_t newest = 0;
+  if (const std::string e = resolve(structs, read_layout(layout_path), layout, newest); !e.empty()) {
+    std::cerr << "ehs_gen_c_abi: " << e << "\n";
+    return 1;
+  }
+  const std::pair<std::string, std::string> files[] = {
+      {src + "/include/ehs/rt/ehs_rt_params.h", header(structs, layout, newest)},
+      {src + "/src/rt/c_abi_table.inc", table(structs)},
+      {layout_path, layout_text(structs, layout)},
+  };
+  int stale = 0;
+  for (const auto& [path, text] : files) {
+    if (mode == "--write") {
+      std::ofstream(path, std::ios::binary) << text;
+    } else if (read(path) != text) {
+      std::cerr << path << " is stale: regenerate with `ehs_gen_c_abi --write " << src << "` (tools/gen_c_abi.cpp)\n";
+      stale = 1;
+    }
+  }
+  return stale;
+}
