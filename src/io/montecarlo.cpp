@@ -39,7 +39,9 @@ DrawResult run_one(const std::string& text, const std::string& file, const std::
   DrawResult d;
   try {
     const Scenario s = parse_scenario(text, file, overrides);
-    RunOutcome o = run_scenario(s);
+    RunOptions ro;
+    ro.keep_trace = keep_trace;  // metrics only, unless --traces
+    RunOutcome o = run_scenario(s, ro);
     d.metrics = o.metrics;
     if (o.result.status == sim::RunStatus::Diverged) {
       d.outcome = DrawOutcome::Diverged;

@@ -56,14 +56,14 @@ RunOutcome run_scenario(const Scenario& s, const RunOptions& options) {
         // trace.csv keeps every k-th sample (k = output interval / Ts, whole by validate()).
         const auto every = static_cast<std::size_t>(
             std::max(1LL, std::llround(s.sim.run.output_interval_s / controller->sample_time_s())));
-        o.result = sim::simulate_sampled(spec, *controller, {every, &acc});
+        o.result = sim::simulate_sampled(spec, *controller, {every, &acc, options.keep_trace});
         if (!acc.spans_announced() && options.exact_metrics_if_stopped) {
           // Stopped early: the steady part is the second half of what was run. Same run again
           // (same seed, same controller settings: bit for bit), fed with that span, nothing kept.
           analysis::MetricsAccumulator again(keep);
           FixedSpan span(again, 0.0, acc.last_time_s());
           const auto fresh = make_controller(s);
-          (void)sim::simulate_sampled(spec, *fresh, {0, &span});
+          (void)sim::simulate_sampled(spec, *fresh, {0, &span, false});
           acc = std::move(again);
         }
         break;

@@ -216,7 +216,7 @@ RunResult simulate_sampled(const SampledLoopSpec& spec, rt::AxisController& cont
 
   const auto n_samples = static_cast<std::size_t>(std::floor(spec.duration_s / Ts + 1e-9));
   RunResult result;
-  const std::size_t every = recording.trace_every;
+  const std::size_t every = recording.true_normal_form ? recording.trace_every : 0;
   if (every > 0) result.trace.reserve(n_samples / every + 1);
   if (recording.sink != nullptr) recording.sink->begin(0.0, static_cast<double>(n_samples) * Ts);
   controller.reset();
@@ -243,8 +243,10 @@ RunResult simulate_sampled(const SampledLoopSpec& spec, rt::AxisController& cont
 
     // True normal form at t_k: d relative to the coil current u (the observer's view).
     const double i = plant.valve_current_mA(u);
-    auto z = plant.plant().normal_form(x, i, t, nominal);
-    if (i != u) {
+    std::array<double, 4> z;
+    z.fill(std::numeric_limits<double>::quiet_NaN());
+    if (recording.true_normal_form) z = plant.plant().normal_form(x, i, t, nominal);
+    if (recording.true_normal_form && i != u) {
       z[3] += model::beta(nominal, z[0], z[1], z[2], model::sgn(i)) * i -
               model::beta(nominal, z[0], z[1], z[2], model::sgn(u)) * u;
     }

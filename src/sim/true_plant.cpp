@@ -6,11 +6,6 @@
 
 namespace ehs::sim {
 
-double friction_force_N(const FrictionParams& f, double v) noexcept {
-  const double q = v / f.cs_m_per_s;
-  return f.fv_Ns_per_m * v + std::tanh(f.tanh_slope_s_per_m * v) * (f.fc_N + (f.fs_N - f.fc_N) * std::exp(-q * q));
-}
-
 double friction_slope_Ns_per_m(const FrictionParams& f, double v) noexcept {
   const double s = f.tanh_slope_s_per_m;
   const double q = v / f.cs_m_per_s;
@@ -19,15 +14,6 @@ double friction_slope_Ns_per_m(const FrictionParams& f, double v) noexcept {
   const double bracket = f.fc_N + (f.fs_N - f.fc_N) * ex;
   const double dbracket = (f.fs_N - f.fc_N) * ex * (-2.0 * q / f.cs_m_per_s);
   return f.fv_Ns_per_m + s * (1.0 - th * th) * bracket + th * dbracket;
-}
-
-double load_force_N(const LoadParams& l, double t) noexcept {
-  switch (l.kind) {
-    case LoadKind::Constant: return l.value_N;
-    case LoadKind::Step: return t >= l.step_time_s ? l.value_N : 0.0;
-    case LoadKind::Sine: return l.value_N + l.amplitude_N * std::sin(2.0 * std::numbers::pi * l.frequency_Hz * t);
-  }
-  return 0.0;
 }
 
 double load_force_rate_N_per_s(const LoadParams& l, double t) noexcept {
@@ -64,14 +50,6 @@ TruePlant::TruePlant(const model::PlantParams& p, const FrictionParams& f, const
   if (auto e = p.validate("plant."); !e.empty()) throw std::invalid_argument(e);
   if (auto e = f.validate("friction."); !e.empty()) throw std::invalid_argument(e);
   if (auto e = l.validate("load."); !e.empty()) throw std::invalid_argument(e);
-}
-
-PlantState TruePlant::derivative(const PlantState& x, double u, double t) const noexcept {
-  const double drop = c_.Ps - model::sgn(u) * x[2];
-  const double acc = -c_.a1 * x[0] - c_.a2 * x[1] + c_.a3 * x[2] -
-                     c_.inv_m * (load_force_N(l_, t) + friction_force_N(f_, x[1]));  // (5)
-  const double dp = -c_.h2 * x[1] - c_.h3 * x[2] + c_.bu * std::sqrt(drop > 0.0 ? drop : 0.0) * u;  // (6)
-  return {x[1], acc, dp};
 }
 
 std::array<double, 4> TruePlant::normal_form(const PlantState& x, double u, double t,

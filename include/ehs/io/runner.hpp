@@ -23,6 +23,9 @@ struct RunOptions {
   /// is the second half of what was run. false: not (the steady numbers then cover the part of
   /// the planned second half that was reached), for callers that drop a stopped run's metrics.
   bool exact_metrics_if_stopped = true;
+  /// false: a sampled run keeps no trace (result.trace empty) and skips the true normal form per
+  /// sample (for callers that need the metrics only, e.g. ehs montecarlo without --traces).
+  bool keep_trace = true;
 };
 
 struct RunOutcome {

@@ -46,6 +46,9 @@ class SampleSink {
 struct Recording {
   std::size_t trace_every = 1;
   SampleSink* sink = nullptr;
+  /// false: the rows given to `sink` carry NaN for the true normal form z1..z4 (no trace is then
+  /// kept whatever trace_every says); it costs a friction slope per sample, which metrics do not need.
+  bool true_normal_form = true;
 };
 
 enum class RunStatus { Completed, Diverged };

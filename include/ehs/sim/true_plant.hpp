@@ -12,6 +12,8 @@
 #pragma once
 
 #include <array>
+#include <cmath>
+#include <numbers>
 #include <string>
 #include <string_view>
 
@@ -44,7 +46,7 @@ struct FrictionParams {
   [[nodiscard]] std::string validate(std::string_view prefix = {}) const { return param::check(*this, prefix); }
 };
 
-/// F_F(v) of (33) and dF_F/dv.
+/// F_F(v) of (33) and dF_F/dv. F_F is defined inline below (it runs at every integrator stage).
 [[nodiscard]] double friction_force_N(const FrictionParams& f, double v) noexcept;
 [[nodiscard]] double friction_slope_Ns_per_m(const FrictionParams& f, double v) noexcept;
 
@@ -72,7 +74,7 @@ struct LoadParams {
   [[nodiscard]] std::string validate(std::string_view prefix = {}) const { return param::check(*this, prefix); }
 };
 
-[[nodiscard]] double load_force_N(const LoadParams& l, double t) noexcept;
+[[nodiscard]] double load_force_N(const LoadParams& l, double t) noexcept;  ///< inline below
 /// dF_L/dt (the step's impulse is left out).
 [[nodiscard]] double load_force_rate_N_per_s(const LoadParams& l, double t) noexcept;
 
@@ -124,5 +126,42 @@ class TruePlant {
   FrictionParams f_;
   LoadParams l_;
 };
+
+// The right-hand side, inline: the sampled simulator evaluates it at every stage of its
+// integrator (13 per Fehlberg 7(8) step), and a call through another translation unit was a
+// measurable part of a Monte Carlo draw (docs/design-tools.md, Speed).
+
+namespace detail {
+// tanh(y) = (1 - e) / (1 + e) with e = exp(-2 |y|), sign of y. glibc's tanh (through expm1) was
+// 40 % of a Monte Carlo draw's time, std::exp about 3 x cheaper. The absolute error is at most a
+// few 1e-16 (the cancellation in 1 - e for small |y|): below 1e-13 N of friction force, rounding.
+inline double tanh_via_exp(double y) noexcept {
+  const double e = std::exp(-2.0 * std::abs(y));
+  return std::copysign((1.0 - e) / (1.0 + e), y);
+}
+}  // namespace detail
+
+inline double friction_force_N(const FrictionParams& f, double v) noexcept {
+  const double q = v / f.cs_m_per_s;
+  return f.fv_Ns_per_m * v +
+         detail::tanh_via_exp(f.tanh_slope_s_per_m * v) * (f.fc_N + (f.fs_N - f.fc_N) * std::exp(-q * q));  // (33)
+}
+
+inline double load_force_N(const LoadParams& l, double t) noexcept {
+  switch (l.kind) {
+    case LoadKind::Constant: return l.value_N;
+    case LoadKind::Step: return t >= l.step_time_s ? l.value_N : 0.0;
+    case LoadKind::Sine: return l.value_N + l.amplitude_N * std::sin(2.0 * std::numbers::pi * l.frequency_Hz * t);
+  }
+  return 0.0;
+}
+
+inline PlantState TruePlant::derivative(const PlantState& x, double u, double t) const noexcept {
+  const double drop = c_.Ps - model::sgn(u) * x[2];
+  const double acc = -c_.a1 * x[0] - c_.a2 * x[1] + c_.a3 * x[2] -
+                     c_.inv_m * (load_force_N(l_, t) + friction_force_N(f_, x[1]));  // (5)
+  const double dp = -c_.h2 * x[1] - c_.h3 * x[2] + c_.bu * std::sqrt(drop > 0.0 ? drop : 0.0) * u;  // (6)
+  return {x[1], acc, dp};
+}
 
 }  // namespace ehs::sim
