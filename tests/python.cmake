@@ -5,3 +5,10 @@ if(TARGET ehs_python AND TARGET ehs)
   set_tests_properties(python PROPERTIES TIMEOUT 600
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;EHS_CLI=$<TARGET_FILE:ehs>;EHS_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 endif()
+# ehs.tune / check / montecarlo / sweep against the CLI's files, and Monte Carlo on a local Dask cluster.
+if(TARGET ehs_python AND TARGET ehs)
+  add_test(NAME python_design_tools
+    COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/python/tests/test_design_tools.py)
+  set_tests_properties(python_design_tools PROPERTIES TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;EHS_CLI=$<TARGET_FILE:ehs>;EHS_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+endif()

@@ -1,9 +1,10 @@
 """Type stubs of the ehs package's scenario API (python/ehs/__init__.py)."""
 from os import PathLike
-from typing import Any, Mapping
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 import numpy.typing as npt
+import pandas as pd
 
 from . import plot as plot
 from ._core import Controller as Controller, Scenario as Scenario, ScenarioError as ScenarioError
@@ -22,8 +23,26 @@ class Result:
     trace: dict[str, npt.NDArray[np.float64]]
     wall_time_s: float
     samples: int
-    def dataframe(self) -> Any: """The trace as a pandas DataFrame."""
+    def dataframe(self) -> pd.DataFrame: """The trace as a pandas DataFrame."""
 
 def run(scenario: Scenario | str | PathLike[str] | Mapping[str, Any],
         overrides: Mapping[str, Any] | None = None, **kw: Any) -> Result:
     """Simulates a scenario (GIL released while it runs)."""
+
+def tune(wn_rad_s: float, zeta: float, scenario: str | PathLike[str] | None = None, *, k3: float = 350.0,
+         k4: float = 1.0, v: float = 0.001, observer_bandwidth_rad_s: float = 2000.0, epsilon: float = 0.1,
+         sample_time_s: float | None = None, kappa: float | None = None, max_current_mA: float = 50.0,
+         max_load_pressure_fraction: float = 0.8) -> dict[str, Any]:
+    """`ehs tune`: the dict of its --json, with the text it prints under "toml"."""
+def check(scenario: Scenario | str | PathLike[str] | Mapping[str, Any], worst_case: bool = False, *,
+          overrides: Mapping[str, Any] | None = None, random_points: int = 16, seed: int = 1, window: int = 1,
+          along_simulated: bool = False, **kw: Any) -> tuple[pd.DataFrame, dict[str, Any]]:
+    """`ehs check`: (spectral radius along the trajectory: t_s, spectral_radius; the dict of --json)."""
+def montecarlo(scenario: Scenario | str | PathLike[str] | Mapping[str, Any], runs: int = 100, seed: int = 1,
+               threads: int | None = None, client: Any = None, *, overrides: Mapping[str, Any] | None = None,
+               chunk: int | None = None, **kw: Any) -> tuple[pd.DataFrame, dict[str, Any]]:
+    """`ehs montecarlo`: (runs.csv, summary.json); on threads or a dask.distributed Client, row for row equal."""
+def sweep(scenario: Scenario | str | PathLike[str] | Mapping[str, Any], key: str, values: str | Sequence[float],
+          key2: str | None = None, values2: str | Sequence[float] | None = None, *, threads: int | None = None,
+          overrides: Mapping[str, Any] | None = None, **kw: Any) -> pd.DataFrame:
+    """`ehs sweep`: the DataFrame of sweep.csv."""

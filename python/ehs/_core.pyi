@@ -54,3 +54,27 @@ def scenario_keys() -> list[dict[str, Any]]:
     """Every scenario key: dicts with name, unit, rule, meaning, default, kind, choices."""
 def run(scenario: Scenario) -> RunResult:
     """Simulates the scenario (GIL released); divergence is reported in .status."""
+
+# --- design tools (the CLI's tune, check, montecarlo, sweep; the friendlier forms are ehs.tune etc.)
+def tune(wn_rad_s: float, zeta: float, file: str = "", k3: float = 350.0, k4: float = 1.0, v: float = 0.001,
+         observer_bandwidth_rad_s: float = 2000.0, epsilon: float = 0.1, sample_time_s: float = 0.0,
+         kappa: float = 0.0, max_current_mA: float = 50.0,
+         max_load_pressure_fraction: float = 0.8) -> tuple[str, str]:
+    """`ehs tune`: (the TOML text it prints, the JSON text of --json); 0 = the file's Ts / kappa."""
+def check(scenario: Scenario, window: int = 1, along_simulated: bool = False, worst_case_file: str = "",
+          overrides: Sequence[tuple[str, str]] = ..., random_points: int = 16, seed: int = 1) -> str:
+    """`ehs check`: its --json text; with worst_case_file also the worst point of that file's box."""
+DrawRecord = tuple[int, list[float], str, str, dict[str, float]]
+"""A Monte Carlo draw: (index, values per box range, outcome, message, metrics)."""
+def montecarlo_draws(text: str, origin: str, overrides: Sequence[tuple[str, str]], runs: int, seed: int,
+                     threads: int = 1, first: int = 0, nominal: bool = True) -> dict[str, Any]:
+    """Draws first .. first+runs-1 of the study of TOML text (GIL released):
+    dict(keys, draws: list[DrawRecord], nominal: DrawRecord | None, wall_time_s, threads)."""
+def montecarlo_files(text: str, origin: str, overrides: Sequence[tuple[str, str]], draws: Sequence[DrawRecord],
+                     nominal: DrawRecord, wall_time_s: float, threads: int) -> dict[str, bytes]:
+    """runs.csv, summary.json, summary.md (as `ehs montecarlo` writes them) of gathered draws."""
+def parse_sweep_values(text: str, option: str) -> list[float]:
+    """Values as `ehs sweep --values` reads them: "1,2,5", "start:stop:n" or "start:stop:n:log"."""
+def sweep(file: str, overrides: Sequence[tuple[str, str]], key: str, values: Sequence[float], key2: str = "",
+          values2: Sequence[float] = ..., threads: int = 1) -> str:
+    """`ehs sweep` of a scenario file: the text of its sweep.csv (GIL released)."""

@@ -1,7 +1,8 @@
 // ehs._core: the compiled part of the Python package (python/ehs). Thin wrappers over the io
 // layer's entry points (io::load_scenario, io::parse_scenario, io::apply_overrides, io::to_toml,
-// io::scenario_keys, io::run_scenario, io::make_controller), so that Python sees the same keys,
-// rules and messages as the `ehs` CLI. The friendlier API (keyword overrides, DataFrames) is in
+// io::scenario_keys, io::run_scenario, io::make_controller, io::tune_report, io::check_scenario,
+// io::worst_case_check, io::run_montecarlo_text, io::run_sweep), so that Python sees the same keys,
+// rules, messages and numbers as the `ehs` CLI. The C++ work runs with the GIL released. The friendlier API (keyword overrides, DataFrames) is in
 // python/ehs/__init__.py.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -15,6 +16,10 @@
 #include <vector>
 
 #include "ehs/io/controllers.hpp"
+#include "ehs/io/design.hpp"
+#include "ehs/io/montecarlo.hpp"
+#include "ehs/io/sweep.hpp"
+#include "ehs/io/tune_report.hpp"
 #include "ehs/io/runner.hpp"
 #include "ehs/io/scenario.hpp"
 #include "ehs/rt/axis_controller.hpp"
@@ -139,6 +144,120 @@ class PyController {
   std::unique_ptr<rt::AxisController> c_;
 };
 
+// --- design tools ---------------------------------------------------------------------------
+
+/// The `ehs check` report of a scenario (and of the worst point of its file's box) as its --json text.
+std::string check(const io::Scenario& s, std::size_t window, bool along_simulated, const std::string& worst_case_file,
+                  const OverrideList& overrides, std::size_t random_points, std::uint64_t seed) {
+  py::gil_scoped_release release;
+  analysis::SampledCheckOptions co;
+  co.window = window;
+  co.along_reference = !along_simulated;
+  const analysis::SampledCheckReport r = io::check_scenario(s, co);
+  if (worst_case_file.empty()) return io::check_json(s, r);
+  const io::WorstCase w = io::worst_case_check(worst_case_file, to_overrides(overrides), random_points, seed);
+  return io::check_json(s, r, &w);
+}
+
+/// A Monte Carlo draw as a picklable tuple: (index, values, outcome, message, metrics).
+using DrawRecord = py::tuple;
+constexpr const char* kMetricNames[] = {"peak_error_m",       "steady_peak_error_m", "rms_error_m",
+                                        "steady_rms_error_m", "max_abs_current_mA",  "current_total_variation_mA",
+                                        "duration_s"};
+constexpr double analysis::TrackingMetrics::*kMetricMembers[] = {
+    &analysis::TrackingMetrics::peak_error_m,       &analysis::TrackingMetrics::steady_peak_error_m,
+    &analysis::TrackingMetrics::rms_error_m,        &analysis::TrackingMetrics::steady_rms_error_m,
+    &analysis::TrackingMetrics::max_abs_current_mA, &analysis::TrackingMetrics::current_total_variation_mA,
+    &analysis::TrackingMetrics::duration_s};
+
+DrawRecord to_record(const io::DrawResult& d) {
+  py::dict m;
+  for (std::size_t k = 0; k < std::size(kMetricNames); ++k) m[kMetricNames[k]] = d.metrics.*kMetricMembers[k];
+  return py::make_tuple(d.index, d.values, std::string(io::outcome_name(d.outcome)), d.message, m);
+}
+
+io::DrawResult from_record(const py::handle& h) {
+  const auto t = h.cast<py::tuple>();
+  if (t.size() != 5) throw py::value_error("a Monte Carlo draw record is (index, values, outcome, message, metrics)");
+  io::DrawResult d;
+  d.index = t[0].cast<std::uint64_t>();
+  d.values = t[1].cast<std::vector<double>>();
+  const auto outcome = t[2].cast<std::string>();
+  if (outcome == "ok") d.outcome = io::DrawOutcome::Ok;
+  else if (outcome == "diverged") d.outcome = io::DrawOutcome::Diverged;
+  else if (outcome == "refused") d.outcome = io::DrawOutcome::Refused;
+  else throw py::value_error("unknown draw outcome '" + outcome + "'");
+  d.message = t[3].cast<std::string>();
+  const auto m = t[4].cast<py::dict>();
+  for (std::size_t k = 0; k < std::size(kMetricNames); ++k) d.metrics.*kMetricMembers[k] = m[kMetricNames[k]].cast<double>();
+  return d;
+}
+
+/// Draws first .. first + runs - 1 of the study (and the nominal run if asked) as records.
+py::dict montecarlo_draws(const std::string& text, const std::string& origin, const OverrideList& overrides,
+                          std::size_t runs, std::uint64_t seed, unsigned threads, std::uint64_t first, bool nominal) {
+  io::MonteCarloResult r;
+  {
+    py::gil_scoped_release release;
+    io::MonteCarloOptions o;
+    o.runs = runs;
+    o.seed = seed;
+    o.threads = std::max(1u, threads);
+    r = io::run_montecarlo_text(text, origin, to_overrides(overrides), o, first, nominal);
+  }
+  py::list draws;
+  for (const auto& d : r.draws) draws.append(to_record(d));
+  py::list keys;
+  for (const auto& g : r.box.ranges) keys.append(g.key);
+  py::dict out;
+  out["keys"] = keys;
+  out["draws"] = draws;
+  out["nominal"] = nominal ? py::object(to_record(r.nominal)) : py::object(py::none());
+  out["wall_time_s"] = r.wall_time_s;
+  out["threads"] = r.threads;
+  return out;
+}
+
+/// runs.csv and summary.json (the text `ehs montecarlo` writes) of gathered draw records.
+py::dict montecarlo_files(const std::string& text, const std::string& origin, const OverrideList& overrides,
+                          const py::list& draws, const py::handle& nominal, double wall_time_s, unsigned threads) {
+  io::MonteCarloResult r;
+  r.file = origin;
+  r.base_overrides = to_overrides(overrides);
+  for (const auto& h : draws) r.draws.push_back(from_record(h));
+  r.nominal = from_record(nominal);
+  r.wall_time_s = wall_time_s;
+  r.threads = threads;
+  std::vector<io::OutputFile> files;
+  {
+    py::gil_scoped_release release;
+    r.box = io::parse_montecarlo_box(text, origin, io::parse_scenario(text, origin, r.base_overrides));
+    for (const auto& d : r.draws) {
+      if (d.values.size() != r.box.ranges.size())
+        throw io::ScenarioError("montecarlo: a draw has " + std::to_string(d.values.size()) + " values, the box " +
+                                std::to_string(r.box.ranges.size()) + " ranges");
+    }
+    files = io::montecarlo_files(r);
+  }
+  py::dict out;
+  for (const auto& f : files) out[py::str(f.relative_path)] = py::bytes(f.content);
+  return out;
+}
+
+/// sweep.csv (the text `ehs sweep` writes) of a sweep of the scenario file.
+std::string sweep(const std::string& file, const OverrideList& overrides, const std::string& key,
+                  const std::vector<double>& values, const std::string& key2, const std::vector<double>& values2,
+                  unsigned threads) {
+  py::gil_scoped_release release;
+  if (values.empty()) throw io::ScenarioError("sweep: no values of " + key);
+  if (!key2.empty() && values2.empty()) throw io::ScenarioError("sweep: no values of " + key2);
+  const io::SweepResult r = io::run_sweep(file, to_overrides(overrides), key, values, key2, values2, std::max(1u, threads));
+  for (const auto& f : io::sweep_files(r)) {
+    if (f.relative_path == "sweep.csv") return f.content;
+  }
+  return {};
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_core, m) {
@@ -210,6 +329,56 @@ PYBIND11_MODULE(_core, m) {
     for (const char* c : sim::kTraceColumns) l.append(c);
     return l;
   }();
+
+  m.def(
+      "tune",
+      [](double wn, double zeta, const std::string& file, double k3, double k4, double v, double bw, double epsilon,
+         double Ts, double kappa, double max_current_mA, double max_pl_fraction) {
+        io::TuneRequest q;
+        q.file = file;
+        q.wn_rad_s = wn;
+        q.zeta = zeta;
+        q.k3 = k3;
+        q.k4 = k4;
+        q.v = v;
+        q.observer_bandwidth_rad_s = bw;
+        q.epsilon = epsilon;
+        q.sample_time_s = Ts;
+        q.kappa = kappa;
+        q.range.max_current_mA = max_current_mA;
+        q.range.max_load_pressure_fraction = max_pl_fraction;
+        io::TuneReport rep;
+        {
+          py::gil_scoped_release release;
+          rep = io::tune_report(q);
+        }
+        return py::make_tuple(rep.toml, rep.json);
+      },
+      py::arg("wn_rad_s"), py::arg("zeta"), py::arg("file") = std::string(), py::arg("k3") = io::TuneRequest{}.k3,
+      py::arg("k4") = io::TuneRequest{}.k4, py::arg("v") = io::TuneRequest{}.v,
+      py::arg("observer_bandwidth_rad_s") = io::TuneRequest{}.observer_bandwidth_rad_s,
+      py::arg("epsilon") = io::TuneRequest{}.epsilon, py::arg("sample_time_s") = 0.0, py::arg("kappa") = 0.0,
+      py::arg("max_current_mA") = analysis::OperatingRange{}.max_current_mA,
+      py::arg("max_load_pressure_fraction") = analysis::OperatingRange{}.max_load_pressure_fraction,
+      "`ehs tune`: (TOML text it prints, JSON text of --json). sample_time_s/kappa 0 = the file's (else 1 ms, 0.5).");
+  m.def("check", &check, py::arg("scenario"), py::arg("window") = analysis::SampledCheckOptions{}.window,
+        py::arg("along_simulated") = false, py::arg("worst_case_file") = std::string(),
+        py::arg("overrides") = OverrideList{}, py::arg("random_points") = 16, py::arg("seed") = 1,
+        "`ehs check`: the report as its --json text; with worst_case_file (the scenario file and its --set "
+        "overrides) also the worst point of the file's [montecarlo] box.");
+  m.def("montecarlo_draws", &montecarlo_draws, py::arg("text"), py::arg("origin"), py::arg("overrides"),
+        py::arg("runs"), py::arg("seed"), py::arg("threads") = 1, py::arg("first") = 0, py::arg("nominal") = true,
+        "Draws first .. first+runs-1 of the Monte Carlo study of TOML text (GIL released): dict(keys, draws, "
+        "nominal, wall_time_s, threads); a draw is a picklable (index, values, outcome, message, metrics) record "
+        "that depends only on (text, overrides, seed, index).");
+  m.def("montecarlo_files", &montecarlo_files, py::arg("text"), py::arg("origin"), py::arg("overrides"),
+        py::arg("draws"), py::arg("nominal"), py::arg("wall_time_s"), py::arg("threads"),
+        "The files `ehs montecarlo` writes (runs.csv, summary.json, summary.md) of gathered draw records, as bytes.");
+  m.def("parse_sweep_values", &io::parse_sweep_values, py::arg("text"), py::arg("option"),
+        "Values as `ehs sweep --values` reads them: \"1,2,5\", \"start:stop:n\" or \"start:stop:n:log\".");
+  m.def("sweep", &sweep, py::arg("file"), py::arg("overrides"), py::arg("key"), py::arg("values"),
+        py::arg("key2") = std::string(), py::arg("values2") = std::vector<double>{}, py::arg("threads") = 1,
+        "`ehs sweep` of a scenario file: the text of its sweep.csv (GIL released).");
 
   py::class_<PyController>(m, "Controller",
                            "The sampled controller of a scenario (any controller.type). One thread at a time "

@@ -292,3 +292,40 @@ std::vector<OutputFile> montecarlo_files(const MonteCarloResult& r) {
 }
 
 }  // namespace ehs::io
+
+namespace ehs::io {
+
+MonteCarloResult run_montecarlo_text(const std::string& text, const std::string& origin,
+                                     const std::vector<Override>& base_overrides, const MonteCarloOptions& o,
+                                     std::uint64_t first, bool with_nominal) {
+  MonteCarloResult r;
+  r.file = origin;
+  r.base_overrides = base_overrides;
+  const Scenario base = parse_scenario(text, origin, base_overrides);
+  r.box = parse_montecarlo_box(text, origin, base);
+  r.threads = std::max(1u, o.threads);
+  const auto t0 = std::chrono::steady_clock::now();
+  if (with_nominal) r.nominal = run_one(text, origin, base_overrides, false);
+  r.draws.resize(o.runs);
+  for (std::size_t k = 0; k < o.runs; ++k) {
+    r.draws[k].index = first + k;
+    r.draws[k].values = draw_values(r.box, o.seed, first + k);
+  }
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    for (std::size_t k = next++; k < o.runs; k = next++) {
+      DrawResult d = run_one(text, origin, draw_overrides(r, r.draws[k]), o.keep_traces);
+      d.index = first + k;
+      d.values = std::move(r.draws[k].values);
+      r.draws[k] = std::move(d);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < r.threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace ehs::io

@@ -50,6 +50,16 @@ struct MonteCarloResult {
 [[nodiscard]] MonteCarloResult run_montecarlo(const std::string& file, const std::vector<Override>& base_overrides,
                                               const MonteCarloOptions& o);
 
+/// The study of a scenario given as TOML text (`origin` names it in messages and is the result's
+/// file), limited to draws first .. first + o.runs - 1 (draws[k].index = first + k), with the
+/// nominal run only if `with_nominal`. Each draw equals run_montecarlo's draw of the same index
+/// (its numbers depend only on (seed, index)), so a study split into parts, e.g. over the machines
+/// of a cluster, gathers to the same draws. o.progress is not called. Throws ScenarioError.
+[[nodiscard]] MonteCarloResult run_montecarlo_text(const std::string& text, const std::string& origin,
+                                                   const std::vector<Override>& base_overrides,
+                                                   const MonteCarloOptions& o, std::uint64_t first = 0,
+                                                   bool with_nominal = true);
+
 /// The overrides that replay draw d (base overrides first).
 [[nodiscard]] std::vector<Override> draw_overrides(const MonteCarloResult& r, const DrawResult& d);
 
