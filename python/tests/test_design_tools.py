@@ -188,7 +188,7 @@ def test_sweep_unknown_key_raises_the_cli_message(small, tmp_path):
 
 
 def test_montecarlo_on_a_dask_cluster_equals_the_threaded_run(small):
-    distributed = pytest.importorskip("distributed")
+    import distributed  # Debian python3-distributed (scripts/install-deps.sh)
     with distributed.LocalCluster(n_workers=2, processes=True, threads_per_worker=1, dashboard_address=None,
                                   host="127.0.0.1") as cluster, distributed.Client(cluster) as client:
         df, summary = ehs.montecarlo(small, runs=10, seed=11, client=client, chunk=3)
