@@ -33,8 +33,12 @@ def run_figures(run_dir, label=None):
 
 def save(fig, base, formats=FORMATS):
     """Writes fig as base.png, base.pdf, base.svg (or `formats`); returns the paths."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
     paths = []
     cache_pdf_glyphs()
+    if not isinstance(fig.canvas, FigureCanvasAgg):
+        FigureCanvasAgg(fig)  # savefig then draws the PNG on this canvas, not a new one per call
     with style():
         # Lay the figure out once if it has a layout engine (constrained layout measures every
         # text), and fix the ticks, instead of doing both again for each format.

@@ -8,6 +8,7 @@ from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
 from ._data import Run, startup_window_s, title_segments
+from ._reuse import figure_and_axes
 from ._style import (ONE_COLUMN_IN, TWO_COLUMN_IN, fixed_grid, line, pack_title, set_labels, style,
                      title_height_in)
 
@@ -35,8 +36,9 @@ def _note(ax, text):
     ax.text(0.02, 0.96, text, transform=ax.transAxes, va="top", ha="left")
 
 
-def position_figure(run, width_in=ONE_COLUMN_IN, label=None):
-    """Position and reference, tracking error and valve current; start-up in its own column."""
+def position_figure(run, width_in=ONE_COLUMN_IN, label=None, cache=None):
+    """Position and reference, tracking error and valve current; start-up in its own column.
+    `cache` (a _reuse.FigureCache): draw into the kept figure of this size instead of a new one."""
     if not isinstance(run, Run):
         run = Run(run)
     d = run.trace
@@ -50,12 +52,24 @@ def position_figure(run, width_in=ONE_COLUMN_IN, label=None):
     th = title_height_in(title) + 0.04
     pos_h, row_h, mid = 1.15, 1.05, 0.56
     height = th + pos_h + mid + 2 * row_h + 0.1 + 0.36
-    with style():
+
+    def build():
         fig = Figure(figsize=(width_in, height))
         top = fixed_grid(fig, 1, 1, left=0.52, right=0.2, top=th, bottom=height - th - pos_h, wgap=0, hgap=0)
         gs = fixed_grid(fig, 2, 2, left=0.52, right=0.2, top=th + pos_h + mid, bottom=0.36, wgap=0.42, hgap=0.1,
                         width_ratios=STARTUP_RATIO)
         ax = fig.add_subplot(top[0, 0])
+        e0 = fig.add_subplot(gs[0, 0])
+        e1 = fig.add_subplot(gs[0, 1])
+        u0 = fig.add_subplot(gs[1, 0], sharex=e0)
+        u1 = fig.add_subplot(gs[1, 1], sharex=e1)
+        for a in (e0, e1):
+            a.axhline(0.0, color="0.6", lw=0.4, zorder=0)
+            a.tick_params(labelbottom=False)
+        return fig, (ax, e0, e1, u0, u1)
+
+    with style():
+        fig, (ax, e0, e1, u0, u1) = figure_and_axes(cache, ("position", width_in, height), build)
         line(ax, t, d["x1d"] * 1e3, "k--", lw=1.0, label="desired x₁d")
         line(ax, t, d["x1"] * 1e3, "C0", lw=0.8, label="actual x₁")
         ax.axvspan(t[0], t[0] + ts, color="0.88", lw=0, zorder=0)
@@ -65,17 +79,10 @@ def position_figure(run, width_in=ONE_COLUMN_IN, label=None):
         ax.set_xlim(t[0], t[-1])
         set_labels(ax, xlabel="time [s] (grey: start-up, left column below)")
         _locators(ax, 6, 3)
-        e0 = fig.add_subplot(gs[0, 0])
-        e1 = fig.add_subplot(gs[0, 1])
-        u0 = fig.add_subplot(gs[1, 0], sharex=e0)
-        u1 = fig.add_subplot(gs[1, 1], sharex=e1)
         line(e0, t[m0], err_um[m0], "C3")
         line(e1, t[m1], err_um[m1], "C3")
         line(u0, t[m0], d["u"][m0], "C2")
         line(u1, t[m1], d["u"][m1], "C2")
-        for a in (e0, e1):
-            a.axhline(0.0, color="0.6", lw=0.4, zorder=0)
-            a.tick_params(labelbottom=False)
         _set_ylim(e1, [err_um[m1]], top=0.3)
         _set_ylim(u1, [d["u"][m1]], top=0.3)
         e0.set_title("start-up", loc="left")
@@ -132,7 +139,7 @@ _STATES = [("z1", "z₁ [mm]", 1e3), ("z2", "z₂ [mm/s]", 1e3), ("z3", "z₃ [m
            ("z4", "z₄ = d [m/s³]", 1.0)]
 
 
-def estimates_figure(run, width_in=TWO_COLUMN_IN, label=None):
+def estimates_figure(run, width_in=TWO_COLUMN_IN, label=None, cache=None):
     """z1..z4: true and HGESO estimate at start-up, after start-up, and the error z_hat - z; for a
     sampled run also what a rig measures (y and its forward differences), and the middle column
     as a 20 ms moving average (at 1 kHz the current's quantisation noise moves every z_i)."""
@@ -160,19 +167,30 @@ def estimates_figure(run, width_in=TWO_COLUMN_IN, label=None):
     th = title_height_in(title) + 0.2
     row_h, gap = 1.3, 0.16
     height = th + 4 * row_h + 3 * gap + 0.36
-    with style():
+
+    def build():
         fig = Figure(figsize=(width_in, height))
         gs = fixed_grid(fig, 4, 3, left=0.55, right=0.2, top=th, bottom=0.36, wgap=0.5, hgap=gap,
                         width_ratios=(1.0, 2.2, 2.2))
         first = [None, None, None]
         axes = []
-        for row, (n, ylabel, k) in enumerate(_STATES):
+        for row in range(len(_STATES)):
             a0 = fig.add_subplot(gs[row, 0], sharex=first[0])
             a1 = fig.add_subplot(gs[row, 1], sharex=first[1])
             a2 = fig.add_subplot(gs[row, 2], sharex=first[2])
             if row == 0:
                 first = [a0, a1, a2]
             axes.append((a0, a1, a2))
+            a2.axhline(0.0, color="0.6", lw=0.4, zorder=0)
+            if row < len(_STATES) - 1:
+                for a in (a0, a1, a2):
+                    a.tick_params(labelbottom=False)
+        return fig, axes
+
+    with style():
+        fig, axes = figure_and_axes(cache, ("estimates", width_in, height), build)
+        for row, (n, ylabel, k) in enumerate(_STATES):
+            a0, a1, a2 = axes[row]
             z, zh = d[n] * k, d[n + "_hat"] * k
             line(a0, t[m0], z[m0], "k", lw=1.0)
             line(a0, t[m0], zh[m0], "C1--", lw=0.8)
@@ -188,7 +206,6 @@ def estimates_figure(run, width_in=TWO_COLUMN_IN, label=None):
             e = zh - z
             rms = float(np.sqrt(np.mean(e[m1] ** 2)))
             line(a2, t[m1], e[m1], "C3", lw=0.6, zorder=3)
-            a2.axhline(0.0, color="0.6", lw=0.4, zorder=0)
             lims = [e[m1]]
             note = f"rms: HGESO {rms:.2g}"
             if rig is not None and n in ("z2", "z3"):
@@ -204,8 +221,6 @@ def estimates_figure(run, width_in=TWO_COLUMN_IN, label=None):
             set_labels(a0, ylabel=ylabel, ylabel_in=0.45)
             for a in (a0, a1, a2):
                 _locators(a, 2 if a is a0 else 4, 3)
-                if row < len(_STATES) - 1:
-                    a.tick_params(labelbottom=False)
         axes[0][0].set_title("start-up", loc="left")
         # Centred, so that an axis offset text (e.g. "1e-7", top left) cannot run into them.
         axes[0][1].set_title("after start-up" + (f", {SMOOTH_S * 1e3:g} ms moving average" if n_avg > 1 else ""))
