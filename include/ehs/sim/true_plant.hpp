@@ -132,11 +132,15 @@ class TruePlant {
 // measurable part of a Monte Carlo draw (docs/design-tools.md, Speed).
 
 namespace detail {
-// tanh(y) = (1 - e) / (1 + e) with e = exp(-2 |y|), sign of y. glibc's tanh (through expm1) was
-// 40 % of a Monte Carlo draw's time, std::exp about 3 x cheaper. The absolute error is at most a
-// few 1e-16 (the cancellation in 1 - e for small |y|): below 1e-13 N of friction force, rounding.
+// tanh(y) = (1 - e) / (1 + e) with e = exp(-2 |y|), sign of y, for |y| >= 0.5: glibc's tanh
+// (through expm1) was 40 % of a Monte Carlo draw's time, std::exp about 3 x cheaper, and there the
+// relative error is a few ulp. Below 0.5 the cancellation in 1 - e would make the relative error
+// grow like 1e-16 / |y|; CVODE's difference-quotient Jacobian (the continuous loop) is sensitive to
+// that noise (it changed fig1's step count by a third), so std::tanh is kept there.
 inline double tanh_via_exp(double y) noexcept {
-  const double e = std::exp(-2.0 * std::abs(y));
+  const double a = std::abs(y);
+  if (a < 0.5) return std::tanh(y);
+  const double e = std::exp(-2.0 * a);
   return std::copysign((1.0 - e) / (1.0 + e), y);
 }
 }  // namespace detail
