@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "commands.hpp"
+#include "ehs/io/publication.hpp"
 #include "ehs/analysis/sampled_check.hpp"
 #include "ehs/io/design.hpp"
 #include "ehs/io/scenario.hpp"
@@ -92,9 +93,7 @@ void add_check_command(CLI::App& app, Runner& run) {
         json = io::check_json(s, r, &w);
       }
       if (!opt->json.empty()) {
-        std::ofstream out(opt->json, std::ios::binary);
-        out << json;
-        if (!out) throw std::runtime_error("cannot write " + opt->json);
+        io::write_file_atomic(opt->json, json);
       }
       return check_exit_code(verdict);
     };

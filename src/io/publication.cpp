@@ -368,4 +368,27 @@ void publish_directory(const std::string& dir, const std::vector<OutputFile>& fi
   pub.commit();
 }
 
+void write_file_atomic(const std::string& path, const std::string& content) {
+  const fs::path target(path);
+  if (target.filename().empty()) throw std::runtime_error("cannot write " + path + ": not a file name");
+  const fs::path tmp = target.parent_path() / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()));
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+  std::size_t done = 0;
+  while (done < content.size()) {
+    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    done += static_cast<std::size_t>(n);
+  }
+  const int e = errno;
+  const bool ok = done == content.size() && ::fsync(fd) == 0;
+  ::close(fd);
+  if (!ok || ::rename(tmp.c_str(), target.c_str()) != 0) {
+    const int e2 = ok ? errno : e;
+    ::unlink(tmp.c_str());
+    throw std::runtime_error("cannot write " + path + ": " + std::strerror(e2));
+  }
+}
+
 }  // namespace ehs::io

@@ -51,6 +51,11 @@ class Publication {
 /// Publication of `files` as the whole directory `dir` (no plotting step).
 void publish_directory(const std::string& dir, const std::vector<OutputFile>& files);
 
+/// One file written whole or not at all: `content` into a temporary sibling ".NAME.tmp-<pid>" of
+/// `path`, flushed, then renamed over `path` (an existing file is replaced only by a complete one).
+/// Throws std::runtime_error naming the path (the temporary is removed). Used for --json reports.
+void write_file_atomic(const std::string& path, const std::string& content);
+
 /// Test hook: if the environment variable EHS_TEST_FAIL_AT equals `step`, throws
 /// std::runtime_error; if EHS_TEST_KILL_AT equals `step`, raises EHS_TEST_SIGNAL (a signal
 /// number, default SIGKILL) on this process. Steps, in order: staged (staging directory made),
