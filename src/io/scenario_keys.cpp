@@ -77,16 +77,12 @@ std::string to_toml(const Scenario& s) {
 std::vector<KeyInfo> scenario_keys() {
   std::vector<KeyInfo> keys;
   for (const auto& k : default_keys().keys) {
-    KeyInfo i{k.key, k.unit, k.rule, k.doc, k.value, kind_name(k.kind)};
-    i.lo = k.range.lo;
-    i.hi = k.range.hi;
-    i.lo_closed = k.range.lo_closed;
-    i.hi_closed = k.range.hi_closed;
-    i.allow_inf = k.range.allow_inf;
-    i.choices = k.choices;
-    i.text_rule = k.text_rule == param::TextRule::FileName ? "file_name"
-                  : k.text_rule == param::TextRule::List   ? "list"
-                                                           : "any";
+    const char* text_rule = k.text_rule == param::TextRule::FileName ? "file_name"
+                            : k.text_rule == param::TextRule::List   ? "list"
+                                                                     : "any";
+    KeyInfo i{k.key,           k.unit,           k.rule,           k.doc,           k.value,   kind_name(k.kind),
+              k.range.lo,      k.range.hi,       k.range.lo_closed, k.range.hi_closed, k.range.allow_inf, k.choices,
+              text_rule};
     keys.push_back(std::move(i));
   }
   return keys;
