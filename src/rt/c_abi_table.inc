@@ -22,6 +22,7 @@ inline constexpr ehs::rt::c_abi::Slot kSlots_ehs_rt_params[] = {
     {"k4", offsetof(ehs_rt_params, k4), ehs::rt::c_abi::CType::Double},
     {"v", offsetof(ehs_rt_params, v), ehs::rt::c_abi::CType::Double},
     {"kd_max_rad_s", offsetof(ehs_rt_params, kd_max_rad_s), ehs::rt::c_abi::CType::Double},
+    {"dhat_max_m_s3", offsetof(ehs_rt_params, dhat_max_m_s3), ehs::rt::c_abi::CType::Double},
     {"observer_bandwidth_rad_s", offsetof(ehs_rt_params, observer_bandwidth_rad_s), ehs::rt::c_abi::CType::Double},
     {"observer_Lc1", offsetof(ehs_rt_params, observer_Lc1), ehs::rt::c_abi::CType::Double},
     {"observer_Lc2", offsetof(ehs_rt_params, observer_Lc2), ehs::rt::c_abi::CType::Double},

@@ -4,6 +4,7 @@
 //   e1 = z1 - r,            z2d = -k1 e1 + r'                                         (10),(55)
 //   e2 = z2 - z2d,          z3d = -k2 e2 + dz2d/dt                                    (55)
 //   e3 = z3 - z3d
+//   d_hat clipped to +-dhat_max (a bound on the compensated disturbance; inf = the paper's law)
 //   k_d = k4 sqrt(d_hat^2 + v)  (bounded by kd_max_rad_s)                             (13)
 //   u_n = -alpha(z) - k3 e3 + dz3d/dt - d_hat - k_d e3                                (15)
 //   u   = u_n / beta_u,  beta_u = beta(z, sgn(u_n))                                   (14)-(15)
@@ -37,6 +38,7 @@ struct BacksteppingGains {
   double k4 = 1.0;     ///< nonlinear gain factor of (13) [s^2/m]; 0 disables the nonlinear gain
   double v = 0.001;    ///< (13) [m^2/s^6]
   double kd_max_rad_s = std::numeric_limits<double>::infinity();  ///< bound on k_d (sampled loops)
+  double dhat_max_m_s3 = std::numeric_limits<double>::infinity();  ///< bound on |d_hat| in (13), (15)
 
   template <class V>
   void describe(V& vis) {
@@ -48,6 +50,11 @@ struct BacksteppingGains {
     vis.number(k4, {"k4", "s^2/m", "nonlinear gain factor of (13); 0 disables the nonlinear gain"}, non_negative());
     vis.number(v, {"v", "m^2/s^6", "v of (13)"}, positive());
     vis.number(kd_max_rad_s, {"kd_max_rad_s", "rad/s", "upper bound on k_d of (13); unbounded in continuous time"},
+               non_negative_or_inf());
+    vis.number(dhat_max_m_s3,
+               {"dhat_max_m_s3", "m/s^3",
+                "bound on the disturbance estimate |d_hat| that (15) compensates and (13) uses (limits a transient of "
+                "the observer, e.g. after a fault); 0 = no compensation"},
                non_negative_or_inf());
   }
   /// Empty if valid; else the first problem naming prefix + the field, the rule and the value.
@@ -71,7 +78,8 @@ struct BacksteppingTerms {
                                                         const std::array<double, 4>& zh,
                                                         const ReferenceSample& ref) noexcept {
   BacksteppingTerms t;
-  const double z1 = zh[0], z2 = zh[1], z3 = zh[2], dhat = zh[3];
+  const double z1 = zh[0], z2 = zh[1], z3 = zh[2];
+  const double dhat = zh[3] < -g.dhat_max_m_s3 ? -g.dhat_max_m_s3 : (zh[3] > g.dhat_max_m_s3 ? g.dhat_max_m_s3 : zh[3]);
   t.e1 = z1 - ref.r;
   t.z2d = -g.k1 * t.e1 + ref.rd;
   t.e2 = z2 - t.z2d;

@@ -33,7 +33,8 @@
  *   5. ehs_rt_abi_version() >> 16 is the major version: a client must refuse a library whose major
  *      version differs from the header's EHS_RT_ABI_VERSION >> 16.
  * History: 0x00010000 the first versioned ABI; 0x00010001 appended reference_shaper_bandwidth_rad_s
- * to every params struct (the fields after the marker "version 1.1" below).
+ * to every params struct; 0x00010002 appended dhat_max_m_s3 to ehs_rt_params (the fields after the
+ * markers "version 1.x" in ehs_rt_params.h).
  *
  * Status codes mirror ehs::rt::Status (>= 0: a command was computed; < 0: the sample was rejected
  * and the safe current of the fault policy was output), plus setup errors below -99.
@@ -55,7 +56,7 @@
 extern "C" {
 #endif
 
-#define EHS_RT_ABI_VERSION 0x00010001u
+#define EHS_RT_ABI_VERSION 0x00010002u
 
 typedef enum ehs_rt_status {
   EHS_RT_OK = 0,

@@ -8,7 +8,7 @@
 #include <stddef.h>
 
 /* The newest ABI version that added a params field (EHS_RT_ABI_VERSION is at least this). */
-#define EHS_RT_PARAMS_LAYOUT_VERSION 0x00010001u
+#define EHS_RT_PARAMS_LAYOUT_VERSION 0x00010002u
 /* Declares a field of an X(type, name) list below. */
 #define EHS_RT_DECLARE_PARAM(type, name) type name;
 
@@ -56,6 +56,8 @@ typedef struct ehs_rt_params {
   int reinit_after_faults; /* [-] fault policy: re-initialise the observer after more consecutive faults than this; >= 0; default 20 */
   /* version 1.1 */
   double reference_shaper_bandwidth_rad_s; /* [rad/s] bandwidth w of the shaper w^4/(s+w)^4 of a streamed position setpoint; finite and > 0; default 100 */
+  /* version 1.2 */
+  double dhat_max_m_s3; /* [m/s^3] bound on the disturbance estimate |d_hat| that (15) compensates and (13) uses (limits a transient of the observer, e.g. after a fault); 0 = no compensation; >= 0 (inf = no bound); default inf */
 } ehs_rt_params;
 #define EHS_RT_PARAMS_FIELDS_V1_0(X) \
   X(double, m_kg) \
@@ -98,6 +100,8 @@ typedef struct ehs_rt_params {
   X(int, reinit_after_faults)
 #define EHS_RT_PARAMS_FIELDS_V1_1(X) \
   X(double, reference_shaper_bandwidth_rad_s)
+#define EHS_RT_PARAMS_FIELDS_V1_2(X) \
+  X(double, dhat_max_m_s3)
 #define EHS_RT_PARAMS_MIN_SIZE offsetof(ehs_rt_params, reference_shaper_bandwidth_rad_s) /* the first version's size (rule 4) */
 
 /* the baseline (72) (defaults: the printed variant) */
