@@ -1,4 +1,4 @@
-// backstepping.dhat_max_m_s3 (controller.dhat_max_m_s3): the law (55) uses the disturbance
+// controller.dhat_max_m_s3 (BacksteppingGains): the law (55) uses the disturbance
 // estimate clipped to +-bound, and with the default (inf) it is the unbounded law.
 #include <gtest/gtest.h>
 

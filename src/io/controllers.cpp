@@ -11,6 +11,7 @@
 #include "ehs/rt/conventional_backstepping.hpp"
 #include "ehs/rt/hgeso_controller.hpp"
 #include "ehs/rt/ladrc.hpp"
+#include "ehs/rt/p_velocity_ff.hpp"
 #include "ehs/rt/pid.hpp"
 
 namespace ehs::io {
@@ -46,6 +47,10 @@ std::string needs_pressure_sensor(const Scenario& s) {
   return {};
 }
 
+rt::PVelocityFfControllerParams p_vff_params(const Scenario& s) {
+  return {s.axis, s.plant, s.p_vff, s.reference};
+}
+
 constexpr std::array kRows{
     ControllerRow{"proposed", "the paper's method: discrete HGESO (38) + backstepping (55) with the nonlinear gain (13)",
                   "controller, observer, plant, reference, axis", make<rt::HgesoBacksteppingController, proposed_controller_params>,
@@ -62,6 +67,9 @@ constexpr std::array kRows{
                   make<rt::PidController, pid_params>, check<pid_params>, false, true},
     ControllerRow{"ladrc", "linear ADRC of order 1-3 (discrete current-estimator ESO)", "ladrc, plant, reference, axis",
                   make<rt::LadrcController, ladrc_params>, check<ladrc_params>, false, true},
+    ControllerRow{"p_vff", "P + velocity feedforward through the nominal flow gain (the industrial position loop)",
+                  "p_vff, plant, reference, axis", make<rt::PVelocityFfController, p_vff_params>, check<p_vff_params>,
+                  false, false},
 };
 
 constexpr auto kNames = [] {

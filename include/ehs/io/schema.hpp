@@ -22,6 +22,7 @@
 #include "ehs/rt/conventional_backstepping.hpp"
 #include "ehs/rt/hgeso.hpp"
 #include "ehs/rt/ladrc.hpp"
+#include "ehs/rt/p_velocity_ff.hpp"
 #include "ehs/rt/pid.hpp"
 #include "ehs/rt/reference.hpp"
 #include "ehs/sim/continuous_settings.hpp"
@@ -188,6 +189,7 @@ struct Scenario {
   BacksteppingSettings backstepping;
   rt::PidParams pid;
   rt::LadrcParams ladrc;
+  rt::PVelocityFfParams p_vff;
 
   template <class V>
   void describe(V& v) {
@@ -208,6 +210,7 @@ struct Scenario {
     v.section(backstepping, {"backstepping", "-", "baseline (72), docs/baselines.md"});
     v.section(pid, {"pid", "-", "baseline PID, docs/baselines.md"});
     v.section(ladrc, {"ladrc", "-", "baseline linear ADRC, docs/baselines.md"});
+    v.section(p_vff, {"p_vff", "-", "baseline P + velocity feedforward, docs/baselines.md"});
   }
 
   /// Empty if every setting is valid, alone and together; else the first problem, naming the

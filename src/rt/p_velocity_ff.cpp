@@ -1,0 +1,54 @@
+#include "ehs/rt/p_velocity_ff.hpp"
+
+#include <cmath>
+
+#include "ehs/model/normal_form.hpp"
+
+namespace ehs::rt {
+
+std::string PVelocityFfControllerParams::validate(std::string_view law_prefix) const {
+  if (auto m = axis.validate("axis."); !m.empty()) return m;
+  if (auto m = plant.validate("plant."); !m.empty()) return m;
+  if (auto m = law.validate(law_prefix); !m.empty()) return m;
+  if (auto m = reference.validate("reference."); !m.empty()) return m;
+  return {};
+}
+
+namespace {
+constexpr DiagnosticInfo kDiagnostics[] = {
+    {"v_cmd", "m/s", "commanded piston velocity kp (r - y) + kff r'"},
+    {"K_v", "m/s per mA", "flow gain of valve and cylinder used for the current"},
+};
+}  // namespace
+
+PVelocityFfController::PVelocityFfController(const PVelocityFfControllerParams& params)
+    : SampledController(checked(params).axis, false, params.reference),
+      p_(params),
+      c_(model::derive_coefficients(params.plant)) {}
+
+std::span<const DiagnosticInfo> PVelocityFfController::diagnostics() const noexcept { return kDiagnostics; }
+
+void PVelocityFfController::law_reset() noexcept { v_cmd_ = gain_ = 0.0; }
+void PVelocityFfController::initialise(const AxisInput&) noexcept {}
+void PVelocityFfController::observe(const AxisInput&, double, double) noexcept {}
+void PVelocityFfController::predict_only(double) noexcept { v_cmd_ = gain_ = 0.0; }
+
+LawCommand PVelocityFfController::command(const AxisInput& in, const Setpoint& sp, double) noexcept {
+  const ReferenceSample& r = sp.now();
+  v_cmd_ = p_.law.kp_1_s * (r.r - in.position_m) + p_.law.velocity_feedforward * r.rd;
+  double dp = c_.Ps;  // the pressure drop across the metering edges (6): Ps - sgn(u) P_L
+  if (p_.law.flow_gain_at_load && std::isfinite(in.load_pressure_Pa)) {
+    dp = c_.Ps - (v_cmd_ >= 0.0 ? in.load_pressure_Pa : -in.load_pressure_Pa);
+    const double floor = model::kMinValveDrop * c_.Ps;  // at or beyond supply: the model's floor
+    if (!(dp > floor)) dp = floor;
+  }
+  gain_ = c_.bu * std::sqrt(dp) / c_.h2;
+  return {v_cmd_ / gain_, false, 0.0};
+}
+
+void PVelocityFfController::write_diagnostics(double* d) const noexcept {
+  d[0] = v_cmd_;
+  d[1] = gain_;
+}
+
+}  // namespace ehs::rt
