@@ -74,13 +74,14 @@ def main():
     ap.add_argument("ehs", nargs="?", default=os.path.join(ROOT, "build", "bin", "ehs"))
     ap.add_argument("--repetitions", type=int, default=21)
     ap.add_argument("--json", help="write the results here")
+    ap.add_argument("--only-fig1", action="store_true", help="only the fig1 case (and its goal)")
     a = ap.parse_args()
     ehs = os.path.abspath(a.ehs)
     out = tempfile.mkdtemp(prefix="ehs-bench-")
     scen = os.path.join(ROOT, "scenarios", "paper")
     results = [bench("fig1", [ehs, "run", os.path.join(scen, "fig1_sine.toml"), "--out", os.path.join(out, "fig1")],
                      a.repetitions)]
-    for d in (10, 40, 160):
+    for d in (() if a.only_fig1 else (10, 40, 160)):
         argv = [ehs, "run", os.path.join(scen, "experiment_1khz.toml"), "--set", f"sim.duration_s={d}",
                 "--set", "sim.output_interval_s=1", "--out", os.path.join(out, f"sampled{d}")]
         results.append(bench(f"sampled {d} s", argv, max(3, a.repetitions // 4 if d == 160 else a.repetitions // 2)))
@@ -88,8 +89,9 @@ def main():
     if results[0]["median_wall_ms"] > 15.0:
         print(f"goal missed: fig1 median wall {results[0]['median_wall_ms']:.2f} ms > 15 ms")
         ok = False
-    growth = results[-1]["median_max_rss_MB"] / results[1]["median_max_rss_MB"]
-    print(f"peak memory 160 s / 10 s: {growth:.3f}")
+    growth = results[-1]["median_max_rss_MB"] / results[1]["median_max_rss_MB"] if len(results) > 1 else 1.0
+    if len(results) > 1:
+        print(f"peak memory 160 s / 10 s: {growth:.3f}")
     if growth > 1.10:
         print("goal missed: memory grows with the duration")
         ok = False
@@ -98,6 +100,7 @@ def main():
             json.dump(results, f, indent=2)
     import shutil
     shutil.rmtree(out, ignore_errors=True)
+    print(f"load average {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f} {os.getloadavg()[2]:.2f}")
     return 0 if ok else 1
 
 

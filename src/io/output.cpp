@@ -1,5 +1,7 @@
 #include "ehs/io/output.hpp"
 
+#include "ehs/io/number_format.hpp"
+
 #include <bit>
 #include <charconv>
 #include <cmath>
@@ -42,8 +44,7 @@ void write_trace_csv(const std::vector<sim::TraceRow>& trace, ByteSink& out) {
         std::memcpy(p, at[j], len[j]);
         p += len[j];
       } else {
-        // chars_format::general with a precision is printf's %.*g (C++20 [charconv.to.chars]).
-        p = std::to_chars(p, p + 32, v, std::chars_format::general, 10).ptr;
+        p = format_g10(p, v);  // "%.10g" (number_format.hpp)
       }
       len[i] = static_cast<std::size_t>(p - at[i]);
       *p++ = i + 1 < sim::kTraceColumnCount ? ',' : '\n';
