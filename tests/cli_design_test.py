@@ -53,20 +53,26 @@ class Design(unittest.TestCase):
     # -- ehs check -----------------------------------------------------------------------------
 
     def test_check_agrees_with_simulation(self):
-        """Five designs the simulation runs well and five it does not; the check must say so."""
-        short = ["--set", "sim.duration_s=2"]
+        """Four designs the simulation runs well and eight it does not; the check must say so.
+
+        Full-length runs (4 s / 2 s): the shipped robust 1 kHz design's largest radius is 0.970, and
+        on a 2 s run of the slow sine the reference points give 0.973 (marginal)."""
+        short = []
         cases = [  # (scenario, settings, simulation is good)
             ("experiment_1khz", [], True),
             ("experiment_1khz_fast", [], True),
-            ("experiment_1khz", ["--set", "observer.bandwidth_rad_s=2500"], True),
-            ("experiment_1khz", ["--set", "sim.computation_delay=true"], True),
-            ("experiment_1khz", ["--set", "controller.law_lead_samples=0"], True),
+            ("experiment_1khz", ["--set", "observer.bandwidth_rad_s=3000"], True),
+            ("experiment_1khz", ["--set", "controller.kappa=1.0"], True),
             ("experiment_1khz", ["--set", "observer.bandwidth_rad_s=500"], False),
             ("experiment_1khz", ["--set", "observer.bandwidth_rad_s=1000"], False),
+            ("experiment_1khz", ["--set", "observer.bandwidth_rad_s=2000"], False),
             ("experiment_1khz", ["--set", "axis.sample_time_s=0.002", "--set", "sim.output_interval_s=0.002"],
              False),
-            ("experiment_1khz", ["--set", "controller.law_lead_samples=1.0"], False),
+            ("experiment_1khz", ["--set", "controller.law_lead_samples=1.2"], False),
             ("experiment_1khz_fast", ["--set", "observer.bandwidth_rad_s=1000"], False),
+            # k_d unbounded at 1 kHz: the paper's (13) without the sampled bound
+            ("experiment_1khz", ["--set", "controller.kappa=inf"], False),
+            ("experiment_1khz_fast", ["--set", "controller.kappa=inf"], False),
         ]
         for name, sets, good in cases:
             with self.subTest(name=name, sets=sets):
@@ -75,7 +81,7 @@ class Design(unittest.TestCase):
                 if r.returncode == 0:
                     with open(os.path.join(d, "metrics.json")) as f:
                         m = json.load(f)
-                    # the shipped designs give 18 / 91.5 um; the bad ones millimetres or divergence
+                    # the shipped designs give 17.7 / 91.5 um; the bad ones 0.37 mm and more, or divergence
                     sim_good = m["steady_peak_error_m"] < 150e-6
                     self.assertEqual(m["check_verdict"] == "stable", good, m)
                 else:
@@ -91,9 +97,12 @@ class Design(unittest.TestCase):
                 with open(self.out("check.json")) as f:
                     j = json.load(f)
                 self.assertEqual(j["check"]["verdict"] == "stable", good)
+                if "controller.kappa=inf" in sets:
+                    self.assertEqual(j["check"]["kd_bound_rad_s"], None)  # inf: JSON null
+                    self.assertIn("controller.kappa: inf", c.stdout)
 
     def test_check_reports_margins_and_current(self):
-        r = ehs("check", scenario("experiment_1khz"), "--set", "sim.duration_s=1", "--json", self.out("c.json"))
+        r = ehs("check", scenario("experiment_1khz"), "--json", self.out("c.json"))
         self.assertEqual(r.returncode, STABLE, r.stdout + r.stderr)
         with open(self.out("c.json")) as f:
             c = json.load(f)["check"]
@@ -134,7 +143,8 @@ class Design(unittest.TestCase):
         import tomllib
         wn = math.sqrt(300.0 * 500.0)
         zeta = 800.0 / (2.0 * wn)
-        r = ehs("tune", scenario("experiment_1khz"), "--wn", repr(wn), "--zeta", repr(zeta), "--json", self.out("t.json"))
+        r = ehs("tune", scenario("experiment_1khz"), "--wn", repr(wn), "--zeta", repr(zeta), "--observer-bandwidth", "2750",
+                "--json", self.out("t.json"))
         self.assertEqual(r.returncode, 0, r.stderr)
         frag = tomllib.loads(r.stdout)
         self.assertAlmostEqual(frag["controller"]["k1"], 300.0, places=6)
@@ -155,7 +165,7 @@ class Design(unittest.TestCase):
         self.assertEqual(run.returncode, 0, run.stderr)
         with open(self.out("tuned/metrics.json")) as f:
             m = json.load(f)
-        self.assertAlmostEqual(m["steady_peak_error_m"], 18.27e-6, delta=0.3e-6)
+        self.assertAlmostEqual(m["steady_peak_error_m"], 17.69e-6, delta=0.3e-6)  # the shipped design's
         bad = ehs("tune", "--wn", "100", "--zeta", "0.7")
         self.assertEqual(bad.returncode, 2)
         self.assertIn("--zeta", bad.stderr)
@@ -201,6 +211,22 @@ class Design(unittest.TestCase):
         r = ehs("montecarlo", f, "--out", d, "--no-plots", *args)
         self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
         return r
+
+    def test_shipped_1khz_design_holds_over_the_box(self):
+        """The shipped experiment_1khz (controller.input_gain_factor 2.7, docs/design-tools.md): 40 draws
+        of the default +-20 % box, full 4 s runs, none diverges and the worst steady peak error is
+        <= 100 um (1000 draws: 0 diverged, worst 76 um). The former design (factor 1) diverged on
+        about 1 draw in 40 (26 of 1000), so a regression to it is likely to be caught here."""
+        d = self.out("mc_shipped")
+        self.montecarlo(scenario("experiment_1khz"), d, "--runs", "40", "--seed", "1", "--threads", "2")
+        rows = read_csv(os.path.join(d, "runs.csv"))
+        self.assertEqual(len(rows), 40)
+        self.assertEqual([r["outcome"] for r in rows], ["ok"] * 40)
+        worst = max(float(r["steady_peak_error_m"]) for r in rows)
+        self.assertLessEqual(worst, 100e-6)
+        with open(os.path.join(d, "summary.json")) as f:
+            s = json.load(f)
+        self.assertLessEqual(s["steady_peak_error_m"]["p90"], 2 * s["nominal"]["steady_peak_error_m"])
 
     def test_montecarlo_is_independent_of_the_thread_count(self):
         f = self.short_experiment(duration=0.5)

@@ -361,7 +361,15 @@ std::vector<std::string> sampled_rules(const rt::HgesoControllerParams& p, const
     out.emplace_back(buf);
   }
   const double kd = p.kd_bound_rad_s();
-  const double fastest = std::max({p.gains.k1, p.gains.k2, p.gains.k3 + kd});
+  if (!std::isfinite(kd)) {
+    std::snprintf(buf, sizeof buf,
+                  "controller.kappa: inf (and controller.kd_max_rad_s inf) leaves k_d of (13) unbounded: the e3 pole "
+                  "1 - (k3 + k_d) Ts leaves the unit circle once k_d > 2 / Ts - k3 = %.0f rad/s",
+                  2.0 / Ts - p.gains.k3);
+    out.emplace_back(buf);
+  }
+  // An unbounded k_d is reported above; the observer rule then uses k3 alone.
+  const double fastest = std::max({p.gains.k1, p.gains.k2, p.gains.k3 + (std::isfinite(kd) ? kd : 0.0)});
   for (const auto& [name, k] : {std::pair<const char*, double>{"controller.k1", p.gains.k1}, {"controller.k2", p.gains.k2},
                                 {"controller.k3", p.gains.k3}}) {
     if (k * Ts >= 1.0) {

@@ -170,6 +170,7 @@ rt::HgesoControllerParams proposed_controller_params(const Scenario& s) {
   p.observer.bandwidth_rad_s = s.observer.bandwidth_rad_s;
   p.kappa = s.controller.kappa;
   p.law_lead_samples = s.controller.law_lead_samples;
+  p.plant.kv_m_per_mA *= s.controller.input_gain_factor;  // the controller's model only
   return p;
 }
 

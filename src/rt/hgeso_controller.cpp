@@ -27,8 +27,8 @@ std::string HgesoControllerParams::validate() const {
   if (std::string e = gains.validate("gains."); !e.empty()) return e;
   if (std::string e = reference.validate("reference."); !e.empty()) return e;
   if (std::string e = observer.validate(model::derive_coefficients(plant), axis.sample_time_s); !e.empty()) return e;
-  if (!std::isfinite(kappa) || kappa <= 0.0 || kappa > 1.0) {
-    return "kappa: must be in (0, 1] (bound (k3 + k_d) Ts <= kappa on the nonlinear gain)";
+  if (std::isnan(kappa) || kappa <= 0.0 || (kappa > 1.0 && !std::isinf(kappa))) {
+    return "kappa: must be in (0, 1] or inf (bound (k3 + k_d) Ts <= kappa on the nonlinear gain; inf = unbounded)";
   }
   if (!std::isfinite(law_lead_samples) || law_lead_samples < 0.0 || law_lead_samples > 2.0) {
     return "law_lead_samples: must be in [0, 2] (sample periods)";

@@ -93,16 +93,25 @@ struct ControllerSettings {
   rt::BacksteppingGains gains;
   double kappa = 0.5;             ///< sampled: (k3 + k_d) Ts <= kappa
   double law_lead_samples = 0.5;  ///< sampled: (55) on the estimate predicted this many periods ahead
+  /// sampled: the controller's model of the valve gain is input_gain_factor x plant.kv (the
+  /// observer's and the law's b_u, so beta of (9)); the simulated plant keeps plant.kv. > 1
+  /// overestimates the input gain, which widens the tolerated valve-gain range upward (docs/design-tools.md).
+  double input_gain_factor = 1.0;
   template <class V>
   void describe(V& v) {
     v.keyword(type, {"type", "-", "controller of the run: the paper's method or a baseline (docs/baselines.md)"},
               param::Names{controller_names()});
     v.inline_fields(gains);
-    v.number(kappa, {"kappa", "-", "sampled controller: bound (k3 + k_d) Ts <= kappa on (13)"},
-             param::half_open(0.0, 1.0));
+    v.number(kappa, {"kappa", "-", "sampled controller: bound (k3 + k_d) Ts <= kappa on (13); inf = the paper's unbounded (13)"},
+             param::Range{0.0, 1.0, false, true, true, ""});
     v.number(law_lead_samples,
              {"law_lead_samples", "-", "sampled controller: evaluate (55) on the estimate predicted this many periods ahead"},
              param::closed(0.0, 2.0));
+    v.number(input_gain_factor,
+             {"input_gain_factor", "-",
+              "sampled controller: its model's valve gain is this x plant.kv (the simulated plant keeps plant.kv); > 1 "
+              "overestimates the input gain (docs/design-tools.md)"},
+             param::closed(0.1, 10.0));
   }
 };
 

@@ -67,7 +67,7 @@ struct Range {
 
   [[nodiscard]] constexpr bool ok(double x) const noexcept {
     if (std::isnan(x)) return false;
-    if (std::isinf(x)) return allow_inf && x > 0 && hi == std::numeric_limits<double>::infinity();
+    if (std::isinf(x)) return allow_inf && x > 0;  // +inf beside a finite range: "in (0, 1] (inf = ...)"
     const bool above = lo_closed ? x >= lo : x > lo;
     const bool below = hi_closed ? x <= hi : x < hi;
     return above && below;

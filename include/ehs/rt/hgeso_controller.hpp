@@ -41,7 +41,7 @@ struct HgesoControllerParams {
   ReferenceParams reference{};       ///< x1d(t), evaluated at the sample time stamps
   /// observer.bandwidth_rad_s = omega_o (error eigenvalues at exp(-omega_o Ts)), or given Lc.
   DiscreteHgesoParams observer{};
-  double kappa = 0.5;                ///< bound (k3 + k_d) Ts <= kappa on the nonlinear gain
+  double kappa = 0.5;                ///< bound (k3 + k_d) Ts <= kappa on (13), in (0, 1]; inf = unbounded
   double law_lead_samples = 0.5;     ///< evaluate (55) on the estimate predicted this many periods
                                      ///< ahead (0.5: the mean delay of the zero-order hold), [0, 2]
 
