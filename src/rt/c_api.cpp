@@ -297,3 +297,140 @@ const char* ehs_rt_diagnostic_unit(const ehs_rt_controller* c, int i) {
 }
 
 }  // extern "C"
+
+// ---- Parameters at run time (ehs_rt.h, the block "Parameters at run time") ------------------
+// Self-contained: its own C -> C++ mapping over the header's field lists, so that it does not
+// depend on the helpers above.
+namespace {
+
+template <class Cpp, class C>
+void rt_update_assign(Cpp& cpp, const C& c) {
+  if constexpr (std::is_same_v<Cpp, bool>) {
+    cpp = c != 0;
+  } else {
+    cpp = static_cast<Cpp>(c);
+  }
+}
+
+#define EHS_RT_UPDATE_READ(type, name, path) \
+  if (offsetof(CStruct, name) + sizeof(type) <= c.struct_size) rt_update_assign(p.path, c.name);
+
+void rt_update_error(char* err, std::size_t n, const std::string& msg) {
+  if (err != nullptr && n > 0) std::snprintf(err, n, "%s", msg.c_str());
+}
+
+std::string rt_update_enum_check(int value, int lo, int hi, const char* field, const char* meaning) {
+  if (value >= lo && value <= hi) return {};
+  return std::string(field) + ": must be " + meaning + " (got " + std::to_string(value) + ")";
+}
+
+/// The common part: arguments, the controller's type, validation and publication.
+template <class Controller, class CStruct, class Read>
+ehs_rt_status rt_update(ehs_rt_controller* ctl, const CStruct* cp, std::size_t min_size, char* err,
+                        std::size_t err_size, const char* type_name, Read read) {
+  if (ctl == nullptr || cp == nullptr) {
+    rt_update_error(err, err_size, "ehs_rt_update: controller and params must not be NULL");
+    return EHS_RT_NULL_ARGUMENT;
+  }
+  if (cp->struct_size < min_size) {
+    rt_update_error(err, err_size, "struct_size: must be at least " + std::to_string(min_size) +
+                                       " (the first version of the struct; set it to sizeof the struct) (got " +
+                                       std::to_string(cp->struct_size) + ")");
+    return EHS_RT_BAD_STRUCT_SIZE;
+  }
+  try {
+    auto* target = dynamic_cast<Controller*>(ctl->impl.get());
+    if (target == nullptr) {
+      rt_update_error(err, err_size, std::string("ehs_rt_update: the controller is not a ") + type_name +
+                                         " controller (use the update function of its own type)");
+      return EHS_RT_INVALID_PARAMS;
+    }
+    typename Controller::Params p;
+    if (const std::string pre = read(*cp, p); !pre.empty()) {
+      rt_update_error(err, err_size, pre);
+      return EHS_RT_INVALID_PARAMS;
+    }
+    const ehs::rt::ParamsUpdate r = target->prepare_params(p);
+    rt_update_error(err, err_size, r.message);
+    if (r.result == ehs::rt::ParamsUpdate::Result::Busy) return EHS_RT_PARAMS_PENDING;
+    return r.accepted() ? EHS_RT_OK : EHS_RT_INVALID_PARAMS;
+  } catch (const std::bad_alloc&) {
+    rt_update_error(err, err_size, "ehs_rt_update: out of memory");
+    return EHS_RT_OUT_OF_MEMORY;
+  } catch (const std::exception& e) {
+    rt_update_error(err, err_size, e.what());
+    return EHS_RT_INVALID_PARAMS;
+  }
+}
+
+std::string rt_update_reference_kind(int k) {
+  return rt_update_enum_check(k, 0, 1, "reference_kind", "0 (sine) or 1 (smoothed step)");
+}
+
+}  // namespace
+
+extern "C" {
+
+ehs_rt_status ehs_rt_update_params(ehs_rt_controller* ctl, const ehs_rt_params* cp, char* err, std::size_t err_size) {
+  return rt_update<ehs::rt::HgesoBacksteppingController>(
+      ctl, cp, EHS_RT_PARAMS_MIN_SIZE, err, err_size, "proposed (ehs_rt_create)",
+      [](const ehs_rt_params& c, ehs::rt::HgesoControllerParams& p) {
+        using CStruct = ehs_rt_params;
+        EHS_RT_PARAMS_FIELDS(EHS_RT_UPDATE_READ)
+        return rt_update_reference_kind(c.reference_kind);
+      });
+}
+
+ehs_rt_status ehs_rt_update_backstepping_params(ehs_rt_controller* ctl, const ehs_rt_backstepping_params* cp,
+                                                char* err, std::size_t err_size) {
+  return rt_update<ehs::rt::ConventionalBackstepping>(
+      ctl, cp, EHS_RT_BACKSTEPPING_PARAMS_MIN_SIZE, err, err_size, "backstepping (ehs_rt_create_backstepping)",
+      [](const ehs_rt_backstepping_params& c, ehs::rt::ConventionalBacksteppingParams& p) {
+        using CStruct = ehs_rt_backstepping_params;
+        EHS_RT_BACKSTEPPING_PARAMS_FIELDS(EHS_RT_UPDATE_READ)
+        std::string e = rt_update_reference_kind(c.reference_kind);
+        if (e.empty()) e = rt_update_enum_check(c.pressure_source, 0, 1, "pressure_source", "0 (sensor) or 1 (observer)");
+        return e;
+      });
+}
+
+ehs_rt_status ehs_rt_update_pid_params(ehs_rt_controller* ctl, const ehs_rt_pid_params* cp, char* err,
+                                       std::size_t err_size) {
+  return rt_update<ehs::rt::PidController>(
+      ctl, cp, EHS_RT_PID_PARAMS_MIN_SIZE, err, err_size, "PID (ehs_rt_create_pid)",
+      [](const ehs_rt_pid_params& c, ehs::rt::PidControllerParams& p) {
+        using CStruct = ehs_rt_pid_params;
+        EHS_RT_PID_PARAMS_FIELDS(EHS_RT_UPDATE_READ)
+        std::string e = rt_update_reference_kind(c.reference_kind);
+        if (e.empty()) {
+          e = rt_update_enum_check(c.anti_windup, 0, 2, "anti_windup",
+                                   "0 (none), 1 (back-calculation) or 2 (conditional integration)");
+        }
+        return e;
+      });
+}
+
+ehs_rt_status ehs_rt_update_ladrc_params(ehs_rt_controller* ctl, const ehs_rt_ladrc_params* cp, char* err,
+                                         std::size_t err_size) {
+  return rt_update<ehs::rt::LadrcController>(
+      ctl, cp, EHS_RT_LADRC_PARAMS_MIN_SIZE, err, err_size, "LADRC (ehs_rt_create_ladrc)",
+      [](const ehs_rt_ladrc_params& c, ehs::rt::LadrcControllerParams& p) {
+        using CStruct = ehs_rt_ladrc_params;
+        EHS_RT_LADRC_PARAMS_FIELDS(EHS_RT_UPDATE_READ)
+        return rt_update_reference_kind(c.reference_kind);
+      });
+}
+
+int ehs_rt_params_pending(const ehs_rt_controller* ctl) {
+  if (ctl == nullptr) return 0;
+  const ehs::rt::AxisController* a = ctl->impl.get();
+  if (const auto* h = dynamic_cast<const ehs::rt::HgesoBacksteppingController*>(a)) return h->params_pending() ? 1 : 0;
+  if (const auto* b = dynamic_cast<const ehs::rt::ConventionalBackstepping*>(a)) return b->params_pending() ? 1 : 0;
+  if (const auto* q = dynamic_cast<const ehs::rt::PidController*>(a)) return q->params_pending() ? 1 : 0;
+  if (const auto* l = dynamic_cast<const ehs::rt::LadrcController*>(a)) return l->params_pending() ? 1 : 0;
+  return 0;
+}
+
+}  // extern "C"
+
+#undef EHS_RT_UPDATE_READ

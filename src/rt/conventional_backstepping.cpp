@@ -67,9 +67,29 @@ constexpr DiagnosticInfo kDiagnostics[] = {
 
 ConventionalBackstepping::ConventionalBackstepping(const ConventionalBacksteppingParams& params)
     : SampledController(checked(params).axis, params.pressure_source == PressureSource::Sensor, params.reference),
+      pressure_source_(params.pressure_source),
       p_(params),
       c_(model::derive_coefficients(p_.plant)),
       observer_(c_, p_.observer, p_.axis.sample_time_s) {}
+
+std::string ConventionalBackstepping::law_prepare(const ConventionalBacksteppingParams& p) {
+  if (p.pressure_source != pressure_source_) {
+    return std::string("pressure_source: cannot change at run time (running with the ") +
+           (pressure_source_ == PressureSource::Sensor ? "sensor" : "observer") + "; create a new controller)";
+  }
+  prepared_.p = p;
+  prepared_.c = model::derive_coefficients(p.plant);
+  prepared_.observer.emplace(prepared_.c, p.observer, p.axis.sample_time_s);
+  return {};
+}
+
+void ConventionalBackstepping::law_adopt() noexcept {
+  p_ = prepared_.p;
+  c_ = prepared_.c;
+  const std::array<double, 4> z = observer_.state();  // the estimate is kept, the design is new
+  observer_ = *prepared_.observer;
+  observer_.set_state(z);
+}
 
 std::span<const DiagnosticInfo> ConventionalBackstepping::diagnostics() const noexcept { return kDiagnostics; }
 

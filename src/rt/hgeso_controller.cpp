@@ -50,6 +50,24 @@ HgesoBacksteppingController::HgesoBacksteppingController(const HgesoControllerPa
   gains_.kd_max_rad_s = p_.kd_bound_rad_s();
 }
 
+std::string HgesoBacksteppingController::law_prepare(const HgesoControllerParams& p) {
+  prepared_.p = p;
+  prepared_.c = model::derive_coefficients(p.plant);
+  prepared_.gains = p.gains;
+  prepared_.gains.kd_max_rad_s = p.kd_bound_rad_s();
+  prepared_.observer.emplace(prepared_.c, p.observer, p.axis.sample_time_s, p.law_lead_samples);
+  return {};
+}
+
+void HgesoBacksteppingController::law_adopt() noexcept {
+  p_ = prepared_.p;
+  c_ = prepared_.c;
+  gains_ = prepared_.gains;
+  const std::array<double, 4> z = observer_.state();  // the estimate is kept, the design is new
+  observer_ = *prepared_.observer;
+  observer_.set_state(z);
+}
+
 std::span<const DiagnosticInfo> HgesoBacksteppingController::diagnostics() const noexcept { return kDiagnostics; }
 
 void HgesoBacksteppingController::law_reset() noexcept {

@@ -138,9 +138,27 @@ constexpr DiagnosticInfo kOrder3[] = {
 
 LadrcController::LadrcController(const LadrcControllerParams& params)
     : SampledController(checked(params).axis, false, params.reference),
+      order_(params.ladrc.order),
       p_(params),
       b0_(chosen_b0(p_)),
       eso_(p_.ladrc.order, p_.axis.sample_time_s, b0_, p_.ladrc.observer_bandwidth_rad_s) {}
+
+std::string LadrcController::law_prepare(const LadrcControllerParams& p) {
+  if (p.ladrc.order != order_) {
+    return "ladrc.order: cannot change at run time (running at order " + std::to_string(order_) + ", got " +
+           std::to_string(p.ladrc.order) + "; create a new controller)";
+  }
+  prepared_.p = p;
+  prepared_.b0 = chosen_b0(p);
+  prepared_.eso = DiscreteLinearEso(p.ladrc.order, p.axis.sample_time_s, prepared_.b0, p.ladrc.observer_bandwidth_rad_s);
+  return {};
+}
+
+void LadrcController::law_adopt() noexcept {
+  p_ = prepared_.p;
+  b0_ = prepared_.b0;
+  eso_.adopt_design(prepared_.eso);  // the estimate is kept
+}
 
 std::span<const DiagnosticInfo> LadrcController::diagnostics() const noexcept {
   switch (p_.ladrc.order) {

@@ -76,6 +76,16 @@ PidController::PidController(const PidControllerParams& params)
       p_(params),
       pid_(p_.pid, p_.axis.sample_time_s, p_.axis.rated_current_mA) {}
 
+std::string PidController::law_prepare(const PidControllerParams& p) {
+  prepared_ = p;
+  return {};
+}
+
+void PidController::law_adopt() noexcept {
+  p_ = prepared_;
+  pid_.set_params(p_.pid, p_.axis.rated_current_mA);  // I, D and y_{k-1} are kept
+}
+
 std::span<const DiagnosticInfo> PidController::diagnostics() const noexcept { return kDiagnostics; }
 
 void PidController::law_reset() noexcept {

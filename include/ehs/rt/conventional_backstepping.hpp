@@ -37,6 +37,7 @@
 // Real-time core: step() never throws, never allocates, never outputs NaN.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -130,7 +131,16 @@ class ConventionalBackstepping final : public SampledController<ConventionalBack
 
  private:
   EHS_RT_SAMPLED_LAW_HOOKS(ConventionalBackstepping);
+  EHS_RT_RUNTIME_PARAMS_HOOKS(ConventionalBacksteppingParams);
 
+  /// The pending slot of a run-time change: the parameters, coefficients and observer design.
+  struct Prepared {
+    ConventionalBacksteppingParams p;
+    model::Coefficients c;
+    std::optional<DiscreteHgeso> observer;
+  };
+  Prepared prepared_;
+  PressureSource pressure_source_;  ///< fixed for the controller's life (the guard's pressure rule)
   ConventionalBacksteppingParams p_;
   model::Coefficients c_;
   DiscreteHgeso observer_;

@@ -95,6 +95,8 @@ class DiscreteHgeso {
   }
 
   [[nodiscard]] const std::array<double, 4>& state() const noexcept { return z_; }
+  /// Sets the estimate z (a run-time change of parameters: a new design keeps the old estimate).
+  void set_state(const std::array<double, 4>& z) noexcept { z_ = z; }
   [[nodiscard]] const std::array<double, 4>& gains() const noexcept { return Lc_; }
   [[nodiscard]] const DiscreteObserverModel& model() const noexcept { return m_; }
   [[nodiscard]] double sample_time_s() const noexcept { return Ts_; }

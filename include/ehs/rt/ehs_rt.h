@@ -246,3 +246,39 @@ const char* ehs_rt_diagnostic_unit(const ehs_rt_controller* c, int i);
 #endif
 
 #endif /* EHS_RT_H */
+
+/* ---- Parameters at run time (docs/realtime-core.md, "Parameters at run time") ----------------
+ * ehs_rt_update_*: validate a new parameter set for a running controller and publish it; it takes
+ * effect at the start of the next ehs_rt_step() (the sample boundary), keeping every state
+ * (observer estimates, integrators, setpoint shaper, fault counters), with no allocation in the
+ * step. Call it from a NON-real-time thread (it validates, discretises and may allocate); one
+ * such thread may call it while the real-time thread calls ehs_rt_step() (a lock-free
+ * single-producer/single-consumer handoff). The struct follows the versioning rules of create:
+ * fields beyond struct_size take the C++ defaults, as in ehs_rt_create*.
+ * Returns EHS_RT_OK (published), EHS_RT_INVALID_PARAMS (refused: err names the field, the rule
+ * and the value; the running parameters are kept; also for a struct of another controller type,
+ * and for what cannot change at run time: sample_time_s, the LADRC order, the (72) pressure
+ * source), EHS_RT_PARAMS_PENDING (a change published earlier has not been taken by a step yet:
+ * nothing changed, call again after the next sample), EHS_RT_NULL_ARGUMENT, EHS_RT_BAD_STRUCT_SIZE.
+ */
+#ifndef EHS_RT_RUNTIME_PARAMS_H
+#define EHS_RT_RUNTIME_PARAMS_H
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define EHS_RT_PARAMS_PENDING ((ehs_rt_status)-104)
+
+ehs_rt_status ehs_rt_update_params(ehs_rt_controller* c, const ehs_rt_params* p, char* err, size_t err_size);
+ehs_rt_status ehs_rt_update_backstepping_params(ehs_rt_controller* c, const ehs_rt_backstepping_params* p, char* err,
+                                                size_t err_size);
+ehs_rt_status ehs_rt_update_pid_params(ehs_rt_controller* c, const ehs_rt_pid_params* p, char* err, size_t err_size);
+ehs_rt_status ehs_rt_update_ladrc_params(ehs_rt_controller* c, const ehs_rt_ladrc_params* p, char* err,
+                                         size_t err_size);
+/* 1 while a published change waits for the next step, else 0 (also for NULL). */
+int ehs_rt_params_pending(const ehs_rt_controller* c);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* EHS_RT_RUNTIME_PARAMS_H */

@@ -22,6 +22,7 @@
 
 #include <array>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "ehs/model/plant_params.hpp"
@@ -64,6 +65,16 @@ class HgesoBacksteppingController final : public SampledController<HgesoBackstep
 
  private:
   EHS_RT_SAMPLED_LAW_HOOKS(HgesoBacksteppingController);
+  EHS_RT_RUNTIME_PARAMS_HOOKS(HgesoControllerParams);
+
+  /// The pending slot of a run-time change (sampled_controller.hpp): everything derived.
+  struct Prepared {
+    HgesoControllerParams p;
+    model::Coefficients c;
+    BacksteppingGains gains;                ///< with the sampled bound kd_bound_rad_s()
+    std::optional<DiscreteHgeso> observer;  ///< discretised at Ts, gains designed or checked
+  };
+  Prepared prepared_;
 
   HgesoControllerParams p_;
   model::Coefficients c_;

@@ -82,6 +82,14 @@ class DiscreteLinearEso {
   /// chain: Phi_ij(dt) = dt^(j-i)/(j-i)!, Gamma_i(dt) = b0 dt^(n+1-i)/(n+1-i)! (computed here, no
   /// allocation). Within 0.5 .. 1.5 periods it is exactly predict(u_prev).
   void predict_over(double u_prev, double dt) noexcept;
+  /// The design of `o` (Phi, Gamma, Lc, b0), keeping this observer's state: a run-time change.
+  /// Assumes the same order and Ts.
+  void adopt_design(const DiscreteLinearEso& o) noexcept {
+    b0_ = o.b0_;
+    Phi_ = o.Phi_;
+    Gamma_ = o.Gamma_;
+    Lc_ = o.Lc_;
+  }
   void update(double y, double u_prev) noexcept {
     predict(u_prev);
     correct(y);
@@ -124,7 +132,16 @@ class LadrcController final : public SampledController<LadrcController> {
 
  private:
   EHS_RT_SAMPLED_LAW_HOOKS(LadrcController);
+  EHS_RT_RUNTIME_PARAMS_HOOKS(LadrcControllerParams);
 
+  /// The pending slot of a run-time change: the parameters, b0 and the ESO designed at Ts.
+  struct Prepared {
+    LadrcControllerParams p;
+    double b0 = 0.0;
+    DiscreteLinearEso eso;
+  };
+  Prepared prepared_;
+  int order_;  ///< fixed for the controller's life (the state's dimension)
   LadrcControllerParams p_;
   double b0_ = 0.0;
   DiscreteLinearEso eso_;

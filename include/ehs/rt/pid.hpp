@@ -81,6 +81,12 @@ class DiscretePid {
   /// One sample: reference r, its derivative rd (used by the feedforward only), measurement y.
   PidTerms update(double r, double rd, double y) noexcept;
   void reset() noexcept;
+  /// New gains and output limit, keeping the state (I, D, y_{k-1}): a run-time change. Assumes
+  /// p.validate() is empty and the limit is finite and > 0.
+  void set_params(const PidParams& p, double output_limit_mA) noexcept {
+    p_ = p;
+    limit_mA_ = output_limit_mA;
+  }
   [[nodiscard]] double integral() const noexcept { return I_; }
   [[nodiscard]] const PidParams& params() const noexcept { return p_; }
 
@@ -110,8 +116,10 @@ class PidController final : public SampledController<PidController> {
 
  private:
   EHS_RT_SAMPLED_LAW_HOOKS(PidController);
+  EHS_RT_RUNTIME_PARAMS_HOOKS(PidControllerParams);
 
   PidControllerParams p_;
+  PidControllerParams prepared_{};  ///< the pending slot of a run-time change
   DiscretePid pid_;
   double y_ = 0.0;
 };

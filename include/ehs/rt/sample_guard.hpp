@@ -147,6 +147,9 @@ class SampleGuard {
 
   /// Back to the state after construction.
   void reset() noexcept { *this = SampleGuard(p_, pressure_used_); }
+  /// New settings (a run-time change of parameters), keeping the state (fault counters, times,
+  /// currents). Assumes p.validate() is empty and p.sample_time_s is unchanged.
+  void set_params(const AxisSettings& p) noexcept { p_ = p; }
 
   [[nodiscard]] bool first_sample() const noexcept { return !started_; }
   [[nodiscard]] bool needs_reinit() const noexcept { return reinit_; }

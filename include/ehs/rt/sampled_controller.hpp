@@ -25,12 +25,36 @@
 //      the last accepted sample; a non-finite setpoint is never written (the last finite one is).
 // A law declares its hooks with EHS_RT_SAMPLED_LAW_HOOKS(Class) and checks its settings with
 // checked(params) in its constructor.
+//
+// Parameters at run time (docs/realtime-core.md, "Parameters at run time"):
+//   prepare_params(p)   NOT real-time (may allocate, catches every exception): validates p
+//                       (p.validate(), the rules of what may change at run time), computes every
+//                       derived quantity (the law's discrete observer gains at Ts, its k_d bound,
+//                       the shaper's discretisation) into a pending slot of fixed size, and
+//                       publishes it. A refused change leaves everything as it was and says why
+//                       (the message names the field, the rule and the value).
+//   step()              at its start, if a change is published: copies the pending slot into the
+//                       running settings (plain copies of fixed-size members, no allocation),
+//                       keeping every state (observer estimates, integrators, shaper, guard).
+// The handoff is a single-producer/single-consumer slot guarded by one std::atomic (lock-free):
+// the producer writes the slot only while it is free and then marks it ready (release); step()
+// reads it only while it is ready (acquire) and then frees it (release). So one non-real-time
+// thread may call prepare_params() while another calls step(), without a lock. A second change
+// prepared before step() took the first is refused as Busy (nothing is overwritten).
+// A law with run-time parameters declares EHS_RT_RUNTIME_PARAMS_HOOKS(Params) and supplies
+//   std::string law_prepare(const Params& p)   non-RT: its own rules, its derived quantities into
+//                                              its pending slot; may throw
+//   void law_adopt() noexcept                  RT: the pending slot into its running settings
 // Real-time core: standard library only; step() never throws, never allocates.
 #pragma once
 
+#include <atomic>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "ehs/rt/axis_controller.hpp"
 #include "ehs/rt/reference.hpp"
@@ -78,6 +102,48 @@ const Params& checked(const Params& p) {
   return p;
 }
 
+/// The answer of SampledController::prepare_params() (header comment).
+struct ParamsUpdate {
+  enum class Result {
+    Accepted,  ///< published: takes effect at the start of the next step()
+    Refused,   ///< invalid or not changeable at run time; the running parameters are kept
+    Busy,      ///< a change prepared earlier has not been taken by step() yet; nothing changed
+  };
+  Result result = Result::Accepted;
+  std::string message;  ///< why not accepted: names the field, the rule and the value
+  [[nodiscard]] bool accepted() const noexcept { return result == Result::Accepted; }
+};
+
+/// The flag of the single-slot handoff (header comment): an atomic that copies as its value, so
+/// that a controller stays copyable.
+class HandoffFlag {
+ public:
+  static constexpr std::uint8_t kFree = 0, kReady = 1;
+  HandoffFlag() noexcept = default;
+  HandoffFlag(const HandoffFlag& o) noexcept : v_(o.v_.load(std::memory_order_acquire)) {}
+  HandoffFlag& operator=(const HandoffFlag& o) noexcept {
+    v_.store(o.v_.load(std::memory_order_acquire), std::memory_order_release);
+    return *this;
+  }
+  [[nodiscard]] bool ready() const noexcept { return v_.load(std::memory_order_acquire) == kReady; }
+  void publish() noexcept { v_.store(kReady, std::memory_order_release); }
+  void release() noexcept { v_.store(kFree, std::memory_order_release); }
+
+ private:
+  std::atomic<std::uint8_t> v_{kFree};
+  static_assert(std::atomic<std::uint8_t>::is_always_lock_free);
+};
+
+/// Declares the run-time parameter hooks of a law (header comment), with its parameter type;
+/// put it in the class's private section next to EHS_RT_SAMPLED_LAW_HOOKS.
+#define EHS_RT_RUNTIME_PARAMS_HOOKS(ParamsType) \
+ public:                                        \
+  using Params = ParamsType;                    \
+                                                \
+ private:                                       \
+  std::string law_prepare(const ParamsType& p); \
+  void law_adopt() noexcept
+
 /// Declares a law's hooks (the list in the header comment) in a class derived from
 /// SampledController<Class>; put it in the class's private section.
 #define EHS_RT_SAMPLED_LAW_HOOKS(Class)                                                      \
@@ -95,6 +161,7 @@ class SampledController : public AxisController {
  public:
   Status step(const AxisInput& in, AxisOutput& out) noexcept final {
     Law& law = static_cast<Law&>(*this);
+    if (handoff_.ready()) adopt_pending();  // a change of parameters, at the sample boundary
     const double u_applied = guard_.applied_current_mA();  // applied over the period that ended
     const Status s = guard_.check(in);
     double k_d = 0.0;
@@ -160,20 +227,67 @@ class SampledController : public AxisController {
     static_cast<Law&>(*this).law_reset();
   }
 
-  [[nodiscard]] double sample_time_s() const noexcept final { return axis_.sample_time_s; }
+  /// NOT real-time: validates p, computes the derived quantities and publishes them for the next
+  /// step() (header comment). p is the law's own parameter struct (Law::Params). What may not
+  /// change at run time: axis.sample_time_s (everything is discretised at it), and what a law
+  /// names in its own rules. Never throws.
+  template <class P>
+  ParamsUpdate prepare_params(const P& p) {
+    static_assert(std::is_same_v<P, typename Law::Params>, "prepare_params takes the law's own parameter struct");
+    using R = ParamsUpdate::Result;
+    if (handoff_.ready()) {
+      return {R::Busy, "a change prepared earlier has not been taken by step() yet (try again after the next sample)"};
+    }
+    try {
+      if (std::string e = p.validate(); !e.empty()) return {R::Refused, e};
+      if (p.axis.sample_time_s != sample_time_s_) {
+        char m[160];
+        std::snprintf(m, sizeof m, "axis.sample_time_s: cannot change at run time (running at %.9g s, got %.9g s; "
+                      "create a new controller)", sample_time_s_, p.axis.sample_time_s);
+        return {R::Refused, m};
+      }
+      if (std::string e = static_cast<Law&>(*this).law_prepare(p); !e.empty()) return {R::Refused, e};
+      pending_axis_ = p.axis;
+      pending_reference_ = Reference(p.reference);
+      pending_shaper_ = SetpointShaper(p.reference.shaper_bandwidth_rad_s, sample_time_s_);
+      pending_bumpless_decay_ = std::exp(-sample_time_s_ / p.axis.fault_decay_s);
+    } catch (const std::exception& e) {
+      return {R::Refused, e.what()};
+    } catch (...) {
+      return {R::Refused, "prepare_params: unknown error"};
+    }
+    handoff_.publish();
+    return {};
+  }
+  /// True from an accepted prepare_params() until the step() that takes it.
+  [[nodiscard]] bool params_pending() const noexcept { return handoff_.ready(); }
+
+  [[nodiscard]] double sample_time_s() const noexcept final { return sample_time_s_; }
   [[nodiscard]] const AxisSettings& axis() const noexcept { return axis_; }
   [[nodiscard]] const SampleGuard& guard() const noexcept { return guard_; }
 
  protected:
   /// Assumes axis.validate() and reference.validate() are empty (the law's constructor checks).
   SampledController(const AxisSettings& axis, bool pressure_used, const ReferenceParams& reference)
-      : axis_(axis),
+      : sample_time_s_(axis.sample_time_s),
+        axis_(axis),
         guard_(axis, pressure_used),
         reference_(reference),
         shaper_(reference.shaper_bandwidth_rad_s, axis.sample_time_s),
         bumpless_decay_(std::exp(-axis.sample_time_s / axis.fault_decay_s)) {}
 
  private:
+  /// The published change (prepare_params) into the running settings; every state is kept.
+  void adopt_pending() noexcept {
+    axis_ = pending_axis_;
+    guard_.set_params(pending_axis_);
+    reference_ = pending_reference_;
+    shaper_.adopt_design(pending_shaper_);
+    bumpless_decay_ = pending_bumpless_decay_;
+    static_cast<Law&>(*this).law_adopt();
+    handoff_.release();
+  }
+
   /// The setpoint of a good sample (AxisInput's comment); records it as last_setpoint_.
   Setpoint setpoint(const AxisInput& in, bool start, double interval_s) noexcept {
     if (!std::isfinite(in.setpoint_m)) {  // the built-in reference
@@ -208,6 +322,7 @@ class SampledController : public AxisController {
     return Setpoint(nullptr, in.time_s, r);
   }
 
+  double sample_time_s_;                ///< Ts: fixed for the controller's life (prepare_params reads it)
   AxisSettings axis_;
   SampleGuard guard_;
   Reference reference_;
@@ -218,6 +333,12 @@ class SampledController : public AxisController {
   bool enabled_ = true;
   bool restart_law_ = false;           ///< the last command was not finite: initialise the law at the next good sample
   double bumpless_mA_ = 0.0;           ///< output minus law command, decaying after an enable
+  // The pending slot of prepare_params (written only while handoff_ is free, read only while ready).
+  HandoffFlag handoff_;
+  AxisSettings pending_axis_{};
+  Reference pending_reference_{};
+  SetpointShaper pending_shaper_{};
+  double pending_bumpless_decay_ = 0.0;
 };
 
 }  // namespace ehs::rt

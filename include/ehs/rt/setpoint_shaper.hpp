@@ -28,6 +28,11 @@ class SetpointShaper {
   void initialise(const ReferenceSample& s) noexcept { x_ = {s.r, s.rd, s.rdd, s.rddd}; }
   /// Advances `periods` whole periods (>= 1) with the streamed position u held.
   void advance(double u_m, int periods = 1) noexcept;
+  /// The discretisation of `o` (its bandwidth), keeping this shaper's state (run-time change).
+  void adopt_design(const SetpointShaper& o) noexcept {
+    Phi_ = o.Phi_;
+    Gamma_ = o.Gamma_;
+  }
   [[nodiscard]] ReferenceSample sample() const noexcept { return {x_[0], x_[1], x_[2], x_[3]}; }
 
  private:
