@@ -23,7 +23,7 @@ const char* kOutRule =
 }
 
 bool holds_ehs_result(const fs::path& d) {
-  for (const char* f : {"trace.csv", "metrics.json", "comparison.json", "summary.md"}) {
+  for (const char* f : {"trace.csv", "metrics.json", "comparison.json", "summary.md", "replay.csv"}) {
     std::error_code ec;
     if (fs::exists(d / f, ec)) return true;
   }
