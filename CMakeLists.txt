@@ -16,6 +16,10 @@ option(EHS_BUILD_TESTS "Build the test suite" ON)
 option(EHS_BUILD_BENCHMARKS "Build the benchmarks" ON)
 set(EHS_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
 option(EHS_BUILD_APPS "Build the ehs command-line tool (needs toml++, CLI11, fmt)" ON)
+# Shared libraries beside the static ones (docs/packaging.md): libehs_rt.so (real-time core + C
+# ABI) and libehs_config.so, versioned from project(VERSION), SONAME lib*.so.<major>. The ehs tool
+# and the tests link the static libraries.
+option(EHS_BUILD_SHARED "Also build the shared libraries libehs_rt.so and libehs_config.so" ON)
 # The Python module ehs._core (python/): on by default when pybind11 (Debian's pybind11-dev) is found.
 # The interpreter is the system's (/usr/bin/python3, where Debian's numpy/pandas are), not a pyenv
 # shim on PATH; pass -DPython_EXECUTABLE=... for another.
@@ -68,23 +72,32 @@ endfunction()
 
 ehs_layer(model)
 ehs_layer(rt)
-target_link_libraries(ehs_rt PUBLIC ehs_model PRIVATE Eigen3::Eigen)
+# Eigen is header-only and used in the .cpp files only: not part of the installed rt target.
+target_link_libraries(ehs_rt PUBLIC ehs_model PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen>)
 ehs_layer(sim)
 target_link_libraries(ehs_sim PUBLIC ehs_rt PRIVATE Boost::headers Eigen3::Eigen
   SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
 ehs_layer(analysis)
 target_link_libraries(ehs_analysis PUBLIC ehs_sim PRIVATE Boost::headers Eigen3::Eigen)
-set(EHS_INSTALL_TARGETS ehs_model ehs_rt ehs_sim ehs_analysis)
+set(EHS_INSTALL_TARGETS ehs_sim ehs_analysis)
+set(EHS_RT_INSTALL_TARGETS ehs_model ehs_rt)
+set(EHS_CONFIG_INSTALL_TARGETS)
 
 if(EHS_BUILD_APPS)
   find_package(fmt REQUIRED)
   find_package(CLI11 REQUIRED)
   find_package(tomlplusplus REQUIRED)
+  find_package(nlohmann_json 3 REQUIRED)
+  # The configuration library: rt parameters from a TOML/JSON text (toml++ and the rt core only).
+  ehs_layer(config)
+  target_link_libraries(ehs_config PUBLIC ehs_rt PRIVATE tomlplusplus::tomlplusplus
+    $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+  list(APPEND EHS_CONFIG_INSTALL_TARGETS ehs_config)
   ehs_layer(io)
   target_link_libraries(ehs_io PUBLIC ehs_analysis PRIVATE tomlplusplus::tomlplusplus fmt::fmt)
   file(GLOB EHS_APP_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/ehs/*.cpp)
   add_executable(ehs ${EHS_APP_SRC})
-  target_link_libraries(ehs PRIVATE ehs_io CLI11::CLI11 fmt::fmt)
+  target_link_libraries(ehs PRIVATE ehs_io ehs_config CLI11::CLI11 fmt::fmt)
   target_compile_options(ehs PRIVATE ${EHS_WARNINGS})
   target_compile_definitions(ehs PRIVATE EHS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   list(APPEND EHS_INSTALL_TARGETS ehs_io)
@@ -94,19 +107,8 @@ if(EHS_BUILD_APPS)
   install(DIRECTORY python/ehs DESTINATION share/ehs/python PATTERN __pycache__ EXCLUDE)  # ehs.plot, beside scripts/
 endif()
 
-# Installed package: find_package(ehs) gives ehs::model, ehs::rt, ehs::sim, ehs::analysis (, ehs::io).
-include(GNUInstallDirs)
-include(CMakePackageConfigHelpers)
-install(TARGETS ${EHS_INSTALL_TARGETS} EXPORT ehsTargets
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/ehs DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(FILES ${CMAKE_BINARY_DIR}/generated/ehs/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ehs)
-install(EXPORT ehsTargets NAMESPACE ehs:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ehs)
-configure_package_config_file(cmake/ehsConfig.cmake.in ${CMAKE_BINARY_DIR}/ehsConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ehs)
-write_basic_package_version_file(${CMAKE_BINARY_DIR}/ehsConfigVersion.cmake COMPATIBILITY SameMinorVersion)
-install(FILES ${CMAKE_BINARY_DIR}/ehsConfig.cmake ${CMAKE_BINARY_DIR}/ehsConfigVersion.cmake
-  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ehs)
+# Shared libraries, the installed package (components rt, config, full), pkg-config files.
+include(cmake/ehsPackaging.cmake)
 
 if(EHS_BUILD_PYTHON)
   if(NOT pybind11_FOUND)

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 
+#include "ehs/config/controller_config.hpp"
 #include "ehs/io/scenario.hpp"
 #include "ehs/io/scenario_rules.hpp"
 
@@ -161,45 +162,11 @@ sim::SampledLoopSpec sampled_spec(const Scenario& s) {
 
 rt::SampleGuardParams guard_params(const Scenario& s) { return s.axis; }
 
-rt::HgesoControllerParams proposed_controller_params(const Scenario& s) {
-  rt::HgesoControllerParams p;
-  p.axis = s.axis;
-  p.plant = s.plant;
-  p.gains = s.controller.gains;
-  p.reference = s.reference;
-  p.observer.bandwidth_rad_s = s.observer.bandwidth_rad_s;
-  p.kappa = s.controller.kappa;
-  p.law_lead_samples = s.controller.law_lead_samples;
-  return p;
-}
-
-rt::ConventionalBacksteppingParams backstepping_params(const Scenario& s) {
-  rt::ConventionalBacksteppingParams p;
-  p.axis = s.axis;
-  p.plant = s.plant;
-  p.gains = s.backstepping.gains;
-  p.reference = s.reference;
-  p.velocity_filter_rad_s = s.backstepping.velocity_filter_rad_s;
-  p.pressure_source = s.backstepping.pressure;
-  p.observer.bandwidth_rad_s = s.backstepping.observer_bandwidth_rad_s;
-  return p;
-}
-
-rt::PidControllerParams pid_params(const Scenario& s) {
-  rt::PidControllerParams p;
-  p.axis = s.axis;
-  p.pid = s.pid;
-  p.reference = s.reference;
-  return p;
-}
-
-rt::LadrcControllerParams ladrc_params(const Scenario& s) {
-  rt::LadrcControllerParams p;
-  p.axis = s.axis;
-  p.plant = s.plant;
-  p.ladrc = s.ladrc;
-  p.reference = s.reference;
-  return p;
-}
+// The translation into the rt parameter structs is the configuration library's
+// (ehs/config/controller_config.hpp), shared with ehs_config_create_from_toml.
+rt::HgesoControllerParams proposed_controller_params(const Scenario& s) { return config::proposed_params(s); }
+rt::ConventionalBacksteppingParams backstepping_params(const Scenario& s) { return config::backstepping_params(s); }
+rt::PidControllerParams pid_params(const Scenario& s) { return config::pid_params(s); }
+rt::LadrcControllerParams ladrc_params(const Scenario& s) { return config::ladrc_params(s); }
 
 }  // namespace ehs::io

@@ -1,0 +1,217 @@
+// The configuration library ehs_config: a real-time controller's parameters from a scenario
+// TOML text or a JSON text of the same keys (controller.type, controller.*, observer.*, plant.*,
+// axis.*, reference.*, backstepping.*, pid.*, ladrc.*), for a PLC or embedded host that
+// configures the real-time core from a file. It depends on the real-time core and toml++ only
+// (not on the simulator or the io layer); docs/packaging.md.
+//
+// The keys are walked from the same describe() descriptions as the scenario loader of `ehs run`
+// (the section structs of rt/ and model/; the three io-level sections controller, observer and
+// backstepping are mirrored below, and tests/test_config.cpp checks that their keys, units and
+// rules equal the scenario's). A refused value gives the same message as `ehs run`:
+// "KEY: must be RULE (got VALUE)" (`ehs run` prefixes the file name).
+//
+// The translation from the sections to the rt parameter structs (proposed_params() etc.) is a
+// template over the section holder: ehs::io's assembly (a Scenario) and this library (a
+// ControllerConfig) use the same function.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <variant>
+
+#include "ehs/model/describe.hpp"
+#include "ehs/model/plant_params.hpp"
+#include "ehs/rt/axis_controller.hpp"
+#include "ehs/rt/backstepping.hpp"
+#include "ehs/rt/conventional_backstepping.hpp"
+#include "ehs/rt/hgeso.hpp"
+#include "ehs/rt/hgeso_controller.hpp"
+#include "ehs/rt/ladrc.hpp"
+#include "ehs/rt/pid.hpp"
+#include "ehs/rt/reference.hpp"
+
+namespace ehs::config {
+
+/// Bad input: the message names the key, the rule and the value.
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The rt controllers, in the order of ehs::io's registry (src/io/controllers.cpp; a test
+/// checks that the two lists are equal).
+inline constexpr std::array<std::string_view, 6> kControllerTypes{
+    "proposed", "backstepping", "backstepping_1khz", "backstepping_tuned", "pid", "ladrc"};
+
+/// The scenario's top-level sections that configure the simulation, not the controller: a
+/// scenario file is accepted whole, these are skipped (a test checks the list against the
+/// scenario's sections).
+inline constexpr std::array<std::string_view, 8> kSimulationSections{
+    "scenario", "compare", "uncertainty", "friction", "load", "sim", "sensors", "actuator"};
+
+/// observer.*: as ehs::io::ObserverSettings. In a sampled controller the discrete HGESO is
+/// designed from the bandwidth; l1..l4, epsilon (the continuous gains of (38)) are refused.
+struct ObserverSection {
+  double bandwidth_rad_s = 5000.0;
+  rt::HgesoGains gains;
+  bool use_gains = false;
+  template <class V>
+  void describe(V& v) {
+    v.number(bandwidth_rad_s,
+             {"bandwidth_rad_s", "rad/s",
+              "HGESO pole placement: all poles of the error dynamics at -bandwidth (continuous), at "
+              "exp(-bandwidth Ts) (sampled); excludes observer.l1..l4, epsilon"},
+             param::positive());
+    v.inline_fields(gains);
+  }
+};
+
+/// controller.*: as ehs::io::ControllerSettings.
+struct ControllerSection {
+  std::string type = "proposed";
+  rt::BacksteppingGains gains;
+  double kappa = 0.5;
+  double law_lead_samples = 0.5;
+  template <class V>
+  void describe(V& v) {
+    v.keyword(type, {"type", "-", "controller of the run: the paper's method or a baseline (docs/baselines.md)"},
+              param::Names{kControllerTypes});
+    v.inline_fields(gains);
+    v.number(kappa, {"kappa", "-", "sampled controller: bound (k3 + k_d) Ts <= kappa on (13)"},
+             param::half_open(0.0, 1.0));
+    v.number(law_lead_samples,
+             {"law_lead_samples", "-", "sampled controller: evaluate (55) on the estimate predicted this many periods ahead"},
+             param::closed(0.0, 2.0));
+  }
+};
+
+/// backstepping.*: as ehs::io::BacksteppingSettings.
+struct BacksteppingSection {
+  rt::ConventionalBacksteppingGains gains;
+  double velocity_filter_rad_s = 0.0;
+  rt::PressureSource pressure = rt::PressureSource::Sensor;
+  double observer_bandwidth_rad_s = 2000.0;
+  template <class V>
+  void describe(V& v) {
+    using namespace param;
+    v.inline_fields(gains);
+    v.number(velocity_filter_rad_s,
+             {"velocity_filter_rad_s", "rad/s", "low-pass on the forward-difference velocity (the printed controller: off)"},
+             non_negative("0 = off"));
+    v.choice(pressure, {"pressure", "-", "load pressure x3 of (72): the pressure sensor (sensors.pressure) or the HGESO"},
+             Choices<rt::PressureSource>{{{"sensor", rt::PressureSource::Sensor},
+                                          {"observer", rt::PressureSource::Observer}}});
+    v.number(observer_bandwidth_rad_s,
+             {"observer_bandwidth_rad_s", "rad/s",
+              "bandwidth of the discrete HGESO that estimates x3 (backstepping.pressure = \"observer\")"},
+             positive());
+  }
+};
+
+/// The controller-relevant part of a scenario, with the scenario's defaults.
+struct ControllerConfig {
+  model::PlantParams plant;
+  ObserverSection observer;
+  ControllerSection controller;
+  rt::ReferenceParams reference;
+  rt::AxisSettings axis;
+  BacksteppingSection backstepping;
+  rt::PidParams pid;
+  rt::LadrcParams ladrc;
+
+  template <class V>
+  void describe(V& v) {
+    v.section(plant, {"plant", "-", "nominal plant, Table I (the controller and observer use it)"});
+    v.section(observer, {"observer", "-", "HGESO (38)"});
+    v.section(controller, {"controller", "-", "controller type and the gains of (55), (13)"});
+    v.section(reference, {"reference", "-", "desired position x1d(t)"});
+    v.section(axis, {"axis", "-", "settings every sampled controller of the axis shares"});
+    v.section(backstepping, {"backstepping", "-", "baseline (72), docs/baselines.md"});
+    v.section(pid, {"pid", "-", "baseline PID, docs/baselines.md"});
+    v.section(ladrc, {"ladrc", "-", "baseline linear ADRC, docs/baselines.md"});
+  }
+};
+
+// The translation of the sections into the rt parameter structs. S is anything with the
+// members of ControllerConfig (ehs::io::Scenario, ControllerConfig).
+template <class S>
+[[nodiscard]] rt::HgesoControllerParams proposed_params(const S& s) {
+  rt::HgesoControllerParams p;
+  p.axis = s.axis;
+  p.plant = s.plant;
+  p.gains = s.controller.gains;
+  p.reference = s.reference;
+  p.observer.bandwidth_rad_s = s.observer.bandwidth_rad_s;
+  p.kappa = s.controller.kappa;
+  p.law_lead_samples = s.controller.law_lead_samples;
+  return p;
+}
+template <class S>
+[[nodiscard]] rt::ConventionalBacksteppingParams backstepping_params(const S& s) {
+  rt::ConventionalBacksteppingParams p;
+  p.axis = s.axis;
+  p.plant = s.plant;
+  p.gains = s.backstepping.gains;
+  p.reference = s.reference;
+  p.velocity_filter_rad_s = s.backstepping.velocity_filter_rad_s;
+  p.pressure_source = s.backstepping.pressure;
+  p.observer.bandwidth_rad_s = s.backstepping.observer_bandwidth_rad_s;
+  return p;
+}
+template <class S>
+[[nodiscard]] rt::PidControllerParams pid_params(const S& s) {
+  rt::PidControllerParams p;
+  p.axis = s.axis;
+  p.pid = s.pid;
+  p.reference = s.reference;
+  return p;
+}
+template <class S>
+[[nodiscard]] rt::LadrcControllerParams ladrc_params(const S& s) {
+  rt::LadrcControllerParams p;
+  p.axis = s.axis;
+  p.plant = s.plant;
+  p.ladrc = s.ladrc;
+  p.reference = s.reference;
+  return p;
+}
+
+/// The parameters of one rt controller.
+using ControllerParams = std::variant<rt::HgesoControllerParams, rt::ConventionalBacksteppingParams,
+                                      rt::PidControllerParams, rt::LadrcControllerParams>;
+
+/// The parameters of the controller `type` (a name of kControllerTypes; the backstepping
+/// variants applied). Throws ConfigError for an unknown type.
+[[nodiscard]] ControllerParams params_of(const ControllerConfig& c, std::string_view type);
+/// params_of(c, c.controller.type).
+[[nodiscard]] ControllerParams controller_params(const ControllerConfig& c);
+
+/// Empty if valid; else the first problem, as `ehs run` reports it: the field rules of each
+/// section, the observer design, and every controller's assembled parameters (prefixed
+/// `controller.type = "NAME": `, as the scenario validation checks them whichever one runs).
+[[nodiscard]] std::string validate(const ControllerConfig& c);
+
+/// Reads a scenario TOML text (simulation sections skipped) / a JSON object with the same
+/// nesting. Unknown keys or sections, wrong types and refused values throw ConfigError. The
+/// result is validated. A JSON top-level "units" object (written by `ehs export --format json`)
+/// is ignored.
+[[nodiscard]] ControllerConfig parse_toml(std::string_view text);
+[[nodiscard]] ControllerConfig parse_json(std::string_view text);
+
+/// The controller of a validated configuration.
+[[nodiscard]] std::unique_ptr<rt::AxisController> make_controller(const ControllerConfig& c);
+
+/// One key of a configuration: its path, unit, rule text and value as text.
+struct KeyValue {
+  std::string key, unit, rule;
+  std::string value;  ///< shortest round-trip number, true/false, or the text (unquoted)
+  enum class Kind { Number, Integer, Boolean, Text } kind = Kind::Number;
+};
+/// Every key of the configuration, in description order (observer.l1..l4, epsilon left out
+/// unless given).
+[[nodiscard]] std::vector<KeyValue> keys(const ControllerConfig& c);
+
+}  // namespace ehs::config

@@ -1,0 +1,244 @@
+// The configuration library's C ABI (ehs_config.h) and the translation of a configuration into
+// the C parameter structs of ehs_rt.h (c_params.hpp). No exception crosses the boundary.
+#include "ehs/config/ehs_config.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <new>
+#include <type_traits>
+#include <utility>
+
+#include "ehs/config/c_params.hpp"
+
+namespace ehs::config {
+namespace {
+
+// Where each described field of an object lives, with its key and unit.
+using AddressMap = std::map<const void*, std::pair<std::string, std::string>>;
+class Addresses {
+ public:
+  Addresses(std::string prefix, AddressMap& m) : prefix_(std::move(prefix)), m_(m) {}
+  void number(const double& x, const param::Info& i, const param::Range&) { add(&x, i); }
+  template <class Int>
+  void integer(const Int& x, const param::Info& i, const param::Range&) { add(&x, i); }
+  void flag(const bool& x, const param::Info& i) { add(&x, i); }
+  template <class E>
+  void choice(const E& x, const param::Info& i, const param::Choices<E>&) { add(&x, i); }
+  void text(const std::string& x, const param::Info& i, param::TextRule) { add(&x, i); }
+  void keyword(const std::string& x, const param::Info& i, const param::Names&) { add(&x, i); }
+  template <class Sub>
+  void section(Sub& sub, const param::Info& i) {
+    Addresses inner(prefix_ + std::string(i.name) + ".", m_);
+    param::describe(sub, inner);
+  }
+  template <class Sub>
+  void inline_fields(Sub& sub) { param::describe(sub, *this); }
+
+ private:
+  void add(const void* p, const param::Info& i) { m_[p] = {prefix_ + std::string(i.name), std::string(i.unit)}; }
+  std::string prefix_;
+  AddressMap& m_;
+};
+template <class T>
+void walk(const T& obj, const std::string& prefix, AddressMap& m) {
+  Addresses a(prefix, m);
+  param::describe(obj, a);
+}
+
+// The fields of the C++ struct that are not described there: their configuration field.
+void extras(const rt::HgesoControllerParams& p, const ControllerConfig& c, AddressMap& pm, const AddressMap& cm) {
+  walk(p.plant, "plant.", pm);
+  walk(p.gains, "controller.", pm);
+  pm[&p.kappa] = cm.at(&c.controller.kappa);
+  pm[&p.law_lead_samples] = cm.at(&c.controller.law_lead_samples);
+  pm[&p.observer.bandwidth_rad_s] = cm.at(&c.observer.bandwidth_rad_s);
+}
+void extras(const rt::ConventionalBacksteppingParams& p, const ControllerConfig& c, AddressMap& pm,
+            const AddressMap& cm) {
+  walk(p.plant, "plant.", pm);
+  walk(p.gains, "backstepping.", pm);
+  pm[&p.velocity_filter_rad_s] = cm.at(&c.backstepping.velocity_filter_rad_s);
+  pm[&p.pressure_source] = {"backstepping.pressure (0 = sensor, 1 = observer)", "-"};
+  pm[&p.observer.bandwidth_rad_s] = cm.at(&c.backstepping.observer_bandwidth_rad_s);
+}
+void extras(const rt::PidControllerParams& p, const ControllerConfig&, AddressMap& pm, const AddressMap&) {
+  walk(p.pid, "pid.", pm);
+}
+void extras(const rt::LadrcControllerParams& p, const ControllerConfig&, AddressMap& pm, const AddressMap&) {
+  walk(p.plant, "plant.", pm);
+  walk(p.ladrc, "ladrc.", pm);
+}
+
+template <class C, class Cpp>
+C to_c(const Cpp& cpp) {
+  if constexpr (std::is_enum_v<Cpp>) {
+    return static_cast<C>(static_cast<int>(cpp));
+  } else {
+    return static_cast<C>(cpp);
+  }
+}
+
+std::string c_literal(double x) {
+  if (std::isnan(x)) return "NAN";
+  if (std::isinf(x)) return x > 0 ? "INFINITY" : "-INFINITY";
+  std::string s = param::format_number(x);
+  if (s.find_first_of(".eE") == std::string::npos) s += ".0";
+  return s;
+}
+std::string c_literal(int x) { return std::to_string(x); }
+
+#define EHS_CONFIG_TO_C(type, name, path) c.name = to_c<type>(p.path);
+#define EHS_CONFIG_FIELD(type, name, path)                                                        \
+  {                                                                                               \
+    const auto it = pm.find(static_cast<const void*>(&p.path));                                   \
+    CField f{#type, #name, c_literal(to_c<type>(p.path)), "-", "(no scenario key)"};              \
+    if (it != pm.end()) {                                                                         \
+      f.key = it->second.first;                                                                   \
+      f.unit = it->second.second;                                                                 \
+    }                                                                                             \
+    out.fields.push_back(std::move(f));                                                           \
+  }
+
+// One row per controller parameter struct: its C struct, create function and field list.
+ehs_rt_params to_c_struct(const rt::HgesoControllerParams& p) {
+  ehs_rt_params c;
+  std::memset(&c, 0, sizeof c);
+  c.struct_size = sizeof c;
+  EHS_RT_PARAMS_FIELDS(EHS_CONFIG_TO_C)
+  return c;
+}
+ehs_rt_backstepping_params to_c_struct(const rt::ConventionalBacksteppingParams& p) {
+  ehs_rt_backstepping_params c;
+  std::memset(&c, 0, sizeof c);
+  c.struct_size = sizeof c;
+  EHS_RT_BACKSTEPPING_PARAMS_FIELDS(EHS_CONFIG_TO_C)
+  return c;
+}
+ehs_rt_pid_params to_c_struct(const rt::PidControllerParams& p) {
+  ehs_rt_pid_params c;
+  std::memset(&c, 0, sizeof c);
+  c.struct_size = sizeof c;
+  EHS_RT_PID_PARAMS_FIELDS(EHS_CONFIG_TO_C)
+  return c;
+}
+ehs_rt_ladrc_params to_c_struct(const rt::LadrcControllerParams& p) {
+  ehs_rt_ladrc_params c;
+  std::memset(&c, 0, sizeof c);
+  c.struct_size = sizeof c;
+  EHS_RT_LADRC_PARAMS_FIELDS(EHS_CONFIG_TO_C)
+  return c;
+}
+
+void fill(const rt::HgesoControllerParams& p, const AddressMap& pm, CParams& out) {
+  out.struct_name = "ehs_rt_params";
+  out.create_function = "ehs_rt_create";
+  EHS_RT_PARAMS_FIELDS(EHS_CONFIG_FIELD)
+}
+void fill(const rt::ConventionalBacksteppingParams& p, const AddressMap& pm, CParams& out) {
+  out.struct_name = "ehs_rt_backstepping_params";
+  out.create_function = "ehs_rt_create_backstepping";
+  EHS_RT_BACKSTEPPING_PARAMS_FIELDS(EHS_CONFIG_FIELD)
+}
+void fill(const rt::PidControllerParams& p, const AddressMap& pm, CParams& out) {
+  out.struct_name = "ehs_rt_pid_params";
+  out.create_function = "ehs_rt_create_pid";
+  EHS_RT_PID_PARAMS_FIELDS(EHS_CONFIG_FIELD)
+}
+void fill(const rt::LadrcControllerParams& p, const AddressMap& pm, CParams& out) {
+  out.struct_name = "ehs_rt_ladrc_params";
+  out.create_function = "ehs_rt_create_ladrc";
+  EHS_RT_LADRC_PARAMS_FIELDS(EHS_CONFIG_FIELD)
+}
+
+ehs_rt_status create_c(const rt::HgesoControllerParams& p, ehs_rt_controller** out, char* err, std::size_t n) {
+  const auto c = to_c_struct(p);
+  return ehs_rt_create(&c, out, err, n);
+}
+ehs_rt_status create_c(const rt::ConventionalBacksteppingParams& p, ehs_rt_controller** out, char* err, std::size_t n) {
+  const auto c = to_c_struct(p);
+  return ehs_rt_create_backstepping(&c, out, err, n);
+}
+ehs_rt_status create_c(const rt::PidControllerParams& p, ehs_rt_controller** out, char* err, std::size_t n) {
+  const auto c = to_c_struct(p);
+  return ehs_rt_create_pid(&c, out, err, n);
+}
+ehs_rt_status create_c(const rt::LadrcControllerParams& p, ehs_rt_controller** out, char* err, std::size_t n) {
+  const auto c = to_c_struct(p);
+  return ehs_rt_create_ladrc(&c, out, err, n);
+}
+
+void write_error(char* err, std::size_t n, const char* msg) {
+  if (err == nullptr || n == 0) return;
+  std::snprintf(err, n, "%s", msg);
+}
+
+template <class Parse>
+ehs_rt_status create_from(const char* text, ehs_rt_controller** out, char* err, std::size_t err_size, Parse parse) {
+  if (out != nullptr) *out = nullptr;
+  if (text == nullptr || out == nullptr) {
+    write_error(err, err_size, "ehs_config_create: text and out must not be NULL");
+    return EHS_RT_NULL_ARGUMENT;
+  }
+  try {
+    const ControllerConfig c = parse(std::string_view(text));
+    return create_through_c_abi(c, out, err, err_size);
+  } catch (const ConfigError& e) {
+    write_error(err, err_size, e.what());
+    return EHS_RT_INVALID_PARAMS;
+  } catch (const std::bad_alloc&) {
+    write_error(err, err_size, "ehs_config_create: out of memory");
+    return EHS_RT_OUT_OF_MEMORY;
+  } catch (const std::exception& e) {
+    write_error(err, err_size, e.what());
+    return EHS_RT_INVALID_PARAMS;
+  }
+}
+
+}  // namespace
+
+CParams c_params(const ControllerConfig& c) {
+  AddressMap cm;
+  walk(c, "", cm);
+  CParams out;
+  std::visit(
+      [&](const auto& p) {
+        AddressMap pm;
+        walk(p.reference, "reference.", pm);
+        walk(p.axis, "axis.", pm);
+        extras(p, c, pm, cm);
+        if constexpr (requires { p.observer.gains; }) {
+          for (std::size_t i = 0; i < 4; ++i) {
+            static const char* kLc[] = {"Lc1", "Lc2", "Lc3", "Lc4"};
+            pm[&p.observer.gains[i]] = {std::string("discrete HGESO gain ") + kLc[i] +
+                                            " (NaN = designed from the observer bandwidth)",
+                                        "-"};
+          }
+        }
+        fill(p, pm, out);
+      },
+      controller_params(c));
+  return out;
+}
+
+ehs_rt_status create_through_c_abi(const ControllerConfig& c, ehs_rt_controller** out, char* err,
+                                   std::size_t err_size) {
+  return std::visit([&](const auto& p) { return create_c(p, out, err, err_size); }, controller_params(c));
+}
+
+}  // namespace ehs::config
+
+extern "C" {
+
+ehs_rt_status ehs_config_create_from_toml(const char* text, ehs_rt_controller** out, char* err, size_t err_size) {
+  return ehs::config::create_from(text, out, err, err_size,
+                                  [](std::string_view t) { return ehs::config::parse_toml(t); });
+}
+
+ehs_rt_status ehs_config_create_from_json(const char* text, ehs_rt_controller** out, char* err, size_t err_size) {
+  return ehs::config::create_from(text, out, err, err_size,
+                                  [](std::string_view t) { return ehs::config::parse_json(t); });
+}
+
+}  // extern "C"

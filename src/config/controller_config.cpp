@@ -1,0 +1,429 @@
+// Reading a controller configuration (controller_config.hpp): a TOML or JSON text is turned into
+// one toml::table, whose leaves are assigned to the fields by walking the descriptions.
+#include "ehs/config/controller_config.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <toml++/toml.h>
+#include <vector>
+
+namespace ehs::config {
+namespace {
+
+using param::Info;
+
+// The key path of a walk: a section adds "<name>.", inlined fields nothing.
+template <class Self>
+class PathVisitor {
+ public:
+  template <class Sub>
+  void section(Sub& sub, const Info& i) {
+    const std::string saved = prefix_;
+    prefix_ += std::string(i.name);
+    static_cast<Self&>(*this).entered(prefix_);
+    prefix_ += ".";
+    param::describe(sub, static_cast<Self&>(*this));
+    prefix_ = saved;
+  }
+  template <class Sub>
+  void inline_fields(Sub& sub) {
+    param::describe(sub, static_cast<Self&>(*this));
+  }
+  void entered(const std::string&) {}
+
+ protected:
+  [[nodiscard]] std::string key_of(const Info& i) const { return prefix_ + std::string(i.name); }
+
+ private:
+  std::string prefix_;
+};
+
+std::string render(double x) { return param::format_number(x); }
+
+// Every key (path, unit, rule, value) and every section path.
+class Lister : public PathVisitor<Lister> {
+ public:
+  std::vector<KeyValue> keys;
+  std::vector<std::string> sections;
+  void number(const double& x, const Info& i, const param::Range& r) {
+    add(i, r.text(), render(x), KeyValue::Kind::Number);
+  }
+  template <class Int>
+  void integer(const Int& x, const Info& i, const param::Range& r) {
+    add(i, r.text(true), std::to_string(static_cast<std::int64_t>(x)), KeyValue::Kind::Integer);
+  }
+  void flag(const bool& b, const Info& i) { add(i, "true or false", b ? "true" : "false", KeyValue::Kind::Boolean); }
+  template <class E>
+  void choice(const E& e, const Info& i, const param::Choices<E>& c) {
+    const char* n = c.name_of(e);
+    add(i, c.text(), n ? n : "?", KeyValue::Kind::Text);
+  }
+  void text(const std::string& s, const Info& i, param::TextRule r) {
+    add(i, param::text_rule_text(r), s, KeyValue::Kind::Text);
+  }
+  void keyword(const std::string& s, const Info& i, const param::Names& n) { add(i, n.text(), s, KeyValue::Kind::Text); }
+  void entered(const std::string& path) { sections.push_back(path); }
+
+ private:
+  void add(const Info& i, std::string rule, std::string value, KeyValue::Kind k) {
+    keys.push_back({key_of(i), std::string(i.unit), std::move(rule), std::move(value), k});
+  }
+};
+
+const Lister& default_keys() {
+  static const Lister l = [] {
+    Lister x;
+    ControllerConfig c;
+    param::describe(c, x);
+    return x;
+  }();
+  return l;
+}
+
+bool is_key(const std::string& key) {
+  const auto& k = default_keys().keys;
+  return std::any_of(k.begin(), k.end(), [&](const KeyValue& r) { return r.key == key; });
+}
+
+std::vector<std::string> key_names() {
+  std::vector<std::string> n;
+  for (const auto& k : default_keys().keys) n.push_back(k.key);
+  return n;
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t sub = prev[j - 1] + (std::tolower(a[i - 1]) == std::tolower(b[j - 1]) ? 0 : 1);
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+template <class Names>
+std::string nearest(const std::string& s, const Names& names) {
+  std::string best;
+  std::size_t best_d = ~std::size_t{0};
+  for (const auto& n : names) {
+    const std::string t(n);
+    if (const std::size_t d = edit_distance(s, t); d < best_d) {
+      best_d = d;
+      best = t;
+    }
+  }
+  return best;
+}
+
+std::string shown(const toml::node& n) {
+  std::ostringstream os;
+  n.visit([&os](const auto& x) { os << x; });
+  return os.str();
+}
+
+// Assigns every given leaf to its field (the conversions and messages of the scenario loader).
+class Assigner : public PathVisitor<Assigner> {
+ public:
+  explicit Assigner(std::map<std::string, const toml::node*>& given) : given_(given) {}
+  std::set<std::string> applied;
+
+  void number(double& x, const Info& i, const param::Range& r) {
+    const toml::node* g = take(i);
+    if (!g) return;
+    if (g->is_boolean() || !g->is_number()) {
+      fail(*g, "must be a number in " + std::string(i.unit) + " (" + r.text() + ")");
+    }
+    x = *g->value<double>();
+  }
+  template <class Int>
+  void integer(Int& x, const Info& i, const param::Range& r) {
+    const toml::node* g = take(i);
+    if (!g) return;
+    const auto v = g->value_exact<std::int64_t>();
+    if (!v) fail(*g, "must be an integer (" + r.text(true) + ")");
+    if (*v < std::numeric_limits<Int>::min() || *v > std::numeric_limits<Int>::max() ||
+        !r.ok(static_cast<double>(*v))) {
+      fail(*g, "must be " + r.text(true) + " (got " + std::to_string(*v) + ")");
+    }
+    x = static_cast<Int>(*v);
+  }
+  void flag(bool& b, const Info& i) {
+    const toml::node* g = take(i);
+    if (!g) return;
+    const auto v = g->value_exact<bool>();
+    if (!v) fail(*g, "must be true or false");
+    b = *v;
+  }
+  template <class E>
+  void choice(E& e, const Info& i, const param::Choices<E>& c) {
+    const toml::node* g = take(i);
+    if (!g) return;
+    const std::string s = text_of(*g, c.text());
+    if (!c.parse(s, e)) fail(*g, "\"" + s + "\" is not allowed; " + c.text());
+  }
+  void text(std::string& s, const Info& i, param::TextRule r) {
+    const toml::node* g = take(i);
+    if (!g) return;
+    s = text_of(*g, param::text_rule_text(r));
+  }
+  void keyword(std::string& s, const Info& i, const param::Names& n) {
+    const toml::node* g = take(i);
+    if (!g) return;
+    s = text_of(*g, n.text());
+    if (!n.contains(s)) {
+      fail(*g, "\"" + s + "\" is not allowed; " + n.text() + " (did you mean \"" + nearest(s, n.items) + "\"?)");
+    }
+  }
+
+ private:
+  const toml::node* take(const Info& i) {
+    key_ = key_of(i);
+    return take_current();
+  }
+  const toml::node* take_current() {
+    const auto it = given_.find(key_);
+    if (it == given_.end()) return nullptr;
+    applied.insert(key_);
+    const toml::node* n = it->second;
+    given_.erase(it);
+    return n;
+  }
+  std::string text_of(const toml::node& g, const std::string& rule) {
+    const auto s = g.value_exact<std::string>();
+    if (!s) fail(g, "must be a string (" + rule + ")");
+    return *s;
+  }
+  [[noreturn]] void fail(const toml::node& g, const std::string& what) {
+    std::string got;
+    if (what.find("(got ") == std::string::npos && what.find("is not allowed") == std::string::npos) {
+      got = " (got " + shown(g) + ")";
+    }
+    throw ConfigError(key_ + ": " + what + got);
+  }
+  std::map<std::string, const toml::node*>& given_;
+  std::string key_;
+};
+
+bool is_simulation_section(std::string_view s) {
+  return std::find(kSimulationSections.begin(), kSimulationSections.end(), s) != kSimulationSections.end();
+}
+
+void flatten(const toml::table& t, const std::string& prefix, std::map<std::string, const toml::node*>& out,
+             bool json) {
+  const auto& sections = default_keys().sections;
+  for (const auto& [k, node] : t) {
+    const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    if (prefix.empty() && (is_simulation_section(key) || (json && key == "units"))) continue;
+    if (const auto* sub = node.as_table()) {
+      if (std::find(sections.begin(), sections.end(), key) == sections.end() && !is_key(key)) {
+        std::vector<std::string> names(sections.begin(), sections.end());
+        throw ConfigError("unknown section [" + key + "]; did you mean [" + nearest(key, names) +
+                          "]? (`ehs keys` lists every key)");
+      }
+      if (is_key(key)) throw ConfigError(key + ": must be a single value, not a table");
+      flatten(*sub, key, out, json);
+    } else if (node.is_array()) {
+      if (!is_key(key)) {
+        throw ConfigError("unknown key '" + key + "'; did you mean '" + nearest(key, key_names()) +
+                          "'? (`ehs keys` lists every key)");
+      }
+      throw ConfigError(key + " must be a single value, not an array");
+    } else {
+      if (!is_key(key)) {
+        throw ConfigError("unknown key '" + key + "'; did you mean '" + nearest(key, key_names()) +
+                          "'? (`ehs keys` lists every key)");
+      }
+      out.emplace(key, &node);
+    }
+  }
+}
+
+bool is_gain_key(const std::string& k) {
+  return k == "observer.l1" || k == "observer.l2" || k == "observer.l3" || k == "observer.l4" ||
+         k == "observer.epsilon";
+}
+
+ControllerConfig from_table(const toml::table& root, bool json) {
+  std::map<std::string, const toml::node*> given;
+  flatten(root, "", given, json);
+  ControllerConfig c;
+  Assigner a(given);
+  param::describe(c, a);
+  const bool gains = std::any_of(a.applied.begin(), a.applied.end(), is_gain_key);
+  if (gains && a.applied.count("observer.bandwidth_rad_s") > 0) {
+    throw ConfigError("observer.bandwidth_rad_s and observer.l1..l4/epsilon are two ways to set the same gains; give one");
+  }
+  c.observer.use_gains = gains;
+  if (auto e = validate(c); !e.empty()) throw ConfigError(e);
+  return c;
+}
+
+// JSON -> the same TOML tree (null is refused; integers stay integers).
+std::unique_ptr<toml::node> to_toml(const nlohmann::json& j, const std::string& key) {
+  using nlohmann::json;
+  switch (j.type()) {
+    case json::value_t::object: {
+      auto t = std::make_unique<toml::table>();
+      for (const auto& [k, v] : j.items()) {
+        const std::string sub = key.empty() ? k : key + "." + k;
+        auto n = to_toml(v, sub);
+        if (n->is_table()) {
+          t->insert(k, std::move(*n->as_table()));
+        } else if (n->is_array()) {
+          t->insert(k, std::move(*n->as_array()));
+        } else {
+          n->visit([&](auto& x) {
+            using X = std::remove_cvref_t<decltype(x)>;
+            if constexpr (!std::is_same_v<X, toml::table> && !std::is_same_v<X, toml::array>) t->insert(k, x);
+          });
+        }
+      }
+      return t;
+    }
+    case json::value_t::array: {
+      auto a = std::make_unique<toml::array>();
+      for (const auto& v : j) {
+        if (v.is_number() || v.is_string() || v.is_boolean()) {
+          if (v.is_boolean()) a->push_back(v.get<bool>());
+          else if (v.is_string()) a->push_back(v.get<std::string>());
+          else if (v.is_number_integer()) a->push_back(v.get<std::int64_t>());
+          else a->push_back(v.get<double>());
+        }
+      }
+      return a;
+    }
+    case json::value_t::string: return std::make_unique<toml::value<std::string>>(j.get<std::string>());
+    case json::value_t::boolean: return std::make_unique<toml::value<bool>>(j.get<bool>());
+    case json::value_t::number_integer: return std::make_unique<toml::value<std::int64_t>>(j.get<std::int64_t>());
+    case json::value_t::number_unsigned: {
+      const auto u = j.get<std::uint64_t>();
+      if (u > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())) {
+        return std::make_unique<toml::value<double>>(static_cast<double>(u));
+      }
+      return std::make_unique<toml::value<std::int64_t>>(static_cast<std::int64_t>(u));
+    }
+    case json::value_t::number_float: return std::make_unique<toml::value<double>>(j.get<double>());
+    default: throw ConfigError(key + ": must be a number, a string or true/false (got " + j.dump() + ")");
+  }
+}
+
+// Section rules as Scenario::validate checks them: a section's validate(prefix) where it has
+// one, else its field rules.
+class SectionValidator {
+ public:
+  std::string error;
+  template <class Sub>
+  void section(Sub& sub, const Info& i) {
+    if (!error.empty()) return;
+    const std::string prefix = std::string(i.name) + ".";
+    if constexpr (requires { sub.validate(std::string_view{}); }) {
+      error = sub.validate(prefix);
+    } else {
+      error = param::check(sub, prefix);
+    }
+  }
+};
+
+std::string validate_params(const ControllerParams& p) {
+  return std::visit([](const auto& x) { return x.validate(); }, p);
+}
+
+}  // namespace
+
+ControllerParams params_of(const ControllerConfig& c, std::string_view type) {
+  if (type == "proposed") return proposed_params(c);
+  if (type == "backstepping") return backstepping_params(c);
+  if (type == "backstepping_1khz") return rt::sampled_1khz_variant(backstepping_params(c));
+  if (type == "backstepping_tuned") return rt::tuned_1khz_variant(backstepping_params(c));
+  if (type == "pid") return pid_params(c);
+  if (type == "ladrc") return ladrc_params(c);
+  throw ConfigError("controller.type: \"" + std::string(type) + "\" is not allowed; " +
+                    param::Names{kControllerTypes}.text());
+}
+
+ControllerParams controller_params(const ControllerConfig& c) { return params_of(c, c.controller.type); }
+
+std::string validate(const ControllerConfig& c) {
+  SectionValidator v;
+  param::describe(c, v);
+  if (!v.error.empty()) return v.error;
+  if (c.observer.use_gains) {
+    return "observer.l1..l4/epsilon: these are the continuous HGESO (38) gains; in sim.mode = \"sampled\" the "
+           "discrete observer is designed from observer.bandwidth_rad_s";
+  }
+  for (const std::string_view type : kControllerTypes) {
+    if (auto e = validate_params(params_of(c, type)); !e.empty()) {
+      return "controller.type = \"" + std::string(type) + "\": " + e;
+    }
+  }
+  return {};
+}
+
+ControllerConfig parse_toml(std::string_view text) {
+  toml::table root;
+  try {
+    root = toml::parse(text, std::string_view("config"));
+  } catch (const toml::parse_error& e) {
+    const auto& b = e.source().begin;
+    throw ConfigError(std::to_string(b.line) + ":" + std::to_string(b.column) +
+                      ": TOML syntax error: " + std::string(e.description()));
+  }
+  return from_table(root, false);
+}
+
+ControllerConfig parse_json(std::string_view text) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text.begin(), text.end());
+  } catch (const nlohmann::json::parse_error& e) {
+    throw ConfigError(std::string("JSON syntax error: ") + e.what());
+  }
+  if (!j.is_object()) throw ConfigError("JSON: the configuration must be an object of sections");
+  const auto root = to_toml(j, "");
+  return from_table(*root->as_table(), true);
+}
+
+std::unique_ptr<rt::AxisController> make_controller(const ControllerConfig& c) {
+  if (auto e = validate(c); !e.empty()) throw ConfigError(e);
+  const ControllerParams p = controller_params(c);
+  try {
+    return std::visit(
+        [](const auto& x) -> std::unique_ptr<rt::AxisController> {
+          using P = std::remove_cvref_t<decltype(x)>;
+          if constexpr (std::is_same_v<P, rt::HgesoControllerParams>) {
+            return std::make_unique<rt::HgesoBacksteppingController>(x);
+          } else if constexpr (std::is_same_v<P, rt::ConventionalBacksteppingParams>) {
+            return std::make_unique<rt::ConventionalBackstepping>(x);
+          } else if constexpr (std::is_same_v<P, rt::PidControllerParams>) {
+            return std::make_unique<rt::PidController>(x);
+          } else {
+            return std::make_unique<rt::LadrcController>(x);
+          }
+        },
+        p);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError("controller.type = \"" + c.controller.type + "\": " + e.what());
+  }
+}
+
+std::vector<KeyValue> keys(const ControllerConfig& c) {
+  Lister l;
+  param::describe(c, l);
+  std::vector<KeyValue> out;
+  for (auto& k : l.keys) {
+    if (c.observer.use_gains ? k.key == "observer.bandwidth_rad_s" : is_gain_key(k.key)) continue;
+    out.push_back(std::move(k));
+  }
+  return out;
+}
+
+}  // namespace ehs::config
