@@ -29,6 +29,7 @@ void add_check_command(CLI::App& app, Runner& run);
 void add_montecarlo_command(CLI::App& app, Runner& run);
 void add_tune_command(CLI::App& app, Runner& run);
 void add_sweep_command(CLI::App& app, Runner& run);
+void add_export_command(CLI::App& app, Runner& run);
 
 /// How results directories get their figures: each script is run as `python script DIR`. The
 /// scripts are thin shims over the ehs.plot package (python/ehs/plot, docs/figures.md):

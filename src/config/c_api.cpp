@@ -65,6 +65,7 @@ void extras(const rt::ConventionalBacksteppingParams& p, const ControllerConfig&
 }
 void extras(const rt::PidControllerParams& p, const ControllerConfig&, AddressMap& pm, const AddressMap&) {
   walk(p.pid, "pid.", pm);
+  pm[&p.pid.anti_windup].first += " (0 = none, 1 = back-calculation, 2 = conditional integration)";
 }
 void extras(const rt::LadrcControllerParams& p, const ControllerConfig&, AddressMap& pm, const AddressMap&) {
   walk(p.plant, "plant.", pm);
@@ -208,6 +209,7 @@ CParams c_params(const ControllerConfig& c) {
         walk(p.reference, "reference.", pm);
         walk(p.axis, "axis.", pm);
         extras(p, c, pm, cm);
+        pm[&p.reference.kind].first += " (0 = sine, 1 = smoothed step: ehs_rt_reference_kind)";
         if constexpr (requires { p.observer.gains; }) {
           for (std::size_t i = 0; i < 4; ++i) {
             static const char* kLc[] = {"Lc1", "Lc2", "Lc3", "Lc4"};

@@ -301,7 +301,14 @@ std::unique_ptr<toml::node> to_toml(const nlohmann::json& j, const std::string& 
       }
       return a;
     }
-    case json::value_t::string: return std::make_unique<toml::value<std::string>>(j.get<std::string>());
+    case json::value_t::string: {
+      // JSON has no infinity or NaN: the strings "inf", "-inf", "nan" stand for them.
+      const auto t = j.get<std::string>();
+      if (t == "inf") return std::make_unique<toml::value<double>>(std::numeric_limits<double>::infinity());
+      if (t == "-inf") return std::make_unique<toml::value<double>>(-std::numeric_limits<double>::infinity());
+      if (t == "nan") return std::make_unique<toml::value<double>>(std::numeric_limits<double>::quiet_NaN());
+      return std::make_unique<toml::value<std::string>>(t);
+    }
     case json::value_t::boolean: return std::make_unique<toml::value<bool>>(j.get<bool>());
     case json::value_t::number_integer: return std::make_unique<toml::value<std::int64_t>>(j.get<std::int64_t>());
     case json::value_t::number_unsigned: {

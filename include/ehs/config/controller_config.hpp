@@ -197,7 +197,7 @@ using ControllerParams = std::variant<rt::HgesoControllerParams, rt::Conventiona
 /// Reads a scenario TOML text (simulation sections skipped) / a JSON object with the same
 /// nesting. Unknown keys or sections, wrong types and refused values throw ConfigError. The
 /// result is validated. A JSON top-level "units" object (written by `ehs export --format json`)
-/// is ignored.
+/// is ignored; JSON having no infinity or NaN, the strings "inf", "-inf" and "nan" stand for them.
 [[nodiscard]] ControllerConfig parse_toml(std::string_view text);
 [[nodiscard]] ControllerConfig parse_json(std::string_view text);
 
