@@ -9,6 +9,9 @@
 #                        against the installed shared library; the installed .so's SONAME is
 #                        libehs_rt.so.<major>, the program NEEDs exactly that, resolves it from the
 #                        prefix, and runs
+#   ehs_pkg_pkgconfig_config  examples/consumer_config/main.c with `pkg-config --cflags --libs
+#                        ehs-config` against libehs_config.so: a controller from a scenario file,
+#                        and a refused setting's message
 # Sanitizer builds: the consumer and the C program get the same -fsanitize flags.
 # Two modes, as tests/install_consumer.cmake: include()d it registers the tests; with `cmake -P`
 # (CMAKE_SCRIPT_MODE_FILE) it runs the step STEP.
@@ -112,6 +115,26 @@ if(CMAKE_SCRIPT_MODE_FILE)
     endif()
     run_checked(${OUT})
     message(STATUS "${_resolved}\n${_last_out}")
+  elseif(STEP STREQUAL "pkgconfig_config")
+    set(ENV{PKG_CONFIG_PATH} ${PREFIX}/${LIBDIR}/pkgconfig)
+    run_checked(pkg-config --cflags --libs ehs-config)
+    string(STRIP "${_last_out}" _pc)
+    separate_arguments(_pc UNIX_COMMAND "${_pc}")
+    set(_flags -std=c99 -Wall -Wextra -Wpedantic -Werror)
+    if(SAN)
+      list(APPEND _flags -fsanitize=${SAN} -fno-omit-frame-pointer)
+    endif()
+    run_checked(${CC} ${_flags} ${SRC} ${_pc} -lm -o ${OUT})
+    run_checked(objdump -p ${OUT})
+    if(NOT _last_out MATCHES "NEEDED +libehs_config\\.so\\.${SOVERSION}\n")
+      message(FATAL_ERROR "${OUT} does not need libehs_config.so.${SOVERSION}:\n${_last_out}")
+    endif()
+    set(ENV{LD_LIBRARY_PATH} ${PREFIX}/${LIBDIR})
+    run_checked(${OUT} ${SCENARIO})
+    message(STATUS "${_last_out}")
+    if(NOT _last_out MATCHES "refused: plant.m: must be finite and > 0 \\(got -1\\)")
+      message(FATAL_ERROR "unexpected output of ${OUT}:\n${_last_out}")
+    endif()
   else()
     message(FATAL_ERROR "tests/packaging.cmake: unknown STEP '${STEP}'")
   endif()
@@ -144,3 +167,12 @@ add_test(NAME ehs_pkg_pkgconfig_c
     -DCC=${CMAKE_C_COMPILER} -DSRC=${CMAKE_SOURCE_DIR}/examples/c_client.c -DOUT=${CMAKE_BINARY_DIR}/_pkg_c_client
     -P ${CMAKE_CURRENT_LIST_FILE})
 set_tests_properties(ehs_pkg_pkgconfig_c PROPERTIES FIXTURES_REQUIRED ehs_pkg_installed TIMEOUT 300)
+if(TARGET ehs_config_shared)
+  add_test(NAME ehs_pkg_pkgconfig_config
+    COMMAND ${CMAKE_COMMAND} -DSTEP=pkgconfig_config ${_pkg_common}
+      -DCC=${CMAKE_C_COMPILER} -DSRC=${CMAKE_SOURCE_DIR}/examples/consumer_config/main.c
+      -DOUT=${CMAKE_BINARY_DIR}/_pkg_consumer_config
+      -DSCENARIO=${CMAKE_SOURCE_DIR}/scenarios/paper/experiment_1khz.toml
+      -P ${CMAKE_CURRENT_LIST_FILE})
+  set_tests_properties(ehs_pkg_pkgconfig_config PROPERTIES FIXTURES_REQUIRED ehs_pkg_installed TIMEOUT 300)
+endif()
