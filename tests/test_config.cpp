@@ -203,6 +203,14 @@ TEST(Config, JsonIsTheSameKeys) {
   EXPECT_THROW((void)config::parse_json(R"({"pid": {"kp": "x"}})"), config::ConfigError);
   EXPECT_THROW((void)config::parse_json(R"({"pidd": {}})"), config::ConfigError);
   EXPECT_THROW((void)config::parse_json("{"), config::ConfigError);
+  EXPECT_THROW((void)config::parse_json(std::string(100000, '[') + std::string(100000, ']')), config::ConfigError);
+  std::string deep;
+  for (int i = 0; i < 10000; ++i) deep += "{\"a\":";
+  deep += "1" + std::string(10000, '}');
+  EXPECT_THROW((void)config::parse_json(deep), config::ConfigError);
+  EXPECT_THROW((void)config::parse_json(R"({"controller": {"type": null}})"), config::ConfigError);
+  // JSON's stand-ins for the numbers it cannot write.
+  EXPECT_TRUE(std::isinf(config::parse_json(R"({"controller": {"kd_max_rad_s": "inf"}})").controller.gains.kd_max_rad_s));
   char err[256];
   ehs_rt_controller* c = nullptr;
   EXPECT_EQ(ehs_config_create_from_json(R"({"pid": {"kp": -1}})", &c, err, sizeof err), EHS_RT_INVALID_PARAMS);

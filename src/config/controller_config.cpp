@@ -268,14 +268,17 @@ ControllerConfig from_table(const toml::table& root, bool json) {
 }
 
 // JSON -> the same TOML tree (null is refused; integers stay integers).
-std::unique_ptr<toml::node> to_toml(const nlohmann::json& j, const std::string& key) {
+// A configuration nests two levels (section.key); deeper input is refused before recursing.
+constexpr int kMaxJsonDepth = 8;
+std::unique_ptr<toml::node> to_toml(const nlohmann::json& j, const std::string& key, int depth = 0) {
   using nlohmann::json;
+  if (depth > kMaxJsonDepth) throw ConfigError(key + ": nested too deeply (a configuration is section.key)");
   switch (j.type()) {
     case json::value_t::object: {
       auto t = std::make_unique<toml::table>();
       for (const auto& [k, v] : j.items()) {
         const std::string sub = key.empty() ? k : key + "." + k;
-        auto n = to_toml(v, sub);
+        auto n = to_toml(v, sub, depth + 1);
         if (n->is_table()) {
           t->insert(k, std::move(*n->as_table()));
         } else if (n->is_array()) {
