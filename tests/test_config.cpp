@@ -112,6 +112,25 @@ TEST(Config, KeysUnitsAndRulesAreTheScenarios) {
   }
 }
 
+TEST(Config, SkipsEverySectionTheScenarioLoaderSkips) {
+  for (const char* f : io::kForeignSections) {
+    EXPECT_NE(std::find(config::kSimulationSections.begin(), config::kSimulationSections.end(), f),
+              config::kSimulationSections.end())
+        << f;
+  }
+  // A scenario's simulation sections, and only those, are skipped.
+  std::set<std::string> top;
+  for (const auto& k : io::scenario_keys()) top.insert(k.key.substr(0, k.key.find('.')));
+  for (const std::string_view s : config::kSimulationSections) {
+    const bool foreign = std::find_if(std::begin(io::kForeignSections), std::end(io::kForeignSections),
+                                      [&](const char* f) { return s == f; }) != std::end(io::kForeignSections);
+    EXPECT_TRUE(top.count(std::string(s)) || foreign) << s << " is not a scenario section";
+  }
+  EXPECT_EQ(config::parse_toml("[montecarlo]\nruns = 3\n[sim]\nmode = 1\n[controller]\ntype = \"pid\"\n").controller.type,
+            "pid");
+  EXPECT_THROW((void)config::parse_toml("[simm]\nmode = 1\n"), config::ConfigError);
+}
+
 TEST(Config, ControllerTypesAreTheRegistrys) {
   const auto names = io::controller_names();
   ASSERT_EQ(names.size(), config::kControllerTypes.size());

@@ -46,11 +46,11 @@ class ConfigError : public std::runtime_error {
 inline constexpr std::array<std::string_view, 6> kControllerTypes{
     "proposed", "backstepping", "backstepping_1khz", "backstepping_tuned", "pid", "ladrc"};
 
-/// The scenario's top-level sections that configure the simulation, not the controller: a
-/// scenario file is accepted whole, these are skipped (a test checks the list against the
-/// scenario's sections).
-inline constexpr std::array<std::string_view, 8> kSimulationSections{
-    "scenario", "compare", "uncertainty", "friction", "load", "sim", "sensors", "actuator"};
+/// The scenario's top-level sections that configure the simulation (and the design tools'
+/// sections a scenario file may carry), not the controller: a scenario file is accepted whole,
+/// these are skipped (a test checks the list against the scenario's sections).
+inline constexpr std::array<std::string_view, 9> kSimulationSections{
+    "scenario", "compare", "uncertainty", "friction", "load", "sim", "sensors", "actuator", "montecarlo"};
 
 /// observer.*: as ehs::io::ObserverSettings. In a sampled controller the discrete HGESO is
 /// designed from the bandwidth; l1..l4, epsilon (the continuous gains of (38)) are refused.
