@@ -12,6 +12,8 @@
 #   ehs_pkg_pkgconfig_config  examples/consumer_config/main.c with `pkg-config --cflags --libs
 #                        ehs-config` against libehs_config.so: a controller from a scenario file,
 #                        and a refused setting's message
+#   ehs_pkg_pkgconfig_full    examples/consumer_full/main.cpp with `pkg-config --cflags --libs ehs`
+#                        (the whole toolkit): a scenario loaded and its controller built
 # Sanitizer builds: the consumer and the C program get the same -fsanitize flags.
 # Two modes, as tests/install_consumer.cmake: include()d it registers the tests; with `cmake -P`
 # (CMAKE_SCRIPT_MODE_FILE) it runs the step STEP.
@@ -135,6 +137,22 @@ if(CMAKE_SCRIPT_MODE_FILE)
     if(NOT _last_out MATCHES "refused: plant.m: must be finite and > 0 \\(got -1\\)")
       message(FATAL_ERROR "unexpected output of ${OUT}:\n${_last_out}")
     endif()
+  elseif(STEP STREQUAL "pkgconfig_full")
+    set(ENV{PKG_CONFIG_PATH} ${PREFIX}/${LIBDIR}/pkgconfig)
+    run_checked(pkg-config --cflags --libs ehs)
+    string(STRIP "${_last_out}" _pc)
+    separate_arguments(_pc UNIX_COMMAND "${_pc}")
+    set(_flags -std=c++20)
+    if(SAN)
+      list(APPEND _flags -fsanitize=${SAN} -fno-omit-frame-pointer)
+    endif()
+    run_checked(${CXX} ${_flags} ${SRC} ${_pc} -o ${OUT})
+    set(ENV{LD_LIBRARY_PATH} ${PREFIX}/${LIBDIR})
+    run_checked(${OUT} ${SCENARIO})
+    message(STATUS "${_last_out}")
+    if(NOT _last_out MATCHES "consumer_full ok")
+      message(FATAL_ERROR "unexpected output of ${OUT}:\n${_last_out}")
+    endif()
   else()
     message(FATAL_ERROR "tests/packaging.cmake: unknown STEP '${STEP}'")
   endif()
@@ -175,4 +193,13 @@ if(TARGET ehs_config_shared)
       -DSCENARIO=${CMAKE_SOURCE_DIR}/scenarios/paper/experiment_1khz.toml
       -P ${CMAKE_CURRENT_LIST_FILE})
   set_tests_properties(ehs_pkg_pkgconfig_config PROPERTIES FIXTURES_REQUIRED ehs_pkg_installed TIMEOUT 300)
+endif()
+if(TARGET ehs_io)
+  add_test(NAME ehs_pkg_pkgconfig_full
+    COMMAND ${CMAKE_COMMAND} -DSTEP=pkgconfig_full ${_pkg_common}
+      -DCXX=${CMAKE_CXX_COMPILER} -DSRC=${CMAKE_SOURCE_DIR}/examples/consumer_full/main.cpp
+      -DOUT=${CMAKE_BINARY_DIR}/_pkg_consumer_full
+      -DSCENARIO=${CMAKE_SOURCE_DIR}/scenarios/paper/experiment_1khz.toml
+      -P ${CMAKE_CURRENT_LIST_FILE})
+  set_tests_properties(ehs_pkg_pkgconfig_full PROPERTIES FIXTURES_REQUIRED ehs_pkg_installed TIMEOUT 600)
 endif()
