@@ -14,7 +14,7 @@
 #include <string>
 #include <type_traits>
 
-#include "c_abi_fields.hpp"
+#include "c_abi_map.hpp"
 #include "ehs/rt/conventional_backstepping.hpp"
 #include "ehs/rt/hgeso_controller.hpp"
 #include "ehs/rt/ladrc.hpp"
@@ -42,121 +42,7 @@ struct ehs_rt_controller {
 
 namespace {
 
-#include "c_abi_table.inc"
-
-using ehs::rt::c_abi::CType;
-using ehs::rt::c_abi::Slot;
-
-/// True if the field at `offset` of `size` bytes lies within the client's struct_size (rule 3).
-bool present(std::size_t struct_size, std::size_t offset, std::size_t size) { return offset + size <= struct_size; }
-
-/// Walks a C++ params struct's descriptions (describe_c) and visits, for its i-th field, the C
-/// field of slots[i]. A table that does not match the walk (not regenerated) is an error.
-class SlotWalk {
- public:
-  explicit SlotWalk(std::span<const Slot> slots) : slots_(slots) {}
-  /// The slot of the next field, after checking its name and C type.
-  const Slot* next(const ehs::param::Info& i, CType type) {
-    const Slot* s = index_ < slots_.size() ? &slots_[index_] : nullptr;
-    ++index_;
-    if (s == nullptr || i.name != s->c_name || s->type != type) {
-      if (error.empty()) error = "ehs_rt: the C ABI table is stale at " + std::string(i.name) + " (regenerate with ehs_gen_c_abi)";
-      return nullptr;
-    }
-    return s;
-  }
-  [[nodiscard]] bool complete() const { return index_ == slots_.size(); }
-  std::string error;
-
- private:
-  std::span<const Slot> slots_;
-  std::size_t index_ = 0;
-};
-
-/// C -> C++: every field that lies within the client's struct_size (rule 3); an int given for an
-/// enumeration is checked against its described values first.
-class FromC : public SlotWalk {
- public:
-  FromC(const void* c, std::size_t struct_size, std::span<const Slot> slots)
-      : SlotWalk(slots), c_(static_cast<const unsigned char*>(c)), size_(struct_size) {}
-  void number(double& x, const ehs::param::Info& i, const ehs::param::Range&) { read(i, CType::Double, x); }
-  template <class Int>
-  void integer(Int& x, const ehs::param::Info& i, const ehs::param::Range&) {
-    int v = 0;
-    if (read(i, CType::Int, v)) x = static_cast<Int>(v);
-  }
-  void flag(bool& b, const ehs::param::Info& i) {
-    int v = 0;
-    if (read(i, CType::Int, v)) b = v != 0;
-  }
-  template <class E>
-  void choice(E& e, const ehs::param::Info& i, const ehs::param::Choices<E>& c) {
-    int v = 0;
-    if (!read(i, CType::Int, v)) return;
-    if (c.name_of(static_cast<E>(v)) != nullptr) {
-      e = static_cast<E>(v);
-    } else if (error.empty()) {
-      std::string rule;
-      for (const auto& [name, value] : c.items) {
-        rule += (rule.empty() ? "" : ", ") + std::to_string(static_cast<int>(value)) + " (" + name + ")";
-      }
-      error = std::string(i.name) + ": must be one of " + rule + " (got " + std::to_string(v) + ")";
-    }
-  }
-
- private:
-  template <class T>
-  bool read(const ehs::param::Info& i, CType type, T& out) {
-    const Slot* s = next(i, type);
-    if (s == nullptr || !present(size_, s->offset, sizeof(T))) return false;
-    std::memcpy(&out, c_ + s->offset, sizeof(T));
-    return true;
-  }
-  const unsigned char* c_;
-  std::size_t size_;
-};
-
-/// C++ -> C: every field (the defaults of ehs_rt_default_*).
-class ToC : public SlotWalk {
- public:
-  ToC(void* c, std::span<const Slot> slots) : SlotWalk(slots), c_(static_cast<unsigned char*>(c)) {}
-  void number(double& x, const ehs::param::Info& i, const ehs::param::Range&) { write(i, CType::Double, x); }
-  template <class Int>
-  void integer(Int& x, const ehs::param::Info& i, const ehs::param::Range&) {
-    write(i, CType::Int, static_cast<int>(x));
-  }
-  void flag(bool& b, const ehs::param::Info& i) { write(i, CType::Int, b ? 1 : 0); }
-  template <class E>
-  void choice(E& e, const ehs::param::Info& i, const ehs::param::Choices<E>&) {
-    write(i, CType::Int, static_cast<int>(e));
-  }
-
- private:
-  template <class T>
-  void write(const ehs::param::Info& i, CType type, const T& v) {
-    if (const Slot* s = next(i, type)) std::memcpy(c_ + s->offset, &v, sizeof(T));
-  }
-  unsigned char* c_;
-};
-
-/// Fills a C params struct from the C++ one: zeroed, struct_size = sizeof, every described field.
-template <class CStruct, class Params>
-void params_to_c(Params p, CStruct& c) {
-  std::memset(&c, 0, sizeof c);
-  c.struct_size = sizeof c;
-  ToC w(&c, slots_of(&c));
-  ehs::rt::c_abi::describe_c(p, w);
-}
-
-/// Reads a C params struct into the C++ one (fields beyond struct_size keep p's defaults);
-/// returns the first problem (an enumeration value out of range), or empty.
-template <class CStruct, class Params>
-std::string params_from_c(const CStruct& c, Params& p) {
-  FromC r(&c, c.struct_size, slots_of(&c));
-  ehs::rt::c_abi::describe_c(p, r);
-  if (r.error.empty() && !r.complete()) r.error = "ehs_rt: the C ABI table is stale (regenerate with ehs_gen_c_abi)";
-  return r.error;
-}
+using namespace ehs::rt::c_abi::detail;
 
 // The input struct: its X-macro list (EHS_RT_INPUT_FIELDS), C value -> C++ field.
 template <class Cpp, class C>
@@ -366,72 +252,49 @@ const char* ehs_rt_diagnostic_unit(const ehs_rt_controller* c, int i) {
 }  // extern "C"
 
 // ---- Parameters at run time (ehs_rt.h, the block "Parameters at run time") ------------------
-// Self-contained: its own C -> C++ mapping over the header's field lists, so that it does not
-// depend on the helpers above.
+// The C struct is read as ehs_rt_create_* reads it (params_from_c: fields beyond struct_size keep
+// their defaults, enumerations checked), then validated and derived outside the real-time path.
 namespace {
 
-template <class Cpp, class C>
-void rt_update_assign(Cpp& cpp, const C& c) {
-  if constexpr (std::is_same_v<Cpp, bool>) {
-    cpp = c != 0;
-  } else {
-    cpp = static_cast<Cpp>(c);
-  }
-}
-
-#define EHS_RT_UPDATE_READ(type, name, path) \
-  if (offsetof(CStruct, name) + sizeof(type) <= c.struct_size) rt_update_assign(p.path, c.name);
-
-void rt_update_error(char* err, std::size_t n, const std::string& msg) {
-  if (err != nullptr && n > 0) std::snprintf(err, n, "%s", msg.c_str());
-}
-
-std::string rt_update_enum_check(int value, int lo, int hi, const char* field, const char* meaning) {
-  if (value >= lo && value <= hi) return {};
-  return std::string(field) + ": must be " + meaning + " (got " + std::to_string(value) + ")";
-}
-
 /// The common part: arguments, the controller's type, validation and publication.
-template <class Controller, class CStruct, class Read>
+template <class Controller, class CStruct>
 ehs_rt_status rt_update(ehs_rt_controller* ctl, const CStruct* cp, std::size_t min_size, char* err,
-                        std::size_t err_size, const char* type_name, Read read) {
+                        std::size_t err_size, const char* type_name) {
   if (ctl == nullptr || cp == nullptr) {
-    rt_update_error(err, err_size, "ehs_rt_update: controller and params must not be NULL");
+    write_error(err, err_size, "ehs_rt_update: controller and params must not be NULL");
     return EHS_RT_NULL_ARGUMENT;
   }
   if (cp->struct_size < min_size) {
-    rt_update_error(err, err_size, "struct_size: must be at least " + std::to_string(min_size) +
-                                       " (the first version of the struct; set it to sizeof the struct) (got " +
-                                       std::to_string(cp->struct_size) + ")");
+    const std::string m = "struct_size: must be at least " + std::to_string(min_size) +
+                          " (the first version of the struct; set it to sizeof the struct) (got " +
+                          std::to_string(cp->struct_size) + ")";
+    write_error(err, err_size, m.c_str());
     return EHS_RT_BAD_STRUCT_SIZE;
   }
   try {
     auto* target = dynamic_cast<Controller*>(ctl->impl.get());
     if (target == nullptr) {
-      rt_update_error(err, err_size, std::string("ehs_rt_update: the controller is not a ") + type_name +
-                                         " controller (use the update function of its own type)");
+      const std::string m = std::string("ehs_rt_update: the controller is not a ") + type_name +
+                            " controller (use the update function of its own type)";
+      write_error(err, err_size, m.c_str());
       return EHS_RT_INVALID_PARAMS;
     }
     typename Controller::Params p;
-    if (const std::string pre = read(*cp, p); !pre.empty()) {
-      rt_update_error(err, err_size, pre);
+    if (const std::string pre = params_from_c(*cp, p); !pre.empty()) {
+      write_error(err, err_size, pre.c_str());
       return EHS_RT_INVALID_PARAMS;
     }
     const ehs::rt::ParamsUpdate r = target->prepare_params(p);
-    rt_update_error(err, err_size, r.message);
+    write_error(err, err_size, r.message.c_str());
     if (r.result == ehs::rt::ParamsUpdate::Result::Busy) return EHS_RT_PARAMS_PENDING;
     return r.accepted() ? EHS_RT_OK : EHS_RT_INVALID_PARAMS;
   } catch (const std::bad_alloc&) {
-    rt_update_error(err, err_size, "ehs_rt_update: out of memory");
+    write_error(err, err_size, "ehs_rt_update: out of memory");
     return EHS_RT_OUT_OF_MEMORY;
   } catch (const std::exception& e) {
-    rt_update_error(err, err_size, e.what());
+    write_error(err, err_size, e.what());
     return EHS_RT_INVALID_PARAMS;
   }
-}
-
-std::string rt_update_reference_kind(int k) {
-  return rt_update_enum_check(k, 0, 1, "reference_kind", "0 (sine) or 1 (smoothed step)");
 }
 
 }  // namespace
@@ -439,53 +302,26 @@ std::string rt_update_reference_kind(int k) {
 extern "C" {
 
 ehs_rt_status ehs_rt_update_params(ehs_rt_controller* ctl, const ehs_rt_params* cp, char* err, std::size_t err_size) {
-  return rt_update<ehs::rt::HgesoBacksteppingController>(
-      ctl, cp, EHS_RT_PARAMS_MIN_SIZE, err, err_size, "proposed (ehs_rt_create)",
-      [](const ehs_rt_params& c, ehs::rt::HgesoControllerParams& p) {
-        using CStruct = ehs_rt_params;
-        EHS_RT_PARAMS_FIELDS(EHS_RT_UPDATE_READ)
-        return rt_update_reference_kind(c.reference_kind);
-      });
+  return rt_update<ehs::rt::HgesoBacksteppingController>(ctl, cp, EHS_RT_PARAMS_MIN_SIZE, err, err_size,
+                                                         "proposed (ehs_rt_create)");
 }
 
 ehs_rt_status ehs_rt_update_backstepping_params(ehs_rt_controller* ctl, const ehs_rt_backstepping_params* cp,
                                                 char* err, std::size_t err_size) {
-  return rt_update<ehs::rt::ConventionalBackstepping>(
-      ctl, cp, EHS_RT_BACKSTEPPING_PARAMS_MIN_SIZE, err, err_size, "backstepping (ehs_rt_create_backstepping)",
-      [](const ehs_rt_backstepping_params& c, ehs::rt::ConventionalBacksteppingParams& p) {
-        using CStruct = ehs_rt_backstepping_params;
-        EHS_RT_BACKSTEPPING_PARAMS_FIELDS(EHS_RT_UPDATE_READ)
-        std::string e = rt_update_reference_kind(c.reference_kind);
-        if (e.empty()) e = rt_update_enum_check(c.pressure_source, 0, 1, "pressure_source", "0 (sensor) or 1 (observer)");
-        return e;
-      });
+  return rt_update<ehs::rt::ConventionalBackstepping>(ctl, cp, EHS_RT_BACKSTEPPING_PARAMS_MIN_SIZE, err, err_size,
+                                                      "backstepping (ehs_rt_create_backstepping)");
 }
 
 ehs_rt_status ehs_rt_update_pid_params(ehs_rt_controller* ctl, const ehs_rt_pid_params* cp, char* err,
                                        std::size_t err_size) {
-  return rt_update<ehs::rt::PidController>(
-      ctl, cp, EHS_RT_PID_PARAMS_MIN_SIZE, err, err_size, "PID (ehs_rt_create_pid)",
-      [](const ehs_rt_pid_params& c, ehs::rt::PidControllerParams& p) {
-        using CStruct = ehs_rt_pid_params;
-        EHS_RT_PID_PARAMS_FIELDS(EHS_RT_UPDATE_READ)
-        std::string e = rt_update_reference_kind(c.reference_kind);
-        if (e.empty()) {
-          e = rt_update_enum_check(c.anti_windup, 0, 2, "anti_windup",
-                                   "0 (none), 1 (back-calculation) or 2 (conditional integration)");
-        }
-        return e;
-      });
+  return rt_update<ehs::rt::PidController>(ctl, cp, EHS_RT_PID_PARAMS_MIN_SIZE, err, err_size,
+                                           "PID (ehs_rt_create_pid)");
 }
 
 ehs_rt_status ehs_rt_update_ladrc_params(ehs_rt_controller* ctl, const ehs_rt_ladrc_params* cp, char* err,
                                          std::size_t err_size) {
-  return rt_update<ehs::rt::LadrcController>(
-      ctl, cp, EHS_RT_LADRC_PARAMS_MIN_SIZE, err, err_size, "LADRC (ehs_rt_create_ladrc)",
-      [](const ehs_rt_ladrc_params& c, ehs::rt::LadrcControllerParams& p) {
-        using CStruct = ehs_rt_ladrc_params;
-        EHS_RT_LADRC_PARAMS_FIELDS(EHS_RT_UPDATE_READ)
-        return rt_update_reference_kind(c.reference_kind);
-      });
+  return rt_update<ehs::rt::LadrcController>(ctl, cp, EHS_RT_LADRC_PARAMS_MIN_SIZE, err, err_size,
+                                             "LADRC (ehs_rt_create_ladrc)");
 }
 
 int ehs_rt_params_pending(const ehs_rt_controller* ctl) {
@@ -500,4 +336,3 @@ int ehs_rt_params_pending(const ehs_rt_controller* ctl) {
 
 }  // extern "C"
 
-#undef EHS_RT_UPDATE_READ

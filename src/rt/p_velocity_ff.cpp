@@ -28,6 +28,17 @@ PVelocityFfController::PVelocityFfController(const PVelocityFfControllerParams& 
 
 std::span<const DiagnosticInfo> PVelocityFfController::diagnostics() const noexcept { return kDiagnostics; }
 
+std::string PVelocityFfController::law_prepare(const PVelocityFfControllerParams& p) {
+  prepared_ = p;
+  prepared_c_ = model::derive_coefficients(p.plant);  // outside the real-time path
+  return {};
+}
+
+void PVelocityFfController::law_adopt() noexcept {
+  p_ = prepared_;
+  c_ = prepared_c_;
+}
+
 void PVelocityFfController::law_reset() noexcept { v_cmd_ = gain_ = 0.0; }
 void PVelocityFfController::initialise(const AxisInput&) noexcept {}
 void PVelocityFfController::observe(const AxisInput&, double, double) noexcept {}

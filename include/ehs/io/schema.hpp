@@ -15,6 +15,7 @@
 #include <string>
 #include <string_view>
 
+#include "ehs/config/controller_config.hpp"
 #include "ehs/model/describe.hpp"
 #include "ehs/model/plant_params.hpp"
 #include "ehs/rt/axis_controller.hpp"
@@ -67,53 +68,11 @@ struct CompareSettings {
   }
 };
 
-/// The HGESO design: all poles at -bandwidth (pole placement), or the gains l1..l4, epsilon of
-/// (38) as given. Which one is decided by the keys a file gives (use_gains is not a key).
-struct ObserverSettings {
-  double bandwidth_rad_s = 5000.0;
-  rt::HgesoGains gains;
-  bool use_gains = false;
-  template <class V>
-  void describe(V& v) {
-    v.number(bandwidth_rad_s,
-             {"bandwidth_rad_s", "rad/s",
-              "HGESO pole placement: all poles of the error dynamics at -bandwidth (continuous), at "
-              "exp(-bandwidth Ts) (sampled); excludes observer.l1..l4, epsilon"},
-             param::positive());
-    v.inline_fields(gains);
-  }
-  /// The continuous observer gains actually used.
-  [[nodiscard]] rt::HgesoGains resolved() const {
-    return use_gains ? gains : rt::HgesoGains::from_bandwidth(bandwidth_rad_s);
-  }
-};
-
-/// The proposed controller (55) with (13) and, in sampled mode, its sample-rate settings.
-struct ControllerSettings {
-  std::string type = "proposed";  ///< a name of the controller registry
-  rt::BacksteppingGains gains;
-  double kappa = 0.5;             ///< sampled: (k3 + k_d) Ts <= kappa
-  double law_lead_samples = 0.5;  ///< sampled: (55) on the estimate predicted this many periods ahead
-  /// sampled: the controller's model of the valve gain is input_gain_factor x plant.kv (the
-  /// observer's and the law's b_u, so beta of (9)); the simulated plant keeps plant.kv. > 1
-  /// overestimates the input gain, which widens the tolerated valve-gain range upward (docs/design-tools.md).
-  double input_gain_factor = 1.0;
-  template <class V>
-  void describe(V& v) {
-    v.keyword(type, {"type", "-", "controller of the run: the paper's method or a baseline (docs/baselines.md)"},
-              param::Names{controller_names()});
-    v.inline_fields(gains);
-    v.number(kappa, {"kappa", "-", "sampled controller: bound (k3 + k_d) Ts <= kappa on (13); inf = the paper's unbounded (13)"},
-             param::Range{0.0, 1.0, false, true, true, ""});
-    v.number(law_lead_samples,
-             {"law_lead_samples", "-", "sampled controller: evaluate (55) on the estimate predicted this many periods ahead"},
-             param::closed(0.0, 2.0));
-    v.number(input_gain_factor,
-             {"input_gain_factor", "-",
-              "sampled controller: its model's valve gain is this x plant.kv (the simulated plant keeps plant.kv); > 1 "
-              "overestimates the input gain (docs/design-tools.md)"},
-             param::closed(0.1, 10.0));
-  }
+/// [observer] and [controller] are the configuration library's sections (one description for
+/// the scenario and ehs_config); [controller]'s type names are the registry's.
+using ObserverSettings = config::ObserverSection;
+struct ControllerSettings : config::ControllerSection {
+  ControllerSettings() { type_names = controller_names(); }
 };
 
 struct SimSettings {
@@ -157,28 +116,7 @@ struct ActuatorSettings {
   }
 };
 
-/// The baseline (72) (controller.type = backstepping, backstepping_1khz, backstepping_tuned).
-struct BacksteppingSettings {
-  rt::ConventionalBacksteppingGains gains;
-  double velocity_filter_rad_s = 0.0;  ///< 0 = the raw forward difference, as printed
-  rt::PressureSource pressure = rt::PressureSource::Sensor;
-  double observer_bandwidth_rad_s = 2000.0;  ///< its discrete HGESO (pressure = "observer")
-  template <class V>
-  void describe(V& v) {
-    using namespace param;
-    v.inline_fields(gains);
-    v.number(velocity_filter_rad_s,
-             {"velocity_filter_rad_s", "rad/s", "low-pass on the forward-difference velocity (the printed controller: off)"},
-             non_negative("0 = off"));
-    v.choice(pressure, {"pressure", "-", "load pressure x3 of (72): the pressure sensor (sensors.pressure) or the HGESO"},
-             Choices<rt::PressureSource>{{{"sensor", rt::PressureSource::Sensor},
-                                          {"observer", rt::PressureSource::Observer}}});
-    v.number(observer_bandwidth_rad_s,
-             {"observer_bandwidth_rad_s", "rad/s",
-              "bandwidth of the discrete HGESO that estimates x3 (backstepping.pressure = \"observer\")"},
-             positive());
-  }
-};
+using BacksteppingSettings = config::BacksteppingSection;  ///< [backstepping], the baseline (72)
 
 struct Scenario {
   std::string name = "scenario";  ///< scenario.name

@@ -59,9 +59,12 @@ class PVelocityFfController final : public SampledController<PVelocityFfControll
 
  private:
   EHS_RT_SAMPLED_LAW_HOOKS(PVelocityFfController);
+  EHS_RT_RUNTIME_PARAMS_HOOKS(PVelocityFfControllerParams);
 
   PVelocityFfControllerParams p_;
   model::Coefficients c_;
+  PVelocityFfControllerParams prepared_{};  ///< the pending slot of a run-time change
+  model::Coefficients prepared_c_{};
   double v_cmd_ = 0.0, gain_ = 0.0;
 };
 
