@@ -11,11 +11,14 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string_view>
 
 #include "commands.hpp"
 #include "ehs/io/compare.hpp"
+#include "ehs/io/publication.hpp"
 #include "ehs/io/runner.hpp"
+#include "plot_stream.hpp"
 
 namespace ehs::app {
 namespace fs = std::filesystem;
@@ -107,7 +110,9 @@ void add_reproduce_command(CLI::App& app, Runner& run) {
   add_plot_options(*cmd, opt->plots);
   cmd->callback([&run, opt] {
     run = [opt] {
-      const auto t_start = std::chrono::steady_clock::now();
+      using clock = std::chrono::steady_clock;
+      const auto t_start = clock::now();
+      const auto secs_since = [](clock::time_point t0) { return std::chrono::duration<double>(clock::now() - t0).count(); };
       std::vector<fs::path> files;
       if (!fs::is_directory(opt->scenarios)) {
         throw io::ScenarioError("--scenarios " + opt->scenarios + ": not a directory");
@@ -117,15 +122,45 @@ void add_reproduce_command(CLI::App& app, Runner& run) {
       }
       std::sort(files.begin(), files.end());
       if (files.empty()) throw io::ScenarioError("--scenarios " + opt->scenarios + ": no .toml files");
+      // Every scenario loaded and checked first: bad input stops the reproduction before anything
+      // runs or is written.
+      struct Item {
+        io::Scenario s;
+        std::vector<std::string> types;  ///< compare.controllers, parsed; empty: a single run
+      };
+      std::vector<Item> items;
+      for (const auto& f : files) {
+        Item it{io::load_scenario(f.string()), {}};
+        if (!it.s.compare.controllers.empty()) it.types = io::parse_controller_list(it.s.compare.controllers);
+        items.push_back(std::move(it));
+      }
+      io::Publication pub(opt->out);  // checks --out; staging directory beside it (ehs/io/publication.hpp)
+      // The plotting process starts now, so that its imports overlap the simulations; it draws
+      // each scenario's figures as soon as its files are written (plot_stream.hpp).
+      std::optional<PlotStream> plots;
+      if (opt->plots.enabled) {
+        plots.emplace(opt->plots, pub.staging_dir());
+        for (const auto& it : items) {
+          if (it.types.empty()) {
+            plots->expect(it.s.name, it.s.controller.type);
+            continue;
+          }
+          plots->expect(it.s.name, "comparison");
+          for (const auto& t : it.types) plots->expect(it.s.name + "/" + t, t);
+        }
+      }
+      const std::size_t n = items.size();
+      fmt::print("reproducing {} scenarios of {} into {}{}\n", n, opt->scenarios, opt->out,
+                 opt->plots.enabled ? ", figures drawn as each run is written" : " (no figures)");
       std::vector<SummaryRow> rows;
       std::vector<std::string> comparisons;
-      std::vector<io::OutputFile> out;
-      const std::size_t n = files.size();
       for (std::size_t i = 0; i < n; ++i) {
-        const io::Scenario s = io::load_scenario(files[i].string());
+        const io::Scenario& s = items[i].s;
+        const auto t0 = clock::now();
         const std::string step = fmt::format("[{}/{}]", i + 1, n);
-        if (!s.compare.controllers.empty()) {
-          const auto types = io::parse_controller_list(s.compare.controllers);
+        std::vector<io::OutputFile> out;
+        if (!items[i].types.empty()) {
+          const auto& types = items[i].types;
           fmt::print("{} {}: comparing {} controllers ({})\n", step, s.name, types.size(), s.compare.controllers);
           const auto runs = io::compare_controllers(s, types);
           for (const auto& r : runs) {
@@ -136,27 +171,35 @@ void add_reproduce_command(CLI::App& app, Runner& run) {
                        r.metrics.completed ? "" : "  (stopped: " + r.metrics.message + ")");
             rows.push_back({s.name + "/" + c, s.description, r.outcome.metrics, r.outcome.wall_time_s});
           }
-          for (auto& file : io::comparison_files(s, runs, s.name + "/")) out.push_back(std::move(file));
+          out = io::comparison_files(s, runs, s.name + "/");
           comparisons.push_back(s.name);
-          continue;
+        } else {
+          fmt::print("{} {}: {}\n", step, s.name, s.description);
+          const io::RunOutcome o = io::run_scenario(s);
+          if (o.result.status == sim::RunStatus::Diverged) {
+            fmt::print(stderr, "ehs: {}: {}\n", s.name, o.result.message);
+            return kExitDiverged;  // the plotting process is stopped, the staging directory removed
+          }
+          fmt::print("      steady peak error {:9.3f} um  max |u| {:6.2f} mA  (simulation {:.0f} ms)\n",
+                     o.metrics.steady_peak_error_m * 1e6, o.metrics.max_abs_current_mA, o.wall_time_s * 1e3);
+          out = io::run_files(s, o, s.name + "/");
+          rows.push_back({s.name, s.description, o.metrics, o.wall_time_s});
         }
-        fmt::print("{} {}: {}\n", step, s.name, s.description);
-        const io::RunOutcome o = io::run_scenario(s);
-        if (o.result.status == sim::RunStatus::Diverged) {
-          fmt::print(stderr, "ehs: {}: {}\n", s.name, o.result.message);
-          return kExitDiverged;
-        }
-        fmt::print("      steady peak error {:9.3f} um  max |u| {:6.2f} mA  ({:.0f} ms)\n",
-                   o.metrics.steady_peak_error_m * 1e6, o.metrics.max_abs_current_mA, o.wall_time_s * 1e3);
-        for (auto& file : io::run_files(s, o, s.name + "/")) out.push_back(std::move(file));
-        rows.push_back({s.name, s.description, o.metrics, o.wall_time_s});
+        pub.write(out);
+        if (plots) plots->ready(s.name);
+        fmt::print("{} {}: done in {:.2f} s (files written{})\n", step, s.name, secs_since(t0),
+                   plots ? ", figures queued" : "");
       }
-      out.push_back({"summary.md", summary_markdown(rows, comparisons)});
-      fmt::print("writing {}{}\n", opt->out, opt->plots.enabled ? " and plotting its figures" : " (no figures)");
-      std::fflush(stdout);  // before the plotting process writes to the same stdout
-      publish_results(opt->out, out, opt->plots);
-      const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-      fmt::print("wrote {} (summary.md, figures, one directory per scenario) in {:.1f} s\n", opt->out, secs);
+      pub.write({{"summary.md", summary_markdown(rows, comparisons)}});
+      const double runs_s = secs_since(t_start);
+      if (plots) {
+        fmt::print("runs done in {:.2f} s; waiting for the figures\n", runs_s);
+        plots->finish();  // throws (exit 1) if any figure failed: nothing is published then
+        io::test_hook("plotted");
+      }
+      pub.commit();
+      fmt::print("wrote {} (summary.md, {}one directory per scenario) in {:.1f} s (runs {:.2f} s)\n", opt->out,
+                 plots ? "figures, " : "", secs_since(t_start), runs_s);
       return kExitOk;
     };
   });

@@ -1,6 +1,7 @@
 """ehs.plot: figures of `ehs run`, `ehs compare` and `ehs reproduce` result directories.
 
     python3 -m ehs.plot DIR [--jobs N]     # every run / comparison directory at or below DIR
+    python3 -m ehs.plot --stream DIR       # directories announced on stdin (`ehs reproduce`; _tree)
 
 From Python, the figures before they are saved (matplotlib Figure objects, Agg, no pyplot):
 
@@ -78,7 +79,12 @@ def _freeze_ticks(fig):
 
 
 def plot_tree(root, jobs=None, progress=None, only=None):
-    """Draws every figure under root (see _tree.plot_tree); returns the files written."""
+    """Draws every figure under root (see _tree.plot_tree); returns the files written. Raises
+    RuntimeError naming the figures that failed (after drawing all the others)."""
     from ._tree import plot_tree as _plot_tree
 
-    return _plot_tree(root, jobs=jobs, progress=progress, only=only)
+    written, failed = _plot_tree(root, jobs=jobs, progress=progress, only=only)
+    if failed:
+        raise RuntimeError("figures failed: " + "; ".join(f"{d}/{k}: {e.strip().splitlines()[-1]}"
+                                                          for (k, d, _), e in failed))
+    return written
