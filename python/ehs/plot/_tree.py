@@ -64,14 +64,14 @@ _LAST_RUN = None
 
 
 def draw(task):
-    """Builds and saves one figure: returns (task, paths, seconds, error text or None). A worker
+    """Builds and saves one figure: returns (task, paths, (wall s, CPU s), error text or None). A worker
     keeps one figure per layout (_reuse.FigureCache) and the last run directory it read."""
     global _CACHE, _LAST_RUN
     from . import save
     from ._reuse import FigureCache
 
     kind, d, label = task
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     try:
         if _CACHE is None:
             _CACHE = FigureCache()
@@ -83,9 +83,9 @@ def draw(task):
             make = figures.position_figure if kind == "position" else figures.estimates_figure
             fig = make(_LAST_RUN, label=label, cache=_CACHE)
         paths = save(fig, os.path.join(d, kind))
-        return task, paths, time.perf_counter() - t0, None
+        return task, paths, (time.perf_counter() - t0, time.process_time() - c0), None
     except Exception:  # reported by the parent, which exits non-zero; the other figures go on
-        return task, [], time.perf_counter() - t0, traceback.format_exc()
+        return task, [], (time.perf_counter() - t0, time.process_time() - c0), traceback.format_exc()
 
 
 def warm_up():
@@ -142,7 +142,7 @@ class Scheduler:
             task = self.pending.pop(0)
             self.running += 1
             self.pool.apply_async(draw, (task,), callback=lambda r: self.events.put(("done", r)),
-                                  error_callback=lambda e, t=task: self.events.put(("done", (t, [], 0.0, repr(e)))))
+                                  error_callback=lambda e, t=task: self.events.put(("done", (t, [], (0.0, 0.0), repr(e)))))
 
     def finished(self, _result):
         if self.pool is not None:
@@ -173,7 +173,7 @@ def plot_tree(root, jobs=None, progress=None, only=None):
     try:
         sched.add(todo)
         for i in range(1, len(todo) + 1):
-            _, (task, paths, secs, err) = sched.events.get()
+            _, (task, paths, (secs, _cpu), err) = sched.events.get()
             sched.finished(None)
             written += paths
             if err:
@@ -185,6 +185,17 @@ def plot_tree(root, jobs=None, progress=None, only=None):
     return written, failed
 
 
+def _process_start():
+    """perf_counter() at this process's start (Linux: /proc/self/stat), else at the first call."""
+    try:
+        with open("/proc/self/stat") as f:
+            start_ticks = int(f.read().rsplit(")", 1)[1].split()[19])
+        age = time.clock_gettime(time.CLOCK_BOOTTIME) - start_ticks / os.sysconf("SC_CLK_TCK")
+        return time.perf_counter() - age
+    except (OSError, ValueError, IndexError, AttributeError):
+        return time.perf_counter()
+
+
 def _reader(stream, events):
     for text in stream:
         events.put(("line", text.rstrip("\n")))
@@ -194,11 +205,13 @@ def _reader(stream, events):
 def stream(root, jobs, infile, out):
     """The --stream mode (module docstring). Returns the exit code: 0 every figure drawn, 1 a
     figure failed or the input ended without `end`, 2 a malformed line."""
-    t0, c0 = time.perf_counter(), time.process_time()
+    t0 = time.perf_counter()
     sched = Scheduler(jobs)
+    started = time.perf_counter()
     threading.Thread(target=_reader, args=(infile, sched.events), daemon=True).start()
     expected, ready, done, failed = {}, set(), 0, []
     total = None
+    cpu_figures = 0.0
     ended = False
 
     def say(text):
@@ -209,13 +222,14 @@ def stream(root, jobs, infile, out):
             what, payload = sched.events.get()
             if what == "done":
                 sched.finished(payload)
-                task, _, secs, err = payload
+                task, _, (secs, cpu), err = payload
                 done += 1
+                cpu_figures += cpu
                 rel = os.path.relpath(os.path.join(task[1], task[0]), root)
                 if err:
                     failed.append((task, err))
                     print(f"ehs.plot: {rel}: failed:\n{err}", file=sys.stderr, flush=True)
-                say(f"  [{done:>2}/{total if total is not None else '?'}] {rel} ({secs:.2f} s)"
+                say(f"  [{done:>2}/{total if total is not None else '?'}] {rel} ({secs:.2f} s, CPU {cpu:.2f} s)"
                     + (" FAILED" if err else ""))
                 continue
             if payload is None:
@@ -231,7 +245,8 @@ def stream(root, jobs, infile, out):
                 if total is None:
                     total = sum(1 if c == "comparison" else len(kinds_for(c)) for c in expected.values())
                     say(f"plotting {total} figures (png, pdf, svg) with {sched.jobs} worker process(es), "
-                        "each as its run is written")
+                        f"each as its run is written (Python started, imported matplotlib and "
+                        f"forked them in {started - _process_start():.2f} s)")
                 ready.add(words[1])
                 sched.add(tasks(os.path.join(root, words[1])))
             elif words == ["end"]:
@@ -249,7 +264,7 @@ def stream(root, jobs, infile, out):
         print(f"ehs.plot: {total} figures expected, {done} drawn", file=sys.stderr, flush=True)
         failed.append(None)
     say(f"plotted {done - len([f for f in failed if f])} of {total or 0} figures in {time.perf_counter() - t0:.1f} s "
-        f"({time.process_time() - c0:.1f} s CPU in this process)")
+        f"(CPU: {cpu_figures:.1f} s drawing and saving, {time.process_time():.1f} s importing and dispatching)")
     return 1 if failed else 0
 
 
