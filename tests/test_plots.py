@@ -232,6 +232,116 @@ class Plots(unittest.TestCase):
             self.assertLessEqual(max(abs(lo), abs(hi)), 1.3 * umax + 1e-9, c["controller"])
             self.assertGreaterEqual(max(abs(lo), abs(hi)), umax, c["controller"])
 
+    def test_a_reused_figure_draws_exactly_what_a_fresh_one_does(self):
+        # The tree and stream modes keep one figure per layout (_reuse.FigureCache) and draw the next
+        # run of that layout into it: the SVG must be byte-for-byte that of a new figure.
+        import io
+
+        import matplotlib
+
+        from ehs.plot._reuse import FigureCache
+
+        def svg(fig):
+            b = io.BytesIO()
+            plot.save(fig, os.path.join(self.tmp, "reuse"), formats=("png",))  # freezes ticks, as saving does
+            with plot.style(), matplotlib.rc_context({"svg.hashsalt": "ehs"}):
+                fig.savefig(b, format="svg", metadata={"Date": None})
+            return b.getvalue()
+
+        cases = [("estimates", figures.estimates_figure, self.cont, self.sampled),
+                 ("position", figures.position_figure, os.path.join(self.comp, "pid"),
+                  os.path.join(self.comp, "backstepping"))]
+        for kind, make, first, second in cases:
+            with self.subTest(figure=kind):
+                cache = FigureCache()
+                fresh = [svg(make(plot.Run(d))) for d in (second, first)]
+                reused = [svg(make(plot.Run(d), cache=cache)) for d in (first, second, first)]
+                self.assertEqual(len(cache._layouts), 1, "the two runs should share a layout")
+                self.assertEqual(reused[1], fresh[0])
+                self.assertEqual(reused[2], fresh[1])
+                self.assertNotEqual(fresh[0], fresh[1])
+
+    def stream(self, root, lines, timeout=300):
+        env = dict(os.environ, PYTHONPATH=os.path.join(SRC, "python"))
+        return subprocess.run(["/usr/bin/python3", "-m", "ehs.plot", "--stream", root, "--jobs", "2"],
+                              input="".join(line + "\n" for line in lines), capture_output=True, text=True, env=env,
+                              timeout=timeout)
+
+    def test_stream_draws_what_is_announced_and_fails_honestly(self):
+        root = os.path.join(self.tmp, "stream")
+        shutil.rmtree(root, ignore_errors=True)
+        good, bad = os.path.join(root, "good"), os.path.join(root, "bad")
+        shutil.copytree(self.cont, good)
+        shutil.copytree(self.cont, bad)
+        with open(os.path.join(bad, "trace.csv"), "w") as f:
+            f.write("t,x1\n0,zero\n")  # not a trace: its figures fail, the others are drawn
+        for d in (good, bad):
+            for name in os.listdir(d):
+                if name.endswith((".png", ".pdf", ".svg")):
+                    os.remove(os.path.join(d, name))
+        r = self.stream(root, ["expect good proposed", "expect bad proposed", "ready good", "ready bad", "end"])
+        self.assertEqual(r.returncode, 1, r.stderr)
+        self.assertIn("plotting 4 figures", r.stdout)
+        self.assertIn("[ 4/4]", r.stdout)
+        self.assertIn("plotted 2 of 4 figures", r.stdout)
+        self.assertIn("bad/position: failed", r.stderr)
+        for kind in ("position", "estimates"):
+            for ext in ("png", "pdf", "svg"):
+                self.assertTrue(os.path.getsize(os.path.join(good, f"{kind}.{ext}")) > 0)
+        self.assertFalse(os.path.exists(os.path.join(bad, "position.png")))
+        # All announced and drawn: exit 0.
+        r = self.stream(root, ["expect good proposed", "ready good", "end"])
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("plotted 2 of 2 figures", r.stdout)
+        # An announced directory that never came is a failure, not a success.
+        r = self.stream(root, ["expect good proposed", "expect other proposed", "ready good", "end"])
+        self.assertEqual(r.returncode, 1, r.stdout)
+        self.assertIn("4 figures expected, 2 drawn", r.stderr)
+        # End of input without `end` (the caller gave up): stop, exit 1.
+        r = self.stream(root, ["expect good proposed", "ready good"])
+        self.assertEqual(r.returncode, 1)
+        self.assertNotIn("plotted", r.stdout)
+        r = self.stream(root, ["expect good proposed", "draw good"])
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("malformed line", r.stderr)
+
+    def test_reproduce_reports_progress_line_by_line_and_exits_honestly(self):
+        scen = os.path.join(self.tmp, "scen_progress")
+        os.makedirs(scen, exist_ok=True)
+        for name in ("fig1_sine", "table2"):
+            with open(scenario(name)) as f:
+                text = f.read().replace("duration_s = 4.0", "duration_s = 0.5").replace("duration_s = 6.0",
+                                                                                       "duration_s = 0.5")
+            with open(os.path.join(scen, name + ".toml"), "w") as f:
+                f.write(text)
+        out = os.path.join(self.tmp, "repro_progress")
+        # stdout is a pipe here, as with `| cat`: every line arrives, in order.
+        r = ehs("reproduce", "--scenarios", scen, "--out", out)
+        lines = r.stdout.splitlines()
+
+        def index(prefix):
+            return next(i for i, line in enumerate(lines) if line.startswith(prefix))
+
+        self.assertLess(index("[1/2] fig1_sine:"), index("[1/2] fig1_sine: done in"))
+        self.assertLess(index("[1/2] fig1_sine: done in"), index("[2/2] table2: comparing 6 controllers"))
+        self.assertLess(index("[2/2] table2: comparing"), index("[2/2] table2: done in"))
+        # fig1: position + estimates; table2: the comparison, a position per controller, the proposed's estimates.
+        self.assertIn("plotting 10 figures", r.stdout)
+        figure_lines = [line for line in lines if line.startswith("  [")]
+        self.assertEqual(len(figure_lines), 10, r.stdout)
+        self.assertTrue(figure_lines[-1].startswith("  [10/10]"), figure_lines[-1])
+        self.assertLess(index("plotted 10 of 10 figures"), index("wrote "))
+        for rel in ("fig1_sine/estimates.svg", "table2/comparison.pdf", "table2/ladrc/position.png"):
+            self.assertTrue(os.path.getsize(os.path.join(out, rel)) > 0, rel)
+        # A plotting process that fails: exit 1, and the previous results stay as they were.
+        before = sorted(os.listdir(out))
+        r = subprocess.run([EHS, "reproduce", "--scenarios", scen, "--out", out, "--python", "/bin/false"],
+                           capture_output=True, text=True, timeout=600)
+        self.assertEqual(r.returncode, 1, r.stderr)
+        self.assertIn("plotting", r.stderr)
+        self.assertEqual(sorted(os.listdir(out)), before)
+        self.assertEqual([n for n in os.listdir(self.tmp) if "staging" in n], [])
+
 
 if __name__ == "__main__":
     EHS, SRC = sys.argv[1], sys.argv[2]

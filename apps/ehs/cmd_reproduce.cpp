@@ -1,10 +1,16 @@
 // ehs reproduce --out DIR: runs every scenario of scenarios/paper/ (a scenario with
 // compare.controllers as a comparison of those controllers), plots figures like the paper's with
-// the ehs.plot package (scripts/plot_results.py: PNG, PDF, SVG; docs/figures.md), and writes
-// DIR/summary.md with the paper's value and the target beside each result. DIR is replaced as a
-// whole, and only when everything succeeded: a failed reproduction leaves an existing DIR untouched.
-// Progress goes to stdout one line per step ([i/N] scenario, then the plotting), flushed line by
-// line (main.cpp makes stdout line-buffered), so it reads the same on a terminal and through a pipe.
+// the ehs.plot package (PNG, PDF, SVG; docs/figures.md), and writes DIR/summary.md with the
+// paper's value and the target beside each result. DIR is replaced as a whole, and only when
+// everything succeeded (every run and every figure): a failed reproduction leaves an existing DIR
+// untouched, exit 3 for a diverged run, 1 for a failed figure, 2 for bad input.
+// Order: every scenario is loaded and checked first; then the plotting process is started
+// (scripts/plot_results.py --stream, PlotStream: its imports overlap the runs) and told which
+// directories will come; each scenario is run, its files written into the staging directory and
+// the process told that they are ready, so its figures are drawn while the next ones run.
+// Progress goes to stdout one line per step (each scenario as it starts and ends, with its time;
+// then the plotting process's "plotting N figures" and one line per figure), flushed line by line
+// (main.cpp makes stdout line-buffered), so it reads the same on a terminal and through a pipe.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -150,7 +156,7 @@ void add_reproduce_command(CLI::App& app, Runner& run) {
         }
       }
       const std::size_t n = items.size();
-      fmt::print("reproducing {} scenarios of {} into {}{}\n", n, opt->scenarios, opt->out,
+      fmt::print("reproducing {} scenario{} of {} into {}{}\n", n, n == 1 ? "" : "s", opt->scenarios, opt->out,
                  opt->plots.enabled ? ", figures drawn as each run is written" : " (no figures)");
       std::vector<SummaryRow> rows;
       std::vector<std::string> comparisons;

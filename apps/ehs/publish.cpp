@@ -89,10 +89,9 @@ void PlotStream::send(const std::string& line) {
   while (off < text.size()) {
     const ssize_t n = ::write(fd_, text.data() + off, text.size() - off);
     if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {  // the process is gone (EPIPE): finish() reports how it ended
-      ::close(fd_);
-      fd_ = -1;
-      return;
+    if (n < 0) {  // the process is gone (EPIPE): stop here rather than run on for nothing
+      const int status = wait_child();
+      throw std::runtime_error("the plotting process ended early (" + exit_text(status) + "): " + cmdline_);
     }
     off += static_cast<std::size_t>(n);
   }
