@@ -261,6 +261,24 @@ class Plots(unittest.TestCase):
                 self.assertEqual(reused[2], fresh[1])
                 self.assertNotEqual(fresh[0], fresh[1])
 
+    def test_saving_shortcuts_leave_the_pixels_as_matplotlib_draws_them(self):
+        # save() fixes the ticks once and draws each axis's tick marks as one marker line; the PNG
+        # must be pixel for pixel a plain savefig of the same figure.
+        import numpy as np
+        from PIL import Image
+
+        for kind, make, d in (("position", figures.position_figure, self.sampled),
+                              ("estimates", figures.estimates_figure, self.cont)):
+            with self.subTest(figure=kind):
+                base = os.path.join(self.tmp, f"pixels_{kind}")
+                plot.save(make(plot.Run(d)), base, formats=("png",))
+                with plot.style():
+                    make(plot.Run(d)).savefig(base + "_plain.png")
+                a = np.asarray(Image.open(base + ".png").convert("RGB"))
+                b = np.asarray(Image.open(base + "_plain.png").convert("RGB"))
+                self.assertEqual(a.shape, b.shape)
+                self.assertEqual(int(np.abs(a.astype(int) - b).max()), 0)
+
     def stream(self, root, lines, timeout=300):
         env = dict(os.environ, PYTHONPATH=os.path.join(SRC, "python"))
         return subprocess.run(["/usr/bin/python3", "-m", "ehs.plot", "--stream", root, "--jobs", "2"],

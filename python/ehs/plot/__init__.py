@@ -48,6 +48,7 @@ def save(fig, base, formats=FORMATS):
             engine.execute(fig)
             fig.set_layout_engine(None)  # not "none": a placeholder engine makes savefig draw twice
         _freeze_ticks(fig)
+        _merge_tick_marks(fig)
         for ext in formats:
             path = f"{base}.{ext}"
             # PNG: zlib level 1; the default (6) spends as long compressing as drawing.
@@ -76,6 +77,45 @@ def _freeze_ticks(fig):
             axis.set_major_locator(FixedLocator(locs))
             axis.set_major_formatter(fixed)
             axis.set_minor_locator(NullLocator())
+
+
+_TICKS_GID = "ehs-tick-marks"
+
+
+def _merge_tick_marks(fig):
+    """Draws each axis's major tick marks as one marker line (the same marker, size, width,
+    colour and positions: the same pixels) instead of one line per tick, and lets the ticks draw
+    only their labels: a tenth of the drawing time. Also fixes the position of empty axis labels,
+    which matplotlib otherwise places on every draw by measuring the tick labels of the axes and
+    its siblings. Run after _freeze_ticks (the tick positions are final); again on a second save."""
+    import numpy as np
+    from matplotlib.lines import Line2D
+
+    for ax in fig.axes:
+        for a in [a for a in ax.artists if a.get_gid() == _TICKS_GID]:
+            a.remove()
+        for axis, xaxis in ((ax.xaxis, True), (ax.yaxis, False)):
+            if not axis.label.get_text():
+                axis.set_label_coords(0.5, 0.5)  # draws nothing: only skips the measuring
+            ticks = axis.get_major_ticks()
+            if not ticks or not axis.get_visible():
+                continue
+            mark = ticks[0].tick1line
+            if not ticks[0].tick1line.get_visible() and not getattr(axis, "_ehs_ticks_merged", False):
+                continue  # tick marks switched off by the figure itself
+            locs = np.asarray(axis.get_majorticklocs(), dtype=float)
+            lo, hi = sorted(axis.get_view_interval())
+            eps = 1e-10 * max(1.0, abs(hi - lo))
+            locs = locs[(locs >= lo - eps) & (locs <= hi + eps)]
+            zeros = np.zeros_like(locs)
+            line = Line2D(*((locs, zeros) if xaxis else (zeros, locs)),
+                          transform=ax.get_xaxis_transform() if xaxis else ax.get_yaxis_transform(),
+                          marker=mark.get_marker(), markersize=mark.get_markersize(),
+                          markeredgewidth=mark.get_markeredgewidth(), markeredgecolor=mark.get_markeredgecolor(),
+                          linestyle="none", clip_on=False, zorder=axis.get_zorder(), gid=_TICKS_GID)
+            ax.add_artist(line)  # not add_line: no effect on the data limits
+            axis.set_tick_params(which="major", **({"bottom": False} if xaxis else {"left": False}))
+            axis._ehs_ticks_merged = True
 
 
 def plot_tree(root, jobs=None, progress=None, only=None):

@@ -42,7 +42,7 @@ class _Layout:
 
 
 def _data_artists(ax):
-    return [*ax.lines, *ax.collections, *ax.patches, *ax.texts, *ax.images]
+    return [*ax.lines, *ax.collections, *ax.patches, *ax.texts, *ax.images, *ax.artists]
 
 
 class FigureCache:
