@@ -360,6 +360,45 @@ class Plots(unittest.TestCase):
         self.assertEqual(sorted(os.listdir(out)), before)
         self.assertEqual([n for n in os.listdir(self.tmp) if "staging" in n], [])
 
+    def test_reproduce_terminated_while_plotting_leaves_nothing_behind(self):
+        import signal
+        import time
+
+        scen = os.path.join(self.tmp, "scen_term")
+        os.makedirs(scen, exist_ok=True)
+        with open(scenario("table2")) as f:
+            text = f.read().replace("duration_s = 6.0", "duration_s = 0.5")
+        with open(os.path.join(scen, "table2.toml"), "w") as f:
+            f.write(text)
+        parent = os.path.join(self.tmp, "term_parent")
+        os.makedirs(parent, exist_ok=True)
+        p = subprocess.Popen([EHS, "reproduce", "--scenarios", scen, "--out", os.path.join(parent, "r")],
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        for line in p.stdout:
+            if line.startswith("plotting "):
+                break
+        p.send_signal(signal.SIGTERM)  # ehs only: its plotting process sees its input end and stops
+        _, err = p.communicate(timeout=120)
+        self.assertEqual(p.returncode, -signal.SIGTERM)
+        self.assertEqual([n for n in os.listdir(parent) if not n.endswith(".lock")], [])
+        self.assertNotIn("Traceback", err)
+
+        def plotters():
+            found = []
+            for pid in filter(str.isdigit, os.listdir("/proc")):
+                try:
+                    with open(f"/proc/{pid}/cmdline", "rb") as f:
+                        if parent.encode() in f.read():
+                            found.append(pid)
+                except OSError:
+                    pass
+            return found
+
+        deadline = time.monotonic() + 30
+        while plotters() and time.monotonic() < deadline:
+            time.sleep(0.1)
+        self.assertEqual(plotters(), [])
+
 
 if __name__ == "__main__":
     EHS, SRC = sys.argv[1], sys.argv[2]

@@ -226,6 +226,10 @@ def stream(root, jobs, infile, out):
                 done += 1
                 cpu_figures += cpu
                 rel = os.path.relpath(os.path.join(task[1], task[0]), root)
+                if err and not os.path.isdir(root):  # the caller gave up and removed it: stop quietly
+                    sched.close(abort=True)
+                    sched = None
+                    return 1
                 if err:
                     failed.append((task, err))
                     print(f"ehs.plot: {rel}: failed:\n{err}", file=sys.stderr, flush=True)
