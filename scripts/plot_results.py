@@ -3,6 +3,9 @@
 the package found beside this script (source tree: python/; installed: share/ehs/python/).
 
 usage: plot_results.py DIR [--jobs N] [--only runs|comparisons] [--quiet]
+       plot_results.py --stream DIR   (what `ehs reproduce` runs before its simulations: the
+                                       directories to draw are announced on stdin; ehs/plot/_tree.py)
+Exit status 0 every figure drawn, 1 a figure failed, 2 bad arguments or nothing to draw.
 Needs Debian's python3-matplotlib and python3-numpy (/usr/bin/python3). docs/figures.md.
 """
 import os

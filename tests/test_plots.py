@@ -359,6 +359,17 @@ class Plots(unittest.TestCase):
         self.assertIn("plotting", r.stderr)
         self.assertEqual(sorted(os.listdir(out)), before)
         self.assertEqual([n for n in os.listdir(self.tmp) if "staging" in n], [])
+        # A run that diverges after others were queued for plotting: exit 3, results kept as well.
+        with open(os.path.join(scen, "fig1_sine.toml")) as f:
+            text = f.read().replace('name = "fig1_sine"', 'name = "zz_diverges"')
+        with open(os.path.join(scen, "zz_diverges.toml"), "w") as f:
+            f.write(text + "\n[axis]\nstroke_m = 0.02\n")  # left by the tracking error (tests/cli_test.py)
+        r = subprocess.run([EHS, "reproduce", "--scenarios", scen, "--out", out], capture_output=True, text=True,
+                           timeout=600)
+        self.assertEqual(r.returncode, 3, r.stderr)
+        self.assertIn("zz_diverges", r.stderr)
+        self.assertEqual(sorted(os.listdir(out)), before)
+        self.assertEqual([n for n in os.listdir(self.tmp) if "staging" in n], [])
 
     def test_reproduce_terminated_while_plotting_leaves_nothing_behind(self):
         import signal
