@@ -315,6 +315,9 @@ class Plots(unittest.TestCase):
         r = self.stream(root, ["expect good proposed", "expect other proposed", "ready good", "end"])
         self.assertEqual(r.returncode, 1, r.stdout)
         self.assertIn("4 figures expected, 2 drawn", r.stderr)
+        r = self.stream(root, ["expect good proposed", "end"])
+        self.assertEqual(r.returncode, 1, r.stdout)
+        self.assertIn("2 figures expected, 0 drawn", r.stderr)
         # End of input without `end` (the caller gave up): stop, exit 1.
         r = self.stream(root, ["expect good proposed", "ready good"])
         self.assertEqual(r.returncode, 1)

@@ -209,8 +209,8 @@ def stream(root, jobs, infile, out):
     sched = Scheduler(jobs)
     started = time.perf_counter()
     threading.Thread(target=_reader, args=(infile, sched.events), daemon=True).start()
-    expected, ready, done, failed = {}, set(), 0, []
-    total = None
+    expected, done, failed = {}, 0, []
+    total = None  # fixed at the first `ready`: every `expect` comes before it
     cpu_figures = 0.0
     ended = False
 
@@ -251,7 +251,6 @@ def stream(root, jobs, infile, out):
                     say(f"plotting {total} figures (png, pdf, svg) with {sched.jobs} worker process(es), "
                         f"each as its run is written (Python started, imported matplotlib and "
                         f"forked them in {started - _process_start():.2f} s)")
-                ready.add(words[1])
                 sched.add(tasks(os.path.join(root, words[1])))
             elif words == ["end"]:
                 ended = True
@@ -264,10 +263,12 @@ def stream(root, jobs, infile, out):
     finally:
         if sched is not None:
             sched.close()
-    if total is not None and done != total:
+    if total is None:
+        total = sum(1 if c == "comparison" else len(kinds_for(c)) for c in expected.values())
+    if done != total:
         print(f"ehs.plot: {total} figures expected, {done} drawn", file=sys.stderr, flush=True)
         failed.append(None)
-    say(f"plotted {done - len([f for f in failed if f])} of {total or 0} figures in {time.perf_counter() - t0:.1f} s "
+    say(f"plotted {done - len([f for f in failed if f])} of {total} figures in {time.perf_counter() - t0:.1f} s "
         f"(CPU: {cpu_figures:.1f} s drawing and saving, {time.process_time():.1f} s importing and dispatching)")
     return 1 if failed else 0
 
