@@ -191,7 +191,20 @@ class Design(unittest.TestCase):
         self.assertIn("--values", bad.stderr)
 
     def test_sweep_frequency_gives_the_frequency_response(self):
+        # The former 1 kHz design (input-gain factor 1, observer 2000 rad/s, lead 0.5), which tracks
+        # 0.5 to 2 Hz on the scenario's plant; the shipped robust design of experiment_1khz is for the
+        # slow sine and diverges at 2 Hz there (docs/design-tools.md).
         f = self.short_experiment(duration=2.0)
+        with open(f) as fh:
+            text = fh.read()
+        text = (text.replace("input_gain_factor = 2.7", "input_gain_factor = 1.0")
+                .replace("bandwidth_rad_s = 2750.0", "bandwidth_rad_s = 2000.0")
+                .replace("law_lead_samples = 0.9 ", "law_lead_samples = 0.5 "))
+        self.assertIn("input_gain_factor = 1.0", text)
+        self.assertIn("bandwidth_rad_s = 2000.0", text)
+        self.assertIn("law_lead_samples = 0.5 ", text)
+        with open(f, "w") as fh:
+            fh.write(text)
         d = self.out("fr")
         r = ehs("sweep", f, "--key", "reference.frequency_Hz", "--values", "0.5:2:2:log", "--out", d)
         self.assertEqual(r.returncode, 0, r.stderr)

@@ -45,7 +45,7 @@ void integrate_plant(const sim::TruePlant& plant, const sim::SpoolParams& spool,
   const double omega = 2.0 * std::numbers::pi * spool.bandwidth_Hz;
   auto rhs = [&](const Q& s, Q& ds, double t) {
     const double i = spool.order == 0 ? u : s[3];
-    const sim::PlantState dx = plant.derivative({s[0], s[1], s[2]}, i, t);
+    const sim::PlantState dx = plant.derivative<true>({s[0], s[1], s[2]}, i, t);  // as the simulator
     ds[0] = dx[0];
     ds[1] = dx[1];
     ds[2] = dx[2];

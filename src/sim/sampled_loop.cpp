@@ -111,7 +111,7 @@ bool SampledPlant::advance_n(double u_mA, double t_end_s) {
     const PlantState x{q[0] * kSampledScale[0], q[1] * kSampledScale[1], q[2] * kSampledScale[2]};
     double i = u_mA;
     if constexpr (N >= 4) i = q[3] * kSampledScale[3];
-    const PlantState dx = plant_.derivative(x, i, t);
+    const PlantState dx = plant_.derivative<true>(x, i, t);
     dq[0] = dx[0] * kInvScale[0];
     dq[1] = dx[1] * kInvScale[1];
     dq[2] = dx[2] * kInvScale[2];

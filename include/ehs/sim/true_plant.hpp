@@ -46,7 +46,9 @@ struct FrictionParams {
   [[nodiscard]] std::string validate(std::string_view prefix = {}) const { return param::check(*this, prefix); }
 };
 
-/// F_F(v) of (33) and dF_F/dv. F_F is defined inline below (it runs at every integrator stage).
+/// F_F(v) of (33) and dF_F/dv. F_F is defined inline below (it runs at every integrator stage),
+/// with std::tanh; friction_force_N<true> evaluates the tanh through std::exp (detail::tanh_via_exp).
+template <bool TanhViaExp = false>
 [[nodiscard]] double friction_force_N(const FrictionParams& f, double v) noexcept;
 [[nodiscard]] double friction_slope_Ns_per_m(const FrictionParams& f, double v) noexcept;
 
@@ -111,6 +113,9 @@ class TruePlant {
 
   /// dx/dt of (5)-(6) for valve current u [mA]. sqrt of a negative valve drop is taken as 0
   /// (the simulator stops before that: |P_L| >= P_s).
+  /// TanhViaExp: friction (33)'s tanh through std::exp (the sampled simulator and its check; the
+  /// continuous simulator keeps std::tanh, whose error-controlled integration its recorded results use).
+  template <bool TanhViaExp = false>
   [[nodiscard]] PlantState derivative(const PlantState& x, double u_mA, double t) const noexcept;
 
   /// The true normal-form states of (7)-(9) and the lumped disturbance z4 = d, computed as
@@ -135,16 +140,21 @@ namespace detail {
 // tanh(y) = (1 - e) / (1 + e) with e = exp(-2 |y|), sign of y. glibc's tanh (through expm1) was
 // 40 % of a Monte Carlo draw's time, std::exp about 3 x cheaper. The absolute error is at most a
 // few 1e-16 (the cancellation in 1 - e for small |y|): below 1e-13 N of friction force, rounding.
+// The sampled simulator's metrics move by <= 2e-12 relative with it; the continuous simulator's
+// error-controlled steps amplify such rounding to 1e-4 relative (docs/design-tools.md, Speed), so
+// it keeps std::tanh.
 inline double tanh_via_exp(double y) noexcept {
   const double e = std::exp(-2.0 * std::abs(y));
   return std::copysign((1.0 - e) / (1.0 + e), y);
 }
 }  // namespace detail
 
+template <bool TanhViaExp>
 inline double friction_force_N(const FrictionParams& f, double v) noexcept {
   const double q = v / f.cs_m_per_s;
-  return f.fv_Ns_per_m * v +
-         detail::tanh_via_exp(f.tanh_slope_s_per_m * v) * (f.fc_N + (f.fs_N - f.fc_N) * std::exp(-q * q));  // (33)
+  const double y = f.tanh_slope_s_per_m * v;
+  const double th = TanhViaExp ? detail::tanh_via_exp(y) : std::tanh(y);
+  return f.fv_Ns_per_m * v + th * (f.fc_N + (f.fs_N - f.fc_N) * std::exp(-q * q));  // (33)
 }
 
 inline double load_force_N(const LoadParams& l, double t) noexcept {
@@ -156,10 +166,11 @@ inline double load_force_N(const LoadParams& l, double t) noexcept {
   return 0.0;
 }
 
+template <bool TanhViaExp>
 inline PlantState TruePlant::derivative(const PlantState& x, double u, double t) const noexcept {
   const double drop = c_.Ps - model::sgn(u) * x[2];
   const double acc = -c_.a1 * x[0] - c_.a2 * x[1] + c_.a3 * x[2] -
-                     c_.inv_m * (load_force_N(l_, t) + friction_force_N(f_, x[1]));  // (5)
+                     c_.inv_m * (load_force_N(l_, t) + friction_force_N<TanhViaExp>(f_, x[1]));  // (5)
   const double dp = -c_.h2 * x[1] - c_.h3 * x[2] + c_.bu * std::sqrt(drop > 0.0 ? drop : 0.0) * u;  // (6)
   return {x[1], acc, dp};
 }
