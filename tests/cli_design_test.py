@@ -53,19 +53,22 @@ class Design(unittest.TestCase):
     # -- ehs check -----------------------------------------------------------------------------
 
     def test_check_agrees_with_simulation(self):
-        """Six designs the simulation runs well and six it does not; the check must say so."""
-        short = ["--set", "sim.duration_s=2"]
+        """Four designs the simulation runs well and eight it does not; the check must say so.
+
+        Full-length runs (4 s / 2 s): the shipped robust 1 kHz design's largest radius is 0.970, and
+        on a 2 s run of the slow sine the reference points give 0.973 (marginal)."""
+        short = []
         cases = [  # (scenario, settings, simulation is good)
             ("experiment_1khz", [], True),
             ("experiment_1khz_fast", [], True),
-            ("experiment_1khz", ["--set", "observer.bandwidth_rad_s=2500"], True),
-            ("experiment_1khz", ["--set", "sim.computation_delay=true"], True),
-            ("experiment_1khz", ["--set", "controller.input_gain_factor=1"], True),
+            ("experiment_1khz", ["--set", "observer.bandwidth_rad_s=3000"], True),
             ("experiment_1khz", ["--set", "controller.kappa=1.0"], True),
             ("experiment_1khz", ["--set", "observer.bandwidth_rad_s=500"], False),
             ("experiment_1khz", ["--set", "observer.bandwidth_rad_s=1000"], False),
+            ("experiment_1khz", ["--set", "observer.bandwidth_rad_s=2000"], False),
             ("experiment_1khz", ["--set", "axis.sample_time_s=0.002", "--set", "sim.output_interval_s=0.002"],
              False),
+            ("experiment_1khz", ["--set", "controller.law_lead_samples=1.2"], False),
             ("experiment_1khz_fast", ["--set", "observer.bandwidth_rad_s=1000"], False),
             # k_d unbounded at 1 kHz: the paper's (13) without the sampled bound
             ("experiment_1khz", ["--set", "controller.kappa=inf"], False),
@@ -78,7 +81,7 @@ class Design(unittest.TestCase):
                 if r.returncode == 0:
                     with open(os.path.join(d, "metrics.json")) as f:
                         m = json.load(f)
-                    # the shipped designs give 19.6 / 91.5 um (2 s); the bad ones millimetres or divergence
+                    # the shipped designs give 17.7 / 91.5 um; the bad ones 0.37 mm and more, or divergence
                     sim_good = m["steady_peak_error_m"] < 150e-6
                     self.assertEqual(m["check_verdict"] == "stable", good, m)
                 else:
@@ -140,7 +143,7 @@ class Design(unittest.TestCase):
         import tomllib
         wn = math.sqrt(300.0 * 500.0)
         zeta = 800.0 / (2.0 * wn)
-        r = ehs("tune", scenario("experiment_1khz"), "--wn", repr(wn), "--zeta", repr(zeta), "--observer-bandwidth", "3000",
+        r = ehs("tune", scenario("experiment_1khz"), "--wn", repr(wn), "--zeta", repr(zeta), "--observer-bandwidth", "2750",
                 "--json", self.out("t.json"))
         self.assertEqual(r.returncode, 0, r.stderr)
         frag = tomllib.loads(r.stdout)
@@ -162,7 +165,7 @@ class Design(unittest.TestCase):
         self.assertEqual(run.returncode, 0, run.stderr)
         with open(self.out("tuned/metrics.json")) as f:
             m = json.load(f)
-        self.assertAlmostEqual(m["steady_peak_error_m"], 18.01e-6, delta=0.3e-6)  # the shipped design's
+        self.assertAlmostEqual(m["steady_peak_error_m"], 17.69e-6, delta=0.3e-6)  # the shipped design's
         bad = ehs("tune", "--wn", "100", "--zeta", "0.7")
         self.assertEqual(bad.returncode, 2)
         self.assertIn("--zeta", bad.stderr)
@@ -190,13 +193,13 @@ class Design(unittest.TestCase):
     def test_sweep_frequency_gives_the_frequency_response(self):
         # The former 1 kHz design (input-gain factor 1, observer 2000 rad/s, lead 0.5), which tracks
         # 0.5 to 2 Hz on the scenario's plant; the shipped robust design of experiment_1khz is for the
-        # slow sine (1 Hz: 59 um) and diverges at 2 Hz there (docs/design-tools.md).
+        # slow sine and diverges at 2 Hz there (docs/design-tools.md).
         f = self.short_experiment(duration=2.0)
         with open(f) as fh:
             text = fh.read()
-        text = (text.replace("input_gain_factor = 2.0", "input_gain_factor = 1.0")
-                .replace("bandwidth_rad_s = 3000.0", "bandwidth_rad_s = 2000.0")
-                .replace("law_lead_samples = 0.75 ", "law_lead_samples = 0.5 "))
+        text = (text.replace("input_gain_factor = 2.7", "input_gain_factor = 1.0")
+                .replace("bandwidth_rad_s = 2750.0", "bandwidth_rad_s = 2000.0")
+                .replace("law_lead_samples = 0.9 ", "law_lead_samples = 0.5 "))
         self.assertIn("input_gain_factor = 1.0", text)
         self.assertIn("bandwidth_rad_s = 2000.0", text)
         self.assertIn("law_lead_samples = 0.5 ", text)
@@ -223,9 +226,9 @@ class Design(unittest.TestCase):
         return r
 
     def test_shipped_1khz_design_holds_over_the_box(self):
-        """The shipped experiment_1khz (controller.input_gain_factor 2, docs/design-tools.md): 40 draws
+        """The shipped experiment_1khz (controller.input_gain_factor 2.7, docs/design-tools.md): 40 draws
         of the default +-20 % box, full 4 s runs, none diverges and the worst steady peak error is
-        <= 100 um (1000 draws: 0 diverged, worst 88 um). The former design (factor 1) diverged on
+        <= 100 um (1000 draws: 0 diverged, worst 76 um). The former design (factor 1) diverged on
         about 1 draw in 40 (26 of 1000), so a regression to it is likely to be caught here."""
         d = self.out("mc_shipped")
         self.montecarlo(scenario("experiment_1khz"), d, "--runs", "40", "--seed", "1", "--threads", "2")

@@ -17,8 +17,8 @@ import unittest
 
 EHS, SRC = sys.argv[1], sys.argv[2]
 PINNED = {  # scenario -> ["key=value", ...]
-    # The robust 1 kHz design (docs/design-tools.md): the controller assumes 2 x plant.kv, observer
-    # 3000 rad/s, law 0.75 sample ahead; recorded with factor 1, 2000 rad/s and 0.5.
+    # The robust 1 kHz design (docs/design-tools.md): the controller assumes 2.7 x plant.kv, observer
+    # 2750 rad/s, law 0.9 sample ahead; recorded with factor 1, 2000 rad/s and 0.5.
     "experiment_1khz": ["controller.input_gain_factor=1", "observer.bandwidth_rad_s=2000",
                         "controller.law_lead_samples=0.5"],
 }
