@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <string>
 
 #include "ehs/analysis/sampled_check.hpp"
 #include "ehs/sim/true_plant.hpp"
@@ -103,6 +105,29 @@ TEST(SampledCheck, RulesNameTheSetting) {
   EXPECT_TRUE(nyquist);
   EXPECT_TRUE(k2);
   EXPECT_TRUE(ehs::analysis::sampled_rules(experiment().p, experiment().spec).empty());
+}
+
+// k_d unbounded at 1 kHz (kappa = inf: the paper's (13) without the sampled bound): the check
+// names it as a broken rule and finds the loop unstable; the simulated run leaves the stroke or the
+// supply pressure, or ends millimetres off (tests/cli_design_test.py runs both through ehs).
+TEST(SampledCheck, UnboundedNonlinearGainIsUnstable) {
+  Loop s = experiment(2.0);
+  s.p.kappa = std::numeric_limits<double>::infinity();
+  ASSERT_EQ(s.p.validate(), "");
+  EXPECT_TRUE(std::isinf(s.p.kd_bound_rad_s()));
+  bool named = false;
+  for (const auto& r : ehs::analysis::sampled_rules(s.p, s.spec)) named = named || r.rfind("controller.kappa: inf", 0) == 0;
+  EXPECT_TRUE(named);
+  ehs::analysis::SampledCheckOptions o;
+  o.points = 40;
+  o.margins = false;
+  o.simulate = false;
+  const auto r = ehs::analysis::check_sampled_loop(s.p, s.spec, o);
+  EXPECT_GT(r.max_spectral_radius, 2.0);
+  EXPECT_EQ(r.verdict, CheckVerdict::Unstable);
+  // kappa in (1, inf) stays refused: only "no bound" is the paper's law.
+  s.p.kappa = 1.5;
+  EXPECT_NE(s.p.validate().find("kappa: must be in (0, 1] or inf"), std::string::npos);
 }
 
 }  // namespace
