@@ -144,7 +144,7 @@ class Plots(unittest.TestCase):
         for s in ("fig1_sine", "20 mm sin(2π·0.5 Hz·t)", "continuous time", "m, Vt +20 %", "-20 %", "load 1000 N"):
             self.assertIn(s, cont)
         sampled = plot.estimates_figure(self.sampled)._suptitle.get_text()
-        for s in ("experiment_1khz", "Ts = 1 ms", "12-bit position ADC", "observer bandwidth 2000 rad/s", "rig"):
+        for s in ("experiment_1khz", "Ts = 1 ms", "12-bit position ADC", "observer bandwidth 2750 rad/s", "rig"):
             self.assertIn(s, sampled)
         comp = plot.comparison_figure(self.comp)._suptitle.get_text()
         self.assertIn("controller comparison", comp)
