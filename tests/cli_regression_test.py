@@ -16,7 +16,15 @@ import tempfile
 import unittest
 
 EHS, SRC = sys.argv[1], sys.argv[2]
-PINNED = {}  # scenario -> ["key=value", ...]
+PINNED = {  # scenario -> ["key=value", ...]
+    # docs/paper-deviations.md item 14: the paper sines now start from rest (the reference faded in
+    # over 0.5 s); the recorded metrics are those of the plain sine, which starts at full speed.
+    "experiment_1khz": ["reference.smooth_start_s=0"],
+    "experiment_1khz_fast": ["reference.smooth_start_s=0"],
+    "fig1_sine": ["reference.smooth_start_s=0"],
+    "fig3_fast_sine": ["reference.smooth_start_s=0"],
+    "table2": ["reference.smooth_start_s=0"],
+}
 
 
 def sets(name):

@@ -94,7 +94,10 @@ class Replay(unittest.TestCase):
         self.assertEqual(r.returncode, 0, r.stderr)
         _, summary, _ = self.read_replay(out)
         self.assertFalse(summary["adc"])
-        self.assertLess(summary["logged_command"]["max_abs_difference_mA"], 1e-2)
+        # Close (within 1 % of the largest logged command), but not exact: the options matter.
+        u_max = max(abs(float(r["u"])) for r in self.trace_rows)
+        self.assertLess(summary["logged_command"]["max_abs_difference_mA"], 0.01 * u_max)
+        self.assertGreater(summary["logged_command"]["max_abs_difference_mA"], 1e-6)
 
     def test_streamed_setpoint_log(self):
         log = os.path.join(self.tmp, "stream.csv")

@@ -238,11 +238,13 @@ def test_pure_python_package_imports_without_the_compiled_module():
 def test_diverged_run_reports_status_and_cli_message():
     path = os.path.join(SOURCE, "scenarios", "paper", "experiment_1khz.toml")
     with tempfile.TemporaryDirectory() as d:
-        p = cli("run", path, "--set", "controller.k1=1e7", "--out", os.path.join(d, "o"))
+        # The plain sine (starting at full speed, docs/paper-deviations.md item 14) makes it diverge.
+        p = cli("run", path, "--set", "controller.k1=1e7", "--set", "reference.smooth_start_s=0",
+                "--out", os.path.join(d, "o"))
     assert p.returncode == 3, p.stderr
     prefix = "ehs: experiment_1khz: "
     expected = [ln[len(prefix):] for ln in p.stderr.splitlines() if ln.startswith(prefix)]
     assert len(expected) == 1, p.stderr
-    r = ehs.run(path, controller__k1=1e7)
+    r = ehs.run(path, controller__k1=1e7, reference__smooth_start_s=0)
     assert r.status == "diverged" and r.message == expected[0]
     assert r.trace["t"][-1] < 4.0 and np.all(np.isfinite(r.trace["u"]))

@@ -6,6 +6,14 @@
 //   r(t) = r0 + A (1 - e^{-wt} (1 + wt + (wt)^2/2 + (wt)^3/6)),   A = r1 - r0, t >= t0
 // whose derivatives are A w^k f_k(wt) e^{-wt} with
 //   f_1 = tau^3/6,  f_2 = tau^2/2 - tau^3/6,  f_3 = tau - tau^2 + tau^3/6.
+//
+// Smooth start (smooth_start_s = T > 0; docs/paper-deviations.md item 14): over [0, T] the
+// reference's deviation from offset_m is multiplied by the C3 smoothstep
+//   s(x) = 35 x^4 - 84 x^5 + 70 x^6 - 20 x^7,   x = t / T,
+// whose first three derivatives vanish at both ends, so x1d starts at (offset, 0, 0, 0) - at rest,
+// as the plant - and equals the plain reference from T on. With g = r - offset (the plain one):
+//   r = offset + s g,  r' = s' g + s g',  r'' = s'' g + 2 s' g' + s g'',
+//   r''' = s''' g + 3 s'' g' + 3 s' g'' + s g'''   (s^(k) in time: d^k s/dx^k / T^k).
 // Real-time core: standard library only, no allocation, no exceptions.
 #pragma once
 
@@ -40,6 +48,8 @@ struct ReferenceParams {
   /// Bandwidth w of the setpoint shaper w^4/(s + w)^4 applied to a streamed position setpoint
   /// (setpoint_shaper.hpp); its ramp lag is 4/w.
   double shaper_bandwidth_rad_s = 100.0;
+  /// Smooth start over [0, smooth_start_s] (header comment); 0 = off (the plain reference).
+  double smooth_start_s = 0.0;
 
   template <class V>
   void describe(V& v) {
@@ -56,6 +66,10 @@ struct ReferenceParams {
     v.number(shaper_bandwidth_rad_s, {"shaper_bandwidth_rad_s", "rad/s",
                                       "bandwidth w of the shaper w^4/(s+w)^4 of a streamed position setpoint"},
              positive());
+    v.number(smooth_start_s, {"smooth_start_s", "s",
+                              "smooth start: x1d - offset is faded in over [0, smooth_start_s] by a C3 smoothstep, "
+                              "so x1d starts at rest (0 = off)"},
+             non_negative());
   }
   /// Every field is checked whatever the kind: a NaN is never a sensible setting.
   [[nodiscard]] std::string validate(std::string_view prefix = {}) const { return param::check(*this, prefix); }
@@ -69,6 +83,8 @@ class Reference {
   /// Assumes params.validate() is empty (use make_reference() at setup to check).
   explicit Reference(const ReferenceParams& params) noexcept : p_(params) {}
   [[nodiscard]] ReferenceSample at(double t_s) const noexcept;
+  /// The reference without the smooth start.
+  [[nodiscard]] ReferenceSample plain_at(double t_s) const noexcept;
   [[nodiscard]] const ReferenceParams& params() const noexcept { return p_; }
 
  private:
