@@ -14,7 +14,8 @@ warm-up each) both ways, interleaved so that a change of machine load hits both 
           Result object (RunResult.wall_time_s, the C++ part alone, is reported too).
 
 Goal: median Python time within 10 % of the median CLI time (ratio <= 1.10). Exit status 1 if
-missed. Medians in ms. Run it on a quiet machine.
+missed. Medians in ms; the Python side's own cost (call minus its C++ run) is reported too, as it
+depends little on the machine's load. Run it on a quiet machine.
 """
 import argparse
 import json
@@ -70,6 +71,7 @@ def main():
         "cli_in_process_median_ms": statistics.median(cli_s) * 1e3,
         "python_call_median_ms": statistics.median(py_s) * 1e3,
         "python_core_median_ms": statistics.median(py_core_s) * 1e3,
+        "python_overhead_median_ms": statistics.median(t - c for t, c in zip(py_s, py_core_s)) * 1e3,
     }
     res["ratio"] = res["python_call_median_ms"] / res["cli_in_process_median_ms"]
     res["goal_ratio"] = 1.10
@@ -78,6 +80,7 @@ def main():
     print(f"  CLI, in-process run time (metrics.json wall_time_s)  {res['cli_in_process_median_ms']:8.3f} ms")
     print(f"  Python ehs.run(scenario), around the call            {res['python_call_median_ms']:8.3f} ms")
     print(f"  Python, its C++ run alone (RunResult.wall_time_s)    {res['python_core_median_ms']:8.3f} ms")
+    print(f"  Python's own cost (call - C++ run, per call)         {res['python_overhead_median_ms']:8.3f} ms")
     print(f"  ratio Python / CLI {res['ratio']:.3f} (goal <= 1.10): {'met' if res['goal_met'] else 'MISSED'}")
     if a.json:
         with open(a.json, "w") as fh:
