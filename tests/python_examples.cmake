@@ -20,3 +20,13 @@ if(TARGET ehs_python)
     python_notebook_tour PROPERTIES TIMEOUT 600
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;EHS_SOURCE_DIR=${CMAKE_SOURCE_DIR};MPLBACKEND=Agg;PYDEVD_DISABLE_FILE_VALIDATION=1")
 endif()
+
+# The installed package (cmake --install, the ehs_installed fixture of install_consumer.cmake):
+# imported from <prefix>/share/ehs/python, not the build tree, and the design tools work from it.
+if(TARGET ehs_python)
+  set(_ehs_py_prefix ${CMAKE_BINARY_DIR}/_install)
+  add_test(NAME python_installed_package
+    COMMAND /usr/bin/python3 -c "import ehs, ehs._core; p = '${_ehs_py_prefix}/share/ehs/python/ehs/'; assert ehs.__file__.startswith(p) and ehs._core.__file__.startswith(p), (ehs.__file__, ehs._core.__file__); df, s = ehs.montecarlo('${CMAKE_SOURCE_DIR}/scenarios/paper/experiment_1khz_fast.toml', runs=4, seed=1, threads=2); sw = ehs.sweep('${CMAKE_SOURCE_DIR}/scenarios/paper/fig1_sine.toml', 'controller.k4', [0, 1]); assert len(df) == 4 and s['outcomes']['ok'] == 4 and list(sw['outcome']) == ['ok', 'ok']; print('installed ehs ok')")
+  set_tests_properties(python_installed_package PROPERTIES FIXTURES_REQUIRED ehs_installed TIMEOUT 300
+    ENVIRONMENT "PYTHONPATH=${_ehs_py_prefix}/share/ehs/python" PASS_REGULAR_EXPRESSION "installed ehs ok")
+endif()
