@@ -132,7 +132,7 @@ def _cores():
 
 
 def _source(scenario, overrides, kw):
-    """(TOML text, origin, path or None, --set pairs) of a scenario source.
+    """(TOML text (str, or a file's bytes), origin, path or None, --set pairs) of a scenario source.
 
     A path is read as the CLI reads it (its [montecarlo] table included; origin = the path). TOML
     text keeps its [montecarlo] table too (origin "<string>"). A Scenario or a dict is its resolved
@@ -144,7 +144,7 @@ def _source(scenario, overrides, kw):
                                                and ("=" not in scenario or _os.path.exists(scenario))):
         path = _os.fspath(scenario)
         core.load_scenario(path, pairs)  # the CLI's message for a missing or bad file
-        with open(path, encoding="utf-8", errors="surrogateescape") as fh:
+        with open(path, "rb") as fh:  # the bytes, as the CLI reads them (C++ takes bytes as std::string)
             return fh.read(), path, path, pairs
     if isinstance(scenario, str):
         core.parse_scenario(scenario, "<string>", pairs)
@@ -166,7 +166,7 @@ class _ScenarioFile:
             import tempfile
             self._dir = tempfile.TemporaryDirectory(prefix="ehs-")
             self.path = _os.path.join(self._dir.name, "scenario.toml")
-            with open(self.path, "w", encoding="utf-8") as fh:
+            with open(self.path, "wb" if isinstance(self.text, bytes) else "w") as fh:
                 fh.write(self.text)
         return self
 
