@@ -106,10 +106,7 @@ void describe_c(HgesoControllerParams& p, V& v) {
   block(v, p.plant, {}, kPlantNames);
   block(v, p.gains);
   observer_fields(v, p.observer, true);
-  v.number(p.kappa, {"kappa", "-", "bound (k3 + k_d) Ts <= kappa on the nonlinear gain (13)"}, half_open(0.0, 1.0));
-  v.number(p.law_lead_samples,
-           {"law_lead_samples", "-", "evaluate (55) on the estimate predicted this many periods ahead"},
-           closed(0.0, 2.0));
+  describe_sampled_law(v, p.kappa, p.law_lead_samples);
   block(v, p.reference, "reference_", kReferenceNames);
   block(v, p.axis);
 }

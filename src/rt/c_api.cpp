@@ -180,14 +180,36 @@ void write_error(char* err, std::size_t n, const char* msg) {
   std::snprintf(err, n, "%s", msg);
 }
 
-template <class Controller, class Params>
-ehs_rt_status create(const Params& p, const std::string& pre_check, ehs_rt_controller** out, char* err,
-                     std::size_t err_size) {
-  if (!pre_check.empty()) {
-    write_error(err, err_size, pre_check.c_str());
-    return EHS_RT_INVALID_PARAMS;
+/// The common checks of every create function: pointers and struct_size (rules 1, 4).
+template <class CStruct>
+ehs_rt_status check_args(const CStruct* p, ehs_rt_controller** out, std::size_t min_size, char* err,
+                         std::size_t err_size) {
+  if (out != nullptr) *out = nullptr;
+  if (p == nullptr || out == nullptr) {
+    write_error(err, err_size, "ehs_rt_create: params and out must not be NULL");
+    return EHS_RT_NULL_ARGUMENT;
   }
+  if (p->struct_size < min_size) {
+    const std::string m = "struct_size: must be at least " + std::to_string(min_size) +
+                          " (the first version of the struct; set it to sizeof the struct) (got " +
+                          std::to_string(p->struct_size) + ")";
+    write_error(err, err_size, m.c_str());
+    return EHS_RT_BAD_STRUCT_SIZE;
+  }
+  return EHS_RT_OK;
+}
+
+/// Every create function: the pointers and struct_size (rules 1, 4), the C struct read into the
+/// C++ one (rule 3), validation, construction; no exception crosses the boundary.
+template <class Controller, class Params, class CStruct>
+ehs_rt_status create(const CStruct* cp, std::size_t min_size, ehs_rt_controller** out, char* err,
+                     std::size_t err_size, Params p = {}) {
+  if (auto s = check_args(cp, out, min_size, err, err_size); s != EHS_RT_OK) return s;
   try {
+    if (const std::string e = params_from_c(*cp, p); !e.empty()) {
+      write_error(err, err_size, e.c_str());
+      return EHS_RT_INVALID_PARAMS;
+    }
     if (const std::string e = p.validate(); !e.empty()) {
       write_error(err, err_size, e.c_str());
       return EHS_RT_INVALID_PARAMS;
@@ -208,25 +230,6 @@ ehs_rt_status create(const Params& p, const std::string& pre_check, ehs_rt_contr
     return EHS_RT_INVALID_PARAMS;
   }
   write_error(err, err_size, "");
-  return EHS_RT_OK;
-}
-
-/// The common checks of every create function: pointers and struct_size (rules 1, 4).
-template <class CStruct>
-ehs_rt_status check_args(const CStruct* p, ehs_rt_controller** out, std::size_t min_size, char* err,
-                         std::size_t err_size) {
-  if (out != nullptr) *out = nullptr;
-  if (p == nullptr || out == nullptr) {
-    write_error(err, err_size, "ehs_rt_create: params and out must not be NULL");
-    return EHS_RT_NULL_ARGUMENT;
-  }
-  if (p->struct_size < min_size) {
-    const std::string m = "struct_size: must be at least " + std::to_string(min_size) +
-                          " (the first version of the struct; set it to sizeof the struct) (got " +
-                          std::to_string(p->struct_size) + ")";
-    write_error(err, err_size, m.c_str());
-    return EHS_RT_BAD_STRUCT_SIZE;
-  }
   return EHS_RT_OK;
 }
 
@@ -266,34 +269,26 @@ void ehs_rt_default_input(ehs_rt_input* out) {
 }
 
 ehs_rt_status ehs_rt_create(const ehs_rt_params* cp, ehs_rt_controller** out, char* err, std::size_t err_size) {
-  if (auto s = check_args(cp, out, EHS_RT_PARAMS_MIN_SIZE, err, err_size); s != EHS_RT_OK) return s;
-  ehs::rt::HgesoControllerParams p;
-  const std::string pre = params_from_c(*cp, p);
-  return create<ehs::rt::HgesoBacksteppingController>(p, pre, out, err, err_size);
+  return create<ehs::rt::HgesoBacksteppingController, ehs::rt::HgesoControllerParams>(cp, EHS_RT_PARAMS_MIN_SIZE, out,
+                                                                                    err, err_size);
 }
 
 ehs_rt_status ehs_rt_create_backstepping(const ehs_rt_backstepping_params* cp, ehs_rt_controller** out, char* err,
                                          std::size_t err_size) {
-  if (auto s = check_args(cp, out, EHS_RT_BACKSTEPPING_PARAMS_MIN_SIZE, err, err_size); s != EHS_RT_OK) return s;
-  ehs::rt::ConventionalBacksteppingParams p;
-  const std::string pre = params_from_c(*cp, p);
-  return create<ehs::rt::ConventionalBackstepping>(p, pre, out, err, err_size);
+  return create<ehs::rt::ConventionalBackstepping, ehs::rt::ConventionalBacksteppingParams>(
+      cp, EHS_RT_BACKSTEPPING_PARAMS_MIN_SIZE, out, err, err_size);
 }
 
 ehs_rt_status ehs_rt_create_pid(const ehs_rt_pid_params* cp, ehs_rt_controller** out, char* err,
                                 std::size_t err_size) {
-  if (auto s = check_args(cp, out, EHS_RT_PID_PARAMS_MIN_SIZE, err, err_size); s != EHS_RT_OK) return s;
-  ehs::rt::PidControllerParams p;
-  const std::string pre = params_from_c(*cp, p);
-  return create<ehs::rt::PidController>(p, pre, out, err, err_size);
+  return create<ehs::rt::PidController, ehs::rt::PidControllerParams>(cp, EHS_RT_PID_PARAMS_MIN_SIZE, out, err,
+                                                                      err_size);
 }
 
 ehs_rt_status ehs_rt_create_ladrc(const ehs_rt_ladrc_params* cp, ehs_rt_controller** out, char* err,
                                   std::size_t err_size) {
-  if (auto s = check_args(cp, out, EHS_RT_LADRC_PARAMS_MIN_SIZE, err, err_size); s != EHS_RT_OK) return s;
-  ehs::rt::LadrcControllerParams p;
-  const std::string pre = params_from_c(*cp, p);
-  return create<ehs::rt::LadrcController>(p, pre, out, err, err_size);
+  return create<ehs::rt::LadrcController, ehs::rt::LadrcControllerParams>(cp, EHS_RT_LADRC_PARAMS_MIN_SIZE, out, err,
+                                                                          err_size);
 }
 
 ehs_rt_status ehs_rt_step(ehs_rt_controller* ctl, const ehs_rt_input* in, ehs_rt_output* out) {

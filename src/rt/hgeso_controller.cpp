@@ -27,13 +27,9 @@ std::string HgesoControllerParams::validate() const {
   if (std::string e = gains.validate("gains."); !e.empty()) return e;
   if (std::string e = reference.validate("reference."); !e.empty()) return e;
   if (std::string e = observer.validate(model::derive_coefficients(plant), axis.sample_time_s); !e.empty()) return e;
-  if (!std::isfinite(kappa) || kappa <= 0.0 || kappa > 1.0) {
-    return "kappa: must be in (0, 1] (bound (k3 + k_d) Ts <= kappa on the nonlinear gain)";
-  }
-  if (!std::isfinite(law_lead_samples) || law_lead_samples < 0.0 || law_lead_samples > 2.0) {
-    return "law_lead_samples: must be in [0, 2] (sample periods)";
-  }
-  return {};
+  param::Checker sampled;
+  describe_sampled_law(sampled, kappa, law_lead_samples);
+  return sampled.error;
 }
 
 double HgesoControllerParams::kd_bound_rad_s() const noexcept {

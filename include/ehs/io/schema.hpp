@@ -21,6 +21,7 @@
 #include "ehs/rt/backstepping.hpp"
 #include "ehs/rt/conventional_backstepping.hpp"
 #include "ehs/rt/hgeso.hpp"
+#include "ehs/rt/hgeso_controller.hpp"
 #include "ehs/rt/ladrc.hpp"
 #include "ehs/rt/p_velocity_ff.hpp"
 #include "ehs/rt/pid.hpp"
@@ -99,11 +100,7 @@ struct ControllerSettings {
     v.keyword(type, {"type", "-", "controller of the run: the paper's method or a baseline (docs/baselines.md)"},
               param::Names{controller_names()});
     v.inline_fields(gains);
-    v.number(kappa, {"kappa", "-", "sampled controller: bound (k3 + k_d) Ts <= kappa on (13)"},
-             param::half_open(0.0, 1.0));
-    v.number(law_lead_samples,
-             {"law_lead_samples", "-", "sampled controller: evaluate (55) on the estimate predicted this many periods ahead"},
-             param::closed(0.0, 2.0));
+    rt::describe_sampled_law(v, kappa, law_lead_samples);
   }
 };
 

@@ -40,8 +40,8 @@ typedef struct ehs_rt_params {
   double observer_Lc2; /* [-] discrete HGESO gain Lc (all four NaN = designed from observer_bandwidth_rad_s); finite (NaN = designed); default nan */
   double observer_Lc3; /* [-] discrete HGESO gain Lc (all four NaN = designed from observer_bandwidth_rad_s); finite (NaN = designed); default nan */
   double observer_Lc4; /* [-] discrete HGESO gain Lc (all four NaN = designed from observer_bandwidth_rad_s); finite (NaN = designed); default nan */
-  double kappa; /* [-] bound (k3 + k_d) Ts <= kappa on the nonlinear gain (13); in (0, 1]; default 0.5 */
-  double law_lead_samples; /* [-] evaluate (55) on the estimate predicted this many periods ahead; in [0, 2]; default 0.5 */
+  double kappa; /* [-] sampled controller: bound (k3 + k_d) Ts <= kappa on (13); in (0, 1]; default 0.5 */
+  double law_lead_samples; /* [-] sampled controller: evaluate (55) on the estimate predicted this many periods ahead; in [0, 2]; default 0.5 */
   int reference_kind; /* [-] desired position x1d(t); one of: 0 = sine, 1 = step; default 0 */
   double reference_amplitude_m; /* [m] sine amplitude, or step height; finite; default 0.02 */
   double reference_frequency_Hz; /* [Hz] sine frequency (0.02 sin(pi t): 0.5 Hz); finite and >= 0; default 0.5 */

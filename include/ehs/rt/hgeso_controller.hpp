@@ -33,6 +33,17 @@
 
 namespace ehs::rt {
 
+/// The sample-rate settings of the proposed controller, described once (controller.kappa and
+/// controller.law_lead_samples, the C ABI's fields, HgesoControllerParams::validate()). D is
+/// double or const double.
+template <class V, class D>
+void describe_sampled_law(V& v, D& kappa, D& law_lead_samples) {
+  v.number(kappa, {"kappa", "-", "sampled controller: bound (k3 + k_d) Ts <= kappa on (13)"}, param::half_open(0.0, 1.0));
+  v.number(law_lead_samples,
+           {"law_lead_samples", "-", "sampled controller: evaluate (55) on the estimate predicted this many periods ahead"},
+           param::closed(0.0, 2.0));
+}
+
 /// Everything the sampled HGESO controller needs. Plain aggregate with the paper's defaults.
 struct HgesoControllerParams {
   AxisSettings axis{};               ///< Ts, stroke, rated current, fault policy
