@@ -35,6 +35,7 @@ inline constexpr Rename kPlantNames[] = {
     {"w", "w_m"},      {"rho", "rho_kg_per_m3"}, {"kv", "kv_m_per_mA"},     {"Ps", "Ps_Pa"},
 };
 inline constexpr Rename kReferenceNames[] = {{"type", "kind"}};
+inline constexpr Rename kBacksteppingNames[] = {{"pressure", "pressure_source"}};
 
 /// Forwards a described struct's fields to V under their C names.
 template <class V>
@@ -81,14 +82,13 @@ void block(V& v, Sub& sub, std::string_view prefix = {}, std::span<const Rename>
   param::describe(sub, named);
 }
 
-/// The discrete HGESO's design (C names observer_*): its bandwidth or the gains Lc.
+/// The proposed controller's discrete HGESO (C names observer_*): its bandwidth or the gains Lc.
 template <class V>
-void observer_fields(V& v, DiscreteHgesoParams& o, bool with_gains) {
+void observer_fields(V& v, DiscreteHgesoParams& o) {
   using namespace param;
   v.number(o.bandwidth_rad_s,
            {"observer_bandwidth_rad_s", "rad/s", "discrete HGESO: all error eigenvalues at exp(-bandwidth Ts)"},
            positive());
-  if (!with_gains) return;
   static constexpr const char* kLc[] = {"observer_Lc1", "observer_Lc2", "observer_Lc3", "observer_Lc4"};
   for (int k = 0; k < 4; ++k) {
     v.number(o.gains[static_cast<std::size_t>(k)],
@@ -96,6 +96,15 @@ void observer_fields(V& v, DiscreteHgesoParams& o, bool with_gains) {
              finite("NaN = designed"));
   }
 }
+
+/// (72)'s options besides the gains, as a described struct.
+struct BacksteppingOptions {
+  ConventionalBacksteppingParams& p;
+  template <class V>
+  void describe(V& v) {
+    describe_backstepping_options(v, p.velocity_filter_rad_s, p.pressure_source, p.observer.bandwidth_rad_s);
+  }
+};
 
 // ---- the C params structs, in the order of their parts -------------------------------------
 
@@ -105,7 +114,7 @@ void describe_c(HgesoControllerParams& p, V& v) {
   using namespace param;
   block(v, p.plant, {}, kPlantNames);
   block(v, p.gains);
-  observer_fields(v, p.observer, true);
+  observer_fields(v, p.observer);
   describe_sampled_law(v, p.kappa, p.law_lead_samples);
   block(v, p.reference, "reference_", kReferenceNames);
   block(v, p.axis);
@@ -117,12 +126,8 @@ void describe_c(ConventionalBacksteppingParams& p, V& v) {
   using namespace param;
   block(v, p.plant, {}, kPlantNames);
   block(v, p.gains);
-  v.number(p.velocity_filter_rad_s,
-           {"velocity_filter_rad_s", "rad/s", "low-pass on the forward-difference velocity (the printed controller: off)"},
-           non_negative("0 = off"));
-  v.choice(p.pressure_source, {"pressure_source", "-", "load pressure x3 of (72): the sensor (input.load_pressure_Pa) or the HGESO"},
-           Choices<PressureSource>{{{"sensor", PressureSource::Sensor}, {"observer", PressureSource::Observer}}});
-  observer_fields(v, p.observer, false);
+  BacksteppingOptions options{p};
+  block(v, options, {}, kBacksteppingNames);
   block(v, p.reference, "reference_", kReferenceNames);
   block(v, p.axis);
 }

@@ -155,16 +155,7 @@ struct BacksteppingSettings {
   void describe(V& v) {
     using namespace param;
     v.inline_fields(gains);
-    v.number(velocity_filter_rad_s,
-             {"velocity_filter_rad_s", "rad/s", "low-pass on the forward-difference velocity (the printed controller: off)"},
-             non_negative("0 = off"));
-    v.choice(pressure, {"pressure", "-", "load pressure x3 of (72): the pressure sensor (sensors.pressure) or the HGESO"},
-             Choices<rt::PressureSource>{{{"sensor", rt::PressureSource::Sensor},
-                                          {"observer", rt::PressureSource::Observer}}});
-    v.number(observer_bandwidth_rad_s,
-             {"observer_bandwidth_rad_s", "rad/s",
-              "bandwidth of the discrete HGESO that estimates x3 (backstepping.pressure = \"observer\")"},
-             positive());
+    rt::describe_backstepping_options(v, velocity_filter_rad_s, pressure, observer_bandwidth_rad_s);
   }
 };
 

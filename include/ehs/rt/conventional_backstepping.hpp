@@ -97,6 +97,24 @@ enum class PressureSource {
   Observer,  ///< DiscreteHgeso estimate (a1 z1 + a2 z2 + z3 + a4 F_L)/a3
 };
 
+/// The options of (72) besides its gains, described once (backstepping.* and the C ABI's fields).
+/// D is double or const double, P PressureSource or const PressureSource.
+template <class V, class D, class P>
+void describe_backstepping_options(V& v, D& velocity_filter_rad_s, P& pressure, D& observer_bandwidth_rad_s) {
+  using namespace param;
+  v.number(velocity_filter_rad_s,
+           {"velocity_filter_rad_s", "rad/s", "low-pass on the forward-difference velocity (the printed controller: off)"},
+           non_negative("0 = off"));
+  v.choice(pressure,
+           {"pressure", "-",
+            "load pressure x3 of (72): the pressure sensor (sensors.pressure; C ABI: input.load_pressure_Pa) or the HGESO"},
+           Choices<PressureSource>{{{"sensor", PressureSource::Sensor}, {"observer", PressureSource::Observer}}});
+  v.number(observer_bandwidth_rad_s,
+           {"observer_bandwidth_rad_s", "rad/s",
+            "bandwidth of the discrete HGESO that estimates x3 (backstepping.pressure = \"observer\")"},
+           positive());
+}
+
 struct ConventionalBacksteppingParams {
   AxisSettings axis{};                      ///< Ts, stroke, rated current, fault policy
   model::PlantParams plant{};               ///< nominal plant (the controller's model)

@@ -127,8 +127,8 @@ typedef struct ehs_rt_backstepping_params {
   double k3b; /* [1/s] gain k3b of (72) (printed: 120); finite and > 0; default 120 */
   double load_force_N; /* [N] the load F_L that (72) compensates (a4 F_L); finite; default 1000 */
   double velocity_filter_rad_s; /* [rad/s] low-pass on the forward-difference velocity (the printed controller: off); finite and >= 0 (0 = off); default 0 */
-  int pressure_source; /* [-] load pressure x3 of (72): the sensor (input.load_pressure_Pa) or the HGESO; one of: 0 = sensor, 1 = observer; default 0 */
-  double observer_bandwidth_rad_s; /* [rad/s] discrete HGESO: all error eigenvalues at exp(-bandwidth Ts); finite and > 0; default 2000 */
+  int pressure_source; /* [-] load pressure x3 of (72): the pressure sensor (sensors.pressure; C ABI: input.load_pressure_Pa) or the HGESO; one of: 0 = sensor, 1 = observer; default 0 */
+  double observer_bandwidth_rad_s; /* [rad/s] bandwidth of the discrete HGESO that estimates x3 (backstepping.pressure = "observer"); finite and > 0; default 2000 */
   int reference_kind; /* [-] desired position x1d(t); one of: 0 = sine, 1 = step; default 0 */
   double reference_amplitude_m; /* [m] sine amplitude, or step height; finite; default 0.02 */
   double reference_frequency_Hz; /* [Hz] sine frequency (0.02 sin(pi t): 0.5 Hz); finite and >= 0; default 0.5 */
