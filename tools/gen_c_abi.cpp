@@ -6,7 +6,8 @@
 //   tools/c_abi_layout.txt          the committed layout: which ABI version added each field.
 // The layout keeps the ABI (ehs_rt.h, versioning rules 2-3): the fields already in it keep their
 // place, type and name; a described field that is not in it yet is appended at the end of its
-// struct, under the next ABI minor version (bump EHS_RT_ABI_VERSION in ehs_rt.h to it); a field
+// struct, under the ABI minor version after both the layout's newest and ehs_rt.h's
+// EHS_RT_ABI_VERSION (then raise EHS_RT_ABI_VERSION to it: ehs_rt.h refuses to compile below); a field
 // that is in it but no longer described is refused (fields are never removed).
 //
 //   ehs_gen_c_abi --write SOURCE_DIR   regenerate the three files
@@ -118,13 +119,17 @@ Layout read_layout(const std::string& path) {
 /// The C layout of each struct: the committed fields in their order, then the new ones.
 /// Returns an error text if a committed field is gone or changed type.
 std::string resolve(std::vector<CStruct>& structs, const Layout& layout, std::vector<std::vector<Field>>& out,
-                    std::uint32_t& newest) {
-  newest = 0x00010000u;
+                    std::uint32_t& newest, std::uint32_t abi_version) {
+  newest = std::max(0x00010000u, abi_version);  // a new field comes after the ABI as it is now
   for (const auto& [s, entries] : layout) {
     for (const auto& e : entries) newest = std::max(newest, e.version);
   }
   bool appended = false;
   const std::uint32_t next = newest + 1;
+  newest = 0x00010000u;
+  for (const auto& [s, entries] : layout) {
+    for (const auto& e : entries) newest = std::max(newest, e.version);
+  }
   for (auto& st : structs) {
     std::vector<Field> fields;
     std::set<std::string> placed;
@@ -242,6 +247,16 @@ std::string layout_text(const std::vector<CStruct>& structs, const std::vector<s
   return l;
 }
 
+std::string read(const std::string& path);
+
+/// EHS_RT_ABI_VERSION as ehs_rt.h defines it now (0 if not found).
+std::uint32_t header_abi_version(const std::string& header_text) {
+  const std::string key = "#define EHS_RT_ABI_VERSION ";
+  const auto at = header_text.find(key);
+  return at == std::string::npos ? 0u
+                                 : static_cast<std::uint32_t>(std::stoul(header_text.substr(at + key.size(), 12), nullptr, 16));
+}
+
 std::string read(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   std::ostringstream os;
@@ -262,7 +277,8 @@ int main(int argc, char** argv) {
   auto structs = described_structs();
   std::vector<std::vector<Field>> layout;
   std::uint32_t newest = 0;
-  if (const std::string e = resolve(structs, read_layout(layout_path), layout, newest); !e.empty()) {
+  const std::uint32_t abi = header_abi_version(read(src + "/include/ehs/rt/ehs_rt.h"));
+  if (const std::string e = resolve(structs, read_layout(layout_path), layout, newest, abi); !e.empty()) {
     std::cerr << "ehs_gen_c_abi: " << e << "\n";
     return 1;
   }
