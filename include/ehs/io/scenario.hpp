@@ -20,7 +20,7 @@
 
 namespace ehs::io {
 
-// ---- reading and writing (scenario_toml.cpp)
+// ---- reading (scenario_toml.cpp) and writing (scenario_keys.cpp)
 
 /// One `--set KEY=VALUE` override, applied after the file.
 struct Override {

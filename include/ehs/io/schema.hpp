@@ -5,7 +5,7 @@
 // plant.m, controller.k1, sensors.position.adc_bits, ...
 //
 // This header is the lowest part of ehs::io: the schema types. Reading and writing TOML is in
-// scenario.hpp (scenario_toml.cpp), turning a scenario into simulator and controller settings in
+// scenario.hpp (scenario_toml.cpp, scenario_keys.cpp), turning a scenario into simulator and controller settings in
 // scenario.hpp (assembly.cpp), the controllers in controllers.hpp.
 #pragma once
 
