@@ -165,7 +165,9 @@ class Design(unittest.TestCase):
         self.assertEqual(run.returncode, 0, run.stderr)
         with open(self.out("tuned/metrics.json")) as f:
             m = json.load(f)
-        self.assertAlmostEqual(m["steady_peak_error_m"], 17.69e-6, delta=0.3e-6)  # the shipped design's
+        # The fragment's observer (tune's default 2000 rad/s) replaces the file's; the run must still
+        # meet the experiment's target (tests/test_experiment_1khz.cpp: 25 um).
+        self.assertLess(m["steady_peak_error_m"], 25e-6)
         bad = ehs("tune", "--wn", "100", "--zeta", "0.7")
         self.assertEqual(bad.returncode, 2)
         self.assertIn("--zeta", bad.stderr)

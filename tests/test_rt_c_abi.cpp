@@ -136,5 +136,6 @@ TEST(RtCAbi, InputAndOutputSizes) {
   EXPECT_EQ(ehs_rt_step(h, nullptr, &out), EHS_RT_NULL_ARGUMENT);
   EXPECT_EQ(out.status, EHS_RT_NULL_ARGUMENT);
   EXPECT_STREQ(ehs_rt_status_name(EHS_RT_BAD_STRUCT_SIZE), "bad_struct_size");
+  EXPECT_STREQ(ehs_rt_status_name(EHS_RT_PARAMS_PENDING), "params_pending");
   ehs_rt_destroy(h);
 }

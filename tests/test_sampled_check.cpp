@@ -127,7 +127,7 @@ TEST(SampledCheck, UnboundedNonlinearGainIsUnstable) {
   EXPECT_EQ(r.verdict, CheckVerdict::Unstable);
   // kappa in (1, inf) stays refused: only "no bound" is the paper's law.
   s.p.kappa = 1.5;
-  EXPECT_NE(s.p.validate().find("kappa: must be in (0, 1] or inf"), std::string::npos);
+  EXPECT_NE(s.p.validate().find("kappa: must be in (0, 1] (inf = no bound) (got 1.5)"), std::string::npos) << s.p.validate();
 }
 
 }  // namespace

@@ -225,11 +225,11 @@ def test_other_thread_runs_during_a_montecarlo_study(small):
         free_rate = (count[0] - c0) / 0.2
         c1 = count[0]
         t0 = time.perf_counter()
-        df, _ = ehs.montecarlo(small, runs=16, seed=2, threads=1, sim__duration_s=6.0)
+        df, _ = ehs.montecarlo(small, runs=64, seed=2, threads=1, sim__duration_s=10.0)
         wall = time.perf_counter() - t0
         during = count[0] - c1
     finally:
         stop.set()
         th.join()
-    assert len(df) == 16 and wall > 0.3, wall
+    assert len(df) == 64 and wall > 0.3, wall
     assert during > 0.2 * free_rate * wall, (during, free_rate, wall)

@@ -97,11 +97,7 @@ struct ControllerSection {
     v.keyword(type, {"type", "-", "controller of the run: the paper's method or a baseline (docs/baselines.md)"},
               param::Names{type_names});
     v.inline_fields(gains);
-    v.number(kappa, {"kappa", "-", "sampled controller: bound (k3 + k_d) Ts <= kappa on (13); inf = the paper's unbounded (13)"},
-             param::Range{0.0, 1.0, false, true, true, ""});
-    v.number(law_lead_samples,
-             {"law_lead_samples", "-", "sampled controller: evaluate (55) on the estimate predicted this many periods ahead"},
-             param::closed(0.0, 2.0));
+    rt::describe_sampled_law(v, kappa, law_lead_samples);
     v.number(input_gain_factor,
              {"input_gain_factor", "-",
               "sampled controller: its model's valve gain is this x plant.kv (the simulated plant keeps plant.kv); > 1 "
@@ -121,16 +117,7 @@ struct BacksteppingSection {
   void describe(V& v) {
     using namespace param;
     v.inline_fields(gains);
-    v.number(velocity_filter_rad_s,
-             {"velocity_filter_rad_s", "rad/s", "low-pass on the forward-difference velocity (the printed controller: off)"},
-             non_negative("0 = off"));
-    v.choice(pressure, {"pressure", "-", "load pressure x3 of (72): the pressure sensor (sensors.pressure) or the HGESO"},
-             Choices<rt::PressureSource>{{{"sensor", rt::PressureSource::Sensor},
-                                          {"observer", rt::PressureSource::Observer}}});
-    v.number(observer_bandwidth_rad_s,
-             {"observer_bandwidth_rad_s", "rad/s",
-              "bandwidth of the discrete HGESO that estimates x3 (backstepping.pressure = \"observer\")"},
-             positive());
+    rt::describe_backstepping_options(v, velocity_filter_rad_s, pressure, observer_bandwidth_rad_s);
   }
 };
 

@@ -5,7 +5,7 @@
 // plant.m, controller.k1, sensors.position.adc_bits, ...
 //
 // This header is the lowest part of ehs::io: the schema types. Reading and writing TOML is in
-// scenario.hpp (scenario_toml.cpp), turning a scenario into simulator and controller settings in
+// scenario.hpp (scenario_toml.cpp, scenario_keys.cpp), turning a scenario into simulator and controller settings in
 // scenario.hpp (assembly.cpp), the controllers in controllers.hpp.
 #pragma once
 
@@ -22,6 +22,7 @@
 #include "ehs/rt/backstepping.hpp"
 #include "ehs/rt/conventional_backstepping.hpp"
 #include "ehs/rt/hgeso.hpp"
+#include "ehs/rt/hgeso_controller.hpp"
 #include "ehs/rt/ladrc.hpp"
 #include "ehs/rt/p_velocity_ff.hpp"
 #include "ehs/rt/pid.hpp"

@@ -8,7 +8,7 @@
 #include <stddef.h>
 
 /* The newest ABI version that added a params field (EHS_RT_ABI_VERSION is at least this). */
-#define EHS_RT_PARAMS_LAYOUT_VERSION 0x00010002u
+#define EHS_RT_PARAMS_LAYOUT_VERSION 0x00010003u
 /* Declares a field of an X(type, name) list below. */
 #define EHS_RT_DECLARE_PARAM(type, name) type name;
 
@@ -40,8 +40,8 @@ typedef struct ehs_rt_params {
   double observer_Lc2; /* [-] discrete HGESO gain Lc (all four NaN = designed from observer_bandwidth_rad_s); finite (NaN = designed); default nan */
   double observer_Lc3; /* [-] discrete HGESO gain Lc (all four NaN = designed from observer_bandwidth_rad_s); finite (NaN = designed); default nan */
   double observer_Lc4; /* [-] discrete HGESO gain Lc (all four NaN = designed from observer_bandwidth_rad_s); finite (NaN = designed); default nan */
-  double kappa; /* [-] bound (k3 + k_d) Ts <= kappa on the nonlinear gain (13); in (0, 1]; default 0.5 */
-  double law_lead_samples; /* [-] evaluate (55) on the estimate predicted this many periods ahead; in [0, 2]; default 0.5 */
+  double kappa; /* [-] sampled controller: bound (k3 + k_d) Ts <= kappa on (13); inf = the paper's unbounded (13); in (0, 1] (inf = no bound); default 0.5 */
+  double law_lead_samples; /* [-] sampled controller: evaluate (55) on the estimate predicted this many periods ahead; in [0, 2]; default 0.5 */
   int reference_kind; /* [-] desired position x1d(t); one of: 0 = sine, 1 = step; default 0 */
   double reference_amplitude_m; /* [m] sine amplitude, or step height; finite; default 0.02 */
   double reference_frequency_Hz; /* [Hz] sine frequency (0.02 sin(pi t): 0.5 Hz); finite and >= 0; default 0.5 */
@@ -58,6 +58,8 @@ typedef struct ehs_rt_params {
   double reference_shaper_bandwidth_rad_s; /* [rad/s] bandwidth w of the shaper w^4/(s+w)^4 of a streamed position setpoint; finite and > 0; default 100 */
   /* version 1.2 */
   double dhat_max_m_s3; /* [m/s^3] bound on the disturbance estimate |d_hat| that (15) compensates and (13) uses (limits a transient of the observer, e.g. after a fault); 0 = no compensation; >= 0 (inf = no bound); default inf */
+  /* version 1.3 */
+  double reference_smooth_start_s; /* [s] smooth start: x1d - offset is faded in over [0, smooth_start_s] by a C3 smoothstep, so x1d starts at rest (0 = off); finite and >= 0; default 0 */
 } ehs_rt_params;
 #define EHS_RT_PARAMS_FIELDS_V1_0(X) \
   X(double, m_kg) \
@@ -102,6 +104,8 @@ typedef struct ehs_rt_params {
   X(double, reference_shaper_bandwidth_rad_s)
 #define EHS_RT_PARAMS_FIELDS_V1_2(X) \
   X(double, dhat_max_m_s3)
+#define EHS_RT_PARAMS_FIELDS_V1_3(X) \
+  X(double, reference_smooth_start_s)
 #define EHS_RT_PARAMS_MIN_SIZE offsetof(ehs_rt_params, reference_shaper_bandwidth_rad_s) /* the first version's size (rule 4) */
 
 /* the baseline (72) (defaults: the printed variant) */
@@ -127,8 +131,8 @@ typedef struct ehs_rt_backstepping_params {
   double k3b; /* [1/s] gain k3b of (72) (printed: 120); finite and > 0; default 120 */
   double load_force_N; /* [N] the load F_L that (72) compensates (a4 F_L); finite; default 1000 */
   double velocity_filter_rad_s; /* [rad/s] low-pass on the forward-difference velocity (the printed controller: off); finite and >= 0 (0 = off); default 0 */
-  int pressure_source; /* [-] load pressure x3 of (72): the sensor (input.load_pressure_Pa) or the HGESO; one of: 0 = sensor, 1 = observer; default 0 */
-  double observer_bandwidth_rad_s; /* [rad/s] discrete HGESO: all error eigenvalues at exp(-bandwidth Ts); finite and > 0; default 2000 */
+  int pressure_source; /* [-] load pressure x3 of (72): the pressure sensor (sensors.pressure; C ABI: input.load_pressure_Pa) or the HGESO; one of: 0 = sensor, 1 = observer; default 0 */
+  double observer_bandwidth_rad_s; /* [rad/s] bandwidth of the discrete HGESO that estimates x3 (backstepping.pressure = "observer"); finite and > 0; default 2000 */
   int reference_kind; /* [-] desired position x1d(t); one of: 0 = sine, 1 = step; default 0 */
   double reference_amplitude_m; /* [m] sine amplitude, or step height; finite; default 0.02 */
   double reference_frequency_Hz; /* [Hz] sine frequency (0.02 sin(pi t): 0.5 Hz); finite and >= 0; default 0.5 */
@@ -143,6 +147,8 @@ typedef struct ehs_rt_backstepping_params {
   int reinit_after_faults; /* [-] fault policy: re-initialise the observer after more consecutive faults than this; >= 0; default 20 */
   /* version 1.1 */
   double reference_shaper_bandwidth_rad_s; /* [rad/s] bandwidth w of the shaper w^4/(s+w)^4 of a streamed position setpoint; finite and > 0; default 100 */
+  /* version 1.3 */
+  double reference_smooth_start_s; /* [s] smooth start: x1d - offset is faded in over [0, smooth_start_s] by a C3 smoothstep, so x1d starts at rest (0 = off); finite and >= 0; default 0 */
 } ehs_rt_backstepping_params;
 #define EHS_RT_BACKSTEPPING_PARAMS_FIELDS_V1_0(X) \
   X(double, m_kg) \
@@ -180,6 +186,8 @@ typedef struct ehs_rt_backstepping_params {
   X(int, reinit_after_faults)
 #define EHS_RT_BACKSTEPPING_PARAMS_FIELDS_V1_1(X) \
   X(double, reference_shaper_bandwidth_rad_s)
+#define EHS_RT_BACKSTEPPING_PARAMS_FIELDS_V1_3(X) \
+  X(double, reference_smooth_start_s)
 #define EHS_RT_BACKSTEPPING_PARAMS_MIN_SIZE offsetof(ehs_rt_backstepping_params, reference_shaper_bandwidth_rad_s) /* the first version's size (rule 4) */
 
 /* PID; the output limit is +-rated_current_mA */
@@ -207,6 +215,8 @@ typedef struct ehs_rt_pid_params {
   int reinit_after_faults; /* [-] fault policy: re-initialise the observer after more consecutive faults than this; >= 0; default 20 */
   /* version 1.1 */
   double reference_shaper_bandwidth_rad_s; /* [rad/s] bandwidth w of the shaper w^4/(s+w)^4 of a streamed position setpoint; finite and > 0; default 100 */
+  /* version 1.3 */
+  double reference_smooth_start_s; /* [s] smooth start: x1d - offset is faded in over [0, smooth_start_s] by a C3 smoothstep, so x1d starts at rest (0 = off); finite and >= 0; default 0 */
 } ehs_rt_pid_params;
 #define EHS_RT_PID_PARAMS_FIELDS_V1_0(X) \
   X(double, kp) \
@@ -230,6 +240,8 @@ typedef struct ehs_rt_pid_params {
   X(int, reinit_after_faults)
 #define EHS_RT_PID_PARAMS_FIELDS_V1_1(X) \
   X(double, reference_shaper_bandwidth_rad_s)
+#define EHS_RT_PID_PARAMS_FIELDS_V1_3(X) \
+  X(double, reference_smooth_start_s)
 #define EHS_RT_PID_PARAMS_MIN_SIZE offsetof(ehs_rt_pid_params, reference_shaper_bandwidth_rad_s) /* the first version's size (rule 4) */
 
 /* linear ADRC of order 1..3 */
@@ -268,6 +280,8 @@ typedef struct ehs_rt_ladrc_params {
   int reinit_after_faults; /* [-] fault policy: re-initialise the observer after more consecutive faults than this; >= 0; default 20 */
   /* version 1.1 */
   double reference_shaper_bandwidth_rad_s; /* [rad/s] bandwidth w of the shaper w^4/(s+w)^4 of a streamed position setpoint; finite and > 0; default 100 */
+  /* version 1.3 */
+  double reference_smooth_start_s; /* [s] smooth start: x1d - offset is faded in over [0, smooth_start_s] by a C3 smoothstep, so x1d starts at rest (0 = off); finite and >= 0; default 0 */
 } ehs_rt_ladrc_params;
 #define EHS_RT_LADRC_PARAMS_FIELDS_V1_0(X) \
   X(double, m_kg) \
@@ -302,6 +316,8 @@ typedef struct ehs_rt_ladrc_params {
   X(int, reinit_after_faults)
 #define EHS_RT_LADRC_PARAMS_FIELDS_V1_1(X) \
   X(double, reference_shaper_bandwidth_rad_s)
+#define EHS_RT_LADRC_PARAMS_FIELDS_V1_3(X) \
+  X(double, reference_smooth_start_s)
 #define EHS_RT_LADRC_PARAMS_MIN_SIZE offsetof(ehs_rt_ladrc_params, reference_shaper_bandwidth_rad_s) /* the first version's size (rule 4) */
 
 #endif /* EHS_RT_PARAMS_H */
