@@ -1,0 +1,339 @@
+// The linearised sampled closed loop of `ehs check` (docs/design-tools.md): the one-sample map
+// of plant (integrated over the period, ZOH, delay), spool, discrete HGESO and law (55) with its
+// k_d bound and lead, along the scenario's trajectory, and its Jacobian and spectral radius.
+// The verdict and the rules at Ts are in sampled_check.cpp.
+#include <Eigen/Dense>
+#include <algorithm>
+#include <boost/numeric/odeint.hpp>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include "ehs/analysis/sampled_check.hpp"
+#include "ehs/model/normal_form.hpp"
+#include "ehs/rt/backstepping.hpp"
+#include "ehs/rt/discrete_hgeso.hpp"
+#include "ehs/rt/reference.hpp"
+#include "ehs/sim/sensors.hpp"
+#include "ehs/sim/true_plant.hpp"
+
+namespace ehs::analysis {
+namespace {
+
+namespace odeint = boost::numeric::odeint;
+using Q = std::array<double, 5>;  // x1, x2, x3, spool i, spool di/dt
+
+/// Fixed-step RK4 substeps per sample: deterministic and smooth in the initial state, so central
+/// differences are clean (an error-controlled integrator's step choices are not).
+int substeps_for(double dt) { return std::max(4, static_cast<int>(std::ceil(dt / 25e-6))); }
+
+/// Integrates plant + spool over [t0, t1) under the held coil current u.
+void integrate_plant(const sim::TruePlant& plant, const sim::SpoolParams& spool, Q& q, double u, double t0,
+                     double t1) {
+  if (!(t1 > t0)) return;
+  const double omega = 2.0 * std::numbers::pi * spool.bandwidth_Hz;
+  auto rhs = [&](const Q& s, Q& ds, double t) {
+    const double i = spool.order == 0 ? u : s[3];
+    const sim::PlantState dx = plant.derivative<true>({s[0], s[1], s[2]}, i, t);  // as the simulator
+    ds[0] = dx[0];
+    ds[1] = dx[1];
+    ds[2] = dx[2];
+    double sp[2] = {s[3], s[4]};
+    double dsp[2] = {0.0, 0.0};
+    sim::spool_derivative(spool, omega, sp, u, dsp);
+    ds[3] = dsp[0];
+    ds[4] = dsp[1];
+  };
+  odeint::runge_kutta4<Q> rk;
+  const int n = substeps_for(t1 - t0);
+  const double h = (t1 - t0) / n;
+  for (int j = 0; j < n; ++j) rk.do_step(rhs, q, t0 + j * h, h);
+}
+
+struct DelaySplit {
+  std::size_t m;   // whole samples
+  double f;        // fraction of a sample
+  std::size_t H;   // history length
+};
+DelaySplit split_delay(double delay_s, double Ts) {
+  const double d = std::max(0.0, delay_s / Ts);
+  double m = std::floor(d + 1e-12);
+  double f = d - m;
+  if (f < 1e-9) f = 0.0;
+  const auto mi = static_cast<std::size_t>(m);
+  return {mi, f, mi + 1 + (f > 0.0 ? 1 : 0)};
+}
+
+double spectral_radius_of(const Eigen::MatrixXd& J) {
+  if (!J.allFinite()) return std::numeric_limits<double>::infinity();
+  Eigen::EigenSolver<Eigen::MatrixXd> es(J, false);
+  if (es.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
+  return es.eigenvalues().cwiseAbs().maxCoeff();
+}
+
+}  // namespace
+
+// Layout: [x1 x2 x3 | spool (order entries) | z1 z2 z3 z4 | c_k c_k-1 ... c_k-H+1]
+struct SampledLoopLinearisation::Layout {
+  std::size_t spool, obs, hist, n;
+  Layout(int spool_order, std::size_t H)
+      : spool(static_cast<std::size_t>(spool_order)), obs(3 + spool), hist(obs + 4), n(hist + H) {}
+};
+
+SampledLoopLinearisation::SampledLoopLinearisation(const rt::HgesoControllerParams& p, const sim::SampledLoopSpec& spec,
+                                                   bool along_reference, bool simulate)
+    : p_(p), spec_(spec), c_(model::derive_coefficients(p.plant)) {
+  if (simulate || !along_reference) {
+    rt::HgesoBacksteppingController controller(p_);
+    run_ = sim::simulate_sampled(spec_, controller);
+  } else if (auto e = spec_.validate(); !e.empty()) {
+    throw std::invalid_argument(e);
+  }
+  prepare(along_reference);
+}
+
+SampledLoopLinearisation::SampledLoopLinearisation(const rt::HgesoControllerParams& p, const sim::SampledLoopSpec& spec,
+                                                   sim::RunResult run, bool along_reference)
+    : p_(p), spec_(spec), run_(std::move(run)), c_(model::derive_coefficients(p.plant)) {
+  prepare(along_reference);
+}
+
+namespace {
+/// The reference trajectory: the true plant following x1d exactly. From (5),
+/// A_p x3 = m r'' + k r + b r' + F_L + F_F(r'), and from (6) the current that gives that x3'.
+sim::TraceRow reference_row(const sim::TruePlant& plant, const model::PlantParams& tp, const sim::FrictionParams& f,
+                            const sim::LoadParams& l, const rt::Reference& ref, const model::Coefficients& nominal,
+                            double t, double t_u) {
+  auto state = [&](double tt, double& x3dot) {
+    const rt::ReferenceSample r = ref.at(tt);
+    const double x3 = (tp.m_kg * r.rdd + tp.k_N_per_m * r.r + tp.b_Ns_per_m * r.rd + sim::load_force_N(l, tt) +
+                       sim::friction_force_N(f, r.rd)) / tp.Ap_m2;
+    x3dot = (tp.m_kg * r.rddd + tp.k_N_per_m * r.rd + tp.b_Ns_per_m * r.rdd + sim::load_force_rate_N_per_s(l, tt) +
+             sim::friction_slope_Ns_per_m(f, r.rd) * r.rdd) / tp.Ap_m2;
+    return sim::PlantState{r.r, r.rd, x3};
+  };
+  auto current = [&](const sim::PlantState& x, double x3dot) {
+    const model::Coefficients& c = plant.coefficients();
+    const double q = x3dot + c.h2 * x[1] + c.h3 * x[2];
+    const double drop = c.Ps - model::sgn(q) * x[2];
+    return q / (c.bu * std::sqrt(drop > 0.0 ? drop : 0.0) + 1e-300);
+  };
+  double x3dot = 0.0;
+  const sim::PlantState x = state(t, x3dot);
+  double x3dot_u = 0.0;
+  const double u = current(state(t_u, x3dot_u), x3dot_u);  // the held command: its mid-interval value
+  const auto z = plant.normal_form(x, current(x, x3dot), t, nominal);
+  sim::TraceRow row;
+  row.t = t;
+  row.x1d = x[0];
+  row.x1 = x[0];
+  row.x2 = x[1];
+  row.x3 = x[2];
+  row.u = u;
+  row.z1 = row.z1_hat = z[0];
+  row.z2 = row.z2_hat = z[1];
+  row.z3 = row.z3_hat = z[2];
+  row.z4 = row.z4_hat = z[3];
+  row.y = x[0];
+  return row;
+}
+}  // namespace
+
+void SampledLoopLinearisation::prepare(bool along_reference) {
+  const double Ts0 = p_.axis.sample_time_s;
+  if (along_reference) {
+    const sim::TruePlant plant(spec_.true_params, spec_.friction, spec_.load);
+    const rt::Reference ref(p_.reference);
+    const auto n = static_cast<std::size_t>(std::floor(spec_.duration_s / Ts0 + 1e-9));
+    pts_.clear();
+    for (std::size_t k = 0; k <= n; ++k) {
+      const double t = static_cast<double>(k) * Ts0;
+      pts_.push_back(reference_row(plant, spec_.true_params, spec_.friction, spec_.load, ref, c_, t, t + 0.5 * Ts0));
+    }
+  } else {
+    pts_ = run_.trace;
+  }
+  const rt::HgesoBacksteppingController controller(p_);
+  // The observer the controller built: the same Phi, Gamma and gains.
+  obs_ = controller.observer().model();
+  Lc_ = controller.observer().gains();
+  lead_ = p_.law_lead_samples > 0.0
+              ? rt::discretise_observer(c_, p_.law_lead_samples * p_.axis.sample_time_s)
+              : rt::DiscreteObserverModel{{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}, {0, 0, 0, 0}};
+  const auto& tr = pts_;
+  // c_k, the command the controller computed at sample k (what its observer predicts with):
+  // the applied current of row k, or of row k + 1 under the one-sample computation delay.
+  commands_.resize(tr.size(), 0.0);
+  for (std::size_t k = 0; k < tr.size(); ++k) {
+    if (!spec_.computation_delay) commands_[k] = tr[k].u;
+    else commands_[k] = k + 1 < tr.size() ? tr[k + 1].u : tr[k].u;
+  }
+  // The spool is linear and driven by the applied current only: re-integrate its state.
+  spool_i_.assign(2 * tr.size(), 0.0);
+  if (spec_.spool.order > 0 && along_reference) {
+    for (std::size_t k = 0; k < tr.size(); ++k) spool_i_[2 * k] = tr[k].u;  // at rest at the held command
+  } else if (spec_.spool.order > 0) {
+    const sim::TruePlant dummy(spec_.true_params, spec_.friction, spec_.load);
+    Q q{};
+    const double Ts = p_.axis.sample_time_s;
+    for (std::size_t k = 0; k + 1 < tr.size(); ++k) {
+      q[0] = tr[k].x1;
+      q[1] = tr[k].x2;
+      q[2] = tr[k].x3;
+      integrate_plant(dummy, spec_.spool, q, tr[k].u, tr[k].t, tr[k].t + Ts);
+      spool_i_[2 * (k + 1)] = q[3];
+      spool_i_[2 * (k + 1) + 1] = q[4];
+    }
+  }
+}
+
+double SampledLoopLinearisation::base_delay_s() const noexcept {
+  return spec_.computation_delay ? p_.axis.sample_time_s : 0.0;
+}
+
+std::size_t SampledLoopLinearisation::usable_samples() const noexcept {
+  return pts_.size() > 1 ? pts_.size() - 1 : 0;
+}
+
+std::vector<double> SampledLoopLinearisation::scales(double delay_s) const {
+  const DelaySplit d = split_delay(delay_s, p_.axis.sample_time_s);
+  const Layout L(spec_.spool.order, d.H);
+  std::vector<double> s(L.n, 10.0);
+  s[0] = 0.02;
+  s[1] = 0.1;
+  s[2] = 1e6;
+  if (L.spool >= 1) s[3] = 10.0;
+  if (L.spool >= 2) s[4] = 1e4;
+  s[L.obs + 0] = 0.02;
+  s[L.obs + 1] = 0.1;
+  s[L.obs + 2] = 10.0;
+  s[L.obs + 3] = 1e4;
+  return s;
+}
+
+std::vector<double> SampledLoopLinearisation::state_at(std::size_t k) const { return state_at(k, base_delay_s()); }
+
+std::vector<double> SampledLoopLinearisation::state_at(std::size_t k, double delay_s) const {
+  const DelaySplit d = split_delay(delay_s, p_.axis.sample_time_s);
+  const Layout L(spec_.spool.order, d.H);
+  const auto& r = pts_.at(k);
+  std::vector<double> s(L.n, 0.0);
+  s[0] = r.x1;
+  s[1] = r.x2;
+  s[2] = r.x3;
+  for (std::size_t j = 0; j < L.spool; ++j) s[3 + j] = spool_i_[2 * k + j];
+  s[L.obs + 0] = r.z1_hat;
+  s[L.obs + 1] = r.z2_hat;
+  s[L.obs + 2] = r.z3_hat;
+  s[L.obs + 3] = r.z4_hat;
+  for (std::size_t j = 0; j < d.H; ++j) s[L.hist + j] = k >= j ? commands_[k - j] : 0.0;
+  return s;
+}
+
+std::vector<double> SampledLoopLinearisation::map(const std::vector<double>& s, double t_k, double gain_factor,
+                                                  double delay_s) const {
+  const double Ts = p_.axis.sample_time_s;
+  const DelaySplit d = split_delay(delay_s, Ts);
+  const Layout L(spec_.spool.order, d.H);
+  // The simulated plant, its valve gain b_u scaled through k_v (b_u is proportional to k_v only).
+  model::PlantParams tp = spec_.true_params;
+  tp.kv_m_per_mA *= gain_factor;
+  const sim::TruePlant plant(tp, spec_.friction, spec_.load);
+  Q q{s[0], s[1], s[2], 0.0, 0.0};
+  for (std::size_t j = 0; j < L.spool; ++j) q[3 + j] = s[3 + j];
+  // Command applied on [t_k, t_k + f Ts): c_{k-m-1}; on [t_k + f Ts, t_k+1): c_{k-m}.
+  if (d.f > 0.0) integrate_plant(plant, spec_.spool, q, s[L.hist + d.m + 1], t_k, t_k + d.f * Ts);
+  integrate_plant(plant, spec_.spool, q, s[L.hist + d.m], t_k + d.f * Ts, t_k + Ts);
+
+  // The controller, as rt::HgesoBacksteppingController::step computes it (ideal ADC, no saturation).
+  const model::Coefficients& c = c_;
+  const rt::DiscreteObserverModel& M = obs_;
+  const rt::DiscreteObserverModel& lead = lead_;
+  const auto& Lc = Lc_;
+  const double c_prev = s[L.hist];
+  std::array<double, 4> z{s[L.obs], s[L.obs + 1], s[L.obs + 2], s[L.obs + 3]};
+  const double y = q[0];
+  {
+    const double bu = model::beta(c, z[0], z[1], z[2], model::sgn(c_prev)) * c_prev;
+    std::array<double, 4> n{};
+    for (std::size_t i = 0; i < 4; ++i) {
+      const double* row = &M.Phi[4 * i];
+      n[i] = row[0] * z[0] + row[1] * z[1] + row[2] * z[2] + row[3] * z[3] + M.Gamma[i] * bu;
+    }
+    const double innovation = y - n[0];
+    for (std::size_t i = 0; i < 4; ++i) z[i] = n[i] + Lc[i] * innovation;
+  }
+  std::array<double, 4> zl{};
+  {
+    const double bu = model::beta(c, z[0], z[1], z[2], model::sgn(c_prev)) * c_prev;
+    for (std::size_t i = 0; i < 4; ++i) {
+      const double* row = &lead.Phi[4 * i];
+      zl[i] = row[0] * z[0] + row[1] * z[1] + row[2] * z[2] + row[3] * z[3] + lead.Gamma[i] * bu;
+    }
+  }
+  rt::BacksteppingGains g = p_.gains;
+  g.kd_max_rad_s = p_.kd_bound_rad_s();
+  const rt::Reference ref(p_.reference);
+  const rt::BacksteppingTerms t = rt::backstepping_law(c, g, zl, ref.at(t_k + Ts + p_.law_lead_samples * Ts));
+
+  std::vector<double> out(L.n, 0.0);
+  out[0] = q[0];
+  out[1] = q[1];
+  out[2] = q[2];
+  for (std::size_t j = 0; j < L.spool; ++j) out[3 + j] = q[3 + j];
+  for (std::size_t i = 0; i < 4; ++i) out[L.obs + i] = z[i];
+  out[L.hist] = t.u_mA;
+  for (std::size_t j = 1; j < d.H; ++j) out[L.hist + j] = s[L.hist + j - 1];
+  return out;
+}
+
+std::vector<double> SampledLoopLinearisation::map_from_trajectory(std::size_t k) const {
+  return map(state_at(k), pts_.at(k).t, 1.0, base_delay_s());
+}
+
+std::vector<double> SampledLoopLinearisation::jacobian(std::size_t k, double gain_factor, double delay_s,
+                                                      double relative_step) const {
+  const std::vector<double> s0 = state_at(k, delay_s);
+  const std::vector<double> sc = scales(delay_s);
+  const std::size_t n = s0.size();
+  const double t_k = pts_.at(k).t;
+  std::vector<double> J(n * n);
+  std::vector<double> sp = s0, sm = s0;
+  for (std::size_t j = 0; j < n; ++j) {
+    const double h = relative_step * sc[j];
+    sp[j] = s0[j] + h;
+    sm[j] = s0[j] - h;
+    const std::vector<double> fp = map(sp, t_k, gain_factor, delay_s);
+    const std::vector<double> fm = map(sm, t_k, gain_factor, delay_s);
+    sp[j] = s0[j];
+    sm[j] = s0[j];
+    // Scaled coordinates (every state of order one): J_s = S^-1 J S, same eigenvalues.
+    for (std::size_t i = 0; i < n; ++i) J[j * n + i] = (fp[i] - fm[i]) / (2.0 * h) * sc[j] / sc[i];
+  }
+  return J;
+}
+
+double SampledLoopLinearisation::spectral_radius(std::size_t k, double gain_factor, double delay_s,
+                                                 double relative_step) const {
+  const std::vector<double> J = jacobian(k, gain_factor, delay_s, relative_step);
+  const auto n = static_cast<Eigen::Index>(std::llround(std::sqrt(static_cast<double>(J.size()))));
+  return spectral_radius_of(Eigen::Map<const Eigen::MatrixXd>(J.data(), n, n));
+}
+
+double SampledLoopLinearisation::window_radius(std::size_t k, std::size_t window, double gain_factor, double delay_s,
+                                               double relative_step) const {
+  const std::size_t W = std::max<std::size_t>(1, std::min(window, usable_samples() - std::min(k, usable_samples())));
+  Eigen::MatrixXd P;
+  for (std::size_t i = 0; i < W; ++i) {
+    const std::vector<double> J = jacobian(k + i, gain_factor, delay_s, relative_step);
+    const auto n = static_cast<Eigen::Index>(std::llround(std::sqrt(static_cast<double>(J.size()))));
+    const Eigen::Map<const Eigen::MatrixXd> Jm(J.data(), n, n);
+    P = i == 0 ? Eigen::MatrixXd(Jm) : Eigen::MatrixXd(Jm * P);
+  }
+  const double rho = spectral_radius_of(P);
+  return std::pow(rho, 1.0 / static_cast<double>(W));
+}
+
+}  // namespace ehs::analysis
