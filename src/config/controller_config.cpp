@@ -1,6 +1,7 @@
 // Reading a controller configuration (controller_config.hpp): a TOML or JSON text is turned into
 // one toml::table, whose leaves are assigned to the fields by walking the descriptions.
 #include "ehs/config/controller_config.hpp"
+#include "ehs/model/describe_walk.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -18,31 +19,7 @@ namespace {
 
 using param::Info;
 
-// The key path of a walk: a section adds "<name>.", inlined fields nothing.
-template <class Self>
-class PathVisitor {
- public:
-  template <class Sub>
-  void section(Sub& sub, const Info& i) {
-    const std::string saved = prefix_;
-    prefix_ += std::string(i.name);
-    static_cast<Self&>(*this).entered(prefix_);
-    prefix_ += ".";
-    param::describe(sub, static_cast<Self&>(*this));
-    prefix_ = saved;
-  }
-  template <class Sub>
-  void inline_fields(Sub& sub) {
-    param::describe(sub, static_cast<Self&>(*this));
-  }
-  void entered(const std::string&) {}
-
- protected:
-  [[nodiscard]] std::string key_of(const Info& i) const { return prefix_ + std::string(i.name); }
-
- private:
-  std::string prefix_;
-};
+using param::PathVisitor;  // the key path of a walk (ehs/model/describe_walk.hpp)
 
 std::string render(double x) { return param::format_number(x); }
 
@@ -97,31 +74,9 @@ std::vector<std::string> key_names() {
   return n;
 }
 
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t sub = prev[j - 1] + (std::tolower(a[i - 1]) == std::tolower(b[j - 1]) ? 0 : 1);
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
-    }
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
 template <class Names>
 std::string nearest(const std::string& s, const Names& names) {
-  std::string best;
-  std::size_t best_d = ~std::size_t{0};
-  for (const auto& n : names) {
-    const std::string t(n);
-    if (const std::size_t d = edit_distance(s, t); d < best_d) {
-      best_d = d;
-      best = t;
-    }
-  }
-  return best;
+  return param::nearest(s, names).name;
 }
 
 std::string shown(const toml::node& n) {
@@ -328,22 +283,7 @@ std::unique_ptr<toml::node> to_toml(const nlohmann::json& j, const std::string& 
   }
 }
 
-// Section rules as Scenario::validate checks them: a section's validate(prefix) where it has
-// one, else its field rules.
-class SectionValidator {
- public:
-  std::string error;
-  template <class Sub>
-  void section(Sub& sub, const Info& i) {
-    if (!error.empty()) return;
-    const std::string prefix = std::string(i.name) + ".";
-    if constexpr (requires { sub.validate(std::string_view{}); }) {
-      error = sub.validate(prefix);
-    } else {
-      error = param::check(sub, prefix);
-    }
-  }
-};
+using param::SectionValidator;  // ehs/model/describe_walk.hpp
 
 std::string validate_params(const ControllerParams& p) {
   return std::visit([](const auto& x) { return x.validate(); }, p);

@@ -9,26 +9,12 @@
 #include "ehs/config/controller_config.hpp"
 #include "ehs/io/scenario.hpp"
 #include "ehs/io/scenario_rules.hpp"
+#include "ehs/model/describe_walk.hpp"
 
 namespace ehs::io {
 namespace {
 
-// Calls each section's validate(prefix) where it has one (field rules and its own cross-field
-// rules), else only the field rules; the prefix is the section's key path.
-class SectionValidator {
- public:
-  std::string error;
-  template <class Sub>
-  void section(Sub& sub, const param::Info& i) {
-    if (!error.empty()) return;
-    const std::string prefix = std::string(i.name) + ".";
-    if constexpr (requires { sub.validate(std::string_view{}); }) {
-      error = sub.validate(prefix);
-    } else {
-      error = param::check(sub, prefix);
-    }
-  }
-};
+using param::SectionValidator;  // ehs/model/describe_walk.hpp
 
 // uncertainty.X must leave the simulated plant's X valid, named as uncertainty.X.
 std::string check_uncertainty(const Scenario& s) {

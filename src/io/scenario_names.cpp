@@ -36,33 +36,10 @@ constexpr std::pair<const char*, const char*> kRenamed[] = {
 
 }  // namespace detail
 
-namespace {
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t sub = prev[j - 1] + (std::tolower(a[i - 1]) == std::tolower(b[j - 1]) ? 0 : 1);
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
-    }
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
-}  // namespace
 
 NearestName nearest_name(const std::string& s, const std::vector<std::string>& names) {
-  std::string best;
-  std::size_t best_d = ~std::size_t{0};
-  for (const auto& n : names) {
-    const std::size_t d = edit_distance(s, n);
-    if (d < best_d) {
-      best_d = d;
-      best = n;
-    }
-  }
-  return {best, best_d};
+  const param::Nearest n = param::nearest(s, names);
+  return {n.name, n.distance};
 }
 
 }  // namespace ehs::io

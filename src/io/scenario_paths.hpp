@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "ehs/io/scenario.hpp"
+#include "ehs/model/describe_walk.hpp"
 
 namespace ehs::io::detail {
 
@@ -42,32 +43,7 @@ struct KeyRecord {
   param::TextRule text_rule = param::TextRule::Any;
 };
 
-// The key path of a walk through the descriptions: a section adds "<name>.", inlined fields
-// nothing. Self (CRTP) gets entered(path) for each section it enters.
-template <class Self>
-class PathVisitor {
- public:
-  template <class Sub>
-  void section(Sub& sub, const Info& i) {
-    const std::string saved = prefix_;
-    prefix_ += std::string(i.name);
-    static_cast<Self&>(*this).entered(prefix_);
-    prefix_ += ".";
-    param::describe(sub, static_cast<Self&>(*this));
-    prefix_ = saved;
-  }
-  template <class Sub>
-  void inline_fields(Sub& sub) {
-    param::describe(sub, static_cast<Self&>(*this));
-  }
-  void entered(const std::string&) {}
-
- protected:
-  [[nodiscard]] std::string key_of(const Info& i) const { return prefix_ + std::string(i.name); }
-
- private:
-  std::string prefix_;
-};
+using param::PathVisitor;  // the key path of a walk (ehs/model/describe_walk.hpp)
 
 class Lister : public PathVisitor<Lister> {
  public:
