@@ -55,13 +55,13 @@ class Design(unittest.TestCase):
     def test_check_agrees_with_simulation(self):
         """Four designs the simulation runs well and eight it does not; the check must say so.
 
-        Full-length runs (4 s / 2 s): the shipped robust 1 kHz design's largest radius is 0.970, and
-        on a 2 s run of the slow sine the reference points give 0.973 (marginal)."""
+        Full-length runs (4 s / 2 s): the shipped robust 1 kHz design's largest radius is 0.9696 (the
+        threshold of marginal is 0.97; observer 2250 or 2750 rad/s give 0.988 / 0.971, marginal)."""
         short = []
         cases = [  # (scenario, settings, simulation is good)
             ("experiment_1khz", [], True),
             ("experiment_1khz_fast", [], True),
-            ("experiment_1khz", ["--set", "observer.bandwidth_rad_s=3000"], True),
+            ("experiment_1khz", ["--set", "controller.kappa=0.7"], True),
             ("experiment_1khz", ["--set", "controller.kappa=1.0"], True),
             ("experiment_1khz", ["--set", "observer.bandwidth_rad_s=500"], False),
             ("experiment_1khz", ["--set", "observer.bandwidth_rad_s=1000"], False),
@@ -195,13 +195,13 @@ class Design(unittest.TestCase):
     def test_sweep_frequency_gives_the_frequency_response(self):
         # The former 1 kHz design (input-gain factor 1, observer 2000 rad/s, lead 0.5), which tracks
         # 0.5 to 2 Hz on the scenario's plant; the shipped robust design of experiment_1khz is for the
-        # slow sine and diverges at 2 Hz there (docs/design-tools.md).
+        # slow sine (it tracks 1 Hz at 89 um and diverges at 1.25 Hz and above there, docs/design-tools.md).
         f = self.short_experiment(duration=2.0)
         with open(f) as fh:
             text = fh.read()
         text = (text.replace("input_gain_factor = 2.7", "input_gain_factor = 1.0")
-                .replace("bandwidth_rad_s = 2750.0", "bandwidth_rad_s = 2000.0")
-                .replace("law_lead_samples = 0.9 ", "law_lead_samples = 0.5 "))
+                .replace("bandwidth_rad_s = 2500.0", "bandwidth_rad_s = 2000.0")
+                .replace("law_lead_samples = 0.8 ", "law_lead_samples = 0.5 "))
         self.assertIn("input_gain_factor = 1.0", text)
         self.assertIn("bandwidth_rad_s = 2000.0", text)
         self.assertIn("law_lead_samples = 0.5 ", text)
@@ -230,7 +230,7 @@ class Design(unittest.TestCase):
     def test_shipped_1khz_design_holds_over_the_box(self):
         """The shipped experiment_1khz (controller.input_gain_factor 2.7, docs/design-tools.md): 40 draws
         of the default +-20 % box, full 4 s runs, none diverges and the worst steady peak error is
-        <= 100 um (1000 draws: 0 diverged, worst 76 um). The former design (factor 1) diverged on
+        <= 100 um (1000 draws: 0 diverged, worst 48.8 um). The former design (factor 1) diverged on
         about 1 draw in 40 (26 of 1000), so a regression to it is likely to be caught here."""
         d = self.out("mc_shipped")
         self.montecarlo(scenario("experiment_1khz"), d, "--runs", "40", "--seed", "1", "--threads", "2")

@@ -18,7 +18,8 @@ import unittest
 EHS, SRC = sys.argv[1], sys.argv[2]
 PINNED = {  # scenario -> ["key=value", ...]
     # The robust 1 kHz design (docs/design-tools.md): the controller assumes 2.7 x plant.kv, observer
-    # 2750 rad/s, law 0.9 sample ahead; recorded with factor 1, 2000 rad/s and 0.5.
+    # 2500 rad/s (formerly 2750), law 0.8 sample ahead (formerly 0.9, which diverged at 1 Hz);
+    # recorded with factor 1, 2000 rad/s and 0.5.
     # docs/paper-deviations.md item 14: the paper sines now start from rest (the reference faded in
     # over 0.5 s); the recorded metrics are those of the plain sine, which starts at full speed.
     "experiment_1khz": ["controller.input_gain_factor=1", "observer.bandwidth_rad_s=2000",
