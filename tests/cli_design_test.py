@@ -81,8 +81,10 @@ class Design(unittest.TestCase):
                 if r.returncode == 0:
                     with open(os.path.join(d, "metrics.json")) as f:
                         m = json.load(f)
-                    # the shipped designs give 17.7 / 91.5 um; the bad ones 0.37 mm and more, or divergence
-                    sim_good = m["steady_peak_error_m"] < 150e-6
+                    # the shipped designs give 17.9 / 172.9 um (slow / fast sine); the bad ones 0.37 mm
+                    # and more, or divergence
+                    limit = 250e-6 if name == "experiment_1khz_fast" else 150e-6
+                    sim_good = m["steady_peak_error_m"] < limit
                     self.assertEqual(m["check_verdict"] == "stable", good, m)
                 else:
                     self.assertEqual(r.returncode, 3, r.stderr)
@@ -242,6 +244,29 @@ class Design(unittest.TestCase):
         with open(os.path.join(d, "summary.json")) as f:
             s = json.load(f)
         self.assertLessEqual(s["steady_peak_error_m"]["p90"], 2 * s["nominal"]["steady_peak_error_m"])
+
+    def test_shipped_fast_1khz_design_holds_over_the_box(self):
+        """The shipped experiment_1khz_fast (controller.input_gain_factor 1.56, docs/design-tools.md):
+        200 draws of the default +-20 % box, full 2 s runs, none diverges (1000 draws: 0). The former
+        design (factor 1, observer 2000 rad/s, lead 0.5, k1 / k2 300 / 500) diverged on 4 of these
+        200 draws (27 of 1000), which the second half asserts, so the test can fail. The worst error
+        is not bounded here: the draws with the valve gain below about 0.55 x the model's need more
+        than the rated 50 mA for this sine (docs/design-tools.md)."""
+        d = self.out("mc_fast")
+        self.montecarlo(scenario("experiment_1khz_fast"), d, "--runs", "200", "--seed", "1", "--threads", "2")
+        rows = read_csv(os.path.join(d, "runs.csv"))
+        self.assertEqual(len(rows), 200)
+        self.assertEqual([r["draw"] for r in rows if r["outcome"] != "ok"], [])
+        with open(os.path.join(d, "summary.json")) as f:
+            s = json.load(f)
+        self.assertLessEqual(s["nominal"]["steady_peak_error_m"], 200e-6)  # the scenario's target
+        self.assertLessEqual(s["steady_peak_error_m"]["p90"], 200e-6)
+        former = self.out("mc_fast_former")
+        self.montecarlo(scenario("experiment_1khz_fast"), former, "--runs", "200", "--seed", "1", "--threads", "2",
+                        "--set", "controller.input_gain_factor=1", "--set", "observer.bandwidth_rad_s=2000",
+                        "--set", "controller.law_lead_samples=0.5", "--set", "controller.k1=300",
+                        "--set", "controller.k2=500", "--set", "controller.kappa=0.5")
+        self.assertGreater(sum(r["outcome"] == "diverged" for r in read_csv(os.path.join(former, "runs.csv"))), 0)
 
     def test_montecarlo_is_independent_of_the_thread_count(self):
         f = self.short_experiment(duration=0.5)

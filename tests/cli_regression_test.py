@@ -24,7 +24,11 @@ PINNED = {  # scenario -> ["key=value", ...]
     # over 0.5 s); the recorded metrics are those of the plain sine, which starts at full speed.
     "experiment_1khz": ["controller.input_gain_factor=1", "observer.bandwidth_rad_s=2000",
                         "controller.law_lead_samples=0.5", "reference.smooth_start_s=0"],
-    "experiment_1khz_fast": ["reference.smooth_start_s=0"],
+    # The robust 2 Hz design (docs/design-tools.md): factor 1.56, observer 1550 rad/s, lead 0.48,
+    # k1 / k2 460 / 690, kappa 0.55; recorded with factor 1, 2000 rad/s, 0.5, 300 / 500 and 0.5.
+    "experiment_1khz_fast": ["controller.input_gain_factor=1", "observer.bandwidth_rad_s=2000",
+                             "controller.law_lead_samples=0.5", "controller.k1=300", "controller.k2=500",
+                             "controller.kappa=0.5", "reference.smooth_start_s=0"],
     "fig1_sine": ["reference.smooth_start_s=0"],
     "fig3_fast_sine": ["reference.smooth_start_s=0"],
     "table2": ["reference.smooth_start_s=0"],
