@@ -55,13 +55,13 @@ class Design(unittest.TestCase):
     def test_check_agrees_with_simulation(self):
         """Four designs the simulation runs well and eight it does not; the check must say so.
 
-        Full-length runs (4 s / 2 s): the shipped robust 1 kHz design's largest radius is 0.970, and
-        on a 2 s run of the slow sine the reference points give 0.973 (marginal)."""
+        Full-length runs (4 s / 2 s): the shipped robust 1 kHz design's largest radius is 0.9696 (the
+        threshold of marginal is 0.97; observer 2250 or 2750 rad/s give 0.988 / 0.971, marginal)."""
         short = []
         cases = [  # (scenario, settings, simulation is good)
             ("experiment_1khz", [], True),
             ("experiment_1khz_fast", [], True),
-            ("experiment_1khz", ["--set", "observer.bandwidth_rad_s=3000"], True),
+            ("experiment_1khz", ["--set", "controller.kappa=0.7"], True),
             ("experiment_1khz", ["--set", "controller.kappa=1.0"], True),
             ("experiment_1khz", ["--set", "observer.bandwidth_rad_s=500"], False),
             ("experiment_1khz", ["--set", "observer.bandwidth_rad_s=1000"], False),
@@ -81,8 +81,10 @@ class Design(unittest.TestCase):
                 if r.returncode == 0:
                     with open(os.path.join(d, "metrics.json")) as f:
                         m = json.load(f)
-                    # the shipped designs give 17.7 / 91.5 um; the bad ones 0.37 mm and more, or divergence
-                    sim_good = m["steady_peak_error_m"] < 150e-6
+                    # the shipped designs give 17.9 / 172.9 um (slow / fast sine); the bad ones 0.37 mm
+                    # and more, or divergence
+                    limit = 250e-6 if name == "experiment_1khz_fast" else 150e-6
+                    sim_good = m["steady_peak_error_m"] < limit
                     self.assertEqual(m["check_verdict"] == "stable", good, m)
                 else:
                     self.assertEqual(r.returncode, 3, r.stderr)
@@ -195,13 +197,13 @@ class Design(unittest.TestCase):
     def test_sweep_frequency_gives_the_frequency_response(self):
         # The former 1 kHz design (input-gain factor 1, observer 2000 rad/s, lead 0.5), which tracks
         # 0.5 to 2 Hz on the scenario's plant; the shipped robust design of experiment_1khz is for the
-        # slow sine and diverges at 2 Hz there (docs/design-tools.md).
+        # slow sine (it tracks 1 Hz at 89 um and diverges at 1.25 Hz and above there, docs/design-tools.md).
         f = self.short_experiment(duration=2.0)
         with open(f) as fh:
             text = fh.read()
         text = (text.replace("input_gain_factor = 2.7", "input_gain_factor = 1.0")
-                .replace("bandwidth_rad_s = 2750.0", "bandwidth_rad_s = 2000.0")
-                .replace("law_lead_samples = 0.9 ", "law_lead_samples = 0.5 "))
+                .replace("bandwidth_rad_s = 2500.0", "bandwidth_rad_s = 2000.0")
+                .replace("law_lead_samples = 0.8 ", "law_lead_samples = 0.5 "))
         self.assertIn("input_gain_factor = 1.0", text)
         self.assertIn("bandwidth_rad_s = 2000.0", text)
         self.assertIn("law_lead_samples = 0.5 ", text)
@@ -230,7 +232,7 @@ class Design(unittest.TestCase):
     def test_shipped_1khz_design_holds_over_the_box(self):
         """The shipped experiment_1khz (controller.input_gain_factor 2.7, docs/design-tools.md): 40 draws
         of the default +-20 % box, full 4 s runs, none diverges and the worst steady peak error is
-        <= 100 um (1000 draws: 0 diverged, worst 76 um). The former design (factor 1) diverged on
+        <= 100 um (1000 draws: 0 diverged, worst 48.8 um). The former design (factor 1) diverged on
         about 1 draw in 40 (26 of 1000), so a regression to it is likely to be caught here."""
         d = self.out("mc_shipped")
         self.montecarlo(scenario("experiment_1khz"), d, "--runs", "40", "--seed", "1", "--threads", "2")
@@ -242,6 +244,29 @@ class Design(unittest.TestCase):
         with open(os.path.join(d, "summary.json")) as f:
             s = json.load(f)
         self.assertLessEqual(s["steady_peak_error_m"]["p90"], 2 * s["nominal"]["steady_peak_error_m"])
+
+    def test_shipped_fast_1khz_design_holds_over_the_box(self):
+        """The shipped experiment_1khz_fast (controller.input_gain_factor 1.56, docs/design-tools.md):
+        200 draws of the default +-20 % box, full 2 s runs, none diverges (1000 draws: 0). The former
+        design (factor 1, observer 2000 rad/s, lead 0.5, k1 / k2 300 / 500) diverged on 4 of these
+        200 draws (27 of 1000), which the second half asserts, so the test can fail. The worst error
+        is not bounded here: the draws with the valve gain below about 0.55 x the model's need more
+        than the rated 50 mA for this sine (docs/design-tools.md)."""
+        d = self.out("mc_fast")
+        self.montecarlo(scenario("experiment_1khz_fast"), d, "--runs", "200", "--seed", "1", "--threads", "2")
+        rows = read_csv(os.path.join(d, "runs.csv"))
+        self.assertEqual(len(rows), 200)
+        self.assertEqual([r["draw"] for r in rows if r["outcome"] != "ok"], [])
+        with open(os.path.join(d, "summary.json")) as f:
+            s = json.load(f)
+        self.assertLessEqual(s["nominal"]["steady_peak_error_m"], 200e-6)  # the scenario's target
+        self.assertLessEqual(s["steady_peak_error_m"]["p90"], 200e-6)
+        former = self.out("mc_fast_former")
+        self.montecarlo(scenario("experiment_1khz_fast"), former, "--runs", "200", "--seed", "1", "--threads", "2",
+                        "--set", "controller.input_gain_factor=1", "--set", "observer.bandwidth_rad_s=2000",
+                        "--set", "controller.law_lead_samples=0.5", "--set", "controller.k1=300",
+                        "--set", "controller.k2=500", "--set", "controller.kappa=0.5")
+        self.assertGreater(sum(r["outcome"] == "diverged" for r in read_csv(os.path.join(former, "runs.csv"))), 0)
 
     def test_montecarlo_is_independent_of_the_thread_count(self):
         f = self.short_experiment(duration=0.5)
