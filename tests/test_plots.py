@@ -144,7 +144,11 @@ class Plots(unittest.TestCase):
         for s in ("fig1_sine", "20 mm sin(2π·0.5 Hz·t)", "continuous time", "m, Vt +20 %", "-20 %", "load 1000 N"):
             self.assertIn(s, cont)
         sampled = plot.estimates_figure(self.sampled)._suptitle.get_text()
-        for s in ("experiment_1khz", "Ts = 1 ms", "12-bit position ADC", "observer bandwidth 2750 rad/s", "rig"):
+        # The observer bandwidth the run used (its resolved scenario.toml), in the title.
+        import tomllib
+        with open(os.path.join(self.sampled, "scenario.toml"), "rb") as f:
+            bw = tomllib.load(f)["observer"]["bandwidth_rad_s"]
+        for s in ("experiment_1khz", "Ts = 1 ms", "12-bit position ADC", f"observer bandwidth {bw:g} rad/s", "rig"):
             self.assertIn(s, sampled)
         comp = plot.comparison_figure(self.comp)._suptitle.get_text()
         self.assertIn("controller comparison", comp)
