@@ -206,7 +206,7 @@ TEST(Config, BadValuesGiveTheMessagesOfEhsRun) {
            {"m = 10.0", "m = \"a\""},
            {"kappa = 0.5 ", "kappa = 2.0 "},
            {"sample_time_s = 0.001 ", "sample_time_s = 0 "},
-           {"bandwidth_rad_s = 2750.0", "bandwidth_rad_s = 2750.0\nl1 = 3.0"},
+           {"[observer]", "[observer]\nl1 = 3.0\n"},
            {"k1 = 300.0", "k1 = 300.0\nk9 = 1.0"},
        }) {
     SCOPED_TRACE(to);
