@@ -36,8 +36,8 @@ inline char* format_g10(char* p, double v) noexcept {
     if (scaled >= 1e9) {
       ++e;
     } else {
-      scaled *= 10.0;  // exact power again: a * 10^(9-e) up to one more rounding
-      if (9 - e <= 22) scaled = a * kPow10[9 - e];
+      // a * 10^(9-e) with one rounding: a product for e <= 9, a quotient above (e <= 29 here).
+      scaled = 9 - e >= 0 ? a * kPow10[9 - e] : a / kPow10[e - 9];
     }
     // The product carries one rounding: relative 2^-53, i.e. < 1.2e-6 absolute below 1e10. Away
     // from a rounding tie by more than that, the rounded integer is the exact value's (near an
