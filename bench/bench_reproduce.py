@@ -26,24 +26,13 @@ import tempfile
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import process_timing  # noqa: E402
 GOAL_WALL_S = 4.0
 
 
 def run_once(argv):
-    t0 = time.perf_counter()
-    pid = os.fork()
-    if pid == 0:
-        try:
-            devnull = os.open(os.devnull, os.O_WRONLY)
-            os.dup2(devnull, 1)
-            os.execv(argv[0], argv)
-        finally:
-            os._exit(127)
-    _, status, ru = os.wait4(pid, 0)
-    wall = time.perf_counter() - t0
-    code = os.waitstatus_to_exitcode(status)
-    if code != 0:
-        sys.exit(f"bench_reproduce: {' '.join(argv)} exited with {code}")
+    wall, ru = process_timing.run_once(argv, "bench_reproduce")
     return wall, ru.ru_utime, ru.ru_stime
 
 
