@@ -12,23 +12,13 @@
 #include "ehs/analysis/metrics.hpp"
 #include "ehs/rt/hgeso_controller.hpp"
 #include "ehs/sim/sampled_loop.hpp"
+#include "experiment_support.hpp"
 
 using namespace ehs;
 
 namespace {
 
-sim::SampledLoopSpec experiment(double duration_s) {
-  sim::SampledLoopSpec s;
-  s.nominal = model::PlantParams{};
-  s.true_params = sim::paper_uncertainty_pattern().apply(model::PlantParams{});
-  s.friction = sim::FrictionParams{};  // (33), the paper's values
-  s.load = sim::LoadParams{};          // F_L = 1000 N from t = 0
-  s.duration_s = duration_s;
-  s.position_sensor.adc_bits = 12;
-  s.position_sensor.adc_min_m = -0.043;
-  s.position_sensor.adc_max_m = 0.043;
-  return s;
-}
+using test::emulated_experiment;
 
 struct Result {
   double steady_peak_m;
@@ -41,7 +31,7 @@ Result run(double frequency_Hz, double duration_s) {
   p.reference.amplitude_m = 0.02;
   p.reference.frequency_Hz = frequency_Hz;
   rt::HgesoBacksteppingController c(p);
-  const sim::RunResult r = sim::simulate_sampled(experiment(duration_s), c);
+  const sim::RunResult r = sim::simulate_sampled(emulated_experiment(duration_s), c);
   EXPECT_EQ(r.status, sim::RunStatus::Completed) << r.message;
   EXPECT_EQ(r.stats.rejected_samples, 0u);
   const analysis::TrackingMetrics m = analysis::tracking_metrics(r.trace);

@@ -31,6 +31,7 @@
 
 #include "ehs/rt/hgeso_controller.hpp"
 #include "ehs/sim/sampled_loop.hpp"
+#include "experiment_support.hpp"
 
 using namespace ehs;
 
@@ -147,18 +148,7 @@ class Streamer final : public rt::AxisController {
   const Plan& plan_;
 };
 
-sim::SampledLoopSpec experiment(double duration_s) {
-  sim::SampledLoopSpec s;
-  s.nominal = model::PlantParams{};
-  s.true_params = sim::paper_uncertainty_pattern().apply(model::PlantParams{});
-  s.friction = sim::FrictionParams{};  // (33), the paper's values
-  s.load = sim::LoadParams{};          // F_L = 1000 N from t = 0
-  s.duration_s = duration_s;
-  s.position_sensor.adc_bits = 12;
-  s.position_sensor.adc_min_m = -0.043;
-  s.position_sensor.adc_max_m = 0.043;
-  return s;
-}
+using test::emulated_experiment;
 
 }  // namespace
 
@@ -191,7 +181,7 @@ TEST(RtP2p, JerkLimitedMovesOnTheEmulatedExperiment) {
   rt::HgesoControllerParams p;  // defaults: the experiment's controller at 1 kHz
   rt::HgesoBacksteppingController ctl(p);
   Streamer host(ctl, plan);
-  const sim::RunResult r = sim::simulate_sampled(experiment(plan.end), host);
+  const sim::RunResult r = sim::simulate_sampled(emulated_experiment(plan.end), host);
   ASSERT_EQ(r.status, sim::RunStatus::Completed) << r.message;
   EXPECT_EQ(r.stats.rejected_samples, 0u);
 
