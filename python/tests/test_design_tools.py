@@ -14,6 +14,7 @@ import pandas as pd
 import pytest
 
 import ehs
+import gil_probe  # python/tests/gil_probe.py (pytest puts this folder on the path)
 
 SOURCE = os.path.abspath(os.environ.get("EHS_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", "..")))
 CLI = os.environ.get("EHS_CLI", os.path.join(SOURCE, "build", "bin", "ehs"))
@@ -207,29 +208,7 @@ def test_montecarlo_on_a_dask_cluster_equals_the_threaded_run(small):
 
 def test_other_thread_runs_during_a_montecarlo_study(small):
     """The draws run without the GIL: a Python thread keeps counting meanwhile."""
-    import threading
-    import time
-    count = [0]
-    stop = threading.Event()
-
-    def counter():
-        while not stop.is_set():
-            count[0] += 1
-
-    th = threading.Thread(target=counter)
-    th.start()
-    try:
-        time.sleep(0.2)
-        c0 = count[0]
-        time.sleep(0.2)
-        free_rate = (count[0] - c0) / 0.2
-        c1 = count[0]
-        t0 = time.perf_counter()
-        df, _ = ehs.montecarlo(small, runs=64, seed=2, threads=1, sim__duration_s=10.0)
-        wall = time.perf_counter() - t0
-        during = count[0] - c1
-    finally:
-        stop.set()
-        th.join()
+    (df, _), wall, during, free_rate = gil_probe.count_during(
+        lambda: ehs.montecarlo(small, runs=64, seed=2, threads=1, sim__duration_s=10.0))
     assert len(df) == 64 and wall > 0.3, wall
     assert during > 0.2 * free_rate * wall, (during, free_rate, wall)

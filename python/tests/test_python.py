@@ -10,14 +10,13 @@ import math
 import os
 import subprocess
 import tempfile
-import threading
-import time
 import tomllib
 
 import numpy as np
 import pytest
 
 import ehs
+import gil_probe  # python/tests/gil_probe.py (pytest puts this folder on the path)
 
 SOURCE = os.path.abspath(os.environ.get("EHS_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", "..")))
 CLI = os.environ.get("EHS_CLI", os.path.join(SOURCE, "build", "bin", "ehs"))
@@ -144,28 +143,7 @@ def test_other_thread_runs_during_a_long_run():
     """ehs.run releases the GIL: a Python thread keeps counting while a long simulation runs."""
     s = ehs.load(os.path.join(SOURCE, "scenarios", "paper", "experiment_1khz.toml"),
                  sim__duration_s=600.0, sim__output_interval_s=0.01)
-    count = [0]
-    stop = threading.Event()
-
-    def counter():
-        while not stop.is_set():
-            count[0] += 1
-
-    th = threading.Thread(target=counter)
-    th.start()
-    try:
-        time.sleep(0.2)  # the counter's rate with the GIL free (the main thread sleeps)
-        c0 = count[0]
-        time.sleep(0.2)
-        free_rate = (count[0] - c0) / 0.2
-        c1 = count[0]
-        t0 = time.perf_counter()
-        r = ehs.run(s)
-        wall = time.perf_counter() - t0
-        during = count[0] - c1
-    finally:
-        stop.set()
-        th.join()
+    r, wall, during, free_rate = gil_probe.count_during(lambda: ehs.run(s))
     assert r.status == "completed"
     assert wall > 0.3, wall  # long enough to tell
     # Holding the GIL for the run would let the counter run for at most one switch interval
