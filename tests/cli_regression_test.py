@@ -29,8 +29,11 @@ PINNED = {  # scenario -> ["key=value", ...]
     "experiment_1khz_fast": ["controller.input_gain_factor=1", "observer.bandwidth_rad_s=2000",
                              "controller.law_lead_samples=0.5", "controller.k1=300", "controller.k2=500",
                              "controller.kappa=0.5", "reference.smooth_start_s=0"],
-    "fig1_sine": ["reference.smooth_start_s=0"],
-    "fig3_fast_sine": ["reference.smooth_start_s=0"],
+    # docs/continuous-simulation.md: CVODE's stability limit detection is on by default (fewer steps
+    # on every continuous paper scenario); the recorded metrics are those without it.
+    "fig1_sine": ["reference.smooth_start_s=0", "sim.cvode.stability_limit_detection=false"],
+    "fig3_fast_sine": ["reference.smooth_start_s=0", "sim.cvode.stability_limit_detection=false"],
+    "fig4_step": ["sim.cvode.stability_limit_detection=false"],
     "table2": ["reference.smooth_start_s=0"],
 }
 

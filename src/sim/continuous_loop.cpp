@@ -19,16 +19,6 @@ std::string ContinuousSimParams::validate(std::string_view prefix) const {
   if (!std::isfinite(stroke_m) || stroke_m <= 0.0) {
     return param::join(prefix, "stroke_m") + ": must be finite and > 0 (got " + param::format_number(stroke_m) + ")";
   }
-  if (cvode.max_order < 1 || cvode.max_order > 5) return "cvode.max_order: must be in 1..5";
-  if (!std::isfinite(cvode.max_step_s) || cvode.max_step_s < 0.0) {
-    return "cvode.max_step_s: must be finite and >= 0 (0 = none)";
-  }
-  if (!std::isfinite(cvode.initial_step_s) || cvode.initial_step_s < 0.0) {
-    return "cvode.initial_step_s: must be finite and >= 0 (0 = estimated)";
-  }
-  if (cvode.max_nonlinear_iterations < 1) return "cvode.max_nonlinear_iterations: must be >= 1";
-  if (cvode.jacobian_every_steps < 1) return "cvode.jacobian_every_steps: must be >= 1";
-  if (cvode.setup_every_steps < 1) return "cvode.setup_every_steps: must be >= 1";
   // The trace is kept in memory: its size is bounded before the run (no overflowing row count).
   if (const double rows = std::floor(duration_s / output_interval_s + 1e-9) + 1.0;
       !(rows <= static_cast<double>(max_trace_rows))) {

@@ -89,6 +89,9 @@ CvodeStats integrate_dense_cvode(const CvodeProblem& problem, const double* x0, 
   double* xs = N_VGetArrayPointer(x.get());
   double* xos = N_VGetArrayPointer(xo.get());
   for (sunindextype i = 0; i < n; ++i) xs[i] = x0[i];
+  // Fused vector operations (one pass instead of a chain of N_VLinearSum): the same arithmetic
+  // in the same order, fewer calls; the vectors CVODE clones from x inherit them.
+  if (N_VEnableFusedOps_Serial(x.get(), SUNTRUE) != 0) throw std::runtime_error("CVODE setup: N_VEnableFusedOps_Serial failed");
 
   const Memory mem(CVodeCreate(CV_BDF, raw_context));
   if (!mem) throw std::runtime_error("CVODE setup: CVodeCreate failed");
@@ -102,10 +105,11 @@ CvodeStats integrate_dense_cvode(const CvodeProblem& problem, const double* x0, 
   const Solver ls(SUNLinSol_Dense(x.get(), J.get(), raw_context));
   if (!ls) throw std::runtime_error("CVODE setup: SUNLinSol_Dense failed");
   check_setup(CVodeSetLinearSolver(m, ls.get(), J.get()), "CVodeSetLinearSolver");  // DQ Jacobian
-  check_setup(CVodeSetMaxOrd(m, settings.max_order), "CVodeSetMaxOrd");
-  check_setup(CVodeSetMaxNonlinIters(m, settings.max_nonlinear_iterations), "CVodeSetMaxNonlinIters");
-  check_setup(CVodeSetJacEvalFrequency(m, settings.jacobian_every_steps), "CVodeSetJacEvalFrequency");
-  check_setup(CVodeSetLSetupFrequency(m, settings.setup_every_steps), "CVodeSetLSetupFrequency");
+  check_setup(CVodeSetMaxOrd(m, static_cast<int>(settings.max_order)), "CVodeSetMaxOrd");
+  check_setup(CVodeSetStabLimDet(m, settings.stability_limit_detection ? SUNTRUE : SUNFALSE), "CVodeSetStabLimDet");
+  check_setup(CVodeSetMaxNonlinIters(m, static_cast<int>(settings.max_nonlinear_iterations)), "CVodeSetMaxNonlinIters");
+  check_setup(CVodeSetJacEvalFrequency(m, static_cast<long>(settings.jacobian_every_steps)), "CVodeSetJacEvalFrequency");
+  check_setup(CVodeSetLSetupFrequency(m, static_cast<long>(settings.setup_every_steps)), "CVodeSetLSetupFrequency");
   if (settings.max_step_s > 0.0) check_setup(CVodeSetMaxStep(m, settings.max_step_s), "CVodeSetMaxStep");
   if (settings.initial_step_s > 0.0) check_setup(CVodeSetInitStep(m, settings.initial_step_s), "CVodeSetInitStep");
 

@@ -16,14 +16,36 @@ namespace ehs::sim {
 // Jacobian moves with k_d = k4 sqrt(d_hat^2 + v), and with CVODE's defaults (Jacobian every 51
 // steps, Newton matrix every 20) the stale Newton matrix costs error-test failures at order 1
 // (fig1 at tol 1e-6: 5991 steps, 1435 rejected). Re-factoring every step (a 7x7 LU) and a fresh
-// difference-quotient Jacobian every 5 steps: 1928 steps, 160 rejected.
+// difference-quotient Jacobian every 5 steps: 1928 steps, 160 rejected. CVODE's stability limit
+// detection takes the order down where BDF4/5 would be bounded by stability rather than accuracy
+// (the loop's lightly damped pair): 1761 steps, and fewer on every paper scenario.
 struct CvodeSettings {
-  int max_order = 5;                 ///< highest BDF order, 1..5
-  double max_step_s = 0.0;           ///< bound on the internal step; 0: none
-  double initial_step_s = 0.0;       ///< 0: CVODE estimates it
-  int max_nonlinear_iterations = 3;  ///< Newton iterations per step (CVODE's default)
-  long jacobian_every_steps = 5;     ///< re-evaluate the Jacobian at least this often (CVODE: 51)
-  long setup_every_steps = 1;        ///< re-factor the Newton matrix at least this often (CVODE: 20)
+  std::int64_t max_order = 5;                 ///< highest BDF order, 1..5
+  double max_step_s = 0.0;                    ///< bound on the internal step; 0: none
+  double initial_step_s = 0.0;                ///< 0: CVODE estimates it
+  std::int64_t max_nonlinear_iterations = 3;  ///< Newton iterations per step (CVODE's default)
+  std::int64_t jacobian_every_steps = 5;      ///< re-evaluate the Jacobian at least this often (CVODE: 51)
+  std::int64_t setup_every_steps = 1;         ///< re-factor the Newton matrix at least this often (CVODE: 20)
+  bool stability_limit_detection = true;      ///< CVODE's STALD (CVodeSetStabLimDet)
+
+  template <class V>
+  void describe(V& v) {
+    using namespace param;
+    v.integer(max_order, {"max_order", "-", "highest BDF order"}, closed(1.0, 5.0));
+    v.number(max_step_s, {"max_step_s", "s", "bound on CVODE's internal step (0 = none)"}, non_negative());
+    v.number(initial_step_s, {"initial_step_s", "s", "CVODE's first step (0 = estimated by CVODE)"}, non_negative());
+    v.integer(max_nonlinear_iterations, {"max_nonlinear_iterations", "-", "Newton iterations per step"},
+              at_least(1.0));
+    v.integer(jacobian_every_steps,
+              {"jacobian_every_steps", "-", "re-evaluate the difference-quotient Jacobian at least this often"},
+              at_least(1.0));
+    v.integer(setup_every_steps, {"setup_every_steps", "-", "re-factor the Newton matrix at least this often"},
+              at_least(1.0));
+    v.flag(stability_limit_detection,
+           {"stability_limit_detection", "-",
+            "CVODE's BDF stability limit detection: lower the order where the step is bounded by stability, not "
+            "accuracy"});
+  }
 };
 
 /// Dopri5: Boost.Odeint's Dormand-Prince 5(4), explicit; its step is bounded by stability.
@@ -46,7 +68,7 @@ struct ContinuousSimParams {
   double max_wall_time_s = 300.0;  ///< inf: none
   std::int64_t max_trace_rows = 1'000'000;
 
-  /// The settings a scenario gives (stroke_m comes from the axis settings, cvode from its defaults).
+  /// The settings a scenario gives (stroke_m comes from the axis settings).
   template <class V>
   void describe(V& v) {
     using namespace param;
@@ -74,6 +96,8 @@ struct ContinuousSimParams {
                                "trace budget: a run with more output rows (sampled mode: samples) than this is "
                                "refused before it starts"},
               closed(1.0, 1e8));
+    v.section(cvode, {"cvode", "-",
+                      "CVODE's settings (continuous mode, integrator = cvode_bdf), docs/continuous-simulation.md"});
   }
   /// Empty if valid; else the first problem naming prefix + the field, the rule and the value.
   [[nodiscard]] std::string validate(std::string_view prefix = {}) const;
