@@ -16,6 +16,7 @@ import tempfile
 import unittest
 
 EHS, SRC = sys.argv[1], sys.argv[2]
+CVODE_RECORDED = ["sim.cvode.stability_limit_detection=false", "sim.cvode.linear_solver=sundials_dense"]
 PINNED = {  # scenario -> ["key=value", ...]
     # The robust 1 kHz design (docs/design-tools.md): the controller assumes 2.7 x plant.kv, observer
     # 2500 rad/s (formerly 2750), law 0.8 sample ahead (formerly 0.9, which diverged at 1 Hz);
@@ -29,11 +30,12 @@ PINNED = {  # scenario -> ["key=value", ...]
     "experiment_1khz_fast": ["controller.input_gain_factor=1", "observer.bandwidth_rad_s=2000",
                              "controller.law_lead_samples=0.5", "controller.k1=300", "controller.k2=500",
                              "controller.kappa=0.5", "reference.smooth_start_s=0"],
-    # docs/continuous-simulation.md: CVODE's stability limit detection is on by default (fewer steps
-    # on every continuous paper scenario); the recorded metrics are those without it.
-    "fig1_sine": ["reference.smooth_start_s=0", "sim.cvode.stability_limit_detection=false"],
-    "fig3_fast_sine": ["reference.smooth_start_s=0", "sim.cvode.stability_limit_detection=false"],
-    "fig4_step": ["sim.cvode.stability_limit_detection=false"],
+    # docs/continuous-simulation.md: CVODE's stability limit detection is on by default and its
+    # Newton systems are solved with Eigen's LU (fewer steps, less time); the recorded metrics are
+    # those without detection and with SUNDIALS' dense solver.
+    "fig1_sine": ["reference.smooth_start_s=0"] + CVODE_RECORDED,
+    "fig3_fast_sine": ["reference.smooth_start_s=0"] + CVODE_RECORDED,
+    "fig4_step": CVODE_RECORDED,
     "table2": ["reference.smooth_start_s=0"],
 }
 

@@ -26,6 +26,7 @@ void add_run_command(CLI::App& app, Runner& run) {
       io::check_output_dir(opt->out);  // bad --out: exit 2 before the run (after the scenario's own errors)
       io::RunOptions options;
       options.exact_metrics_if_stopped = false;  // a stopped run exits 3 without its metrics
+      options.format_trace_csv = true;           // overlaps the simulation (docs/outputs.md, "Speed")
       io::RunOutcome o = io::run_scenario(s, options);
       std::string warning;  // the pre-flight check's verdict (docs/design-tools.md)
       const std::string verdict = io::run_check_verdict(s, o.result, warning);

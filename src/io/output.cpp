@@ -15,40 +15,47 @@ namespace ehs::io {
 // ---------------------------------------------------------------------------------------------
 // trace.csv
 
-void write_trace_csv(const std::vector<sim::TraceRow>& trace, ByteSink& out) {
+std::string trace_csv_header() {
   std::string header;
   for (std::size_t i = 0; i < sim::kTraceColumnCount; ++i) {
     header += sim::kTraceColumns[i];
     header += i + 1 < sim::kTraceColumnCount ? ',' : '\n';
   }
-  out.write(header);
-  // "%.10g" is at most 17 characters ("-1.234567891e-308"); 32 per value leaves room.
-  constexpr std::size_t kRowMax = sim::kTraceColumnCount * 32;
-  constexpr std::size_t kChunk = std::size_t{1} << 16;
-  std::vector<char> buf(kChunk + kRowMax);
-  char* const begin = buf.data();
-  char* p = begin;
+  return header;
+}
+
+char* format_trace_row(char* p, const sim::TraceRow& r) noexcept {
   // Columns often repeat a value of the same row (continuous: z1 = y = x1, z2 = x2): a value with
   // the same bits as an earlier column's is copied from there instead of formatted again.
   std::uint64_t bits[sim::kTraceColumnCount];
   char* at[sim::kTraceColumnCount];
   std::size_t len[sim::kTraceColumnCount];
-  for (const auto& r : trace) {
-    for (std::size_t i = 0; i < sim::kTraceColumnCount; ++i) {
-      const double v = sim::trace_value(r, i);
-      bits[i] = std::bit_cast<std::uint64_t>(v);
-      at[i] = p;
-      std::size_t j = 0;
-      while (j < i && bits[j] != bits[i]) ++j;
-      if (j < i) {
-        std::memcpy(p, at[j], len[j]);
-        p += len[j];
-      } else {
-        p = format_g10(p, v);  // "%.10g" (number_format.hpp)
-      }
-      len[i] = static_cast<std::size_t>(p - at[i]);
-      *p++ = i + 1 < sim::kTraceColumnCount ? ',' : '\n';
+  for (std::size_t i = 0; i < sim::kTraceColumnCount; ++i) {
+    const double v = sim::trace_value(r, i);
+    bits[i] = std::bit_cast<std::uint64_t>(v);
+    at[i] = p;
+    std::size_t j = 0;
+    while (j < i && bits[j] != bits[i]) ++j;
+    if (j < i) {
+      std::memcpy(p, at[j], len[j]);
+      p += len[j];
+    } else {
+      p = format_g10(p, v);  // "%.10g" (number_format.hpp)
     }
+    len[i] = static_cast<std::size_t>(p - at[i]);
+    *p++ = i + 1 < sim::kTraceColumnCount ? ',' : '\n';
+  }
+  return p;
+}
+
+void write_trace_csv(const std::vector<sim::TraceRow>& trace, ByteSink& out) {
+  out.write(trace_csv_header());
+  constexpr std::size_t kChunk = std::size_t{1} << 16;
+  std::vector<char> buf(kChunk + kTraceRowMaxChars);
+  char* const begin = buf.data();
+  char* p = begin;
+  for (const auto& r : trace) {
+    p = format_trace_row(p, r);
     if (static_cast<std::size_t>(p - begin) >= kChunk) {
       out.write({begin, static_cast<std::size_t>(p - begin)});
       p = begin;

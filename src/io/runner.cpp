@@ -4,9 +4,11 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 
 #include "ehs/io/trace_columns.hpp"
+#include "ehs/io/trace_formatter.hpp"
 #include "ehs/sim/continuous_loop.hpp"
 #include "ehs/sim/sampled_loop.hpp"
 
@@ -42,7 +44,10 @@ RunOutcome run_scenario(const Scenario& s, const RunOptions& options) {
     switch (s.sim.mode) {
       case SimMode::Continuous: {
         // Recorded at the output interval: the trace is the rows trace.csv gets, and the metrics' samples.
-        o.result = sim::simulate_continuous(continuous_spec(s), continuous_sim(s));
+        std::optional<TraceCsvFormatter> csv;
+        if (options.format_trace_csv) csv.emplace();
+        o.result = sim::simulate_continuous(continuous_spec(s), continuous_sim(s), csv ? &*csv : nullptr);
+        if (csv) o.trace_csv = csv->finish();
         const auto& tr = o.result.trace;
         if (!tr.empty()) {
           acc.begin(tr.front().t, tr.back().t);
@@ -83,11 +88,17 @@ RunOutcome run_scenario(const Scenario& s, const RunOptions& options) {
 
 namespace {
 
+// trace.csv from `csv` if the run formatted it already (RunOptions::format_trace_csv), else from `trace`.
 std::vector<OutputFile> files_of(const Scenario& s, const RunOutcome& o,
-                                 std::shared_ptr<const std::vector<sim::TraceRow>> trace, const std::string& prefix) {
+                                 std::shared_ptr<const std::vector<sim::TraceRow>> trace, std::string csv,
+                                 const std::string& prefix) {
   std::vector<OutputFile> files;
-  files.emplace_back(prefix + "trace.csv",
-                     std::function<void(ByteSink&)>([trace](ByteSink& out) { write_trace_csv(*trace, out); }));
+  if (!csv.empty()) {
+    files.emplace_back(prefix + "trace.csv", std::move(csv));
+  } else {
+    files.emplace_back(prefix + "trace.csv",
+                       std::function<void(ByteSink&)>([trace](ByteSink& out) { write_trace_csv(*trace, out); }));
+  }
   files.emplace_back(prefix + "trace.columns.json", trace_columns_json(s));
   files.emplace_back(prefix + "metrics.json", metrics_json(o.metrics, o.result.stats, s.name, o.wall_time_s).dump());
   files.emplace_back(prefix + "scenario.toml", to_toml(s));
@@ -97,12 +108,13 @@ std::vector<OutputFile> files_of(const Scenario& s, const RunOutcome& o,
 }  // namespace
 
 std::vector<OutputFile> run_files(const Scenario& s, const RunOutcome& o, const std::string& prefix) {
-  return files_of(s, o, std::make_shared<const std::vector<sim::TraceRow>>(o.result.trace), prefix);
+  return files_of(s, o, std::make_shared<const std::vector<sim::TraceRow>>(o.result.trace), o.trace_csv, prefix);
 }
 
 std::vector<OutputFile> run_files(const Scenario& s, RunOutcome&& o, const std::string& prefix) {
   auto trace = std::make_shared<const std::vector<sim::TraceRow>>(std::move(o.result.trace));
-  return files_of(s, o, std::move(trace), prefix);
+  std::string csv = std::move(o.trace_csv);
+  return files_of(s, o, std::move(trace), std::move(csv), prefix);
 }
 
 }  // namespace ehs::io

@@ -85,7 +85,7 @@ const char* check(const State& x, double stroke_m, double Ps) noexcept {
 
 }  // namespace
 
-RunResult simulate_continuous(const ContinuousLoopSpec& spec, const ContinuousSimParams& sim) {
+RunResult simulate_continuous(const ContinuousLoopSpec& spec, const ContinuousSimParams& sim, SampleSink* rows) {
   for (const std::string& e : {spec.nominal.validate("nominal."), spec.true_params.validate("true_params."),
                                spec.friction.validate("friction."), spec.load.validate("load."),
                                spec.observer.validate("observer."), spec.controller.validate("controller."),
@@ -110,6 +110,7 @@ RunResult simulate_continuous(const ContinuousLoopSpec& spec, const ContinuousSi
   for (int i = 0; i < 7; ++i) q[i] = x0[i] * kInvScale[i];
 
   result.trace.reserve(static_cast<std::size_t>(sim.duration_s / sim.output_interval_s) + 2);
+  if (rows) rows->begin(0.0, std::floor(sim.duration_s / sim.output_interval_s + 1e-9) * sim.output_interval_s);
   auto record = [&](double t, const State& qs) {
     State x;
     for (int i = 0; i < 7; ++i) x[i] = qs[i] * kScale[i];
@@ -133,6 +134,7 @@ RunResult simulate_continuous(const ContinuousLoopSpec& spec, const ContinuousSi
     r.k_d = terms.k_d;
     r.y = x[0];
     result.trace.push_back(r);
+    if (rows) rows->sample(r);
   };
 
   State x_stop{};

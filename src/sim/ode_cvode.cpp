@@ -1,5 +1,7 @@
 #include "ehs/sim/ode_cvode.hpp"
 
+#include "cvode_eigen_lu.hpp"
+
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sunlinsol/sunlinsol_dense.h>
@@ -102,8 +104,10 @@ CvodeStats integrate_dense_cvode(const CvodeProblem& problem, const double* x0, 
   check_setup(CVodeSStolerances(m, tol.rel, tol.abs), "CVodeSStolerances");
   const Matrix J(SUNDenseMatrix(n, n, raw_context));
   if (!J) throw std::runtime_error("CVODE setup: SUNDenseMatrix failed");
-  const Solver ls(SUNLinSol_Dense(x.get(), J.get(), raw_context));
-  if (!ls) throw std::runtime_error("CVODE setup: SUNLinSol_Dense failed");
+  const bool eigen = settings.linear_solver == CvodeLinearSolver::EigenLu;
+  const Solver ls(eigen ? make_eigen_lu_solver(static_cast<long>(n), raw_context)
+                        : SUNLinSol_Dense(x.get(), J.get(), raw_context));
+  if (!ls) throw std::runtime_error(eigen ? "CVODE setup: the Eigen LU solver failed" : "CVODE setup: SUNLinSol_Dense failed");
   check_setup(CVodeSetLinearSolver(m, ls.get(), J.get()), "CVodeSetLinearSolver");  // DQ Jacobian
   check_setup(CVodeSetMaxOrd(m, static_cast<int>(settings.max_order)), "CVodeSetMaxOrd");
   check_setup(CVodeSetStabLimDet(m, settings.stability_limit_detection ? SUNTRUE : SUNFALSE), "CVodeSetStabLimDet");

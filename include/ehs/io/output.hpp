@@ -25,6 +25,14 @@ class ByteSink {
 void write_trace_csv(const std::vector<sim::TraceRow>& trace, ByteSink& out);
 /// The same bytes as one string.
 [[nodiscard]] std::string trace_csv(const std::vector<sim::TraceRow>& trace);
+/// trace.csv's header row (with its newline).
+[[nodiscard]] std::string trace_csv_header();
+/// The most bytes one trace.csv row takes: "%.10g" is at most 17 characters
+/// ("-1.234567891e-308"); 32 per value leaves room for format_g10's fixed-size copies.
+inline constexpr std::size_t kTraceRowMaxChars = sim::kTraceColumnCount * 32;
+/// Writes one trace.csv row of `r` (with its newline) at p, which must have kTraceRowMaxChars
+/// writable bytes; returns the end.
+char* format_trace_row(char* p, const sim::TraceRow& r) noexcept;
 
 /// A flat JSON object of named numbers and strings (insertion order kept).
 struct JsonObject {

@@ -26,6 +26,9 @@ struct RunOptions {
   /// false: a sampled run keeps no trace (result.trace empty) and skips the true normal form per
   /// sample (for callers that need the metrics only, e.g. ehs montecarlo without --traces).
   bool keep_trace = true;
+  /// Continuous mode: format trace.csv on a second thread while the run goes (RunOutcome::trace_csv;
+  /// run_files() then writes that text). Sampled mode: no effect.
+  bool format_trace_csv = false;
 };
 
 struct RunOutcome {
@@ -36,6 +39,8 @@ struct RunOutcome {
   analysis::TrackingMetrics metrics;
   double wall_time_s = 0.0;
   analysis::ComparisonMetrics comparison;  ///< with RunOptions::comparison only
+  /// With RunOptions::format_trace_csv in continuous mode: trace.csv's text (trace_csv(result.trace)).
+  std::string trace_csv;
 };
 
 /// Simulates the scenario (continuous or sampled, by sim.mode). Throws ScenarioError on settings

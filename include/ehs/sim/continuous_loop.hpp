@@ -39,7 +39,10 @@ struct ContinuousLoopSpec {
 /// Runs the loop; throws std::invalid_argument on invalid settings (at setup only).
 /// Divergence (non-finite state, stroke exceeded, |P_L| >= P_s) ends the run with
 /// result.status = Diverged and a message naming the time and the state; so does a failure of
-/// CVODE (the message names its flag, e.g. CV_CONV_FAILURE).
-[[nodiscard]] RunResult simulate_continuous(const ContinuousLoopSpec& spec, const ContinuousSimParams& sim);
+/// CVODE (the message names its flag, e.g. CV_CONV_FAILURE). `rows`, if given, gets every output
+/// row as it is recorded into result.trace (begin(0, last planned output time) first), e.g. to
+/// format trace.csv while the run goes.
+[[nodiscard]] RunResult simulate_continuous(const ContinuousLoopSpec& spec, const ContinuousSimParams& sim,
+                                            SampleSink* rows = nullptr);
 
 }  // namespace ehs::sim

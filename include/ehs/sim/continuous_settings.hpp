@@ -19,6 +19,11 @@ namespace ehs::sim {
 // difference-quotient Jacobian every 5 steps: 1928 steps, 160 rejected. CVODE's stability limit
 // detection takes the order down where BDF4/5 would be bounded by stability rather than accuracy
 // (the loop's lightly damped pair): 1761 steps, and fewer on every paper scenario.
+/// The solver of CVODE's Newton systems (the dense n x n Newton matrix): EigenLu, Eigen's
+/// partial-pivoting LU (fixed-size for the 7 states of the loop); SundialsDense, SUNDIALS' own
+/// SUNLinSol_Dense. Same algorithm, different rounding and speed (docs/continuous-simulation.md).
+enum class CvodeLinearSolver { EigenLu, SundialsDense };
+
 struct CvodeSettings {
   std::int64_t max_order = 5;                 ///< highest BDF order, 1..5
   double max_step_s = 0.0;                    ///< bound on the internal step; 0: none
@@ -27,6 +32,7 @@ struct CvodeSettings {
   std::int64_t jacobian_every_steps = 5;      ///< re-evaluate the Jacobian at least this often (CVODE: 51)
   std::int64_t setup_every_steps = 1;         ///< re-factor the Newton matrix at least this often (CVODE: 20)
   bool stability_limit_detection = true;      ///< CVODE's STALD (CVodeSetStabLimDet)
+  CvodeLinearSolver linear_solver = CvodeLinearSolver::EigenLu;
 
   template <class V>
   void describe(V& v) {
@@ -45,6 +51,11 @@ struct CvodeSettings {
            {"stability_limit_detection", "-",
             "CVODE's BDF stability limit detection: lower the order where the step is bounded by stability, not "
             "accuracy"});
+    v.choice(linear_solver,
+             {"linear_solver", "-",
+              "solver of the Newton systems: eigen_lu (Eigen's LU, fixed-size) or sundials_dense (SUNLinSol_Dense)"},
+             Choices<CvodeLinearSolver>{{{"eigen_lu", CvodeLinearSolver::EigenLu},
+                                         {"sundials_dense", CvodeLinearSolver::SundialsDense}}});
   }
 };
 
