@@ -1,5 +1,5 @@
 // Internal to the C ABI (ehs_rt.h): which described parts of each C++ parameter struct make each
-// C params struct, and the C name of every field. One walk, read by two consumers:
+// C params struct (and the input struct, AxisInput), and the C name of every field. One walk, read by two consumers:
 //   - tools/gen_c_abi.cpp, which writes the C declarations (include/ehs/rt/ehs_rt_params.h, with
 //     each field's unit, rule and meaning) and the mapping table (src/rt/c_abi_table.inc);
 //   - src/rt/c_api.cpp, which maps C <-> C++ by walking the same descriptions against that table.
@@ -16,6 +16,7 @@
 #include <string_view>
 
 #include "ehs/model/describe.hpp"
+#include "ehs/rt/axis_controller.hpp"
 #include "ehs/rt/conventional_backstepping.hpp"
 #include "ehs/rt/hgeso_controller.hpp"
 #include "ehs/rt/ladrc.hpp"
@@ -147,6 +148,13 @@ void describe_c(LadrcControllerParams& p, V& v) {
   block(v, p.ladrc);
   block(v, p.reference, "reference_", kReferenceNames);
   block(v, p.axis);
+}
+
+/// ehs_rt_input: one sample's input, its C names the described names (no prefix, no renames:
+/// the walk does not allocate, so ehs_rt_step uses it).
+template <class V>
+void describe_c(AxisInput& in, V& v) {
+  in.describe(v);
 }
 
 /// The C type of a field: double for numbers, int for integers, flags and choices.

@@ -1,5 +1,5 @@
-// Internal to the C ABI (ehs_rt.h, ehs_config.h): the C <-> C++ mapping of the params structs,
-// walking the C++ structs' descriptions (c_abi_fields.hpp) against the generated table
+// Internal to the C ABI (ehs_rt.h, ehs_config.h): the C <-> C++ mapping of the params structs
+// and of the input struct (ehs_rt_input <-> AxisInput), walking the C++ structs' descriptions (c_abi_fields.hpp) against the generated table
 // (c_abi_table.inc). Used by src/rt/c_api.cpp and by the configuration library's C ABI
 // (src/config/c_api.cpp), so the mapping exists once. Standard library only.
 #pragma once
@@ -111,7 +111,8 @@ class ToC : public SlotWalk {
   unsigned char* c_;
 };
 
-/// Fills a C params struct from the C++ one: zeroed, struct_size = sizeof, every described field.
+/// Fills a C struct (params or input) from the C++ one: zeroed, struct_size = sizeof, every
+/// described field.
 template <class CStruct, class Params>
 void params_to_c(Params p, CStruct& c) {
   std::memset(&c, 0, sizeof c);
@@ -120,8 +121,9 @@ void params_to_c(Params p, CStruct& c) {
   ehs::rt::c_abi::describe_c(p, w);
 }
 
-/// Reads a C params struct into the C++ one (fields beyond struct_size keep p's defaults);
-/// returns the first problem (an enumeration value out of range), or empty.
+/// Reads a C struct (params or input) into the C++ one (fields beyond struct_size keep p's
+/// defaults); returns the first problem (an enumeration value out of range, a stale table), or
+/// empty. Allocates only to write a problem.
 template <class CStruct, class Params>
 std::string params_from_c(const CStruct& c, Params& p) {
   FromC r(&c, c.struct_size, slots_of(&c));

@@ -1,6 +1,6 @@
 // C ABI (ehs_rt.h) over every sampled controller of the core. No exception crosses the boundary.
-// The C<->C++ mapping of the params structs walks the C++ structs' descriptions (c_abi_fields.hpp)
-// against the generated table (c_abi_table.inc); the input struct expands its field list.
+// The C<->C++ mapping of the params structs and of the input struct walks the C++ structs'
+// descriptions (c_abi_fields.hpp) against the generated table (c_abi_table.inc).
 #include "ehs/rt/ehs_rt.h"
 
 #include <cmath>
@@ -12,7 +12,6 @@
 #include <span>
 #include <stdexcept>
 #include <string>
-#include <type_traits>
 
 #include "c_abi_map.hpp"
 #include "ehs/rt/conventional_backstepping.hpp"
@@ -43,23 +42,6 @@ struct ehs_rt_controller {
 namespace {
 
 using namespace ehs::rt::c_abi::detail;
-
-// The input struct: its X-macro list (EHS_RT_INPUT_FIELDS), C value -> C++ field.
-template <class Cpp, class C>
-void assign(Cpp& cpp, const C& c) {
-  if constexpr (std::is_same_v<Cpp, bool>) {
-    cpp = c != 0;
-  } else {
-    cpp = static_cast<Cpp>(c);
-  }
-}
-template <class C, class Cpp>
-C to_c(const Cpp& cpp) {
-  return static_cast<C>(cpp);
-}
-#define EHS_RT_READ(type, name, path) \
-  if (present(c.struct_size, offsetof(CStruct, name), sizeof(type))) assign(p.path, c.name);
-#define EHS_RT_WRITE(type, name, path) c.name = to_c<type>(p.path);
 
 void write_error(char* err, std::size_t n, const char* msg) {
   if (err == nullptr || n == 0) return;
@@ -92,6 +74,14 @@ ehs_rt_status create(const CStruct* cp, std::size_t min_size, ehs_rt_controller*
                      std::size_t err_size, Params p = {}) {
   if (auto s = check_args(cp, out, min_size, err, err_size); s != EHS_RT_OK) return s;
   try {
+    // The input's table, checked here so that ehs_rt_step's walk of it never meets a mismatch.
+    ehs_rt_input in{};
+    ehs::rt::AxisInput a;
+    in.struct_size = sizeof in;
+    if (const std::string e = params_from_c(in, a); !e.empty()) {
+      write_error(err, err_size, e.c_str());
+      return EHS_RT_INVALID_PARAMS;
+    }
     if (const std::string e = params_from_c(*cp, p); !e.empty()) {
       write_error(err, err_size, e.c_str());
       return EHS_RT_INVALID_PARAMS;
@@ -146,12 +136,7 @@ void ehs_rt_default_ladrc_params(ehs_rt_ladrc_params* out) {
 }
 
 void ehs_rt_default_input(ehs_rt_input* out) {
-  if (out == nullptr) return;
-  const ehs::rt::AxisInput p;
-  ehs_rt_input& c = *out;
-  std::memset(&c, 0, sizeof c);
-  c.struct_size = sizeof c;
-  EHS_RT_INPUT_FIELDS(EHS_RT_WRITE)
+  if (out != nullptr) params_to_c(ehs::rt::AxisInput{}, *out);
 }
 
 ehs_rt_status ehs_rt_create(const ehs_rt_params* cp, ehs_rt_controller** out, char* err, std::size_t err_size) {
@@ -197,10 +182,11 @@ ehs_rt_status ehs_rt_step(ehs_rt_controller* ctl, const ehs_rt_input* in, ehs_rt
     }
     return bad;
   }
-  using CStruct = ehs_rt_input;
-  const CStruct& c = *in;
+  // The fields within struct_size (rule 3); the others keep AxisInput's "not given". No allocation:
+  // the walk met no mismatch at create, so it writes no message.
   ehs::rt::AxisInput p;
-  EHS_RT_INPUT_FIELDS(EHS_RT_READ)
+  FromC read(in, in->struct_size, slots_of(in));
+  ehs::rt::c_abi::describe_c(p, read);
   ehs::rt::AxisOutput ao;
   const Status s = ctl->impl->step(p, ao);
   out->current_mA = ao.current_mA;

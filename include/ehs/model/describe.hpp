@@ -64,9 +64,10 @@ struct Range {
   bool hi_closed = true;
   bool allow_inf = false;   ///< +inf accepted (e.g. "no bound")
   const char* note = "";    ///< appended to the rule text, e.g. "0 = ideal"
+  bool allow_nan = false;   ///< NaN accepted (e.g. "not given"; the note says what it means)
 
   [[nodiscard]] constexpr bool ok(double x) const noexcept {
-    if (std::isnan(x)) return false;
+    if (std::isnan(x)) return allow_nan;
     if (std::isinf(x)) return allow_inf && x > 0;  // +inf beside a finite range: "in (0, 1] (inf = ...)"
     const bool above = lo_closed ? x >= lo : x > lo;
     const bool below = hi_closed ? x <= hi : x < hi;
@@ -119,6 +120,13 @@ struct Range {
 }
 [[nodiscard]] constexpr Range open(double lo, double hi, const char* note = "") noexcept {
   return {lo, hi, false, false, false, note};
+}
+/// Finite, or NaN for "not given" (the note says what NaN means, e.g. "NaN = not measured").
+[[nodiscard]] constexpr Range finite_or_nan(const char* note) noexcept {
+  Range r;
+  r.note = note;
+  r.allow_nan = true;
+  return r;
 }
 /// >= 0, or +inf for "unbounded".
 [[nodiscard]] constexpr Range non_negative_or_inf(const char* note = "") noexcept {

@@ -118,14 +118,37 @@ struct AxisSettings {
 /// function of time, only the command is bumpless).
 struct AxisInput {
   static constexpr double kNotGiven = std::numeric_limits<double>::quiet_NaN();
-  double time_s = 0.0;       ///< sample time stamp; must strictly increase
-  double position_m = 0.0;   ///< measured piston position y
-  double load_pressure_Pa = kNotGiven;  ///< optional; NaN = not measured
-  double setpoint_m = kNotGiven;                  ///< streamed x1d [m]; NaN = built-in reference
-  double setpoint_velocity_m_s = kNotGiven;       ///< its derivative [m/s]; NaN = from the shaper
-  double setpoint_acceleration_m_s2 = kNotGiven;  ///< [m/s^2]; NaN = from the shaper
-  double setpoint_jerk_m_s3 = kNotGiven;          ///< [m/s^3]; NaN = from the shaper
-  bool enabled = true;                            ///< false: 0 mA, observer keeps tracking
+  double time_s = 0.0;
+  double position_m = 0.0;
+  double load_pressure_Pa = kNotGiven;
+  double setpoint_m = kNotGiven;
+  double setpoint_velocity_m_s = kNotGiven;
+  double setpoint_acceleration_m_s2 = kNotGiven;
+  double setpoint_jerk_m_s3 = kNotGiven;
+  bool enabled = true;
+
+  /// The fields, once: the C ABI's ehs_rt_input and its mapping are generated from this
+  /// (tools/gen_c_abi.cpp; a new field goes at the end). The rules are what a host must give;
+  /// step() does not run param::check: it checks the sample itself and answers a broken rule with
+  /// its status (header comment). Any non-finite value of an optional field counts as not given.
+  template <class V>
+  void describe(V& v) {
+    using namespace param;
+    v.number(time_s, {"time_s", "s", "sample time stamp; one that is not finite or does not increase: time_not_advancing"},
+             finite());
+    v.number(position_m, {"position_m", "m", "measured piston position y; beyond +-stroke_m: out_of_stroke"},
+             finite("else non_finite_position"));
+    v.number(load_pressure_Pa, {"load_pressure_Pa", "Pa", "measured load pressure x3 (used by (72) with a sensor)"},
+             finite_or_nan("NaN = not measured"));
+    v.number(setpoint_m, {"setpoint_m", "m", "streamed setpoint x1d"}, finite_or_nan("NaN = the built-in reference"));
+    v.number(setpoint_velocity_m_s, {"setpoint_velocity_m_s", "m/s", "its first derivative"},
+             finite_or_nan("NaN = from the shaper"));
+    v.number(setpoint_acceleration_m_s2, {"setpoint_acceleration_m_s2", "m/s^2", "its second derivative"},
+             finite_or_nan("NaN = from the shaper"));
+    v.number(setpoint_jerk_m_s3, {"setpoint_jerk_m_s3", "m/s^3", "its third derivative"},
+             finite_or_nan("NaN = from the shaper"));
+    v.flag(enabled, {"enabled", "-", "false (0): 0 mA and status disabled, the observer keeps tracking"});
+  }
 };
 
 /// One diagnostic value of a controller: fixed name, unit and meaning.

@@ -42,11 +42,10 @@
  * and the safe current of the fault policy was output), plus setup errors below -99.
  * Link with the static libraries ehs_rt and ehs_model and the C++ runtime (-lstdc++ -lm).
  *
- * Params structs: generated (ehs_rt_params.h) by tools/gen_c_abi.cpp from the descriptions of the
- * C++ parameter structs (describe(), beside each struct), which also give the library's mapping
- * table: no hand-mirrored field list. A new described field is appended at the end of its struct.
- * The input struct is declared from its X-macro list EHS_RT_INPUT_FIELDS(type, C name, C++ field),
- * which the library also expands.
+ * Params structs and the input struct: generated (ehs_rt_params.h) by tools/gen_c_abi.cpp from the
+ * descriptions of the C++ structs (describe(), beside each struct: the parameter structs and
+ * ehs::rt::AxisInput), which also give the library's mapping table: no hand-mirrored field list.
+ * A new described field is appended at the end of its struct.
  */
 #ifndef EHS_RT_H
 #define EHS_RT_H
@@ -91,27 +90,13 @@ typedef enum ehs_rt_backstepping_variant {
 } ehs_rt_backstepping_variant;
 
 /* The params structs (ehs_rt_params, ehs_rt_backstepping_params, ehs_rt_pid_params,
- * ehs_rt_ladrc_params) and their first versions' sizes EHS_RT_*_PARAMS_MIN_SIZE, generated from the
- * descriptions of the C++ parameter structs: each field with its unit, rule and default. */
+ * ehs_rt_ladrc_params) with their first versions' sizes EHS_RT_*_PARAMS_MIN_SIZE, and one sample's
+ * input ehs_rt_input (ehs::rt::AxisInput), generated from the descriptions of the C++ structs:
+ * each field with its unit, rule and default. */
 #include "ehs_rt_params.h"
 #if EHS_RT_PARAMS_LAYOUT_VERSION > EHS_RT_ABI_VERSION
-#error "a params field was appended (ehs_rt_params.h): raise EHS_RT_ABI_VERSION to EHS_RT_PARAMS_LAYOUT_VERSION"
+#error "a params or input field was appended (ehs_rt_params.h): raise EHS_RT_ABI_VERSION to EHS_RT_PARAMS_LAYOUT_VERSION"
 #endif
-
-#define EHS_RT_DECLARE_FIELD(type, name, path) type name;
-
-/* One sample's input (ehs::rt::AxisInput). NaN = not given. setpoint_m NaN: the built-in
- * reference; finite: a streamed setpoint whose missing derivatives come from the shaper. */
-#define EHS_RT_INPUT_FIELDS(X)                                                              \
-  X(double, time_s, time_s) X(double, position_m, position_m)                              \
-  X(double, load_pressure_Pa, load_pressure_Pa) X(double, setpoint_m, setpoint_m)          \
-  X(double, setpoint_velocity_m_s, setpoint_velocity_m_s)                                  \
-  X(double, setpoint_acceleration_m_s2, setpoint_acceleration_m_s2)                        \
-  X(double, setpoint_jerk_m_s3, setpoint_jerk_m_s3) X(int, enabled, enabled)
-typedef struct ehs_rt_input {
-  size_t struct_size;
-  EHS_RT_INPUT_FIELDS(EHS_RT_DECLARE_FIELD)
-} ehs_rt_input;
 
 /* One sample's output (ehs::rt::AxisOutput), always finite. z_hat: the first four diagnostics
  * (for the proposed controller the observer estimates z1..z4); diagnostics: the controller's
