@@ -8,8 +8,9 @@
 //   replay.columns.json  the unit and meaning of every column
 //   summary.json         rows, time span, columns used, status counts, command differences
 //
-// The log: a CSV with one header row. Columns, by these names (or renamed with --column
-// NAME=HEADER, e.g. --column time_s=t --column position_m=y for an `ehs run` trace.csv):
+// The log: a CSV with one header row. Columns, by these names: the real-valued fields of
+// rt::AxisInput as it describes them, then current_mA (or renamed with --column NAME=HEADER, e.g.
+// --column time_s=t --column position_m=y for an `ehs run` trace.csv):
 //   time_s                      required, finite, strictly increasing
 //   position_m                  required (nan is passed on: the controller rejects the sample)
 //   load_pressure_Pa            optional (nan = not measured)
@@ -31,12 +32,13 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
-#include <array>
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
 #include <map>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -51,12 +53,50 @@ namespace ehs::app {
 
 namespace {
 
-// The log's columns (the names of the brief above), in this order.
-enum Col : std::size_t { kTime, kPosition, kPressure, kSetpoint, kSetpointV, kSetpointA, kSetpointJ, kCurrent, kCols };
-constexpr std::array<std::string_view, kCols> kColNames = {
-    "time_s", "position_m", "load_pressure_Pa", "setpoint_m", "setpoint_velocity_m_s", "setpoint_acceleration_m_s2",
-    "setpoint_jerk_m_s3", "current_mA"};
-constexpr std::array<bool, kCols> kRequired = {true, true, false, false, false, false, false, false};
+// The log's columns: the real-valued fields of rt::AxisInput by their described names, in the
+// description's order (AxisInput::describe; a field whose rule refuses NaN, time_s and position_m,
+// is required, the others are optional: NaN = not given), then the logged command current_mA.
+struct LogColumns {
+  std::vector<std::string_view> names;
+  std::vector<bool> required;
+  void number(double&, const param::Info& i, const param::Range& r) {
+    names.push_back(i.name);
+    required.push_back(!r.ok(rt::AxisInput::kNotGiven));
+  }
+  void flag(bool&, const param::Info&) {}  // enabled: not a log column
+  /// The index of a column the replay treats specially.
+  [[nodiscard]] std::size_t at(std::string_view name) const {
+    for (std::size_t c = 0; c < names.size(); ++c) {
+      if (names[c] == name) return c;
+    }
+    throw std::logic_error(fmt::format("replay: AxisInput describes no field {}", name));
+  }
+};
+const LogColumns& log_columns() {
+  static const LogColumns cols = [] {
+    LogColumns c;
+    rt::AxisInput in;
+    in.describe(c);
+    c.names.push_back("current_mA");
+    c.required.push_back(false);
+    return c;
+  }();
+  return cols;
+}
+
+/// The AxisInput of a row: every described real field from its column (NaN if absent).
+rt::AxisInput input_of(const std::vector<double>& row) {
+  struct Fill {
+    const std::vector<double>& v;
+    std::size_t k = 0;
+    void number(double& x, const param::Info&, const param::Range&) { x = v[k++]; }
+    void flag(bool&, const param::Info&) {}
+  };
+  rt::AxisInput in;
+  Fill f{row};
+  in.describe(f);
+  return in;
+}
 
 [[noreturn]] void bad_log(const std::string& log, const std::string& what) {
   throw io::ScenarioError(fmt::format("replay log {}: {}", log, what));
@@ -90,12 +130,12 @@ std::optional<double> parse_number(std::string_view s) {
 }
 
 struct LogRow {
-  std::array<double, kCols> v{};
+  std::vector<double> v;  ///< one value per log column (log_columns()), NaN if absent
 };
 
 struct Log {
-  std::array<std::optional<std::size_t>, kCols> index{};  ///< CSV column of each name, if present
-  std::array<std::string, kCols> header{};                ///< the header it was found under
+  std::vector<std::optional<std::size_t>> index;  ///< CSV column of each name, if present
+  std::vector<std::string> header;                ///< the header it was found under
   std::vector<LogRow> rows;
 };
 
@@ -106,10 +146,15 @@ Log read_log(const std::string& path, const std::map<std::string, std::string>& 
   if (!std::getline(in, line)) bad_log(path, "is empty (a header row is required)");
   const std::vector<std::string_view> head = split(line);
   std::vector<std::string> names(head.begin(), head.end());
+  const LogColumns& cols = log_columns();
+  const std::size_t n_cols = cols.names.size(), time = cols.at("time_s"), setpoint = cols.at("setpoint_m");
   Log log;
-  for (std::size_t c = 0; c < kCols; ++c) {
-    const auto it = rename.find(std::string(kColNames[c]));
-    const std::string want = it == rename.end() ? std::string(kColNames[c]) : it->second;
+  log.index.resize(n_cols);
+  log.header.resize(n_cols);
+  for (std::size_t c = 0; c < n_cols; ++c) {
+    const std::string_view name = cols.names[c];
+    const auto it = rename.find(std::string(name));
+    const std::string want = it == rename.end() ? std::string(name) : it->second;
     for (std::size_t i = 0; i < names.size(); ++i) {
       if (names[i] == want) {
         log.index[c] = i;
@@ -117,14 +162,16 @@ Log read_log(const std::string& path, const std::map<std::string, std::string>& 
         break;
       }
     }
-    if (kRequired[c] && !log.index[c]) {
+    if (cols.required[c] && !log.index[c]) {
       bad_log(path, fmt::format("line 1 (header): the required column '{}' is missing{} (columns: {})", want,
-                                want == kColNames[c] ? "" : fmt::format(" (--column {}={})", kColNames[c], want),
+                                want == name ? "" : fmt::format(" (--column {}={})", name, want),
                                 line.substr(0, 200)));
     }
   }
-  if (!log.index[kSetpoint] && (log.index[kSetpointV] || log.index[kSetpointA] || log.index[kSetpointJ])) {
-    bad_log(path, "line 1 (header): setpoint derivatives are given without the column setpoint_m");
+  for (std::size_t c = 0; c < n_cols; ++c) {
+    if (log.index[c] && c != setpoint && cols.names[c].starts_with("setpoint_") && !log.index[setpoint]) {
+      bad_log(path, "line 1 (header): setpoint derivatives are given without the column setpoint_m");
+    }
   }
   std::size_t line_no = 1;
   double last_t = -INFINITY;
@@ -132,9 +179,8 @@ Log read_log(const std::string& path, const std::map<std::string, std::string>& 
     ++line_no;
     if (trim(line).empty()) continue;
     const std::vector<std::string_view> f = split(line);
-    LogRow r;
-    for (std::size_t c = 0; c < kCols; ++c) {
-      r.v[c] = rt::AxisInput::kNotGiven;
+    LogRow r{std::vector<double>(n_cols, rt::AxisInput::kNotGiven)};
+    for (std::size_t c = 0; c < n_cols; ++c) {
       if (!log.index[c]) continue;
       const std::size_t i = *log.index[c];
       if (i >= f.size()) {
@@ -148,13 +194,13 @@ Log read_log(const std::string& path, const std::map<std::string, std::string>& 
       }
       r.v[c] = *v;
     }
-    const double t = r.v[kTime];
+    const double t = r.v[time];
     if (!std::isfinite(t)) {
-      bad_log(path, fmt::format("line {}, column '{}': the time must be finite (got {})", line_no, log.header[kTime], t));
+      bad_log(path, fmt::format("line {}, column '{}': the time must be finite (got {})", line_no, log.header[time], t));
     }
     if (!(t > last_t)) {
       bad_log(path, fmt::format("line {}, column '{}': the time must increase strictly (got {} after {})", line_no,
-                                log.header[kTime], t, last_t));
+                                log.header[time], t, last_t));
     }
     last_t = t;
     log.rows.push_back(r);
@@ -192,9 +238,15 @@ void add_replay_command(CLI::App& app, Runner& run) {
   auto* cmd = app.add_subcommand(
       "replay", "Run a scenario's controller over a logged sequence; writes DIR/replay.csv, DIR/replay.columns.json, "
                 "DIR/summary.json");
+  const LogColumns& log_cols = log_columns();
+  std::vector<std::string> described;
+  for (std::size_t c = 0; c < log_cols.names.size(); ++c) {
+    described.push_back(fmt::format("{}{}", log_cols.names[c], log_cols.required[c] ? " (required)" : ""));
+  }
   cmd->add_option("log", opt->log,
-                  "log CSV: time_s, position_m, optional load_pressure_Pa, setpoint_m (+ setpoint_velocity_m_s, "
-                  "setpoint_acceleration_m_s2, setpoint_jerk_m_s3), current_mA")
+                  fmt::format("log CSV with the columns {} (setpoint_m absent: the built-in reference; its "
+                              "derivatives absent: the shaper)",
+                              fmt::join(described, ", ")))
       ->required();
   cmd->add_option("--scenario", opt->scenario, "scenario file (TOML) whose controller is replayed")->required();
   cmd->add_option("--out", opt->out, "output directory (replaced as a whole on success; docs/outputs.md)")->required();
@@ -209,11 +261,11 @@ void add_replay_command(CLI::App& app, Runner& run) {
       for (const std::string& c : opt->columns) {
         const auto eq = c.find('=');
         const std::string name = c.substr(0, eq);
-        bool known = false;
-        for (auto n : kColNames) known = known || n == name;
+        const auto& names = log_columns().names;
+        const bool known = std::find(names.begin(), names.end(), name) != names.end();
         if (eq == std::string::npos || eq + 1 == c.size() || !known) {
           throw io::ScenarioError(fmt::format("--column: must be NAME=HEADER with NAME one of {} (got '{}')",
-                                              fmt::join(kColNames, ", "), c));
+                                              fmt::join(names, ", "), c));
         }
         rename[name] = c.substr(eq + 1);
       }
@@ -225,6 +277,9 @@ void add_replay_command(CLI::App& app, Runner& run) {
       }
       io::check_output_dir(opt->out);
       Log log = read_log(opt->log, rename);
+      const LogColumns& lc = log_columns();
+      const std::size_t kTime = lc.at("time_s"), kPosition = lc.at("position_m"), kSetpoint = lc.at("setpoint_m"),
+                        kCurrent = lc.at("current_mA");
       const auto controller = io::make_controller(s);
       controller->reset();
       if (opt->nominal_times) {
@@ -250,14 +305,8 @@ void add_replay_command(CLI::App& app, Runner& run) {
       double max_diff = 0.0, sum_sq = 0.0, max_rel = 0.0;
       std::size_t compared = 0;
       for (const LogRow& r : log.rows) {
-        rt::AxisInput in;
-        in.time_s = r.v[kTime];
-        in.position_m = opt->adc ? s.sensors.position.measure(r.v[kPosition], 0.0) : r.v[kPosition];
-        in.load_pressure_Pa = r.v[kPressure];
-        in.setpoint_m = r.v[kSetpoint];
-        in.setpoint_velocity_m_s = r.v[kSetpointV];
-        in.setpoint_acceleration_m_s2 = r.v[kSetpointA];
-        in.setpoint_jerk_m_s3 = r.v[kSetpointJ];
+        rt::AxisInput in = input_of(r.v);
+        if (opt->adc) in.position_m = s.sensors.position.measure(r.v[kPosition], 0.0);
         rt::AxisOutput out;
         const rt::Status st = controller->step(in, out);
         ++status_counts[rt::status_name(st)];
@@ -310,9 +359,9 @@ void add_replay_command(CLI::App& app, Runner& run) {
                         streamed ? "\"streamed\"" : "\"reference\"", opt->adc ? "true" : "false",
                         opt->nominal_times ? "true" : "false");
       bool first = true;
-      for (std::size_t c = 0; c < kCols; ++c) {
+      for (std::size_t c = 0; c < lc.names.size(); ++c) {
         if (!log.index[c]) continue;
-        sj += fmt::format("{}{}: {}", first ? "" : ", ", json_string(kColNames[c]), json_string(log.header[c]));
+        sj += fmt::format("{}{}: {}", first ? "" : ", ", json_string(lc.names[c]), json_string(log.header[c]));
         first = false;
       }
       sj += "},\n  \"status_counts\": {";
