@@ -4,6 +4,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <Eigen/Dense>
+#include <cstring>
 #include <memory>
 #include <new>
 
@@ -76,7 +77,42 @@ int free_solver(SUNLinearSolver s) {
   return SUNLS_SUCCESS;
 }
 
+// The dense matrix operations CVODE uses every step (cvLsSetup: A = savedJ; A = I - gamma A).
+bool same_shape(SUNMatrix a, SUNMatrix b) {
+  return SUNMatGetID(b) == SUNMATRIX_DENSE && SUNDenseMatrix_Rows(a) == SUNDenseMatrix_Rows(b) &&
+         SUNDenseMatrix_Columns(a) == SUNDenseMatrix_Columns(b);
+}
+int copy_dense(SUNMatrix a, SUNMatrix b) {  // b = a
+  if (!same_shape(a, b)) return 1;
+  std::memcpy(SUNDenseMatrix_Data(b), SUNDenseMatrix_Data(a),
+              static_cast<std::size_t>(SUNDenseMatrix_LData(a)) * sizeof(realtype));
+  return 0;
+}
+int scale_add_identity_dense(realtype c, SUNMatrix a) {  // a = c a + I, as SUNMatScaleAddI_Dense
+  realtype* d = SUNDenseMatrix_Data(a);
+  const sunindextype rows = SUNDenseMatrix_Rows(a), cols = SUNDenseMatrix_Columns(a), n = rows * cols;
+  for (sunindextype k = 0; k < n; ++k) d[k] *= c;
+  for (sunindextype j = 0; j < cols && j < rows; ++j) d[j * rows + j] += 1.0;
+  return 0;
+}
+int zero_dense(SUNMatrix a) {
+  std::memset(SUNDenseMatrix_Data(a), 0, static_cast<std::size_t>(SUNDenseMatrix_LData(a)) * sizeof(realtype));
+  return 0;
+}
+SUNMatrix clone_dense(SUNMatrix a) {
+  SUNMatrix b = SUNMatClone_Dense(a);
+  if (b) use_contiguous_dense_ops(b);
+  return b;
+}
+
 }  // namespace
+
+void use_contiguous_dense_ops(SUNMatrix m) noexcept {
+  m->ops->copy = copy_dense;
+  m->ops->scaleaddi = scale_add_identity_dense;
+  m->ops->zero = zero_dense;
+  m->ops->clone = clone_dense;
+}
 
 SUNLinearSolver make_eigen_lu_solver(long n, SUNContext context) {
   if (n < 1) return nullptr;

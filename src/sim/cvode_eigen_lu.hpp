@@ -5,6 +5,7 @@
 
 #include <sundials/sundials_context.h>
 #include <sundials/sundials_linearsolver.h>
+#include <sundials/sundials_matrix.h>
 
 namespace ehs::sim::detail {
 
@@ -13,5 +14,11 @@ namespace ehs::sim::detail {
 /// with the factors. n = 7 (the closed loop) uses Eigen's fixed-size LU, any other n the
 /// dynamic-size one. nullptr if it cannot be made; SUNLinSolFree frees it.
 [[nodiscard]] SUNLinearSolver make_eigen_lu_solver(long n, SUNContext context);
+
+/// Replaces the copy, scale-add-identity, zero and clone operations of the SUNDenseMatrix `m`
+/// (and of its clones, e.g. CVODE's saved Jacobian) with loops over its contiguous column-major
+/// data: the same values, bit for bit (each element gets the same multiplication and addition),
+/// without SUNDIALS' per-element column-pointer indexing. CVODE runs them every step.
+void use_contiguous_dense_ops(SUNMatrix m) noexcept;
 
 }  // namespace ehs::sim::detail

@@ -104,6 +104,7 @@ CvodeStats integrate_dense_cvode(const CvodeProblem& problem, const double* x0, 
   check_setup(CVodeSStolerances(m, tol.rel, tol.abs), "CVodeSStolerances");
   const Matrix J(SUNDenseMatrix(n, n, raw_context));
   if (!J) throw std::runtime_error("CVODE setup: SUNDenseMatrix failed");
+  use_contiguous_dense_ops(J.get());  // the same values as SUNDIALS' own loops, faster
   const bool eigen = settings.linear_solver == CvodeLinearSolver::EigenLu;
   const Solver ls(eigen ? make_eigen_lu_solver(static_cast<long>(n), raw_context)
                         : SUNLinSol_Dense(x.get(), J.get(), raw_context));
