@@ -52,6 +52,13 @@ TEST(TraceFormatter, RowsGivenDirectlyInAnyNumber) {
   }
 }
 
+TEST(TraceFormatter, LongTraceIsNotHeldAsText) {
+  // 1e5 rows and more are formatted while written (run_files), not held.
+  const io::RunOutcome o = run({{"sim.duration_s", "1.0"}, {"sim.output_interval_s", "1e-5"}});
+  EXPECT_EQ(o.result.trace.size(), 100001u);
+  EXPECT_TRUE(o.trace_csv.empty());
+}
+
 TEST(TraceFormatter, OptionOffLeavesNoText) {
   const io::Scenario s = io::load_scenario(paper("fig1_sine"), {{"sim.duration_s", "0.2"}});
   EXPECT_TRUE(io::run_scenario(s).trace_csv.empty());

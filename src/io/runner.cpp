@@ -44,8 +44,14 @@ RunOutcome run_scenario(const Scenario& s, const RunOptions& options) {
     switch (s.sim.mode) {
       case SimMode::Continuous: {
         // Recorded at the output interval: the trace is the rows trace.csv gets, and the metrics' samples.
+        // The text is held until it is written: up to kMaxRowsFormattedAhead rows (about 20 MB),
+        // longer traces are formatted while they are written, as without the option.
+        constexpr double kMaxRowsFormattedAhead = 1e5;
         std::optional<TraceCsvFormatter> csv;
-        if (options.format_trace_csv) csv.emplace();
+        const double rows = std::floor(s.sim.run.duration_s / s.sim.run.output_interval_s + 1e-9) + 1.0;
+        if (options.format_trace_csv && rows <= kMaxRowsFormattedAhead) {
+          csv.emplace();
+        }
         o.result = sim::simulate_continuous(continuous_spec(s), continuous_sim(s), csv ? &*csv : nullptr);
         if (csv) o.trace_csv = csv->finish();
         const auto& tr = o.result.trace;

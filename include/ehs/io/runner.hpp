@@ -27,7 +27,8 @@ struct RunOptions {
   /// sample (for callers that need the metrics only, e.g. ehs montecarlo without --traces).
   bool keep_trace = true;
   /// Continuous mode: format trace.csv on a second thread while the run goes (RunOutcome::trace_csv;
-  /// run_files() then writes that text). Sampled mode: no effect.
+  /// run_files() then writes that text), for traces of up to 1e5 rows (the text is held until it is
+  /// written; longer ones are formatted as they are written). Sampled mode: no effect.
   bool format_trace_csv = false;
 };
 
