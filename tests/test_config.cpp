@@ -12,6 +12,7 @@
 
 #include "ehs/config/c_params.hpp"
 #include "ehs/config/controller_config.hpp"
+#include "ehs/config/controller_rows.hpp"
 #include "ehs/config/ehs_config.h"
 #include "ehs/io/controllers.hpp"
 #include "ehs/io/scenario.hpp"
@@ -109,10 +110,9 @@ TEST(Config, KeysUnitsAndRulesAreTheScenarios) {
     const std::string section = key.substr(0, key.find('.'));
     const bool simulation = std::find(config::kSimulationSections.begin(), config::kSimulationSections.end(),
                                       section) != config::kSimulationSections.end();
-    // Registry controllers without a C ABI struct (config::kSimulationOnlyControllers) have their
-    // section in the scenario only.
-    const bool sim_only = std::find(config::kSimulationOnlyControllers.begin(), config::kSimulationOnlyControllers.end(), section) !=
-                          config::kSimulationOnlyControllers.end();
+    // Registry controllers without a C ABI struct have their own section in the scenario only.
+    const bool sim_only = std::find(config::kSimulationOnlySections.begin(), config::kSimulationOnlySections.end(),
+                                    section) != config::kSimulationOnlySections.end();
     if (!simulation && !sim_only) {
       EXPECT_TRUE(seen.count(key)) << key << " is missing from the configuration";
     }
@@ -139,14 +139,39 @@ TEST(Config, SkipsEverySectionTheScenarioLoaderSkips) {
 }
 
 TEST(Config, ControllerTypesAreTheRegistrys) {
-  // The registry's rows, in order, are the configuration's types followed by the controllers
-  // that have no C ABI struct yet (simulation only).
-  const auto names = io::controller_names();
-  ASSERT_EQ(names.size(), config::kControllerTypes.size() + config::kSimulationOnlyControllers.size());
-  for (std::size_t i = 0; i < config::kControllerTypes.size(); ++i) EXPECT_EQ(names[i], config::kControllerTypes[i]);
-  for (std::size_t i = 0; i < config::kSimulationOnlyControllers.size(); ++i)
-    EXPECT_EQ(names[config::kControllerTypes.size() + i], config::kSimulationOnlyControllers[i]);
-  EXPECT_THROW((void)config::parse_toml("[controller]\ntype = \"p_vff\"\n"), config::ConfigError);
+  // The configuration's types are the registry's rows that have a C ABI struct, in registry
+  // order; every other row is refused as controller.type, and its own section is skipped.
+  std::set<std::string> config_sections;
+  for (const auto& k : config::keys(config::ControllerConfig{})) config_sections.insert(k.key.substr(0, k.key.find('.')));
+  std::vector<std::string_view> created;
+  for (const auto& row : io::controllers()) {
+    SCOPED_TRACE(std::string(row.name));
+    const std::string type = "[controller]\ntype = \"" + std::string(row.name) + "\"\n";
+    const auto c = std::find(config::kControllerTypes.begin(), config::kControllerTypes.end(), row.name);
+    if (c != config::kControllerTypes.end()) {
+      created.push_back(row.name);
+      EXPECT_EQ(config::parse_toml(type).controller.type, row.name);
+      continue;
+    }
+    EXPECT_THROW((void)config::parse_toml(type), config::ConfigError);
+    // Its sections that the configuration does not have are skipped, whatever they hold.
+    std::stringstream ss{std::string(row.sections)};
+    for (std::string s; std::getline(ss >> std::ws, s, ',');) {
+      if (config_sections.count(s) > 0) continue;
+      EXPECT_NE(std::find(config::kSimulationOnlySections.begin(), config::kSimulationOnlySections.end(), s),
+                config::kSimulationOnlySections.end())
+          << s;
+      EXPECT_EQ(config::parse_toml("[" + s + "]\nno_such_key = 1\n").controller.type, "proposed");
+    }
+  }
+  EXPECT_EQ(created, std::vector<std::string_view>(config::kControllerTypes.begin(), config::kControllerTypes.end()));
+  // A typo of a section is refused with the nearest name, not skipped.
+  try {
+    (void)config::parse_toml("[plnat]\nm = 1.0\n");
+    ADD_FAILURE() << "accepted";
+  } catch (const config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("did you mean [plant]"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Config, Experiment1kHzStepsBitIdenticallyToTheScenarioController) {
@@ -217,7 +242,7 @@ TEST(Config, BadValuesGiveTheMessagesOfEhsRun) {
   }
   EXPECT_EQ(config_message(with(text, "m = 10.0", "m = -1.0")), "plant.m: must be finite and > 0 (got -1)");
   // controller.type: the same message, listing the types this library creates (the scenario's
-  // registry also has the simulation-only ones, config::kSimulationOnlyControllers).
+  // registry also has those without a C ABI struct, config/controller_rows.hpp).
   EXPECT_EQ(config_message(with(text, "type = \"proposed\"", "type = \"propsed\"")),
             "controller.type: \"propsed\" is not allowed; one of: proposed, backstepping, backstepping_1khz, "
             "backstepping_tuned, pid, ladrc (did you mean \"proposed\"?)");

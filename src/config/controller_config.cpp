@@ -1,6 +1,8 @@
 // Reading a controller configuration (controller_config.hpp): a TOML or JSON text is turned into
-// one toml::table, whose leaves are assigned to the fields by walking the descriptions.
+// one toml::table, whose leaves are assigned to the fields by walking the descriptions. The
+// controllers of a configuration are in config_controllers.cpp.
 #include "ehs/config/controller_config.hpp"
+#include "ehs/config/controller_rows.hpp"
 #include "ehs/model/describe_walk.hpp"
 
 #include <algorithm>
@@ -168,10 +170,11 @@ class Assigner : public PathVisitor<Assigner> {
   std::string key_;
 };
 
+// The simulation's sections, and the own sections of the registry's controllers this library
+// does not create (controller_rows.hpp).
 bool is_simulation_section(std::string_view s) {
-  return std::find(kSimulationSections.begin(), kSimulationSections.end(), s) != kSimulationSections.end() ||
-         std::find(kSimulationOnlyControllers.begin(), kSimulationOnlyControllers.end(), s) !=
-             kSimulationOnlyControllers.end();
+  const auto in = [s](const auto& names) { return std::find(names.begin(), names.end(), s) != names.end(); };
+  return in(kSimulationSections) || in(kSimulationOnlySections);
 }
 
 void flatten(const toml::table& t, const std::string& prefix, std::map<std::string, const toml::node*>& out,
@@ -283,42 +286,7 @@ std::unique_ptr<toml::node> to_toml(const nlohmann::json& j, const std::string& 
   }
 }
 
-using param::SectionValidator;  // ehs/model/describe_walk.hpp
-
-std::string validate_params(const ControllerParams& p) {
-  return std::visit([](const auto& x) { return x.validate(); }, p);
-}
-
 }  // namespace
-
-ControllerParams params_of(const ControllerConfig& c, std::string_view type) {
-  if (type == "proposed") return proposed_params(c);
-  if (type == "backstepping") return backstepping_params(c);
-  if (type == "backstepping_1khz") return rt::sampled_1khz_variant(backstepping_params(c));
-  if (type == "backstepping_tuned") return rt::tuned_1khz_variant(backstepping_params(c));
-  if (type == "pid") return pid_params(c);
-  if (type == "ladrc") return ladrc_params(c);
-  throw ConfigError("controller.type: \"" + std::string(type) + "\" is not allowed; " +
-                    param::Names{kControllerTypes}.text());
-}
-
-ControllerParams controller_params(const ControllerConfig& c) { return params_of(c, c.controller.type); }
-
-std::string validate(const ControllerConfig& c) {
-  SectionValidator v;
-  param::describe(c, v);
-  if (!v.error.empty()) return v.error;
-  if (c.observer.use_gains) {
-    return "observer.l1..l4/epsilon: these are the continuous HGESO (38) gains; in sim.mode = \"sampled\" the "
-           "discrete observer is designed from observer.bandwidth_rad_s";
-  }
-  for (const std::string_view type : kControllerTypes) {
-    if (auto e = validate_params(params_of(c, type)); !e.empty()) {
-      return "controller.type = \"" + std::string(type) + "\": " + e;
-    }
-  }
-  return {};
-}
 
 ControllerConfig parse_toml(std::string_view text) {
   toml::table root;
@@ -342,29 +310,6 @@ ControllerConfig parse_json(std::string_view text) {
   if (!j.is_object()) throw ConfigError("JSON: the configuration must be an object of sections");
   const auto root = to_toml(j, "");
   return from_table(*root->as_table(), true);
-}
-
-std::unique_ptr<rt::AxisController> make_controller(const ControllerConfig& c) {
-  if (auto e = validate(c); !e.empty()) throw ConfigError(e);
-  const ControllerParams p = controller_params(c);
-  try {
-    return std::visit(
-        [](const auto& x) -> std::unique_ptr<rt::AxisController> {
-          using P = std::remove_cvref_t<decltype(x)>;
-          if constexpr (std::is_same_v<P, rt::HgesoControllerParams>) {
-            return std::make_unique<rt::HgesoBacksteppingController>(x);
-          } else if constexpr (std::is_same_v<P, rt::ConventionalBacksteppingParams>) {
-            return std::make_unique<rt::ConventionalBackstepping>(x);
-          } else if constexpr (std::is_same_v<P, rt::PidControllerParams>) {
-            return std::make_unique<rt::PidController>(x);
-          } else {
-            return std::make_unique<rt::LadrcController>(x);
-          }
-        },
-        p);
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError("controller.type = \"" + c.controller.type + "\": " + e.what());
-  }
 }
 
 std::vector<KeyValue> keys(const ControllerConfig& c) {

@@ -1,4 +1,5 @@
-// The registry of sampled controllers (controllers.hpp): one row per controller.type.
+// The registry of sampled controllers (controllers.hpp): one row per row type of
+// config/controller_rows.hpp, in its order.
 #include "ehs/io/controllers.hpp"
 
 #include <fmt/format.h>
@@ -7,70 +8,37 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "ehs/config/controller_rows.hpp"
 #include "ehs/io/scenario.hpp"
-#include "ehs/rt/conventional_backstepping.hpp"
-#include "ehs/rt/hgeso_controller.hpp"
-#include "ehs/rt/ladrc.hpp"
-#include "ehs/rt/p_velocity_ff.hpp"
-#include "ehs/rt/pid.hpp"
 
 namespace ehs::io {
 namespace {
 
-// A row's factory and check from its parameter assembly: Params (*assemble)(const Scenario&).
-template <class Controller, auto assemble>
+// A row of config/controller_rows.hpp as the registry's runtime row: its factory and checks.
+template <class R>
 std::unique_ptr<rt::AxisController> make(const Scenario& s) {
   try {
-    return std::make_unique<Controller>(assemble(s));
+    return std::make_unique<typename R::Controller>(R::params(s));
   } catch (const std::invalid_argument& e) {
     throw ScenarioError(fmt::format("controller.type = \"{}\": {}", s.controller.type, e.what()));
   }
 }
-template <auto assemble>
+template <class R>
 std::string check(const Scenario& s) {
-  return assemble(s).validate();
+  return R::params(s).validate();
+}
+template <class R>
+constexpr ControllerRow row() {
+  ControllerRow r{R::name, R::doc, R::sections, make<R>, check<R>, R::continuous, R::default_compared};
+  if constexpr (requires(const Scenario& s) { R::check_selected(s); }) r.check_selected = R::template check_selected<Scenario>;
+  return r;
+}
+template <class... R>
+constexpr auto rows_of(config::rows::List<R...>) {
+  return std::array{row<R>()...};
 }
 
-rt::ConventionalBacksteppingParams backstepping_1khz(const Scenario& s) {
-  return rt::sampled_1khz_variant(backstepping_params(s));
-}
-rt::ConventionalBacksteppingParams backstepping_tuned(const Scenario& s) {
-  return rt::tuned_1khz_variant(backstepping_params(s));
-}
-
-std::string needs_pressure_sensor(const Scenario& s) {
-  if (s.backstepping.pressure == rt::PressureSource::Sensor && !s.sensors.pressure.enabled) {
-    return fmt::format("backstepping.pressure: \"sensor\" needs sensors.pressure.enabled = true for controller.type = "
-                       "\"{}\" (or use \"observer\")",
-                       s.controller.type);
-  }
-  return {};
-}
-
-rt::PVelocityFfControllerParams p_vff_params(const Scenario& s) {
-  return {s.axis, s.plant, s.p_vff, s.reference};
-}
-
-constexpr std::array kRows{
-    ControllerRow{"proposed", "the paper's method: discrete HGESO (38) + backstepping (55) with the nonlinear gain (13)",
-                  "controller, observer, plant, reference, axis", make<rt::HgesoBacksteppingController, proposed_controller_params>,
-                  check<proposed_controller_params>, true, true},
-    ControllerRow{"backstepping", "the baseline (72) with the printed gains", "backstepping, plant, reference, axis",
-                  make<rt::ConventionalBackstepping, backstepping_params>, check<backstepping_params>, false, true, needs_pressure_sensor},
-    ControllerRow{"backstepping_1khz", "(72) for a 1 kHz loop: k2b = 1500, velocity filter 300 rad/s",
-                  "backstepping, plant, reference, axis", make<rt::ConventionalBackstepping, backstepping_1khz>,
-                  check<backstepping_1khz>, false, false, needs_pressure_sensor},
-    ControllerRow{"backstepping_tuned", "(72) for a 1 kHz loop with a working integral (also k0b = 1e5)",
-                  "backstepping, plant, reference, axis", make<rt::ConventionalBackstepping, backstepping_tuned>,
-                  check<backstepping_tuned>, false, false, needs_pressure_sensor},
-    ControllerRow{"pid", "PID with a filtered derivative and anti-windup", "pid, reference, axis",
-                  make<rt::PidController, pid_params>, check<pid_params>, false, true},
-    ControllerRow{"ladrc", "linear ADRC of order 1-3 (discrete current-estimator ESO)", "ladrc, plant, reference, axis",
-                  make<rt::LadrcController, ladrc_params>, check<ladrc_params>, false, true},
-    ControllerRow{"p_vff", "P + velocity feedforward through the nominal flow gain (the industrial position loop)",
-                  "p_vff, plant, reference, axis", make<rt::PVelocityFfController, p_vff_params>, check<p_vff_params>,
-                  false, false},
-};
+constexpr auto kRows = rows_of(config::rows::Registry{});
 
 constexpr auto kNames = [] {
   std::array<std::string_view, kRows.size()> n{};

@@ -41,20 +41,15 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// The rt controllers, in the order of ehs::io's registry (src/io/controllers.cpp; a test
-/// checks that the two lists are equal).
-inline constexpr std::array<std::string_view, 6> kControllerTypes{
-    "proposed", "backstepping", "backstepping_1khz", "backstepping_tuned", "pid", "ladrc"};
+/// The controllers this library creates, in registry order: kControllerTypes of
+/// controller_rows.hpp (the registry's rows that have a C ABI struct).
+[[nodiscard]] std::span<const std::string_view> controller_types() noexcept;
 
 /// The scenario's top-level sections that configure the simulation (and the design tools'
 /// sections a scenario file may carry), not the controller: a scenario file is accepted whole,
 /// these are skipped (a test checks the list against the scenario's sections).
 inline constexpr std::array<std::string_view, 9> kSimulationSections{
     "scenario", "compare", "uncertainty", "friction", "load", "sim", "sensors", "actuator", "montecarlo"};
-
-/// The scenario registry's controllers (src/io/controllers.cpp) that have no C ABI struct yet and
-/// so are not created here: `controller.type` refuses them, their sections are skipped.
-inline constexpr std::array<std::string_view, 1> kSimulationOnlyControllers{"p_vff"};
 
 /// observer.*: the HGESO design, all poles at -bandwidth (pole placement), or the gains l1..l4,
 /// epsilon of (38) as given; which one is decided by the keys a file gives (use_gains is not a
@@ -81,7 +76,7 @@ struct ObserverSection {
 
 /// controller.*: the controller type, and the proposed controller (55) with (13) and, in sampled
 /// mode, its sample-rate settings. The scenario's [controller] is this struct, with the names of
-/// its registry (src/io/controllers.cpp) as the rule of `type`; here the rt controllers' names.
+/// every registry row (controller_rows.hpp) as the rule of `type`; here controller_types().
 struct ControllerSection {
   std::string type = "proposed";
   rt::BacksteppingGains gains;
@@ -91,7 +86,7 @@ struct ControllerSection {
   /// observer's and the law's b_u, so beta of (9)); the simulated plant keeps plant.kv. > 1
   /// overestimates the input gain, which widens the tolerated valve-gain range upward (docs/design-tools.md).
   double input_gain_factor = 1.0;
-  std::span<const std::string_view> type_names{kControllerTypes};  ///< the rule of `type` (not a key)
+  std::span<const std::string_view> type_names{controller_types()};  ///< the rule of `type` (not a key)
   template <class V>
   void describe(V& v) {
     v.keyword(type, {"type", "-", "controller of the run: the paper's method or a baseline (docs/baselines.md)"},

@@ -2,7 +2,8 @@
 // controllers reads it: the values of controller.type, make_controller(), the validation of a
 // scenario (every controller's settings are checked whichever one runs, so that a file that
 // `ehs compare` runs with all of them does not fail on the third), `ehs compare`'s default list
-// and the key reference. Adding a controller: its rt files, and one row in controllers.cpp.
+// and the key reference. Adding a controller: its rt files, and one row in
+// ehs/config/controller_rows.hpp (these rows are made from it).
 #pragma once
 
 #include <memory>

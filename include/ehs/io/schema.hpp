@@ -16,6 +16,7 @@
 #include <string_view>
 
 #include "ehs/config/controller_config.hpp"
+#include "ehs/config/controller_rows.hpp"
 #include "ehs/model/describe.hpp"
 #include "ehs/model/plant_params.hpp"
 #include "ehs/rt/axis_controller.hpp"
@@ -24,7 +25,6 @@
 #include "ehs/rt/hgeso.hpp"
 #include "ehs/rt/hgeso_controller.hpp"
 #include "ehs/rt/ladrc.hpp"
-#include "ehs/rt/p_velocity_ff.hpp"
 #include "ehs/rt/pid.hpp"
 #include "ehs/rt/reference.hpp"
 #include "ehs/sim/continuous_settings.hpp"
@@ -137,7 +137,19 @@ struct Scenario {
   BacksteppingSettings backstepping;
   rt::PidParams pid;
   rt::LadrcParams ladrc;
-  rt::PVelocityFfParams p_vff;
+  /// The sections of the registry's controllers that have their own (Row::Section of
+  /// config/controller_rows.hpp, e.g. [p_vff]), described after the named ones.
+  config::rows::OwnSections<config::rows::Registry> own_sections;
+
+  /// A controller's own section, e.g. s.section<rt::PVelocityFfParams>().
+  template <class T>
+  [[nodiscard]] T& section() noexcept {
+    return own_sections.get<T>();
+  }
+  template <class T>
+  [[nodiscard]] const T& section() const noexcept {
+    return own_sections.get<T>();
+  }
 
   template <class V>
   void describe(V& v) {
@@ -158,7 +170,7 @@ struct Scenario {
     v.section(backstepping, {"backstepping", "-", "baseline (72), docs/baselines.md"});
     v.section(pid, {"pid", "-", "baseline PID, docs/baselines.md"});
     v.section(ladrc, {"ladrc", "-", "baseline linear ADRC, docs/baselines.md"});
-    v.section(p_vff, {"p_vff", "-", "baseline P + velocity feedforward, docs/baselines.md"});
+    own_sections.describe(v);
   }
 
   /// Empty if every setting is valid, alone and together; else the first problem, naming the

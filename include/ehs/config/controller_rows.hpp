@@ -1,0 +1,234 @@
+// The registry of sampled controllers: one row type per controller.type, in registry order
+// (Registry below). Adding a controller is its rt files and one row here; everything else is
+// derived from the rows:
+//  - ehs::io's registry (src/io/controllers.cpp): the values of controller.type, the factory,
+//    the validation of a scenario, `ehs compare`'s default list, the key reference;
+//  - a controller's own scenario section (Row::Section, e.g. [p_vff]): the scenario holds it
+//    (io::Scenario::section<T>()) and describes it after the named sections;
+//  - this library: the controllers it creates are the rows whose Params has a C ABI struct
+//    (one of ControllerParams; kControllerTypes), the own sections of the others are skipped
+//    (kSimulationOnlySections), their controller.type refused.
+// The rows live here, beside the configuration library's sections, because both the scenario
+// (ehs::io, above) and this library read them; they use the rt core and the section templates of
+// controller_config.hpp only. A row's params() is a template over the section holder (a
+// Scenario, or a ControllerConfig for the rows with a C ABI struct).
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <string>
+#include <string_view>
+#include <tuple>
+#include <type_traits>
+#include <utility>
+#include <variant>
+
+#include "ehs/config/controller_config.hpp"
+#include "ehs/rt/p_velocity_ff.hpp"
+
+namespace ehs::config::rows {
+
+/// What a row may leave out: no own section, sampled mode only, not compared by default.
+struct Row {
+  using Section = void;  ///< the controller's own scenario section (with `static constexpr param::Info section`)
+  static constexpr bool continuous = false;        ///< also runs in sim.mode = "continuous"
+  static constexpr bool default_compared = false;  ///< in `ehs compare`'s default list
+};
+// A row also has: name (the controller.type value), doc (one line for `ehs keys`), sections (the
+// scenario sections its parameters come from), Controller and Params (the rt types),
+// `template <class S> static Params params(const S&)`, and, if some rule holds only while it runs,
+// `template <class S> static std::string check_selected(const S&)` (empty if valid).
+
+struct Proposed : Row {
+  static constexpr std::string_view name = "proposed";
+  static constexpr std::string_view doc =
+      "the paper's method: discrete HGESO (38) + backstepping (55) with the nonlinear gain (13)";
+  static constexpr std::string_view sections = "controller, observer, plant, reference, axis";
+  static constexpr bool continuous = true, default_compared = true;
+  using Controller = rt::HgesoBacksteppingController;
+  using Params = rt::HgesoControllerParams;
+  template <class S>
+  static Params params(const S& s) {
+    return proposed_params(s);
+  }
+};
+
+/// The three forms of the baseline (72).
+struct BacksteppingRow : Row {
+  static constexpr std::string_view sections = "backstepping, plant, reference, axis";
+  using Controller = rt::ConventionalBackstepping;
+  using Params = rt::ConventionalBacksteppingParams;
+  /// The scenario's rule while it runs: the measured load pressure needs the simulated sensor.
+  template <class S>
+  static std::string check_selected(const S& s) {
+    if (s.backstepping.pressure == rt::PressureSource::Sensor && !s.sensors.pressure.enabled) {
+      return "backstepping.pressure: \"sensor\" needs sensors.pressure.enabled = true for controller.type = \"" +
+             s.controller.type + "\" (or use \"observer\")";
+    }
+    return {};
+  }
+};
+struct Backstepping : BacksteppingRow {
+  static constexpr std::string_view name = "backstepping";
+  static constexpr std::string_view doc = "the baseline (72) with the printed gains";
+  static constexpr bool default_compared = true;
+  template <class S>
+  static Params params(const S& s) {
+    return backstepping_params(s);
+  }
+};
+struct Backstepping1kHz : BacksteppingRow {
+  static constexpr std::string_view name = "backstepping_1khz";
+  static constexpr std::string_view doc = "(72) for a 1 kHz loop: k2b = 1500, velocity filter 300 rad/s";
+  template <class S>
+  static Params params(const S& s) {
+    return rt::sampled_1khz_variant(backstepping_params(s));
+  }
+};
+struct BacksteppingTuned : BacksteppingRow {
+  static constexpr std::string_view name = "backstepping_tuned";
+  static constexpr std::string_view doc = "(72) for a 1 kHz loop with a working integral (also k0b = 1e5)";
+  template <class S>
+  static Params params(const S& s) {
+    return rt::tuned_1khz_variant(backstepping_params(s));
+  }
+};
+
+struct Pid : Row {
+  static constexpr std::string_view name = "pid";
+  static constexpr std::string_view doc = "PID with a filtered derivative and anti-windup";
+  static constexpr std::string_view sections = "pid, reference, axis";
+  static constexpr bool default_compared = true;
+  using Controller = rt::PidController;
+  using Params = rt::PidControllerParams;
+  template <class S>
+  static Params params(const S& s) {
+    return pid_params(s);
+  }
+};
+
+struct Ladrc : Row {
+  static constexpr std::string_view name = "ladrc";
+  static constexpr std::string_view doc = "linear ADRC of order 1-3 (discrete current-estimator ESO)";
+  static constexpr std::string_view sections = "ladrc, plant, reference, axis";
+  static constexpr bool default_compared = true;
+  using Controller = rt::LadrcController;
+  using Params = rt::LadrcControllerParams;
+  template <class S>
+  static Params params(const S& s) {
+    return ladrc_params(s);
+  }
+};
+
+struct PVelocityFf : Row {
+  static constexpr std::string_view name = "p_vff";
+  static constexpr std::string_view doc =
+      "P + velocity feedforward through the nominal flow gain (the industrial position loop)";
+  static constexpr std::string_view sections = "p_vff, plant, reference, axis";
+  using Section = rt::PVelocityFfParams;
+  static constexpr param::Info section{"p_vff", "-", "baseline P + velocity feedforward, docs/baselines.md"};
+  using Controller = rt::PVelocityFfController;
+  using Params = rt::PVelocityFfControllerParams;
+  template <class S>
+  static Params params(const S& s) {
+    return {s.axis, s.plant, s.template section<Section>(), s.reference};
+  }
+};
+
+template <class... R>
+struct List {};
+/// Every row, in registry order.
+using Registry = List<Proposed, Backstepping, Backstepping1kHz, BacksteppingTuned, Pid, Ladrc, PVelocityFf>;
+
+// ---- derived from the rows ----
+
+template <class R>
+inline constexpr bool kHasOwnSection = !std::is_void_v<typename R::Section>;
+
+template <class P, class Variant>
+struct IsAlternative;
+template <class P, class... A>
+struct IsAlternative<P, std::variant<A...>> : std::bool_constant<(std::is_same_v<P, A> || ...)> {};
+/// True if this library creates the row's controller: its Params has a C ABI struct.
+template <class R>
+inline constexpr bool kHasCStruct = IsAlternative<typename R::Params, ControllerParams>::value;
+
+/// The rows' own sections, in registry order (an empty placeholder for a row without one).
+template <class L>
+struct OwnSections;
+template <class... R>
+struct OwnSections<List<R...>> {
+  struct None {};
+  template <class X>
+  using SectionOf = std::conditional_t<kHasOwnSection<X>, typename X::Section, None>;
+  std::tuple<SectionOf<R>...> items;
+
+  template <class T>
+  [[nodiscard]] T& get() noexcept {
+    return std::get<T>(items);
+  }
+  template <class T>
+  [[nodiscard]] const T& get() const noexcept {
+    return std::get<T>(items);
+  }
+  /// v.section(...) of each own section (called from the holder's describe()).
+  template <class V>
+  void describe(V& v) {
+    walk(v, std::index_sequence_for<R...>{});
+  }
+
+ private:
+  template <class V, std::size_t... I>
+  void walk(V& v, std::index_sequence<I...>) {
+    (walk_one<std::tuple_element_t<I, std::tuple<R...>>>(v, std::get<I>(items)), ...);
+  }
+  template <class X, class V, class T>
+  static void walk_one(V& v, T& section) {
+    if constexpr (kHasOwnSection<X>) v.section(section, X::section);
+  }
+};
+
+/// The names Sel picks from the rows, in registry order: Sel::keep<R>, Sel::name<R>().
+template <class Sel, class... R>
+constexpr auto select_names(List<R...>) {
+  std::array<std::string_view, (std::size_t{Sel::template keep<R>} + ... + 0)> out{};
+  std::size_t n = 0;
+  ([&] {
+    if constexpr (Sel::template keep<R>) out[n++] = Sel::template name<R>();
+  }(), ...);
+  return out;
+}
+struct CreatedHere {
+  template <class R>
+  static constexpr bool keep = kHasCStruct<R>;
+  template <class R>
+  static constexpr std::string_view name() {
+    return R::name;
+  }
+};
+struct SkippedHere {
+  template <class R>
+  static constexpr bool keep = kHasOwnSection<R> && !kHasCStruct<R>;
+  template <class R>
+  static constexpr std::string_view name() {
+    return R::section.name;
+  }
+};
+template <class... R>
+constexpr bool own_sections_are_simulation_only(List<R...>) {
+  return !((kHasCStruct<R> && kHasOwnSection<R>) || ...);
+}
+static_assert(own_sections_are_simulation_only(Registry{}),
+              "a row with a C ABI struct reads the sections of ControllerConfig, not an own section");
+
+}  // namespace ehs::config::rows
+
+namespace ehs::config {
+
+/// The controllers this library creates (the rows with a C ABI struct), in registry order.
+inline constexpr auto kControllerTypes = rows::select_names<rows::CreatedHere>(rows::Registry{});
+/// The own sections of the registry's controllers that have no C ABI struct: a scenario file's
+/// sections that this library skips (their controller.type is refused).
+inline constexpr auto kSimulationOnlySections = rows::select_names<rows::SkippedHere>(rows::Registry{});
+
+}  // namespace ehs::config
