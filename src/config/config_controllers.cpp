@@ -33,8 +33,6 @@ bool with_row(std::string_view type, F&& f, rows::List<R...>) {
 
 }  // namespace
 
-std::span<const std::string_view> controller_types() noexcept { return kControllerTypes; }
-
 ControllerParams params_of(const ControllerConfig& c, std::string_view type) {
   ControllerParams p;
   if (!with_row(type, [&](auto row) { p = decltype(row)::params(c); }, rows::Registry{})) refuse_type(type);

@@ -42,8 +42,9 @@ class ConfigError : public std::runtime_error {
 };
 
 /// The controllers this library creates, in registry order: kControllerTypes of
-/// controller_rows.hpp (the registry's rows that have a C ABI struct).
-[[nodiscard]] std::span<const std::string_view> controller_types() noexcept;
+/// controller_rows.hpp (the registry's rows that have a C ABI struct; defined there, which this
+/// header includes at its end).
+[[nodiscard]] inline std::span<const std::string_view> controller_types() noexcept;
 
 /// The scenario's top-level sections that configure the simulation (and the design tools'
 /// sections a scenario file may carry), not the controller: a scenario file is accepted whole,
@@ -221,3 +222,6 @@ struct KeyValue {
 [[nodiscard]] std::vector<KeyValue> keys(const ControllerConfig& c);
 
 }  // namespace ehs::config
+
+// The registry rows (they use the sections and templates above); defines controller_types().
+#include "ehs/config/controller_rows.hpp"

@@ -16,6 +16,7 @@
 
 #include <array>
 #include <cstddef>
+#include <span>
 #include <string>
 #include <string_view>
 #include <tuple>
@@ -28,36 +29,34 @@
 
 namespace ehs::config::rows {
 
-/// What a row may leave out: no own section, sampled mode only, not compared by default.
+/// A row's rt types, and what it may leave out: no own section, sampled mode only, not compared
+/// by default.
+template <class C, class P>
 struct Row {
+  using Controller = C;
+  using Params = P;
   using Section = void;  ///< the controller's own scenario section (with `static constexpr param::Info section`)
   static constexpr bool continuous = false;        ///< also runs in sim.mode = "continuous"
   static constexpr bool default_compared = false;  ///< in `ehs compare`'s default list
 };
 // A row also has: name (the controller.type value), doc (one line for `ehs keys`), sections (the
-// scenario sections its parameters come from), Controller and Params (the rt types),
-// `template <class S> static Params params(const S&)`, and, if some rule holds only while it runs,
-// `template <class S> static std::string check_selected(const S&)` (empty if valid).
+// scenario sections its parameters come from), `template <class S> static Params params(const S&)`
+// and, if some rule holds only while it runs, `template <class S> static std::string
+// check_selected(const S&)` (empty if valid).
 
-struct Proposed : Row {
-  static constexpr std::string_view name = "proposed";
-  static constexpr std::string_view doc =
-      "the paper's method: discrete HGESO (38) + backstepping (55) with the nonlinear gain (13)";
-  static constexpr std::string_view sections = "controller, observer, plant, reference, axis";
+struct Proposed : Row<rt::HgesoBacksteppingController, rt::HgesoControllerParams> {
+  static constexpr std::string_view name = "proposed",
+                                    doc = "the paper's method: discrete HGESO (38) + backstepping (55) with the "
+                                          "nonlinear gain (13)",
+                                    sections = "controller, observer, plant, reference, axis";
   static constexpr bool continuous = true, default_compared = true;
-  using Controller = rt::HgesoBacksteppingController;
-  using Params = rt::HgesoControllerParams;
   template <class S>
-  static Params params(const S& s) {
-    return proposed_params(s);
-  }
+  static Params params(const S& s) { return proposed_params(s); }
 };
 
 /// The three forms of the baseline (72).
-struct BacksteppingRow : Row {
+struct BacksteppingRow : Row<rt::ConventionalBackstepping, rt::ConventionalBacksteppingParams> {
   static constexpr std::string_view sections = "backstepping, plant, reference, axis";
-  using Controller = rt::ConventionalBackstepping;
-  using Params = rt::ConventionalBacksteppingParams;
   /// The scenario's rule while it runs: the measured load pressure needs the simulated sensor.
   template <class S>
   static std::string check_selected(const S& s) {
@@ -69,70 +68,49 @@ struct BacksteppingRow : Row {
   }
 };
 struct Backstepping : BacksteppingRow {
-  static constexpr std::string_view name = "backstepping";
-  static constexpr std::string_view doc = "the baseline (72) with the printed gains";
+  static constexpr std::string_view name = "backstepping", doc = "the baseline (72) with the printed gains";
   static constexpr bool default_compared = true;
   template <class S>
-  static Params params(const S& s) {
-    return backstepping_params(s);
-  }
+  static Params params(const S& s) { return backstepping_params(s); }
 };
 struct Backstepping1kHz : BacksteppingRow {
-  static constexpr std::string_view name = "backstepping_1khz";
-  static constexpr std::string_view doc = "(72) for a 1 kHz loop: k2b = 1500, velocity filter 300 rad/s";
+  static constexpr std::string_view name = "backstepping_1khz",
+                                    doc = "(72) for a 1 kHz loop: k2b = 1500, velocity filter 300 rad/s";
   template <class S>
-  static Params params(const S& s) {
-    return rt::sampled_1khz_variant(backstepping_params(s));
-  }
+  static Params params(const S& s) { return rt::sampled_1khz_variant(backstepping_params(s)); }
 };
 struct BacksteppingTuned : BacksteppingRow {
-  static constexpr std::string_view name = "backstepping_tuned";
-  static constexpr std::string_view doc = "(72) for a 1 kHz loop with a working integral (also k0b = 1e5)";
+  static constexpr std::string_view name = "backstepping_tuned",
+                                    doc = "(72) for a 1 kHz loop with a working integral (also k0b = 1e5)";
   template <class S>
-  static Params params(const S& s) {
-    return rt::tuned_1khz_variant(backstepping_params(s));
-  }
+  static Params params(const S& s) { return rt::tuned_1khz_variant(backstepping_params(s)); }
 };
 
-struct Pid : Row {
-  static constexpr std::string_view name = "pid";
-  static constexpr std::string_view doc = "PID with a filtered derivative and anti-windup";
-  static constexpr std::string_view sections = "pid, reference, axis";
+struct Pid : Row<rt::PidController, rt::PidControllerParams> {
+  static constexpr std::string_view name = "pid", doc = "PID with a filtered derivative and anti-windup",
+                                    sections = "pid, reference, axis";
   static constexpr bool default_compared = true;
-  using Controller = rt::PidController;
-  using Params = rt::PidControllerParams;
   template <class S>
-  static Params params(const S& s) {
-    return pid_params(s);
-  }
+  static Params params(const S& s) { return pid_params(s); }
 };
 
-struct Ladrc : Row {
-  static constexpr std::string_view name = "ladrc";
-  static constexpr std::string_view doc = "linear ADRC of order 1-3 (discrete current-estimator ESO)";
-  static constexpr std::string_view sections = "ladrc, plant, reference, axis";
+struct Ladrc : Row<rt::LadrcController, rt::LadrcControllerParams> {
+  static constexpr std::string_view name = "ladrc", doc = "linear ADRC of order 1-3 (discrete current-estimator ESO)",
+                                    sections = "ladrc, plant, reference, axis";
   static constexpr bool default_compared = true;
-  using Controller = rt::LadrcController;
-  using Params = rt::LadrcControllerParams;
   template <class S>
-  static Params params(const S& s) {
-    return ladrc_params(s);
-  }
+  static Params params(const S& s) { return ladrc_params(s); }
 };
 
-struct PVelocityFf : Row {
-  static constexpr std::string_view name = "p_vff";
-  static constexpr std::string_view doc =
-      "P + velocity feedforward through the nominal flow gain (the industrial position loop)";
-  static constexpr std::string_view sections = "p_vff, plant, reference, axis";
+struct PVelocityFf : Row<rt::PVelocityFfController, rt::PVelocityFfControllerParams> {
+  static constexpr std::string_view name = "p_vff",
+                                    doc = "P + velocity feedforward through the nominal flow gain (the industrial "
+                                          "position loop)",
+                                    sections = "p_vff, plant, reference, axis";
   using Section = rt::PVelocityFfParams;
   static constexpr param::Info section{"p_vff", "-", "baseline P + velocity feedforward, docs/baselines.md"};
-  using Controller = rt::PVelocityFfController;
-  using Params = rt::PVelocityFfControllerParams;
   template <class S>
-  static Params params(const S& s) {
-    return {s.axis, s.plant, s.template section<Section>(), s.reference};
-  }
+  static Params params(const S& s) { return {s.axis, s.plant, s.template section<Section>(), s.reference}; }
 };
 
 template <class... R>
@@ -230,5 +208,7 @@ inline constexpr auto kControllerTypes = rows::select_names<rows::CreatedHere>(r
 /// The own sections of the registry's controllers that have no C ABI struct: a scenario file's
 /// sections that this library skips (their controller.type is refused).
 inline constexpr auto kSimulationOnlySections = rows::select_names<rows::SkippedHere>(rows::Registry{});
+
+inline std::span<const std::string_view> controller_types() noexcept { return kControllerTypes; }
 
 }  // namespace ehs::config
