@@ -3,7 +3,7 @@
 // derived from the rows:
 //  - ehs::io's registry (src/io/controllers.cpp): the values of controller.type, the factory,
 //    the validation of a scenario, `ehs compare`'s default list, the key reference;
-//  - a controller's own scenario section (Row::Section, e.g. [p_vff]): the scenario holds it
+//  - a controller's own scenario section (Row::Section, named in Row::section): the scenario holds it
 //    (io::Scenario::section<T>()) and describes it after the named sections;
 //  - this library: the controllers it creates are the rows whose Params has a C ABI struct
 //    (one of ControllerParams; kControllerTypes), the own sections of the others are skipped

@@ -138,10 +138,10 @@ struct Scenario {
   rt::PidParams pid;
   rt::LadrcParams ladrc;
   /// The sections of the registry's controllers that have their own (Row::Section of
-  /// config/controller_rows.hpp, e.g. [p_vff]), described after the named ones.
+  /// config/controller_rows.hpp), described after the named ones.
   config::rows::OwnSections<config::rows::Registry> own_sections;
 
-  /// A controller's own section, e.g. s.section<rt::PVelocityFfParams>().
+  /// A controller's own section: s.section<Row::Section>().
   template <class T>
   [[nodiscard]] T& section() noexcept {
     return own_sections.get<T>();
