@@ -28,7 +28,8 @@ void expect_own_section(io::Scenario& s, const SectionAddresses& a, int& checked
     const std::string name(R::section.name);
     ASSERT_EQ(a.at.count(name), 1u) << name << " is not a scenario section";
     EXPECT_EQ(a.at.at(name), &s.section<typename R::Section>());
-    EXPECT_NE(std::string(R::sections).find(name), std::string::npos) << "row.sections does not list " << name;
+    EXPECT_NE(std::string(R::sections).find(name), std::string::npos)
+        << "row.sections does not list " << name;
     EXPECT_EQ(R::params(s).validate(), "");  // the defaults are valid
     ++checked;
   }

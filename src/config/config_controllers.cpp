@@ -15,14 +15,16 @@ namespace {
 template <class F, class... R>
 bool with_row(std::string_view type, F&& f, rows::List<R...>) {
   bool found = false;
-  ([&] {
-    if constexpr (rows::kHasCStruct<R>) {
-      if (!found && type == R::name) {
-        found = true;
-        f(R{});
-      }
-    }
-  }(), ...);
+  (
+      [&] {
+        if constexpr (rows::kHasCStruct<R>) {
+          if (!found && type == R::name) {
+            found = true;
+            f(R{});
+          }
+        }
+      }(),
+      ...);
   return found;
 }
 
@@ -35,7 +37,9 @@ bool with_row(std::string_view type, F&& f, rows::List<R...>) {
 
 ControllerParams params_of(const ControllerConfig& c, std::string_view type) {
   ControllerParams p;
-  if (!with_row(type, [&](auto row) { p = decltype(row)::params(c); }, rows::Registry{})) refuse_type(type);
+  if (!with_row(
+          type, [&](auto row) { p = decltype(row)::params(c); }, rows::Registry{}))
+    refuse_type(type);
   return p;
 }
 
@@ -46,7 +50,8 @@ std::string validate(const ControllerConfig& c) {
   param::describe(c, v);
   if (!v.error.empty()) return v.error;
   if (c.observer.use_gains) {
-    return "observer.l1..l4/epsilon: these are the continuous HGESO (38) gains; in sim.mode = \"sampled\" the "
+    return "observer.l1..l4/epsilon: these are the continuous HGESO (38) gains; in sim.mode = \"sampled\" "
+           "the "
            "discrete observer is designed from observer.bandwidth_rad_s";
   }
   for (const std::string_view type : kControllerTypes) {

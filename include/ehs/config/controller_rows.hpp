@@ -35,23 +35,23 @@ template <class C, class P>
 struct Row {
   using Controller = C;
   using Params = P;
-  using Section = void;  ///< the controller's own scenario section (with `static constexpr param::Info section`)
+  /// The controller's own scenario section, if it has one (and `static constexpr param::Info section`).
+  using Section = void;
   static constexpr bool continuous = false;        ///< also runs in sim.mode = "continuous"
   static constexpr bool default_compared = false;  ///< in `ehs compare`'s default list
 };
 // A row also has: name (the controller.type value), doc (one line for `ehs keys`), sections (the
-// scenario sections its parameters come from), `template <class S> static Params params(const S&)`
-// and, if some rule holds only while it runs, `template <class S> static std::string
-// check_selected(const S&)` (empty if valid).
+// scenario sections its parameters come from), params (a static callable: its Params from a
+// section holder) and, if some rule holds only while it runs, `template <class S> static
+// std::string check_selected(const S&)` (empty if valid).
 
 struct Proposed : Row<rt::HgesoBacksteppingController, rt::HgesoControllerParams> {
   static constexpr std::string_view name = "proposed",
-                                    doc = "the paper's method: discrete HGESO (38) + backstepping (55) with the "
-                                          "nonlinear gain (13)",
                                     sections = "controller, observer, plant, reference, axis";
+  static constexpr std::string_view doc =
+      "the paper's method: discrete HGESO (38) + backstepping (55) with the nonlinear gain (13)";
   static constexpr bool continuous = true, default_compared = true;
-  template <class S>
-  static Params params(const S& s) { return proposed_params(s); }
+  static constexpr auto params = [](const auto& s) -> Params { return proposed_params(s); };
 };
 
 /// The three forms of the baseline (72).
@@ -61,8 +61,9 @@ struct BacksteppingRow : Row<rt::ConventionalBackstepping, rt::ConventionalBacks
   template <class S>
   static std::string check_selected(const S& s) {
     if (s.backstepping.pressure == rt::PressureSource::Sensor && !s.sensors.pressure.enabled) {
-      return "backstepping.pressure: \"sensor\" needs sensors.pressure.enabled = true for controller.type = \"" +
-             s.controller.type + "\" (or use \"observer\")";
+      const std::string type = "controller.type = \"" + s.controller.type + "\"";
+      return "backstepping.pressure: \"sensor\" needs sensors.pressure.enabled = true for " + type +
+             " (or use \"observer\")";
     }
     return {};
   }
@@ -70,47 +71,47 @@ struct BacksteppingRow : Row<rt::ConventionalBackstepping, rt::ConventionalBacks
 struct Backstepping : BacksteppingRow {
   static constexpr std::string_view name = "backstepping", doc = "the baseline (72) with the printed gains";
   static constexpr bool default_compared = true;
-  template <class S>
-  static Params params(const S& s) { return backstepping_params(s); }
+  static constexpr auto params = [](const auto& s) -> Params { return backstepping_params(s); };
 };
 struct Backstepping1kHz : BacksteppingRow {
   static constexpr std::string_view name = "backstepping_1khz",
                                     doc = "(72) for a 1 kHz loop: k2b = 1500, velocity filter 300 rad/s";
-  template <class S>
-  static Params params(const S& s) { return rt::sampled_1khz_variant(backstepping_params(s)); }
+  static constexpr auto params = [](const auto& s) -> Params {
+    return rt::sampled_1khz_variant(backstepping_params(s));
+  };
 };
 struct BacksteppingTuned : BacksteppingRow {
   static constexpr std::string_view name = "backstepping_tuned",
                                     doc = "(72) for a 1 kHz loop with a working integral (also k0b = 1e5)";
-  template <class S>
-  static Params params(const S& s) { return rt::tuned_1khz_variant(backstepping_params(s)); }
+  static constexpr auto params = [](const auto& s) -> Params {
+    return rt::tuned_1khz_variant(backstepping_params(s));
+  };
 };
 
 struct Pid : Row<rt::PidController, rt::PidControllerParams> {
   static constexpr std::string_view name = "pid", doc = "PID with a filtered derivative and anti-windup",
                                     sections = "pid, reference, axis";
   static constexpr bool default_compared = true;
-  template <class S>
-  static Params params(const S& s) { return pid_params(s); }
+  static constexpr auto params = [](const auto& s) -> Params { return pid_params(s); };
 };
 
 struct Ladrc : Row<rt::LadrcController, rt::LadrcControllerParams> {
-  static constexpr std::string_view name = "ladrc", doc = "linear ADRC of order 1-3 (discrete current-estimator ESO)",
+  static constexpr std::string_view name = "ladrc",
+                                    doc = "linear ADRC of order 1-3 (discrete current-estimator ESO)",
                                     sections = "ladrc, plant, reference, axis";
   static constexpr bool default_compared = true;
-  template <class S>
-  static Params params(const S& s) { return ladrc_params(s); }
+  static constexpr auto params = [](const auto& s) -> Params { return ladrc_params(s); };
 };
 
 struct PVelocityFf : Row<rt::PVelocityFfController, rt::PVelocityFfControllerParams> {
-  static constexpr std::string_view name = "p_vff",
-                                    doc = "P + velocity feedforward through the nominal flow gain (the industrial "
-                                          "position loop)",
-                                    sections = "p_vff, plant, reference, axis";
+  static constexpr std::string_view name = "p_vff", sections = "p_vff, plant, reference, axis";
+  static constexpr std::string_view doc =
+      "P + velocity feedforward through the nominal flow gain (the industrial position loop)";
   using Section = rt::PVelocityFfParams;
   static constexpr param::Info section{"p_vff", "-", "baseline P + velocity feedforward, docs/baselines.md"};
-  template <class S>
-  static Params params(const S& s) { return {s.axis, s.plant, s.template section<Section>(), s.reference}; }
+  static constexpr auto params = [](const auto& s) -> Params {
+    return {s.axis, s.plant, s.template section<Section>(), s.reference};
+  };
 };
 
 template <class... R>
@@ -171,9 +172,11 @@ template <class Sel, class... R>
 constexpr auto select_names(List<R...>) {
   std::array<std::string_view, (std::size_t{Sel::template keep<R>} + ... + 0)> out{};
   std::size_t n = 0;
-  ([&] {
-    if constexpr (Sel::template keep<R>) out[n++] = Sel::template name<R>();
-  }(), ...);
+  (
+      [&] {
+        if constexpr (Sel::template keep<R>) out[n++] = Sel::template name<R>();
+      }(),
+      ...);
   return out;
 }
 struct CreatedHere {
