@@ -209,12 +209,13 @@ void ehs_rt_reset(ehs_rt_controller* c) {
 void ehs_rt_destroy(ehs_rt_controller* c) { delete c; }
 
 const char* ehs_rt_status_name(ehs_rt_status s) {
-  switch (s) {
+  // On the int: EHS_RT_PARAMS_PENDING is a value outside the enum's list (added in ABI 1.3).
+  switch (static_cast<int>(s)) {
     case EHS_RT_INVALID_PARAMS: return "invalid_params";
     case EHS_RT_NULL_ARGUMENT: return "null_argument";
     case EHS_RT_OUT_OF_MEMORY: return "out_of_memory";
     case EHS_RT_BAD_STRUCT_SIZE: return "bad_struct_size";
-    case EHS_RT_PARAMS_PENDING: return "params_pending";
+    case static_cast<int>(EHS_RT_PARAMS_PENDING): return "params_pending";
     default: return ehs::rt::status_name(static_cast<Status>(static_cast<int>(s)));
   }
 }
