@@ -86,9 +86,7 @@ std::string ConventionalBackstepping::law_prepare(const ConventionalBackstepping
 void ConventionalBackstepping::law_adopt() noexcept {
   p_ = prepared_.p;
   c_ = prepared_.c;
-  const std::array<double, 4> z = observer_.state();  // the estimate is kept, the design is new
-  observer_ = *prepared_.observer;
-  observer_.set_state(z);
+  observer_.adopt_design(*prepared_.observer);  // the estimate is kept, the design is new
 }
 
 std::span<const DiagnosticInfo> ConventionalBackstepping::diagnostics() const noexcept { return kDiagnostics; }

@@ -59,9 +59,7 @@ void HgesoBacksteppingController::law_adopt() noexcept {
   p_ = prepared_.p;
   c_ = prepared_.c;
   gains_ = prepared_.gains;
-  const std::array<double, 4> z = observer_.state();  // the estimate is kept, the design is new
-  observer_ = *prepared_.observer;
-  observer_.set_state(z);
+  observer_.adopt_design(*prepared_.observer);  // the estimate is kept, the design is new
 }
 
 std::span<const DiagnosticInfo> HgesoBacksteppingController::diagnostics() const noexcept { return kDiagnostics; }

@@ -95,8 +95,12 @@ class DiscreteHgeso {
   }
 
   [[nodiscard]] const std::array<double, 4>& state() const noexcept { return z_; }
-  /// Sets the estimate z (a run-time change of parameters: a new design keeps the old estimate).
-  void set_state(const std::array<double, 4>& z) noexcept { z_ = z; }
+  /// A run-time change of parameters: `design`'s gains and model, this observer's estimate.
+  void adopt_design(const DiscreteHgeso& design) noexcept {
+    const std::array<double, 4> z = z_;
+    *this = design;
+    z_ = z;
+  }
   [[nodiscard]] const std::array<double, 4>& gains() const noexcept { return Lc_; }
   [[nodiscard]] const DiscreteObserverModel& model() const noexcept { return m_; }
   [[nodiscard]] double sample_time_s() const noexcept { return Ts_; }
