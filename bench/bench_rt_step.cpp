@@ -8,7 +8,8 @@
 //
 // BM_Step is the usual Google Benchmark mean per step. BM_StepPercentiles times 1e6 individual
 // steps with std::chrono::steady_clock (clock overhead subtracted, reported as clock_ns) and reports
-// counters median_ns, p99_ns, p999_ns and max_ns.
+// counters median_ns, p99_ns, p999_ns and max_ns. BM_CStep is BM_Step through the C ABI
+// (ehs_rt_step: the input struct mapped to AxisInput by walking its description, the output copied).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -16,6 +17,7 @@
 #include <cmath>
 #include <vector>
 
+#include "ehs/rt/ehs_rt.h"
 #include "ehs/rt/hgeso_controller.hpp"
 
 using namespace ehs;
@@ -46,6 +48,32 @@ void BM_Step(benchmark::State& state) {
 }
 BENCHMARK(BM_Step<false>)->Name("BM_Step");
 BENCHMARK(BM_Step<true>)->Name("BM_StepShaper");
+
+void BM_CStep(benchmark::State& state) {
+  ehs_rt_params p;
+  ehs_rt_default_params(&p);
+  ehs_rt_controller* c = nullptr;
+  char err[256];
+  if (ehs_rt_create(&p, &c, err, sizeof err) != EHS_RT_OK) {
+    state.SkipWithError(err);
+    return;
+  }
+  ehs_rt_input in;
+  ehs_rt_default_input(&in);
+  ehs_rt_output out;
+  out.struct_size = sizeof out;
+  long k = 0;
+  for (auto _ : state) {
+    in.time_s = static_cast<double>(k++) * 1e-3;
+    in.position_m = 0.02 * std::sin(3.14159 * in.time_s - 0.001);
+    in.load_pressure_Pa = 0.0;
+    benchmark::DoNotOptimize(ehs_rt_step(c, &in, &out));
+    benchmark::DoNotOptimize(out.current_mA);
+  }
+  state.SetItemsProcessed(state.iterations());
+  ehs_rt_destroy(c);
+}
+BENCHMARK(BM_CStep);
 
 template <bool streamed>
 void BM_StepPercentiles(benchmark::State& state) {

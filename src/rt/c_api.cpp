@@ -3,6 +3,7 @@
 // descriptions (c_abi_fields.hpp) against the generated table (c_abi_table.inc).
 #include "ehs/rt/ehs_rt.h"
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -42,6 +43,8 @@ struct ehs_rt_controller {
 namespace {
 
 using namespace ehs::rt::c_abi::detail;
+using ehs::rt::c_abi::CType;
+using ehs::rt::c_abi::Slot;
 
 void write_error(char* err, std::size_t n, const char* msg) {
   if (err == nullptr || n == 0) return;
@@ -67,6 +70,64 @@ ehs_rt_status check_args(const CStruct* p, ehs_rt_controller** out, std::size_t 
   return EHS_RT_OK;
 }
 
+/// ehs_rt_step's copy of the input struct: per field, where it is in ehs_rt_input and in AxisInput,
+/// from one walk of AxisInput's description against the generated table (SlotWalk checks names
+/// and types). Made once, at the first create; the hot path then copies without walking.
+struct InputCopy {
+  struct Field {
+    std::size_t c_offset, cpp_offset;
+    bool flag;  // C int -> bool
+  };
+  std::array<Field, 16> fields{};
+  std::size_t count = 0;
+  std::string error;  // empty if the table matches the description
+};
+
+class PlanInput : public SlotWalk {
+ public:
+  PlanInput(ehs::rt::AxisInput& base, InputCopy& plan)
+      : SlotWalk(slots_of(static_cast<const ehs_rt_input*>(nullptr))), base_(base), plan_(plan) {}
+  void number(double& x, const ehs::param::Info& i, const ehs::param::Range&) { add(next(i, CType::Double), &x, false); }
+  void flag(bool& b, const ehs::param::Info& i) { add(next(i, CType::Int), &b, true); }
+  template <class Int>
+  void integer(Int&, const ehs::param::Info& i, const ehs::param::Range&) {
+    unsupported(i);
+  }
+  template <class E>
+  void choice(E&, const ehs::param::Info& i, const ehs::param::Choices<E>&) {
+    unsupported(i);
+  }
+
+ private:
+  void add(const Slot* s, const void* field, bool flag) {
+    if (s == nullptr) return;
+    if (plan_.count == plan_.fields.size()) {
+      if (error.empty()) error = "ehs_rt: the input struct has more fields than InputCopy holds";
+      return;
+    }
+    const auto at = static_cast<std::size_t>(static_cast<const unsigned char*>(field) -
+                                             reinterpret_cast<const unsigned char*>(&base_));
+    plan_.fields[plan_.count++] = {s->offset, at, flag};
+  }
+  void unsupported(const ehs::param::Info& i) {
+    if (error.empty()) error = "ehs_rt: input field " + std::string(i.name) + " is neither a number nor a flag";
+  }
+  ehs::rt::AxisInput& base_;
+  InputCopy& plan_;
+};
+
+const InputCopy& input_copy() {
+  static const InputCopy plan = [] {
+    InputCopy p;
+    ehs::rt::AxisInput base;
+    PlanInput walk(base, p);
+    ehs::rt::c_abi::describe_c(base, walk);
+    p.error = walk.error.empty() && !walk.complete() ? "ehs_rt: the C ABI table of ehs_rt_input is stale" : walk.error;
+    return p;
+  }();
+  return plan;
+}
+
 /// Every create function: the pointers and struct_size (rules 1, 4), the C struct read into the
 /// C++ one (rule 3), validation, construction; no exception crosses the boundary.
 template <class Controller, class Params, class CStruct>
@@ -74,11 +135,8 @@ ehs_rt_status create(const CStruct* cp, std::size_t min_size, ehs_rt_controller*
                      std::size_t err_size, Params p = {}) {
   if (auto s = check_args(cp, out, min_size, err, err_size); s != EHS_RT_OK) return s;
   try {
-    // The input's table, checked here so that ehs_rt_step's walk of it never meets a mismatch.
-    ehs_rt_input in{};
-    ehs::rt::AxisInput a;
-    in.struct_size = sizeof in;
-    if (const std::string e = params_from_c(in, a); !e.empty()) {
+    // The input's copy plan, made (and its table checked) here, before any ehs_rt_step.
+    if (const std::string& e = input_copy().error; !e.empty()) {
       write_error(err, err_size, e.c_str());
       return EHS_RT_INVALID_PARAMS;
     }
@@ -182,11 +240,24 @@ ehs_rt_status ehs_rt_step(ehs_rt_controller* ctl, const ehs_rt_input* in, ehs_rt
     }
     return bad;
   }
-  // The fields within struct_size (rule 3); the others keep AxisInput's "not given". No allocation:
-  // the walk met no mismatch at create, so it writes no message.
+  // The fields within struct_size (rule 3); the others keep AxisInput's "not given". The plan was
+  // made (and checked against the table) at create: plain copies, no allocation.
   ehs::rt::AxisInput p;
-  FromC read(in, in->struct_size, slots_of(in));
-  ehs::rt::c_abi::describe_c(p, read);
+  const auto* c = reinterpret_cast<const unsigned char*>(in);
+  auto* d = reinterpret_cast<unsigned char*>(&p);
+  const InputCopy& plan = input_copy();
+  for (std::size_t k = 0; k < plan.count; ++k) {
+    const InputCopy::Field& f = plan.fields[k];
+    if (f.flag) {
+      int v = 0;
+      if (!present(in->struct_size, f.c_offset, sizeof v)) continue;
+      std::memcpy(&v, c + f.c_offset, sizeof v);
+      const bool b = v != 0;
+      std::memcpy(d + f.cpp_offset, &b, sizeof b);
+    } else if (present(in->struct_size, f.c_offset, sizeof(double))) {
+      std::memcpy(d + f.cpp_offset, c + f.c_offset, sizeof(double));
+    }
+  }
   ehs::rt::AxisOutput ao;
   const Status s = ctl->impl->step(p, ao);
   out->current_mA = ao.current_mA;
