@@ -441,12 +441,23 @@ TEST(ContinuousLoop, RejectsBadIntegratorAndCvodeSettings) {
                                                 "cvode.initial_step_s", "must be finite and >= 0"))
         << h;
   }
-  EXPECT_TRUE(ehs::test::names_field_and_rule(bad([](P s) { s.cvode.max_nonlinear_iterations = 0; }),
-                                              "cvode.max_nonlinear_iterations", "must be >= 1"));
-  EXPECT_TRUE(ehs::test::names_field_and_rule(bad([](P s) { s.cvode.jacobian_every_steps = 0; }),
-                                              "cvode.jacobian_every_steps", "must be >= 1"));
-  EXPECT_TRUE(ehs::test::names_field_and_rule(bad([](P s) { s.cvode.setup_every_steps = 0; }),
-                                              "cvode.setup_every_steps", "must be >= 1"));
+  // Upper bounds too: the values are handed to CVODE as int / long.
+  for (std::int64_t n : {std::int64_t{0}, std::int64_t{1001}, std::int64_t{1} << 40}) {
+    EXPECT_TRUE(ehs::test::names_field_and_rule(bad([n](P s) { s.cvode.max_nonlinear_iterations = n; }),
+                                                "cvode.max_nonlinear_iterations", "must be in 1..1000"))
+        << n;
+  }
+  for (std::int64_t n : {std::int64_t{0}, std::int64_t{1000000001}}) {
+    EXPECT_TRUE(ehs::test::names_field_and_rule(bad([n](P s) { s.cvode.jacobian_every_steps = n; }),
+                                                "cvode.jacobian_every_steps", "must be in 1..1000000000"))
+        << n;
+    EXPECT_TRUE(ehs::test::names_field_and_rule(bad([n](P s) { s.cvode.setup_every_steps = n; }),
+                                                "cvode.setup_every_steps", "must be in 1..1000000000"))
+        << n;
+  }
+  EXPECT_TRUE(ehs::test::names_field_and_rule(
+      bad([](P s) { s.cvode.linear_solver = static_cast<ehs::sim::CvodeLinearSolver>(9); }), "cvode.linear_solver",
+      "must be one of: eigen_lu, sundials_dense"));
 }
 
 TEST(ContinuousLoop, RejectsEachInvalidComponentOfTheSpec) {

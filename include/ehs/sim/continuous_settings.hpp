@@ -41,12 +41,12 @@ struct CvodeSettings {
     v.number(max_step_s, {"max_step_s", "s", "bound on CVODE's internal step (0 = none)"}, non_negative());
     v.number(initial_step_s, {"initial_step_s", "s", "CVODE's first step (0 = estimated by CVODE)"}, non_negative());
     v.integer(max_nonlinear_iterations, {"max_nonlinear_iterations", "-", "Newton iterations per step"},
-              at_least(1.0));
+              closed(1.0, 1000.0));
     v.integer(jacobian_every_steps,
               {"jacobian_every_steps", "-", "re-evaluate the difference-quotient Jacobian at least this often"},
-              at_least(1.0));
+              closed(1.0, 1e9));
     v.integer(setup_every_steps, {"setup_every_steps", "-", "re-factor the Newton matrix at least this often"},
-              at_least(1.0));
+              closed(1.0, 1e9));
     v.flag(stability_limit_detection,
            {"stability_limit_detection", "-",
             "CVODE's BDF stability limit detection: lower the order where the step is bounded by stability, not "
