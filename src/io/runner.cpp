@@ -48,8 +48,7 @@ RunOutcome run_scenario(const Scenario& s, const RunOptions& options) {
         // longer traces are formatted while they are written, as without the option.
         constexpr double kMaxRowsFormattedAhead = 1e5;
         std::optional<TraceCsvFormatter> csv;
-        const double rows = std::floor(s.sim.run.duration_s / s.sim.run.output_interval_s + 1e-9) + 1.0;
-        if (options.format_trace_csv && rows <= kMaxRowsFormattedAhead) {
+        if (options.format_trace_csv && s.sim.run.output_rows() <= kMaxRowsFormattedAhead) {
           csv.emplace();
         }
         o.result = sim::simulate_continuous(continuous_spec(s), continuous_sim(s), csv ? &*csv : nullptr);

@@ -20,8 +20,7 @@ std::string ContinuousSimParams::validate(std::string_view prefix) const {
     return param::join(prefix, "stroke_m") + ": must be finite and > 0 (got " + param::format_number(stroke_m) + ")";
   }
   // The trace is kept in memory: its size is bounded before the run (no overflowing row count).
-  if (const double rows = std::floor(duration_s / output_interval_s + 1e-9) + 1.0;
-      !(rows <= static_cast<double>(max_trace_rows))) {
+  if (const double rows = output_rows(); !(rows <= static_cast<double>(max_trace_rows))) {
     const std::string d = param::join(prefix, "duration_s"), o = param::join(prefix, "output_interval_s"),
                       m = param::join(prefix, "max_trace_rows");
     char buf[200];
@@ -31,6 +30,10 @@ std::string ContinuousSimParams::validate(std::string_view prefix) const {
            m + ")";
   }
   return {};
+}
+
+double ContinuousSimParams::output_rows() const noexcept {
+  return std::floor(duration_s / output_interval_s + 1e-9) + 1.0;
 }
 
 namespace {
@@ -110,7 +113,7 @@ RunResult simulate_continuous(const ContinuousLoopSpec& spec, const ContinuousSi
   for (int i = 0; i < 7; ++i) q[i] = x0[i] * kInvScale[i];
 
   result.trace.reserve(static_cast<std::size_t>(sim.duration_s / sim.output_interval_s) + 2);
-  if (rows) rows->begin(0.0, std::floor(sim.duration_s / sim.output_interval_s + 1e-9) * sim.output_interval_s);
+  if (rows) rows->begin(0.0, (sim.output_rows() - 1.0) * sim.output_interval_s);
   auto record = [&](double t, const State& qs) {
     State x;
     for (int i = 0; i < 7; ++i) x[i] = qs[i] * kScale[i];

@@ -26,10 +26,9 @@ class EigenFactors final : public Factors {
   using Vector = Eigen::Matrix<double, N, 1>;
 
  public:
-  explicit EigenFactors(Eigen::Index n) : n_(n), a_(n, n), lu_(n), b_(n) {}
+  explicit EigenFactors(Eigen::Index n) : n_(n), lu_(n), b_(n) {}
   bool factor(const double* a) override {
-    a_ = Eigen::Map<const Matrix>(a, n_, n_);
-    lu_.compute(a_);
+    lu_.compute(Eigen::Map<const Matrix>(a, n_, n_));  // copied into the factors' own storage
     return (lu_.matrixLU().diagonal().array() != 0.0).all();
   }
   void solve(const double* b, double* x) override {
@@ -39,7 +38,6 @@ class EigenFactors final : public Factors {
 
  private:
   Eigen::Index n_;
-  Matrix a_;
   Eigen::PartialPivLU<Matrix> lu_;
   Vector b_;
 };
