@@ -4,6 +4,7 @@
 usage: test_plots.py EHS_BINARY SOURCE_DIR   (registered with ctest by tests/plots.cmake)
 """
 import os
+import re
 import shutil
 import struct
 import subprocess
@@ -416,6 +417,79 @@ class Plots(unittest.TestCase):
         while plotters() and time.monotonic() < deadline:
             time.sleep(0.1)
         self.assertEqual(plotters(), [])
+
+    def test_a_terminated_ehs_stops_its_plotting_processes_before_it_removes_their_files(self):
+        """SIGTERM while a plotting process and its worker are busy in the staging directory:
+        ehs stops them (their process group) before it removes the directory, so neither sees it
+        go nor writes into it while it goes. A stand-in interpreter (--python) writes and lists
+        files there without pause until it is killed; `ehs reproduce` (the streamed plotting) and
+        `ehs compare` (a plotting script run after the files) both."""
+        import signal
+        import stat
+        import time
+
+        probe = os.path.join(self.tmp, "probe_python")
+        with open(probe, "w") as f:
+            f.write("""#!/usr/bin/python3
+import os, sys
+d = sys.argv[-1]  # the staging directory, as the plotting scripts get it
+os.fork()  # two writers, as the plotting process and its worker
+print("probing", os.getpid(), flush=True)
+n = 0
+while True:
+    try:
+        with open(os.path.join(d, "probe-%d-%d" % (os.getpid(), n % 8)), "w") as f:
+            f.write("x" * 4096)
+        os.listdir(d)
+    except OSError as e:
+        print("PROBE: the staging directory went while its plotting process ran:", e, file=sys.stderr, flush=True)
+        sys.exit(1)
+    n += 1
+""")
+        os.chmod(probe, stat.S_IRWXU)
+        scen = os.path.join(self.tmp, "scen_probe")
+        os.makedirs(scen, exist_ok=True)
+        with open(scenario("fig1_sine")) as f:
+            text = re.sub(r"(?m)^duration_s = .*$", "duration_s = 0.2", f.read())
+        with open(os.path.join(scen, "fig1_sine.toml"), "w") as f:
+            f.write(text)
+        with open(scenario("table2")) as f:
+            text = re.sub(r"(?m)^duration_s = .*$", "duration_s = 0.2", f.read())
+        with open(os.path.join(self.tmp, "table2.toml"), "w") as f:  # not in scen: reproduce runs only fig1
+            f.write(text)
+
+        def probes(parent):
+            found = []
+            for pid in filter(str.isdigit, os.listdir("/proc")):
+                try:
+                    with open(f"/proc/{pid}/cmdline", "rb") as f:
+                        cmd = f.read()
+                    if probe.encode() in cmd and parent.encode() in cmd:
+                        found.append(pid)
+                except OSError:
+                    pass
+            return found
+
+        for name, args in (("reproduce", ["reproduce", "--scenarios", scen]),
+                           ("compare", ["compare", os.path.join(self.tmp, "table2.toml"), "--controllers", "pid"])):
+            with self.subTest(command=name):
+                parent = os.path.join(self.tmp, "probe_parent_" + name)
+                os.makedirs(parent, exist_ok=True)
+                p = subprocess.Popen([EHS, *args, "--out", os.path.join(parent, "r"), "--python", probe],
+                                     stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                seen = 0
+                for line in p.stdout:
+                    seen += line.startswith("probing")
+                    if seen == 2:
+                        break
+                self.assertEqual(seen, 2, "the stand-in plotting processes did not start")
+                time.sleep(0.3)  # both writing
+                p.send_signal(signal.SIGTERM)
+                _, err = p.communicate(timeout=60)
+                self.assertEqual(p.returncode, -signal.SIGTERM, err)
+                self.assertNotIn("PROBE", err)
+                self.assertEqual([n for n in os.listdir(parent) if not n.endswith(".lock")], [])
+                self.assertEqual(probes(parent), [])
 
 
 if __name__ == "__main__":

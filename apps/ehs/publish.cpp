@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
+#include <vector>
 
 #include "commands.hpp"
 #include "ehs/io/publication.hpp"
@@ -35,17 +36,28 @@ std::string exit_text(int status) {
   return fmt::format("wait status {}", status);
 }
 
-}  // namespace
-
-PlotStream::PlotStream(const PlotOptions& plots, const std::string& dir) {
-  const std::string script = data_dir("scripts") + "/" + (plots.scripts.empty() ? "plot_results.py" : plots.scripts[0]);
-  cmdline_ = shell_quote(plots.python) + " " + shell_quote(script) + " --stream " + shell_quote(dir);
-  int p[2];
-  if (::pipe2(p, O_CLOEXEC) != 0) throw std::runtime_error(std::string("cannot make a pipe: ") + std::strerror(errno));
+// Starts argv[0] (searched on PATH) in a process group of its own, with `stdin_fd` (if >= 0) as
+// its stdin and this process's stdout and stderr, signals unblocked and at their defaults. The
+// publication's signal handler stops that group before it removes the staging directory
+// (io::stop_helper_group_on_signal): a Ctrl-C or SIGTERM of ehs never leaves a plotting process
+// drawing from files that are being removed. The group is not the terminal's foreground group, so
+// the helper is started with SIGTTOU and SIGTTIN ignored (a terminal with `stty tostop` would
+// otherwise stop it at its first progress line). Returns the pid (= the group id); throws.
+pid_t spawn_helper(std::vector<std::string> args, int stdin_fd, const std::string& cmdline) {
+  // Signals blocked until the group is registered: a signal in between would miss the helper.
+  sigset_t stop_signals, old_mask;
+  sigemptyset(&stop_signals);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&stop_signals, sig);
+  ::sigprocmask(SIG_BLOCK, &stop_signals, &old_mask);
+  struct sigaction ign {}, old_ttou {}, old_ttin {};
+  ign.sa_handler = SIG_IGN;
+  sigemptyset(&ign.sa_mask);
+  ::sigaction(SIGTTOU, &ign, &old_ttou);  // inherited as ignored through exec
+  ::sigaction(SIGTTIN, &ign, &old_ttin);
   posix_spawn_file_actions_t actions;
   posix_spawnattr_t attr;
   posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, p[0], 0);  // dup2 clears close-on-exec on fd 0
+  if (stdin_fd >= 0) posix_spawn_file_actions_adddup2(&actions, stdin_fd, 0);  // clears close-on-exec
   posix_spawnattr_init(&attr);
   sigset_t none, dfl;
   sigemptyset(&none);
@@ -53,21 +65,56 @@ PlotStream::PlotStream(const PlotOptions& plots, const std::string& dir) {
   for (int sig : {SIGPIPE, SIGINT, SIGTERM, SIGHUP}) sigaddset(&dfl, sig);
   posix_spawnattr_setsigmask(&attr, &none);  // the publication blocks signals around its steps
   posix_spawnattr_setsigdefault(&attr, &dfl);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
-  std::string a0 = plots.python, a2 = "--stream", a3 = dir;
-  std::string a1 = script;
-  char* argv[] = {a0.data(), a1.data(), a2.data(), a3.data(), nullptr};
+  posix_spawnattr_setpgroup(&attr, 0);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETPGROUP);
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
   std::fflush(stdout);
-  const int rc = ::posix_spawnp(&pid_, a0.c_str(), &actions, &attr, argv, environ);
+  std::fflush(stderr);
+  pid_t pid = -1;
+  const int rc = ::posix_spawnp(&pid, argv[0], &actions, &attr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   posix_spawnattr_destroy(&attr);
-  ::close(p[0]);
+  if (rc == 0) io::stop_helper_group_on_signal(pid);
+  ::sigaction(SIGTTOU, &old_ttou, nullptr);
+  ::sigaction(SIGTTIN, &old_ttin, nullptr);
+  ::sigprocmask(SIG_SETMASK, &old_mask, nullptr);
   if (rc != 0) {
-    ::close(p[1]);
-    pid_ = -1;
-    throw std::runtime_error("cannot start the plotting process " + cmdline_ + ": " + std::strerror(rc) +
+    throw std::runtime_error("cannot start the plotting process " + cmdline + ": " + std::strerror(rc) +
                              " (--python names the interpreter)");
   }
+  return pid;
+}
+
+// Waits for a helper started by spawn_helper; returns its wait status (-1 if it cannot be had).
+int wait_helper(pid_t pid) {
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) {
+      status = -1;
+      break;
+    }
+  }
+  io::stop_helper_group_on_signal(0);
+  return status;
+}
+
+}  // namespace
+
+PlotStream::PlotStream(const PlotOptions& plots, const std::string& dir) {
+  const std::string script = data_dir("scripts") + "/" + (plots.scripts.empty() ? "plot_results.py" : plots.scripts[0]);
+  cmdline_ = shell_quote(plots.python) + " " + shell_quote(script) + " --stream " + shell_quote(dir);
+  int p[2];
+  if (::pipe2(p, O_CLOEXEC) != 0) throw std::runtime_error(std::string("cannot make a pipe: ") + std::strerror(errno));
+  try {
+    pid_ = spawn_helper({plots.python, script, "--stream", dir}, p[0], cmdline_);
+  } catch (...) {
+    ::close(p[0]);
+    ::close(p[1]);
+    throw;
+  }
+  ::close(p[0]);
   fd_ = p[1];
   // A plotting process that died makes writes fail with EPIPE (reported by finish()), not kill us.
   struct sigaction ign {};
@@ -106,13 +153,7 @@ int PlotStream::wait_child() {
     ::close(fd_);
     fd_ = -1;
   }
-  int status = 0;
-  while (::waitpid(pid_, &status, 0) < 0) {
-    if (errno != EINTR) {
-      status = -1;
-      break;
-    }
-  }
+  const int status = wait_helper(pid_);
   pid_ = -1;
   return status;
 }
@@ -131,7 +172,8 @@ void publish_results(const std::string& out, const std::vector<io::OutputFile>& 
       const std::string path = data_dir("scripts") + "/" + script;
       const std::string cmdline =
           shell_quote(plots.python) + " " + shell_quote(path) + " " + shell_quote(pub.staging_dir());
-      if (std::system(cmdline.c_str()) != 0) throw std::runtime_error("plotting failed: " + cmdline);
+      const int status = wait_helper(spawn_helper({plots.python, path, pub.staging_dir()}, -1, cmdline));
+      if (status != 0) throw std::runtime_error("plotting failed (" + exit_text(status) + "): " + cmdline);
     }
     io::test_hook("plotted");
   }

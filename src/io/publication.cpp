@@ -7,7 +7,10 @@
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/syscall.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <ctime>
 
 #include <cerrno>
 #include <climits>
@@ -39,8 +42,11 @@ void test_hook(const char* step) {
 
 // ---------------------------------------------------------------------------------------------
 // Signal handling: SIGINT / SIGTERM during a publication remove its staging directory (and put a
-// moved-aside DIR back), then the signal takes its default action. Everything the handler uses
-// is async-signal-safe: fixed buffers, open/getdents64/unlinkat/rename.
+// moved-aside DIR back), then the signal takes its default action. A helper process group that
+// writes into the staging directory (the plotting process, stop_helper_group_on_signal) is stopped
+// and waited for first, so that nothing is reading or writing there while it goes. Everything the
+// handler uses is async-signal-safe: fixed buffers, open/getdents64/unlinkat/rename,
+// kill/waitpid/nanosleep.
 
 namespace {
 
@@ -51,6 +57,7 @@ struct SignalState {
   char staging[PATH_MAX] = {};
   char old[PATH_MAX] = {};  // DIR moved aside (fallback swap)
   char dir[PATH_MAX] = {};
+  volatile sig_atomic_t helper_group = 0;  // process group id of the plotting process; 0: none
   struct sigaction previous_int {}, previous_term {}, previous_hup {};
 };
 SignalState g_sig;
@@ -91,8 +98,41 @@ bool remove_tree_at(int at, const char* path, int depth) noexcept {
   return ::unlinkat(at, path, AT_REMOVEDIR) == 0;
 }
 
+void sleep_ms(long ms) noexcept {
+  struct timespec t {0, ms * 1000000L};
+  while (::nanosleep(&t, &t) != 0 && errno == EINTR) {
+  }
+}
+
+// SIGTERM to the helper group; its leader (our child) waited for, SIGKILL to the group after 2 s;
+// then the rest of the group (its own children, reaped by init once orphaned) given 1 s to vanish.
+void stop_helper_group() noexcept {
+  const pid_t g = g_sig.helper_group;
+  if (g <= 0) return;
+  ::kill(-g, SIGTERM);
+  bool leader_gone = false;
+  for (int i = 0; i < 400 && !leader_gone; ++i) {
+    int status = 0;
+    const pid_t r = ::waitpid(g, &status, WNOHANG);
+    leader_gone = r == g || (r < 0 && errno != EINTR);
+    if (!leader_gone) sleep_ms(5);
+  }
+  if (!leader_gone) {
+    ::kill(-g, SIGKILL);
+    int status = 0;
+    while (::waitpid(g, &status, 0) < 0 && errno == EINTR) {
+    }
+  }
+  for (int i = 0; i < 200 && ::kill(-g, 0) == 0; ++i) {
+    if (i == 100) ::kill(-g, SIGKILL);
+    sleep_ms(5);
+  }
+  g_sig.helper_group = 0;
+}
+
 void on_signal(int sig) {
   const int saved = errno;
+  stop_helper_group();
   switch (g_sig.phase) {
     case kStaged: remove_tree_at(AT_FDCWD, g_sig.staging, 0); break;
     case kAside:
@@ -291,6 +331,8 @@ Publication::~Publication() {
   g_sig.phase = kIdle;
   restore_handlers();
 }
+
+void stop_helper_group_on_signal(pid_t pgid) noexcept { g_sig.helper_group = pgid > 0 ? pgid : 0; }
 
 void Publication::write(const std::vector<OutputFile>& files) {
   for (const auto& f : files) {

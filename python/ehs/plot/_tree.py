@@ -289,8 +289,9 @@ def main(argv=None):
         return 2
     jobs = a.jobs or min(2, os.cpu_count() or 1)
     if a.stream:
-        # Interrupted with the caller (Ctrl-C reaches the whole process group): die quietly, the
-        # caller removes what was staged. Set before the workers fork, so they inherit it.
+        # Stopped by the caller (ehs starts this process in a process group of its own and, on
+        # Ctrl-C or SIGTERM, stops the group before it removes what was staged): die quietly.
+        # Set before the workers fork, so they inherit it.
         signal.signal(signal.SIGINT, signal.SIG_DFL)
         signal.signal(signal.SIGTERM, signal.SIG_DFL)
         return stream(a.dir, jobs, sys.stdin, open(os.devnull, "w") if a.quiet else sys.stdout)
