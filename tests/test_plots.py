@@ -426,6 +426,7 @@ class Plots(unittest.TestCase):
         `ehs compare` (a plotting script run after the files) both."""
         import signal
         import stat
+        import threading
         import time
 
         probe = os.path.join(self.tmp, "probe_python")
@@ -434,7 +435,7 @@ class Plots(unittest.TestCase):
 import os, sys
 d = sys.argv[-1]  # the staging directory, as the plotting scripts get it
 os.fork()  # two writers, as the plotting process and its worker
-print("probing", os.getpid(), flush=True)
+os.write(1, b"probing %d\\n" % os.getpid())  # one write: the two lines do not interleave
 n = 0
 while True:
     try:
@@ -477,6 +478,10 @@ while True:
                 os.makedirs(parent, exist_ok=True)
                 p = subprocess.Popen([EHS, *args, "--out", os.path.join(parent, "r"), "--python", probe],
                                      stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                # A test that fails, not one that hangs: everything killed after 60 s.
+                watchdog = threading.Timer(60, lambda: [p.kill()] + [os.kill(int(q), signal.SIGKILL) for q in probes(parent)])
+                watchdog.start()
+                self.addCleanup(watchdog.cancel)
                 seen = 0
                 for line in p.stdout:
                     seen += line.startswith("probing")
