@@ -1,5 +1,5 @@
 // Publication of a results directory as a whole (see ehs/io/publication.hpp): staging, lock, swap,
-// signal handling, stale siblings, test hooks.
+// stale siblings, test hooks. Its signal handling: publication_signals.hpp.
 #include "ehs/io/publication.hpp"
 
 #include <fcntl.h>
@@ -7,10 +7,7 @@
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/syscall.h>
-#include <sys/wait.h>
 #include <unistd.h>
-
-#include <ctime>
 
 #include <cerrno>
 #include <climits>
@@ -21,10 +18,20 @@
 #include <stdexcept>
 
 #include "out_dir.hpp"
+#include "publication_signals.hpp"
 
 namespace ehs::io {
 namespace fs = std::filesystem;
 using detail::OutPath;
+using detail::g_sig;
+using detail::kAside;
+using detail::kIdle;
+using detail::kStaged;
+using detail::kSwapped;
+using detail::SignalsBlocked;
+using detail::copy_path;
+using detail::install_handlers;
+using detail::restore_handlers;
 
 // ---------------------------------------------------------------------------------------------
 // Test hook
@@ -40,158 +47,7 @@ void test_hook(const char* step) {
   }
 }
 
-// ---------------------------------------------------------------------------------------------
-// Signal handling: SIGINT / SIGTERM during a publication remove its staging directory (and put a
-// moved-aside DIR back), then the signal takes its default action. A helper process group that
-// writes into the staging directory (the plotting process, stop_helper_group_on_signal) is stopped
-// and waited for first, so that nothing is reading or writing there while it goes. Everything the
-// handler uses is async-signal-safe: fixed buffers, open/getdents64/unlinkat/rename,
-// kill/waitpid/nanosleep.
-
 namespace {
-
-enum Phase : int { kIdle = 0, kStaged = 1, kAside = 2, kSwapped = 3 };
-
-struct SignalState {
-  volatile sig_atomic_t phase = kIdle;
-  char staging[PATH_MAX] = {};
-  char old[PATH_MAX] = {};  // DIR moved aside (fallback swap)
-  char dir[PATH_MAX] = {};
-  volatile sig_atomic_t helper_group = 0;  // process group id of the plotting process; 0: none
-  struct sigaction previous_int {}, previous_term {}, previous_hup {};
-};
-SignalState g_sig;
-
-// Removes the tree at `path` (relative to directory fd `at`), depth-limited. True if it is gone.
-bool remove_tree_at(int at, const char* path, int depth) noexcept {
-  if (::unlinkat(at, path, 0) == 0 || errno == ENOENT) return true;
-  if (depth > 32) return false;
-  const int fd = ::openat(at, path, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
-  if (fd < 0) return false;
-  struct Dirent64 {
-    unsigned long long d_ino;
-    long long d_off;
-    unsigned short d_reclen;
-    unsigned char d_type;
-    char d_name[1];
-  };
-  alignas(8) char buf[4096];
-  // Passes over the directory until it reads empty or a pass removes nothing.
-  for (;;) {
-    bool seen = false, removed = false;
-    ::lseek(fd, 0, SEEK_SET);
-    for (;;) {
-      const long n = ::syscall(SYS_getdents64, fd, buf, sizeof buf);
-      if (n <= 0) break;
-      for (long off = 0; off < n;) {
-        const auto* d = reinterpret_cast<const Dirent64*>(buf + off);
-        off += d->d_reclen;
-        const char* nm = d->d_name;
-        if (nm[0] == '.' && (nm[1] == 0 || (nm[1] == '.' && nm[2] == 0))) continue;
-        seen = true;
-        if (remove_tree_at(fd, nm, depth + 1)) removed = true;
-      }
-    }
-    if (!seen || !removed) break;
-  }
-  ::close(fd);
-  return ::unlinkat(at, path, AT_REMOVEDIR) == 0;
-}
-
-void sleep_ms(long ms) noexcept {
-  struct timespec t {0, ms * 1000000L};
-  while (::nanosleep(&t, &t) != 0 && errno == EINTR) {
-  }
-}
-
-// SIGTERM to the helper group; its leader (our child) waited for, SIGKILL to the group after 2 s;
-// then the rest of the group (its own children, reaped by init once orphaned) given 1 s to vanish.
-void stop_helper_group() noexcept {
-  const pid_t g = g_sig.helper_group;
-  if (g <= 0) return;
-  ::kill(-g, SIGTERM);
-  bool leader_gone = false;
-  for (int i = 0; i < 400 && !leader_gone; ++i) {
-    int status = 0;
-    const pid_t r = ::waitpid(g, &status, WNOHANG);
-    leader_gone = r == g || (r < 0 && errno != EINTR);
-    if (!leader_gone) sleep_ms(5);
-  }
-  if (!leader_gone) {
-    ::kill(-g, SIGKILL);
-    int status = 0;
-    while (::waitpid(g, &status, 0) < 0 && errno == EINTR) {
-    }
-  }
-  for (int i = 0; i < 200 && ::kill(-g, 0) == 0; ++i) {
-    if (i == 100) ::kill(-g, SIGKILL);
-    sleep_ms(5);
-  }
-  g_sig.helper_group = 0;
-}
-
-void on_signal(int sig) {
-  const int saved = errno;
-  stop_helper_group();
-  switch (g_sig.phase) {
-    case kStaged: remove_tree_at(AT_FDCWD, g_sig.staging, 0); break;
-    case kAside:
-      ::rename(g_sig.old, g_sig.dir);  // the old result back in place
-      remove_tree_at(AT_FDCWD, g_sig.staging, 0);
-      break;
-    case kSwapped:  // the new result is in place; remove what was DIR
-      remove_tree_at(AT_FDCWD, g_sig.staging, 0);
-      remove_tree_at(AT_FDCWD, g_sig.old, 0);
-      break;
-    default: break;
-  }
-  g_sig.phase = kIdle;
-  errno = saved;
-  struct sigaction dfl {};
-  dfl.sa_handler = SIG_DFL;
-  sigemptyset(&dfl.sa_mask);
-  ::sigaction(sig, &dfl, nullptr);
-  ::raise(sig);
-}
-
-void copy_path(char (&dst)[PATH_MAX], const std::string& src) {
-  if (src.size() >= PATH_MAX) throw std::runtime_error("path too long: " + src);
-  std::memcpy(dst, src.c_str(), src.size() + 1);
-}
-
-void install_handlers() {
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  ::sigaction(SIGINT, &sa, &g_sig.previous_int);
-  ::sigaction(SIGTERM, &sa, &g_sig.previous_term);
-  ::sigaction(SIGHUP, &sa, &g_sig.previous_hup);
-}
-
-void restore_handlers() {
-  ::sigaction(SIGINT, &g_sig.previous_int, nullptr);
-  ::sigaction(SIGTERM, &g_sig.previous_term, nullptr);
-  ::sigaction(SIGHUP, &g_sig.previous_hup, nullptr);
-}
-
-// The phase is changed with the signals blocked, so the handler never sees a half-written path.
-class SignalsBlocked {
- public:
-  SignalsBlocked() {
-    sigset_t s;
-    sigemptyset(&s);
-    sigaddset(&s, SIGINT);
-    sigaddset(&s, SIGTERM);
-    sigaddset(&s, SIGHUP);
-    ::sigprocmask(SIG_BLOCK, &s, &old_);
-  }
-  ~SignalsBlocked() { ::sigprocmask(SIG_SETMASK, &old_, nullptr); }
-  SignalsBlocked(const SignalsBlocked&) = delete;
-  SignalsBlocked& operator=(const SignalsBlocked&) = delete;
-
- private:
-  sigset_t old_;
-};
 
 class Lock {
  public:
@@ -331,8 +187,6 @@ Publication::~Publication() {
   g_sig.phase = kIdle;
   restore_handlers();
 }
-
-void stop_helper_group_on_signal(pid_t pgid) noexcept { g_sig.helper_group = pgid > 0 ? pgid : 0; }
 
 void Publication::write(const std::vector<OutputFile>& files) {
   for (const auto& f : files) {
