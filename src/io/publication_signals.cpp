@@ -64,7 +64,8 @@ void sleep_ms(long ms) noexcept {
 }
 
 // SIGTERM to the helper group; its leader (our child) waited for, SIGKILL to the group after 2 s;
-// then the rest of the group (its own children, reaped by init once orphaned) given 1 s to vanish.
+// then the rest of the group (its own children, reaped by init once orphaned) given 1 s to vanish,
+// SIGKILL to what is left after 0.5 s. Bounded: at most about 3 s in all.
 void stop_helper_group() noexcept {
   const pid_t g = g_sig.helper_group;
   if (g <= 0) return;
