@@ -432,8 +432,10 @@ class Plots(unittest.TestCase):
         probe = os.path.join(self.tmp, "probe_python")
         with open(probe, "w") as f:
             f.write("""#!/usr/bin/python3
-import os, sys
+import os, signal, sys
 d = sys.argv[-1]  # the staging directory, as the plotting scripts get it
+if os.environ.get("PROBE_IGNORES_SIGTERM"):
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)  # ehs must still end it (SIGKILL after 2 s)
 os.fork()  # two writers, as the plotting process and its worker
 os.write(1, b"probing %d\\n" % os.getpid())  # one write: the two lines do not interleave
 n = 0
@@ -471,13 +473,16 @@ while True:
                     pass
             return found
 
-        for name, args in (("reproduce", ["reproduce", "--scenarios", scen]),
-                           ("compare", ["compare", os.path.join(self.tmp, "table2.toml"), "--controllers", "pid"])):
+        reproduce = ["reproduce", "--scenarios", scen]
+        compare = ["compare", os.path.join(self.tmp, "table2.toml"), "--controllers", "pid"]
+        for name, args, ignores in (("reproduce", reproduce, False), ("compare", compare, False),
+                                    ("reproduce_sigterm_ignored", reproduce, True)):
             with self.subTest(command=name):
                 parent = os.path.join(self.tmp, "probe_parent_" + name)
                 os.makedirs(parent, exist_ok=True)
+                env = dict(os.environ, **({"PROBE_IGNORES_SIGTERM": "1"} if ignores else {}))
                 p = subprocess.Popen([EHS, *args, "--out", os.path.join(parent, "r"), "--python", probe],
-                                     stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                                     stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
                 # A test that fails, not one that hangs: everything killed after 60 s.
                 watchdog = threading.Timer(60, lambda: [p.kill()] + [os.kill(int(q), signal.SIGKILL) for q in probes(parent)])
                 watchdog.start()
@@ -489,10 +494,16 @@ while True:
                         break
                 self.assertEqual(seen, 2, "the stand-in plotting processes did not start")
                 time.sleep(0.3)  # both writing
+                t_signal = time.monotonic()
                 p.send_signal(signal.SIGTERM)
                 _, err = p.communicate(timeout=60)
+                stop_s = time.monotonic() - t_signal
                 self.assertEqual(p.returncode, -signal.SIGTERM, err)
                 self.assertNotIn("PROBE", err)
+                # Ignoring SIGTERM: SIGKILL after 2 s (the bound is loose for a loaded machine).
+                self.assertLess(stop_s, 15 if ignores else 10)
+                if ignores:
+                    self.assertGreater(stop_s, 1.9)
                 self.assertEqual([n for n in os.listdir(parent) if not n.endswith(".lock")], [])
                 self.assertEqual(probes(parent), [])
 
