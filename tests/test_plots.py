@@ -484,9 +484,10 @@ while True:
                 p = subprocess.Popen([EHS, *args, "--out", os.path.join(parent, "r"), "--python", probe],
                                      stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
                 # A test that fails, not one that hangs: everything killed after 60 s.
-                watchdog = threading.Timer(60, lambda: [p.kill()] + [os.kill(int(q), signal.SIGKILL) for q in probes(parent)])
+                watchdog = threading.Timer(60, lambda p=p, parent=parent: [p.kill()] + [
+                    os.kill(int(q), signal.SIGKILL) for q in probes(parent)])
                 watchdog.start()
-                self.addCleanup(watchdog.cancel)
+                self.addCleanup(watchdog.cancel)  # also when an assertion below fails
                 seen = 0
                 for line in p.stdout:
                     seen += line.startswith("probing")
@@ -506,6 +507,7 @@ while True:
                     self.assertGreater(stop_s, 1.9)
                 self.assertEqual([n for n in os.listdir(parent) if not n.endswith(".lock")], [])
                 self.assertEqual(probes(parent), [])
+                watchdog.cancel()
 
 
 if __name__ == "__main__":
