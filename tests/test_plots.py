@@ -396,7 +396,7 @@ class Plots(unittest.TestCase):
         for line in p.stdout:
             if line.startswith("plotting "):
                 break
-        p.send_signal(signal.SIGTERM)  # ehs only: its plotting process sees its input end and stops
+        p.send_signal(signal.SIGTERM)  # ehs only: ehs stops its plotting process (group), then cleans up
         _, err = p.communicate(timeout=120)
         self.assertEqual(p.returncode, -signal.SIGTERM)
         self.assertEqual([n for n in os.listdir(parent) if not n.endswith(".lock")], [])
