@@ -6,6 +6,7 @@
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -49,6 +50,9 @@ pid_t spawn_helper(std::vector<std::string> args, int stdin_fd, const std::strin
   sigemptyset(&stop_signals);
   for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&stop_signals, sig);
   ::sigprocmask(SIG_BLOCK, &stop_signals, &old_mask);
+  // Orphans of the helper (its workers, when it is stopped) become our children, so that the
+  // signal handler can reap them instead of waiting for init to (io::stop_helper_group_on_signal).
+  ::prctl(PR_SET_CHILD_SUBREAPER, 1);
   struct sigaction ign {}, old_ttou {}, old_ttin {};
   ign.sa_handler = SIG_IGN;
   sigemptyset(&ign.sa_mask);

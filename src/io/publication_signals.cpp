@@ -64,8 +64,8 @@ void sleep_ms(long ms) noexcept {
 }
 
 // SIGTERM to the helper group; its leader (our child) waited for, SIGKILL to the group after 2 s;
-// then the rest of the group (its own children, reaped by init once orphaned) given 1 s to vanish,
-// SIGKILL to what is left after 0.5 s. Bounded: at most about 3 s in all.
+// then the rest of the group (the leader's children, ours once orphaned) reaped and given 1 s to
+// vanish, SIGKILL to what is left after 0.5 s. Bounded: at most about 3 s in all.
 void stop_helper_group() noexcept {
   const pid_t g = g_sig.helper_group;
   if (g <= 0) return;
@@ -83,9 +83,14 @@ void stop_helper_group() noexcept {
     while (::waitpid(g, &status, 0) < 0 && errno == EINTR) {
     }
   }
+  // The leader's orphaned children are ours (spawn_helper makes this process a child subreaper):
+  // reaped here, so that the group is gone as soon as they are, not when init gets to them.
   for (int i = 0; i < 200 && ::kill(-g, 0) == 0; ++i) {
     if (i == 100) ::kill(-g, SIGKILL);
-    sleep_ms(5);
+    int status = 0;
+    while (::waitpid(-g, &status, WNOHANG) > 0) {
+    }
+    if (::kill(-g, 0) == 0) sleep_ms(5);
   }
   g_sig.helper_group = 0;
 }
