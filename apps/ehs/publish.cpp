@@ -101,6 +101,7 @@ int wait_helper(pid_t pid) {
     }
   }
   io::stop_helper_group_on_signal(0);
+  ::prctl(PR_SET_CHILD_SUBREAPER, 0);  // set by spawn_helper for this helper's lifetime
   return status;
 }
 
