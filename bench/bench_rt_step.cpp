@@ -9,7 +9,8 @@
 // BM_Step is the usual Google Benchmark mean per step. BM_StepPercentiles times 1e6 individual
 // steps with std::chrono::steady_clock (clock overhead subtracted, reported as clock_ns) and reports
 // counters median_ns, p99_ns, p999_ns and max_ns. BM_CStep is BM_Step through the C ABI
-// (ehs_rt_step: the input struct mapped to AxisInput by walking its description, the output copied).
+// (ehs_rt_step: the input struct copied into AxisInput by the per-field plan made at create, the
+// output copied back).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>

@@ -112,7 +112,7 @@ RunResult simulate_continuous(const ContinuousLoopSpec& spec, const ContinuousSi
   State q;
   for (int i = 0; i < 7; ++i) q[i] = x0[i] * kInvScale[i];
 
-  result.trace.reserve(static_cast<std::size_t>(sim.duration_s / sim.output_interval_s) + 2);
+  result.trace.reserve(static_cast<std::size_t>(sim.output_rows()) + 1);  // one row spare, as before
   if (rows) rows->begin(0.0, (sim.output_rows() - 1.0) * sim.output_interval_s);
   auto record = [&](double t, const State& qs) {
     State x;
