@@ -418,6 +418,34 @@ class Plots(unittest.TestCase):
             time.sleep(0.1)
         self.assertEqual(plotters(), [])
 
+    def test_a_missing_interpreter_is_refused_and_nothing_is_published(self):
+        """--python naming no program: `ehs compare` and `ehs reproduce` exit 1 naming the command
+        and --python, and leave nothing beside --out but the lock file."""
+        scen = os.path.join(self.tmp, "scen_nopython")
+        os.makedirs(scen, exist_ok=True)
+        with open(scenario("fig1_sine")) as f:
+            text = re.sub(r"(?m)^duration_s = .*$", "duration_s = 0.2", f.read())
+        with open(os.path.join(scen, "fig1_sine.toml"), "w") as f:
+            f.write(text)
+        with open(scenario("table2")) as f:
+            text = re.sub(r"(?m)^duration_s = .*$", "duration_s = 0.2", f.read())
+        table2 = os.path.join(self.tmp, "table2_nopython.toml")
+        with open(table2, "w") as f:
+            f.write(text)
+        missing = os.path.join(self.tmp, "no_such_python")
+        for name, args in (("compare", ["compare", table2, "--controllers", "pid"]),
+                           ("reproduce", ["reproduce", "--scenarios", scen])):
+            with self.subTest(command=name):
+                parent = os.path.join(self.tmp, "nopython_" + name)
+                os.makedirs(parent, exist_ok=True)
+                r = subprocess.run([EHS, *args, "--out", os.path.join(parent, "r"), "--python", missing],
+                                   capture_output=True, text=True, timeout=120)
+                self.assertEqual(r.returncode, 1, r.stderr)
+                self.assertIn("cannot start the plotting process", r.stderr)
+                self.assertIn(missing, r.stderr)
+                self.assertIn("--python names the interpreter", r.stderr)
+                self.assertEqual([n for n in os.listdir(parent) if not n.endswith(".lock")], [])
+
     def test_a_terminated_ehs_stops_its_plotting_processes_before_it_removes_their_files(self):
         """SIGTERM while a plotting process and its worker are busy in the staging directory:
         ehs stops them (their process group) before it removes the directory, so neither sees it
