@@ -153,18 +153,20 @@ TEST(Outputs, ComparisonMetricsEqualTheWholeTrace) {
 }
 
 // trace.csv values: the bytes of printf's %.10g, over magnitudes from denormal to huge.
+// The base columns, and all of them (a two-chamber plant's trace).
 TEST(Outputs, TraceCsvHasTheBytesOfPrintf10g) {
+  for (const std::size_t columns : {sim::kBaseTraceColumnCount, sim::kTraceColumnCount}) {
   std::mt19937_64 g(7);
   std::uniform_real_distribution<double> mant(-10.0, 10.0);
   std::vector<sim::TraceRow> rows(4000);
   std::string want;
-  for (std::size_t i = 0; i < sim::kTraceColumnCount; ++i) {
+  for (std::size_t i = 0; i < columns; ++i) {
     want += sim::kTraceColumns[i];
-    want += i + 1 < sim::kTraceColumnCount ? ',' : '\n';
+    want += i + 1 < columns ? ',' : '\n';
   }
   for (auto& r : rows) {
     double* v = &r.t;
-    for (std::size_t i = 0; i < sim::kTraceColumnCount; ++i) {
+    for (std::size_t i = 0; i < columns; ++i) {
       const int e = static_cast<int>(g() % 640) - 320;
       const auto pick = g() % 12;
       if (pick == 0) {
@@ -180,16 +182,18 @@ TEST(Outputs, TraceCsvHasTheBytesOfPrintf10g) {
       char buf[64];
       std::snprintf(buf, sizeof buf, "%.10g", v[i]);
       want += buf;
-      want += i + 1 < sim::kTraceColumnCount ? ',' : '\n';
+      want += i + 1 < columns ? ',' : '\n';
     }
   }
-  EXPECT_EQ(io::trace_csv(rows), want);
+  EXPECT_EQ(io::trace_csv(rows, columns), want);
+  }
 }
 
 TEST(Outputs, TraceColumnsSidecarNamesEveryColumnWithAUnit) {
   const io::Scenario s = io::load_scenario(paper("fig1_sine"));
   const auto cols = io::trace_columns(s);
-  ASSERT_EQ(cols.size(), sim::kTraceColumnCount);
+  ASSERT_EQ(cols.size(), sim::kBaseTraceColumnCount);
+  ASSERT_EQ(cols.size(), io::trace_column_count(s));
   for (std::size_t i = 0; i < cols.size(); ++i) {
     EXPECT_EQ(cols[i].name, sim::kTraceColumns[i]);
     EXPECT_FALSE(cols[i].unit.empty()) << cols[i].name;

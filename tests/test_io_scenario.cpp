@@ -105,6 +105,7 @@ TEST(Scenario, EveryNumericRuleNamesItsKey) {
   for (const auto& k : scenario_keys()) {
     if (k.unit == "-" && k.rule.rfind("one of", 0) == 0) continue;  // choices
     if (k.rule == "any text") continue;
+    if (k.rule.find("NaN = ") != std::string::npos) continue;  // NaN is a value of its own ("derived")
     const std::string msg = error_of("", {{k.key, "nan"}});
     EXPECT_NE(msg.find(k.key), std::string::npos) << k.key << " -> '" << msg << "'";
     ++checked;

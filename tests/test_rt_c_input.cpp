@@ -47,8 +47,8 @@ TEST(RtCInput, VersionOneLayoutIsUnchanged) {
   EXPECT_EQ(offsetof(ehs_rt_input, setpoint_jerk_m_s3), offsetof(InputV1_0, setpoint_jerk_m_s3));
   EXPECT_EQ(offsetof(ehs_rt_input, enabled), offsetof(InputV1_0, enabled));
   EXPECT_TRUE((std::is_same_v<decltype(ehs_rt_input::enabled), int>));
-  // Still 1.0: nothing appended yet (an appended field raises the ABI version, ehs_rt.h).
-  if (EHS_RT_ABI_VERSION == 0x00010003u) EXPECT_EQ(sizeof(ehs_rt_input), sizeof(InputV1_0));
+  // Still 1.0: nothing appended to the input yet (1.4 appended to the params structs only).
+  if (EHS_RT_ABI_VERSION >= 0x00010003u) EXPECT_EQ(sizeof(ehs_rt_input), sizeof(InputV1_0));
   EXPECT_EQ(EHS_RT_INPUT_MIN_SIZE, offsetof(InputV1_0, load_pressure_Pa) + sizeof(double));
 }
 

@@ -251,7 +251,7 @@ TEST(Uncertainty, ApplyTouchesEachFieldAlone) {
   const PlantParams n;
   PlantParams probe;
   const std::size_t count = numbers_of(probe).size();
-  EXPECT_EQ(count, 13u);
+  EXPECT_EQ(count, 14u);
   for (std::size_t f = 0; f < count; ++f) {
     Uncertainty u;
     EXPECT_EQ(u.validate(), "");
@@ -407,7 +407,9 @@ TEST(TruePlant, NormalFormDisturbanceMatchesFiniteDifferenceOfAcceleration) {
   for (int i = 0; i < cases.count; ++i) {
     SCOPED_TRACE(cases.replay(i));
     Uncertainty unc;
-    for (auto& [name, x] : numbers_of(unc.rel)) *x = draw(-0.2, 0.2);
+    for (auto& [name, x] : numbers_of(unc.rel)) {
+      if (name != "area_ratio") *x = draw(-0.2, 0.2);  // a geometry in (0, 1]: a double rod here
+    }
     FrictionParams fr;
     fr.tanh_slope_s_per_m = std::exp(draw(0.0, std::log(1000.0)));
     LoadParams ld;

@@ -21,6 +21,7 @@
 #include "ehs/io/sweep.hpp"
 #include "ehs/io/tune_report.hpp"
 #include "ehs/io/runner.hpp"
+#include "ehs/io/trace_columns.hpp"
 #include "ehs/io/scenario.hpp"
 #include "ehs/rt/axis_controller.hpp"
 #include "ehs/sim/recorder.hpp"
@@ -70,7 +71,8 @@ PyRunResult run(const io::Scenario& s) {
   r.metrics["duration_s"] = m.duration_s;
   const auto& rows = o.result.trace;
   const auto n = static_cast<py::ssize_t>(rows.size());
-  for (std::size_t c = 0; c < sim::kTraceColumnCount; ++c) {
+  const std::size_t trace_columns = io::trace_column_count(s);
+  for (std::size_t c = 0; c < trace_columns; ++c) {
     py::array_t<double> col(n);
     auto w = col.mutable_unchecked<1>();
     for (py::ssize_t i = 0; i < n; ++i) w(i) = sim::trace_value(rows[static_cast<std::size_t>(i)], c);
@@ -326,7 +328,7 @@ PYBIND11_MODULE(_core, m) {
         "the simulator refuses; divergence is reported in .status.");
   m.attr("trace_columns") = [] {
     py::list l;
-    for (const char* c : sim::kTraceColumns) l.append(c);
+    for (std::size_t c = 0; c < sim::kBaseTraceColumnCount; ++c) l.append(sim::kTraceColumns[c]);
     return l;
   }();
 

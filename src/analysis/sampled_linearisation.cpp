@@ -117,7 +117,7 @@ sim::TraceRow reference_row(const sim::TruePlant& plant, const model::PlantParam
   auto current = [&](const sim::PlantState& x, double x3dot) {
     const model::Coefficients& c = plant.coefficients();
     const double q = x3dot + c.h2 * x[1] + c.h3 * x[2];
-    const double drop = c.Ps - model::sgn(q) * x[2];
+    const double drop = model::valve_drop_Pa(c, model::sgn(q), x[2]);
     return q / (c.bu * std::sqrt(drop > 0.0 ? drop : 0.0) + 1e-300);
   };
   double x3dot = 0.0;

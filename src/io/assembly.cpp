@@ -73,6 +73,7 @@ std::string Scenario::validate() const {
       if (auto e = observer.gains.validate("observer."); !e.empty()) return e;  // Hurwitz (Theorem 2)
     }
     if (auto e = continuous_sim(*this).validate("sim."); !e.empty()) return e;
+    if (auto e = sim::two_chamber_problem(uncertainty.apply(plant), friction, load, true_plant); !e.empty()) return e;
     return joint_rules(*this);
   }
   // Sampled mode.
@@ -120,6 +121,7 @@ sim::ContinuousLoopSpec continuous_spec(const Scenario& s) {
   spec.observer = s.observer.resolved();
   spec.controller = s.controller.gains;
   spec.reference = s.reference;
+  spec.true_plant = s.true_plant;
   return spec;
 }
 
@@ -131,6 +133,8 @@ sim::SampledLoopSpec sampled_spec(const Scenario& s) {
   spec.load = s.load;
   spec.duration_s = s.sim.run.duration_s;
   spec.computation_delay = s.sim.computation_delay;
+  spec.delay_samples = s.sim.delay_samples;
+  spec.true_plant = s.true_plant;
   spec.position_sensor = s.sensors.position;
   spec.pressure_sensor = s.sensors.pressure;
   spec.valve_drive = s.actuator.drive;

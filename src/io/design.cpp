@@ -18,11 +18,14 @@ namespace {
 
 bool is_uncertainty_key(const std::string& key) { return key.rfind("uncertainty.", 0) == 0; }
 
-/// The default box: every plant parameter, the load and the friction of (33).
+/// The default box: every plant parameter, the load and the friction of (33). Not the area ratio:
+/// a cylinder's geometry is known from its drawing (and a double rod's is exactly 1).
 std::vector<std::string> default_keys() {
   std::vector<std::string> k;
   model::PlantParams probe;
-  param::for_each_number(probe, [&k](const param::Info& i, double&) { k.push_back("uncertainty." + std::string(i.name)); });
+  param::for_each_number(probe, [&k](const param::Info& i, double&) {
+    if (std::string_view(i.name) != "area_ratio") k.push_back("uncertainty." + std::string(i.name));
+  });
   k.emplace_back("load.value_N");
   for (const char* f : {"friction.fv", "friction.fc", "friction.fs", "friction.cs"}) k.emplace_back(f);
   return k;

@@ -15,22 +15,22 @@ namespace ehs::io {
 // ---------------------------------------------------------------------------------------------
 // trace.csv
 
-std::string trace_csv_header() {
+std::string trace_csv_header(std::size_t columns) {
   std::string header;
-  for (std::size_t i = 0; i < sim::kTraceColumnCount; ++i) {
+  for (std::size_t i = 0; i < columns; ++i) {
     header += sim::kTraceColumns[i];
-    header += i + 1 < sim::kTraceColumnCount ? ',' : '\n';
+    header += i + 1 < columns ? ',' : '\n';
   }
   return header;
 }
 
-char* format_trace_row(char* p, const sim::TraceRow& r) noexcept {
+char* format_trace_row(char* p, const sim::TraceRow& r, std::size_t columns) noexcept {
   // Columns often repeat a value of the same row (continuous: z1 = y = x1, z2 = x2): a value with
   // the same bits as an earlier column's is copied from there instead of formatted again.
   std::uint64_t bits[sim::kTraceColumnCount];
   char* at[sim::kTraceColumnCount];
   std::size_t len[sim::kTraceColumnCount];
-  for (std::size_t i = 0; i < sim::kTraceColumnCount; ++i) {
+  for (std::size_t i = 0; i < columns; ++i) {
     const double v = sim::trace_value(r, i);
     bits[i] = std::bit_cast<std::uint64_t>(v);
     at[i] = p;
@@ -43,19 +43,19 @@ char* format_trace_row(char* p, const sim::TraceRow& r) noexcept {
       p = format_g10(p, v);  // "%.10g" (number_format.hpp)
     }
     len[i] = static_cast<std::size_t>(p - at[i]);
-    *p++ = i + 1 < sim::kTraceColumnCount ? ',' : '\n';
+    *p++ = i + 1 < columns ? ',' : '\n';
   }
   return p;
 }
 
-void write_trace_csv(const std::vector<sim::TraceRow>& trace, ByteSink& out) {
-  out.write(trace_csv_header());
+void write_trace_csv(const std::vector<sim::TraceRow>& trace, ByteSink& out, std::size_t columns) {
+  out.write(trace_csv_header(columns));
   constexpr std::size_t kChunk = std::size_t{1} << 16;
   std::vector<char> buf(kChunk + kTraceRowMaxChars);
   char* const begin = buf.data();
   char* p = begin;
   for (const auto& r : trace) {
-    p = format_trace_row(p, r);
+    p = format_trace_row(p, r, columns);
     if (static_cast<std::size_t>(p - begin) >= kChunk) {
       out.write({begin, static_cast<std::size_t>(p - begin)});
       p = begin;
@@ -72,9 +72,9 @@ class StringSink final : public ByteSink {
 };
 }  // namespace
 
-std::string trace_csv(const std::vector<sim::TraceRow>& trace) {
+std::string trace_csv(const std::vector<sim::TraceRow>& trace, std::size_t columns) {
   StringSink s;
-  write_trace_csv(trace, s);
+  write_trace_csv(trace, s, columns);
   return std::move(s.text);
 }
 

@@ -49,7 +49,7 @@ RunOutcome run_scenario(const Scenario& s, const RunOptions& options) {
         constexpr double kMaxRowsFormattedAhead = 1e5;
         std::optional<TraceCsvFormatter> csv;
         if (options.format_trace_csv && s.sim.run.output_rows() <= kMaxRowsFormattedAhead) {
-          csv.emplace();
+          csv.emplace(trace_column_count(s));
         }
         o.result = sim::simulate_continuous(continuous_spec(s), continuous_sim(s), csv ? &*csv : nullptr);
         if (csv) o.trace_csv = csv->finish();
@@ -102,7 +102,8 @@ std::vector<OutputFile> files_of(const Scenario& s, const RunOutcome& o,
     files.emplace_back(prefix + "trace.csv", std::move(csv));
   } else {
     files.emplace_back(prefix + "trace.csv",
-                       std::function<void(ByteSink&)>([trace](ByteSink& out) { write_trace_csv(*trace, out); }));
+                       std::function<void(ByteSink&)>(
+                           [trace, n = trace_column_count(s)](ByteSink& out) { write_trace_csv(*trace, out, n); }));
   }
   files.emplace_back(prefix + "trace.columns.json", trace_columns_json(s));
   files.emplace_back(prefix + "metrics.json", metrics_json(o.metrics, o.result.stats, s.name, o.wall_time_s).dump());

@@ -37,6 +37,10 @@ Estimates estimates_of(const Scenario& s) {
 
 }  // namespace
 
+std::size_t trace_column_count(const Scenario& s) noexcept {
+  return s.true_plant.model == sim::PlantModel::TwoChamber ? sim::kTraceColumnCount : sim::kBaseTraceColumnCount;
+}
+
 std::vector<TraceColumn> trace_columns(const Scenario& s) {
   const bool sampled = s.sim.mode == SimMode::Sampled;
   const Estimates e = estimates_of(s);
@@ -59,7 +63,13 @@ std::vector<TraceColumn> trace_columns(const Scenario& s) {
       {"k_d", e.k_d.unit, e.k_d.meaning},
       {"y", "m", sampled ? "measured position the controller saw (ADC, noise)" : "measured position (= x1)"},
   };
-  if (c.size() != sim::kTraceColumnCount) throw std::logic_error("trace_columns: out of step with the CSV");
+  if (trace_column_count(s) == sim::kTraceColumnCount) {
+    c[4].meaning = "true load pressure P_L = p_A - area_ratio p_B (two-chamber plant)";
+    c.push_back({"p_A", "Pa", "true pressure of chamber A (gauge)"});
+    c.push_back({"p_B", "Pa", "true pressure of chamber B (gauge)"});
+    c.push_back({"F_stop", "N", "end-stop contact force on the piston (pushes into the stroke; 0 off the stops)"});
+  }
+  if (c.size() != trace_column_count(s)) throw std::logic_error("trace_columns: out of step with the CSV");
   for (std::size_t i = 0; i < c.size(); ++i) {
     if (c[i].name != sim::kTraceColumns[i]) throw std::logic_error("trace_columns: out of step with the CSV");
   }

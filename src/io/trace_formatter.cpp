@@ -7,7 +7,7 @@
 
 namespace ehs::io {
 
-TraceCsvFormatter::TraceCsvFormatter() : text_(trace_csv_header()) {
+TraceCsvFormatter::TraceCsvFormatter(std::size_t columns) : text_(trace_csv_header(columns)), columns_(columns) {
   block_.reserve(kBlockRows);
   try {
     worker_ = std::thread([this] { work(); });
@@ -47,7 +47,7 @@ void TraceCsvFormatter::format(const std::vector<sim::TraceRow>& rows) {
   text_.resize(at + rows.size() * kTraceRowMaxChars);
   char* const begin = text_.data() + at;
   char* p = begin;
-  for (const auto& r : rows) p = format_trace_row(p, r);
+  for (const auto& r : rows) p = format_trace_row(p, r, columns_);
   text_.resize(at + static_cast<std::size_t>(p - begin));
 }
 

@@ -44,7 +44,11 @@ Coefficients derive_coefficients(const PlantParams& p) noexcept {
   const double Ctl = p.Cil_m5_per_Ns + 0.5 * p.Cel_m5_per_Ns;
   c.h3 = 4.0 * p.beta_e_Pa * Ctl / p.Vt_m3;
   c.bu = 4.0 * p.beta_e_Pa * p.Cd * p.w_m * p.kv_m_per_mA / (p.Vt_m3 * std::sqrt(p.rho_kg_per_m3));
+  // Single rod (docs/fidelity.md): the steady flow split of a symmetric valve scales the gain by
+  // sqrt(2 / (1 + alpha^3)) (1 for a double rod, left out so that its arithmetic is the paper's).
+  if (p.area_ratio != 1.0) c.bu *= std::sqrt(2.0 / (1.0 + p.area_ratio * p.area_ratio * p.area_ratio));
   c.Ps = p.Ps_Pa;
+  c.Ps_retract = p.area_ratio == 1.0 ? p.Ps_Pa : p.area_ratio * p.Ps_Pa;
   c.inv_m = 1.0 / p.m_kg;
   return c;
 }

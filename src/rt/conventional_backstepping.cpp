@@ -25,7 +25,7 @@ ConventionalBacksteppingTerms conventional_backstepping_law(const model::Coeffic
   t.e3 = t.x3d - x.x3;
   t.dx3d = (g.k2b * (t.dx2d - t.accel) + ddx2d + c.a1 * x.x2 + c.a2 * t.accel + de1) / c.a3;  // [B2]
   t.numerator = g.k3b * t.e3 + t.dx3d + c.h2 * x.x2 + c.h3 * x.x3 + c.a3 * t.e2;
-  const double drop = c.Ps - model::sgn(t.numerator) * x.x3;
+  const double drop = model::valve_drop_Pa(c, model::sgn(t.numerator), x.x3);
   const double floor = model::kMinValveDrop * c.Ps;
   t.u_mA = t.numerator / (c.bu * std::sqrt(drop > floor ? drop : floor));  // (72)
   return t;

@@ -49,7 +49,7 @@ LawCommand PVelocityFfController::command(const AxisInput& in, const Setpoint& s
   v_cmd_ = p_.law.kp_1_s * (r.r - in.position_m) + p_.law.velocity_feedforward * r.rd;
   double dp = c_.Ps;  // the pressure drop across the metering edges (6): Ps - sgn(u) P_L
   if (p_.law.flow_gain_at_load && std::isfinite(in.load_pressure_Pa)) {
-    dp = c_.Ps - (v_cmd_ >= 0.0 ? in.load_pressure_Pa : -in.load_pressure_Pa);
+    dp = model::valve_drop_Pa(c_, v_cmd_ >= 0.0 ? 1.0 : -1.0, in.load_pressure_Pa);
     const double floor = model::kMinValveDrop * c_.Ps;  // at or beyond supply: the model's floor
     if (!(dp > floor)) dp = floor;
   }

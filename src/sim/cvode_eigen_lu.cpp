@@ -118,6 +118,8 @@ SUNLinearSolver make_eigen_lu_solver(long n, SUNContext context) {
   try {
     if (n == 7) {
       c->factors = std::make_unique<EigenFactors<7>>(n);
+    } else if (n == 8) {  // the two-chamber plant's closed loop
+      c->factors = std::make_unique<EigenFactors<8>>(n);
     } else {
       c->factors = std::make_unique<EigenFactors<Eigen::Dynamic>>(n);
     }

@@ -11,7 +11,7 @@ namespace ehs::sim::detail {
 
 /// A matrix-based direct SUNLinearSolver for an n x n SUNDenseMatrix: setup() factors it (a zero
 /// pivot is the recoverable SUNLS_LUFACT_FAIL, as SUNLinSol_Dense reports it), solve() solves
-/// with the factors. n = 7 (the closed loop) uses Eigen's fixed-size LU, any other n the
+/// with the factors. n = 7 and 8 (the closed loops) use Eigen's fixed-size LU, any other n the
 /// dynamic-size one. nullptr if it cannot be made; SUNLinSolFree frees it.
 [[nodiscard]] SUNLinearSolver make_eigen_lu_solver(long n, SUNContext context);
 

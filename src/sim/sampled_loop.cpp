@@ -6,6 +6,7 @@
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <vector>
 
 #include "ehs/model/normal_form.hpp"
 
@@ -46,6 +47,11 @@ std::string SampledLoopSpec::validate() const {
     if (!std::isfinite(v)) return "x0: must be finite";
   }
   if (std::abs(x0[0]) > stroke_m) return "x0: |x1(0)| must be <= stroke_m";
+  if (delay_samples < 0 || delay_samples > kMaxDelaySamples) {
+    return "delay_samples: must be in 0.." + std::to_string(kMaxDelaySamples) + " (got " + std::to_string(delay_samples) + ")";
+  }
+  if (auto e = true_plant.validate("true_plant."); !e.empty()) return e;
+  if (auto e = two_chamber_problem(true_params, friction, load, true_plant); !e.empty()) return e;
   if (std::abs(x0[2]) >= true_params.Ps_Pa) return "x0: |P_L(0)| must be < the true plant's P_s";
   return {};
 }
@@ -77,29 +83,82 @@ SampledPlant::SampledPlant(const SampledLoopSpec& spec)
       dt_(spec.integration.initial_step_s),
       budget_(spec.integration.max_steps_per_s, spec.integration.max_wall_time_s, spec.duration_s) {
   if (auto e = spec.validate(); !e.empty()) throw std::invalid_argument(e);
-  for (int i = 0; i < 3; ++i) q_[i] = spec.x0[i] / kSampledScale[i];
+  if (spec.true_plant.model == PlantModel::TwoChamber) {
+    chambers_.emplace(spec.true_params, spec.friction, spec.load, spec.true_plant);
+    // Beyond a stop by more than 20 times the static penetration under P_s A_A (at least 1 mm):
+    // the contact cannot hold the piston, the run stops.
+    stop_margin_m_ = std::max(1e-3, 20.0 * chambers_->static_penetration_m());
+    const ChamberState c = chambers_->at_rest(spec.x0[0], spec.x0[1], spec.x0[2]);
+    for (int i = 0; i < 4; ++i) q_[i] = c[i] / kChamberScale[i];
+  } else {
+    for (int i = 0; i < 3; ++i) q_[i] = spec.x0[i] / kSampledScale[i];
+  }
 }
 
 PlantState SampledPlant::state() const noexcept {
+  if (chambers_) {
+    const ChamberState c = chamber_state();
+    return {c[0], c[1], chambers_->load_pressure_Pa(c)};
+  }
   return {q_[0] * kSampledScale[0], q_[1] * kSampledScale[1], q_[2] * kSampledScale[2]};
 }
 
+ChamberState SampledPlant::chamber_state() const noexcept {
+  return {q_[0] * kChamberScale[0], q_[1] * kChamberScale[1], q_[2] * kChamberScale[2], q_[3] * kChamberScale[3]};
+}
+
 std::array<double, 2> SampledPlant::spool_state() const noexcept {
-  return {q_[3] * kSampledScale[3], q_[4] * kSampledScale[4]};
+  const std::size_t at = chambers_ ? 4 : 3;
+  return {q_[at] * kSampledScale[3], q_[at + 1] * kSampledScale[4]};
 }
 
 double SampledPlant::valve_current_mA(double u_mA) const noexcept {
-  return spool_.order == 0 ? u_mA : q_[3] * kSampledScale[3];
+  return spool_.order == 0 ? u_mA : spool_state()[0];
+}
+
+double SampledPlant::stop_force_N(double i_mA) const noexcept {
+  if (!chambers_) return 0.0;
+  ChamberFlows f;
+  (void)chambers_->derivative(chamber_state(), i_mA, t_, &f);
+  return f.F_stop;
+}
+
+std::array<double, 4> SampledPlant::normal_form(double i_mA, const model::Coefficients& nominal) const noexcept {
+  if (chambers_) return chambers_->normal_form(chamber_state(), i_mA, t_, nominal);
+  return plant_.normal_form(state(), i_mA, t_, nominal);
 }
 
 bool SampledPlant::advance(double u_mA, double t_end_s) {
   const bool rk78 = tol_.method == SampledIntegrator::Fehlberg78;
+  if (chambers_) {
+    switch (spool_.order) {
+      case 1: return rk78 ? advance_chambers<5, true>(u_mA, t_end_s) : advance_chambers<5, false>(u_mA, t_end_s);
+      case 2: return rk78 ? advance_chambers<6, true>(u_mA, t_end_s) : advance_chambers<6, false>(u_mA, t_end_s);
+      default: return rk78 ? advance_chambers<4, true>(u_mA, t_end_s) : advance_chambers<4, false>(u_mA, t_end_s);
+    }
+  }
   switch (spool_.order) {
     case 1: return rk78 ? advance_n<4, true>(u_mA, t_end_s) : advance_n<4, false>(u_mA, t_end_s);
     case 2: return rk78 ? advance_n<5, true>(u_mA, t_end_s) : advance_n<5, false>(u_mA, t_end_s);
     default: return rk78 ? advance_n<3, true>(u_mA, t_end_s) : advance_n<3, false>(u_mA, t_end_s);
   }
 }
+
+namespace {
+// The spool's part of a scaled right-hand side: state at q[P], q[P+1] (as many as its order).
+template <std::size_t P, std::size_t N>
+void spool_rhs(const SpoolParams& spool, double omega, const std::array<double, N>& q, std::array<double, N>& dq,
+               double u_mA) {
+  if constexpr (N > P) {
+    double s[2] = {q[P] * kSampledScale[3], 0.0};
+    if constexpr (N == P + 2) s[1] = q[P + 1] * kSampledScale[4];
+    double ds[2];
+    spool_derivative(spool, omega, s, u_mA, ds);
+    dq[P] = ds[0] * kInvScale[3];
+    if constexpr (N == P + 2) dq[P + 1] = ds[1] * kInvScale[4];
+  }
+}
+}  // namespace
 
 template <std::size_t N, bool Fehlberg78>
 bool SampledPlant::advance_n(double u_mA, double t_end_s) {
@@ -115,15 +174,41 @@ bool SampledPlant::advance_n(double u_mA, double t_end_s) {
     dq[0] = dx[0] * kInvScale[0];
     dq[1] = dx[1] * kInvScale[1];
     dq[2] = dx[2] * kInvScale[2];
-    if constexpr (N >= 4) {
-      double s[2] = {i, 0.0};
-      if constexpr (N == 5) s[1] = q[4] * kSampledScale[4];
-      double ds[2];
-      spool_derivative(spool_, omega_, s, u_mA, ds);
-      dq[3] = ds[0] * kInvScale[3];
-      if constexpr (N == 5) dq[4] = ds[1] * kInvScale[4];
-    }
+    spool_rhs<3>(spool_, omega_, q, dq, u_mA);
   };
+  auto check = [this](const StateN& q) -> const char* {
+    if (std::abs(q[0] * kSampledScale[0]) > stroke_m_) return "piston left the stroke (|x1| > stroke_m)";
+    if (std::abs(q[2] * kSampledScale[2]) >= Ps_) return "|P_L| reached the supply pressure P_s";
+    return nullptr;
+  };
+  return integrate<N, Fehlberg78>(rhs, kSampledScale, check, t_end_s);
+}
+
+template <std::size_t N, bool Fehlberg78>
+bool SampledPlant::advance_chambers(double u_mA, double t_end_s) {
+  using StateN = std::array<double, N>;
+  const TwoChamberPlant& plant = *chambers_;
+  auto rhs = [this, &plant, u_mA](const StateN& q, StateN& dq, double t) {
+    ++stats_.rhs_evaluations;
+    const ChamberState x{q[0] * kChamberScale[0], q[1] * kChamberScale[1], q[2] * kChamberScale[2],
+                         q[3] * kChamberScale[3]};
+    double i = u_mA;
+    if constexpr (N >= 5) i = q[4] * kSampledScale[3];
+    const ChamberState dx = plant.derivative<true>(x, i, t);
+    for (std::size_t j = 0; j < 4; ++j) dq[j] = dx[j] / kChamberScale[j];
+    spool_rhs<4>(spool_, omega_, q, dq, u_mA);
+  };
+  const double limit = plant.half_stroke_m() + stop_margin_m_;
+  auto check = [limit](const StateN& q) -> const char* {
+    if (std::abs(q[0] * kChamberScale[0]) > limit) return "piston went through an end stop (|x| > L/2 + stop margin)";
+    return nullptr;
+  };
+  return integrate<N, Fehlberg78>(rhs, kChamberScale, check, t_end_s);
+}
+
+template <std::size_t N, bool Fehlberg78, class Rhs, class Scale, class Check>
+bool SampledPlant::integrate(Rhs&& rhs, const Scale&, Check&& check, double t_end_s) {
+  using StateN = std::array<double, N>;
   auto stepper = [this] {
     if constexpr (Fehlberg78) {
       return odeint::make_controlled(tol_.abs_tol, tol_.rel_tol, odeint::runge_kutta_fehlberg78<StateN>());
@@ -159,13 +244,7 @@ bool SampledPlant::advance_n(double u_mA, double t_end_s) {
       if (last) t_ = t_end_s;  // land exactly on the sample instant
       bool finite = true;
       for (double v : q) finite = finite && std::isfinite(v);
-      if (!finite) {
-        why = "state is not finite";
-      } else if (std::abs(q[0] * kSampledScale[0]) > stroke_m_) {
-        why = "piston left the stroke (|x1| > stroke_m)";
-      } else if (std::abs(q[2] * kSampledScale[2]) >= Ps_) {
-        why = "|P_L| reached the supply pressure P_s";
-      }
+      why = finite ? check(q) : "state is not finite";
       if (why != nullptr) break;
     } else {
       ++stats_.rejected_steps;
@@ -184,6 +263,12 @@ bool SampledPlant::advance_n(double u_mA, double t_end_s) {
   for (std::size_t j = 0; j < N; ++j) q_[j] = q[j];
   if (why != nullptr) {
     why_ = std::string("simulation stopped: ") + why + " at " + describe(t_, state(), spool_state());
+    if (chambers_) {
+      const ChamberState c = chamber_state();
+      char buf[96];
+      std::snprintf(buf, sizeof buf, ", p_A = %.6g Pa, p_B = %.6g Pa", c[2], c[3]);
+      why_ += buf;
+    }
     return false;
   }
   t_ = t_end_s;
@@ -220,14 +305,24 @@ RunResult simulate_sampled(const SampledLoopSpec& spec, rt::AxisController& cont
   if (every > 0) result.trace.reserve(n_samples / every + 1);
   if (recording.sink != nullptr) recording.sink->begin(0.0, static_cast<double>(n_samples) * Ts);
   controller.reset();
-  double u_held = 0.0;  // the command waiting for its sample under computation_delay
+  // The commands on their way to the valve: one sample under computation_delay, plus the
+  // fieldbus's delay_samples (0 before the first arrives).
+  const std::size_t delay = (spec.computation_delay ? 1u : 0u) + static_cast<std::size_t>(spec.delay_samples);
+  std::vector<double> pipe(delay, 0.0);
+  std::size_t head = 0;
+  // The position sensor's low-pass (sensors.position.filter_Hz), discretised at Ts.
+  const double filter_pole =
+      spec.position_sensor.filter_Hz > 0.0 ? std::exp(-2.0 * std::numbers::pi * spec.position_sensor.filter_Hz * Ts) : 0.0;
+  double x_filtered = plant.state()[0];
 
   for (std::size_t k = 0; k <= n_samples; ++k) {
     const double t = static_cast<double>(k) * Ts;
     const PlantState x = plant.state();
     rt::AxisInput in;
     in.time_s = t;
-    in.position_m = spec.position_sensor.measure(x[0], noisy_position ? position_noise.next() : 0.0);
+    if (filter_pole > 0.0) x_filtered = filter_pole * x_filtered + (1.0 - filter_pole) * x[0];
+    in.position_m = spec.position_sensor.measure(filter_pole > 0.0 ? x_filtered : x[0],
+                                                 noisy_position ? position_noise.next() : 0.0);
     if (spec.pressure_sensor.enabled) {
       in.load_pressure_Pa =
           spec.pressure_sensor.measure(x[2], noisy_pressure ? pressure_noise.next() : 0.0, nominal.Ps);
@@ -238,14 +333,18 @@ RunResult simulate_sampled(const SampledLoopSpec& spec, rt::AxisController& cont
     if (rt::is_error(status)) ++result.stats.rejected_samples;
     if (spec.valve_drive.saturates(out.current_mA)) ++result.stats.saturated_samples;
     const double u_drive = spec.valve_drive.apply(out.current_mA);
-    const double u = spec.computation_delay ? u_held : u_drive;
-    u_held = u_drive;
+    double u = u_drive;
+    if (delay > 0) {
+      u = pipe[head];
+      pipe[head] = u_drive;
+      head = head + 1 == delay ? 0 : head + 1;
+    }
 
     // True normal form at t_k: d relative to the coil current u (the observer's view).
     const double i = plant.valve_current_mA(u);
     std::array<double, 4> z;
     z.fill(std::numeric_limits<double>::quiet_NaN());
-    if (recording.true_normal_form) z = plant.plant().normal_form(x, i, t, nominal);
+    if (recording.true_normal_form) z = plant.two_chamber() ? plant.normal_form(i, nominal) : plant.plant().normal_form(x, i, t, nominal);
     if (recording.true_normal_form && i != u) {
       z[3] += model::beta(nominal, z[0], z[1], z[2], model::sgn(i)) * i -
               model::beta(nominal, z[0], z[1], z[2], model::sgn(u)) * u;
@@ -267,6 +366,12 @@ RunResult simulate_sampled(const SampledLoopSpec& spec, rt::AxisController& cont
     r.z4_hat = out.z_hat[3];
     r.k_d = out.k_d;
     r.y = in.position_m;
+    if (plant.two_chamber()) {
+      const ChamberState c = plant.chamber_state();
+      r.p_A = c[2];
+      r.p_B = c[3];
+      r.F_stop = plant.stop_force_N(i);
+    }
     if (every > 0 && k % every == 0) result.trace.push_back(r);
     if (recording.sink != nullptr) recording.sink->sample(r);
 

@@ -22,17 +22,21 @@ class ByteSink {
 
 /// trace.csv: a header row of sim::kTraceColumns, then one row per TraceRow, every value with 10
 /// significant digits (the bytes of printf's "%.10g"), formatted with std::to_chars in chunks.
-void write_trace_csv(const std::vector<sim::TraceRow>& trace, ByteSink& out);
+/// `columns`: the first that many of sim::kTraceColumns (sim::kBaseTraceColumnCount, or all of them
+/// for a two-chamber plant: trace_column_count of trace_columns.hpp).
+void write_trace_csv(const std::vector<sim::TraceRow>& trace, ByteSink& out,
+                     std::size_t columns = sim::kBaseTraceColumnCount);
 /// The same bytes as one string.
-[[nodiscard]] std::string trace_csv(const std::vector<sim::TraceRow>& trace);
+[[nodiscard]] std::string trace_csv(const std::vector<sim::TraceRow>& trace,
+                                    std::size_t columns = sim::kBaseTraceColumnCount);
 /// trace.csv's header row (with its newline).
-[[nodiscard]] std::string trace_csv_header();
+[[nodiscard]] std::string trace_csv_header(std::size_t columns = sim::kBaseTraceColumnCount);
 /// The most bytes one trace.csv row takes: "%.10g" is at most 17 characters
 /// ("-1.234567891e-308"); 32 per value leaves room for format_g10's fixed-size copies.
 inline constexpr std::size_t kTraceRowMaxChars = sim::kTraceColumnCount * 32;
 /// Writes one trace.csv row of `r` (with its newline) at p, which must have kTraceRowMaxChars
 /// writable bytes; returns the end.
-char* format_trace_row(char* p, const sim::TraceRow& r) noexcept;
+char* format_trace_row(char* p, const sim::TraceRow& r, std::size_t columns = sim::kBaseTraceColumnCount) noexcept;
 
 /// A flat JSON object of named numbers and strings (insertion order kept).
 struct JsonObject {

@@ -31,6 +31,7 @@
 #include "ehs/sim/sampled_settings.hpp"
 #include "ehs/sim/sensors.hpp"
 #include "ehs/sim/true_plant.hpp"
+#include "ehs/sim/two_chamber.hpp"
 
 namespace ehs::io {
 
@@ -81,6 +82,7 @@ struct SimSettings {
   sim::ContinuousSimParams run;  ///< duration, tolerances, output interval, continuous integrator
   sim::SampledIntegrator sampled_integrator = sim::SampledIntegrator::Fehlberg78;
   bool computation_delay = false;
+  int delay_samples = 0;
   std::int64_t seed = 1;
   template <class V>
   void describe(V& v) {
@@ -93,6 +95,11 @@ struct SimSettings {
                                               {"dopri5", sim::SampledIntegrator::Dopri5}}});
     v.flag(computation_delay,
            {"computation_delay", "-", "sampled mode: apply the command computed at sample k at k+1 (one-sample delay)"});
+    v.integer(delay_samples,
+              {"delay_samples", "-",
+               "sampled mode: further whole samples between the controller and the valve (a fieldbus cycle), after "
+               "computation_delay"},
+              closed(0, sim::kMaxDelaySamples));
     v.integer(seed, {"seed", "-", "seed of every random draw (sensor noise); same seed, same run"}, at_least(0.0));
   }
 };
@@ -127,6 +134,7 @@ struct Scenario {
   sim::Uncertainty uncertainty;
   sim::FrictionParams friction;
   sim::LoadParams load;
+  sim::TruePlantSettings true_plant;
   ObserverSettings observer;
   ControllerSettings controller;
   rt::ReferenceParams reference;
@@ -160,6 +168,7 @@ struct Scenario {
     v.section(uncertainty, {"uncertainty", "-", "relative deviations of the simulated plant from the nominal one"});
     v.section(friction, {"friction", "-", "friction (33) of the simulated plant"});
     v.section(load, {"load", "-", "load force F_L(t) on the simulated plant"});
+    v.section(true_plant, {"true_plant", "-", "the simulated plant's model: (6) or the two-chamber cylinder (docs/fidelity.md)"});
     v.section(observer, {"observer", "-", "HGESO (38)"});
     v.section(controller, {"controller", "-", "controller type and the gains of (55), (13)"});
     v.section(reference, {"reference", "-", "desired position x1d(t)"});

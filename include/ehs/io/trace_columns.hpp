@@ -20,6 +20,10 @@ struct TraceColumn {
   std::string meaning;
 };
 
+/// How many of sim::kTraceColumns trace.csv has: the base columns, and for a two-chamber plant
+/// its chamber pressures and end-stop force too.
+[[nodiscard]] std::size_t trace_column_count(const Scenario& s) noexcept;
+
 /// One entry per trace.csv column, in CSV order.
 [[nodiscard]] std::vector<TraceColumn> trace_columns(const Scenario& s);
 

@@ -20,7 +20,7 @@ namespace ehs::io {
 /// itself (same bytes).
 class TraceCsvFormatter final : public sim::SampleSink {
  public:
-  TraceCsvFormatter();
+  explicit TraceCsvFormatter(std::size_t columns = sim::kBaseTraceColumnCount);
   ~TraceCsvFormatter() override;
   TraceCsvFormatter(const TraceCsvFormatter&) = delete;
   TraceCsvFormatter& operator=(const TraceCsvFormatter&) = delete;
@@ -42,6 +42,7 @@ class TraceCsvFormatter final : public sim::SampleSink {
   std::deque<std::vector<sim::TraceRow>> queue_;  // handed over, not yet formatted
   bool done_ = false;
   std::string text_;  // the worker's output (read after join)
+  std::size_t columns_;
   std::thread worker_;
 };
 

@@ -4,6 +4,7 @@
 //   dz3/dt = alpha(z) + beta(z, u) u + d                                             (8)
 //   alpha(z) = -a1 h3 z1 - (a1 + a2 h3 + a3 h2) z2 - (a2 + h3) z3                    (9)
 //   beta(z, u) = a3 b_u sqrt(P_s - sgn(u) (a1 z1 + a2 z2 + z3) / a3)                 (9)
+//   (a single rod's drop: model::valve_drop_Pa, docs/fidelity.md)
 //
 // The square root needs P_s - sgn(u) P_L > 0 (Remark 1). For *estimated* states this can fail;
 // beta() then evaluates the root at a floor of kMinValveDrop * P_s, so that it is always
@@ -37,7 +38,7 @@ inline constexpr double kMinValveDrop = 0.01;
 /// beta(z, u), eq. (9), given sgn(u) (the sign resolution of (14)-(15) is the caller's).
 [[nodiscard]] inline double beta(const Coefficients& c, double z1, double z2, double z3,
                                  double sign_u) noexcept {
-  const double drop = c.Ps - sign_u * load_pressure_from_z(c, z1, z2, z3);
+  const double drop = valve_drop_Pa(c, sign_u, load_pressure_from_z(c, z1, z2, z3));
   const double floor = kMinValveDrop * c.Ps;
   return c.a3 * c.bu * std::sqrt(drop > floor ? drop : floor);
 }

@@ -32,6 +32,7 @@ struct PlantParams {
   double rho_kg_per_m3 = 840.0;            ///< oil density
   double kv_m_per_mA = 1.33e-5;            ///< torque-motor gain
   double Ps_Pa = 12.0e6;                   ///< supply pressure
+  double area_ratio = 1.0;                 ///< A_B / A_A: 1 double rod (the paper), < 1 single rod
 
   template <class V>
   void describe(V& v) {
@@ -49,6 +50,11 @@ struct PlantParams {
     v.number(rho_kg_per_m3, {"rho", "kg/m^3", "oil density"}, positive());
     v.number(kv_m_per_mA, {"kv", "m/mA", "torque-motor gain"}, positive());
     v.number(Ps_Pa, {"Ps", "Pa", "supply pressure"}, positive());
+    v.number(area_ratio,
+             {"area_ratio", "-",
+              "annulus-to-bore area ratio A_B / A_A: 1 double rod (the paper's (6)), 0.5-0.7 a typical single rod "
+              "(then Ap is the bore area, P_L = p_A - area_ratio p_B, Vt the equivalent volume; docs/fidelity.md)"},
+             half_open(0.0, 1.0));
   }
 
   /// Empty if valid; otherwise the first problem, naming prefix + the field's key, the rule and
@@ -63,8 +69,16 @@ struct Coefficients {
   double h2 = 0, h3 = 0;          ///< 4 beta_e A_p/V_t [Pa/m], 4 beta_e C_tl/V_t [1/s]
   double bu = 0;                  ///< valve gain [Pa/(s sqrt(Pa) mA)]
   double Ps = 0;                  ///< supply pressure [Pa]
+  double Ps_retract = 0;          ///< area_ratio P_s: the retracting drop's supply term [Pa] (= P_s for a double rod)
   double inv_m = 0;               ///< 1/m [1/kg]
 };
+
+/// The valve's pressure-drop term under the square root of (6), for the direction sign_u of the
+/// current: P_s - sgn(u) P_L for a double rod; for a single rod (area_ratio alpha < 1) P_s - P_L
+/// extending and alpha P_s + P_L retracting (docs/fidelity.md, "Single rod"). One place for both.
+[[nodiscard]] inline double valve_drop_Pa(const Coefficients& c, double sign_u, double P_L) noexcept {
+  return sign_u < 0.0 ? c.Ps_retract + P_L : c.Ps - sign_u * P_L;
+}
 
 /// Eq. (6) definitions. Assumes p.validate() is empty.
 [[nodiscard]] Coefficients derive_coefficients(const PlantParams& p) noexcept;

@@ -57,7 +57,7 @@
 extern "C" {
 #endif
 
-#define EHS_RT_ABI_VERSION 0x00010003u
+#define EHS_RT_ABI_VERSION 0x00010004u
 
 typedef enum ehs_rt_status {
   EHS_RT_OK = 0,

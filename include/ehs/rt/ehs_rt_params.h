@@ -8,7 +8,7 @@
 #include <stddef.h>
 
 /* The newest ABI version that added a field here (EHS_RT_ABI_VERSION is at least this). */
-#define EHS_RT_PARAMS_LAYOUT_VERSION 0x00010003u
+#define EHS_RT_PARAMS_LAYOUT_VERSION 0x00010004u
 /* Declares a field of an X(type, name) list below. */
 #define EHS_RT_DECLARE_PARAM(type, name) type name;
 
@@ -60,6 +60,8 @@ typedef struct ehs_rt_params {
   double dhat_max_m_s3; /* [m/s^3] bound on the disturbance estimate |d_hat| that (15) compensates and (13) uses (limits a transient of the observer, e.g. after a fault); 0 = no compensation; >= 0 (inf = no bound); default inf */
   /* version 1.3 */
   double reference_smooth_start_s; /* [s] smooth start: x1d - offset is faded in over [0, smooth_start_s] by a C3 smoothstep, so x1d starts at rest (0 = off); finite and >= 0; default 0 */
+  /* version 1.4 */
+  double area_ratio; /* [-] annulus-to-bore area ratio A_B / A_A: 1 double rod (the paper's (6)), 0.5-0.7 a typical single rod (then Ap is the bore area, P_L = p_A - area_ratio p_B, Vt the equivalent volume; docs/fidelity.md); in (0, 1]; default 1 */
 } ehs_rt_params;
 #define EHS_RT_PARAMS_FIELDS_V1_0(X) \
   X(double, m_kg) \
@@ -106,6 +108,8 @@ typedef struct ehs_rt_params {
   X(double, dhat_max_m_s3)
 #define EHS_RT_PARAMS_FIELDS_V1_3(X) \
   X(double, reference_smooth_start_s)
+#define EHS_RT_PARAMS_FIELDS_V1_4(X) \
+  X(double, area_ratio)
 #define EHS_RT_PARAMS_MIN_SIZE offsetof(ehs_rt_params, reference_shaper_bandwidth_rad_s) /* the first version's size (rule 4) */
 
 /* the baseline (72) (defaults: the printed variant) */
@@ -149,6 +153,8 @@ typedef struct ehs_rt_backstepping_params {
   double reference_shaper_bandwidth_rad_s; /* [rad/s] bandwidth w of the shaper w^4/(s+w)^4 of a streamed position setpoint; finite and > 0; default 100 */
   /* version 1.3 */
   double reference_smooth_start_s; /* [s] smooth start: x1d - offset is faded in over [0, smooth_start_s] by a C3 smoothstep, so x1d starts at rest (0 = off); finite and >= 0; default 0 */
+  /* version 1.4 */
+  double area_ratio; /* [-] annulus-to-bore area ratio A_B / A_A: 1 double rod (the paper's (6)), 0.5-0.7 a typical single rod (then Ap is the bore area, P_L = p_A - area_ratio p_B, Vt the equivalent volume; docs/fidelity.md); in (0, 1]; default 1 */
 } ehs_rt_backstepping_params;
 #define EHS_RT_BACKSTEPPING_PARAMS_FIELDS_V1_0(X) \
   X(double, m_kg) \
@@ -188,6 +194,8 @@ typedef struct ehs_rt_backstepping_params {
   X(double, reference_shaper_bandwidth_rad_s)
 #define EHS_RT_BACKSTEPPING_PARAMS_FIELDS_V1_3(X) \
   X(double, reference_smooth_start_s)
+#define EHS_RT_BACKSTEPPING_PARAMS_FIELDS_V1_4(X) \
+  X(double, area_ratio)
 #define EHS_RT_BACKSTEPPING_PARAMS_MIN_SIZE offsetof(ehs_rt_backstepping_params, reference_shaper_bandwidth_rad_s) /* the first version's size (rule 4) */
 
 /* PID; the output limit is +-rated_current_mA */
@@ -282,6 +290,8 @@ typedef struct ehs_rt_ladrc_params {
   double reference_shaper_bandwidth_rad_s; /* [rad/s] bandwidth w of the shaper w^4/(s+w)^4 of a streamed position setpoint; finite and > 0; default 100 */
   /* version 1.3 */
   double reference_smooth_start_s; /* [s] smooth start: x1d - offset is faded in over [0, smooth_start_s] by a C3 smoothstep, so x1d starts at rest (0 = off); finite and >= 0; default 0 */
+  /* version 1.4 */
+  double area_ratio; /* [-] annulus-to-bore area ratio A_B / A_A: 1 double rod (the paper's (6)), 0.5-0.7 a typical single rod (then Ap is the bore area, P_L = p_A - area_ratio p_B, Vt the equivalent volume; docs/fidelity.md); in (0, 1]; default 1 */
 } ehs_rt_ladrc_params;
 #define EHS_RT_LADRC_PARAMS_FIELDS_V1_0(X) \
   X(double, m_kg) \
@@ -318,6 +328,8 @@ typedef struct ehs_rt_ladrc_params {
   X(double, reference_shaper_bandwidth_rad_s)
 #define EHS_RT_LADRC_PARAMS_FIELDS_V1_3(X) \
   X(double, reference_smooth_start_s)
+#define EHS_RT_LADRC_PARAMS_FIELDS_V1_4(X) \
+  X(double, area_ratio)
 #define EHS_RT_LADRC_PARAMS_MIN_SIZE offsetof(ehs_rt_ladrc_params, reference_shaper_bandwidth_rad_s) /* the first version's size (rule 4) */
 
 /* one sample's input (ehs::rt::AxisInput; ehs_rt_default_input: nothing given, enabled). setpoint_m NaN: the built-in reference; finite: a streamed setpoint whose missing derivatives come from the shaper */

@@ -20,6 +20,7 @@
 #include "ehs/sim/continuous_settings.hpp"
 #include "ehs/sim/recorder.hpp"
 #include "ehs/sim/true_plant.hpp"
+#include "ehs/sim/two_chamber.hpp"
 
 namespace ehs::sim {
 
@@ -34,6 +35,7 @@ struct ContinuousLoopSpec {
   rt::BacksteppingGains controller;
   rt::ReferenceParams reference;
   PlantState x0{0.0, 0.0, 0.0};  ///< docs/paper-deviations.md item 6; the observer starts at (y(0), 0, 0, 0)
+  TruePlantSettings true_plant;   ///< which plant is simulated (the two-chamber plant: spool ideal, order 0)
 };
 
 /// Runs the loop; throws std::invalid_argument on invalid settings (at setup only).

@@ -15,17 +15,24 @@ struct TraceRow {
   double z1_hat = 0, z2_hat = 0, z3_hat = 0, z4_hat = 0;
   double k_d = 0;
   double y = 0;  ///< the measurement the controller saw (equals x1 in continuous time)
+  // The two-chamber plant's own columns (true_plant.model = "two_chamber"; 0 otherwise).
+  double p_A = 0, p_B = 0;  ///< chamber pressures [Pa]
+  double F_stop = 0;        ///< end-stop contact force [N]
 };
 
 /// Column names, in the order of TraceRow's fields; one place for the CSV header and the writer.
+/// The first kBaseTraceColumnCount are every run's; the rest only a two-chamber plant's.
 inline constexpr const char* kTraceColumns[] = {"t", "x1d", "x1", "x2", "x3", "u", "z1", "z2", "z3", "z4",
-                                                "z1_hat", "z2_hat", "z3_hat", "z4_hat", "k_d", "y"};
+                                                "z1_hat", "z2_hat", "z3_hat", "z4_hat", "k_d", "y",
+                                                "p_A", "p_B", "F_stop"};
 inline constexpr std::size_t kTraceColumnCount = sizeof(kTraceColumns) / sizeof(kTraceColumns[0]);
+inline constexpr std::size_t kBaseTraceColumnCount = 16;
 static_assert(sizeof(TraceRow) == kTraceColumnCount * sizeof(double));
 
 [[nodiscard]] inline double trace_value(const TraceRow& r, std::size_t i) noexcept {
   const double* fields[] = {&r.t, &r.x1d, &r.x1, &r.x2, &r.x3, &r.u, &r.z1, &r.z2, &r.z3, &r.z4,
-                            &r.z1_hat, &r.z2_hat, &r.z3_hat, &r.z4_hat, &r.k_d, &r.y};
+                            &r.z1_hat, &r.z2_hat, &r.z3_hat, &r.z4_hat, &r.k_d, &r.y,
+                            &r.p_A, &r.p_B, &r.F_stop};
   return *fields[i];
 }
 

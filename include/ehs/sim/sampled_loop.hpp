@@ -25,6 +25,8 @@
 #include "ehs/sim/recorder.hpp"
 #include "ehs/sim/sensors.hpp"
 #include "ehs/sim/true_plant.hpp"
+#include "ehs/sim/two_chamber.hpp"
+#include <optional>
 
 namespace ehs::sim {
 
@@ -32,6 +34,8 @@ namespace ehs::sim {
 /// Typical magnitudes of (x1 [m], x2 [m/s], x3 [Pa], i [mA], di/dt [mA/s]); the integrator
 /// works on x / scale.
 inline constexpr std::array<double, 5> kSampledScale{0.02, 0.1, 1.0e6, 10.0, 1.0e4};
+/// The same for the two-chamber plant: (x, v, p_A, p_B, i, di/dt).
+inline constexpr std::array<double, 6> kChamberScale{0.02, 0.1, 1.0e6, 1.0e6, 10.0, 1.0e4};
 
 /// Everything a sampled run needs besides the controller. The sample time is the controller's.
 struct SampledLoopSpec {
@@ -42,6 +46,8 @@ struct SampledLoopSpec {
   PlantState x0{0.0, 0.0, 0.0};    ///< plant state at t = 0 (docs/paper-deviations.md item 6); the spool starts at rest, i = 0
   double duration_s = 4.0;
   bool computation_delay = false;  ///< true: the command computed at sample k is applied at k + 1 (0 before)
+  int delay_samples = 0;           ///< further whole samples between the controller and the valve (fieldbus)
+  TruePlantSettings true_plant;    ///< which plant is simulated; the two-chamber plant's settings
   PositionSensorParams position_sensor;
   PressureSensorParams pressure_sensor;
   ValveDriveParams valve_drive;
@@ -63,11 +69,22 @@ class SampledPlant {
 
   /// Holds the coil current u_mA from time_s() to t_end_s and integrates. Returns false if the
   /// run must stop (non-finite state, |x1| > stroke, |P_L| >= P_s of the true plant, step-size
-  /// underflow): the state is then the one where that was found, and stop_reason() says why.
+  /// underflow; the two-chamber plant: through an end stop by more than stop_margin_m()): the
+  /// state is then the one where that was found, and stop_reason() says why.
   bool advance(double u_mA, double t_end_s);
 
   [[nodiscard]] double time_s() const noexcept { return t_; }
+  /// (x1, x2, P_L); for the two-chamber plant P_L = p_A - area_ratio p_B.
   [[nodiscard]] PlantState state() const noexcept;
+  /// The two-chamber plant's (x, v, p_A, p_B); only with a two-chamber plant.
+  [[nodiscard]] ChamberState chamber_state() const noexcept;
+  [[nodiscard]] bool two_chamber() const noexcept { return chambers_.has_value(); }
+  /// The end-stop force at the current state for valve current i (0 for the load-pressure plant).
+  [[nodiscard]] double stop_force_N(double i_mA) const noexcept;
+  /// True z1..z4 at the current state for the valve current i (the spool's output).
+  [[nodiscard]] std::array<double, 4> normal_form(double i_mA, const model::Coefficients& nominal) const noexcept;
+  /// Two-chamber plant: how far beyond an end stop the piston may go before the run stops [m].
+  [[nodiscard]] double stop_margin_m() const noexcept { return stop_margin_m_; }
   /// The current that reaches the flow equation (1): the spool output, or u_mA for order 0.
   [[nodiscard]] double valve_current_mA(double u_mA) const noexcept;
   /// Spool state (i [mA], di/dt [mA/s]); zeros for order 0.
@@ -80,14 +97,20 @@ class SampledPlant {
   /// The integration on the first N scaled states: 3 (ideal spool), 4 (first order), 5 (second order).
   template <std::size_t N, bool Fehlberg78>
   bool advance_n(double u_mA, double t_end_s);
+  template <std::size_t N, bool Fehlberg78>
+  bool advance_chambers(double u_mA, double t_end_s);
+  template <std::size_t N, bool Fehlberg78, class Rhs, class Scale, class Check>
+  bool integrate(Rhs&& rhs, const Scale& scale, Check&& check, double t_end_s);
 
   TruePlant plant_;
+  std::optional<TwoChamberPlant> chambers_;
+  double stop_margin_m_ = 0.0;
   SpoolParams spool_;
   double omega_ = 0.0;
   double stroke_m_;
   double Ps_;
   SampledIntegration tol_;
-  std::array<double, 5> q_{};
+  std::array<double, 6> q_{};  ///< scaled: (x1, x2, x3, spool) or (x, v, p_A, p_B, spool)
   double t_ = 0.0;
   double dt_;
   std::string why_;

@@ -9,6 +9,9 @@
 
 namespace ehs::sim {
 
+/// Largest fieldbus delay between the controller and the valve, in samples (sim.delay_samples).
+inline constexpr int kMaxDelaySamples = 1000;
+
 /// Embedded Runge-Kutta pair used between samples. Fehlberg 7(8) (13 stages) usually covers a
 /// 1 ms interval in one step at the default tolerance; Dormand-Prince 5(4) (6 stages, FSAL)
 /// needs 2-4 there. Both are error controlled; Dopri5 serves as an independent cross-check.

@@ -1,7 +1,7 @@
 // Sensor and actuator models of the sampled-data simulation. Each model is a
 // plain struct whose defaults mean "ideal", with validate() naming the setting and the rule.
 //
-//   position:  y = ADC(x1 + n_y),          n_y ~ N(0, noise_std_m^2)
+//   position:  y = ADC(F(x1) + n_y),       n_y ~ N(0, noise_std_m^2), F the optional low-pass
 //   pressure:  p = ADC_P(P_L + n_p),       n_p ~ N(0, noise_std_Pa^2), ADC_P over +-P_s
 //   command:   u = SAT(DAC(u_controller))  DAC over +-dac_range_mA, SAT at +-rated_current_mA
 //   spool:     order 0: i = u;  order 1: tau di/dt = u - i, tau = 1/(2 pi f_b);
@@ -36,6 +36,7 @@ struct PositionSensorParams {
   double adc_min_m = -0.043;   ///< lower end of the ADC range [m]
   double adc_max_m = 0.043;    ///< upper end of the ADC range [m]
   double noise_std_m = 0.0;    ///< standard deviation of the additive noise [m]; 0 = none
+  double filter_Hz = 0.0;      ///< first-order low-pass of the sensor electronics [Hz]; 0 = none
 
   template <class V>
   void describe(V& v) {
@@ -44,6 +45,11 @@ struct PositionSensorParams {
     v.number(adc_min_m, {"adc_min_m", "m", "lower end of the position ADC range"}, finite("< adc_max_m"));
     v.number(adc_max_m, {"adc_max_m", "m", "upper end of the position ADC range"}, finite("> adc_min_m"));
     v.number(noise_std_m, {"noise_std_m", "m", "std of additive Gaussian position noise"}, non_negative());
+    v.number(filter_Hz,
+             {"filter_Hz", "Hz",
+              "corner of a first-order low-pass in the sensor electronics (e.g. an LVDT demodulator), before the "
+              "ADC, discretised at the sample time (exact pole, unit DC gain); sampled mode"},
+             non_negative("0 = none"));
   }
   [[nodiscard]] std::string validate(std::string_view prefix = {}) const;
   /// The measured value for true position x and a standard normal draw n.

@@ -83,7 +83,7 @@ struct LoadParams {
 /// Relative deviation of each physical parameter of the *simulated* plant: true = nominal (1 + d).
 /// Each deviation must be > -1.
 struct Uncertainty {
-  model::PlantParams rel{0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+  model::PlantParams rel{0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
 
   /// One relative deviation per plant parameter, named like it (uncertainty.m, ...), > -1.
   template <class V>
@@ -168,7 +168,7 @@ inline double load_force_N(const LoadParams& l, double t) noexcept {
 
 template <bool TanhViaExp>
 inline PlantState TruePlant::derivative(const PlantState& x, double u, double t) const noexcept {
-  const double drop = c_.Ps - model::sgn(u) * x[2];
+  const double drop = model::valve_drop_Pa(c_, model::sgn(u), x[2]);
   const double acc = -c_.a1 * x[0] - c_.a2 * x[1] + c_.a3 * x[2] -
                      c_.inv_m * (load_force_N(l_, t) + friction_force_N<TanhViaExp>(f_, x[1]));  // (5)
   const double dp = -c_.h2 * x[1] - c_.h3 * x[2] + c_.bu * std::sqrt(drop > 0.0 ? drop : 0.0) * u;  // (6)
