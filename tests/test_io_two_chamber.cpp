@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "ehs/io/design.hpp"
 #include "ehs/io/runner.hpp"
 #include "ehs/io/scenario.hpp"
 #include "ehs/io/trace_columns.hpp"
@@ -130,6 +131,62 @@ TEST(TwoChamberRuns, ScenarioRulesNameTheKey) {
   EXPECT_NE(refused({{"sim.delay_samples", "-1"}}).find("sim.delay_samples: must be in 0..1000"), std::string::npos);
   EXPECT_NE(refused({{"plant.area_ratio", "1.5"}}).find("plant.area_ratio: must be in (0, 1]"), std::string::npos)
       << refused({{"plant.area_ratio", "1.5"}});
+}
+
+}  // namespace
+}  // namespace ehs::io
+
+namespace ehs::io {
+namespace {
+
+std::string axis(const std::string& name) { return std::string(EHS_SOURCE_DIR) + "/scenarios/axes/" + name; }
+
+TEST(Axes, SingleRodAxisTracksTheSlowSineWithin50um) {
+  const Scenario s = load_scenario(axis("single_rod_1khz.toml"));
+  ASSERT_EQ(s.true_plant.model, sim::PlantModel::TwoChamber);
+  ASSERT_LT(s.plant.area_ratio, 1.0);
+  const RunOutcome o = run_scenario(s);
+  ASSERT_EQ(o.result.status, sim::RunStatus::Completed) << o.result.message;
+  EXPECT_LE(o.metrics.steady_peak_error_m, 50e-6);
+  EXPECT_LT(o.metrics.max_abs_current_mA, s.axis.rated_current_mA);
+}
+
+TEST(Axes, CheckSaysStableExactlyWhereTheSingleRodRunTracks) {
+  // Twelve variants of the single-rod axis (valve bandwidth, air, reference frequency) with the
+  // shipped design, and two with the controller's input gain factor at 1 (which saturates and
+  // chatters): `ehs check`'s verdict is "stable" exactly where the simulation tracks (completes,
+  // steady peak under 0.5 mm, current below rated), else "unstable".
+  struct Case {
+    std::vector<Override> o;
+  };
+  std::vector<Case> cases;
+  for (const char* valve : {"100", "150", "200"}) {
+    for (const char* air : {"0.005", "0.01"}) {
+      for (const char* f : {"0.25", "0.5"}) {
+        cases.push_back({{{"actuator.spool.bandwidth_Hz", valve}, {"true_plant.fluid.air_fraction", air},
+                          {"reference.frequency_Hz", f}}});
+      }
+    }
+  }
+  cases.push_back({{{"controller.input_gain_factor", "1"}}});
+  cases.push_back({{{"controller.input_gain_factor", "1"}, {"actuator.spool.bandwidth_Hz", "200"}}});
+  int tracking = 0, agree = 0;
+  for (const auto& c : cases) {
+    const Scenario s = load_scenario(axis("single_rod_1khz.toml"), c.o);
+    const RunOutcome o = run_scenario(s);
+    const bool tracks = o.result.status == sim::RunStatus::Completed && o.metrics.steady_peak_error_m < 0.5e-3 &&
+                        o.metrics.max_abs_current_mA < s.axis.rated_current_mA;
+    const analysis::SampledCheckReport r = check_scenario(s);
+    std::string label;
+    for (const auto& x : c.o) label += x.key + "=" + x.value + " ";
+    const auto want = tracks ? analysis::CheckVerdict::Stable : analysis::CheckVerdict::Unstable;
+    EXPECT_EQ(r.verdict, want) << label << "steady peak " << o.metrics.steady_peak_error_m * 1e6
+                               << " um, radius " << r.max_spectral_radius;
+    tracking += tracks ? 1 : 0;
+    agree += r.verdict == want ? 1 : 0;
+  }
+  EXPECT_EQ(tracking, 12);
+  RecordProperty("cases_agreeing", std::to_string(agree) + " of " + std::to_string(cases.size()));
 }
 
 }  // namespace

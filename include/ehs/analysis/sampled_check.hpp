@@ -93,7 +93,7 @@ class SampledLoopLinearisation {
   [[nodiscard]] std::size_t usable_samples() const noexcept;
   /// Spectral radius of the Jacobian at trajectory sample k, with the plant's b_u scaled by
   /// gain_factor and the command delayed by delay_s in total (the configured delay is
-  /// spec.computation_delay ? Ts : 0).
+  /// (computation_delay + delay_samples) Ts).
   [[nodiscard]] double spectral_radius(std::size_t k, double gain_factor, double delay_s,
                                        double relative_step = 1e-6) const;
   /// Growth per sample over the window k .. k + window - 1: rho(J_{k+W-1} ... J_k)^(1/W). A
@@ -110,6 +110,8 @@ class SampledLoopLinearisation {
   [[nodiscard]] double sample_time_s() const noexcept { return p_.axis.sample_time_s; }
 
  private:
+  /// Whole samples between the controller and the valve: computation delay + sim.delay_samples.
+  [[nodiscard]] std::size_t delay_samples() const noexcept;
   struct Layout;
   [[nodiscard]] std::vector<double> map(const std::vector<double>& s, double t_k, double gain_factor,
                                         double delay_s) const;
