@@ -31,6 +31,7 @@ void add_tune_command(CLI::App& app, Runner& run);
 void add_sweep_command(CLI::App& app, Runner& run);
 void add_replay_command(CLI::App& app, Runner& run);
 void add_export_command(CLI::App& app, Runner& run);
+void add_effects_command(CLI::App& app, Runner& run);
 
 /// How results directories get their figures: each script is run as `python script DIR`. The
 /// scripts are thin shims over the ehs.plot package (python/ehs/plot, docs/figures.md):

@@ -1,0 +1,49 @@
+// `ehs effects`: which of a real axis's effects matter for a design (docs/fidelity.md). The
+// scenario's controllers run on the two-chamber plant in the paper's limit (the base: double rod
+// as the scenario's plant says, critically lapped, ideal spool, no air or hoses, volumes frozen at
+// mid-stroke), then with each effect switched on alone, then with all of them together. Every run
+// is the scenario with --set overrides: each row of the table replays with `ehs run`.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "ehs/io/compare.hpp"
+#include "ehs/io/output.hpp"
+#include "ehs/io/scenario.hpp"
+
+namespace ehs::io {
+
+/// One effect: a name, what it is, and the overrides that switch it on (on top of the base).
+struct Effect {
+  std::string name;
+  std::string what;
+  std::vector<Override> overrides;
+};
+
+/// The base (the paper's limit on the two-chamber plant) as overrides.
+[[nodiscard]] std::vector<Override> effects_base();
+/// The effects, in table order; the last is every effect together ("all").
+[[nodiscard]] std::vector<Effect> effects_list();
+
+struct EffectRow {
+  Effect effect;
+  std::vector<ComparedRun> runs;  ///< one per controller, in the order asked
+};
+
+struct EffectsResult {
+  std::string scenario_file;
+  std::vector<std::string> controllers;
+  std::vector<EffectRow> rows;  ///< the base first, then effects_list()
+};
+
+/// Runs the study on the scenario file (with the caller's overrides applied before the base and
+/// each effect's). Throws ScenarioError on bad input. `progress(done, total)` after each run.
+[[nodiscard]] EffectsResult run_effects(const std::string& file, const std::vector<Override>& overrides,
+                                        const std::vector<std::string>& controllers,
+                                        const std::function<void(std::size_t, std::size_t)>& progress = {});
+
+/// effects.md, effects.csv (RFC 4180), effects.json.
+[[nodiscard]] std::vector<OutputFile> effects_files(const EffectsResult& r);
+
+}  // namespace ehs::io
