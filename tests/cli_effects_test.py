@@ -93,6 +93,13 @@ class Effects(unittest.TestCase):
         with open(f) as fh:
             self.assertEqual(fh.read(), "x")
 
+    def test_runs_again_into_its_own_output(self):
+        out = os.path.join(self.tmp, "twice")
+        for _ in range(2):
+            r = subprocess.run([EHS, "effects", scenario("experiment_1khz"), "--controllers", "proposed", "--no-plots",
+                                "--out", out], capture_output=True, text=True, timeout=600)
+            self.assertEqual(r.returncode, 0, r.stderr)
+
     def test_bad_controller_names_the_option(self):
         r = subprocess.run([EHS, "effects", scenario("experiment_1khz"), "--controllers", "proposed,nope",
                             "--out", os.path.join(self.tmp, "x")], capture_output=True, text=True)
