@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 cmake_minimum_required(VERSION 3.25)
 # The version lives here and only here; include/ehs/version.hpp is generated from it.
 project(ehs VERSION 0.1.0 LANGUAGES C CXX)
@@ -55,6 +56,8 @@ find_package(Boost 1.74 REQUIRED)
 find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense)
 
 configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/ehs/version.hpp @ONLY)
+# ehs.__version__ (python/ehs/__init__.py): beside the package in the build tree, installed with it.
+configure_file(cmake/_version.py.in ${CMAKE_BINARY_DIR}/python/ehs/_version.py @ONLY)
 
 # One library per layer; each looks only down. Sources are picked up per folder.
 function(ehs_layer name)
@@ -105,6 +108,7 @@ if(EHS_BUILD_APPS)
   install(DIRECTORY scripts/ DESTINATION share/ehs/scripts)
   install(DIRECTORY scenarios/ DESTINATION share/ehs/scenarios)
   install(DIRECTORY python/ehs DESTINATION share/ehs/python PATTERN __pycache__ EXCLUDE)  # ehs.plot, beside scripts/
+  install(FILES ${CMAKE_BINARY_DIR}/python/ehs/_version.py DESTINATION share/ehs/python/ehs)
 endif()
 
 # Shared libraries, the installed package (components rt, config, full), pkg-config files.

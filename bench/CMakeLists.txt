@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 find_package(benchmark REQUIRED)
 # Each bench/bench_*.cpp is one Google Benchmark program in build/bin.
 file(GLOB EHS_BENCH_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Wall time of the paper's continuous-time scenarios: fig1 (4 s simulated) and fig3
 // (2 s simulated), at the tolerance of the scenario files, with the steady peak error as a
 // counter so that speed is never quoted without its accuracy. Also the same runs at a tenfold

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Benchmark of WHOLE `ehs run` processes (start-up, parsing, simulation, writing, publication).
 
 usage: bench/bench_ehs_run.py [EHS] [--repetitions N] [--json FILE]

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // ehs montecarlo's engine (io::run_montecarlo): draws of 10 s of experiment_1khz over the default
 // +-20 % box, no traces. Goal (docs/design-tools.md): 1000 draws on 2 threads in <= 6 s, parallel
 // efficiency t(1 thread) / (2 t(2 threads)) >= 90 % (measured on 100 draws).

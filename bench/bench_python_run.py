@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Benchmark: ehs.run from Python against the CLI's own time for the same run.
 
 usage: bench/bench_python_run.py [--build DIR] [--scenario FILE] [--repetitions N] [--json FILE]

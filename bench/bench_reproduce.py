@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Benchmark of whole `ehs reproduce` runs: every paper scenario, its simulations, files and the
 18 publication figures (PNG, PDF, SVG each), as a user runs it.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // One step of the real-time core: HgesoBacksteppingController::step (guard + discrete HGESO
 // prediction/correction + half-sample lead + law (55) + saturation), in a loop whose measurement is
 // a sine (a cheap plant stand-in that keeps the controller in its normal regime).

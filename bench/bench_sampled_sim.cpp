@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Sampled-data simulation speed: 10 s at 1 kHz, plant integrated with error control
 // between samples. Goal: >= 1000x faster than real time, i.e. <= 10 ms wall per run.
 //

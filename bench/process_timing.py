@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """One whole process, timed: wall time from fork to exit and its rusage (shared by the bench_*.py scripts)."""
 
 import os

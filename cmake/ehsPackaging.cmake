@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Packaging (docs/packaging.md): the shared libraries, the installed CMake package with its
 # components, and the pkg-config files. Included from the top-level CMakeLists.txt after the
 # layer libraries are defined.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* A plain-C host of the real-time core: creates the HGESO controller through the C ABI, closes the
  * loop on a crude plant stand-in (the nominal model (1)-(6) without friction or load, midpoint
  * rule at 10 us) for 1000 samples at 1 kHz, feeds one NaN sample and one time stamp of 1e9, a NULL

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* A 1 kHz real-time task on POSIX, in C99, around the C ABI of the real-time core (ehs_rt.h):
  *
  *   - SCHED_FIFO (priority 80) and mlockall() are tried; without the privilege the task runs on

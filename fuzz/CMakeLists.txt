@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # libFuzzer targets (clang only; option EHS_BUILD_FUZZERS, off by default). scripts/fuzz.sh
 # configures build-fuzz/ with clang-14 and runs each target on its seed corpus in corpus/<target>/.
 # Every ehs library is instrumented for coverage and built with AddressSanitizer and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Shared by the fuzz targets: a check that survives NDEBUG and reads a shipped scenario.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Fuzz target: `--set` strings. The bytes are split at NUL into up to four KEY=VALUE texts; each
 // goes through io::parse_override, then all are applied to the shipped fig1 scenario by
 // io::parse_scenario, as `ehs run --set ...` does. Bad input must end in io::ScenarioError.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Fuzz target: arbitrary sample sequences for every controller of the real-time core, each made
 // by io::make_controller from the shipped 1 kHz scenario with one controller.type. The bytes are
 // decoded into samples whose time stamps advance, repeat, go back or jump, and whose position and

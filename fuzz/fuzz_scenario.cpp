@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Fuzz target: arbitrary bytes as a scenario file, through the path of `ehs run`
 // (io::parse_scenario with its checks, then io::run_scenario and io::run_files), with the run
 // cut short by overrides so that one input takes milliseconds. Bad input must end in

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # ehs._core, the compiled part of the Python package python/ehs. In the build tree the package is
 # ${CMAKE_BINARY_DIR}/python/ehs: links to the pure-Python files of python/ehs plus the module, so
 # PYTHONPATH=${CMAKE_BINARY_DIR}/python /usr/bin/python3 -c "import ehs" works without installing.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Fuzzing with libFuzzer: builds the targets of fuzz/ with clang-14 (AddressSanitizer,
 # UndefinedBehaviorSanitizer, coverage) into build-fuzz/ and runs each for SECONDS (default 60)
 # on its committed seed corpus fuzz/corpus/<target>/. Fails on the first finding (crash,

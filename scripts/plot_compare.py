@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Comparison figure of every comparison directory (comparison.json + one run directory per
 controller) at or below DIR, as PNG, PDF and SVG; nothing (exit 0) if there is none. The figure
 lives in the ehs.plot package (python/ehs/plot, docs/figures.md).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Figures of an `ehs montecarlo` directory: histogram of the steady peak error, and the steady
 peak error against the three most influential parameters (summary.json's "influence")."""
 import csv

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Figures of every run directory (trace.csv) at or below DIR: position and, for the proposed
 controller, estimates, as PNG, PDF and SVG. Kept for `ehs compare` and old commands; the figures
 live in the ehs.plot package (python/ehs/plot, docs/figures.md).

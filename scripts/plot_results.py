@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Every figure of a results directory (what `ehs reproduce` runs): `python3 -m ehs.plot DIR` with
 the package found beside this script (source tree: python/; installed: share/ehs/python/).
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Figures of an `ehs sweep` directory: the metrics against the swept value (one line per value of
 the second key), and for reference.frequency_Hz the tracking error's frequency response beside
 the sensitivity function (27)."""

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # README command 1: install what is needed, build into build/, reproduce the paper into results/.
 set -euo pipefail
 cd "$(dirname "$0")/.."

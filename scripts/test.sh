@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # README command 2: install what is needed, build into build/, run every test.
 set -euo pipefail
 cd "$(dirname "$0")/.."

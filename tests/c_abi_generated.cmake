@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The committed C ABI declarations and mapping table (include/ehs/rt/ehs_rt_params.h,
 # src/rt/c_abi_table.inc, tools/c_abi_layout.txt) are what tools/gen_c_abi.cpp writes from the
 # descriptions now: fails when a described field changed and they were not regenerated.

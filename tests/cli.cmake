@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # End-to-end tests of the `ehs` command line (exit codes, outputs, atomicity), in Python.
 if(TARGET ehs)
   add_test(NAME cli_end_to_end

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: BSD-3-Clause
 """End-to-end tests of the design tools: usage cli_design_test.py EHS_BINARY SOURCE_DIR."""
 import csv
 import json

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: BSD-3-Clause
 """End-to-end tests of `ehs export` (docs/packaging.md).
 
 usage: cli_export_test.py EHS_BINARY SOURCE_DIR CC INCLUDE_DIRS LIB_DIR [SANITIZE]

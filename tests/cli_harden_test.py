@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Hardening of the ehs command line: hostile inputs end with exit 2 (bad input, known before the
 run) or 3 (run stopped by a budget) within seconds, with a message naming the key, and leave an
 earlier result in --out untouched. Usage: cli_harden_test.py EHS_BINARY SOURCE_DIR."""

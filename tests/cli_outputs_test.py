@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """End-to-end tests of what `ehs` writes: a run's directory published as a whole, killed or failed
 publication at every step, concurrent runs into one --out, the --out and scenario FILE rules, the
 trace.columns.json sidecar and metrics streamed as the run goes.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Every paper scenario gives the metrics recorded before the schema refactoring.
 
 tests/data/pre_refactor_metrics.json holds the metrics of `ehs run` (and, for table2, `ehs compare`)

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: BSD-3-Clause
 """ehs replay: the scenario's controller over a logged sequence. Replaying the trace of an
 `ehs run` of experiment_1khz (every sample written) reproduces the run's command u to the 10
 significant digits it was printed with; bad logs are refused with exit 2 naming the line and

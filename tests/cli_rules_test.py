@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Every described setting that has a rule, broken once through `ehs run --set`.
 
 Generated from `ehs keys --json` (the field descriptions): for each key, one value that violates

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: BSD-3-Clause
 """End-to-end tests of the ehs command line: usage cli_test.py EHS_BINARY SOURCE_DIR."""
 import json
 import os

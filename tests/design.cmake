@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # End-to-end tests of the design tools (ehs check, montecarlo, tune, sweep), in Python.
 if(TARGET ehs)
   add_test(NAME cli_design

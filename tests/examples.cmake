@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # examples/posix_1khz.c: a 1 kHz POSIX task around the C ABI (C99 + POSIX), built here and run for
 # about one second (SCHED_FIFO where permitted; it passes at normal priority too).
 if(TARGET ehs_rt AND CMAKE_SYSTEM_NAME STREQUAL "Linux")

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The emulated 1 kHz experiment of the tests: the paper's uncertainty pattern on the simulated
 // plant (docs/paper-deviations.md item 5), friction (33), F_L = 1000 N from t = 0, and the rig's
 // 12-bit position ADC over +-43 mm.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # End-to-end tests of `ehs export` (tests/cli_export_test.py): the C output compiled as C99 against
 # ehs_rt.h and linked with the shared libraries libehs_config.so / libehs_rt.so.
 if(TARGET ehs AND TARGET ehs_config_shared)

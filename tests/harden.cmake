@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Hostile inputs to the `ehs` command line (exit 2/3 within seconds, naming the key).
 if(TARGET ehs)
   add_test(NAME cli_harden

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The installed package works for downstream users (ruckig's CI does the same):
 #   ehs_install          cmake --install <this build> --prefix <this build>/_install
 #   ehs_install_consumer examples/consumer, built with find_package(ehs) against that prefix, and run

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # End-to-end tests of what `ehs` writes (publication as a whole, kills and failures at every step,
 # concurrent runs, --out and scenario FILE rules, trace.columns.json), in Python.
 if(TARGET ehs)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Packaging tests (docs/packaging.md):
 #   ehs_pkg_install      cmake --install into a fresh prefix (<build>/_pkg_prefix, removed first)
 #   ehs_pkg_consumer_rt  examples/consumer_rt configured with find_package(ehs COMPONENTS rt) against

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Figures (python/ehs/plot): formats, one-/two-column sizes, fonts >= 8 pt, panels; on small runs of `ehs`.
 if(TARGET ehs)
   add_test(NAME plots

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The Python module (python/ehs, ehs._core): pytest of python/tests/test_python.py against the CLI.
 if(TARGET ehs_python AND TARGET ehs)
   add_test(NAME python

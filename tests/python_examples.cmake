@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The Python examples (examples/python) and the notebook, run as tests: each writes into its own
 # directory under the build tree (python/tests/run_example.py checks that, and the files).
 if(TARGET ehs_python)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The paper scenarios' metrics against the values recorded before the schema refactoring.
 if(TARGET ehs)
   add_test(NAME cli_paper_regression

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # ehs replay: a controller run over a logged sequence (tests/cli_replay_test.py).
 if(TARGET ehs)
   add_test(NAME cli_replay

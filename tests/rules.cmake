@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Every described rule broken once through `ehs run --set` (generated from `ehs keys --json`).
 if(TARGET ehs)
   add_test(NAME cli_every_rule

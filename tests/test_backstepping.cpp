@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // rt::backstepping_law, eq. (55) with (13)-(15): the analytic derivatives [D1]-[D3], the sign
 // resolution, the closed-loop error dynamics (16), the k_d bound, validate().
 #include <gtest/gtest.h>

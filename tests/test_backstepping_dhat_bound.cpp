@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // controller.dhat_max_m_s3 (BacksteppingGains): the law (55) uses the disturbance
 // estimate clipped to +-bound, and with the default (inf) it is the unbounded law.
 #include <gtest/gtest.h>

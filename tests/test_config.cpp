@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include <array>
 // The configuration library (ehs/config): the same keys, rules and messages as the scenario
 // loader, and the same controllers as ehs::io::make_controller.

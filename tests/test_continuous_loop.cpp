@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // sim::simulate_continuous: the paper's simulations (Figs. 1-3) reproduced in continuous time,
 // accuracy against the integration tolerance, a linear special case against its closed form,
 // divergence and the settings' rules.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The registry rows (ehs/config/controller_rows.hpp) as the scenario uses them: a row's own
 // section is a section of the scenario, at the place the row's params() reads.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The Eigen LU linear solver CVODE uses by default (src/sim/cvode_eigen_lu.hpp) against
 // SUNDIALS' own dense solver: same solutions to rounding, the same recoverable failure on a
 // singular Newton matrix, x and b may be one vector.

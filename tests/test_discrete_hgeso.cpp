@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Discrete HGESO: ZOH discretisation against an independent integration, discrete pole
 // placement, decay of the estimation error on a linear plant, and every rejection rule.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The paper's emulated experiment at 1 kHz, through the C++ API: the proposed
 // controller (HgesoBacksteppingController, default settings) on the sampled-data simulator with
 // the docs/paper-deviations.md item 5 plant (m +20 %, k -20 %, b -20 %, beta_e -20 %, V_t +20 %, C_d -20 %, w -20 %),

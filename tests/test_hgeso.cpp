@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // rt::HgesoGains and rt::hgeso_derivative, eq. (38): Hurwitz refusal, pole placement by
 // bandwidth, the injection scaling L_i = l_i / eps^i, the validate() rules, the right-hand side.
 #include <gtest/gtest.h>

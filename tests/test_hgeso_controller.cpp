@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // HgesoBacksteppingController: parameter rules, the k_d bound, start-up, reset, saturation, and
 // closed-loop tracking on a simulated plant (RK4 between samples, ZOH on the current).
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // format_g10 (number_format.hpp) is std::to_chars(general, 10), i.e. printf's "%.10g", byte for
 // byte: on random bit patterns, on every decade, on values near rounding ties and carries, and on
 // the kind of values a trace holds (multiples of the output interval, small states).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Outputs: metrics streamed as the run goes equal the metrics of the whole trace; trace.csv bytes;
 // the scenario file rules; the --out rules; publication as a whole (staging, failure, stale
 // staging of dead processes).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Scenario schema: loader, --set overrides, resolved output, and that every rule names its key.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Joint and derived rules on a whole scenario (ehs/io/scenario_rules.hpp): each case is refused
 // before the run with a message naming the key, the rule and the value.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Input limits before parsing (ehs/io/toml_limits.hpp) and `--set` values as one TOML value.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // analysis::tracking_metrics on hand-made traces, values by hand.
 #include <gtest/gtest.h>
 

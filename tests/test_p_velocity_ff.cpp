@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The P + velocity-feedforward baseline (p_velocity_ff.hpp): its current is the commanded
 // velocity over the flow gain of Table I's valve and cylinder, computed here independently.
 #include <gtest/gtest.h>

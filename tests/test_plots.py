@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Tests of the figures (python/ehs/plot) on small real run directories made with the `ehs` tool.
 
 usage: test_plots.py EHS_BINARY SOURCE_DIR   (registered with ctest by tests/plots.cmake)

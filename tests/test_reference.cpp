@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // rt::Reference: sine and smoothed step, their first three derivatives, validate().
 #include <gtest/gtest.h>
 

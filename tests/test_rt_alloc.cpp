@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // No heap allocation while stepping (Drake's LimitMalloc, in miniature). The global operator
 // new/delete replacement that counts while a flag is set exists once per test binary; it is
 // defined in test_conventional_backstepping.cpp (one definition only, or the binary will not

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The versioned C ABI (ehs_rt.h) for every controller: defaults equal the C++ defaults, steps
 // equal the C++ controller's, struct_size rules (a client of an older, smaller layout gets the
 // defaults of the fields it does not know; too small a size is refused by name).
@@ -6,12 +7,14 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <string>
 
 #include "ehs/rt/conventional_backstepping.hpp"
 #include "ehs/rt/ehs_rt.h"
 #include "ehs/rt/hgeso_controller.hpp"
 #include "ehs/rt/ladrc.hpp"
 #include "ehs/rt/pid.hpp"
+#include "ehs/version.hpp"
 
 using namespace ehs::rt;
 
@@ -43,6 +46,20 @@ void expect_same_steps(ehs_rt_controller* h, AxisController& cpp, Make) {
 TEST(RtCAbi, VersionQuery) {
   EXPECT_EQ(ehs_rt_abi_version(), EHS_RT_ABI_VERSION);
   EXPECT_EQ(ehs_rt_abi_version() >> 16, 1u);
+}
+
+// The library's version is ehs's (project(VERSION)); its major part is the SONAME's. The ABI's
+// major version moves with it (ehs_rt.h, "TWO VERSIONS"): 1 while ehs is 0.x. ehs --version,
+// ehs.__version__, the SONAME and the .pc files are checked against the same version by
+// tests/version_test.py.
+TEST(RtCAbi, LibraryVersionIsTheProjectVersion) {
+  ASSERT_NE(ehs_rt_library_version(), nullptr);
+  EXPECT_STREQ(ehs_rt_library_version(), EHS_VERSION_STRING);
+  const std::string v = ehs_rt_library_version();
+  EXPECT_EQ(v, std::to_string(EHS_VERSION_MAJOR) + "." + std::to_string(EHS_VERSION_MINOR) + "." +
+                   std::to_string(EHS_VERSION_PATCH));
+  EXPECT_EQ(ehs_rt_abi_version() >> 16, static_cast<unsigned>(EHS_VERSION_MAJOR) + 1u);
+  EXPECT_GE(ehs_rt_abi_version(), 0x00010004u);  // the function exists since ABI 1.4
 }
 
 TEST(RtCAbi, EveryControllerStepsLikeItsCppClass) {

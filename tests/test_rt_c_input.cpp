@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The C ABI's input struct ehs_rt_input, generated from AxisInput::describe() (tools/gen_c_abi.cpp):
 // its version-1.0 layout is unchanged, every described field maps to the C field of its name and
 // type (both ways, as ehs_rt_step and ehs_rt_default_input map it), and the description's rules.
@@ -47,8 +48,9 @@ TEST(RtCInput, VersionOneLayoutIsUnchanged) {
   EXPECT_EQ(offsetof(ehs_rt_input, setpoint_jerk_m_s3), offsetof(InputV1_0, setpoint_jerk_m_s3));
   EXPECT_EQ(offsetof(ehs_rt_input, enabled), offsetof(InputV1_0, enabled));
   EXPECT_TRUE((std::is_same_v<decltype(ehs_rt_input::enabled), int>));
-  // Still 1.0: nothing appended yet (an appended field raises the ABI version, ehs_rt.h).
-  if (EHS_RT_ABI_VERSION == 0x00010003u) EXPECT_EQ(sizeof(ehs_rt_input), sizeof(InputV1_0));
+  // Still 1.0: nothing appended to the input through ABI 1.4 (an appended field raises the ABI
+  // version, ehs_rt.h; 1.4 added a function only).
+  if (EHS_RT_ABI_VERSION <= 0x00010004u) EXPECT_EQ(sizeof(ehs_rt_input), sizeof(InputV1_0));
   EXPECT_EQ(EHS_RT_INPUT_MIN_SIZE, offsetof(InputV1_0, load_pressure_Pa) + sizeof(double));
 }
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The fault policy of axis_controller.hpp: SampleGuard on its own (exact, hand-computed values).
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The one sampled-controller frame (sampled_controller.hpp): the status precedence of
 // axis_controller.hpp and the diagnostics, checked for every controller of the core.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // A jerk-limited point-to-point move on the emulated experiment: 0 -> 20 mm -> -10 mm, the
 // setpoint (position, velocity, acceleration, jerk) streamed at 1 kHz into the proposed
 // controller (defaults: Ts 1 ms, omega_o 2000 rad/s, kappa 0.5, lead 0.5) on the sampled-data

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Parameters at run time (sampled_controller.hpp, docs/realtime-core.md): prepare_params()
 // validates and derives outside the real-time path; the change takes effect at the start of the
 // next step(), keeping every state, without allocation; a refused change keeps the old

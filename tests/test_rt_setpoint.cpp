@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Streamed setpoint, setpoint shaper, bumpless enable and timing faults of the one frame
 // (sampled_controller.hpp), on a closed loop with a small plant model: the nominal plant
 // linearised at rest, exactly discretised (the observer's ZOH model with d = 0).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The smooth start of the built-in reference (reference.hpp): x1d starts at rest, its three
 // derivatives are those of its value (central differences), and from smooth_start_s on it is the
 // plain reference.

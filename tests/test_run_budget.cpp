@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Step and wall-time budgets of the simulators (ehs/sim/run_budget.hpp): a run that would take
 // many minutes stops within a second with status Diverged and a message naming the key.
 #include <gtest/gtest.h>

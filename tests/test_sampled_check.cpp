@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The pre-flight check's linearisation (ehs/analysis/sampled_check.hpp): the one-sample map is
 // the loop that runs, its radius separates designs the simulation separates.
 #include <gtest/gtest.h>

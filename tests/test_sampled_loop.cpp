@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Sampled-data loop: ZOH integration against closed forms and tighter integrations, the sensor
 // and actuator models in the loop, noise determinism, spool dynamics, delay, stops, validation.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Sensor and actuator models: hand-computed converter codes, clipping, saturation, spool
 // derivative, the Gaussian stream, and every validate() rule.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Shared test support.
 // - Seeded randomized test cases that can be replayed: the seed and the number of cases come from
 //   the environment (EHS_TEST_SEED, EHS_TEST_CASES) with fixed defaults, and every failure message

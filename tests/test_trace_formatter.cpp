@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // trace.csv formatted on a second thread while the run goes (io/trace_formatter.hpp) is the same
 // bytes as trace.csv formatted from the finished trace.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // sim::TruePlant and its parts: friction (33) as corrected in docs/paper-deviations.md item 3, load profiles,
 // uncertainty, the plant derivative (5)-(6) and the true normal form (7)-(9) with z4 = d.
 #include <gtest/gtest.h>

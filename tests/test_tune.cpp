@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // ehs tune's math (ehs/analysis/tune.hpp): Section III (28)-(29) and Theorem 2's (51).
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The C ABI's params structs and mapping table from the descriptions (gen_c_abi.cpp), built from
 # the rt headers alone: `ehs_gen_c_abi --write <source dir>` regenerates, ctest c_abi_generated checks.
 add_executable(ehs_gen_c_abi gen_c_abi.cpp)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // ehs check FILE [--set KEY=VALUE]... [--worst-case] [--json PATH]: the pre-flight check of a
 // sampled proposed design (docs/design-tools.md). Exit codes: 0 stable, 4 marginal, 5 unstable,
 // 2 bad input, 1 anything else.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // ehs compare FILE [--set KEY=VALUE]... [--controllers a,b,..] --out DIR: one sampled scenario run
 // with each controller; writes DIR/comparison.md, DIR/comparison.json, DIR/comparison.png and one
 // run directory per controller (with its position.png, like the paper's Figs. 7 and 8).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // ehs export FILE --format c|json [--out PATH] [--name ID] [--set KEY=VALUE]...
 // The controller parameters of a scenario for a PLC project (docs/packaging.md):
 //   c     a C99 header fragment: a static const ehs_rt_*_params initialised field by field

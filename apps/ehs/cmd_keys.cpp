@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // ehs keys: the reference of every scenario key (Markdown), from the schema table.
 #include <fmt/format.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // ehs montecarlo FILE --runs N --seed S --threads T --out DIR [--set ..] [--traces] [--no-plots]:
 // draws from the [montecarlo] box of the scenario file (default +-20 % on the plant, load and
 // friction), run in parallel; runs.csv, summary.json, summary.md and figures (docs/design-tools.md).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // ehs replay LOG.csv --scenario FILE --out DIR [--column NAME=HEADER]... [--set KEY=VALUE]... [--adc]
 //            [--nominal-times]
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // ehs reproduce --out DIR: runs every scenario of scenarios/paper/ (a scenario with
 // compare.controllers as a comparison of those controllers), plots figures like the paper's with
 // the ehs.plot package (PNG, PDF, SVG; docs/figures.md), and writes DIR/summary.md with the

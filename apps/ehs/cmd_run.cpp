@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // ehs run FILE [--set KEY=VALUE]... --out DIR
 #include <fmt/format.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // ehs sweep FILE --key KEY --values v1,v2,.. [--key2 KEY --values2 ..] --out DIR: one run per
 // value (or pair); sweep.csv, sweep.md and a plot (docs/design-tools.md).
 #include <fmt/format.h>

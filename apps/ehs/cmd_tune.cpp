@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // ehs tune [FILE] --wn W --zeta Z [...]: the gain procedure of Section III (steps 1-6), the
 // observer conditions of Theorem 2 and the sampled design's discrete gains; TOML to paste into a
 // scenario, and JSON (docs/design-tools.md).

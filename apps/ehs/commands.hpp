@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Subcommands of the `ehs` tool, one file each. Each returns the process exit code:
 // 0 done, 1 anything else, 2 bad input, 3 simulation stopped (diverged).
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // ehs: the command-line tool. See `ehs --help` and README.md.
 #include <fmt/format.h>
 

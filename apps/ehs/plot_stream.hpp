@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The plotting process of `ehs reproduce`, started before the simulations: it imports matplotlib
 // and forks its workers while they run, and draws each scenario's figures as soon as its files
 // are written into the staging directory. Protocol (lines on the process's stdin) and figure

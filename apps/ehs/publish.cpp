@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Writing a results directory as a whole (io::Publication): every file into a staging directory,
 // the figures plotted there, and only then the staging directory swapped in for DIR. A failure at
 // any step leaves an existing DIR untouched and no staging directory behind. The one publication

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # A minimal project using the installed ehs package, as a downstream user would:
 #   cmake -S examples/consumer -B build-consumer -DCMAKE_PREFIX_PATH=<ehs install prefix>
 cmake_minimum_required(VERSION 3.25)

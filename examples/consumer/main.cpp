@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Uses the installed real-time core: one HGESO controller, a few samples, prints the commands.
 #include <cmath>
 #include <cstdio>

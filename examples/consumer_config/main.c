@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* A PLC-side program that configures its axis from a scenario file through the configuration
  * library (libehs_config.so, ehs/config/ehs_config.h):
  *   cc -std=c99 main.c $(pkg-config --cflags --libs ehs-config) -lm -o axis && ./axis scenario.toml

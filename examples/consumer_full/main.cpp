@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The whole toolkit through pkg-config (ehs.pc): load a scenario, build its controller.
 //   c++ -std=c++20 main.cpp $(pkg-config --cflags --libs ehs) -o full && ./full scenario.toml
 #include <cstdio>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # A PLC-side project that uses only the real-time core of an installed ehs:
 #   cmake -S examples/consumer_rt -B build-rt -DCMAKE_PREFIX_PATH=<ehs install prefix>
 # find_package(ehs COMPONENTS rt) looks for no other package (no Eigen, Boost, SUNDIALS, toml++):

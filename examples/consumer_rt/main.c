@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* The installed real-time core through its C ABI (shared library libehs_rt.so): the ABI version,
  * the (72) 1 kHz variant, a few samples. */
 #include <math.h>

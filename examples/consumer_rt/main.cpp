@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The installed real-time core through its C++ API (static library ehs::rt): the PID baseline and
 // the proposed controller, a few samples each.
 #include <cmath>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Fig. 1 from Python: the proposed method tracking 0.02 sin(pi t) (scenarios/paper/fig1_sine.toml).
 usage: PYTHONPATH=build/python /usr/bin/python3 examples/python/fig1.py [OUT_DIR]  (default: a new temp dir)"""
 import os

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """How the nonlinear gain k4 of (13) changes tracking: ehs.sweep of controller.k4 over five values on
 scenarios/paper/fig1_sine.toml (what `ehs sweep --key controller.k4` does), as a table and a figure.
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Monte Carlo on a Dask cluster: 20 draws of the +-20 % uncertainty box (docs/design-tools.md) of
 scenarios/paper/experiment_1khz_fast.toml on a LocalCluster of two worker processes, checked row for
 row against the same study on local threads, with a histogram of the steady peak error.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """ehs: position control of electro-hydraulic servo actuators, from Python.
 
 Pure-Python parts live here (``ehs.plot``: the figures of ``ehs run`` / ``ehs reproduce`` result
@@ -22,6 +23,24 @@ works with only Debian's python3-matplotlib and python3-numpy. The compiled modu
 
 import importlib as _importlib
 import os as _os
+
+
+def _source_tree_version():
+    """project(ehs VERSION x.y.z) of the CMakeLists.txt two folders up (python/ehs in a checkout)."""
+    import re
+    path = _os.path.join(_os.path.dirname(_os.path.abspath(__file__)), _os.pardir, _os.pardir, "CMakeLists.txt")
+    try:
+        with open(path, encoding="utf-8") as fh:
+            m = re.search(r"project\(ehs\s+VERSION\s+([0-9]+\.[0-9]+\.[0-9]+)", fh.read())
+    except OSError:
+        m = None
+    return m.group(1) if m else "unknown"
+
+
+try:  # written by CMake from project(VERSION) (cmake/_version.py.in), in the build tree and installed
+    from ._version import __version__
+except ImportError:  # the source tree's python/ehs, used without a build (scripts/plot_results.py)
+    __version__ = _source_tree_version()
 
 __all__ = ["plot", "load", "keys", "run", "Result", "Controller", "Scenario", "ScenarioError",
            "tune", "check", "montecarlo", "sweep"]

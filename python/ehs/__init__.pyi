@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Type stubs of the ehs package's scenario API (python/ehs/__init__.py)."""
 from os import PathLike
 from typing import Any, Mapping, Sequence
@@ -8,6 +9,8 @@ import pandas as pd
 
 from . import plot as plot
 from ._core import Controller as Controller, Scenario as Scenario, ScenarioError as ScenarioError
+
+__version__: str
 
 def load(source: str | PathLike[str] | Mapping[str, Any] | Scenario,
          overrides: Mapping[str, Any] | None = None, **kw: Any) -> Scenario:

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Type stubs of ehs._core, the compiled part of ehs (python/src/bindings.cpp)."""
 from typing import Any, Sequence
 

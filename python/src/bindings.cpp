@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // ehs._core: the compiled part of the Python package (python/ehs). Thin wrappers over the io
 // layer's entry points (io::load_scenario, io::parse_scenario, io::apply_overrides, io::to_toml,
 // io::scenario_keys, io::run_scenario, io::make_controller, io::tune_report, io::check_scenario,

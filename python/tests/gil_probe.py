@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Whether a call releases the GIL: a Python thread counts while it runs (shared by the tests)."""
 
 import threading

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Runs one example (examples/python) as a test: tests/python_examples.cmake.
 
 usage: run_example.py --source SRC --out DIR [--expect FILE]... [--rows FILE=N]... -- COMMAND...

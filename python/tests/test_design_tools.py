@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """ehs.tune / check / montecarlo / sweep against the CLI's files, and Monte Carlo on a Dask cluster.
 
 Run by tests/python.cmake (PYTHONPATH=<build>/python, EHS_CLI, EHS_SOURCE_DIR); by hand:

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Tests of the Python module ehs (ehs._core): run by tests/python.cmake with
 PYTHONPATH=<build>/python, EHS_CLI=<the ehs binary> and EHS_SOURCE_DIR=<the source tree>.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `ehs check`'s verdict (docs/design-tools.md): the rules the settings break at Ts, the largest
 // spectral radius of the linearised sampled loop (sampled_linearisation.cpp) along the
 // trajectory, the delay and gain margins, the current needed.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The linearised sampled closed loop of `ehs check` (docs/design-tools.md): the one-sample map
 // of plant (integrated over the period, ZOH, delay), spool, discrete HGESO and law (55) with its
 // k_d bound and lead, along the scenario's trajectory, and its Jacobian and spectral radius.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The configuration library's C ABI (ehs_config.h) and the translation of a configuration into
 // the C parameter structs of ehs_rt.h (c_params.hpp). No exception crosses the boundary.
 #include "ehs/config/ehs_config.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The controllers of a configuration (controller_config.hpp): the rows of the registry
 // (controller_rows.hpp) that have a C ABI struct, their parameters, validation and creation.
 #include <memory>

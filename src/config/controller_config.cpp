@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Reading a controller configuration (controller_config.hpp): a TOML or JSON text is turned into
 // one toml::table, whose leaves are assigned to the fields by walking the descriptions. The
 // controllers of a configuration are in config_controllers.cpp.

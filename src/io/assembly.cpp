@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // A scenario's settings, together: the rules between sections (Scenario::validate), and the
 // simulator and controller settings assembled from the sections (each section is a real
 // parameter struct and is copied whole).

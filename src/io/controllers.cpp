@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The registry of sampled controllers (controllers.hpp): one row per row type of
 // config/controller_rows.hpp, in its order.
 #include "ehs/io/controllers.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // docs/input-rules.md: every setting with its unit, valid range and the message a violation
 // gives, generated from the field descriptions by breaking each rule once and recording what the
 // loader says (so the table cannot drift from the code).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // --out by rule, and the names of a publication's siblings (see ehs/io/publication.hpp).
 #include <signal.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Internal to ehs::io: the --out path of a publication and the names of its siblings
 // (.NAME.staging-<pid>-<n>, .NAME.old-<pid>, .NAME.lock), shared by out_dir.cpp and publication.cpp.
 #pragma once

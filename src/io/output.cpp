@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "ehs/io/output.hpp"
 
 #include "ehs/io/number_format.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Publication of a results directory as a whole (see ehs/io/publication.hpp): staging, lock, swap,
 // stale siblings, test hooks. Its signal handling: publication_signals.hpp.
 #include "ehs/io/publication.hpp"

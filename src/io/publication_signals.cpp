@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The signal handling of a publication: see publication_signals.hpp.
 #include "publication_signals.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The signal handling of a publication (src/io/publication.cpp): SIGINT / SIGTERM / SIGHUP during
 // a publication stop the helper process group that writes into its staging directory (the
 // plotting process, io::stop_helper_group_on_signal), remove the staging directory (and put a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Writing scenarios and the key reference: the resolved scenario.toml (to_toml), `ehs keys`
 // (docs/scenario-keys.md), `ehs keys --json`; each walks the descriptions (scenario_paths.hpp).
 #include <fmt/format.h>

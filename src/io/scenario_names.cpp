@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Messages for keys that are not in the schema: the renamed-key table and "did you mean".
 #include <fmt/format.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Internal to ehs::io: the walk of the scenario's descriptions by key path (PathVisitor), the
 // list of every key with its kind, rule and value (Lister), and the key lookup; shared by the
 // reader (scenario_toml.cpp), the writer and key reference (scenario_keys.cpp) and the messages

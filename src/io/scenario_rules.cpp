@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "ehs/io/scenario_rules.hpp"
 
 #include <fmt/format.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Reading scenario files and --set overrides: the TOML values are assigned to the described
 // fields by key path (scenario_paths.hpp); no key is spelled here. Writing: scenario_keys.cpp.
 #include <fmt/format.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "ehs/io/trace_columns.hpp"
 
 #include <sstream>

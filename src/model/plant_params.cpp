@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "ehs/model/plant_params.hpp"
 
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Internal to the C ABI (ehs_rt.h): which described parts of each C++ parameter struct make each
 // C params struct (and the input struct, AxisInput), and the C name of every field. One walk, read by two consumers:
 //   - tools/gen_c_abi.cpp, which writes the C declarations (include/ehs/rt/ehs_rt_params.h, with

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Internal to the C ABI (ehs_rt.h, ehs_config.h): the C <-> C++ mapping of the params structs
 // and of the input struct (ehs_rt_input <-> AxisInput), walking the C++ structs' descriptions (c_abi_fields.hpp) against the generated table
 // (c_abi_table.inc). Used by src/rt/c_api.cpp and by the configuration library's C ABI

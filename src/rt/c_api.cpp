@@ -1,7 +1,9 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // C ABI (ehs_rt.h) over every sampled controller of the core. No exception crosses the boundary.
 // The C<->C++ mapping of the params structs and of the input struct walks the C++ structs'
 // descriptions (c_abi_fields.hpp) against the generated table (c_abi_table.inc).
 #include "ehs/rt/ehs_rt.h"
+#include "ehs/version.hpp"
 
 #include <array>
 #include <cmath>
@@ -172,6 +174,8 @@ ehs_rt_status create(const CStruct* cp, std::size_t min_size, ehs_rt_controller*
 extern "C" {
 
 uint32_t ehs_rt_abi_version(void) { return EHS_RT_ABI_VERSION; }
+
+const char* ehs_rt_library_version(void) { return EHS_VERSION_STRING; }
 
 void ehs_rt_default_params(ehs_rt_params* out) {
   if (out != nullptr) params_to_c(ehs::rt::HgesoControllerParams{}, *out);

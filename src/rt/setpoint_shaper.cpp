@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "ehs/rt/setpoint_shaper.hpp"
 
 #include <Eigen/Dense>

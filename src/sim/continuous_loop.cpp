@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "ehs/sim/continuous_loop.hpp"
 
 #include "ehs/sim/ode.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "cvode_eigen_lu.hpp"
 
 #include <sundials/sundials_nvector.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // A SUNDIALS direct linear solver for CVODE's Newton systems that factors the dense Newton
 // matrix with Eigen's partial-pivoting LU (sim.cvode.linear_solver = "eigen_lu",
 // docs/continuous-simulation.md). Private to src/sim.

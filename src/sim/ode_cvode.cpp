@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "ehs/sim/ode_cvode.hpp"
 
 #include "cvode_eigen_lu.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "ehs/sim/sampled_loop.hpp"
 
 #include <boost/numeric/odeint.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Per-run comparison metrics for a controller comparison (Table II of the paper and beyond):
 // peak error, steady peak error, RMS error, phase lag, peak current and the total variation of
 // the current (chattering), from one recorded run. "Steady" is the second half of the run,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Tracking metrics of a recorded run. "Steady" means the second half of the recorded span,
 // t >= (t_first + t_last)/2 (t >= t_end/2 for a run that starts at 0).
 //

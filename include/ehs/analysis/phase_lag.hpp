@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Phase lag of a tracking run, measured rather than assumed: the time shift tau that best aligns
 // the output with the reference, output(t) ~ reference(t - tau).
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Pre-flight check of the sampled proposed loop (HGESO + (55) at Ts), docs/design-tools.md.
 //
 // The one-sample map of the closed loop

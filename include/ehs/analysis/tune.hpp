@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The gain-tuning procedure of Section III (steps 1-6, (26)-(29)) and the observer conditions of
 // Theorem 2 ((45)-(51)), plus the sampled design's discrete observer gains and k_d bound
 // (docs/design-tools.md).

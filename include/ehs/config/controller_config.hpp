@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The configuration library ehs_config: a real-time controller's parameters from a scenario
 // TOML text or a JSON text of the same keys (controller.type, controller.*, observer.*, plant.*,
 // axis.*, reference.*, backstepping.*, pid.*, ladrc.*), for a PLC or embedded host that

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The registry of sampled controllers: one row type per controller.type, in registry order
 // (Registry below). Adding a controller is its rt files and one row here; everything else is
 // derived from the rows:

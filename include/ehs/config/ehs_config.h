@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* C ABI of the ehs configuration library (libehs_config, docs/packaging.md): a real-time
  * controller of ehs_rt.h created from a scenario TOML text or a JSON text with the same keys
  * (controller.type, controller.*, observer.*, plant.*, axis.*, reference.*, backstepping.*,

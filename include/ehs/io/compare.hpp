@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // One scenario run with several controllers, and its report (comparison.md, comparison.json):
 // what `ehs compare` and, for scenarios with compare.controllers, `ehs reproduce` write.
 // Every controller sees the same scenario: the same plant, sensors, seed and reference; only

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The registry of sampled controllers: one row per controller.type. Everything that lists
 // controllers reads it: the values of controller.type, make_controller(), the validation of a
 // scenario (every controller's settings are checked whichever one runs, so that a file that

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Design tools on scenarios (docs/design-tools.md): the uncertainty box of the [montecarlo]
 // table, draws from it as --set overrides, and the pre-flight check of a scenario
 // (analysis::check_sampled_loop) with its worst case over the box.

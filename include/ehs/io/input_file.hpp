@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Reading a scenario file by rule: FILE must be a regular file (not a directory, device, FIFO or
 // socket) of at most kMaxScenarioFileBytes. Anything else is bad input (ScenarioError, exit 2)
 // naming the file and the rule, found before a byte is parsed: a directory does not run the

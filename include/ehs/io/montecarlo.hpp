@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Monte Carlo over the uncertainty box of a scenario file (docs/design-tools.md): draw i of the
 // box (io/design.hpp) is a list of --set overrides; each is run with io::run_scenario on one of T
 // threads. Draw i's random numbers depend only on (seed, i), so the results are identical for any

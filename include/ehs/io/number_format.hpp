@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // printf's "%.10g" of a double, byte for byte (std::to_chars with chars_format::general and
 // precision 10, C++20 [charconv.to.chars]), for trace.csv: a fast path for finite values whose
 // correctly rounded 10 digits are certain from one exactly-scaled multiplication (4x faster),

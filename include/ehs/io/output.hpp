@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Run outputs (trace.csv, trace.columns.json, metrics.json, scenario.toml) as files to write;
 // how a results directory is published: ehs/io/publication.hpp (docs/outputs.md).
 #pragma once

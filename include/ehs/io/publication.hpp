@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Publication of --out DIR, one path for `ehs run`, `ehs compare` and `ehs reproduce`:
 //   1. check DIR by rule (check_output_dir): a new path, or an existing directory that is empty
 //      or holds an ehs result; never a file, a path below a file, an empty name, a dangling link;

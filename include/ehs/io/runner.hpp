@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Runs a resolved scenario and turns the result into the files of a run directory.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Scenario files: one TOML file describes one run. The keys are the described fields of the
 // schema (schema.hpp): each parameter struct describes its own fields once, and that one
 // description drives the loader, the --set overrides, the resolved-scenario writer, validation

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Rules on a scenario as a whole: settings that are each valid but together impossible or
 // implausible, and quantities derived from several settings (sample counts, coefficients of
 // (6)) that must stay finite and bounded. Scenario::validate() applies them last, after every

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The scenario: one run (plant, friction, load, uncertainty, observer, controller, reference,
 // axis, simulation, sensors, actuator, baselines) as a composition of the real parameter structs
 // of model/, rt/ and sim/. Each struct describes its own fields (describe(), beside the struct);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // One run per value of one scenario key (or per pair of two keys' values): `ehs sweep`
 // (docs/design-tools.md). Sweeping reference.frequency_Hz gives the tracking error's frequency
 // response (steady peak error / amplitude, phase lag) beside the sensitivity function (27).

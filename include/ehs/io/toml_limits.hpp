@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Input limits checked before a TOML parser sees the text, and the parser of one `--set` value.
 //
 // toml++ builds nested tables recursively: a header such as [a.a.a. ... .a] with tens of

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // trace.columns.json: the unit and meaning of every trace.csv column, written beside trace.csv by
 // every run (docs/outputs.md). trace.csv stays a plain CSV with one header row; the sidecar gives
 // units to any reader:

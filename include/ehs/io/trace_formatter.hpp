@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // trace.csv formatted on a second thread while a run goes (docs/outputs.md, "Speed").
 #pragma once
 

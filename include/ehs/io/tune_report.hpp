@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The report of `ehs tune` as a library call (docs/design-tools.md): the gain procedure of
 // Section III (steps 1-6), the observer conditions of Theorem 2 and the sampled design's discrete
 // gains, as the TOML text the command prints and the JSON of its --json. Used by the Python

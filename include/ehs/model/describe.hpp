@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Describing a parameter struct once, beside the struct, in the spirit of Drake's Serialize():
 //
 //   struct FrictionParams {

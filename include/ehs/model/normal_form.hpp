@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The normal form (7)-(9) of the EHS model (6), computed with *nominal* coefficients.
 //
 //   z1 = x1, z2 = x2, z3 = -a1 x1 - a2 x2 + a3 x3 + d2                              (7)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Physical parameters of the valve-controlled symmetric cylinder, Table I of the paper,
 // and the coefficients of the state-space model (6) derived from them.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The interface of every sampled position controller in the real-time core (the proposed
 // HGESO + nonlinear-gain backstepping, and the baselines), in the spirit of ruckig:
 // construct from validated parameters (throws at setup), then `step(input, output)` returns a

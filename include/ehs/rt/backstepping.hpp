@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The output-feedback nonlinear-gain backstepping law (55) with the nonlinear gain (13) and the
 // sign resolution (14)-(15), evaluated on the observer states z_hat = (z1, z2, z3, d_hat).
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The conventional backstepping controller (72) of the paper's experiment, the baseline of
 // Table II, as a sampled controller. Symbols follow (6) (docs/paper-deviations.md item 4: (72)'s h1, h2, h3 are
 // h2, h3, b_u here; a4 = 1/m multiplies the load F_L; errors are desired minus actual and

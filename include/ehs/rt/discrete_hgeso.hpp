@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Discrete HGESO: the observer (38) for a sampled loop, in current-estimator form
 // (Miklosovic, Radke and Gao, "Discrete implementation and generalization of the extended state
 // observer", ACC 2006).

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* C ABI of the real-time core for PLC and embedded hosts: every sampled controller of ehs::rt
  * (the proposed HGESO + nonlinear-gain backstepping, the conventional backstepping (72) and its
  * 1 kHz variants, PID, LADRC) behind one opaque handle. Plain C99.
@@ -36,7 +37,16 @@
  * to every params struct; 0x00010002 appended dhat_max_m_s3 to ehs_rt_params; 0x00010003 appended
  * reference_smooth_start_s to every params struct and added the run-time parameter functions
  * (ehs_rt_update_*_params, ehs_rt_params_pending, EHS_RT_PARAMS_PENDING) (the fields after the
- * markers "version 1.x" in ehs_rt_params.h).
+ * markers "version 1.x" in ehs_rt_params.h); 0x00010004 added ehs_rt_library_version().
+ *
+ * TWO VERSIONS: the ABI version above (major.minor, 1.4) is the contract of this header; the
+ * library version (ehs_rt_library_version(), e.g. "0.1.0") is the version of ehs itself,
+ * project(VERSION) in CMakeLists.txt, which ehs --version, ehs.__version__ and the .pc files also
+ * report. The SONAME libehs_rt.so.N carries the library's major version N. The two move together
+ * only on a break: a change that breaks rules 1-5 raises the ABI major version and the library's
+ * major version, and with it the SONAME; appending a field or a function raises only the ABI's
+ * minor version. While ehs is 0.x the SONAME is .so.0 and the ABI major version 1
+ * (docs/packaging.md, "SONAME and ABI policy").
  *
  * Status codes mirror ehs::rt::Status (>= 0: a command was computed; < 0: the sample was rejected
  * and the safe current of the fault policy was output), plus setup errors below -99.
@@ -57,7 +67,7 @@
 extern "C" {
 #endif
 
-#define EHS_RT_ABI_VERSION 0x00010003u
+#define EHS_RT_ABI_VERSION 0x00010004u
 
 typedef enum ehs_rt_status {
   EHS_RT_OK = 0,
@@ -120,6 +130,9 @@ typedef struct ehs_rt_controller ehs_rt_controller; /* opaque */
 
 /* The library's ABI version (compare its major part with EHS_RT_ABI_VERSION >> 16). */
 uint32_t ehs_rt_abi_version(void);
+/* The library's version, "MAJOR.MINOR.PATCH" (ehs's own version, 0.x.y; since ABI 1.4): static
+ * storage, never NULL. Its major part is the N of the SONAME libehs_rt.so.N. */
+const char* ehs_rt_library_version(void);
 
 /* Fill with the defaults of the C++ parameter structs and set struct_size = sizeof *p. */
 void ehs_rt_default_params(ehs_rt_params* p);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // High-gain extended state observer (HGESO), eq. (38), in continuous time:
 //
 //   d(z_hat)/dt = A_a z_hat + A_1(z_hat) + phi(z_hat, u) + L (y - z1_hat)             (38)

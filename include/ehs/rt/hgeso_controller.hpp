@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The proposed method as a sampled controller: discrete HGESO (discrete_hgeso.hpp) +
 // the output-feedback nonlinear-gain backstepping law (55) (backstepping.hpp), at Ts.
 //

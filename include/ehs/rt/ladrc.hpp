@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Linear active disturbance rejection control (Han; Gao, "Scaling and bandwidth-parameterization
 // based controller tuning", ACC 2003) of order n = 1..3, with a discrete linear ESO in
 // current-estimator form (Miklosovic, Radke and Gao, ACC 2006).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // P + velocity feedforward: the position loop of most industrial servo-hydraulic axes, as a
 // baseline. The loop commands a piston velocity, and the valve current that gives it comes from
 // the nominal flow gain of the valve and cylinder (no integrator, no observer):

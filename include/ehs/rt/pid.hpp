@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // PID position controller: what many hydraulic axes run today, as a baseline.
 //
 // Continuous law (ISA form, derivative on the measurement, first-order derivative filter):

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Setup-time checks that the settings of a controller give finite, physically meaningful derived
 // quantities (the individual fields may each be valid and still give an infinite coefficient,
 // e.g. m_kg = 1e-300 or beta_e_Pa = 1e308). Used by every controller's validate(); not on the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Reference generators for (55): the desired position x1d and its first three derivatives.
 //
 // (55) differentiates the reference three times (z3d contains d(z2d)/dt, and u contains

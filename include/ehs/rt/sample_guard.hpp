@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // SampleGuard: the fault policy of axis_controller.hpp, implemented once for every sampled
 // controller (the proposed HGESO controller and the baselines).
 //

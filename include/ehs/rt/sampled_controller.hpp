@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // SampledController<Law>: the one frame of every sampled controller of the real-time core.
 // The guard, the fault policy, the saturation and the status precedence of axis_controller.hpp
 // are written here once; a law (the proposed controller, (72), PID, LADRC) supplies only what

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Setpoint shaper: from a streamed position setpoint alone, the derivatives that (55) needs.
 // The filter is the 4th-order critically damped prefilter of the built-in smoothed step
 // (reference.hpp), w^4 / (s + w)^4, as a state-space chain whose state is the shaped setpoint and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Continuous-time closed loop: true plant + HGESO (38) + controller (55) integrated as one ODE
 // of 7 states, x = (x1, x2, x3) and z_hat = (z1_hat .. z4_hat). The loop is stiff (k_d reaches
 // 1e5 rad/s) and its right-hand side switches with sgn(u). Two error-controlled integrators:

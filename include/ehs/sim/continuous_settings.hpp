@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Settings of the continuous-time loop (continuous_loop.hpp): duration, tolerances, output
 // interval, integrator. Free of Boost and SUNDIALS, so that file formats and bindings can use
 // them without either.

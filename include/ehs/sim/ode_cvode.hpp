@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Error-controlled integration of a fixed-size ODE with dense output, on SUNDIALS CVODE: BDF of
 // variable order (1..5), Newton iteration with a dense direct linear solver and CVODE's
 // difference-quotient Jacobian. The contract is integrate_dense's (ode.hpp): on_output(t, x) at

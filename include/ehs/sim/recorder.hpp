@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // What a simulation run records: one row per output instant, plus how the run ended.
 #pragma once
 

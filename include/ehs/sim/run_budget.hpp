@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The budget of one simulation run: integrator steps and wall time. Every integration loop of
 // the simulators counts its steps against one RunBudget; spending it stops the run (the CLI's
 // exit 3) with a message that names the setting to change. No library type appears here.

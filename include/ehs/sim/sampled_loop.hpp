@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Sampled-data closed loop: the true plant (1)-(6), (33) and the servo-valve
 // spool integrated together between samples, any rt::AxisController stepped at its own sample
 // time Ts, and zero-order hold on the current command:

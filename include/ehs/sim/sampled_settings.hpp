@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Settings of the integration between samples of the sampled-data loop (sampled_loop.hpp).
 // Free of Boost, so that file formats and bindings can use them without it.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Sensor and actuator models of the sampled-data simulation. Each model is a
 // plain struct whose defaults mean "ideal", with validate() naming the setting and the rule.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The simulated ("true") plant: the EHS model (1)-(6) with the friction of (33), a load force
 // profile and per-parameter uncertainty. The controller and observer never see this; they use
 // the nominal model::Coefficients.

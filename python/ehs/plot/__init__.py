@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """ehs.plot: figures of `ehs run`, `ehs compare` and `ehs reproduce` result directories.
 
     python3 -m ehs.plot DIR [--jobs N]     # every run / comparison directory at or below DIR

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """python3 -m ehs.plot DIR [--jobs N]: figures for every run and comparison directory under DIR."""
 import sys
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Reading a run directory (trace.csv, scenario.toml, metrics.json) and describing what was run."""
 import json
 import math

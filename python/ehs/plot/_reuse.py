@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Figures kept per layout and drawn again for the next run of the same layout.
 
 Building a figure (axes, spines, tick objects) and its first draw (tick labels laid out, text

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Figure sizes and fonts for a two-column paper (IEEE: 3.5 in column, 7.16 in page width)."""
 import os
 

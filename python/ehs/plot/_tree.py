@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Every figure of a results tree, drawn by a pool of worker processes (one task per figure).
 
 Two ways in:

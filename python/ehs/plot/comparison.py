@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """The comparison figure of a comparison directory (comparison.json + one run directory per
 controller; `ehs compare`, Table II of `ehs reproduce`): one row per controller with its own
 scales, so neither a large error nor a chattering current hides another controller's."""

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """The figures of one run directory: position (Figs. 1, 3, 4, 7, 8) and estimates (Figs. 2, 5, 9).
 
 Both show the start-up transient in panels of their own (left column, full range) beside the rest
