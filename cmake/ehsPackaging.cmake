@@ -23,6 +23,8 @@ function(ehs_shared_library name export_name)
     LINKER_LANGUAGE CXX
     VERSION ${PROJECT_VERSION}
     SOVERSION ${PROJECT_VERSION_MAJOR}
+    # Installed beside each other: libehs_config.so finds libehs_rt.so in its own directory.
+    INSTALL_RPATH "$ORIGIN"
     LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
   target_include_directories(${name} INTERFACE
     $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
@@ -45,6 +47,18 @@ if(EHS_BUILD_SHARED)
     list(APPEND EHS_CONFIG_INSTALL_TARGETS ehs_config_shared)
   endif()
 endif()
+
+# The static real-time core is C++: a C program (a C-only CMake project, whose linker is the C
+# compiler's) linking ehs::rt or ehs::model gets the C++ runtime and libm with it.
+target_link_libraries(ehs_model INTERFACE $<$<LINK_LANGUAGE:C>:stdc++> $<$<LINK_LANGUAGE:C>:m>)
+# Installed programs find the installed shared libraries without LD_LIBRARY_PATH (the tool links
+# the static libraries today; the RUNPATH keeps it so if that changes).
+if(TARGET ehs)
+  set_target_properties(ehs PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+endif()
+# The examples (C hosts, a 1 kHz POSIX task, CMake consumers, Python), for reading and building.
+install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ehs/examples
+  PATTERN __pycache__ EXCLUDE PATTERN .ipynb_checkpoints EXCLUDE)
 
 set(EHS_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/ehs)
 install(TARGETS ${EHS_RT_INSTALL_TARGETS} EXPORT ehsRtTargets

@@ -24,7 +24,10 @@
  * rated current, |error| < 2 mm throughout, < 0.2 mm at the end; with a stall, the overrun was
  * detected and the controller reported the late sample) and 1 otherwise. Other overruns (a
  * loaded machine) are reported, not failures.
- * Build: cc -std=c99 posix_1khz.c -lehs_rt -lehs_model -lstdc++ -lm (tests/examples.cmake). */
+ * Build against an installed ehs (docs/packaging.md; the installed copy is under share/ehs/examples):
+ *   cc -std=c99 posix_1khz.c $(pkg-config --cflags --libs ehs-rt) -lm -o posix_1khz
+ * with PKG_CONFIG_PATH=<prefix>/lib/pkgconfig; it runs without LD_LIBRARY_PATH. In this build:
+ * tests/examples.cmake. */
 #define _POSIX_C_SOURCE 200809L
 
 #include <errno.h>

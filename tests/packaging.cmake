@@ -8,11 +8,17 @@
 #                        SUNDIALS or Eigen
 #   ehs_pkg_pkgconfig_c  examples/c_client.c compiled as C99 with `pkg-config --cflags --libs ehs-rt`
 #                        against the installed shared library; the installed .so's SONAME is
-#                        libehs_rt.so.<major>, the program NEEDs exactly that, resolves it from the
-#                        prefix, and runs
+#                        libehs_rt.so.<major>, the program NEEDs exactly that, has the prefix's
+#                        library directory as RUNPATH, resolves the library from the prefix and
+#                        runs, all with LD_LIBRARY_PATH unset
+#   ehs_pkg_consumer_c   examples/consumer_c, a C-only CMake project (no C++ compiler enabled):
+#                        examples/c_client.c on the static ehs::rt (which brings the C++ runtime)
+#                        and on ehs::rt_shared, built and run with LD_LIBRARY_PATH unset
+#   ehs_pkg_tool         the installed bin/ehs runs with LD_LIBRARY_PATH unset; the installed
+#                        libehs_config.so has RUNPATH $ORIGIN; the examples are under share/ehs/examples
 #   ehs_pkg_pkgconfig_config  examples/consumer_config/main.c with `pkg-config --cflags --libs
 #                        ehs-config` against libehs_config.so: a controller from a scenario file,
-#                        and a refused setting's message
+#                        and a refused setting's message (LD_LIBRARY_PATH unset)
 #   ehs_pkg_pkgconfig_full    examples/consumer_full/main.cpp with `pkg-config --cflags --libs ehs`
 #                        (the whole toolkit): a scenario loaded and its controller built
 # Sanitizer builds: the consumer and the C program get the same -fsanitize flags.
@@ -20,6 +26,7 @@
 # (CMAKE_SCRIPT_MODE_FILE) it runs the step STEP.
 
 if(CMAKE_SCRIPT_MODE_FILE)
+  cmake_policy(VERSION 3.25)  # if(... IN_LIST ...) in script mode
   function(run_checked)
     execute_process(COMMAND ${ARGN} RESULT_VARIABLE _rc OUTPUT_VARIABLE _out ERROR_VARIABLE _err)
     if(NOT _rc EQUAL 0)
@@ -28,11 +35,32 @@ if(CMAKE_SCRIPT_MODE_FILE)
     endif()
     set(_last_out "${_out}" PARENT_SCOPE)
   endfunction()
+  # What the tests show runs without it (docs/packaging.md, "Running without LD_LIBRARY_PATH").
+  unset(ENV{LD_LIBRARY_PATH})
+  # The RUNPATH entries of an ELF file, each as a real path ($ORIGIN kept as it is).
+  function(runpath_of file out)
+    run_checked(objdump -p ${file})
+    if(NOT _last_out MATCHES "RUNPATH +([^\n]+)\n")
+      message(FATAL_ERROR "${file} has no RUNPATH:\n${_last_out}")
+    endif()
+    string(REPLACE ":" ";" _entries "${CMAKE_MATCH_1}")
+    set(_real)
+    foreach(e ${_entries})
+      if(e MATCHES "^\\$ORIGIN")
+        list(APPEND _real "${e}")
+      else()
+        file(REAL_PATH "${e}" _r)
+        list(APPEND _real "${_r}")
+      endif()
+    endforeach()
+    set(${out} "${_real}" PARENT_SCOPE)
+  endfunction()
 
   if(STEP STREQUAL "install")
     file(REMOVE_RECURSE ${PREFIX})
     run_checked(${CMAKE_COMMAND} --install ${BUILD} --prefix ${PREFIX} --config ${CONFIG})
     foreach(f ${LIBDIR}/libehs_rt.so.${SOVERSION} ${LIBDIR}/libehs_rt.a ${LIBDIR}/pkgconfig/ehs-rt.pc
+              share/ehs/examples/c_client.c share/ehs/examples/posix_1khz.c share/ehs/examples/consumer_c/CMakeLists.txt
               ${LIBDIR}/cmake/ehs/ehsConfig.cmake ${LIBDIR}/cmake/ehs/ehsRtTargets.cmake include/ehs/rt/ehs_rt.h)
       if(NOT EXISTS ${PREFIX}/${f})
         message(FATAL_ERROR "not installed: ${PREFIX}/${f}")
@@ -110,10 +138,19 @@ if(CMAKE_SCRIPT_MODE_FILE)
     if(_last_out MATCHES "libehs_model|libehs_rt\\.a")
       message(FATAL_ERROR "${OUT} links more than the shared library:\n${_last_out}")
     endif()
-    set(ENV{LD_LIBRARY_PATH} ${PREFIX}/${LIBDIR})
+    runpath_of(${OUT} _rp)
+    file(REAL_PATH ${PREFIX}/${LIBDIR} _libdir)
+    if(NOT _libdir IN_LIST _rp)
+      message(FATAL_ERROR "${OUT}: RUNPATH '${_rp}' does not name ${_libdir} (-Wl,-rpath of ehs-rt.pc)")
+    endif()
     run_checked(ldd ${OUT})
     string(REGEX MATCH "libehs_rt\\.so\\.${SOVERSION} => [^ ]+" _resolved "${_last_out}")
-    if(NOT _resolved MATCHES "=> ${PREFIX}/${LIBDIR}/")
+    string(REGEX REPLACE "^.*=> " "" _resolved_path "${_resolved}")
+    if(_resolved_path STREQUAL "" OR NOT EXISTS "${_resolved_path}")
+      message(FATAL_ERROR "${OUT} does not find libehs_rt.so.${SOVERSION}: '${_resolved}'")
+    endif()
+    file(REAL_PATH "${_resolved_path}" _resolved_real)
+    if(NOT _resolved_real MATCHES "^${_libdir}/")
       message(FATAL_ERROR "${OUT} resolves libehs_rt.so.${SOVERSION} elsewhere: '${_resolved}'")
     endif()
     run_checked(${OUT})
@@ -132,7 +169,6 @@ if(CMAKE_SCRIPT_MODE_FILE)
     if(NOT _last_out MATCHES "NEEDED +libehs_config\\.so\\.${SOVERSION}\n")
       message(FATAL_ERROR "${OUT} does not need libehs_config.so.${SOVERSION}:\n${_last_out}")
     endif()
-    set(ENV{LD_LIBRARY_PATH} ${PREFIX}/${LIBDIR})
     run_checked(${OUT} ${SCENARIO})
     message(STATUS "${_last_out}")
     if(NOT _last_out MATCHES "refused: plant.m: must be finite and > 0 \\(got -1\\)")
@@ -148,12 +184,61 @@ if(CMAKE_SCRIPT_MODE_FILE)
       list(APPEND _flags -fsanitize=${SAN} -fno-omit-frame-pointer)
     endif()
     run_checked(${CXX} ${_flags} ${SRC} ${_pc} -o ${OUT})
-    set(ENV{LD_LIBRARY_PATH} ${PREFIX}/${LIBDIR})
     run_checked(${OUT} ${SCENARIO})
     message(STATUS "${_last_out}")
     if(NOT _last_out MATCHES "consumer_full ok")
       message(FATAL_ERROR "unexpected output of ${OUT}:\n${_last_out}")
     endif()
+  elseif(STEP STREQUAL "consumer_c")
+    file(REMOVE_RECURSE ${BIN})
+    set(_opts -DCMAKE_PREFIX_PATH=${PREFIX} -DCMAKE_BUILD_TYPE=${CONFIG} -DCMAKE_C_COMPILER=${CC})
+    if(SAN)
+      list(APPEND _opts "-DCMAKE_C_FLAGS=-fsanitize=${SAN} -fno-omit-frame-pointer"
+                        "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=${SAN}")
+    endif()
+    run_checked(${CMAKE_COMMAND} -S ${SRC} -B ${BIN} -G ${GENERATOR} ${_opts})
+    file(STRINGS ${BIN}/CMakeCache.txt _cxx REGEX "^CMAKE_CXX_COMPILER:")
+    if(_cxx)
+      message(FATAL_ERROR "examples/consumer_c enabled C++: ${_cxx}")
+    endif()
+    run_checked(${CMAKE_COMMAND} --build ${BIN})
+    foreach(kind static shared)
+      set(_exe ${BIN}/c_client_${kind})
+      run_checked(objdump -p ${_exe})
+      if(kind STREQUAL "shared" AND NOT _last_out MATCHES "NEEDED +libehs_rt\\.so\\.${SOVERSION}\n")
+        message(FATAL_ERROR "${_exe} does not need libehs_rt.so.${SOVERSION}:\n${_last_out}")
+      endif()
+      if(kind STREQUAL "static" AND _last_out MATCHES "NEEDED +libehs_rt")
+        message(FATAL_ERROR "${_exe} needs the shared library:\n${_last_out}")
+      endif()
+      run_checked(${_exe})
+      if(NOT _last_out MATCHES "\nok\n$")
+        message(FATAL_ERROR "${_exe} did not report ok:\n${_last_out}")
+      endif()
+      message(STATUS "c_client_${kind} ok")
+    endforeach()
+  elseif(STEP STREQUAL "tool")
+    run_checked(${PREFIX}/bin/ehs --version)
+    string(STRIP "${_last_out}" _v)
+    if(NOT _v STREQUAL VERSION)
+      message(FATAL_ERROR "installed ehs --version says '${_v}', not ${VERSION}")
+    endif()
+    runpath_of(${PREFIX}/bin/ehs _rp)
+    if(NOT "$ORIGIN/../${LIBDIR}" IN_LIST _rp)
+      message(FATAL_ERROR "bin/ehs: RUNPATH '${_rp}' lacks $ORIGIN/../${LIBDIR}")
+    endif()
+    if(EXISTS ${PREFIX}/${LIBDIR}/libehs_config.so.${SOVERSION})
+      set(_so ${PREFIX}/${LIBDIR}/libehs_config.so.${SOVERSION})
+      runpath_of(${_so} _rp)
+      if(NOT "$ORIGIN" IN_LIST _rp)
+        message(FATAL_ERROR "${_so}: RUNPATH '${_rp}' is not $ORIGIN")
+      endif()
+      run_checked(ldd ${_so})
+      if(NOT _last_out MATCHES "libehs_rt\\.so\\.${SOVERSION} => ${PREFIX}/${LIBDIR}/")
+        message(FATAL_ERROR "${_so} does not find libehs_rt.so.${SOVERSION} beside it:\n${_last_out}")
+      endif()
+    endif()
+    message(STATUS "installed ehs ${_v} runs; RUNPATHs set")
   else()
     message(FATAL_ERROR "tests/packaging.cmake: unknown STEP '${STEP}'")
   endif()
@@ -186,6 +271,17 @@ add_test(NAME ehs_pkg_pkgconfig_c
     -DCC=${CMAKE_C_COMPILER} -DSRC=${CMAKE_SOURCE_DIR}/examples/c_client.c -DOUT=${CMAKE_BINARY_DIR}/_pkg_c_client
     -P ${CMAKE_CURRENT_LIST_FILE})
 set_tests_properties(ehs_pkg_pkgconfig_c PROPERTIES FIXTURES_REQUIRED ehs_pkg_installed TIMEOUT 300)
+add_test(NAME ehs_pkg_consumer_c
+  COMMAND ${CMAKE_COMMAND} -DSTEP=consumer_c ${_pkg_common}
+    -DSRC=${CMAKE_SOURCE_DIR}/examples/consumer_c -DBIN=${CMAKE_BINARY_DIR}/_pkg_consumer_c
+    -DGENERATOR=${CMAKE_GENERATOR} -DCC=${CMAKE_C_COMPILER}
+    -P ${CMAKE_CURRENT_LIST_FILE})
+set_tests_properties(ehs_pkg_consumer_c PROPERTIES FIXTURES_REQUIRED ehs_pkg_installed TIMEOUT 600)
+if(TARGET ehs)
+  add_test(NAME ehs_pkg_tool
+    COMMAND ${CMAKE_COMMAND} -DSTEP=tool ${_pkg_common} -DVERSION=${PROJECT_VERSION} -P ${CMAKE_CURRENT_LIST_FILE})
+  set_tests_properties(ehs_pkg_tool PROPERTIES FIXTURES_REQUIRED ehs_pkg_installed TIMEOUT 120)
+endif()
 if(TARGET ehs_config_shared)
   add_test(NAME ehs_pkg_pkgconfig_config
     COMMAND ${CMAKE_COMMAND} -DSTEP=pkgconfig_config ${_pkg_common}

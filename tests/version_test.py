@@ -81,8 +81,7 @@ class Version(unittest.TestCase):
             san = [f"-fsanitize={SAN}"] if SAN else []
             run([CC, "-std=c99", "-Wall", "-Werror", *san, src, *flags, "-o", exe])
             env = dict(os.environ)
-            env.pop("LD_LIBRARY_PATH", None)
-            env["LD_LIBRARY_PATH"] = os.path.join(PREFIX, LIBDIR)
+            env.pop("LD_LIBRARY_PATH", None)  # found through the RUNPATH that ehs-rt.pc gives
             version, abi_major, abi_minor = run([exe], env=env).split()
         self.assertEqual(version, VERSION)
         self.assertEqual(int(abi_major), int(self.major()) + 1)

@@ -50,7 +50,10 @@
  *
  * Status codes mirror ehs::rt::Status (>= 0: a command was computed; < 0: the sample was rejected
  * and the safe current of the fault policy was output), plus setup errors below -99.
- * Link with the static libraries ehs_rt and ehs_model and the C++ runtime (-lstdc++ -lm).
+ * Link: `cc app.c $(pkg-config --cflags --libs ehs-rt) -lm` (the shared libehs_rt.so, found at run
+ * time through the RUNPATH the .pc file gives), or in CMake `find_package(ehs COMPONENTS rt)` and
+ * ehs::rt_shared / ehs::rt (static; it brings the C++ runtime a C program needs). By hand, static:
+ * libehs_rt.a libehs_model.a -lstdc++ -lm. docs/packaging.md.
  *
  * Params structs and the input struct: generated (ehs_rt_params.h) by tools/gen_c_abi.cpp from the
  * descriptions of the C++ structs (describe(), beside each struct: the parameter structs and
