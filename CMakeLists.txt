@@ -107,8 +107,7 @@ if(EHS_BUILD_APPS)
   install(TARGETS ehs RUNTIME DESTINATION bin)
   install(DIRECTORY scripts/ DESTINATION share/ehs/scripts)
   install(DIRECTORY scenarios/ DESTINATION share/ehs/scenarios)
-  install(DIRECTORY python/ehs DESTINATION share/ehs/python PATTERN __pycache__ EXCLUDE)  # ehs.plot, beside scripts/
-  install(FILES ${CMAKE_BINARY_DIR}/python/ehs/_version.py DESTINATION share/ehs/python/ehs)
+  include(cmake/ehsPython.cmake)  # the package ehs into the interpreter's package directory (EHS_PYTHON_INSTALL_DIR)
 endif()
 
 # Shared libraries, the installed package (components rt, config, full), pkg-config files.

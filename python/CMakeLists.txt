@@ -19,5 +19,6 @@ pybind11_add_module(ehs_python MODULE ${CMAKE_CURRENT_SOURCE_DIR}/src/bindings.c
 set_target_properties(ehs_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${EHS_PY_PACKAGE_DIR})
 target_link_libraries(ehs_python PRIVATE ehs_io)
 target_compile_options(ehs_python PRIVATE ${EHS_WARNINGS})
-# Installed beside the pure-Python package (install(DIRECTORY python/ehs ...) in the top CMakeLists.txt).
-install(TARGETS ehs_python LIBRARY DESTINATION share/ehs/python/ehs)
+# Installed beside the pure-Python package (cmake/ehsPython.cmake); it links the static libraries,
+# so it needs no RUNPATH.
+install(TARGETS ehs_python LIBRARY DESTINATION ${EHS_PYTHON_INSTALL_DIR}/ehs)

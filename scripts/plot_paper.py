@@ -9,7 +9,8 @@ usage: plot_paper.py DIR   (= python3 -m ehs.plot --only runs DIR)
 import os
 import sys
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "python"))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import _find_ehs  # noqa: E402,F401  (the package: source tree or installed prefix)
 from ehs.plot._tree import main  # noqa: E402
 
 if __name__ == "__main__":

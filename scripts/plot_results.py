@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 # SPDX-License-Identifier: BSD-3-Clause
 """Every figure of a results directory (what `ehs reproduce` runs): `python3 -m ehs.plot DIR` with
-the package found beside this script (source tree: python/; installed: share/ehs/python/).
+the package found by scripts/_find_ehs.py (source tree: python/; installed: the prefix's
+Python package directory).
 
 usage: plot_results.py DIR [--jobs N] [--only runs|comparisons] [--quiet]
        plot_results.py --stream DIR   (what `ehs reproduce` runs before its simulations: the
@@ -12,7 +13,8 @@ Needs Debian's python3-matplotlib and python3-numpy (/usr/bin/python3). docs/fig
 import os
 import sys
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "python"))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import _find_ehs  # noqa: E402,F401  (the package: source tree or installed prefix)
 from ehs.plot._tree import main  # noqa: E402
 
 if __name__ == "__main__":

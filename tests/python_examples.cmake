@@ -23,11 +23,12 @@ if(TARGET ehs_python)
 endif()
 
 # The installed package (cmake --install, the ehs_installed fixture of install_consumer.cmake):
-# imported from <prefix>/share/ehs/python, not the build tree, and the design tools work from it.
+# /usr/bin/python3 imports it with no PYTHONPATH from the prefix seen as /usr/local, runs the design
+# tools and executes the notebook in an empty directory (tests/python_install_test.py).
 if(TARGET ehs_python)
-  set(_ehs_py_prefix ${CMAKE_BINARY_DIR}/_install)
   add_test(NAME python_installed_package
-    COMMAND /usr/bin/python3 -c "import ehs, ehs._core; p = '${_ehs_py_prefix}/share/ehs/python/ehs/'; assert ehs.__file__.startswith(p) and ehs._core.__file__.startswith(p), (ehs.__file__, ehs._core.__file__); df, s = ehs.montecarlo('${CMAKE_SOURCE_DIR}/scenarios/paper/experiment_1khz_fast.toml', runs=4, seed=1, threads=2); sw = ehs.sweep('${CMAKE_SOURCE_DIR}/scenarios/paper/fig1_sine.toml', 'controller.k4', [0, 1]); assert len(df) == 4 and s['outcomes']['ok'] == 4 and list(sw['outcome']) == ['ok', 'ok']; print('installed ehs ok')")
-  set_tests_properties(python_installed_package PROPERTIES FIXTURES_REQUIRED ehs_installed TIMEOUT 300
-    ENVIRONMENT "PYTHONPATH=${_ehs_py_prefix}/share/ehs/python" PASS_REGULAR_EXPRESSION "installed ehs ok")
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_install_test.py ${CMAKE_BINARY_DIR}/_install
+      ${EHS_PYTHON_INSTALL_DIR} ${PROJECT_VERSION})
+  set_tests_properties(python_installed_package PROPERTIES FIXTURES_REQUIRED ehs_installed TIMEOUT 600
+    SKIP_RETURN_CODE 77)
 endif()

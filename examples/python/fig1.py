@@ -13,7 +13,7 @@ import ehs
 
 out = sys.argv[1] if len(sys.argv) > 1 else tempfile.mkdtemp(prefix="ehs-fig1-")
 os.makedirs(out, exist_ok=True)
-r = ehs.run(os.path.join(os.path.dirname(os.path.abspath(__file__)), "../../scenarios/paper/fig1_sine.toml"))
+r = ehs.run(ehs.data_path("paper", "fig1_sine.toml"))
 t, x1d, x1 = r.trace["t"], r.trace["x1d"], r.trace["x1"]
 fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(6.5, 4.5))
 top.plot(t, x1d * 1e3, "k--", lw=1.2, label="desired $x_{1d}$")

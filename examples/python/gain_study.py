@@ -15,8 +15,7 @@ import matplotlib.pyplot as plt
 
 import ehs
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-SCENARIO = os.path.join(HERE, "..", "..", "scenarios", "paper", "fig1_sine.toml")
+SCENARIO = ehs.data_path("paper", "fig1_sine.toml")
 K4 = [0.0, 0.5, 1.0, 2.0, 5.0]  # Table I's k4 = 1 in the middle (docs/paper-deviations.md item 1)
 
 

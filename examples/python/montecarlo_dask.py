@@ -19,8 +19,7 @@ from distributed import Client, LocalCluster
 
 import ehs
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-SCENARIO = os.path.join(HERE, "..", "..", "scenarios", "paper", "experiment_1khz_fast.toml")
+SCENARIO = ehs.data_path("paper", "experiment_1khz_fast.toml")
 
 
 def main(out, runs=20, seed=1):

@@ -18,7 +18,19 @@ works with only Debian's python3-matplotlib and python3-numpy. The compiled modu
 - ``montecarlo(scenario, runs, seed, threads=None, client=None)``: ``ehs montecarlo`` as
   (DataFrame of runs.csv, dict of summary.json), on threads or on a dask.distributed Client;
 - ``sweep(scenario, key, values)``: ``ehs sweep`` as a DataFrame of sweep.csv;
-- ``ScenarioError`` (a ValueError): bad input, with the CLI's message.
+- ``ScenarioError`` (a ValueError): bad input, with the CLI's message;
+- ``data_path(*parts)``: the shipped scenarios (``data_path("paper", "fig1_sine.toml")``), wherever
+  ehs is installed, in the build tree and in the source tree;
+- ``__version__``: ehs's version (``ehs --version``).
+
+Example
+-------
+>>> import ehs
+>>> r = ehs.run(ehs.data_path("paper", "fig1_sine.toml"))
+>>> r.metrics["steady_peak_error_m"]          # doctest: +SKIP
+2.59...e-06
+>>> df = r.to_pandas()                        # time as the index
+>>> figs = ehs.plot.run_figures(r)            # doctest: +SKIP
 """
 
 import importlib as _importlib
@@ -43,7 +55,7 @@ except ImportError:  # the source tree's python/ehs, used without a build (scrip
     __version__ = _source_tree_version()
 
 __all__ = ["plot", "load", "keys", "run", "Result", "Controller", "Scenario", "ScenarioError",
-           "tune", "check", "montecarlo", "sweep"]
+           "tune", "check", "montecarlo", "sweep", "data_path"]
 
 _CORE_NAMES = ("Controller", "Scenario", "ScenarioError")
 
@@ -61,7 +73,60 @@ def _lib():
 def __getattr__(name):  # PEP 562: the compiled names, imported on first use
     if name in _CORE_NAMES:
         return getattr(_lib(), name)
+    if name == "plot":  # ehs.plot without importing it first (matplotlib only when asked for)
+        return _importlib.import_module(__name__ + ".plot")
     raise AttributeError(f"module 'ehs' has no attribute '{name}'")
+
+
+def __dir__():
+    """The public API (``__all__`` and ``__version__``), the compiled names included."""
+    return sorted(set(__all__) | {"__version__"})
+
+
+def _data_dir():
+    try:  # written by CMake (cmake/_paths.py.in): the build tree's scenarios, or the installed ones
+        from ._paths import DATA_DIR
+        return DATA_DIR
+    except ImportError:  # the source tree's python/ehs: scenarios/ two folders up
+        return _os.path.normpath(_os.path.join(_os.path.dirname(_os.path.abspath(__file__)),
+                                               _os.pardir, _os.pardir, "scenarios"))
+
+
+def data_path(*parts):
+    """The path of the scenarios shipped with ehs, or of a file or folder below it.
+
+    Installed, the scenarios are in ``<prefix>/share/ehs/scenarios`` (found relative to the
+    package, so a moved prefix works); in the build tree and in a source checkout they are the
+    checkout's ``scenarios/``. The paper's scenarios are under ``paper/``.
+
+    Parameters
+    ----------
+    *parts : str
+        Path components below the scenarios directory, e.g. ``"paper", "fig1_sine.toml"``.
+
+    Returns
+    -------
+    str
+        An absolute path that exists.
+
+    Raises
+    ------
+    FileNotFoundError
+        If the scenarios directory, or the file named by ``parts``, is not there.
+
+    Examples
+    --------
+    >>> import ehs, os
+    >>> os.path.isdir(ehs.data_path("paper"))
+    True
+    >>> s = ehs.load(ehs.data_path("paper", "fig1_sine.toml"), controller__k4=0.0)
+    """
+    base = _data_dir()
+    path = _os.path.join(base, *parts)
+    if not _os.path.exists(path):
+        what = "the scenarios directory" if not parts else "no such file below the scenarios directory"
+        raise FileNotFoundError(f"ehs.data_path: {what}: {path} (ehs {__version__} at {_os.path.dirname(__file__)})")
+    return path
 
 
 def _text(value):
@@ -91,10 +156,37 @@ def _overrides(overrides, kw):
 
 
 def load(source, overrides=None, **kw):
-    """A validated Scenario from a path, TOML text, a dict ({"controller.k4": 0} or nested) or a Scenario.
+    """A validated Scenario from a file, TOML text, a dict of keys or another Scenario.
 
-    Overrides are applied after the source, as ``ehs run --set``: a dict ``{"controller.k4": 0}``
-    and/or keyword arguments with ``__`` for ``.`` (``controller__k4=0``). Raises ScenarioError.
+    The scenario is loaded and validated as ``ehs run FILE --set ...`` does it: the same keys
+    (``ehs.keys()``, docs/scenario-keys.md), rules and messages.
+
+    Parameters
+    ----------
+    source : str, os.PathLike, dict or Scenario
+        A path to a TOML file; TOML text (a string with a newline or ``=`` that is not a path);
+        a dict of keys, flat (``{"controller.k4": 0}``) or nested (``{"controller": {"k4": 0}}``);
+        or a Scenario, to which the overrides are applied.
+    overrides : dict, optional
+        Keys and values applied after the source, as ``--set KEY=VALUE``.
+    **kw
+        More overrides, with ``__`` for ``.``: ``controller__k4=0``.
+
+    Returns
+    -------
+    Scenario
+        The resolved scenario (``.to_toml()`` gives the text that reproduces it).
+
+    Raises
+    ------
+    ScenarioError
+        A key is unknown or a value breaks its rule; the message names the key and the rule.
+
+    Examples
+    --------
+    >>> import ehs
+    >>> s = ehs.load(ehs.data_path("paper", "fig1_sine.toml"), controller__k4=0.0)
+    >>> s2 = ehs.load(s, {"sim.duration_s": 1.0})
     """
     core = _lib()
     pairs = _overrides(overrides, kw)
@@ -112,36 +204,130 @@ def load(source, overrides=None, **kw):
 
 
 def keys():
-    """Every scenario key as a dict (name, unit, rule, meaning, default, kind), as ``ehs keys``."""
+    """Every scenario key, as ``ehs keys`` lists them.
+
+    Returns
+    -------
+    list of dict
+        One dict per key with ``name`` (``"plant.m"``), ``unit``, ``rule``, ``meaning``,
+        ``default``, ``kind`` and ``choices``.
+
+    Examples
+    --------
+    >>> import ehs
+    >>> units = {k["name"]: k["unit"] for k in ehs.keys()}
+    >>> units["plant.m"]
+    'kg'
+    """
     return _lib().scenario_keys()
 
 
 class Result:
-    """The outcome of ``run``: metrics (dict), trace (dict of numpy arrays), status, message."""
+    """The outcome of ``run``: what ``ehs run`` writes, as Python values.
 
-    def __init__(self, raw):
+    Attributes
+    ----------
+    status : str
+        ``"completed"`` or ``"diverged"``.
+    message : str
+        Why the run stopped early (empty if it completed).
+    metrics : dict
+        The entries of metrics.json, with the same keys (``peak_error_m``,
+        ``steady_peak_error_m``, ..., ``integrator_steps``, ``rhs_evaluations``, ``wall_time_s``,
+        ``scenario`` and, for a sampled run of the proposed controller, ``check_verdict``); a
+        number metrics.json leaves out because it is not finite is NaN. Units in the names.
+    trace : dict of numpy.ndarray
+        The columns of trace.csv (``t``, ``x1d``, ``x1``, ..., docs/outputs.md).
+    scenario : Scenario
+        The resolved scenario that was run.
+    check_warning : str
+        The pre-flight check's warning ``ehs run`` prints (empty if none).
+
+    Examples
+    --------
+    >>> import ehs
+    >>> r = ehs.run(ehs.data_path("paper", "fig1_sine.toml"), sim__duration_s=1.0)
+    >>> r.status
+    'completed'
+    >>> df = r.to_pandas()
+    >>> df.index.name
+    't'
+    """
+
+    def __init__(self, raw, scenario=None):
         self.status = raw.status
         self.message = raw.message
         self.metrics = dict(raw.metrics)
         self.trace = dict(raw.trace)
         self.wall_time_s = raw.wall_time_s
         self.samples = raw.samples
+        self.check_warning = getattr(raw, "check_warning", "")
+        self.scenario = scenario
+
+    def to_pandas(self):
+        """The trace as a pandas DataFrame indexed by time.
+
+        Returns
+        -------
+        pandas.DataFrame
+            Index ``t`` [s]; one column per other column of trace.csv, in its order (units:
+            ``trace.columns.json``, docs/outputs.md).
+
+        Examples
+        --------
+        >>> import ehs
+        >>> df = ehs.run(ehs.data_path("paper", "fig1_sine.toml"), sim__duration_s=1.0).to_pandas()
+        >>> err_m = (df["x1"] - df["x1d"]).abs().max()
+        """
+        import pandas as pd
+        cols = list(_lib().trace_columns)
+        df = pd.DataFrame({c: self.trace[c] for c in cols})
+        return df.set_index(cols[0])
 
     def dataframe(self):
-        """The trace as a pandas DataFrame (columns as trace.csv)."""
-        import pandas as pd
-        return pd.DataFrame({c: self.trace[c] for c in _lib().trace_columns})
+        """The trace as a pandas DataFrame: ``to_pandas()`` (kept as an alias)."""
+        return self.to_pandas()
 
     def __repr__(self):
         return f"<ehs.Result {self.status}, steady peak error {self.metrics['steady_peak_error_m']:.4g} m>"
 
 
 def run(scenario, overrides=None, **kw):
-    """Simulates a scenario (a Scenario, or anything ``load`` takes); the GIL is released meanwhile."""
+    """Simulates a scenario, as ``ehs run`` does (without writing files).
+
+    The GIL is released while C++ simulates, so other Python threads keep running.
+
+    Parameters
+    ----------
+    scenario : Scenario, str, os.PathLike or dict
+        A Scenario, or anything ``load`` takes (a path, TOML text, a dict of keys).
+    overrides : dict, optional
+        Keys and values applied as ``--set`` (see ``load``).
+    **kw
+        More overrides, ``__`` for ``.`` (``controller__k4=0``).
+
+    Returns
+    -------
+    Result
+        ``.metrics`` (the entries of metrics.json), ``.trace``, ``.to_pandas()``, ``.status``
+        (``"diverged"`` where ``ehs run`` exits 3), ``.message``.
+
+    Raises
+    ------
+    ScenarioError
+        Bad input (``ehs run`` exits 2 with the same message).
+
+    Examples
+    --------
+    >>> import ehs
+    >>> r = ehs.run(ehs.data_path("paper", "fig1_sine.toml"), controller__k4=0.0)
+    >>> print(f"{r.metrics['steady_peak_error_m'] * 1e6:.2f} um")   # doctest: +SKIP
+    8.37 um
+    """
     core = _lib()
     if not isinstance(scenario, core.Scenario) or overrides or kw:
         scenario = load(scenario, overrides, **kw)
-    return Result(core.run(scenario))
+    return Result(core.run(scenario), scenario)
 
 
 # --- design tools: tune, check, montecarlo, sweep (as the CLI's commands) ----------------------
@@ -211,7 +397,32 @@ def tune(wn_rad_s, zeta, scenario=None, *, k3=350.0, k4=1.0, v=0.001, observer_b
     Returns the dict of ``ehs tune --json`` (k1, k2, ..., the observer conditions of Theorem 2)
     with the text the command prints (TOML to paste into a scenario) under ``"toml"``.
     ``scenario`` (a path) gives the plant, sample time and kappa; ``sample_time_s`` / ``kappa``
-    default to the file's (else 1 ms, 0.5). Raises ScenarioError with the CLI's message.
+    default to the file's (else 1 ms, 0.5).
+
+    Parameters
+    ----------
+    wn_rad_s, zeta : float
+        The sensitivity function's natural frequency [rad/s] and damping (>= 1), Section III.
+    scenario : str or os.PathLike, optional
+        A scenario file: its plant, sample time and kappa.
+    k3, k4, v, observer_bandwidth_rad_s, epsilon, sample_time_s, kappa, max_current_mA, max_load_pressure_fraction
+        As the options of ``ehs tune`` (``ehs tune --help``).
+
+    Returns
+    -------
+    dict
+        The JSON of ``ehs tune --json`` plus ``"toml"``, the text to paste into a scenario.
+
+    Raises
+    ------
+    ScenarioError
+        Bad input, with the CLI's message.
+
+    Examples
+    --------
+    >>> import ehs
+    >>> g = ehs.tune(387.3, 1.033, ehs.data_path("paper", "experiment_1khz.toml"))
+    >>> print(g["toml"])                                              # doctest: +SKIP
     """
     import json
     file = "" if scenario is None else _os.fspath(scenario)
@@ -232,7 +443,35 @@ def check(scenario, worst_case=False, *, overrides=None, random_points=16, seed=
     Returns ``(df, report)``: ``df`` the spectral radius along the trajectory (columns ``t_s``,
     ``spectral_radius``), ``report`` the dict of ``ehs check --json`` (verdict under
     ``report["check"]["verdict"]``: "stable", "marginal" or "unstable"; with ``worst_case`` also
-    ``report["worst_case"]``, the worst point of the [montecarlo] box). Raises ScenarioError.
+    ``report["worst_case"]``, the worst point of the [montecarlo] box).
+
+    Parameters
+    ----------
+    scenario : Scenario, str, os.PathLike or dict
+        Anything ``load`` takes; a path keeps its [montecarlo] table for ``worst_case``.
+    worst_case : bool
+        Also search the uncertainty box for its worst point (``--worst-case``).
+    overrides, **kw
+        ``--set`` overrides (see ``load``).
+    random_points, seed, window, along_simulated
+        As the options of ``ehs check``.
+
+    Returns
+    -------
+    (pandas.DataFrame, dict)
+        The spectral radius along the trajectory and the report.
+
+    Raises
+    ------
+    ScenarioError
+        Bad input, with the CLI's message.
+
+    Examples
+    --------
+    >>> import ehs
+    >>> df, report = ehs.check(ehs.data_path("paper", "experiment_1khz.toml"))
+    >>> report["check"]["verdict"]                                    # doctest: +SKIP
+    'stable'
     """
     import json
     import pandas as pd
@@ -262,6 +501,36 @@ def montecarlo(scenario, runs=100, seed=1, threads=None, client=None, *, overrid
     cluster's workers in tasks of ``chunk`` draws (default: about four tasks per worker thread),
     the scenario sent as its TOML text. ``threads`` (local run) defaults to all cores. A path keeps
     its [montecarlo] table; a Scenario object has none (the default box, +-20 %).
+
+    Parameters
+    ----------
+    scenario : Scenario, str, os.PathLike or dict
+        Anything ``load`` takes.
+    runs, seed : int
+        The number of draws and the seed every draw derives from.
+    threads : int, optional
+        Local threads (default: all cores).
+    client : dask.distributed.Client, optional
+        Run the draws on this cluster instead.
+    overrides, chunk, **kw
+        ``--set`` overrides; draws per Dask task.
+
+    Returns
+    -------
+    (pandas.DataFrame, dict)
+        runs.csv and summary.json of ``ehs montecarlo``.
+
+    Raises
+    ------
+    ScenarioError
+        Bad input, with the CLI's message.
+
+    Examples
+    --------
+    >>> import ehs
+    >>> runs, summary = ehs.montecarlo(ehs.data_path("paper", "experiment_1khz_fast.toml"), runs=4, seed=1)
+    >>> summary["outcomes"]["ok"]                                     # doctest: +SKIP
+    4
     """
     import json
     import time
@@ -295,7 +564,35 @@ def sweep(scenario, key, values, key2=None, values2=None, *, threads=None, overr
 
     ``values`` is a sequence of numbers or the CLI's text ("1,2,5", "start:stop:n[:log]").
     Returns the DataFrame of sweep.csv: the key column(s), the metrics, phase lag, error over
-    amplitude, the normalised sensitivity (27), outcome and message. Raises ScenarioError.
+    amplitude, the normalised sensitivity (27), outcome and message.
+
+    Parameters
+    ----------
+    scenario : Scenario, str, os.PathLike or dict
+        Anything ``load`` takes.
+    key, values
+        The key to sweep and its values (numbers, or the CLI's text).
+    key2, values2 : optional
+        A second key and its values: a grid.
+    threads, overrides, **kw
+        Local threads; ``--set`` overrides.
+
+    Returns
+    -------
+    pandas.DataFrame
+        sweep.csv of ``ehs sweep``, one row per value (or pair).
+
+    Raises
+    ------
+    ScenarioError
+        Bad input, with the CLI's message.
+
+    Examples
+    --------
+    >>> import ehs
+    >>> df = ehs.sweep(ehs.data_path("paper", "fig1_sine.toml"), "controller.k4", [0, 1])
+    >>> list(df["outcome"])                                           # doctest: +SKIP
+    ['ok', 'ok']
     """
     core = _lib()
 

@@ -24,12 +24,13 @@ class RunResult:
     """The outcome of one run."""
     status: str  # 'completed' or 'diverged'
     message: str  # why the run stopped early (empty if completed)
-    metrics: dict[str, float]  # the tracking metrics of metrics.json
+    metrics: dict[str, float | str]  # the entries of metrics.json (NaN where it leaves a number out)
     trace: dict[str, npt.NDArray[np.float64]]  # one array per trace column
     wall_time_s: float
     samples: int
     rejected_samples: int
     saturated_samples: int
+    check_warning: str  # the pre-flight check's warning ehs run prints (empty if none)
 
 class Controller:
     """The sampled controller of a scenario (any controller.type)."""

@@ -19,6 +19,7 @@
 #include "ehs/io/controllers.hpp"
 #include "ehs/io/design.hpp"
 #include "ehs/io/montecarlo.hpp"
+#include "ehs/io/output.hpp"
 #include "ehs/io/sweep.hpp"
 #include "ehs/io/tune_report.hpp"
 #include "ehs/io/runner.hpp"
@@ -50,6 +51,7 @@ struct PyRunResult {
   std::size_t samples = 0;
   std::size_t rejected_samples = 0;
   std::size_t saturated_samples = 0;
+  std::string check_warning;  ///< ehs run's pre-flight warning (empty if none)
 };
 
 PyRunResult run(const io::Scenario& s) {
@@ -61,14 +63,21 @@ PyRunResult run(const io::Scenario& s) {
   PyRunResult r;
   r.status = o.result.status == sim::RunStatus::Completed ? "completed" : "diverged";
   r.message = o.result.message;
-  const auto& m = o.metrics;
-  r.metrics["peak_error_m"] = m.peak_error_m;
-  r.metrics["steady_peak_error_m"] = m.steady_peak_error_m;
-  r.metrics["rms_error_m"] = m.rms_error_m;
-  r.metrics["steady_rms_error_m"] = m.steady_rms_error_m;
-  r.metrics["max_abs_current_mA"] = m.max_abs_current_mA;
-  r.metrics["current_total_variation_mA"] = m.current_total_variation_mA;
-  r.metrics["duration_s"] = m.duration_s;
+  // The entries of metrics.json, from the function that writes it (io::metrics_json; a number
+  // metrics.json leaves out because it is not finite is NaN here), and ehs run's check_verdict.
+  const io::JsonObject j = io::metrics_json(o.metrics, o.result.stats, s.name, o.wall_time_s);
+  for (const auto& [k, v] : j.strings) r.metrics[py::str(k)] = v;
+  for (const auto& [k, v] : j.numbers) r.metrics[py::str(k)] = std::isfinite(v) ? v : std::nan("");
+  {
+    std::string warning;
+    std::string verdict;
+    {
+      py::gil_scoped_release release;
+      verdict = io::run_check_verdict(s, o.result, warning);
+    }
+    if (!verdict.empty()) r.metrics["check_verdict"] = verdict;
+    r.check_warning = warning;
+  }
   const auto& rows = o.result.trace;
   const auto n = static_cast<py::ssize_t>(rows.size());
   for (std::size_t c = 0; c < sim::kTraceColumnCount; ++c) {
@@ -321,7 +330,9 @@ PYBIND11_MODULE(_core, m) {
       .def_readonly("wall_time_s", &PyRunResult::wall_time_s)
       .def_readonly("samples", &PyRunResult::samples)
       .def_readonly("rejected_samples", &PyRunResult::rejected_samples)
-      .def_readonly("saturated_samples", &PyRunResult::saturated_samples);
+      .def_readonly("saturated_samples", &PyRunResult::saturated_samples)
+      .def_readonly("check_warning", &PyRunResult::check_warning,
+                    "the pre-flight check's warning that ehs run prints (empty if none)");
   m.def("run", &run, py::arg("scenario"),
         "Simulates the scenario (the GIL is released while it runs). Raises ScenarioError on settings "
         "the simulator refuses; divergence is reported in .status.");

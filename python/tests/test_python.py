@@ -62,16 +62,26 @@ def test_metrics_equal_cli(path):
             expected = json.load(fh)
     r = ehs.run(ehs.load(path))
     assert r.status == "completed" and r.message == ""
-    assert set(r.metrics) == set(METRICS)
-    for k in METRICS:
-        assert r.metrics[k] == pytest.approx(expected[k], rel=1e-12, abs=0.0), k
+    # The same entries as metrics.json (check_verdict, integrator_steps, ... included); a number
+    # metrics.json leaves out (not finite) is NaN.
+    assert set(METRICS) <= set(r.metrics)
+    assert set(expected) == {k for k, v in r.metrics.items() if not (isinstance(v, float) and math.isnan(v))}
+    for k in expected:
+        if k == "wall_time_s":
+            assert r.metrics[k] > 0
+        elif isinstance(expected[k], str):
+            assert r.metrics[k] == expected[k], k
+        else:
+            assert r.metrics[k] == pytest.approx(expected[k], rel=1e-12, abs=0.0), k
     # The trace: one numpy array per trace.csv column, all as long as the time axis.
     assert list(r.trace) == list(ehs._core.trace_columns)
     n = len(r.trace["t"])
     assert n > 100 and all(isinstance(v, np.ndarray) and v.shape == (n,) for v in r.trace.values())
-    df = r.dataframe()
-    assert list(df.columns) == list(r.trace) and len(df) == n
+    df = r.to_pandas()  # time as the index, the other columns in trace.csv's order
+    assert df.index.name == "t" and np.array_equal(df.index.to_numpy(), r.trace["t"])
+    assert list(df.columns) == list(r.trace)[1:] and len(df) == n
     assert np.array_equal(df["x1"].to_numpy(), r.trace["x1"])
+    assert r.dataframe().equals(df)  # the former name, kept
 
 
 def test_overrides_kwargs_dict_and_cli_agree():

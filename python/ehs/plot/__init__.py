@@ -8,6 +8,7 @@ From Python, the figures before they are saved (matplotlib Figure objects, Agg, 
 
     from ehs import plot
     figs = plot.run_figures("out/fig1")          # {"position": Figure, "estimates": Figure}
+    figs = plot.run_figures(ehs.run(ehs.data_path("paper", "fig1_sine.toml")))   # from a Result
     fig = plot.comparison_figure("out/table2")   # needs comparison.json + one run dir per controller
     plot.save(fig, "out/table2/comparison")      # .png (150 dpi), .pdf, .svg
 
@@ -23,10 +24,31 @@ __all__ = ["Run", "load_trace", "position_figure", "estimates_figure", "comparis
            "save", "plot_tree", "FORMATS", "MIN_FONT_PT", "ONE_COLUMN_IN", "TWO_COLUMN_IN"]
 
 
-def run_figures(run_dir, label=None):
-    """The figures of one run directory: position, and (proposed controller only: a baseline's
-    z_hat is not an HGESO estimate of z1..z4, docs/baselines.md) estimates."""
-    run = Run(run_dir)
+def run_figures(run, label=None):
+    """The figures of one run: position, and (proposed controller only: a baseline's z_hat is not
+    an HGESO estimate of z1..z4, docs/baselines.md) estimates.
+
+    Parameters
+    ----------
+    run : str, os.PathLike, ehs.Result or Run
+        A run directory of ``ehs run`` (trace.csv, scenario.toml, metrics.json), or the Result of
+        ``ehs.run`` (no files needed).
+    label : str, optional
+        The name to show instead of the scenario's.
+
+    Returns
+    -------
+    dict of matplotlib.figure.Figure
+        ``{"position": ..., "estimates": ...}``; ``save(fig, base)`` writes each.
+
+    Examples
+    --------
+    >>> import ehs
+    >>> r = ehs.run(ehs.data_path("paper", "fig1_sine.toml"))
+    >>> figs = ehs.plot.run_figures(r)
+    >>> paths = ehs.plot.save(figs["position"], "fig1_position")     # doctest: +SKIP
+    """
+    run = Run.as_run(run)
     figs = {"position": position_figure(run, label=label)}
     if run.controller == "proposed":
         figs["estimates"] = estimates_figure(run, label=label)
@@ -34,7 +56,29 @@ def run_figures(run_dir, label=None):
 
 
 def save(fig, base, formats=FORMATS):
-    """Writes fig as base.png, base.pdf, base.svg (or `formats`); returns the paths."""
+    """Writes the figure in each format.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        A figure of this package (``run_figures``, ``comparison_figure``) or any other.
+    base : str
+        The path without extension: ``base.png`` (preview, 150 dpi), ``base.pdf``, ``base.svg``.
+    formats : sequence of str
+        The extensions to write.
+
+    Returns
+    -------
+    list of str
+        The paths written.
+
+    Examples
+    --------
+    >>> import ehs
+    >>> fig = ehs.plot.run_figures(ehs.run(ehs.data_path("paper", "fig1_sine.toml")))["position"]
+    >>> ehs.plot.save(fig, "fig1_position", formats=("pdf",))      # doctest: +SKIP
+    ['fig1_position.pdf']
+    """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
     paths = []

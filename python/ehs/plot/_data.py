@@ -19,6 +19,30 @@ class Run:
         self.scenario = _load_toml(os.path.join(path, "scenario.toml"))
         self.metrics = _load_json(os.path.join(path, "metrics.json"))
 
+    @classmethod
+    def from_result(cls, result):
+        """A Run of an ``ehs.run`` Result (its trace, metrics and resolved scenario), no files."""
+        run = cls.__new__(cls)
+        scenario = getattr(result, "scenario", None)
+        if scenario is None:
+            raise TypeError("ehs.plot: the Result carries no scenario (make it with ehs.run)")
+        run.scenario = tomllib.loads(scenario.to_toml())
+        run.path = run.scenario.get("scenario", {}).get("name", "run")
+        run.trace = {k: np.asarray(v, dtype=float) for k, v in result.trace.items()}
+        run.metrics = dict(result.metrics)
+        return run
+
+    @staticmethod
+    def as_run(source):
+        """A Run of a run directory (str or os.PathLike), an ``ehs.run`` Result, or a Run."""
+        if isinstance(source, Run):
+            return source
+        if isinstance(source, (str, os.PathLike)):
+            return Run(os.fspath(source))
+        if hasattr(source, "trace") and hasattr(source, "metrics"):
+            return Run.from_result(source)
+        raise TypeError(f"ehs.plot: expected a run directory, an ehs.run Result or a Run, not {type(source).__name__}")
+
     @staticmethod
     def controller_of(path):
         """controller.type of the run directory's scenario.toml ("proposed" if absent)."""

@@ -40,8 +40,7 @@ def _note(ax, text):
 def position_figure(run, width_in=ONE_COLUMN_IN, label=None, cache=None):
     """Position and reference, tracking error and valve current; start-up in its own column.
     `cache` (a _reuse.FigureCache): draw into the kept figure of this size instead of a new one."""
-    if not isinstance(run, Run):
-        run = Run(run)
+    run = Run.as_run(run)  # a run directory, an ehs.run Result or a Run
     d = run.trace
     t = d["t"]
     err_um = (d["x1"] - d["x1d"]) * 1e6
@@ -144,8 +143,7 @@ def estimates_figure(run, width_in=TWO_COLUMN_IN, label=None, cache=None):
     """z1..z4: true and HGESO estimate at start-up, after start-up, and the error z_hat - z; for a
     sampled run also what a rig measures (y and its forward differences), and the middle column
     as a 20 ms moving average (at 1 kHz the current's quantisation noise moves every z_i)."""
-    if not isinstance(run, Run):
-        run = Run(run)
+    run = Run.as_run(run)  # a run directory, an ehs.run Result or a Run
     d = run.trace
     t = d["t"]
     ts = startup_window_s(t, d["x1"] - d["x1d"])
