@@ -142,6 +142,11 @@ class Plots(unittest.TestCase):
         self.assertIn("no trace.csv or comparison.json", r.stderr)
 
     def test_titles_say_what_was_run(self):
+        # Off by default (the caption says it, captions.md; tests/figures_journal_test.py), on with
+        # EHS_PLOT_TITLES=1 (--titles); the caption has the same text.
+        self.assertIn("fig1_sine", plot.position_figure(self.cont).ehs_caption)
+        os.environ["EHS_PLOT_TITLES"] = "1"
+        self.addCleanup(os.environ.pop, "EHS_PLOT_TITLES", None)
         cont = plot.position_figure(self.cont)._suptitle.get_text()
         for s in ("fig1_sine", "20 mm sin(2π·0.5 Hz·t)", "continuous time", "m, Vt +20 %", "-20 %", "load 1000 N"):
             self.assertIn(s, cont)

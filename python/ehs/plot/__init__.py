@@ -15,8 +15,11 @@ From Python, the figures before they are saved (matplotlib Figure objects, Agg, 
 Sizes: position figures one column wide (3.5 in), estimates and comparisons two columns
 (7.16 in); no text smaller than 8 pt at that size. Panels: docs/figures.md.
 """
+import os
+import re
+
 from ._data import Run, load_trace
-from ._style import FORMATS, MIN_FONT_PT, ONE_COLUMN_IN, TWO_COLUMN_IN, cache_pdf_glyphs, style
+from ._style import FORMATS, MIN_FONT_PT, ONE_COLUMN_IN, TWO_COLUMN_IN, cache_pdf_glyphs, style, titles_on
 from .comparison import comparison_figure
 from .figures import estimates_figure, position_figure
 
@@ -56,21 +59,22 @@ def run_figures(run, label=None):
 
 
 def save(fig, base, formats=FORMATS):
-    """Writes the figure in each format.
+    """Writes the figure in each format, and its caption into captions.md beside it.
 
     Parameters
     ----------
     fig : matplotlib.figure.Figure
         A figure of this package (``run_figures``, ``comparison_figure``) or any other.
     base : str
-        The path without extension: ``base.png`` (preview, 150 dpi), ``base.pdf``, ``base.svg``.
+        The path without extension: ``base.png`` (preview, 150 dpi), ``base.pdf`` (TrueType
+        fonts), ``base.svg``.
     formats : sequence of str
         The extensions to write.
 
     Returns
     -------
     list of str
-        The paths written.
+        The paths written (captions.md not included).
 
     Examples
     --------
@@ -100,7 +104,46 @@ def save(fig, base, formats=FORMATS):
             extra = {"pil_kwargs": {"compress_level": 1}} if ext == "png" else {}
             fig.savefig(path, format=ext, **extra)
             paths.append(path)
+    caption = getattr(fig, "ehs_caption", None)
+    if caption:
+        write_caption(base, caption)
     return paths
+
+
+CAPTIONS_FILE = "captions.md"
+_CAPTION_LINE = re.compile(r"^\*\*(?P<name>[^*]+)\*\*: (?P<text>.*)$")
+
+
+def write_caption(base, caption):
+    """Sets the caption of the figure `base` (path without extension) in captions.md of its
+    directory: one line per figure, sorted by name, the file replaced atomically under a lock on
+    the directory (two workers may draw two figures of one directory at once)."""
+    import fcntl
+
+    d, name = os.path.split(os.path.abspath(base))
+    path = os.path.join(d, CAPTIONS_FILE)
+    fd = os.open(d, os.O_RDONLY)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        entries = {}
+        if os.path.exists(path):
+            with open(path, encoding="utf-8") as fh:
+                for line in fh:
+                    m = _CAPTION_LINE.match(line.rstrip("\n"))
+                    if m:
+                        entries[m["name"]] = m["text"]
+        entries[name] = " ".join(caption.split())
+        text = ("# Figure captions\n\n"
+                "The captions of the figures in this directory (ehs.plot draws them without titles; "
+                "`python3 -m ehs.plot --titles` keeps the titles in the figures, docs/figures.md).\n\n"
+                + "".join(f"**{k}**: {v}\n\n" for k, v in sorted(entries.items())))
+        tmp = f"{path}.tmp-{os.getpid()}"
+        with open(tmp, "w", encoding="utf-8") as fh:
+            fh.write(text.rstrip("\n") + "\n")
+        os.replace(tmp, path)
+    finally:
+        fcntl.flock(fd, fcntl.LOCK_UN)
+        os.close(fd)
 
 
 def _freeze_ticks(fig):

@@ -175,12 +175,16 @@ def load_text(run):
     return f"load {_g(v)} N" if v else "no load"
 
 
+# Readable names of the values of controller.type (figures, captions).
+CONTROLLER_NAMES = {"proposed": "proposed (55) + HGESO", "backstepping": "backstepping (72)",
+                    "backstepping_1khz": "backstepping (72), 1 kHz variant",
+                    "backstepping_tuned": "backstepping (72), tuned", "pid": "PID", "ladrc": "LADRC",
+                    "p_vff": "P + velocity feed-forward"}
+
+
 def controller_text(run):
-    names = {"proposed": "proposed (55) + HGESO", "backstepping": "backstepping (72)",
-             "backstepping_1khz": "backstepping (72), 1 kHz variant",
-             "backstepping_tuned": "backstepping (72), tuned", "pid": "PID", "ladrc": "LADRC"}
     c = run.controller
-    return names.get(c, c)
+    return CONTROLLER_NAMES.get(c, c)
 
 
 def title_segments(run, label=None):

@@ -39,9 +39,11 @@ STYLE = {
     "legend.labelspacing": 0.2,
     "axes.formatter.limits": (-3, 4),
     "mathtext.default": "regular",
-    # Type 3 (matplotlib's default): embedding TrueType (42) costs a font subsetting pass of
-    # ~0.2 s per PDF; set EHS_PLOT_PDF_FONTTYPE=42 for a journal's PDF check (docs/figures.md).
-    "pdf.fonttype": int(os.environ.get("EHS_PLOT_PDF_FONTTYPE", "3")),
+    # TrueType (Type 42) fonts embedded in PDF and PostScript: journals' PDF checks (IEEE PDF
+    # eXpress) refuse matplotlib's default Type 3. EHS_PLOT_PDF_FONTTYPE=3 gives Type 3 back
+    # (smaller, ~0.2 s less per PDF: no font subsetting pass; docs/figures.md).
+    "pdf.fonttype": int(os.environ.get("EHS_PLOT_PDF_FONTTYPE", "42")),
+    "ps.fonttype": int(os.environ.get("EHS_PLOT_PDF_FONTTYPE", "42")),
     "pdf.compression": 1,  # zlib level 1: 12 % less time per PDF than the default 6, 14 % larger
     "svg.fonttype": "none",  # text stays text in the SVG
     "path.simplify": True,
@@ -57,6 +59,29 @@ STYLE = {
 def style():
     """A matplotlib rc_context with the paper style (used around building and saving)."""
     return matplotlib.rc_context(STYLE)
+
+
+def titles_on():
+    """Titles inside the figures: off by default (a journal wants the caption under the figure,
+    written to captions.md beside it); on with EHS_PLOT_TITLES=1 (``python3 -m ehs.plot --titles``)."""
+    return os.environ.get("EHS_PLOT_TITLES", "0").strip() not in ("", "0")
+
+
+def caption_text(segments):
+    """The title segments as one caption sentence (what captions.md holds)."""
+    parts = [seg[0] if isinstance(seg, tuple) else seg for seg in segments if seg]
+    return "; ".join(p for p in parts if p) + "."
+
+
+def title_block(segments, width_in, gap_in):
+    """(title, height of the band above the axes [in], caption): the packed title and its band
+    when titles are on, else no title and a band of ``gap_in`` (room for panel titles) plus a
+    margin; the caption either way."""
+    caption = caption_text(segments)
+    if titles_on():
+        title = pack_title(segments, width_in)
+        return title, title_height_in(title) + gap_in, caption
+    return "", gap_in + 0.08, caption
 
 
 def pack_title(segments, width_in):

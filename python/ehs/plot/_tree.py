@@ -284,7 +284,11 @@ def main(argv=None):
     p.add_argument("--quiet", action="store_true", help="no progress lines")
     p.add_argument("--stream", action="store_true",
                    help="draw directories as stdin announces them (what `ehs reproduce` does; docs/figures.md)")
+    p.add_argument("--titles", action="store_true",
+                   help="titles inside the figures (default: none; the captions go to captions.md beside them)")
     a = p.parse_args(argv)
+    if a.titles:
+        os.environ["EHS_PLOT_TITLES"] = "1"  # before the workers fork: they inherit it
     if not os.path.isdir(a.dir):
         print(f"ehs.plot: {a.dir}: not a directory", file=sys.stderr)
         return 2

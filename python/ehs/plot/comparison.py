@@ -9,8 +9,8 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
-from ._data import Run, startup_window_s, title_segments
-from ._style import TWO_COLUMN_IN, fixed_grid, line, pack_title, set_labels, style, title_height_in
+from ._data import CONTROLLER_NAMES, Run, startup_window_s, title_segments
+from ._style import TWO_COLUMN_IN, fixed_grid, line, set_labels, style, title_block
 
 
 def _short(v):
@@ -40,8 +40,7 @@ def comparison_figure(comp_dir, width_in=TWO_COLUMN_IN):
     base = runs[0][1]
     segs = title_segments(base, comp.get("scenario", base.name))
     segs[0] = f"{comp.get('scenario', base.name)}: controller comparison, error x1 - x1d and current u"
-    title = pack_title(segs, width_in)
-    th = title_height_in(title) + 0.2
+    title, th, caption = title_block(segs, width_in, 0.2)
     row_h, gap = 0.78, 0.24
     height = th + n * row_h + (n - 1) * gap + 0.36
     with style():
@@ -64,7 +63,7 @@ def comparison_figure(comp_dir, width_in=TWO_COLUMN_IN):
             line(a0, t[m0], e[m0], color)
             line(a1, t[m1], e[m1], color)
             line(a2, t, d["u"], color, lw=0.5)
-            name = c["controller"] + ("" if c.get("completed", True) else " (stopped)")
+            name = CONTROLLER_NAMES.get(c["controller"], c["controller"]) + ("" if c.get("completed", True) else " (stopped)")
             a0.set_title(name, loc="left", fontweight="bold")
             set_labels(a0, ylabel="error [µm]", ylabel_in=0.45)
             peak = c.get("peak_error_m", float("nan")) * 1e6
@@ -72,7 +71,7 @@ def comparison_figure(comp_dir, width_in=TWO_COLUMN_IN):
             a1.set_title(f"peak {peak:.3g} µm, steady peak {steady:.3g} µm", loc="left")
             umax = c.get("peak_current_mA", float(np.max(np.abs(d["u"]))))
             tv = c.get("steady_current_total_variation_mA")
-            a2.set_title(f"max |u| {umax:.3g} mA" + (f", steady TV {_short(tv)} mA" if tv is not None else ""),
+            a2.set_title(f"max |u| {umax:.3g} mA" + (f", steady Σ|Δu| {_short(tv)} mA" if tv is not None else ""),
                          loc="left")
             set_labels(a2, ylabel="u [mA]", ylabel_in=0.36)
             for a in (a0, a1, a2):
@@ -85,5 +84,9 @@ def comparison_figure(comp_dir, width_in=TWO_COLUMN_IN):
         first[0].set_xlim(runs[0][1].trace["t"][0], runs[0][1].trace["t"][0] + ts)
         first[1].set_xlim(runs[0][1].trace["t"][0] + ts, max(r.trace["t"][-1] for _, r in runs))
         first[2].set_xlim(runs[0][1].trace["t"][0], max(r.trace["t"][-1] for _, r in runs))
-        fig.suptitle(title, y=1 - 0.03 / height, va="top")
+        if title:
+            fig.suptitle(title, y=1 - 0.03 / height, va="top")
+        fig.ehs_caption = (caption + " One row per controller, each on its own scales: tracking error "
+                           "x₁ − x₁d [µm] at start-up (left) and after it (middle), valve current u [mA] (right); "
+                           "steady Σ|Δu|: the total variation of u over the second half, sum |u_k − u_(k−1)|.")
     return fig

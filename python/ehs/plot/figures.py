@@ -10,8 +10,10 @@ from matplotlib.ticker import MaxNLocator
 
 from ._data import Run, startup_window_s, title_segments
 from ._reuse import figure_and_axes
-from ._style import (ONE_COLUMN_IN, TWO_COLUMN_IN, fixed_grid, line, pack_title, set_labels, style,
-                     title_height_in)
+from ._style import ONE_COLUMN_IN, TWO_COLUMN_IN, fixed_grid, line, set_labels, style, title_block
+
+# What a rig measures (grey): dash-dot, so that it stays apart from the true value (solid) in grey print.
+RIG_STYLE = "-."
 
 STARTUP_RATIO = (1.0, 2.4)
 SMOOTH_S = 0.02  # moving-average window of the sampled runs' estimate column
@@ -48,8 +50,7 @@ def position_figure(run, width_in=ONE_COLUMN_IN, label=None, cache=None):
     m0 = t <= t[0] + ts
     m1 = t >= t[0] + ts
     met = run.metrics
-    title = pack_title(title_segments(run, label), width_in)
-    th = title_height_in(title) + 0.04
+    title, th, caption = title_block(title_segments(run, label), width_in, 0.04)
     pos_h, row_h, mid = 1.15, 1.05, 0.56
     height = th + pos_h + mid + 2 * row_h + 0.1 + 0.36
 
@@ -75,7 +76,7 @@ def position_figure(run, width_in=ONE_COLUMN_IN, label=None, cache=None):
         ax.axvspan(t[0], t[0] + ts, color="0.88", lw=0, zorder=0)
         set_labels(ax, ylabel="position [mm]")
         _set_ylim(ax, [d["x1d"] * 1e3, d["x1"] * 1e3], top=0.35)
-        _note(ax, "dashed: desired x₁d; blue: actual x₁")
+        _note(ax, "dashed: desired x₁d; solid: actual x₁")
         ax.set_xlim(t[0], t[-1])
         set_labels(ax, xlabel="time [s] (grey: start-up, left column below)")
         _locators(ax, 6, 3)
@@ -100,7 +101,9 @@ def position_figure(run, width_in=ONE_COLUMN_IN, label=None, cache=None):
         e1.set_xlim(t[0] + ts, t[-1])
         set_labels(u0, xlabel="time [s]")
         set_labels(u1, xlabel="time [s]")
-        fig.suptitle(title, y=1 - 0.03 / height, va="top")
+        _title(fig, title, height, caption + " Top: desired (dashed) and actual (solid) position [mm]; "
+               "middle: tracking error x₁ − x₁d [µm]; bottom: valve current u [mA]; left column the "
+               "start-up (grey band at the top), right column after it.")
     return fig
 
 
@@ -162,8 +165,7 @@ def estimates_figure(run, width_in=TWO_COLUMN_IN, label=None, cache=None):
     if rig is not None:
         key += "; grey: rig (y and its forward differences, as in the paper's experiment)"
     segs.append((key,))
-    title = pack_title(segs, width_in)
-    th = title_height_in(title) + 0.2
+    title, th, caption = title_block(segs, width_in, 0.2)
     row_h, gap = 1.3, 0.16
     height = th + 4 * row_h + 3 * gap + 0.36
 
@@ -196,7 +198,7 @@ def estimates_figure(run, width_in=TWO_COLUMN_IN, label=None, cache=None):
             shown = []
             if rig is not None and n in rig:
                 tr, r = moving_average(t[m1], rig[n][m1] * k, n_avg)
-                line(a1, tr, r, color="0.6", lw=0.6, zorder=1)
+                line(a1, tr, r, color="0.6", lw=0.6, zorder=1, linestyle=RIG_STYLE)
             for y, style_, lw, zo in ((z, "k", 1.0, 3), (zh, "C1--", 0.8, 4)):
                 tt, yy = moving_average(t[m1], y[m1], n_avg)
                 line(a1, tt, yy, style_, lw=lw, zorder=zo)
@@ -206,11 +208,12 @@ def estimates_figure(run, width_in=TWO_COLUMN_IN, label=None, cache=None):
             rms = float(np.sqrt(np.mean(e[m1] ** 2)))
             line(a2, t[m1], e[m1], "C3", lw=0.6, zorder=3)
             lims = [e[m1]]
-            note = f"rms: HGESO {rms:.2g}"
+            unit = ylabel[ylabel.index("[") + 1:ylabel.index("]")]
+            note = f"rms: HGESO {rms:.2g} {unit}"
             if rig is not None and n in ("z2", "z3"):
                 re = (rig[n] * k - z)[m1]
-                note += f", rig {float(np.sqrt(np.mean(re**2))):.2g}"
-                line(a2, t[m1], re, color="0.6", lw=0.5, zorder=1)
+                note += f", rig {float(np.sqrt(np.mean(re**2))):.2g} {unit}"
+                line(a2, t[m1], re, color="0.6", lw=0.5, zorder=1, linestyle=RIG_STYLE)
             if lag is not None and n == "z3":
                 line(a2, t[m1], lag[m1], "k:", lw=1.0, zorder=4)
                 lims.append(lag[m1])
@@ -223,11 +226,24 @@ def estimates_figure(run, width_in=TWO_COLUMN_IN, label=None, cache=None):
         axes[0][0].set_title("start-up", loc="left")
         # Centred, so that an axis offset text (e.g. "1e-7", top left) cannot run into them.
         axes[0][1].set_title("after start-up" + (f", {SMOOTH_S * 1e3:g} ms moving average" if n_avg > 1 else ""))
-        axes[0][2].set_title("error ẑ − z (red), after start-up", loc="right")
+        axes[0][2].set_title("error ẑ − z (solid), after start-up", loc="right")
         axes[0][0].set_xlim(t[0], t[0] + ts)
         axes[0][1].set_xlim(t[0] + ts, t[-1])
         axes[0][2].set_xlim(t[0] + ts, t[-1])
         for a in axes[-1]:
             set_labels(a, xlabel="time [s]")
-        fig.suptitle(title, y=1 - 0.03 / height, va="top")
+        what = ("Rows z₁..z₄ (units on the axes): true value solid, HGESO estimate ẑ dashed"
+                + ("; grey dash-dot: what a rig measures (y and its differences)" if rig is not None else "")
+                + "; left the start-up, middle after it, right the estimation error ẑ − z (solid)"
+                + (", dotted the observer's predicted lag" if lag is not None else "") + ".")
+        _title(fig, title, height, caption + " " + what)
     return fig
+
+
+def _title(fig, title, height, caption):
+    """The title (if titles are on) and the caption (fig.ehs_caption, for captions.md)."""
+    if title:
+        fig.suptitle(title, y=1 - 0.03 / height, va="top")
+    elif fig._suptitle is not None:  # a reused figure drawn with a title before
+        fig._suptitle.set_text("")
+    fig.ehs_caption = caption
