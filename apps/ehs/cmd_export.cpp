@@ -42,7 +42,7 @@ std::string export_c(const config::ControllerConfig& c, const std::string& scena
       " *   if ({}_create(&c, err, sizeof err) != EHS_RT_OK) {{ ... err names the field ... }} */\n"
       "#ifndef {}_H\n#define {}_H\n\n#include <math.h> /* NAN, INFINITY */\n\n#include \"ehs/rt/ehs_rt.h\"\n\n"
       "static const {} {} = {{\n    .struct_size = sizeof({}),\n",
-      EHS_VERSION_STRING, c_comment(file), c_comment(scenario), c_comment(c.controller.type), p.create_function,
+      EHS_VERSION_STRING, c_comment(std::filesystem::path(file).filename().string()), c_comment(scenario), c_comment(c.controller.type), p.create_function,
       EHS_RT_ABI_VERSION, name, guard, guard, p.struct_name, name, p.struct_name);
   for (const auto& f : p.fields) {
     out += fmt::format("    .{} = {}, /* [{}] {} */\n", f.name, f.value, c_comment(f.unit), c_comment(f.key));

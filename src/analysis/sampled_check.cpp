@@ -30,7 +30,7 @@ std::vector<std::string> sampled_rules(const rt::HgesoControllerParams& p, const
   const double Ts = p.axis.sample_time_s;
   const double nyquist = std::numbers::pi / Ts;
   const model::Coefficients ct = model::derive_coefficients(spec.true_params);
-  const model::Coefficients cn = model::derive_coefficients(p.plant);
+  const model::Coefficients cn = model::derive_coefficients(p.model_plant());
   const double wh = std::max(model::hydraulic_natural_frequency_rad_s(ct), model::hydraulic_natural_frequency_rad_s(cn));
   char buf[400];
   if (wh * Ts >= std::numbers::pi) {

@@ -85,7 +85,7 @@ struct SampledLoopLinearisation::Layout {
 
 SampledLoopLinearisation::SampledLoopLinearisation(const rt::HgesoControllerParams& p, const sim::SampledLoopSpec& spec,
                                                    bool along_reference, bool simulate)
-    : p_(p), spec_(spec), c_(model::derive_coefficients(p.plant)) {
+    : p_(p), spec_(spec), c_(model::derive_coefficients(p.model_plant())) {
   if (simulate || !along_reference) {
     rt::HgesoBacksteppingController controller(p_);
     run_ = sim::simulate_sampled(spec_, controller);
@@ -97,7 +97,7 @@ SampledLoopLinearisation::SampledLoopLinearisation(const rt::HgesoControllerPara
 
 SampledLoopLinearisation::SampledLoopLinearisation(const rt::HgesoControllerParams& p, const sim::SampledLoopSpec& spec,
                                                    sim::RunResult run, bool along_reference)
-    : p_(p), spec_(spec), run_(std::move(run)), c_(model::derive_coefficients(p.plant)) {
+    : p_(p), spec_(spec), run_(std::move(run)), c_(model::derive_coefficients(p.model_plant())) {
   prepare(along_reference);
 }
 

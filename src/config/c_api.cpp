@@ -55,6 +55,7 @@ void extras(const rt::HgesoControllerParams& p, const ControllerConfig& c, Addre
   walk(p.gains, "controller.", pm);
   pm[&p.kappa] = cm.at(&c.controller.kappa);
   pm[&p.law_lead_samples] = cm.at(&c.controller.law_lead_samples);
+  pm[&p.input_gain_factor] = cm.at(&c.controller.input_gain_factor);
   pm[&p.observer.bandwidth_rad_s] = cm.at(&c.observer.bandwidth_rad_s);
 }
 void extras(const rt::ConventionalBacksteppingParams& p, const ControllerConfig& c, AddressMap& pm,

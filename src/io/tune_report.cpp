@@ -30,7 +30,7 @@ TuneReport tune_report(const TuneRequest& q) {
   if (!q.file.empty()) {
     const io::Scenario s = io::load_scenario(q.file);
     const rt::HgesoControllerParams p = io::proposed_controller_params(s);
-    plant = p.plant;
+    plant = p.model_plant();  // the controller's model (input_gain_factor applied)
     Ts = p.axis.sample_time_s;
     kappa = p.kappa;
   }

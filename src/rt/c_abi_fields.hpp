@@ -120,6 +120,7 @@ void describe_c(HgesoControllerParams& p, V& v) {
   describe_sampled_law(v, p.kappa, p.law_lead_samples);
   block(v, p.reference, "reference_", kReferenceNames);
   block(v, p.axis);
+  describe_input_gain_factor(v, p.input_gain_factor);
 }
 
 /// ehs_rt_backstepping_params: the baseline (72).

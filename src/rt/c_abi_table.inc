@@ -45,6 +45,7 @@ inline constexpr ehs::rt::c_abi::Slot kSlots_ehs_rt_params[] = {
     {"rated_current_mA", offsetof(ehs_rt_params, rated_current_mA), ehs::rt::c_abi::CType::Double},
     {"fault_decay_s", offsetof(ehs_rt_params, fault_decay_s), ehs::rt::c_abi::CType::Double},
     {"reinit_after_faults", offsetof(ehs_rt_params, reinit_after_faults), ehs::rt::c_abi::CType::Int},
+    {"input_gain_factor", offsetof(ehs_rt_params, input_gain_factor), ehs::rt::c_abi::CType::Double},
 };
 [[maybe_unused]] inline std::span<const ehs::rt::c_abi::Slot> slots_of(const ehs_rt_params*) { return kSlots_ehs_rt_params; }
 

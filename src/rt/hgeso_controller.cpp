@@ -24,10 +24,16 @@ constexpr DiagnosticInfo kDiagnostics[] = {
 std::string HgesoControllerParams::validate() const {
   if (std::string e = axis.validate("axis."); !e.empty()) return e;
   if (std::string e = plant.validate("plant."); !e.empty()) return e;
-  if (std::string e = check_model_coefficients(plant); !e.empty()) return e;
+  {
+    param::Checker factor;
+    describe_input_gain_factor(factor, input_gain_factor);
+    if (!factor.error.empty()) return factor.error;
+  }
+  if (std::string e = check_model_coefficients(model_plant()); !e.empty()) return e;
   if (std::string e = gains.validate("gains."); !e.empty()) return e;
   if (std::string e = reference.validate("reference."); !e.empty()) return e;
-  if (std::string e = observer.validate(model::derive_coefficients(plant), axis.sample_time_s); !e.empty()) return e;
+  if (std::string e = observer.validate(model::derive_coefficients(model_plant()), axis.sample_time_s); !e.empty())
+    return e;
   param::Checker sampled;
   describe_sampled_law(sampled, kappa, law_lead_samples);
   return sampled.error;
@@ -41,7 +47,7 @@ double HgesoControllerParams::kd_bound_rad_s() const noexcept {
 HgesoBacksteppingController::HgesoBacksteppingController(const HgesoControllerParams& params)
     : SampledController(checked(params).axis, false, params.reference),
       p_(params),
-      c_(model::derive_coefficients(p_.plant)),
+      c_(model::derive_coefficients(p_.model_plant())),
       gains_(p_.gains),
       observer_(c_, p_.observer, p_.axis.sample_time_s, p_.law_lead_samples) {
   gains_.kd_max_rad_s = p_.kd_bound_rad_s();
@@ -49,7 +55,7 @@ HgesoBacksteppingController::HgesoBacksteppingController(const HgesoControllerPa
 
 std::string HgesoBacksteppingController::law_prepare(const HgesoControllerParams& p) {
   prepared_.p = p;
-  prepared_.c = model::derive_coefficients(p.plant);
+  prepared_.c = model::derive_coefficients(p.model_plant());
   prepared_.gains = p.gains;
   prepared_.gains.kd_max_rad_s = p.kd_bound_rad_s();
   prepared_.observer.emplace(prepared_.c, p.observer, p.axis.sample_time_s, p.law_lead_samples);

@@ -95,11 +95,7 @@ struct ControllerSection {
               param::Names{type_names});
     v.inline_fields(gains);
     rt::describe_sampled_law(v, kappa, law_lead_samples);
-    v.number(input_gain_factor,
-             {"input_gain_factor", "-",
-              "sampled controller: its model's valve gain is this x plant.kv (the simulated plant keeps plant.kv); > 1 "
-              "overestimates the input gain (docs/design-tools.md)"},
-             param::closed(0.1, 10.0));
+    rt::describe_input_gain_factor(v, input_gain_factor);
   }
 };
 
@@ -154,7 +150,7 @@ template <class S>
   p.observer.bandwidth_rad_s = s.observer.bandwidth_rad_s;
   p.kappa = s.controller.kappa;
   p.law_lead_samples = s.controller.law_lead_samples;
-  p.plant.kv_m_per_mA *= s.controller.input_gain_factor;  // the controller's model only
+  p.input_gain_factor = s.controller.input_gain_factor;  // its own field: p.model_plant() applies it
   return p;
 }
 template <class S>

@@ -37,9 +37,11 @@
  * to every params struct; 0x00010002 appended dhat_max_m_s3 to ehs_rt_params; 0x00010003 appended
  * reference_smooth_start_s to every params struct and added the run-time parameter functions
  * (ehs_rt_update_*_params, ehs_rt_params_pending, EHS_RT_PARAMS_PENDING) (the fields after the
- * markers "version 1.x" in ehs_rt_params.h); 0x00010004 added ehs_rt_library_version().
+ * markers "version 1.x" in ehs_rt_params.h); 0x00010004 added ehs_rt_library_version(); 0x00010005
+ * appended input_gain_factor to ehs_rt_params (the controller's model of the valve gain is
+ * input_gain_factor x kv_m_per_mA; before, `ehs export` folded it into kv_m_per_mA).
  *
- * TWO VERSIONS: the ABI version above (major.minor, 1.4) is the contract of this header; the
+ * TWO VERSIONS: the ABI version above (major.minor, 1.5) is the contract of this header; the
  * library version (ehs_rt_library_version(), e.g. "0.1.0") is the version of ehs itself,
  * project(VERSION) in CMakeLists.txt, which ehs --version, ehs.__version__ and the .pc files also
  * report. The SONAME libehs_rt.so.N carries the library's major version N. The two move together
@@ -70,7 +72,7 @@
 extern "C" {
 #endif
 
-#define EHS_RT_ABI_VERSION 0x00010004u
+#define EHS_RT_ABI_VERSION 0x00010005u
 
 typedef enum ehs_rt_status {
   EHS_RT_OK = 0,

@@ -9,7 +9,7 @@
 #include <stddef.h>
 
 /* The newest ABI version that added a field here (EHS_RT_ABI_VERSION is at least this). */
-#define EHS_RT_PARAMS_LAYOUT_VERSION 0x00010003u
+#define EHS_RT_PARAMS_LAYOUT_VERSION 0x00010005u
 /* Declares a field of an X(type, name) list below. */
 #define EHS_RT_DECLARE_PARAM(type, name) type name;
 
@@ -61,6 +61,8 @@ typedef struct ehs_rt_params {
   double dhat_max_m_s3; /* [m/s^3] bound on the disturbance estimate |d_hat| that (15) compensates and (13) uses (limits a transient of the observer, e.g. after a fault); 0 = no compensation; >= 0 (inf = no bound); default inf */
   /* version 1.3 */
   double reference_smooth_start_s; /* [s] smooth start: x1d - offset is faded in over [0, smooth_start_s] by a C3 smoothstep, so x1d starts at rest (0 = off); finite and >= 0; default 0 */
+  /* version 1.5 */
+  double input_gain_factor; /* [-] sampled controller: its model's valve gain is this x plant.kv (the simulated plant keeps plant.kv); > 1 overestimates the input gain (docs/design-tools.md); in [0.1, 10]; default 1 */
 } ehs_rt_params;
 #define EHS_RT_PARAMS_FIELDS_V1_0(X) \
   X(double, m_kg) \
@@ -107,6 +109,8 @@ typedef struct ehs_rt_params {
   X(double, dhat_max_m_s3)
 #define EHS_RT_PARAMS_FIELDS_V1_3(X) \
   X(double, reference_smooth_start_s)
+#define EHS_RT_PARAMS_FIELDS_V1_5(X) \
+  X(double, input_gain_factor)
 #define EHS_RT_PARAMS_MIN_SIZE offsetof(ehs_rt_params, reference_shaper_bandwidth_rad_s) /* the first version's size (rule 4) */
 
 /* the baseline (72) (defaults: the printed variant) */

@@ -47,6 +47,18 @@ void describe_sampled_law(V& v, D& kappa, D& law_lead_samples) {
            param::closed(0.0, 2.0));
 }
 
+/// controller.input_gain_factor, described once (the scenario key, the C ABI's field,
+/// HgesoControllerParams::validate()): the controller's model of the valve gain is this x
+/// plant.kv. D is double or const double.
+template <class V, class D>
+void describe_input_gain_factor(V& v, D& input_gain_factor) {
+  v.number(input_gain_factor,
+           {"input_gain_factor", "-",
+            "sampled controller: its model's valve gain is this x plant.kv (the simulated plant keeps plant.kv); > 1 "
+            "overestimates the input gain (docs/design-tools.md)"},
+           param::closed(0.1, 10.0));
+}
+
 /// Everything the sampled HGESO controller needs. Plain aggregate with the paper's defaults.
 struct HgesoControllerParams {
   AxisSettings axis{};               ///< Ts, stroke, rated current, fault policy
@@ -58,11 +70,20 @@ struct HgesoControllerParams {
   double kappa = 0.5;                ///< bound (k3 + k_d) Ts <= kappa on (13), in (0, 1]; inf = unbounded
   double law_lead_samples = 0.5;     ///< evaluate (55) on the estimate predicted this many periods
                                      ///< ahead (0.5: the mean delay of the zero-order hold), [0, 2]
+  /// The controller's model of the valve gain is input_gain_factor x plant.kv (b_u of the observer
+  /// and the law, beta of (9)), in [0.1, 10]; 1 = the nominal plant. docs/design-tools.md.
+  double input_gain_factor = 1.0;
 
   /// Empty if valid; else the first problem naming the field and the rule.
   [[nodiscard]] std::string validate() const;
   /// The bound kd_max = max(0, kappa / Ts - k3), combined with gains.kd_max_rad_s.
   [[nodiscard]] double kd_bound_rad_s() const noexcept;
+  /// The plant the controller models: plant with kv_m_per_mA x input_gain_factor.
+  [[nodiscard]] model::PlantParams model_plant() const noexcept {
+    model::PlantParams m = plant;
+    m.kv_m_per_mA *= input_gain_factor;
+    return m;
+  }
 };
 
 class HgesoBacksteppingController final : public SampledController<HgesoBacksteppingController> {
