@@ -35,11 +35,16 @@ class RunResult:
 class Controller:
     """The sampled controller of a scenario (any controller.type)."""
     def __init__(self, scenario: Scenario) -> None: """Builds it; raises ScenarioError on refused settings."""
-    def step(self, time_s: float, position_m: float, load_pressure_Pa: float = ...) -> dict[str, Any]:
-        """One sample: dict(current_mA, reference_m, status); load pressure NaN = not measured."""
+    def step(self, time_s: float, position_m: float, load_pressure_Pa: float = ..., *,
+             setpoint_m: float = ..., setpoint_velocity_m_s: float = ..., setpoint_acceleration_m_s2: float = ...,
+             setpoint_jerk_m_s3: float = ..., enabled: bool = ...) -> dict[str, Any]:
+        """One sample (the fields of ehs_rt_input; NaN = not given): dict(current_mA, reference_m, status,
+        status_code, k_d, diagnostics={name: value})."""
     def step_many(self, times_s: npt.ArrayLike, positions_m: npt.ArrayLike,
-                  load_pressures_Pa: npt.ArrayLike | None = None) -> npt.NDArray[np.float64]:
-        """Steps over arrays of samples (GIL released); returns the currents [mA]."""
+                  load_pressures_Pa: npt.ArrayLike | None = None, *, full: bool = False,
+                  **fields: npt.ArrayLike) -> npt.NDArray[np.float64] | dict[str, npt.NDArray[Any]]:
+        """Steps over arrays of samples (GIL released); the currents [mA], or with full=True a dict of arrays."""
+    def diagnostics(self) -> list[dict[str, str]]: """The controller's diagnostics: name, unit, meaning."""
     def reset(self) -> None: """Back to the state before the first sample."""
     @property
     def sample_time_s(self) -> float: """Ts [s]"""

@@ -9,7 +9,10 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <span>
 #include <cstddef>
 #include <memory>
 #include <string>
@@ -93,56 +96,178 @@ PyRunResult run(const io::Scenario& s) {
   return r;
 }
 
+/// Fills AxisInput's described fields from Python keyword arguments (numbers and the flag);
+/// time_s and position_m come positionally, so they are skipped here.
+struct InputFromKwargs {
+  const py::dict& given;
+  std::size_t used;
+  std::vector<std::string> names{};
+  void number(double& x, const param::Info& i, const param::Range&) {
+    const std::string n(i.name);
+    names.push_back(n);
+    if (n == "time_s" || n == "position_m" || !given.contains(n)) return;
+    x = given[py::str(n)].cast<double>();
+    ++used;
+  }
+  void flag(bool& b, const param::Info& i) {
+    const std::string n(i.name);
+    names.push_back(n);
+    if (!given.contains(n)) return;
+    b = given[py::str(n)].cast<bool>();
+    ++used;
+  }
+  void refuse_unknown() const {
+    if (used == given.size()) return;
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+    for (const auto& [k, v] : given) {
+      const std::string n = py::str(k);
+      if (std::find(names.begin(), names.end(), n) == names.end() || n == "time_s" || n == "position_m")
+        throw py::value_error("Controller: unknown input field '" + n + "' (the fields of ehs_rt_input: " + list + ")");
+    }
+  }
+};
+
+/// Fills AxisInput's described fields (but time_s, position_m) from columns at row i; no allocation.
+struct InputFromColumns {
+  const std::vector<std::pair<std::string, const double*>>& cols;
+  std::size_t i;
+  const double* find(const param::Info& info) const {
+    for (const auto& [n, p] : cols) {
+      if (n == info.name) return p;
+    }
+    return nullptr;
+  }
+  void number(double& x, const param::Info& info, const param::Range&) {
+    if (info.name == std::string_view("time_s") || info.name == std::string_view("position_m")) return;
+    if (const double* p = find(info)) x = p[i];
+  }
+  void flag(bool& b, const param::Info& info) {
+    if (const double* p = find(info)) b = p[i] != 0.0;
+  }
+};
+
+py::dict output_dict(rt::Status st, const rt::AxisOutput& out, std::span<const rt::DiagnosticInfo> info) {
+  py::dict d;
+  d["current_mA"] = out.current_mA;
+  d["reference_m"] = out.reference_m;
+  d["status"] = std::string(rt::status_name(st));
+  d["status_code"] = static_cast<int>(st);
+  d["k_d"] = out.k_d;
+  py::dict diag;
+  for (std::size_t k = 0; k < info.size(); ++k) diag[py::str(std::string(info[k].name))] = out.diagnostics[k];
+  d["diagnostics"] = diag;
+  return d;
+}
+
 /// A sampled controller of a scenario (any controller.type), stepped from Python.
 class PyController {
  public:
   explicit PyController(const io::Scenario& s) : type_(s.controller.type), c_(io::make_controller(s)) {}
 
-  py::dict step(double time_s, double position_m, double load_pressure_Pa) {
-    rt::AxisInput in;  // every other field at its default (built-in reference, enabled)
+  /// One sample. The input is AxisInput, field by field from its description (the C ABI's
+  /// ehs_rt_input): time_s, position_m, load_pressure_Pa positionally or by name, every other
+  /// described field (setpoint_m and its derivatives, enabled) by name; a field not given keeps
+  /// its default (NaN = not given, enabled). The output is all of AxisOutput.
+  py::dict step(double time_s, double position_m, double load_pressure_Pa, const py::kwargs& fields) {
+    rt::AxisInput in;
     in.time_s = time_s;
     in.position_m = position_m;
     in.load_pressure_Pa = load_pressure_Pa;
+    InputFromKwargs from{fields, 0};
+    in.describe(from);
+    from.refuse_unknown();
     rt::AxisOutput out;
     const rt::Status st = c_->step(in, out);
-    py::dict d;
-    d["current_mA"] = out.current_mA;
-    d["reference_m"] = out.reference_m;
-    d["status"] = std::string(rt::status_name(st));
-    return d;
+    return output_dict(st, out, c_->diagnostics());
   }
 
-  py::array_t<double> step_many(const py::array_t<double, py::array::c_style | py::array::forcecast>& times_s,
-                                const py::array_t<double, py::array::c_style | py::array::forcecast>& positions_m,
-                                const py::object& load_pressures_Pa) {
+  /// Steps over arrays of samples (GIL released). Any described input field may be an array as long
+  /// as times_s (setpoint_m=..., enabled=...). Returns the currents [mA], or with full=True a dict of
+  /// arrays: current_mA, reference_m, status (the codes of ehs_rt.h), k_d, diagnostics={name: array}.
+  py::object step_many(const py::array_t<double, py::array::c_style | py::array::forcecast>& times_s,
+                       const py::array_t<double, py::array::c_style | py::array::forcecast>& positions_m,
+                       const py::object& load_pressures_Pa, bool full, const py::kwargs& fields) {
     if (times_s.ndim() != 1 || positions_m.ndim() != 1 || times_s.shape(0) != positions_m.shape(0))
       throw py::value_error("step_many: times_s and positions_m must be 1-D arrays of the same length");
     const py::ssize_t n = times_s.shape(0);
-    py::array_t<double, py::array::c_style | py::array::forcecast> pressures;
-    const bool have_p = !load_pressures_Pa.is_none();
-    if (have_p) {
-      pressures = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(load_pressures_Pa);
-      if (!pressures || pressures.ndim() != 1 || pressures.shape(0) != n)
-        throw py::value_error("step_many: load_pressures_Pa must be a 1-D array as long as times_s");
+    using Arr = py::array_t<double, py::array::c_style | py::array::forcecast>;
+    // Every other described field given as an array: its column, in the description's order.
+    std::vector<std::pair<std::string, Arr>> columns;
+    if (!load_pressures_Pa.is_none()) columns.emplace_back("load_pressure_Pa", Arr::ensure(load_pressures_Pa));
+    for (const auto& [k, v] : fields) {
+      const std::string name = py::str(k);
+      if (name == "load_pressure_Pa") throw py::value_error("step_many: load_pressure_Pa given twice");
+      columns.emplace_back(name, Arr::ensure(v));
     }
-    py::array_t<double> currents(n);
+    for (const auto& [name, a] : columns) {
+      if (!a || a.ndim() != 1 || a.shape(0) != n)
+        throw py::value_error("step_many: " + name + " must be a 1-D array as long as times_s");
+    }
+    {
+      rt::AxisInput probe;
+      py::dict names;
+      for (const auto& [name, a] : columns) names[py::str(name)] = 0.0;
+      InputFromKwargs check{names, 0};
+      probe.describe(check);
+      check.refuse_unknown();
+    }
+    const std::size_t nd = c_->diagnostics().size();
+    py::array_t<double> currents(n), reference(n), kd(n);
+    py::array_t<std::int32_t> status(n);
+    std::vector<py::array_t<double>> diag;
+    for (std::size_t k = 0; k < nd; ++k) diag.emplace_back(n);
     const double* t = times_s.data();
     const double* y = positions_m.data();
-    const double* p = have_p ? pressures.data() : nullptr;
+    std::vector<std::pair<std::string, const double*>> cols;
+    for (const auto& [name, a] : columns) cols.emplace_back(name, a.data());
     double* u = currents.mutable_data();
+    double* r = reference.mutable_data();
+    double* g = kd.mutable_data();
+    std::int32_t* st = status.mutable_data();
+    std::vector<double*> dp;
+    for (auto& a : diag) dp.push_back(a.mutable_data());
     {
       py::gil_scoped_release release;
-      rt::AxisInput in;
-      rt::AxisOutput out;
       for (py::ssize_t i = 0; i < n; ++i) {
+        rt::AxisOutput out;  // fresh each sample, as step() (a disabled sample leaves k_d unwritten)
+        rt::AxisInput in;
         in.time_s = t[i];
         in.position_m = y[i];
-        in.load_pressure_Pa = p != nullptr ? p[i] : rt::AxisInput::kNotGiven;
-        (void)c_->step(in, out);
+        InputFromColumns from{cols, static_cast<std::size_t>(i)};
+        in.describe(from);
+        const rt::Status s = c_->step(in, out);
         u[i] = out.current_mA;
+        r[i] = out.reference_m;
+        g[i] = out.k_d;
+        st[i] = static_cast<std::int32_t>(s);
+        for (std::size_t k = 0; k < nd; ++k) dp[k][i] = out.diagnostics[k];
       }
     }
-    return currents;
+    if (!full) return std::move(currents);
+    py::dict d;
+    d["current_mA"] = currents;
+    d["reference_m"] = reference;
+    d["status"] = status;
+    d["k_d"] = kd;
+    const auto info = c_->diagnostics();
+    py::dict named;  // as step()'s: the output's k_d (0 when disabled) and the diagnostic k_d differ
+    for (std::size_t k = 0; k < nd; ++k) named[py::str(std::string(info[k].name))] = diag[k];
+    d["diagnostics"] = named;
+    return std::move(d);
+  }
+
+  /// The names, units and meanings of the controller's diagnostics.
+  [[nodiscard]] py::list diagnostics() const {
+    py::list l;
+    for (const auto& i : c_->diagnostics()) {
+      py::dict d;
+      d["name"] = std::string(i.name);
+      d["unit"] = std::string(i.unit);
+      d["meaning"] = std::string(i.meaning);
+      l.append(std::move(d));
+    }
+    return l;
   }
 
   void reset() { c_->reset(); }
@@ -398,10 +523,15 @@ PYBIND11_MODULE(_core, m) {
       .def(py::init<const io::Scenario&>(), py::arg("scenario"))
       .def("step", &PyController::step, py::arg("time_s"), py::arg("position_m"),
            py::arg("load_pressure_Pa") = rt::AxisInput::kNotGiven,
-           "One sample: returns dict(current_mA, reference_m, status).")
+           "One sample; the other fields of ehs_rt_input by name (setpoint_m, setpoint_velocity_m_s, "
+           "setpoint_acceleration_m_s2, setpoint_jerk_m_s3, enabled). Returns dict(current_mA, reference_m, "
+           "status, status_code, k_d, diagnostics={name: value}).")
       .def("step_many", &PyController::step_many, py::arg("times_s"), py::arg("positions_m"),
-           py::arg("load_pressures_Pa") = py::none(),
-           "Steps over arrays of samples (GIL released); returns the currents [mA] as a numpy array.")
+           py::arg("load_pressures_Pa") = py::none(), py::kw_only(), py::arg("full") = false,
+           "Steps over arrays of samples (GIL released); other input fields as arrays by name. Returns the "
+           "currents [mA] as a numpy array, or with full=True a dict of arrays (current_mA, reference_m, status "
+           "codes, k_d, diagnostics={name: array}).")
+      .def("diagnostics", &PyController::diagnostics, "The controller's diagnostics: name, unit, meaning.")
       .def("reset", &PyController::reset, "Back to the state before the first sample.")
       .def_property_readonly("sample_time_s", &PyController::sample_time_s)
       .def_property_readonly("type", &PyController::type);
