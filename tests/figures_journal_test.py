@@ -125,6 +125,11 @@ class Journal(unittest.TestCase):
         fig1 = open(os.path.join(self.tmp, "runs", "fig1", "captions.md")).read()
         for s in ("fig1_sine", "continuous time", "load 1000 N", "tracking error"):
             self.assertIn(s, fig1)
+        # experiment_1khz's controller assumes 2.7 x plant.kv: the caption says what z4_hat estimates.
+        exp = open(os.path.join(self.tmp, "runs", "exp", "captions.md")).read()
+        self.assertIn("assumes 2.7 × plant.kv", exp)
+        self.assertIn("ẑ₄ estimates that model's disturbance", exp)
+        self.assertNotIn("ẑ₄ estimates that model", fig1)
         import importlib
         os.environ.pop("EHS_PLOT_TITLES", None)
         from ehs import plot

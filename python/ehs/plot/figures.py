@@ -236,6 +236,14 @@ def estimates_figure(run, width_in=TWO_COLUMN_IN, label=None, cache=None):
                 + ("; grey dash-dot: what a rig measures (y and its differences)" if rig is not None else "")
                 + "; left the start-up, middle after it, right the estimation error ẑ − z (solid)"
                 + (", dotted the observer's predicted lag" if lag is not None else "") + ".")
+        factor = float(run.get("controller.input_gain_factor", default=1.0))
+        if factor != 1.0:
+            # z4 of the trace is defined with the nominal model (beta of (9) with plant.kv); the
+            # observer's model assumes factor x kv, so its d is that model's: d_model = d - (factor - 1) beta u.
+            what += (f" The controller's model assumes {factor:g} × plant.kv (controller.input_gain_factor), so ẑ₄ "
+                     f"estimates that model's disturbance, which differs from the true z₄ (defined with the "
+                     f"nominal model) by −{factor - 1:g} β u: most of the z₄ row's error is that difference, not an "
+                     f"observer error.")
         _title(fig, title, height, caption + " " + what)
     return fig
 
