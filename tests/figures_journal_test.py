@@ -68,6 +68,8 @@ class Journal(unittest.TestCase):
             "--no-plots", "--out", os.path.join(t, "runs", "comp"))
         ehs("montecarlo", scenario("experiment_1khz"), "--runs", "6", "--seed", "1", "--threads", "2",
             "--set", "sim.duration_s=0.5", "--out", os.path.join(t, "mc"), env=env)
+        ehs("montecarlo", scenario("experiment_1khz"), "--runs", "3", "--seed", "1", "--threads", "2",
+            "--set", "sim.duration_s=0.5", "--titles", "--out", os.path.join(t, "mc_titled"), env=env)
         ehs("sweep", scenario("experiment_1khz"), "--key", "reference.frequency_Hz", "--values", "0.5,1,2",
             "--set", "sim.duration_s=2", "--out", os.path.join(t, "sweep"), env=env)
         r = subprocess.run(["/usr/bin/python3", "-m", "ehs.plot", os.path.join(t, "runs"), "--jobs", "2", "--quiet"],
@@ -146,6 +148,13 @@ class Journal(unittest.TestCase):
         r = subprocess.run(["/usr/bin/python3", "-m", "ehs.plot", "--help"], capture_output=True, text=True,
                            env=plot_env())
         self.assertIn("--titles", r.stdout)
+
+    def test_titles_option_of_the_ehs_commands(self):
+        # SVG keeps text as text: the histogram's title ("N draws: ...") is there with --titles only.
+        with open(os.path.join(self.tmp, "mc_titled", "steady_peak_histogram.svg")) as fh:
+            self.assertIn("3 draws: 0 diverged", fh.read())
+        with open(os.path.join(self.tmp, "mc", "steady_peak_histogram.svg")) as fh:
+            self.assertNotIn("draws: 0 diverged", fh.read())
 
     def figures(self):
         from ehs import plot

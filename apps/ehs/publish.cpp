@@ -189,6 +189,9 @@ void publish_results(const std::string& out, const std::vector<io::OutputFile>& 
 void add_plot_options(CLI::App& cmd, PlotOptions& plots) {
   cmd.add_option("--python", plots.python, "Python interpreter with matplotlib")->capture_default_str();
   cmd.add_flag("--no-plots", [&plots](std::int64_t) { plots.enabled = false; }, "skip the figures");
+  // The plotting processes inherit the environment: ehs.plot reads EHS_PLOT_TITLES (docs/figures.md).
+  cmd.add_flag("--titles", [](std::int64_t) { ::setenv("EHS_PLOT_TITLES", "1", 1); },
+               "titles inside the figures (default: none; the captions go to captions.md beside them)");
 }
 
 }  // namespace ehs::app
