@@ -124,6 +124,7 @@ if(EHS_BUILD_PYTHON)
 endif()
 
 add_subdirectory(tools)  # ehs_gen_c_abi: the C ABI's params structs from the descriptions
+include(cmake/ehsDocs.cmake)  # the API reference (Doxygen), target ehs_api_docs
 
 if(EHS_BUILD_TESTS)
   enable_testing()

@@ -6,7 +6,7 @@ set -euo pipefail
 pkgs=(g++ cmake make pkg-config libeigen3-dev libboost-dev libtomlplusplus-dev libcli11-dev libfmt-dev
       libsundials-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev python3-matplotlib python3-numpy time
       pybind11-dev python3-dev python3-pandas python3-pytest python3-distributed jupyter-nbconvert
-      python3-ipykernel python3-yaml poppler-utils)
+      python3-ipykernel python3-yaml poppler-utils doxygen)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -29,7 +29,7 @@ struct ComparedRun {
 [[nodiscard]] std::string comparison_markdown(const Scenario& s, const std::vector<ComparedRun>& runs);
 [[nodiscard]] std::string comparison_json(const Scenario& s, const std::vector<ComparedRun>& runs);
 
-/// comparison.md, comparison.json and <controller>/{trace.csv, metrics.json, scenario.toml}, under prefix.
+/// comparison.md, comparison.json and `<controller>/{trace.csv, metrics.json, scenario.toml}`, under prefix.
 [[nodiscard]] std::vector<OutputFile> comparison_files(const Scenario& s, const std::vector<ComparedRun>& runs,
                                                        const std::string& prefix = "");
 
