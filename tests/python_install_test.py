@@ -35,7 +35,8 @@ def main(prefix, pydir, version):
     for f in ("__init__.py", "_version.py", "_paths.py", os.path.join("plot", "__init__.py")):
         assert os.path.isfile(os.path.join(pkg, f)), f"not installed: {pkg}/{f}"
     assert any(n.startswith("_core.") and n.endswith(".so") for n in os.listdir(pkg)), f"no _core*.so in {pkg}"
-    assert not os.path.exists(os.path.join(prefix, "share", "ehs", "python")), "the former share/ehs/python is still installed"
+    # (A prefix reused from before may still hold the former share/ehs/python: the import below
+    # checks where ehs comes from instead.)
 
     # The installed plotting script finds the package under its own prefix (ehs reproduce runs it).
     script = os.path.join(prefix, "share", "ehs", "scripts", "plot_results.py")
