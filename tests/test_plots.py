@@ -225,6 +225,10 @@ class Plots(unittest.TestCase):
         rows = {line.split("|")[1].strip(): [c.strip() for c in line.strip("|").split("|")]
                 for line in md.splitlines() if line.startswith("| ") and not line.startswith("| scenario")}
         self.assertIn("2.6 um", rows["fig1_sine"][4])
+        # Where each peak error comes from: fig1's is the start-up under the load (t = 2 ms).
+        self.assertEqual(cols[-1], "peak from")
+        self.assertEqual(rows["fig1_sine"][-1], "start-up")
+        self.assertTrue(all(r[-1] in ("start-up", "steady") for r in rows.values()), rows)
         self.assertIn("0.39 mm", rows["table2/proposed"][3])
         self.assertIn("1.11 mm", rows["table2/backstepping"][3])
         self.assertIn("docs/figures.md", md)

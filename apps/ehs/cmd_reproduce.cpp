@@ -69,15 +69,19 @@ std::string summary_markdown(const std::vector<SummaryRow>& rows, const std::vec
       "Steady = second half of the run. Errors are max |x1 - x1d| (peak) and RMS. Uncertainty pattern and load:\n"
       "m +20 %, k -20 %, b -20 %, beta_e -20 %, Vt +20 %, Cd -20 %, w -20 % on the simulated plant; F_L = 1000 N\n"
       "(docs/paper-deviations.md item 5). Paper: what the paper reports for the run; target: what this reproduction\n"
-      "aims at (where each comes from: docs/figures.md).\n\n"
+      "aims at (where each comes from: docs/figures.md). Peak from: \"start-up\" where the peak error over the run\n"
+      "exceeds the steady peak, so it lies in the first half (for the paper's scenarios the first milliseconds, when the\n"
+      "1000 N load acts on the axis at rest before the loop has reacted: the same for every scenario that starts so;\n"
+      "docs/figures.md), else \"steady\".\n\n"
       "| scenario | steady peak error [um] | peak error [um] | paper | target | steady RMS [um] | max abs current [mA] | "
-      "wall time [ms] |\n|---|---|---|---|---|---|---|---|\n";
+      "wall time [ms] | peak from |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : rows) {
     const PaperValue* p = paper_value(r.name);
-    md += fmt::format("| {} | {:.3f} | {:.3f} | {} | {} | {:.3f} | {:.2f} | {:.1f} |\n", r.name,
+    const bool startup = r.metrics.peak_error_m > r.metrics.steady_peak_error_m;
+    md += fmt::format("| {} | {:.3f} | {:.3f} | {} | {} | {:.3f} | {:.2f} | {:.1f} | {} |\n", r.name,
                       r.metrics.steady_peak_error_m * 1e6, r.metrics.peak_error_m * 1e6, p ? p->paper : "-",
                       p ? p->target : "-", r.metrics.steady_rms_error_m * 1e6, r.metrics.max_abs_current_mA,
-                      r.wall_time_s * 1e3);
+                      r.wall_time_s * 1e3, startup ? "start-up" : "steady");
   }
   md += "\nScenarios:\n\n";
   std::string last;
