@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The two-chamber plant's cost beside the load-pressure model (6) on the same scenarios
 // (docs/fidelity.md, "Speed"): 10 s of experiment_1khz at 1 kHz (sampled, Fehlberg 7(8)), and the
 // continuous fig1 (CVODE BDF). The two-chamber runs use the plant's default settings (the paper's

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # The fidelity study of docs/fidelity.md, one command: `ehs effects` on the shipped 1 kHz designs
 # (experiment_1khz, experiment_1khz_fast) and the Table II phase-lag runs (a position-sensor
 # filter, a fieldbus delay, a slow valve), into OUT (default results-fidelity/). Needs build/bin/ehs

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Figure of an `ehs effects` directory: the steady peak error [um] (log scale) and the peak
 current [mA] of each controller under each effect, as effects.png, effects.pdf (TrueType fonts)
 and effects.svg. Nothing (exit 0) if DIR has no effects.json.

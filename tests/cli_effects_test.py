@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: BSD-3-Clause
 """ehs effects: every effect's row for every controller, in effects.md, effects.csv (RFC 4180,
 read back with csv) and effects.json (parsed: no inf/nan tokens), with the figure in PDF with
 TrueType fonts; each row's --set lines replay with `ehs run` to the same steady peak error; a bad

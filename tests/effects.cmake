@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # ehs effects: the controllers on the two-chamber plant with each effect of a real axis
 # (tests/cli_effects_test.py).
 if(TARGET ehs)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The two-chamber plant through scenarios: the paper's (6) as its limit over fig1 and fig3
 // (continuous loop), the end stops of a run commanded beyond the stroke, the trace's chamber
 // columns, and the rules of [true_plant].

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Tests of the figures (python/ehs/plot) on small real run directories made with the `ehs` tool.
 
 usage: test_plots.py EHS_BINARY SOURCE_DIR   (registered with ctest by tests/plots.cmake)
@@ -141,6 +142,11 @@ class Plots(unittest.TestCase):
         self.assertIn("no trace.csv or comparison.json", r.stderr)
 
     def test_titles_say_what_was_run(self):
+        # Off by default (the caption says it, captions.md; tests/figures_journal_test.py), on with
+        # EHS_PLOT_TITLES=1 (--titles); the caption has the same text.
+        self.assertIn("fig1_sine", plot.position_figure(self.cont).ehs_caption)
+        os.environ["EHS_PLOT_TITLES"] = "1"
+        self.addCleanup(os.environ.pop, "EHS_PLOT_TITLES", None)
         cont = plot.position_figure(self.cont)._suptitle.get_text()
         for s in ("fig1_sine", "20 mm sin(2π·0.5 Hz·t)", "continuous time", "m, Vt +20 %", "-20 %", "load 1000 N"):
             self.assertIn(s, cont)
@@ -219,6 +225,10 @@ class Plots(unittest.TestCase):
         rows = {line.split("|")[1].strip(): [c.strip() for c in line.strip("|").split("|")]
                 for line in md.splitlines() if line.startswith("| ") and not line.startswith("| scenario")}
         self.assertIn("2.6 um", rows["fig1_sine"][4])
+        # Where each peak error comes from: fig1's is the start-up under the load (t = 2 ms).
+        self.assertEqual(cols[-1], "peak from")
+        self.assertEqual(rows["fig1_sine"][-1], "start-up")
+        self.assertTrue(all(r[-1] in ("start-up", "steady") for r in rows.values()), rows)
         self.assertIn("0.39 mm", rows["table2/proposed"][3])
         self.assertIn("1.11 mm", rows["table2/backstepping"][3])
         self.assertIn("docs/figures.md", md)

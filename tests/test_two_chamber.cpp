@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The two-chamber plant (sim/two_chamber.hpp): the paper's (6) as its limit at the level of the
 // right-hand side, mass conservation along a run, the end stops, the cavitation floor, the
 // fluid's bulk modulus with air, and the settings' rules.

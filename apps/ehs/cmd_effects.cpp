@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // ehs effects FILE [--set KEY=VALUE]... [--controllers a,b,..] --out DIR: the scenario's
 // controllers on the two-chamber plant, each effect of a real axis switched on alone, then all of
 // them (io/effects.hpp, docs/fidelity.md); writes DIR/effects.md, effects.csv, effects.json and

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Monte Carlo on a Dask cluster: 20 draws of the +-20 % uncertainty box (docs/design-tools.md) of
 scenarios/paper/experiment_1khz_fast.toml on a LocalCluster of two worker processes, checked row for
 row against the same study on local threads, with a histogram of the steady peak error.
@@ -18,8 +19,7 @@ from distributed import Client, LocalCluster
 
 import ehs
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-SCENARIO = os.path.join(HERE, "..", "..", "scenarios", "paper", "experiment_1khz_fast.toml")
+SCENARIO = ehs.data_path("paper", "experiment_1khz_fast.toml")
 
 
 def main(out, runs=20, seed=1):

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Type stubs of ehs._core, the compiled part of ehs (python/src/bindings.cpp)."""
 from typing import Any, Sequence
 
@@ -23,21 +24,27 @@ class RunResult:
     """The outcome of one run."""
     status: str  # 'completed' or 'diverged'
     message: str  # why the run stopped early (empty if completed)
-    metrics: dict[str, float]  # the tracking metrics of metrics.json
+    metrics: dict[str, float | str]  # the entries of metrics.json (NaN where it leaves a number out)
     trace: dict[str, npt.NDArray[np.float64]]  # one array per trace column
     wall_time_s: float
     samples: int
     rejected_samples: int
     saturated_samples: int
+    check_warning: str  # the pre-flight check's warning ehs run prints (empty if none)
 
 class Controller:
     """The sampled controller of a scenario (any controller.type)."""
     def __init__(self, scenario: Scenario) -> None: """Builds it; raises ScenarioError on refused settings."""
-    def step(self, time_s: float, position_m: float, load_pressure_Pa: float = ...) -> dict[str, Any]:
-        """One sample: dict(current_mA, reference_m, status); load pressure NaN = not measured."""
+    def step(self, time_s: float, position_m: float, load_pressure_Pa: float = ..., *,
+             setpoint_m: float = ..., setpoint_velocity_m_s: float = ..., setpoint_acceleration_m_s2: float = ...,
+             setpoint_jerk_m_s3: float = ..., enabled: bool = ...) -> dict[str, Any]:
+        """One sample (the fields of ehs_rt_input; NaN = not given): dict(current_mA, reference_m, status,
+        status_code, k_d, diagnostics={name: value})."""
     def step_many(self, times_s: npt.ArrayLike, positions_m: npt.ArrayLike,
-                  load_pressures_Pa: npt.ArrayLike | None = None) -> npt.NDArray[np.float64]:
-        """Steps over arrays of samples (GIL released); returns the currents [mA]."""
+                  load_pressures_Pa: npt.ArrayLike | None = None, *, full: bool = False,
+                  **fields: npt.ArrayLike) -> npt.NDArray[np.float64] | dict[str, npt.NDArray[Any]]:
+        """Steps over arrays of samples (GIL released); the currents [mA], or with full=True a dict of arrays."""
+    def diagnostics(self) -> list[dict[str, str]]: """The controller's diagnostics: name, unit, meaning."""
     def reset(self) -> None: """Back to the state before the first sample."""
     @property
     def sample_time_s(self) -> float: """Ts [s]"""

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `ehs check`'s verdict (docs/design-tools.md): the rules the settings break at Ts, the largest
 // spectral radius of the linearised sampled loop (sampled_linearisation.cpp) along the
 // trajectory, the delay and gain margins, the current needed.
@@ -29,7 +30,7 @@ std::vector<std::string> sampled_rules(const rt::HgesoControllerParams& p, const
   const double Ts = p.axis.sample_time_s;
   const double nyquist = std::numbers::pi / Ts;
   const model::Coefficients ct = model::derive_coefficients(spec.true_params);
-  const model::Coefficients cn = model::derive_coefficients(p.plant);
+  const model::Coefficients cn = model::derive_coefficients(p.model_plant());
   const double wh = std::max(model::hydraulic_natural_frequency_rad_s(ct), model::hydraulic_natural_frequency_rad_s(cn));
   char buf[400];
   if (wh * Ts >= std::numbers::pi) {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The linearised sampled closed loop of `ehs check` (docs/design-tools.md): the one-sample map
 // of plant (integrated over the period, ZOH, delay), spool, discrete HGESO and law (55) with its
 // k_d bound and lead, along the scenario's trajectory, and its Jacobian and spectral radius.
@@ -133,7 +134,7 @@ struct SampledLoopLinearisation::Layout {
 
 SampledLoopLinearisation::SampledLoopLinearisation(const rt::HgesoControllerParams& p, const sim::SampledLoopSpec& spec,
                                                    bool along_reference, bool simulate)
-    : p_(p), spec_(spec), c_(model::derive_coefficients(p.plant)) {
+    : p_(p), spec_(spec), c_(model::derive_coefficients(p.model_plant())) {
   if (simulate || !along_reference) {
     rt::HgesoBacksteppingController controller(p_);
     run_ = sim::simulate_sampled(spec_, controller);
@@ -145,7 +146,7 @@ SampledLoopLinearisation::SampledLoopLinearisation(const rt::HgesoControllerPara
 
 SampledLoopLinearisation::SampledLoopLinearisation(const rt::HgesoControllerParams& p, const sim::SampledLoopSpec& spec,
                                                    sim::RunResult run, bool along_reference)
-    : p_(p), spec_(spec), run_(std::move(run)), c_(model::derive_coefficients(p.plant)) {
+    : p_(p), spec_(spec), run_(std::move(run)), c_(model::derive_coefficients(p.model_plant())) {
   prepare(along_reference);
 }
 

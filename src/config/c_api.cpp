@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The configuration library's C ABI (ehs_config.h) and the translation of a configuration into
 // the C parameter structs of ehs_rt.h (c_params.hpp). No exception crosses the boundary.
 #include "ehs/config/ehs_config.h"
@@ -54,6 +55,7 @@ void extras(const rt::HgesoControllerParams& p, const ControllerConfig& c, Addre
   walk(p.gains, "controller.", pm);
   pm[&p.kappa] = cm.at(&c.controller.kappa);
   pm[&p.law_lead_samples] = cm.at(&c.controller.law_lead_samples);
+  pm[&p.input_gain_factor] = cm.at(&c.controller.input_gain_factor);
   pm[&p.observer.bandwidth_rad_s] = cm.at(&c.observer.bandwidth_rad_s);
 }
 void extras(const rt::ConventionalBacksteppingParams& p, const ControllerConfig& c, AddressMap& pm,

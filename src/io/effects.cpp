@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `ehs effects` (effects.hpp): the scenario's controllers on the two-chamber plant, each effect of
 // a real axis alone and all together.
 #include "ehs/io/effects.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Internal to the C ABI (ehs_rt.h): which described parts of each C++ parameter struct make each
 // C params struct (and the input struct, AxisInput), and the C name of every field. One walk, read by two consumers:
 //   - tools/gen_c_abi.cpp, which writes the C declarations (include/ehs/rt/ehs_rt_params.h, with
@@ -119,6 +120,7 @@ void describe_c(HgesoControllerParams& p, V& v) {
   describe_sampled_law(v, p.kappa, p.law_lead_samples);
   block(v, p.reference, "reference_", kReferenceNames);
   block(v, p.axis);
+  describe_input_gain_factor(v, p.input_gain_factor);
 }
 
 /// ehs_rt_backstepping_params: the baseline (72).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // One scenario run with several controllers, and its report (comparison.md, comparison.json):
 // what `ehs compare` and, for scenarios with compare.controllers, `ehs reproduce` write.
 // Every controller sees the same scenario: the same plant, sensors, seed and reference; only
@@ -28,7 +29,7 @@ struct ComparedRun {
 [[nodiscard]] std::string comparison_markdown(const Scenario& s, const std::vector<ComparedRun>& runs);
 [[nodiscard]] std::string comparison_json(const Scenario& s, const std::vector<ComparedRun>& runs);
 
-/// comparison.md, comparison.json and <controller>/{trace.csv, metrics.json, scenario.toml}, under prefix.
+/// comparison.md, comparison.json and `<controller>/{trace.csv, metrics.json, scenario.toml}`, under prefix.
 [[nodiscard]] std::vector<OutputFile> comparison_files(const Scenario& s, const std::vector<ComparedRun>& runs,
                                                        const std::string& prefix = "");
 

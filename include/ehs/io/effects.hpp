@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `ehs effects`: which of a real axis's effects matter for a design (docs/fidelity.md). The
 // scenario's controllers run on the two-chamber plant in the paper's limit (the base: double rod
 // as the scenario's plant says, critically lapped, ideal spool, no air or hoses, volumes frozen at

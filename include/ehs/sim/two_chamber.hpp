@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The two-chamber valve-controlled cylinder: a second simulated ("true") plant beside the
 // load-pressure model (5)-(6) (true_plant.hpp), with what a real axis has and (6) has not:
 // two chamber pressures, a 4/3 servo valve with four metering edges, laps, a flow limit and a

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """ehs.plot: figures of `ehs run`, `ehs compare` and `ehs reproduce` result directories.
 
     python3 -m ehs.plot DIR [--jobs N]     # every run / comparison directory at or below DIR
@@ -7,14 +8,18 @@ From Python, the figures before they are saved (matplotlib Figure objects, Agg, 
 
     from ehs import plot
     figs = plot.run_figures("out/fig1")          # {"position": Figure, "estimates": Figure}
+    figs = plot.run_figures(ehs.run(ehs.data_path("paper", "fig1_sine.toml")))   # from a Result
     fig = plot.comparison_figure("out/table2")   # needs comparison.json + one run dir per controller
     plot.save(fig, "out/table2/comparison")      # .png (150 dpi), .pdf, .svg
 
 Sizes: position figures one column wide (3.5 in), estimates and comparisons two columns
 (7.16 in); no text smaller than 8 pt at that size. Panels: docs/figures.md.
 """
+import os
+import re
+
 from ._data import Run, load_trace
-from ._style import FORMATS, MIN_FONT_PT, ONE_COLUMN_IN, TWO_COLUMN_IN, cache_pdf_glyphs, style
+from ._style import FORMATS, MIN_FONT_PT, ONE_COLUMN_IN, TWO_COLUMN_IN, cache_pdf_glyphs, style, titles_on
 from .comparison import comparison_figure
 from .figures import estimates_figure, position_figure
 
@@ -22,10 +27,31 @@ __all__ = ["Run", "load_trace", "position_figure", "estimates_figure", "comparis
            "save", "plot_tree", "FORMATS", "MIN_FONT_PT", "ONE_COLUMN_IN", "TWO_COLUMN_IN"]
 
 
-def run_figures(run_dir, label=None):
-    """The figures of one run directory: position, and (proposed controller only: a baseline's
-    z_hat is not an HGESO estimate of z1..z4, docs/baselines.md) estimates."""
-    run = Run(run_dir)
+def run_figures(run, label=None):
+    """The figures of one run: position, and (proposed controller only: a baseline's z_hat is not
+    an HGESO estimate of z1..z4, docs/baselines.md) estimates.
+
+    Parameters
+    ----------
+    run : str, os.PathLike, ehs.Result or Run
+        A run directory of ``ehs run`` (trace.csv, scenario.toml, metrics.json), or the Result of
+        ``ehs.run`` (no files needed).
+    label : str, optional
+        The name to show instead of the scenario's.
+
+    Returns
+    -------
+    dict of matplotlib.figure.Figure
+        ``{"position": ..., "estimates": ...}``; ``save(fig, base)`` writes each.
+
+    Examples
+    --------
+    >>> import ehs
+    >>> r = ehs.run(ehs.data_path("paper", "fig1_sine.toml"))
+    >>> figs = ehs.plot.run_figures(r)
+    >>> paths = ehs.plot.save(figs["position"], "fig1_position")     # doctest: +SKIP
+    """
+    run = Run.as_run(run)
     figs = {"position": position_figure(run, label=label)}
     if run.controller == "proposed":
         figs["estimates"] = estimates_figure(run, label=label)
@@ -33,7 +59,30 @@ def run_figures(run_dir, label=None):
 
 
 def save(fig, base, formats=FORMATS):
-    """Writes fig as base.png, base.pdf, base.svg (or `formats`); returns the paths."""
+    """Writes the figure in each format, and its caption into captions.md beside it.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        A figure of this package (``run_figures``, ``comparison_figure``) or any other.
+    base : str
+        The path without extension: ``base.png`` (preview, 150 dpi), ``base.pdf`` (TrueType
+        fonts), ``base.svg``.
+    formats : sequence of str
+        The extensions to write.
+
+    Returns
+    -------
+    list of str
+        The paths written (captions.md not included).
+
+    Examples
+    --------
+    >>> import ehs
+    >>> fig = ehs.plot.run_figures(ehs.run(ehs.data_path("paper", "fig1_sine.toml")))["position"]
+    >>> ehs.plot.save(fig, "fig1_position", formats=("pdf",))      # doctest: +SKIP
+    ['fig1_position.pdf']
+    """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
     paths = []
@@ -55,7 +104,46 @@ def save(fig, base, formats=FORMATS):
             extra = {"pil_kwargs": {"compress_level": 1}} if ext == "png" else {}
             fig.savefig(path, format=ext, **extra)
             paths.append(path)
+    caption = getattr(fig, "ehs_caption", None)
+    if caption:
+        write_caption(base, caption)
     return paths
+
+
+CAPTIONS_FILE = "captions.md"
+_CAPTION_LINE = re.compile(r"^\*\*(?P<name>[^*]+)\*\*: (?P<text>.*)$")
+
+
+def write_caption(base, caption):
+    """Sets the caption of the figure `base` (path without extension) in captions.md of its
+    directory: one line per figure, sorted by name, the file replaced atomically under a lock on
+    the directory (two workers may draw two figures of one directory at once)."""
+    import fcntl
+
+    d, name = os.path.split(os.path.abspath(base))
+    path = os.path.join(d, CAPTIONS_FILE)
+    fd = os.open(d, os.O_RDONLY)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        entries = {}
+        if os.path.exists(path):
+            with open(path, encoding="utf-8") as fh:
+                for line in fh:
+                    m = _CAPTION_LINE.match(line.rstrip("\n"))
+                    if m:
+                        entries[m["name"]] = m["text"]
+        entries[name] = " ".join(caption.split())
+        text = ("# Figure captions\n\n"
+                "The captions of the figures in this directory (ehs.plot draws them without titles; "
+                "`python3 -m ehs.plot --titles` keeps the titles in the figures, docs/figures.md).\n\n"
+                + "".join(f"**{k}**: {v}\n\n" for k, v in sorted(entries.items())))
+        tmp = f"{path}.tmp-{os.getpid()}"
+        with open(tmp, "w", encoding="utf-8") as fh:
+            fh.write(text.rstrip("\n") + "\n")
+        os.replace(tmp, path)
+    finally:
+        fcntl.flock(fd, fcntl.LOCK_UN)
+        os.close(fd)
 
 
 def _freeze_ticks(fig):
