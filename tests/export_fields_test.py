@@ -33,7 +33,11 @@ class ExportFields(unittest.TestCase):
                    "--set", "plant.kv=1.25e-05")
         self.assertRegex(c, r"\.input_gain_factor = 2\.5, /\* \[-\] controller\.input_gain_factor \*/")
         self.assertRegex(c, r"\.kv_m_per_mA = 1\.25e-05, /\* \[m/mA\] plant\.kv \*/")
-        self.assertIn("ABI 0x00010005", c)
+        # The header's ABI version (input_gain_factor arrived with 0x00010005).
+        with open(os.path.join(SRC, "include", "ehs", "rt", "ehs_rt.h")) as f:
+            abi = re.search(r"#define EHS_RT_ABI_VERSION (0x[0-9a-fA-F]+)u", f.read()).group(1)
+        self.assertGreaterEqual(int(abi, 16), 0x00010005)
+        self.assertIn("ABI " + abi, c)
 
     def test_json_has_the_factor(self):
         j = json.loads(export(self.scenario(), "--format", "json", "--set", "controller.input_gain_factor=2.5"))

@@ -192,3 +192,18 @@ TEST(Axes, CheckSaysStableExactlyWhereTheSingleRodRunTracks) {
 
 }  // namespace
 }  // namespace ehs::io
+
+namespace ehs::io {
+namespace {
+
+TEST(Axes, DoubleRodAxisTracksTheSlowSineAndChecksStable) {
+  const Scenario s = load_scenario(std::string(EHS_SOURCE_DIR) + "/scenarios/axes/double_rod_1khz.toml");
+  ASSERT_EQ(s.true_plant.model, sim::PlantModel::TwoChamber);
+  const RunOutcome o = run_scenario(s);
+  ASSERT_EQ(o.result.status, sim::RunStatus::Completed) << o.result.message;
+  EXPECT_LE(o.metrics.steady_peak_error_m, 50e-6);
+  EXPECT_EQ(check_scenario(s).verdict, analysis::CheckVerdict::Stable);
+}
+
+}  // namespace
+}  // namespace ehs::io
