@@ -13,3 +13,10 @@ if(TARGET ehs_python AND TARGET ehs)
   set_tests_properties(python_design_tools PROPERTIES TIMEOUT 600
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;EHS_CLI=$<TARGET_FILE:ehs>;EHS_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 endif()
+# The two-chamber plant from Python (python/tests/test_two_chamber.py).
+if(TARGET ehs_python AND TARGET ehs)
+  add_test(NAME python_two_chamber
+    COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/python/tests/test_two_chamber.py)
+  set_tests_properties(python_two_chamber PROPERTIES TIMEOUT 300
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;EHS_CLI=$<TARGET_FILE:ehs>;EHS_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+endif()
