@@ -101,6 +101,13 @@ if(EHS_BUILD_APPS)
   target_compile_options(ehs PRIVATE ${EHS_WARNINGS})
   target_compile_definitions(ehs PRIVATE EHS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   list(APPEND EHS_INSTALL_TARGETS ehs_io)
+  # Identification of an axis from its logs (ehs identify / ehs excite, docs/identification.md):
+  # Ceres Solver (Debian libceres-dev), for this library only.
+  find_package(Ceres REQUIRED)
+  ehs_layer(identify)
+  target_link_libraries(ehs_identify PUBLIC ehs_io PRIVATE Ceres::ceres Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus
+    nlohmann_json::nlohmann_json)
+  target_link_libraries(ehs PRIVATE ehs_identify)
   install(TARGETS ehs RUNTIME DESTINATION bin)
   install(DIRECTORY scripts/ DESTINATION share/ehs/scripts)
   install(DIRECTORY scenarios/ DESTINATION share/ehs/scenarios)

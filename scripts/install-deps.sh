@@ -3,7 +3,7 @@
 # (and needs no network) when everything is already installed.
 set -euo pipefail
 pkgs=(g++ cmake make pkg-config libeigen3-dev libboost-dev libtomlplusplus-dev libcli11-dev libfmt-dev
-      libsundials-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev python3-matplotlib python3-numpy time
+      libsundials-dev libceres-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev python3-matplotlib python3-numpy time
       pybind11-dev python3-dev python3-pandas python3-pytest python3-distributed jupyter-nbconvert
       python3-ipykernel)
 missing=()

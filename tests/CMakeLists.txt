@@ -5,12 +5,18 @@ if(NOT TARGET ehs_io)
   # Without the apps (EHS_BUILD_APPS=OFF) there is no ehs::io: its tests (test_io_*.cpp) go too.
   list(FILTER EHS_TEST_SRC EXCLUDE REGEX "/test_io_[^/]*\\.cpp$")
 endif()
+if(NOT TARGET ehs_identify)
+  list(FILTER EHS_TEST_SRC EXCLUDE REGEX "/test_identify[^/]*\\.cpp$")
+endif()
 add_executable(ehs_tests ${EHS_TEST_SRC})
 target_link_libraries(ehs_tests PRIVATE ehs_analysis GTest::gtest_main GTest::gmock Eigen3::Eigen Boost::headers
   SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense SUNDIALS::nvecserial)  # test_cvode_eigen_lu.cpp (src/sim's solver)
 if(TARGET ehs_io)
   target_link_libraries(ehs_tests PRIVATE ehs_io)
   target_compile_definitions(ehs_tests PRIVATE EHS_HAVE_IO=1)
+endif()
+if(TARGET ehs_identify)
+  target_link_libraries(ehs_tests PRIVATE ehs_identify)
 endif()
 target_compile_options(ehs_tests PRIVATE ${EHS_WARNINGS})
 target_compile_definitions(ehs_tests PRIVATE EHS_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

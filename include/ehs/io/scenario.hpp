@@ -47,7 +47,7 @@ struct NearestName {
 void apply_overrides(Scenario& s, const std::vector<Override>& overrides);
 
 /// Top-level tables of a scenario file that other loaders own (the loader skips them).
-inline constexpr const char* kForeignSections[] = {"montecarlo"};
+inline constexpr const char* kForeignSections[] = {"montecarlo", "excitation"};  // excitation: ehs excite (identify/excitation.hpp)
 
 /// The fully resolved scenario as TOML; parse_scenario() of it gives the same Scenario.
 [[nodiscard]] std::string to_toml(const Scenario& s);

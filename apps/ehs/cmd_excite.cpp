@@ -1,0 +1,71 @@
+// ehs excite FILE --out DIR [--set KEY=VALUE]...: the excitation experiment of an identification
+// on the scenario's simulated axis (docs/identification.md): the [excitation] table of FILE (a
+// chirp or multisine on the valve current over a slow P position loop). Writes, atomically:
+// log.csv (what a rig records: time_s, current_mA, position_m through the position ADC and, with
+// excitation.log_pressure, load_pressure_Pa through the pressure sensor), profile.csv (the
+// excitation current alone, for a PLC) and excitation.json (the settings).
+#include <fmt/format.h>
+
+#include "commands.hpp"
+#include "ehs/identify/excitation.hpp"
+#include "ehs/identify/identify.hpp"
+#include "ehs/io/publication.hpp"
+
+namespace ehs::app {
+namespace {
+
+// The settings as a flat JSON object, from their description.
+struct SettingsJson {
+  std::string* out;
+  void number(double& x, const param::Info& i, const param::Range&) {
+    *out += fmt::format("  \"{}\": {},\n", i.name, param::format_number(x));
+  }
+  void integer(int& x, const param::Info& i, const param::Range&) { *out += fmt::format("  \"{}\": {},\n", i.name, x); }
+  void flag(bool& x, const param::Info& i) { *out += fmt::format("  \"{}\": {},\n", i.name, x ? "true" : "false"); }
+  template <class E>
+  void choice(E& x, const param::Info& i, const param::Choices<E>& c) {
+    *out += fmt::format("  \"{}\": \"{}\",\n", i.name, c.name_of(x));
+  }
+};
+
+}  // namespace
+
+void add_excite_command(CLI::App& app, Runner& run) {
+  struct Options {
+    std::string file, out;
+    std::vector<std::string> sets;
+  };
+  auto opt = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("excite", "Run the [excitation] experiment on the scenario's simulated axis; writes "
+                                           "DIR/log.csv, profile.csv, excitation.json");
+  cmd->add_option("file", opt->file, "scenario file (TOML) with an optional [excitation] table")->required();
+  cmd->add_option("--out", opt->out, "output directory")->required();
+  cmd->add_option("--set", opt->sets, "override a key, excitation.* or a scenario key (repeatable)");
+  cmd->callback([&run, opt] {
+    run = [opt] {
+      io::check_output_dir(opt->out);
+      std::vector<io::Override> all, scenario_sets;
+      for (const auto& s : opt->sets) all.push_back(io::parse_override(s));
+      const identify::ExcitationSettings e = identify::load_excitation(opt->file, all, scenario_sets);
+      const io::Scenario s = io::load_scenario(opt->file, scenario_sets);
+      const identify::ExcitationRun r = identify::run_excitation(s, e);
+      if (!r.completed) {
+        fmt::print(stderr, "ehs: error: the excitation experiment stopped: {}\n", r.message);
+        return kExitDiverged;
+      }
+      std::string settings = "{\n";
+      SettingsJson j{&settings};
+      identify::ExcitationSettings copy = e;
+      copy.describe(j);
+      settings += fmt::format("  \"sample_time_s\": {},\n  \"rows\": {}\n}}\n", param::format_number(s.axis.sample_time_s),
+                              r.log.size());
+      io::publish_directory(opt->out, {io::OutputFile("log.csv", identify::axis_log_csv(r.log)),
+                                       io::OutputFile("profile.csv", identify::excitation_profile_csv(e, s.axis.sample_time_s)),
+                                       io::OutputFile("excitation.json", std::move(settings))});
+      fmt::print("{}: {} rows over {:.4g} s -> {}/log.csv\n", opt->file, r.log.size(), e.duration_s, opt->out);
+      return kExitOk;
+    };
+  });
+}
+
+}  // namespace ehs::app

@@ -1,0 +1,175 @@
+// Grey-box identification of a plant model from a logged excitation experiment
+// (docs/identification.md):
+//
+//   1. equation error: the force balance (5) is linear in (m, k, b, F_L) and the continuity
+//      equation (6) linear in (h2, h3, b_u) once x, dx/dt, d2x/dt2 and dP_L/dt come from a
+//      Savitzky-Golay filter; its solution is the starting point (the scenario's nominal values
+//      where it is not available: no pressure column, or an implausible solution);
+//   2. output error over multiple-shooting segments: every segment of segment_s seconds starts
+//      from a free state s_j, is integrated with a fixed-step RK4 under the logged (held) current,
+//      and its simulated position (and load pressure, where logged) is compared with the log
+//      through a robust (Huber) transformation of each normalised residual; continuity residuals
+//      tie the end of segment j to s_{j+1}. Jacobians: the RK4 recursion differentiated exactly
+//      (ceres::Jet through ceres::AutoDiffCostFunction), not finite differences;
+//   3. covariance of the groups from ceres::Covariance, scaled by the residual variance.
+//
+// The model is a template argument (a right-hand side in the groups, with its known constants),
+// so another plant model (e.g. one with two chambers) plugs in beside Model6 below.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "ehs/model/plant_params.hpp"
+#include "ehs/sim/true_plant.hpp"
+
+namespace ehs::identify {
+
+/// A logged experiment: one row per sample, the current held until the next sample.
+struct AxisLog {
+  std::vector<double> t_s;
+  std::vector<double> current_mA;
+  std::vector<double> position_m;
+  std::vector<double> load_pressure_Pa;  ///< empty: not logged
+  [[nodiscard]] bool has_pressure() const noexcept { return !load_pressure_Pa.empty(); }
+  [[nodiscard]] std::size_t size() const noexcept { return t_s.size(); }
+};
+
+/// How one identified group is described and parametrised.
+struct GroupInfo {
+  std::string_view name;
+  std::string_view unit;
+  std::string_view meaning;
+  bool log_parameter;  ///< fitted as log(value / start); else as value / scale (may be <= 0)
+  std::string_view needs;  ///< what excites it (said when a log does not)
+};
+
+/// The model (5)-(6) with friction (33), a constant load, A_p, P_s and the friction curve given.
+/// Identified groups: a1 = k/m, a2 = b/m, a3 = A_p/m, h2, h3, b_u (eq. (6)) and F_L.
+struct Model6 {
+  static constexpr std::size_t kStates = 3;
+  static constexpr std::size_t kGroups = 7;
+  /// Typical magnitudes of (x1 [m], x2 [m/s], x3 [Pa]): the segment states are fitted as x / scale,
+  /// so that the Jacobian's columns are of one order (the covariance's rank test needs that).
+  static constexpr std::array<double, kStates> kStateScale{0.01, 0.1, 1e6};
+  enum Group : std::size_t { A1, A2, A3, H2, H3, BU, FL };
+  static constexpr std::array<GroupInfo, kGroups> kInfo{{
+      {"a1", "1/s^2", "k/m: spring over mass", true,
+       "the spring needs position excursions of several mm at low frequency"},
+      {"a2", "1/s", "b/m: viscous damping over mass", true,
+       "damping needs velocity excitation across the band, up to the hydraulic natural frequency"},
+      {"a3", "m^2/kg", "A_p/m: piston area over mass (A_p given: the mass)", true,
+       "the mass needs acceleration: excitation near the hydraulic natural frequency"},
+      {"h2", "Pa/m", "4 beta_e A_p / V_t: hydraulic stiffness", true,
+       "the oil stiffness needs excitation up to about 0.7 of the hydraulic natural frequency"},
+      {"h3", "1/s", "4 beta_e C_tl / V_t: leakage", true,
+       "leakage needs a load pressure held over seconds (a longer log, a load, or the pressure column)"},
+      {"b_u", "Pa/(s sqrt(Pa) mA)", "4 beta_e C_d w k_v / (V_t sqrt(rho)): valve gain", true,
+       "the valve gain needs a varying current"},
+      {"F_L", "N", "constant external load force", false, "the load needs a held pressure or the pressure column"},
+  }};
+
+  /// What the fit takes as given: A_p (the cylinder's drawing), P_s, the friction curve (33).
+  struct Known {
+    double Ap_m2 = 4.812e-4;
+    double Ps_Pa = 12e6;
+    sim::FrictionParams friction;
+  };
+
+  /// dx/dt of (5)-(6) for the groups g and the held current u [mA]. T: double or ceres::Jet.
+  template <class T>
+  static void rhs(const Known& k, const T* g, const T* x, double u, T* dx) {
+    using std::exp;
+    using std::sqrt;
+    using std::tanh;
+    const auto& f = k.friction;
+    const T v = x[1];
+    const T q = v / f.cs_m_per_s;
+    const T ff = f.fv_Ns_per_m * v + tanh(f.tanh_slope_s_per_m * v) * (f.fc_N + (f.fs_N - f.fc_N) * exp(-q * q));
+    const T inv_m = g[A3] / k.Ap_m2;
+    dx[0] = v;
+    dx[1] = -g[A1] * x[0] - g[A2] * v + g[A3] * x[2] - inv_m * (g[FL] + ff);  // (5)
+    const double sg = u > 0.0 ? 1.0 : (u < 0.0 ? -1.0 : 0.0);
+    T drop = k.Ps_Pa - sg * x[2];
+    if (drop < T(1.0)) drop = T(1.0);                                        // beyond P_s: no flow
+    dx[2] = -g[H2] * v - g[H3] * x[2] + g[BU] * sqrt(drop) * u;               // (6)
+  }
+
+  /// The groups of a physical plant (with its constant load).
+  [[nodiscard]] static std::array<double, kGroups> groups_of(const model::PlantParams& p, double load_N);
+  /// A plant whose groups are g: m, k, b, beta_e, C_il, C_el, k_v from g; A_p, P_s, V_t, C_d, w,
+  /// rho and the ratio C_il : C_el kept from `base`.
+  [[nodiscard]] static model::PlantParams plant_of(const std::array<double, kGroups>& g, const model::PlantParams& base);
+  /// Hydraulic natural frequency sqrt(a1 + a3 h2) [rad/s] (sets the RK4 step).
+  [[nodiscard]] static double natural_frequency_rad_s(const std::array<double, kGroups>& g) {
+    return std::sqrt(g[A1] + g[A3] * g[H2]);
+  }
+};
+
+/// Settings of the fit (docs/identification.md).
+struct FitOptions {
+  double segment_s = 0.5;             ///< multiple-shooting segment length [s] (0.2-1 s)
+  double huber_delta = 3.0;           ///< Huber threshold in units of the residual's noise level
+  double max_step_omega = 0.4;        ///< RK4 sub-step h with omega_n h <= this
+  int max_iterations = 60;            ///< Levenberg-Marquardt iterations
+  double bound_factor = 4.0;          ///< log groups within [start / f, start * f]
+  double max_relative_std_error = 0.2;  ///< a group less well determined than this: not identified
+  int savgol_half_width = 10;         ///< equation error: Savitzky-Golay half window [samples]
+  bool equation_error_start = true;   ///< false: start from the nominal groups
+  [[nodiscard]] std::string validate() const;
+};
+
+/// One identified group.
+struct GroupEstimate {
+  std::string name, unit, meaning;
+  double start = 0.0;        ///< starting value (equation error or nominal)
+  double value = 0.0;
+  double std_error = 0.0;    ///< in the group's unit (first order through the log for log groups)
+  double rel_std_error = 0.0;  ///< std_error / |value|
+  double ci95_lo = 0.0, ci95_hi = 0.0;
+  double param_std = 0.0;    ///< std of the fitted parameter (log groups: of log(value))
+};
+
+struct ResidualStats {
+  std::size_t samples = 0;
+  double rms = 0.0, max_abs = 0.0, noise_level = 0.0;  ///< physical units; noise_level: the normalisation
+};
+
+struct FitResult {
+  std::vector<GroupEstimate> groups;
+  std::vector<std::vector<double>> correlation;  ///< of the fitted parameters
+  std::vector<std::vector<double>> covariance;   ///< of the fitted parameters (log for log groups)
+  ResidualStats position, pressure;              ///< pressure.samples = 0 if not logged
+  std::string start_source;                      ///< "equation error" or "nominal"
+  std::size_t segments = 0, rk4_substeps = 0, iterations = 0;
+  double initial_cost = 0.0, final_cost = 0.0, variance_factor = 1.0;
+  double solve_time_s = 0.0;
+  std::string termination;  ///< Ceres' message
+};
+
+/// Refused logs and unidentifiable groups: the message names the line and column or the group.
+class IdentifyError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Fits Model6 to the log. `nominal` gives the fallback start; `known` the given quantities.
+/// Throws IdentifyError for a log that cannot identify a group (naming it and why).
+[[nodiscard]] FitResult fit_model6(const AxisLog& log, const Model6::Known& known,
+                                   const std::array<double, Model6::kGroups>& nominal, const FitOptions& o = {});
+
+/// Equation-error starting values (needs the pressure column); false if not available or implausible
+/// (outside [nominal / 4, nominal * 4]); `why` says why.
+bool equation_error_start(const AxisLog& log, const Model6::Known& known, const std::array<double, Model6::kGroups>& nominal,
+                          int half_width, std::array<double, Model6::kGroups>& out, std::string& why);
+
+/// Savitzky-Golay (cubic) smoothing and derivatives at each sample of a (nearly) uniformly sampled
+/// signal; ends use the nearest full window. d[0] = value, d[1] = first, d[2] = second derivative.
+[[nodiscard]] std::array<std::vector<double>, 3> savitzky_golay(const std::vector<double>& y, double dt_s, int half_width);
+
+}  // namespace ehs::identify

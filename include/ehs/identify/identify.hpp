@@ -1,0 +1,60 @@
+// Identification of a scenario's axis from a log (docs/identification.md): the log file, the
+// fit of model (6) (fit.hpp) with A_p, P_s and friction from the scenario, and the results
+// directory of `ehs identify`: identified.toml (the scenario with the estimated plant and a
+// [montecarlo] box of +-N sigma), fit.json and fit.csv (measured vs simulated, for figures).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "ehs/identify/fit.hpp"
+#include "ehs/io/output.hpp"
+#include "ehs/io/scenario.hpp"
+
+namespace ehs::identify {
+
+/// The log's columns. Required: time_s (finite, strictly increasing), current_mA (the current
+/// applied on [t_k, t_k+1)), position_m; optional load_pressure_Pa. Other columns are ignored.
+inline constexpr const char* kLogTime = "time_s";
+inline constexpr const char* kLogCurrent = "current_mA";
+inline constexpr const char* kLogPosition = "position_m";
+inline constexpr const char* kLogPressure = "load_pressure_Pa";
+
+/// Reads a log CSV (one header row). Throws IdentifyError naming the file, line and column:
+/// missing file or column, a value that is not a finite number, a time that does not increase.
+[[nodiscard]] AxisLog read_axis_log(const std::string& path);
+/// The same from text (`origin` names it).
+[[nodiscard]] AxisLog parse_axis_log(const std::string& text, const std::string& origin);
+/// The log as CSV (the columns above; pressure only if logged), 10 significant digits+.
+[[nodiscard]] std::string axis_log_csv(const AxisLog& log);
+
+/// What the fit takes from the scenario: A_p, P_s (nominal plant) and the friction curve.
+[[nodiscard]] Model6::Known known_of(const io::Scenario& s);
+/// The nominal groups of the scenario (its plant.*, load.value_N), the fit's fallback start.
+[[nodiscard]] std::array<double, Model6::kGroups> nominal_groups(const io::Scenario& s);
+
+struct Identification {
+  io::Scenario scenario;          ///< as given
+  io::Scenario identified;        ///< plant = the estimate, no uncertainty, constant load = the estimate
+  FitResult fit;
+  std::string log_origin;
+};
+
+/// Fits the log to the scenario's axis. Throws IdentifyError (bad log, unidentifiable group).
+[[nodiscard]] Identification identify_axis(const AxisLog& log, const io::Scenario& s, const FitOptions& o,
+                                           const std::string& log_origin);
+
+/// The [montecarlo] table of +-sigmas standard errors (uniform) on the plant parameters the
+/// groups determine (uncertainty.m, k, b, beta_e, Cil, Cel, kv) and load.value_N.
+[[nodiscard]] std::string montecarlo_box_toml(const Identification& id, double sigmas);
+/// identified.toml: the identified scenario with that box.
+[[nodiscard]] std::string identified_toml(const Identification& id, double sigmas);
+/// fit.json: estimates, standard errors, 95 % intervals, correlation, residual statistics.
+[[nodiscard]] std::string fit_json(const Identification& id, double sigmas);
+/// fit.csv: time, measured and simulated (per segment) position and pressure.
+[[nodiscard]] std::string fit_csv(const Identification& id, const AxisLog& log);
+/// The files of `ehs identify --out DIR`.
+[[nodiscard]] std::vector<io::OutputFile> identification_files(const Identification& id, const AxisLog& log,
+                                                               double sigmas);
+
+}  // namespace ehs::identify

@@ -1,0 +1,266 @@
+#include "ehs/identify/excitation.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "ehs/sim/sampled_loop.hpp"
+#include "ehs/sim/sensors.hpp"
+
+namespace ehs::identify {
+
+std::string ExcitationSettings::validate(double ts, double stroke_m, std::string_view prefix) const {
+  if (auto e = param::check(*this, prefix); !e.empty()) return e;
+  const std::string p(prefix);
+  if (!(f_end_Hz > f_start_Hz)) {
+    return fmt::format("{}f_end_Hz: must be > {}f_start_Hz = {} (got {})", p, p, f_start_Hz, f_end_Hz);
+  }
+  if (!(f_end_Hz < 0.5 / ts)) {
+    return fmt::format("{}f_end_Hz: must be < half the sample rate, {} Hz (got {})", p, 0.5 / ts, f_end_Hz);
+  }
+  if (!(std::abs(setpoint_m) < 0.5 * stroke_m)) {
+    return fmt::format("{}setpoint_m: must be inside half the stroke, |x| < {} m (got {})", p, 0.5 * stroke_m, setpoint_m);
+  }
+  return {};
+}
+
+double excitation_current_mA(const ExcitationSettings& e, double t) noexcept {
+  const double fade = e.fade_s > 0.0 ? std::min(1.0, t / e.fade_s) : 1.0;
+  const double two_pi = 2.0 * std::numbers::pi;
+  if (e.signal == ExcitationSignal::Chirp) {
+    const double r = e.f_end_Hz / e.f_start_Hz, T = e.duration_s;
+    const double phase = two_pi * e.f_start_Hz * T * (std::pow(r, t / T) - 1.0) / std::log(r);
+    return fade * e.amplitude_mA * std::sin(phase);
+  }
+  // Schroeder multisine, normalised by the crest of its sum (n / sqrt(n/2) ~ sqrt(2 n) worst case;
+  // the Schroeder phases keep the crest factor near sqrt(2), so the sum is scaled by 1 / (sqrt(2) * rms)).
+  const int n = e.tones;
+  double s = 0.0;
+  for (int i = 1; i <= n; ++i) {
+    const double f = n == 1 ? e.f_start_Hz : e.f_start_Hz * std::pow(e.f_end_Hz / e.f_start_Hz, (i - 1.0) / (n - 1.0));
+    s += std::sin(two_pi * f * t - std::numbers::pi * i * (i - 1.0) / n);
+  }
+  const double rms = std::sqrt(0.5 * n);
+  return fade * e.amplitude_mA * s / (std::sqrt(2.0) * rms) / 1.2;  // 1.2: margin for the crest above sqrt(2)
+}
+
+ExcitationController::ExcitationController(const ExcitationSettings& e, double ts, double rated, double stroke)
+    : e_(e), ts_(ts), rated_(rated), stroke_(stroke) {}
+
+rt::Status ExcitationController::step(const rt::AxisInput& in, rt::AxisOutput& out) noexcept {
+  out.reference_m = e_.setpoint_m;
+  if (!std::isfinite(in.position_m)) {
+    out.current_mA = 0.0;
+    out.status = rt::Status::NonFinitePosition;
+    return out.status;
+  }
+  if (std::abs(in.position_m) > stroke_) {
+    out.current_mA = 0.0;
+    out.status = rt::Status::OutOfStroke;
+    return out.status;
+  }
+  const double u = e_.position_gain_mA_per_m * (e_.setpoint_m - in.position_m) + excitation_current_mA(e_, in.time_s);
+  out.current_mA = std::clamp(u, -rated_, rated_);
+  out.status = out.current_mA != u ? rt::Status::Saturated : rt::Status::Ok;
+  return out.status;
+}
+
+namespace {
+
+struct KeyNames {
+  std::vector<std::string>* out;
+  void number(double&, const param::Info& i, const param::Range&) { out->emplace_back(i.name); }
+  void integer(int&, const param::Info& i, const param::Range&) { out->emplace_back(i.name); }
+  void flag(bool&, const param::Info& i) { out->emplace_back(i.name); }
+  template <class E>
+  void choice(E&, const param::Info& i, const param::Choices<E>&) {
+    out->emplace_back(i.name);
+  }
+};
+
+// Assigns the [excitation] values (TOML nodes) to the described fields; unknown keys refused.
+class Reader {
+ public:
+  Reader(std::map<std::string, std::pair<const toml::node*, std::string>> given) : given_(std::move(given)) {}
+  void number(double& x, const param::Info& i, const param::Range&) {
+    if (auto* g = take(i)) {
+      if (auto v = g->first->value<double>()) {
+        x = *v;
+      } else {
+        throw io::ScenarioError(fmt::format("{}: excitation.{}: must be a number", g->second, i.name));
+      }
+    }
+  }
+  template <class Int>
+  void integer(Int& x, const param::Info& i, const param::Range&) {
+    if (auto* g = take(i)) {
+      if (auto v = g->first->template value_exact<std::int64_t>()) {
+        x = static_cast<Int>(*v);
+      } else {
+        throw io::ScenarioError(fmt::format("{}: excitation.{}: must be an integer", g->second, i.name));
+      }
+    }
+  }
+  void flag(bool& x, const param::Info& i) {
+    if (auto* g = take(i)) {
+      if (auto v = g->first->value_exact<bool>()) {
+        x = *v;
+      } else {
+        throw io::ScenarioError(fmt::format("{}: excitation.{}: must be true or false", g->second, i.name));
+      }
+    }
+  }
+  template <class E>
+  void choice(E& x, const param::Info& i, const param::Choices<E>& c) {
+    if (auto* g = take(i)) {
+      auto v = g->first->value_exact<std::string>();
+      if (!v || !c.parse(*v, x)) {
+        throw io::ScenarioError(fmt::format("{}: excitation.{}: must be {} (got {})", g->second, i.name, c.text(),
+                                            v ? *v : std::string("a non-string")));
+      }
+    }
+  }
+  void leftovers() const {
+    if (given_.empty()) return;
+    std::vector<std::string> names;
+    ExcitationSettings e;
+    KeyNames nv{&names};
+    e.describe(nv);
+    const auto& [key, g] = *given_.begin();
+    const auto near = io::nearest_name(key, names);
+    throw io::ScenarioError(fmt::format("{}: excitation.{}: unknown setting{}", g.second, key,
+                                        near.distance <= 2 ? fmt::format("; did you mean excitation.{}?", near.name) : ""));
+  }
+
+ private:
+  const std::pair<const toml::node*, std::string>* take(const param::Info& i) {
+    auto it = given_.find(std::string(i.name));
+    if (it == given_.end()) return nullptr;
+    taken_ = it->second;
+    given_.erase(it);
+    return &taken_;
+  }
+  std::map<std::string, std::pair<const toml::node*, std::string>> given_;
+  std::pair<const toml::node*, std::string> taken_;
+};
+
+}  // namespace
+
+ExcitationSettings parse_excitation(const std::string& text, const std::string& origin,
+                                    const std::vector<io::Override>& overrides,
+                                    std::vector<io::Override>& scenario_overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(text, origin);
+  } catch (const toml::parse_error& e) {
+    throw io::ScenarioError(fmt::format("{}: {}", origin, e.description()));
+  }
+  std::map<std::string, std::pair<const toml::node*, std::string>> given;
+  if (auto* node = root.get("excitation")) {
+    const toml::table* t = node->as_table();
+    if (!t) throw io::ScenarioError(origin + ": excitation: must be a table");
+    for (const auto& [k, v] : *t) given[std::string(k.str())] = {&v, origin};
+  }
+  std::vector<toml::table> docs;
+  std::vector<std::string> docs_text;
+  docs.reserve(overrides.size());
+  docs_text.reserve(2 * overrides.size());
+  scenario_overrides.clear();
+  for (const io::Override& o : overrides) {
+    if (o.key.rfind("excitation.", 0) != 0) {
+      scenario_overrides.push_back(o);
+      continue;
+    }
+    try {
+      docs.push_back(toml::parse(std::string_view(docs_text.emplace_back("v = " + o.value)), std::string_view("--set")));
+    } catch (const toml::parse_error&) {
+      docs.push_back(toml::parse(std::string_view(docs_text.emplace_back("v = \"" + o.value + "\"")), std::string_view("--set")));  // a bare word: a choice's name
+    }
+    given[o.key.substr(11)] = {docs.back().get("v"), "--set " + o.key};
+  }
+  ExcitationSettings e;
+  Reader r(std::move(given));
+  e.describe(r);
+  r.leftovers();
+  return e;
+}
+
+ExcitationSettings load_excitation(const std::string& path, const std::vector<io::Override>& overrides,
+                                   std::vector<io::Override>& scenario_overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw io::ScenarioError(path + ": cannot be read");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return parse_excitation(ss.str(), path, overrides, scenario_overrides);
+}
+
+ExcitationRun run_excitation(const io::Scenario& s, const ExcitationSettings& e) {
+  if (auto err = e.validate(s.axis.sample_time_s, s.axis.stroke_m); !err.empty()) throw io::ScenarioError(err);
+  sim::SampledLoopSpec spec = io::sampled_spec(s);
+  spec.duration_s = e.duration_s;
+  spec.max_trace_rows = std::max<std::int64_t>(spec.max_trace_rows,
+                                               static_cast<std::int64_t>(e.duration_s / s.axis.sample_time_s) + 2);
+  // At rest at the set point, holding the load (x3 = F_L / A_p of the true plant).
+  spec.x0 = {e.setpoint_m, 0.0, sim::load_force_N(spec.load, 0.0) / spec.true_params.Ap_m2};
+  ExcitationController c(e, s.axis.sample_time_s, s.axis.rated_current_mA, s.axis.stroke_m);
+  sim::Recording rec;
+  rec.true_normal_form = true;
+  const sim::RunResult r = sim::simulate_sampled(spec, c, rec);
+  ExcitationRun out;
+  out.completed = r.status == sim::RunStatus::Completed;
+  out.message = r.message;
+  sim::GaussianNoise noise(sim::stream_seed(static_cast<std::uint64_t>(s.sim.seed), 0x1d));
+  for (const sim::TraceRow& row : r.trace) {
+    out.log.t_s.push_back(row.t);
+    out.log.current_mA.push_back(row.u);
+    out.log.position_m.push_back(row.y);
+    if (e.log_pressure) {
+      out.log.load_pressure_Pa.push_back(s.sensors.pressure.measure(row.x3, noise.next(), s.plant.Ps_Pa));
+    }
+    out.x1_true_m.push_back(row.x1);
+    out.x3_true_Pa.push_back(row.x3);
+  }
+  return out;
+}
+
+std::string excitation_profile_csv(const ExcitationSettings& e, double ts) {
+  std::string out = "time_s,excitation_mA\n";
+  const auto n = static_cast<std::size_t>(std::floor(e.duration_s / ts + 1e-9));
+  for (std::size_t k = 0; k <= n; ++k) {
+    const double t = static_cast<double>(k) * ts;
+    out += fmt::format("{:.10g},{:.10g}\n", t, excitation_current_mA(e, t));
+  }
+  return out;
+}
+
+namespace {
+struct KeyRows {
+  std::string out;
+  void row(const param::Info& i, const std::string& def, const std::string& rule) {
+    out += fmt::format("| `excitation.{}` | {} | {} | {} | {} |\n", i.name, i.unit, def, rule, i.doc);
+  }
+  void number(double& x, const param::Info& i, const param::Range& r) { row(i, param::format_number(x), r.text()); }
+  void integer(int& x, const param::Info& i, const param::Range& r) { row(i, std::to_string(x), r.text(true)); }
+  void flag(bool& x, const param::Info& i) { row(i, x ? "true" : "false", "true or false"); }
+  template <class E>
+  void choice(E& x, const param::Info& i, const param::Choices<E>& c) {
+    row(i, std::string("\"") + c.name_of(x) + "\"", c.text());
+  }
+};
+}  // namespace
+
+std::string excitation_keys_markdown() {
+  KeyRows rows;
+  rows.out = "| key | unit | default | rule | meaning |\n|---|---|---|---|---|\n";
+  ExcitationSettings e;
+  e.describe(rows);
+  return rows.out;
+}
+
+}  // namespace ehs::identify

@@ -1,0 +1,549 @@
+#include "ehs/identify/fit.hpp"
+
+#include <ceres/ceres.h>
+#include <fmt/format.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cmath>
+#include <memory>
+#include <numeric>
+
+namespace ehs::identify {
+
+// ---- Model6: groups <-> physical parameters
+
+std::array<double, Model6::kGroups> Model6::groups_of(const model::PlantParams& p, double load_N) {
+  const model::Coefficients c = model::derive_coefficients(p);
+  return {c.a1, c.a2, c.a3, c.h2, c.h3, c.bu, load_N};
+}
+
+model::PlantParams Model6::plant_of(const std::array<double, kGroups>& g, const model::PlantParams& base) {
+  model::PlantParams p = base;
+  p.m_kg = base.Ap_m2 / g[A3];
+  p.k_N_per_m = g[A1] * p.m_kg;
+  p.b_Ns_per_m = g[A2] * p.m_kg;
+  p.beta_e_Pa = g[H2] * base.Vt_m3 / (4.0 * base.Ap_m2);  // h2 = 4 beta_e A_p / V_t
+  const double ctl = g[H3] * base.Ap_m2 / g[H2];            // h3 / h2 = C_tl / A_p
+  const double ctl_base = base.Cil_m5_per_Ns + 0.5 * base.Cel_m5_per_Ns;
+  if (ctl_base > 0.0) {
+    p.Cil_m5_per_Ns = base.Cil_m5_per_Ns * ctl / ctl_base;
+    p.Cel_m5_per_Ns = base.Cel_m5_per_Ns * ctl / ctl_base;
+  } else {
+    p.Cil_m5_per_Ns = ctl;
+    p.Cel_m5_per_Ns = 0.0;
+  }
+  // b_u = 4 beta_e C_d w k_v / (V_t sqrt(rho))
+  p.kv_m_per_mA = g[BU] * base.Vt_m3 * std::sqrt(base.rho_kg_per_m3) / (4.0 * p.beta_e_Pa * base.Cd * base.w_m);
+  return p;
+}
+
+std::string FitOptions::validate() const {
+  auto bad = [](const char* key, const char* rule, double v) {
+    return fmt::format("identify.{}: must be {} (got {})", key, rule, v);
+  };
+  if (!(segment_s >= 0.05 && segment_s <= 5.0)) return bad("segment_s", "in [0.05, 5]", segment_s);
+  if (!(huber_delta > 0.0 && std::isfinite(huber_delta))) return bad("huber_delta", "finite and > 0", huber_delta);
+  if (!(max_step_omega > 0.0 && max_step_omega <= 1.0)) return bad("max_step_omega", "in (0, 1]", max_step_omega);
+  if (max_iterations < 1 || max_iterations > 1000) return bad("max_iterations", "in 1..1000", max_iterations);
+  if (!(bound_factor > 1.0 && std::isfinite(bound_factor))) return bad("bound_factor", "finite and > 1", bound_factor);
+  if (!(max_relative_std_error > 0.0)) return bad("max_relative_std_error", "> 0", max_relative_std_error);
+  if (savgol_half_width < 2 || savgol_half_width > 200) return bad("savgol_half_width", "in 2..200", savgol_half_width);
+  return {};
+}
+
+// ---- Savitzky-Golay
+
+std::array<std::vector<double>, 3> savitzky_golay(const std::vector<double>& y, double dt_s, int half_width) {
+  const std::size_t n = y.size();
+  const int M = half_width;
+  const int W = 2 * M + 1;
+  std::array<std::vector<double>, 3> d{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0),
+                                       std::vector<double>(n, 0.0)};
+  if (n < static_cast<std::size_t>(W)) {
+    d[0] = y;
+    return d;
+  }
+  Eigen::MatrixXd V(W, 4);
+  for (int i = 0; i < W; ++i) {
+    const double tau = i - M;
+    V(i, 0) = 1;
+    V(i, 1) = tau;
+    V(i, 2) = tau * tau;
+    V(i, 3) = tau * tau * tau;
+  }
+  const Eigen::MatrixXd P = (V.transpose() * V).ldlt().solve(V.transpose());  // 4 x W
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t w0 = std::min(i >= static_cast<std::size_t>(M) ? i - M : 0, n - W);
+    const double tau = static_cast<double>(i) - static_cast<double>(w0 + M);
+    Eigen::Vector4d c = P * Eigen::Map<const Eigen::VectorXd>(y.data() + w0, W);
+    d[0][i] = c[0] + tau * (c[1] + tau * (c[2] + tau * c[3]));
+    d[1][i] = (c[1] + tau * (2 * c[2] + 3 * tau * c[3])) / dt_s;
+    d[2][i] = (2 * c[2] + 6 * tau * c[3]) / (dt_s * dt_s);
+  }
+  return d;
+}
+
+namespace {
+
+double mean_dt(const AxisLog& log) { return (log.t_s.back() - log.t_s.front()) / static_cast<double>(log.size() - 1); }
+
+double friction_N(const sim::FrictionParams& f, double v) { return sim::friction_force_N(f, v); }
+
+bool plausible(double v, double nominal) { return std::isfinite(v) && v > nominal / 4.0 && v < nominal * 4.0; }
+
+}  // namespace
+
+bool equation_error_start(const AxisLog& log, const Model6::Known& known, const std::array<double, Model6::kGroups>& nominal,
+                          int half_width, std::array<double, Model6::kGroups>& out, std::string& why) {
+  using M6 = Model6;
+  if (!log.has_pressure()) {
+    why = "no load-pressure column: the equation error needs P_L";
+    return false;
+  }
+  const double dt = mean_dt(log);
+  const auto x = savitzky_golay(log.position_m, dt, half_width);
+  const auto p = savitzky_golay(log.load_pressure_Pa, dt, half_width);
+  const std::size_t n = log.size();
+  // Force balance (5): A_p P_L - F_F(v) = m a + k x + b v + F_L.
+  Eigen::MatrixXd A(n, 4);
+  Eigen::VectorXd rhs(n);
+  // Continuity (6): dP_L/dt = -h2 v - h3 P_L + b_u sqrt(P_s - sgn(u) P_L) u.
+  Eigen::MatrixXd B(n, 3);
+  Eigen::VectorXd rhs2(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double v = x[1][i], a = x[2][i], pl = p[0][i], u = log.current_mA[i];
+    A.row(static_cast<Eigen::Index>(i)) << a, x[0][i], v, 1.0;
+    rhs[static_cast<Eigen::Index>(i)] = known.Ap_m2 * pl - friction_N(known.friction, v);
+    const double sg = u > 0 ? 1.0 : (u < 0 ? -1.0 : 0.0);
+    B.row(static_cast<Eigen::Index>(i)) << -v, -pl, std::sqrt(std::max(known.Ps_Pa - sg * pl, 0.0)) * u;
+    rhs2[static_cast<Eigen::Index>(i)] = p[1][i];
+  }
+  const Eigen::Vector4d mech = A.colPivHouseholderQr().solve(rhs);
+  const Eigen::Vector3d hyd = B.colPivHouseholderQr().solve(rhs2);
+  const double m = mech[0];
+  std::array<double, M6::kGroups> g{};
+  g[M6::A1] = mech[1] / m;
+  g[M6::A2] = mech[2] / m;
+  g[M6::A3] = known.Ap_m2 / m;
+  g[M6::H2] = hyd[0];
+  g[M6::H3] = hyd[1];
+  g[M6::BU] = hyd[2];
+  g[M6::FL] = mech[3];
+  out = nominal;
+  std::string refused;
+  for (std::size_t k = 0; k < M6::kGroups; ++k) {
+    if (!M6::kInfo[k].log_parameter) {
+      if (std::isfinite(g[k]) && std::abs(g[k]) < known.Ap_m2 * known.Ps_Pa) out[k] = g[k];
+      continue;
+    }
+    if (plausible(g[k], nominal[k])) {
+      out[k] = g[k];
+    } else {
+      refused += fmt::format("{}{} = {:.4g}", refused.empty() ? "" : ", ", M6::kInfo[k].name, g[k]);
+    }
+  }
+  why = refused.empty() ? "" : "implausible equation-error values kept at nominal: " + refused;
+  return true;
+}
+
+namespace {
+
+// Everything a segment's cost needs, shared by all segments of one fit.
+template <class Model>
+struct Shared {
+  const AxisLog* log = nullptr;
+  typename Model::Known known;
+  std::array<double, Model::kGroups> start{};
+  std::array<double, Model::kGroups> scale{};  ///< non-log groups: value = scale * parameter
+  std::vector<int> substeps;                    ///< per interval k -> k+1
+  double sigma_y = 1e-6, sigma_p = 1e4;
+  double delta = 3.0;
+  std::array<double, Model::kStates> cont_sigma{};
+  bool pressure = false;
+};
+
+struct Segment {
+  std::size_t begin = 0, end = 0;  ///< residual samples [begin, end); next segment starts at `end`
+  bool has_next = false;
+};
+
+template <class T>
+T huber(const T& e, double d) {
+  using std::abs;
+  using std::sqrt;
+  const T a = abs(e);
+  if (a <= T(d)) return e;
+  return e / a * sqrt(2.0 * d * a - d * d);
+}
+
+template <class Model, class T>
+void groups_from(const Shared<Model>& s, const T* q, T* g) {
+  using std::exp;
+  for (std::size_t k = 0; k < Model::kGroups; ++k) {
+    g[k] = Model::kInfo[k].log_parameter ? s.start[k] * exp(q[k]) : s.scale[k] * q[k];
+  }
+}
+
+// Integrates segment `seg` from state x0 with fixed-step RK4 under the held current, calling
+// at_sample(k, x) at every residual sample and leaving the state at sample seg.end (if has_next)
+// in xe.
+template <class Model, class T, class F>
+void simulate(const Shared<Model>& s, const Segment& seg, const T* g, const T* x0, T* xe, F&& at_sample) {
+  constexpr std::size_t N = Model::kStates;
+  const AxisLog& log = *s.log;
+  std::array<T, N> x, k1, k2, k3, k4, tmp;
+  for (std::size_t i = 0; i < N; ++i) x[i] = x0[i] * Model::kStateScale[i];  // x0: scaled state
+  const std::size_t last = seg.has_next ? seg.end : seg.end - 1;
+  for (std::size_t k = seg.begin;; ++k) {
+    if (k < seg.end) at_sample(k, x.data());
+    if (k == last) break;
+    const double u = log.current_mA[k];
+    const int ns = s.substeps[k];
+    const double h = (log.t_s[k + 1] - log.t_s[k]) / ns;
+    for (int j = 0; j < ns; ++j) {
+      Model::rhs(s.known, g, x.data(), u, k1.data());
+      for (std::size_t i = 0; i < N; ++i) tmp[i] = x[i] + (0.5 * h) * k1[i];
+      Model::rhs(s.known, g, tmp.data(), u, k2.data());
+      for (std::size_t i = 0; i < N; ++i) tmp[i] = x[i] + (0.5 * h) * k2[i];
+      Model::rhs(s.known, g, tmp.data(), u, k3.data());
+      for (std::size_t i = 0; i < N; ++i) tmp[i] = x[i] + h * k3[i];
+      Model::rhs(s.known, g, tmp.data(), u, k4.data());
+      for (std::size_t i = 0; i < N; ++i) x[i] += (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    }
+  }
+  for (std::size_t i = 0; i < N; ++i) xe[i] = x[i];
+}
+
+template <class Model, class T>
+void segment_residuals(const Shared<Model>& s, const Segment& seg, const T* q, const T* x0, const T* x1, T* r) {
+  T g[Model::kGroups];
+  groups_from(s, q, g);
+  T xe[Model::kStates];
+  std::size_t i = 0;
+  const AxisLog& log = *s.log;
+  simulate(s, seg, g, x0, xe, [&](std::size_t k, const T* x) {
+    r[i++] = huber((x[0] - log.position_m[k]) / s.sigma_y, s.delta);
+    if (s.pressure) r[i++] = huber((x[2] - log.load_pressure_Pa[k]) / s.sigma_p, s.delta);
+  });
+  if (x1 != nullptr) {
+    for (std::size_t j = 0; j < Model::kStates; ++j) r[i++] = (xe[j] - x1[j] * Model::kStateScale[j]) / s.cont_sigma[j];
+  }
+}
+
+template <class Model>
+struct SegmentCost {
+  const Shared<Model>* s;
+  Segment seg;
+  template <class T>
+  bool operator()(const T* q, const T* x0, const T* x1, T* r) const {
+    segment_residuals(*s, seg, q, x0, x1, r);
+    return true;
+  }
+};
+template <class Model>
+struct LastSegmentCost {
+  const Shared<Model>* s;
+  Segment seg;
+  template <class T>
+  bool operator()(const T* q, const T* x0, T* r) const {
+    segment_residuals(*s, seg, q, x0, static_cast<const T*>(nullptr), r);
+    return true;
+  }
+};
+
+double rms_of(const std::vector<double>& e) {
+  if (e.empty()) return 0.0;
+  double s = 0;
+  for (double v : e) s += v * v;
+  return std::sqrt(s / static_cast<double>(e.size()));
+}
+
+// Noise level of a signal: the RMS of its difference from a short Savitzky-Golay fit, corrected
+// for the share of the noise the fit follows.
+double noise_level(const std::vector<double>& y, double dt) {
+  constexpr int M = 3;
+  const auto sm = savitzky_golay(y, dt, M);
+  std::vector<double> e(y.size());
+  for (std::size_t i = 0; i < y.size(); ++i) e[i] = y[i] - sm[0][i];
+  // Centre weight of the cubic 7-point filter: 7/21 = 1/3; residual variance (1 - 1/3) sigma^2.
+  return rms_of(e) / std::sqrt(1.0 - 1.0 / 3.0);
+}
+
+// The Fisher information of the groups with the segment states eliminated (Schur complement), from
+// the Jacobian at the current point; used to name the group a log does not determine.
+Eigen::MatrixXd group_information(ceres::Problem& problem, double* q, std::size_t n_groups) {
+  ceres::CRSMatrix J;
+  ceres::Problem::EvaluateOptions eo;
+  problem.Evaluate(eo, nullptr, nullptr, nullptr, &J);
+  // Parameter blocks are ordered as added: q first.
+  (void)q;
+  const int n = J.num_cols;
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
+  for (int r = 0; r < J.num_rows; ++r) {
+    for (int a = J.rows[r]; a < J.rows[r + 1]; ++a) {
+      for (int b = J.rows[r]; b < J.rows[r + 1]; ++b) H(J.cols[a], J.cols[b]) += J.values[a] * J.values[b];
+    }
+  }
+  const auto g = static_cast<Eigen::Index>(n_groups);
+  const Eigen::Index rest = n - g;
+  const Eigen::MatrixXd Hss = H.bottomRightCorner(rest, rest) + 1e-12 * Eigen::MatrixXd::Identity(rest, rest);
+  return H.topLeftCorner(g, g) - H.topRightCorner(g, rest) * Hss.ldlt().solve(H.bottomLeftCorner(rest, g));
+}
+
+template <class Model>
+FitResult fit_impl(const AxisLog& log, const typename Model::Known& known, const std::array<double, Model::kGroups>& nominal,
+                   const std::array<double, Model::kGroups>& start, const FitOptions& o) {
+  constexpr std::size_t G = Model::kGroups, NS = Model::kStates;
+  const auto t_begin = std::chrono::steady_clock::now();
+  const std::size_t n = log.size();
+  const double dt = mean_dt(log);
+  auto sh = std::make_unique<Shared<Model>>();
+  sh->log = &log;
+  sh->known = known;
+  sh->start = start;
+  sh->pressure = log.has_pressure();
+  sh->delta = o.huber_delta;
+  for (std::size_t k = 0; k < G; ++k) {
+    sh->scale[k] = std::max(std::abs(start[k]), 0.01 * known.Ap_m2 * known.Ps_Pa);
+  }
+  const double h_max = o.max_step_omega / Model::natural_frequency_rad_s(start);
+  sh->substeps.resize(n - 1);
+  std::size_t max_sub = 1;
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    sh->substeps[k] = std::max(1, static_cast<int>(std::ceil((log.t_s[k + 1] - log.t_s[k]) / h_max - 1e-9)));
+    max_sub = std::max<std::size_t>(max_sub, static_cast<std::size_t>(sh->substeps[k]));
+  }
+  sh->sigma_y = std::max(noise_level(log.position_m, dt), 1e-7);
+  if (sh->pressure) sh->sigma_p = std::max(noise_level(log.load_pressure_Pa, dt), 100.0);
+
+  // Segments of about segment_s; a short remainder joins the last one.
+  const std::size_t L = std::max<std::size_t>(10, static_cast<std::size_t>(std::llround(o.segment_s / dt)));
+  std::vector<Segment> segs;
+  for (std::size_t b = 0; b < n; b += L) {
+    std::size_t e = std::min(n, b + L);
+    if (n - e < L / 2) e = n;
+    segs.push_back({b, e, e < n});
+    if (e == n) break;
+  }
+
+  // Starting states from the smoothed log.
+  const auto xs = savitzky_golay(log.position_m, dt, std::max(3, o.savgol_half_width));
+  std::vector<double> ps;
+  if (sh->pressure) ps = savitzky_golay(log.load_pressure_Pa, dt, std::max(3, o.savgol_half_width))[0];
+  std::vector<std::array<double, NS>> states(segs.size());
+  for (std::size_t j = 0; j < segs.size(); ++j) {
+    const std::size_t k = segs[j].begin;
+    const double x = xs[0][k], v = xs[1][k], a = xs[2][k];
+    double pl;
+    if (sh->pressure) {
+      pl = ps[k];
+    } else {
+      const double ff = sim::friction_force_N(known.friction, v);
+      pl = (a + start[Model::A1] * x + start[Model::A2] * v) / start[Model::A3] + (start[Model::FL] + ff) / known.Ap_m2;
+    }
+    states[j] = {x, v, std::clamp(pl, -0.95 * known.Ps_Pa, 0.95 * known.Ps_Pa)};
+    for (std::size_t i = 0; i < NS; ++i) states[j][i] /= Model::kStateScale[i];  // the parameters are scaled states
+  }
+
+  std::array<double, G> q{};
+  for (std::size_t k = 0; k < G; ++k) q[k] = Model::kInfo[k].log_parameter ? 0.0 : start[k] / sh->scale[k];
+
+  FitResult res;
+  res.segments = segs.size();
+  res.rk4_substeps = max_sub;
+  ceres::Solver::Summary summary;
+  std::unique_ptr<ceres::Problem> problem;
+  // Two passes: the second with the noise levels re-estimated from the first pass's residuals.
+  for (int pass = 0; pass < 2; ++pass) {
+    sh->cont_sigma = {0.1 * sh->sigma_y, 0.1 * sh->sigma_y / dt, 0.1 * (sh->pressure ? sh->sigma_p : 1e4)};
+    ceres::Problem::Options po;
+    problem = std::make_unique<ceres::Problem>(po);
+    problem->AddParameterBlock(q.data(), static_cast<int>(G));
+    for (auto& st : states) problem->AddParameterBlock(st.data(), static_cast<int>(NS));
+    for (std::size_t j = 0; j < segs.size(); ++j) {
+      const Segment& sg = segs[j];
+      const int nres = static_cast<int>((sg.end - sg.begin) * (sh->pressure ? 2 : 1) + (sg.has_next ? NS : 0));
+      if (sg.has_next) {
+        auto* cf = new ceres::AutoDiffCostFunction<SegmentCost<Model>, ceres::DYNAMIC, G, NS, NS>(
+            new SegmentCost<Model>{sh.get(), sg}, nres);
+        problem->AddResidualBlock(cf, nullptr, q.data(), states[j].data(), states[j + 1].data());
+      } else {
+        auto* cf = new ceres::AutoDiffCostFunction<LastSegmentCost<Model>, ceres::DYNAMIC, G, NS>(
+            new LastSegmentCost<Model>{sh.get(), sg}, nres);
+        problem->AddResidualBlock(cf, nullptr, q.data(), states[j].data());
+      }
+    }
+    for (std::size_t k = 0; k < G; ++k) {
+      const int ik = static_cast<int>(k);
+      if (Model::kInfo[k].log_parameter) {
+        problem->SetParameterLowerBound(q.data(), ik, -std::log(o.bound_factor));
+        problem->SetParameterUpperBound(q.data(), ik, std::log(o.bound_factor));
+      } else {
+        const double lim = known.Ap_m2 * known.Ps_Pa / sh->scale[k];
+        problem->SetParameterLowerBound(q.data(), ik, -lim);
+        problem->SetParameterUpperBound(q.data(), ik, lim);
+      }
+    }
+    for (auto& st : states) {
+      problem->SetParameterLowerBound(st.data(), 2, -0.98 * known.Ps_Pa / Model::kStateScale[2]);
+      problem->SetParameterUpperBound(st.data(), 2, 0.98 * known.Ps_Pa / Model::kStateScale[2]);
+    }
+    ceres::Solver::Options so;
+    so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+    if (!ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE) &&
+        !ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE)) {
+      so.linear_solver_type = ceres::DENSE_QR;
+    }
+    so.max_num_iterations = o.max_iterations;
+    so.function_tolerance = 1e-10;
+    so.parameter_tolerance = 1e-10;
+    so.gradient_tolerance = 1e-12;
+    so.num_threads = 1;
+    so.logging_type = ceres::SILENT;
+    ceres::Solve(so, problem.get(), &summary);
+    if (std::getenv("EHS_IDENTIFY_TRACE") != nullptr) {
+      std::fprintf(stderr, "identify pass %d: %s\n", pass, summary.BriefReport().c_str());
+      std::array<double, G> gg;
+      groups_from(*sh, q.data(), gg.data());
+      for (std::size_t k = 0; k < G; ++k) std::fprintf(stderr, "  %s = %.6g (start %.6g)\n", Model::kInfo[k].name.data(), gg[k], start[k]);
+    }
+    if (pass == 0) res.initial_cost = summary.initial_cost;
+    res.iterations += summary.iterations.size();
+    if (!std::isfinite(summary.final_cost)) throw IdentifyError("identify: the fit diverged (non-finite cost)");
+
+    // Residuals at the estimate, in physical units.
+    std::array<double, G> g;
+    groups_from(*sh, q.data(), g.data());
+    std::vector<double> ey, ep;
+    for (std::size_t j = 0; j < segs.size(); ++j) {
+      double xe[NS];
+      simulate(*sh, segs[j], g.data(), states[j].data(), xe, [&](std::size_t k, const double* x) {
+        ey.push_back(x[0] - log.position_m[k]);
+        if (sh->pressure) ep.push_back(x[2] - log.load_pressure_Pa[k]);
+      });
+    }
+    res.position = {ey.size(), rms_of(ey), 0.0, sh->sigma_y};
+    for (double e : ey) res.position.max_abs = std::max(res.position.max_abs, std::abs(e));
+    if (sh->pressure) {
+      res.pressure = {ep.size(), rms_of(ep), 0.0, sh->sigma_p};
+      for (double e : ep) res.pressure.max_abs = std::max(res.pressure.max_abs, std::abs(e));
+    }
+    if (pass == 0) {
+      sh->sigma_y = std::max(res.position.rms, 1e-8);
+      if (sh->pressure) sh->sigma_p = std::max(res.pressure.rms, 1.0);
+    }
+  }
+  res.final_cost = summary.final_cost;
+  res.termination = summary.message;
+  const double dof = static_cast<double>(summary.num_residuals - summary.num_effective_parameters);
+  res.variance_factor = dof > 0 ? 2.0 * summary.final_cost / dof : 1.0;
+
+  // Covariance of the group parameters (segment states marginalised).
+  std::array<double, G * G> C{};
+  ceres::Covariance::Options co;
+  co.num_threads = 1;
+  ceres::Covariance cov(co);
+  const std::vector<std::pair<const double*, const double*>> blocks{{q.data(), q.data()}};
+  bool have_cov = cov.Compute(blocks, problem.get()) && cov.GetCovarianceBlock(q.data(), q.data(), C.data());
+  if (!have_cov) {
+    // Singular information: name the group the weakest direction points at.
+    const Eigen::MatrixXd I = group_information(*problem, q.data(), G);
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(I);
+    const Eigen::VectorXd w = es.eigenvectors().col(0).cwiseAbs();
+    Eigen::Index worst = 0;
+    w.maxCoeff(&worst);
+    const auto& gi = Model::kInfo[static_cast<std::size_t>(worst)];
+    throw IdentifyError(fmt::format(
+        "identify: group {} ({}) is not identifiable from this log: the information matrix is singular in its "
+        "direction; {}",
+        gi.name, gi.meaning, gi.needs));
+  }
+  std::array<double, G> g;
+  groups_from(*sh, q.data(), g.data());
+  res.covariance.assign(G, std::vector<double>(G, 0.0));
+  res.correlation.assign(G, std::vector<double>(G, 0.0));
+  for (std::size_t a = 0; a < G; ++a) {
+    for (std::size_t b = 0; b < G; ++b) res.covariance[a][b] = C[a * G + b] * res.variance_factor;
+  }
+  for (std::size_t a = 0; a < G; ++a) {
+    for (std::size_t b = 0; b < G; ++b) {
+      const double d = std::sqrt(res.covariance[a][a] * res.covariance[b][b]);
+      res.correlation[a][b] = d > 0 ? res.covariance[a][b] / d : (a == b ? 1.0 : 0.0);
+    }
+  }
+  std::string poorly;
+  for (std::size_t k = 0; k < G; ++k) {
+    GroupEstimate e;
+    const auto& gi = Model::kInfo[k];
+    e.name = gi.name;
+    e.unit = gi.unit;
+    e.meaning = gi.meaning;
+    e.start = start[k];
+    e.value = g[k];
+    e.param_std = std::sqrt(std::max(res.covariance[k][k], 0.0));
+    if (gi.log_parameter) {
+      e.std_error = e.value * e.param_std;
+      e.ci95_lo = e.value * std::exp(-1.96 * e.param_std);
+      e.ci95_hi = e.value * std::exp(1.96 * e.param_std);
+      e.rel_std_error = e.param_std;
+    } else {
+      e.std_error = sh->scale[k] * e.param_std;
+      e.ci95_lo = e.value - 1.96 * e.std_error;
+      e.ci95_hi = e.value + 1.96 * e.std_error;
+      // A load is judged against the force scale of the axis, not its own value (which may be 0).
+      e.rel_std_error = e.std_error / std::max(std::abs(e.value), 0.01 * known.Ap_m2 * known.Ps_Pa);
+    }
+    if (!(e.rel_std_error <= o.max_relative_std_error)) {
+      poorly += fmt::format("{}{} ({}): relative standard error {:.3g} % > {:.3g} %; {}", poorly.empty() ? "" : "; ",
+                            gi.name, gi.meaning, 100.0 * e.rel_std_error, 100.0 * o.max_relative_std_error, gi.needs);
+    }
+    res.groups.push_back(std::move(e));
+  }
+  (void)nominal;
+  if (!poorly.empty()) throw IdentifyError("identify: the log is too poorly excited to identify " + poorly);
+  res.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_begin).count();
+  return res;
+}
+
+}  // namespace
+
+FitResult fit_model6(const AxisLog& log, const Model6::Known& known, const std::array<double, Model6::kGroups>& nominal,
+                     const FitOptions& o) {
+  if (auto e = o.validate(); !e.empty()) throw IdentifyError(e);
+  const double duration = log.t_s.back() - log.t_s.front();
+  const double need = 2.0 * o.segment_s;
+  if (log.size() < 50 || duration < need) {
+    throw IdentifyError(fmt::format("identify: the log is too short to identify the groups: {} rows over {:.4g} s; at "
+                                    "least 50 rows and 2 segments of identify.segment_s = {:.4g} s are needed",
+                                    log.size(), duration, o.segment_s));
+  }
+  // The current must change: it is the only input.
+  const auto [umin, umax] = std::minmax_element(log.current_mA.begin(), log.current_mA.end());
+  if (*umax - *umin <= 0.0) {
+    throw IdentifyError(fmt::format("identify: group b_u (valve gain) and every other group are not excited: the column "
+                                    "current_mA is constant ({} mA) over the whole log",
+                                    *umin));
+  }
+  const auto [xmin, xmax] = std::minmax_element(log.position_m.begin(), log.position_m.end());
+  if (*xmax - *xmin <= 0.0) {
+    throw IdentifyError("identify: group a1 (k/m) and the mechanical groups are not excited: the column position_m is "
+                        "constant over the whole log (the piston did not move)");
+  }
+  std::array<double, Model6::kGroups> start = nominal;
+  FitResult r;
+  std::string why;
+  if (o.equation_error_start && equation_error_start(log, known, nominal, o.savgol_half_width, start, why)) {
+    r = fit_impl<Model6>(log, known, nominal, start, o);
+    r.start_source = why.empty() ? "equation error" : "equation error (" + why + ")";
+  } else {
+    r = fit_impl<Model6>(log, known, nominal, nominal, o);
+    r.start_source = o.equation_error_start ? "nominal (" + why + ")" : "nominal";
+  }
+  return r;
+}
+
+}  // namespace ehs::identify

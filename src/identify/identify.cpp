@@ -1,0 +1,311 @@
+#include "ehs/identify/identify.hpp"
+
+#include <fmt/format.h>
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <string_view>
+
+#include "ehs/io/design.hpp"
+
+namespace ehs::identify {
+
+namespace {
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  return s;
+}
+
+std::vector<std::string_view> split(std::string_view line) {
+  std::vector<std::string_view> out;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t c = line.find(',', start);
+    out.push_back(trim(line.substr(start, c == std::string_view::npos ? std::string_view::npos : c - start)));
+    if (c == std::string_view::npos) break;
+    start = c + 1;
+  }
+  return out;
+}
+
+std::optional<double> parse_number(std::string_view s) {
+  if (s.empty()) return std::nullopt;
+  if (s.front() == '+') s.remove_prefix(1);
+  double v = 0.0;
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (r.ec != std::errc() || r.ptr != s.data() + s.size()) return std::nullopt;
+  return v;
+}
+
+[[noreturn]] void bad_log(const std::string& origin, const std::string& what) {
+  throw IdentifyError(fmt::format("identify log {}: {}", origin, what));
+}
+
+}  // namespace
+
+AxisLog parse_axis_log(const std::string& text, const std::string& origin) {
+  std::istringstream in(text);
+  std::string line;
+  if (!std::getline(in, line)) bad_log(origin, "is empty (a header row is required)");
+  const std::vector<std::string_view> head = split(line);
+  const char* wanted[] = {kLogTime, kLogCurrent, kLogPosition, kLogPressure};
+  std::optional<std::size_t> idx[4];
+  for (int c = 0; c < 4; ++c) {
+    for (std::size_t i = 0; i < head.size(); ++i) {
+      if (head[i] == wanted[c]) idx[c] = i;
+    }
+    if (c < 3 && !idx[c]) {
+      bad_log(origin, fmt::format("line 1 (header): the required column '{}' is missing (required: {}, {}, {}; "
+                                  "optional: {})",
+                                  wanted[c], kLogTime, kLogCurrent, kLogPosition, kLogPressure));
+    }
+  }
+  AxisLog log;
+  std::vector<double>* dest[] = {&log.t_s, &log.current_mA, &log.position_m, &log.load_pressure_Pa};
+  std::size_t line_no = 1;
+  double last_t = -INFINITY;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (trim(line).empty()) continue;
+    const std::vector<std::string_view> f = split(line);
+    for (int c = 0; c < 4; ++c) {
+      if (!idx[c]) continue;
+      const std::size_t i = *idx[c];
+      if (i >= f.size()) {
+        bad_log(origin, fmt::format("line {}, column '{}': missing (the row has {} fields, the header {})", line_no,
+                                    wanted[c], f.size(), head.size()));
+      }
+      const auto v = parse_number(f[i]);
+      if (!v) {
+        bad_log(origin, fmt::format("line {}, column '{}': '{}' is not a number", line_no, wanted[c],
+                                    std::string(f[i].substr(0, 40))));
+      }
+      if (!std::isfinite(*v)) {
+        bad_log(origin, fmt::format("line {}, column '{}': must be finite (got {}); identification needs every sample",
+                                    line_no, wanted[c], std::string(f[i].substr(0, 40))));
+      }
+      if (c == 0 && !(*v > last_t)) {
+        bad_log(origin, fmt::format("line {}, column '{}': the time must increase strictly (got {} after {})", line_no,
+                                    wanted[c], *v, last_t));
+      }
+      if (c == 0) last_t = *v;
+      dest[c]->push_back(*v);
+    }
+  }
+  if (log.t_s.empty()) bad_log(origin, "has no data row");
+  // Nearly uniform sampling: the equation error's filters and the segments assume it.
+  const double dt = (log.t_s.back() - log.t_s.front()) / std::max<double>(1.0, static_cast<double>(log.size() - 1));
+  for (std::size_t k = 1; k < log.size(); ++k) {
+    const double d = log.t_s[k] - log.t_s[k - 1];
+    if (d > 10.0 * dt) {
+      bad_log(origin, fmt::format("line {}, column '{}': a gap of {:.4g} s in the time stamps (the mean interval is "
+                                  "{:.4g} s); split the log at the gap",
+                                  k + 2, kLogTime, d, dt));
+    }
+  }
+  return log;
+}
+
+AxisLog read_axis_log(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) bad_log(path, "cannot be read (no such file, or not readable)");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return parse_axis_log(ss.str(), path);
+}
+
+std::string axis_log_csv(const AxisLog& log) {
+  std::string out = fmt::format("{},{},{}{}\n", kLogTime, kLogCurrent, kLogPosition,
+                                log.has_pressure() ? std::string(",") + kLogPressure : "");
+  for (std::size_t k = 0; k < log.size(); ++k) {
+    out += fmt::format("{:.10g},{:.12g},{:.12g}", log.t_s[k], log.current_mA[k], log.position_m[k]);
+    if (log.has_pressure()) out += fmt::format(",{:.10g}", log.load_pressure_Pa[k]);
+    out += '\n';
+  }
+  return out;
+}
+
+Model6::Known known_of(const io::Scenario& s) { return {s.plant.Ap_m2, s.plant.Ps_Pa, s.friction}; }
+
+std::array<double, Model6::kGroups> nominal_groups(const io::Scenario& s) {
+  return Model6::groups_of(s.plant, s.load.value_N);
+}
+
+Identification identify_axis(const AxisLog& log, const io::Scenario& s, const FitOptions& o, const std::string& origin) {
+  Identification id;
+  id.scenario = s;
+  id.log_origin = origin;
+  id.fit = fit_model6(log, known_of(s), nominal_groups(s), o);
+  std::array<double, Model6::kGroups> g{};
+  for (std::size_t k = 0; k < Model6::kGroups; ++k) g[k] = id.fit.groups[k].value;
+  id.identified = s;
+  id.identified.plant = Model6::plant_of(g, s.plant);
+  id.identified.uncertainty = sim::Uncertainty{};
+  id.identified.load.kind = sim::LoadKind::Constant;
+  id.identified.load.value_N = g[Model6::FL];
+  id.identified.description = "identified from " + origin + ": " + s.description;
+  if (auto e = id.identified.plant.validate("plant."); !e.empty()) {
+    throw IdentifyError("identify: the estimate is not a valid plant: " + e);
+  }
+  return id;
+}
+
+namespace {
+
+// Standard deviation of a linear combination sum_i w_i p_i of the fitted parameters.
+double combo_std(const FitResult& f, const std::vector<std::pair<std::size_t, double>>& w) {
+  double v = 0;
+  for (const auto& [i, a] : w) {
+    for (const auto& [j, b] : w) v += a * b * f.covariance[i][j];
+  }
+  return std::sqrt(std::max(v, 0.0));
+}
+
+}  // namespace
+
+std::string montecarlo_box_toml(const Identification& id, double sigmas) {
+  using M = Model6;
+  const FitResult& f = id.fit;
+  // Log-parameters: log m = log A_p - log a3, log k = log a1 + log m, log b = log a2 + log m,
+  // log beta_e = log h2 + const, log C_tl = log h3 - log h2 + const, log k_v = log b_u - log h2 + const.
+  struct Row {
+    const char* key;
+    double sd;
+  };
+  const Row rows[] = {
+      {"uncertainty.m", combo_std(f, {{M::A3, -1.0}})},
+      {"uncertainty.k", combo_std(f, {{M::A1, 1.0}, {M::A3, -1.0}})},
+      {"uncertainty.b", combo_std(f, {{M::A2, 1.0}, {M::A3, -1.0}})},
+      {"uncertainty.beta_e", combo_std(f, {{M::H2, 1.0}})},
+      {"uncertainty.Cil", combo_std(f, {{M::H3, 1.0}, {M::H2, -1.0}})},
+      {"uncertainty.Cel", combo_std(f, {{M::H3, 1.0}, {M::H2, -1.0}})},
+      {"uncertainty.kv", combo_std(f, {{M::BU, 1.0}, {M::H2, -1.0}})},
+  };
+  std::string t = fmt::format(
+      "\n[montecarlo]  # +-{:g} standard errors of the identification (docs/identification.md); the controller keeps "
+      "the estimate\ndefault_relative = 0.0\n\n[montecarlo.ranges]\n",
+      sigmas);
+  for (const Row& r : rows) {
+    t += fmt::format("\"{}\" = {{ distribution = \"uniform\", relative = {} }}\n", r.key,
+                     io::exact(std::min(sigmas * r.sd, 0.9)));
+  }
+  const GroupEstimate& fl = f.groups[M::FL];
+  t += fmt::format("\"load.value_N\" = {{ distribution = \"uniform\", absolute = {}, center = {} }}\n",
+                   io::exact(sigmas * fl.std_error), io::exact(fl.value));
+  return t;
+}
+
+std::string identified_toml(const Identification& id, double sigmas) {
+  std::string head = fmt::format(
+      "# The axis identified by `ehs identify` from {} (docs/identification.md): [plant] is the estimate\n"
+      "# (groups a1..b_u and F_L of model (6); A_p, P_s, V_t, C_d, w, rho and the friction as in the scenario given),\n"
+      "# the simulated plant is the estimate (no uncertainty), [montecarlo] spans +-{:g} standard errors.\n",
+      id.log_origin, sigmas);
+  return head + io::to_toml(id.identified) + montecarlo_box_toml(id, sigmas);
+}
+
+std::string fit_json(const Identification& id, double sigmas) {
+  using nlohmann::json;
+  const FitResult& f = id.fit;
+  auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  json j;
+  j["log"] = id.log_origin;
+  j["model"] = "eq. (6) with friction (33) given and a constant load";
+  j["given"] = {{"Ap_m2", id.scenario.plant.Ap_m2}, {"Ps_Pa", id.scenario.plant.Ps_Pa}, {"friction", "scenario's [friction]"}};
+  j["start"] = f.start_source;
+  json groups = json::array();
+  const auto truth_nominal = nominal_groups(id.scenario);
+  for (std::size_t k = 0; k < f.groups.size(); ++k) {
+    const GroupEstimate& g = f.groups[k];
+    groups.push_back({{"name", g.name}, {"unit", g.unit}, {"meaning", g.meaning}, {"nominal", num(truth_nominal[k])},
+                      {"start", num(g.start)}, {"estimate", num(g.value)}, {"std_error", num(g.std_error)},
+                      {"relative_std_error", num(g.rel_std_error)}, {"ci95", {num(g.ci95_lo), num(g.ci95_hi)}},
+                      {"parameter", Model6::kInfo[k].log_parameter ? "log" : "linear"},
+                      {"information", num(g.param_std > 0 ? 1.0 / (g.param_std * g.param_std) : 0.0)}});
+  }
+  j["groups"] = groups;
+  json corr = json::array();
+  for (const auto& row : f.correlation) {
+    json r = json::array();
+    for (double v : row) r.push_back(num(v));
+    corr.push_back(r);
+  }
+  j["correlation"] = corr;
+  auto stats = [&](const ResidualStats& s, const char* unit) {
+    return json{{"samples", s.samples}, {"rms", num(s.rms)}, {"max_abs", num(s.max_abs)},
+                {"noise_level", num(s.noise_level)}, {"unit", unit}};
+  };
+  j["residuals"] = {{"position", stats(f.position, "m")}};
+  if (f.pressure.samples > 0) j["residuals"]["load_pressure"] = stats(f.pressure, "Pa");
+  j["solver"] = {{"segments", f.segments},       {"rk4_substeps_per_sample", f.rk4_substeps},
+                 {"iterations", f.iterations},   {"initial_cost", num(f.initial_cost)},
+                 {"final_cost", num(f.final_cost)}, {"variance_factor", num(f.variance_factor)},
+                 {"time_s", num(f.solve_time_s)}, {"termination", f.termination}};
+  j["montecarlo_sigmas"] = sigmas;
+  const auto& p = id.identified.plant;
+  j["plant"] = {{"m", p.m_kg},           {"k", p.k_N_per_m}, {"b", p.b_Ns_per_m},        {"beta_e", p.beta_e_Pa},
+                {"Cil", p.Cil_m5_per_Ns}, {"Cel", p.Cel_m5_per_Ns}, {"kv", p.kv_m_per_mA}, {"load_N", id.identified.load.value_N}};
+  return j.dump(2) + "\n";
+}
+
+std::string fit_csv(const Identification& id, const AxisLog& log) {
+  // The identified model run over each segment of the fit's length from the smoothed measured
+  // state at its start (not from the fit's estimated segment states): a validation view.
+  const FitResult& f = id.fit;
+  std::array<double, Model6::kGroups> g{};
+  for (std::size_t k = 0; k < Model6::kGroups; ++k) g[k] = f.groups[k].value;
+  const Model6::Known known = known_of(id.scenario);
+  const double dt = (log.t_s.back() - log.t_s.front()) / static_cast<double>(log.size() - 1);
+  const auto xs = savitzky_golay(log.position_m, dt, 10);
+  std::vector<double> ps;
+  if (log.has_pressure()) ps = savitzky_golay(log.load_pressure_Pa, dt, 10)[0];
+  const std::size_t L = f.segments > 0 ? (log.size() + f.segments - 1) / f.segments : log.size();
+  const int sub = static_cast<int>(std::max<std::size_t>(1, f.rk4_substeps));
+  std::string out = log.has_pressure() ? "time_s,position_m,simulated_position_m,load_pressure_Pa,simulated_load_pressure_Pa\n"
+                                       : "time_s,position_m,simulated_position_m\n";
+  std::array<double, 3> x{};
+  for (std::size_t k = 0; k < log.size(); ++k) {
+    if (k % L == 0) {
+      const double v = xs[1][k], a = xs[2][k];
+      const double pl = log.has_pressure()
+                            ? ps[k]
+                            : (a + g[Model6::A1] * xs[0][k] + g[Model6::A2] * v) / g[Model6::A3] +
+                                  (g[Model6::FL] + sim::friction_force_N(known.friction, v)) / known.Ap_m2;
+      x = {xs[0][k], v, pl};
+    }
+    out += fmt::format("{:.10g},{:.10g},{:.10g}", log.t_s[k], log.position_m[k], x[0]);
+    if (log.has_pressure()) out += fmt::format(",{:.10g},{:.10g}", log.load_pressure_Pa[k], x[2]);
+    out += '\n';
+    if (k + 1 == log.size()) break;
+    const double h = (log.t_s[k + 1] - log.t_s[k]) / sub;
+    const double u = log.current_mA[k];
+    for (int j = 0; j < sub; ++j) {
+      std::array<double, 3> k1, k2, k3, k4, tmp;
+      Model6::rhs(known, g.data(), x.data(), u, k1.data());
+      for (int i = 0; i < 3; ++i) tmp[i] = x[i] + 0.5 * h * k1[i];
+      Model6::rhs(known, g.data(), tmp.data(), u, k2.data());
+      for (int i = 0; i < 3; ++i) tmp[i] = x[i] + 0.5 * h * k2[i];
+      Model6::rhs(known, g.data(), tmp.data(), u, k3.data());
+      for (int i = 0; i < 3; ++i) tmp[i] = x[i] + h * k3[i];
+      Model6::rhs(known, g.data(), tmp.data(), u, k4.data());
+      for (int i = 0; i < 3; ++i) x[i] += h / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    }
+  }
+  return out;
+}
+
+std::vector<io::OutputFile> identification_files(const Identification& id, const AxisLog& log, double sigmas) {
+  std::vector<io::OutputFile> files;
+  files.emplace_back("identified.toml", identified_toml(id, sigmas));
+  files.emplace_back("fit.json", fit_json(id, sigmas));
+  files.emplace_back("fit.csv", fit_csv(id, log));
+  return files;
+}
+
+}  // namespace ehs::identify
