@@ -33,6 +33,7 @@ void add_replay_command(CLI::App& app, Runner& run);
 void add_export_command(CLI::App& app, Runner& run);
 void add_excite_command(CLI::App& app, Runner& run);    // cmd_excite.cpp (docs/identification.md)
 void add_identify_command(CLI::App& app, Runner& run);  // cmd_identify.cpp
+void add_recovery_command(CLI::App& app, Runner& run);  // cmd_recovery.cpp
 
 /// How results directories get their figures: each script is run as `python script DIR`. The
 /// scripts are thin shims over the ehs.plot package (python/ehs/plot, docs/figures.md):

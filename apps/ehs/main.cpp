@@ -69,6 +69,7 @@ int main(int argc, char** argv) {
   add_export_command(app, run);
   add_excite_command(app, run);
   add_identify_command(app, run);
+  add_recovery_command(app, run);
   // CLI11 reports a mistyped command as "A subcommand is required": name it instead.
   if (argc > 1) {
     if (const std::string bad = unknown_command_message(app, argv[1]); !bad.empty()) {

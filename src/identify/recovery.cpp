@@ -1,0 +1,130 @@
+#include "ehs/identify/recovery.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "ehs/identify/identify.hpp"
+#include "ehs/sim/sensors.hpp"
+
+namespace ehs::identify {
+
+namespace {
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+}  // namespace
+
+RecoveryStudy run_recovery_study(const io::Scenario& base, const RecoveryOptions& o) {
+  if (o.draws < 1) throw io::ScenarioError("recovery: draws must be >= 1");
+  if (!(o.relative >= 0.0 && o.relative < 1.0)) throw io::ScenarioError("recovery: relative must be in [0, 1)");
+  if (!(o.position_noise_m >= 0.0) || !(o.pressure_noise_Pa >= 0.0)) {
+    throw io::ScenarioError("recovery: the noise levels must be >= 0");
+  }
+  RecoveryStudy study;
+  study.options = o;
+  std::vector<double> times;
+  for (std::size_t i = 0; i < o.draws; ++i) {
+    io::Scenario s = base;
+    s.uncertainty = sim::Uncertainty{};
+    // Draw i's numbers depend only on (seed, i): uniform in [-relative, relative] per parameter.
+    std::mt19937_64 gen(sim::stream_seed(o.seed, i));
+    param::for_each_number(s.uncertainty.rel, [&](const param::Info& info, double& x) {
+      const double u = static_cast<double>(gen() >> 11) * 0x1.0p-53;
+      if (info.name == "Ap" || info.name == "Ps") return;  // given: the drawing, the supply gauge
+      x = o.relative * (2.0 * u - 1.0);
+    });
+    s.sim.seed = static_cast<std::int64_t>(sim::stream_seed(o.seed, 1000 + i) >> 1);
+    s.sensors.position.noise_std_m = o.position_noise_m;
+    s.sensors.pressure.noise_std_Pa = o.pressure_noise_Pa;
+    RecoveryDraw d;
+    d.index = i;
+    const model::PlantParams truth = s.uncertainty.apply(s.plant);
+    const auto tg = Model6::groups_of(truth, s.load.value_N);
+    d.truth.assign(tg.begin(), tg.end());
+    const ExcitationRun run = run_excitation(s, o.excitation);
+    if (!run.completed) {
+      d.error = "excitation stopped: " + run.message;
+    } else {
+      try {
+        const FitResult f = fit_model6(run.log, known_of(s), nominal_groups(s), o.fit);
+        for (const auto& g : f.groups) {
+          d.estimate.push_back(g.value);
+          d.ci_lo.push_back(g.ci95_lo);
+          d.ci_hi.push_back(g.ci95_hi);
+        }
+        d.fit_time_s = f.solve_time_s;
+        times.push_back(f.solve_time_s);
+      } catch (const IdentifyError& e) {
+        d.error = e.what();
+      }
+    }
+    study.draws.push_back(std::move(d));
+  }
+  for (std::size_t k = 0; k < Model6::kGroups; ++k) {
+    GroupSummary g;
+    g.name = Model6::kInfo[k].name;
+    std::vector<double> errs;
+    for (const auto& d : study.draws) {
+      if (!d.error.empty()) continue;
+      const double e = std::abs(d.estimate[k] - d.truth[k]) / std::abs(d.truth[k]);
+      errs.push_back(e);
+      g.worst_abs_rel_error = std::max(g.worst_abs_rel_error, e);
+      g.covered += d.truth[k] >= d.ci_lo[k] && d.truth[k] <= d.ci_hi[k];
+      ++g.counted;
+    }
+    g.median_abs_rel_error = median(errs);
+    study.groups.push_back(g);
+  }
+  study.median_fit_time_s = median(times);
+  return study;
+}
+
+std::string recovery_markdown(const RecoveryStudy& r) {
+  const auto& o = r.options;
+  std::size_t failed = 0;
+  for (const auto& d : r.draws) failed += !d.error.empty();
+  std::string t = fmt::format(
+      "{} draws (seed {}), plant parameters uniform within +-{:g} % (A_p, P_s given), {} excitation of {:g} mA over "
+      "{:g}-{:g} Hz for {:g} s, position noise {:g} um before the ADC, pressure noise {:g} kPa; {} draws refused or "
+      "failed; median fit time {:.2f} s.\n\n",
+      r.draws.size(), o.seed, 100.0 * o.relative,
+      o.excitation.signal == ExcitationSignal::Chirp ? "chirp" : "multisine", o.excitation.amplitude_mA,
+      o.excitation.f_start_Hz, o.excitation.f_end_Hz, o.excitation.duration_s, o.position_noise_m * 1e6,
+      o.pressure_noise_Pa * 1e-3, failed, r.median_fit_time_s);
+  t += "| group | median relative error | worst relative error | 95 % interval holds the truth |\n";
+  t += "|---|---|---|---|\n";
+  for (const auto& g : r.groups) {
+    t += fmt::format("| {} | {:.3f} % | {:.3f} % | {} of {} |\n", g.name, 100.0 * g.median_abs_rel_error,
+                     100.0 * g.worst_abs_rel_error, g.covered, g.counted);
+  }
+  return t;
+}
+
+std::string recovery_csv(const RecoveryStudy& r) {
+  std::string t = "draw,group,truth,estimate,relative_error,ci95_lo,ci95_hi,covered,fit_time_s,error\n";
+  for (const auto& d : r.draws) {
+    for (std::size_t k = 0; k < Model6::kGroups; ++k) {
+      if (d.error.empty()) {
+        t += fmt::format("{},{},{:.10g},{:.10g},{:.6g},{:.10g},{:.10g},{},{:.4f},\n", d.index, Model6::kInfo[k].name,
+                         d.truth[k], d.estimate[k], (d.estimate[k] - d.truth[k]) / d.truth[k], d.ci_lo[k], d.ci_hi[k],
+                         d.truth[k] >= d.ci_lo[k] && d.truth[k] <= d.ci_hi[k] ? 1 : 0, d.fit_time_s);
+      } else {
+        std::string e = d.error;
+        std::replace(e.begin(), e.end(), ',', ';');
+        std::replace(e.begin(), e.end(), '"', '\'');
+        t += fmt::format("{},{},{:.10g},,,,,,,\"{}\"\n", d.index, Model6::kInfo[k].name, d.truth[k], e);
+      }
+    }
+  }
+  return t;
+}
+
+}  // namespace ehs::identify
