@@ -30,28 +30,47 @@ std::string ExcitationSettings::validate(double ts, double stroke_m, std::string
   return {};
 }
 
-double excitation_current_mA(const ExcitationSettings& e, double t) noexcept {
-  const double fade = e.fade_s > 0.0 ? std::min(1.0, t / e.fade_s) : 1.0;
-  const double two_pi = 2.0 * std::numbers::pi;
-  if (e.signal == ExcitationSignal::Chirp) {
-    const double r = e.f_end_Hz / e.f_start_Hz, T = e.duration_s;
-    const double phase = two_pi * e.f_start_Hz * T * (std::pow(r, t / T) - 1.0) / std::log(r);
-    return fade * e.amplitude_mA * std::sin(phase);
-  }
-  // Schroeder multisine, normalised by the crest of its sum (n / sqrt(n/2) ~ sqrt(2 n) worst case;
-  // the Schroeder phases keep the crest factor near sqrt(2), so the sum is scaled by 1 / (sqrt(2) * rms)).
+ExcitationGenerator::ExcitationGenerator(const ExcitationSettings& e) : e_(e) {
+  if (e.signal != ExcitationSignal::Multisine) return;
   const int n = e.tones;
-  double s = 0.0;
+  double last = 0.0;
   for (int i = 1; i <= n; ++i) {
     const double f = n == 1 ? e.f_start_Hz : e.f_start_Hz * std::pow(e.f_end_Hz / e.f_start_Hz, (i - 1.0) / (n - 1.0));
-    s += std::sin(two_pi * f * t - std::numbers::pi * i * (i - 1.0) / n);
+    const double h = std::max(1.0, std::round(f / e.f_start_Hz)) * e.f_start_Hz;  // a harmonic of f0
+    if (h <= last) continue;
+    last = h;
+    f_Hz_.push_back(h);
   }
-  const double rms = std::sqrt(0.5 * n);
-  return fade * e.amplitude_mA * s / (std::sqrt(2.0) * rms) / 1.2;  // 1.2: margin for the crest above sqrt(2)
+  const auto m = static_cast<double>(f_Hz_.size());
+  for (std::size_t i = 0; i < f_Hz_.size(); ++i) {
+    const double k = static_cast<double>(i + 1);
+    phase_.push_back(-std::numbers::pi * k * (k - 1.0) / m);  // Schroeder
+  }
+  // The peak over one period 1/f0, sampled 20 times per period of the highest tone.
+  const double T = 1.0 / e.f_start_Hz, dt = 1.0 / (20.0 * f_Hz_.back());
+  double peak = 0.0;
+  for (double t = 0.0; t < T; t += dt) peak = std::max(peak, std::abs(raw(t)));
+  scale_ = peak > 0.0 ? 1.0 / (1.02 * peak) : 1.0;  // 2 %: the peak between the samples
+}
+
+double ExcitationGenerator::raw(double t) const noexcept {
+  double s = 0.0;
+  for (std::size_t i = 0; i < f_Hz_.size(); ++i) s += std::sin(2.0 * std::numbers::pi * f_Hz_[i] * t + phase_[i]);
+  return s;
+}
+
+double ExcitationGenerator::current_mA(double t) const noexcept {
+  const double fade = e_.fade_s > 0.0 ? std::min(1.0, t / e_.fade_s) : 1.0;
+  if (e_.signal == ExcitationSignal::Chirp) {
+    const double r = e_.f_end_Hz / e_.f_start_Hz, T = e_.duration_s;
+    const double phase = 2.0 * std::numbers::pi * e_.f_start_Hz * T * (std::pow(r, t / T) - 1.0) / std::log(r);
+    return fade * e_.amplitude_mA * std::sin(phase);
+  }
+  return fade * e_.amplitude_mA * scale_ * raw(t);
 }
 
 ExcitationController::ExcitationController(const ExcitationSettings& e, double ts, double rated, double stroke)
-    : e_(e), ts_(ts), rated_(rated), stroke_(stroke) {}
+    : e_(e), gen_(e), ts_(ts), rated_(rated), stroke_(stroke) {}
 
 rt::Status ExcitationController::step(const rt::AxisInput& in, rt::AxisOutput& out) noexcept {
   out.reference_m = e_.setpoint_m;
@@ -65,7 +84,7 @@ rt::Status ExcitationController::step(const rt::AxisInput& in, rt::AxisOutput& o
     out.status = rt::Status::OutOfStroke;
     return out.status;
   }
-  const double u = e_.position_gain_mA_per_m * (e_.setpoint_m - in.position_m) + excitation_current_mA(e_, in.time_s);
+  const double u = e_.position_gain_mA_per_m * (e_.setpoint_m - in.position_m) + gen_.current_mA(in.time_s);
   out.current_mA = std::clamp(u, -rated_, rated_);
   out.status = out.current_mA != u ? rt::Status::Saturated : rt::Status::Ok;
   return out.status;
@@ -232,9 +251,10 @@ ExcitationRun run_excitation(const io::Scenario& s, const ExcitationSettings& e)
 std::string excitation_profile_csv(const ExcitationSettings& e, double ts) {
   std::string out = "time_s,excitation_mA\n";
   const auto n = static_cast<std::size_t>(std::floor(e.duration_s / ts + 1e-9));
+  const ExcitationGenerator gen(e);
   for (std::size_t k = 0; k <= n; ++k) {
     const double t = static_cast<double>(k) * ts;
-    out += fmt::format("{:.10g},{:.10g}\n", t, excitation_current_mA(e, t));
+    out += fmt::format("{:.10g},{:.10g}\n", t, gen.current_mA(t));
   }
   return out;
 }

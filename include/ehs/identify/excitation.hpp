@@ -4,8 +4,9 @@
 //
 //   u_k = SAT( K_p (x_set - y_k) + fade(t_k) e(t_k) ),
 //   chirp:     e(t) = A sin(2 pi f0 T (r^(t/T) - 1) / ln r),  r = f1 / f0 (exponential sweep f0 -> f1)
-//   multisine: e(t) = A sum_i sin(2 pi f_i t + phi_i) / peak,  f_i log-spaced in [f0, f1],
-//              Schroeder phases phi_i = -pi i (i - 1) / n, scaled to the peak amplitude A
+//   multisine: e(t) = A sum_i sin(2 pi f_i t + phi_i) / peak,  f_i = harmonics of f0 nearest to
+//              log-spaced frequencies in [f0, f1] (periodic in 1/f0), Schroeder phases
+//              phi_i = -pi i (i - 1) / n, scaled by its peak over one period to the amplitude A
 //   fade(t) = min(1, t / fade_s)
 //
 // The settings are the [excitation] table of a scenario file (described below, once). On the
@@ -64,8 +65,19 @@ struct ExcitationSettings {
   [[nodiscard]] std::string validate(double sample_time_s, double stroke_m, std::string_view prefix = "excitation.") const;
 };
 
-/// The excitation e(t) [mA] (with its fade), without the position loop.
-[[nodiscard]] double excitation_current_mA(const ExcitationSettings& e, double t_s) noexcept;
+/// The excitation e(t) [mA] (with its fade), without the position loop; prepared once (the
+/// multisine's tones and peak).
+class ExcitationGenerator {
+ public:
+  explicit ExcitationGenerator(const ExcitationSettings& e);
+  [[nodiscard]] double current_mA(double t_s) const noexcept;
+
+ private:
+  [[nodiscard]] double raw(double t_s) const noexcept;
+  ExcitationSettings e_;
+  std::vector<double> f_Hz_, phase_;
+  double scale_ = 1.0;
+};
 
 /// The experiment's controller: u = K_p (x_set - y) + e(t), saturated at the rated current.
 /// Rejects a non-finite or out-of-stroke sample (current 0 for it).
@@ -78,6 +90,7 @@ class ExcitationController final : public rt::AxisController {
 
  private:
   ExcitationSettings e_;
+  ExcitationGenerator gen_;
   double ts_, rated_, stroke_;
 };
 

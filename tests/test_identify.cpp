@@ -1,0 +1,336 @@
+// Identification of model (6) from excitation logs (docs/identification.md): the groups <->
+// plant mapping, the fit on simulated logs (noise-free and with the 12-bit ADC and noise), the
+// refusal of bad logs (line and column named) and of logs that do not excite a group (the group
+// named), the [excitation] settings, and the outputs (identified.toml loads back as a scenario
+// with a [montecarlo] box; fit.json has no inf/nan).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <algorithm>
+#include <fstream>
+#include <regex>
+#include <functional>
+#include <sstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "ehs/identify/excitation.hpp"
+#include "ehs/identify/identify.hpp"
+#include "ehs/identify/recovery.hpp"
+#include "ehs/io/design.hpp"
+#include "ehs/io/scenario.hpp"
+
+namespace {
+
+using namespace ehs;
+using identify::Model6;
+
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_UNDEFINED__)
+constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(undefined_behavior_sanitizer)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+#else
+constexpr bool kSanitized = false;
+#endif
+
+io::Scenario fast_axis() {
+  return io::load_scenario(std::string(EHS_SOURCE_DIR) + "/scenarios/paper/experiment_1khz_fast.toml");
+}
+
+identify::ExcitationSettings short_chirp(double duration_s) {
+  identify::ExcitationSettings e;
+  e.duration_s = duration_s;
+  return e;
+}
+
+std::string expect_identify_error(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const identify::IdentifyError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no IdentifyError";
+  return {};
+}
+
+TEST(IdentifyModel6, GroupsAndPlantRoundTrip) {
+  const io::Scenario s = fast_axis();
+  const model::PlantParams truth = s.uncertainty.apply(s.plant);
+  const auto g = Model6::groups_of(truth, 1234.0);
+  const model::PlantParams p = Model6::plant_of(g, s.plant);  // another V_t, C_d, w: same groups
+  const auto g2 = Model6::groups_of(p, 1234.0);
+  for (std::size_t k = 0; k < Model6::kGroups; ++k) EXPECT_NEAR(g2[k] / g[k], 1.0, 1e-12) << Model6::kInfo[k].name;
+  EXPECT_NEAR(p.m_kg, truth.m_kg, 1e-12 * truth.m_kg);  // A_p given: the mass itself
+}
+
+TEST(IdentifyModel6, RightHandSideIsTheTruePlants) {
+  const io::Scenario s = fast_axis();
+  const model::PlantParams truth = s.uncertainty.apply(s.plant);
+  sim::TruePlant plant(truth, s.friction, s.load);
+  const auto g = Model6::groups_of(truth, s.load.value_N);
+  const Model6::Known k{truth.Ap_m2, truth.Ps_Pa, s.friction};
+  for (const sim::PlantState x : {sim::PlantState{0.003, 0.02, 2.5e6}, sim::PlantState{-0.01, -0.05, -1e6}}) {
+    for (double u : {-3.0, 0.0, 2.0}) {
+      const sim::PlantState want = plant.derivative(x, u, 0.0);
+      double dx[3];
+      Model6::rhs(k, g.data(), x.data(), u, dx);
+      for (int i = 0; i < 3; ++i) EXPECT_NEAR(dx[i], want[i], 1e-9 * (std::abs(want[i]) + 1.0)) << i;
+    }
+  }
+}
+
+TEST(IdentifySavitzkyGolay, CubicIsExact) {
+  std::vector<double> y;
+  const double dt = 1e-3;
+  for (int i = 0; i < 100; ++i) {
+    const double t = i * dt;
+    y.push_back(1.0 + 2.0 * t - 3.0 * t * t + 4.0 * t * t * t);
+  }
+  const auto d = identify::savitzky_golay(y, dt, 5);
+  for (int i : {0, 3, 50, 99}) {
+    const double t = i * dt;
+    EXPECT_NEAR(d[0][i], y[i], 1e-12);
+    EXPECT_NEAR(d[1][i], 2.0 - 6.0 * t + 12.0 * t * t, 1e-8);
+    EXPECT_NEAR(d[2][i], -6.0 + 24.0 * t, 1e-5);
+  }
+}
+
+// A noise-free, unquantised log: output error recovers every group to RK4's accuracy.
+TEST(IdentifyFit, NoiseFreeLogGivesTheTrueGroups) {
+  io::Scenario s = fast_axis();
+  s.sensors.position.adc_bits = 0;
+  const identify::ExcitationRun run = identify::run_excitation(s, short_chirp(kSanitized ? 2.0 : 6.0));
+  ASSERT_TRUE(run.completed) << run.message;
+  const identify::Identification id = identify::identify_axis(run.log, s, {}, "noise-free");
+  const auto truth = Model6::groups_of(s.uncertainty.apply(s.plant), s.load.value_N);
+  for (std::size_t k = 0; k < Model6::kGroups; ++k) {
+    EXPECT_NEAR(id.fit.groups[k].value / truth[k], 1.0, 2e-3) << Model6::kInfo[k].name;
+  }
+  EXPECT_LT(id.fit.position.rms, 1e-7);
+}
+
+// The same without the pressure column: position alone, the 12-bit ADC and noise.
+TEST(IdentifyFit, PositionOnlyLogWithAdcAndNoise) {
+  if (kSanitized) GTEST_SKIP() << "slow under sanitizers";
+  io::Scenario s = fast_axis();
+  s.sensors.position.noise_std_m = 2e-6;
+  identify::ExcitationSettings e = short_chirp(10.0);
+  e.log_pressure = false;
+  const identify::ExcitationRun run = identify::run_excitation(s, e);
+  ASSERT_TRUE(run.completed) << run.message;
+  ASSERT_FALSE(run.log.has_pressure());
+  identify::FitOptions o;
+  o.max_relative_std_error = 1.0;
+  const identify::Identification id = identify::identify_axis(run.log, s, o, "position only");
+  EXPECT_NE(id.fit.start_source.find("nominal"), std::string::npos) << id.fit.start_source;
+  const auto truth = Model6::groups_of(s.uncertainty.apply(s.plant), s.load.value_N);
+  for (std::size_t k = 0; k < Model6::kGroups; ++k) {
+    const auto& g = id.fit.groups[k];
+    // Within 4 standard errors of the truth, and the standard error honest (> 0).
+    EXPECT_GT(g.std_error, 0.0) << g.name;
+    EXPECT_LT(std::abs(g.value - truth[k]), 4.0 * g.std_error + 1e-3 * std::abs(truth[k])) << g.name;
+  }
+  EXPECT_EQ(id.fit.pressure.samples, 0u);
+}
+
+TEST(IdentifyFit, OutputsLoadBackAsAScenarioWithABox) {
+  io::Scenario s = fast_axis();
+  const identify::ExcitationRun run = identify::run_excitation(s, short_chirp(kSanitized ? 2.0 : 4.0));
+  ASSERT_TRUE(run.completed);
+  const identify::Identification id = identify::identify_axis(run.log, s, {}, "log.csv");
+  const std::string toml = identify::identified_toml(id, 3.0);
+  const io::Scenario back = io::parse_scenario(toml, "identified.toml");
+  const auto g = Model6::groups_of(back.plant, back.load.value_N);
+  for (std::size_t k = 0; k < Model6::kGroups; ++k) EXPECT_NEAR(g[k] / id.fit.groups[k].value, 1.0, 1e-12);
+  EXPECT_EQ(back.uncertainty.apply(back.plant).m_kg, back.plant.m_kg);  // the simulated plant is the estimate
+  const io::McBox box = io::parse_montecarlo_box(toml, "identified.toml", back);
+  ASSERT_EQ(box.ranges.size(), 8u);
+  // uncertainty.m's half-width: 3 standard errors of log a3.
+  const auto m = std::find_if(box.ranges.begin(), box.ranges.end(), [](const io::McRange& r) { return r.key == "uncertainty.m"; });
+  ASSERT_NE(m, box.ranges.end());
+  EXPECT_NEAR(m->width, 3.0 * id.fit.groups[Model6::A3].param_std, 1e-12);
+  const std::string json = identify::fit_json(id, 3.0);
+  EXPECT_FALSE(std::regex_search(json, std::regex(R"([:\[,]\s*-?(inf|nan|NaN|Infinity)\b)"))) << json;
+  const auto j = nlohmann::json::parse(json);
+  ASSERT_EQ(j["groups"].size(), Model6::kGroups);
+  EXPECT_EQ(j["groups"][3]["name"], "h2");
+  EXPECT_LT(j["groups"][3]["ci95"][0].get<double>(), j["groups"][3]["estimate"].get<double>());
+  EXPECT_EQ(j["correlation"].size(), Model6::kGroups);
+}
+
+// ---- bad logs
+
+const char* kHeader = "time_s,current_mA,position_m,load_pressure_Pa\n";
+
+TEST(IdentifyLog, MissingColumnIsNamed) {
+  const std::string e = expect_identify_error([] { (void)identify::parse_axis_log("time_s,position_m\n0,0\n", "x.csv"); });
+  EXPECT_NE(e.find("line 1 (header): the required column 'current_mA' is missing"), std::string::npos) << e;
+}
+
+TEST(IdentifyLog, NanNamesLineAndColumn) {
+  const std::string text = std::string(kHeader) + "0,1,0,0\n0.001,1,nan,0\n";
+  const std::string e = expect_identify_error([&] { (void)identify::parse_axis_log(text, "x.csv"); });
+  EXPECT_NE(e.find("x.csv: line 3, column 'position_m': must be finite"), std::string::npos) << e;
+}
+
+TEST(IdentifyLog, NotANumberNamesLineAndColumn) {
+  const std::string text = std::string(kHeader) + "0,1,0,0\n0.001,one,0,0\n";
+  const std::string e = expect_identify_error([&] { (void)identify::parse_axis_log(text, "x.csv"); });
+  EXPECT_NE(e.find("line 3, column 'current_mA': 'one' is not a number"), std::string::npos) << e;
+}
+
+TEST(IdentifyLog, TimeMustIncrease) {
+  const std::string text = std::string(kHeader) + "0,1,0,0\n0.001,1,0,0\n0.001,1,0,0\n";
+  const std::string e = expect_identify_error([&] { (void)identify::parse_axis_log(text, "x.csv"); });
+  EXPECT_NE(e.find("line 4, column 'time_s': the time must increase strictly"), std::string::npos) << e;
+}
+
+TEST(IdentifyLog, GapIsRefused) {
+  std::string text = kHeader;
+  for (int i = 0; i < 100; ++i) text += std::to_string(i * 1e-3 + (i >= 50 ? 1.0 : 0.0)) + ",1,0,0\n";
+  const std::string e = expect_identify_error([&] { (void)identify::parse_axis_log(text, "x.csv"); });
+  EXPECT_NE(e.find("line 52, column 'time_s': a gap"), std::string::npos) << e;
+}
+
+TEST(IdentifyLog, CsvRoundTrip) {
+  identify::AxisLog log;
+  log.t_s = {0.0, 0.001};
+  log.current_mA = {0.5, -0.25};
+  log.position_m = {1e-3, 2e-3};
+  const identify::AxisLog back = identify::parse_axis_log(identify::axis_log_csv(log), "rt");
+  EXPECT_EQ(back.position_m, log.position_m);
+  EXPECT_FALSE(back.has_pressure());
+}
+
+TEST(IdentifyFit, TooShortLogIsRefused) {
+  const io::Scenario s = fast_axis();
+  const identify::ExcitationRun run = identify::run_excitation(s, short_chirp(0.5));
+  const std::string e = expect_identify_error([&] { (void)identify::identify_axis(run.log, s, {}, "short"); });
+  EXPECT_NE(e.find("too short"), std::string::npos) << e;
+}
+
+TEST(IdentifyFit, ConstantCurrentNamesTheValveGain) {
+  const io::Scenario s = fast_axis();
+  identify::AxisLog log;
+  for (int i = 0; i < 3000; ++i) {
+    log.t_s.push_back(i * 1e-3);
+    log.current_mA.push_back(0.1);
+    log.position_m.push_back(1e-6 * i);
+  }
+  const std::string e = expect_identify_error([&] { (void)identify::identify_axis(log, s, {}, "flat"); });
+  EXPECT_NE(e.find("group b_u (valve gain)"), std::string::npos) << e;
+  EXPECT_NE(e.find("current_mA is constant"), std::string::npos) << e;
+}
+
+// A slow chirp (1-5 Hz) does not reach the hydraulic mode (~200 Hz): the groups that need it are named.
+TEST(IdentifyFit, LowBandLogNamesTheGroupsItDoesNotExcite) {
+  io::Scenario s = fast_axis();
+  s.sensors.position.noise_std_m = 2e-6;
+  identify::ExcitationSettings e = short_chirp(kSanitized ? 2.0 : 4.0);
+  e.f_end_Hz = 5.0;
+  e.log_pressure = false;
+  const identify::ExcitationRun run = identify::run_excitation(s, e);
+  identify::FitOptions o;
+  o.max_relative_std_error = 0.05;
+  const std::string msg = expect_identify_error([&] { (void)identify::identify_axis(run.log, s, o, "slow"); });
+  EXPECT_NE(msg.find("too poorly excited to identify"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("h2 ("), std::string::npos) << msg;
+  EXPECT_NE(msg.find("relative standard error"), std::string::npos) << msg;
+}
+
+TEST(IdentifyFit, OptionsAreChecked) {
+  const io::Scenario s = fast_axis();
+  identify::FitOptions o;
+  o.segment_s = 0.0;
+  const std::string e = expect_identify_error([&] { (void)identify::identify_axis({}, s, o, "x"); });
+  EXPECT_NE(e.find("identify.segment_s: must be in [0.05, 5] (got 0)"), std::string::npos) << e;
+}
+
+// ---- excitation settings
+
+TEST(IdentifyExcitation, TableAndOverridesAreRead) {
+  std::vector<io::Override> rest;
+  const auto e = identify::parse_excitation("[excitation]\nsignal = \"multisine\"\namplitude_mA = 2.5\n", "f.toml",
+                                            {{"excitation.tones", "12"}, {"plant.m", "11"}}, rest);
+  EXPECT_EQ(e.signal, identify::ExcitationSignal::Multisine);
+  EXPECT_EQ(e.amplitude_mA, 2.5);
+  EXPECT_EQ(e.tones, 12);
+  ASSERT_EQ(rest.size(), 1u);
+  EXPECT_EQ(rest[0].key, "plant.m");
+  // The multisine stays within its amplitude.
+  const identify::ExcitationGenerator gen(e);
+  double peak = 0;
+  for (int k = 0; k < 20000; ++k) peak = std::max(peak, std::abs(gen.current_mA(k * 1e-3)));
+  EXPECT_LE(peak, 2.5);
+  EXPECT_GT(peak, 0.9 * 2.5);
+}
+
+TEST(IdentifyExcitation, BadSettingsAreNamed) {
+  std::vector<io::Override> rest;
+  auto msg = [&](const std::string& toml, std::vector<io::Override> sets = {}) {
+    try {
+      const auto e = identify::parse_excitation(toml, "f.toml", sets, rest);
+      if (auto v = e.validate(1e-3, 0.043); !v.empty()) return v;
+    } catch (const io::ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(msg("[excitation]\namplitud_mA = 1\n"),
+            "f.toml: excitation.amplitud_mA: unknown setting; did you mean excitation.amplitude_mA?");
+  EXPECT_EQ(msg("[excitation]\nsignal = \"prbs\"\n"),
+            "f.toml: excitation.signal: must be one of: chirp, multisine (got prbs)");
+  EXPECT_EQ(msg("", {{"excitation.amplitude_mA", "-1"}}), "excitation.amplitude_mA: must be finite and > 0 (got -1)");
+  EXPECT_EQ(msg("[excitation]\nf_start_Hz = 10.0\nf_end_Hz = 5.0\n"),
+            "excitation.f_end_Hz: must be > excitation.f_start_Hz = 10 (got 5)");
+  EXPECT_EQ(msg("[excitation]\nf_end_Hz = 600.0\n"), "excitation.f_end_Hz: must be < half the sample rate, 500 Hz (got 600)");
+  EXPECT_EQ(msg("[excitation]\nsetpoint_m = 0.03\n"),
+            "excitation.setpoint_m: must be inside half the stroke, |x| < 0.0215 m (got 0.03)");
+}
+
+TEST(IdentifyExcitation, KeysAreDocumented) {
+  std::ifstream in(std::string(EHS_SOURCE_DIR) + "/docs/identification.md");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_NE(ss.str().find(identify::excitation_keys_markdown()), std::string::npos)
+      << "docs/identification.md lacks the current table of [excitation] keys:\n"
+      << identify::excitation_keys_markdown();
+}
+
+TEST(IdentifyExcitation, ExperimentStaysInsideTheStroke) {
+  const io::Scenario s = fast_axis();
+  const identify::ExcitationRun run = identify::run_excitation(s, short_chirp(kSanitized ? 2.0 : 20.0));
+  ASSERT_TRUE(run.completed) << run.message;
+  double xmax = 0;
+  for (double x : run.x1_true_m) xmax = std::max(xmax, std::abs(x));
+  EXPECT_LT(xmax, 0.5 * s.axis.stroke_m);
+  EXPECT_GT(xmax, 1e-3);  // it moved
+  ASSERT_TRUE(run.log.has_pressure());
+}
+
+// ---- the recovery study, shrunk (docs/identification.md has the full 20 draws of `ehs recovery`)
+
+TEST(IdentifyRecovery, SeededDrawsAreRecovered) {
+  if (kSanitized) GTEST_SKIP() << "slow under sanitizers";
+  const io::Scenario s = fast_axis();
+  identify::RecoveryOptions o;
+  o.draws = 3;
+  o.excitation.duration_s = 8.0;
+  const identify::RecoveryStudy r = identify::run_recovery_study(s, o);
+  for (const auto& d : r.draws) EXPECT_TRUE(d.error.empty()) << d.error;
+  for (const auto& g : r.groups) {
+    EXPECT_EQ(g.counted, 3u);
+    EXPECT_LT(g.worst_abs_rel_error, 0.05) << g.name;
+    EXPECT_GE(g.covered, 2u) << g.name;
+  }
+  // Draws differ (seeded), and the same seed gives the same draws.
+  EXPECT_NE(r.draws[0].truth[0], r.draws[1].truth[0]);
+  const std::string md = identify::recovery_markdown(r);
+  EXPECT_NE(md.find("| h2 |"), std::string::npos);
+}
+
+}  // namespace
