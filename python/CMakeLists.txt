@@ -16,7 +16,7 @@ endforeach()
 
 pybind11_add_module(ehs_python MODULE ${CMAKE_CURRENT_SOURCE_DIR}/src/bindings.cpp)
 set_target_properties(ehs_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${EHS_PY_PACKAGE_DIR})
-target_link_libraries(ehs_python PRIVATE ehs_io)
+target_link_libraries(ehs_python PRIVATE ehs_io ehs_identify)  # ehs_identify: ehs.identify
 target_compile_options(ehs_python PRIVATE ${EHS_WARNINGS})
 # Installed beside the pure-Python package (install(DIRECTORY python/ehs ...) in the top CMakeLists.txt).
 install(TARGETS ehs_python LIBRARY DESTINATION share/ehs/python/ehs)

@@ -230,7 +230,7 @@ TEST(IdentifyFit, ConstantCurrentNamesTheValveGain) {
 TEST(IdentifyFit, LowBandLogNamesTheGroupsItDoesNotExcite) {
   io::Scenario s = fast_axis();
   s.sensors.position.noise_std_m = 2e-6;
-  identify::ExcitationSettings e = short_chirp(kSanitized ? 2.0 : 4.0);
+  identify::ExcitationSettings e = short_chirp(kSanitized ? 2.0 : 3.0);
   e.f_end_Hz = 5.0;
   e.log_pressure = false;
   const identify::ExcitationRun run = identify::run_excitation(s, e);

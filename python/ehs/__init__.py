@@ -17,6 +17,8 @@ works with only Debian's python3-matplotlib and python3-numpy. The compiled modu
 - ``montecarlo(scenario, runs, seed, threads=None, client=None)``: ``ehs montecarlo`` as
   (DataFrame of runs.csv, dict of summary.json), on threads or on a dask.distributed Client;
 - ``sweep(scenario, key, values)``: ``ehs sweep`` as a DataFrame of sweep.csv;
+- ``identify(log, scenario)``: ``ehs identify`` (docs/identification.md) of a log (a CSV path, a
+  DataFrame or a dict of columns) as an Identification (groups, fit, identified scenario);
 - ``ScenarioError`` (a ValueError): bad input, with the CLI's message.
 """
 
@@ -24,7 +26,7 @@ import importlib as _importlib
 import os as _os
 
 __all__ = ["plot", "load", "keys", "run", "Result", "Controller", "Scenario", "ScenarioError",
-           "tune", "check", "montecarlo", "sweep"]
+           "tune", "check", "montecarlo", "sweep", "identify", "Identification"]
 
 _CORE_NAMES = ("Controller", "Scenario", "ScenarioError")
 
@@ -293,3 +295,56 @@ def sweep(scenario, key, values, key2=None, values2=None, *, threads=None, overr
     with _ScenarioFile(scenario, overrides, kw) as f:
         csv = core.sweep(f.path, f.pairs, key, vals, key2 or "", vals2, nthreads)
     return _read_csv(csv)
+
+
+# --- identification (docs/identification.md) -----------------------------------------------------
+
+class Identification:
+    """The outcome of ``identify``: ``groups`` (DataFrame: name, unit, estimate, std_error,
+    relative_std_error, ci95_lo, ci95_hi), ``fit`` (dict of fit.json), ``toml`` (identified.toml
+    text), ``scenario`` (the identified Scenario) and ``fit_csv`` (DataFrame of fit.csv)."""
+
+    def __init__(self, raw):
+        import json
+        import pandas as pd
+        self.toml = raw["identified_toml"]
+        self.fit = json.loads(raw["fit_json"])
+        self.fit_csv = _read_csv(raw["fit_csv"])
+        self.groups = pd.DataFrame([{"name": g["name"], "unit": g["unit"], "estimate": g["estimate"],
+                                     "std_error": g["std_error"], "relative_std_error": g["relative_std_error"],
+                                     "ci95_lo": g["ci95"][0], "ci95_hi": g["ci95"][1]} for g in self.fit["groups"]])
+        self.scenario = _lib().parse_scenario(self.toml, "identified.toml")
+
+    def __repr__(self):
+        return "<ehs.Identification " + ", ".join(f"{n}={v:.6g}" for n, v in zip(self.groups["name"],
+                                                                                 self.groups["estimate"])) + ">"
+
+
+def _log_csv(log):
+    """(CSV text, origin) of a log: a path, a pandas DataFrame or a dict of columns."""
+    if isinstance(log, (str, _os.PathLike)) and "\n" not in _os.fspath(log):
+        path = _os.fspath(log)
+        try:
+            with open(path) as fh:
+                return fh.read(), path
+        except OSError as e:
+            raise _lib().ScenarioError(f"identify log {path}: cannot be read ({e.strerror})") from None
+    import pandas as pd
+    df = log if isinstance(log, pd.DataFrame) else pd.DataFrame(log)
+    return df.to_csv(index=False, float_format="%.17g"), "<DataFrame>"
+
+
+def identify(log, scenario, *, overrides=None, segment_s=0.5, max_relative_std_error=0.2, sigmas=3.0, **kw):
+    """``ehs identify LOG --scenario FILE``: fits the groups of model (6) to an excitation log.
+
+    ``log``: a CSV path, a DataFrame or a dict with the columns time_s, current_mA, position_m and
+    optionally load_pressure_Pa (read exactly as the CLI reads a file, so a bad value is named by
+    its line and column). ``scenario``: anything ``check`` takes (A_p, P_s and friction come from it).
+    Returns an Identification. Raises ScenarioError with the CLI's message.
+    """
+    core = _lib()
+    text, origin = _log_csv(log)
+    src, sorigin, path, pairs = _source(scenario, overrides, kw)
+    s = core.load_scenario(path, pairs) if path is not None else core.parse_scenario(src, sorigin, pairs)
+    return Identification(core.identify(s, text, origin, float(segment_s), float(max_relative_std_error),
+                                        float(sigmas)))

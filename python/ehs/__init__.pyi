@@ -46,3 +46,15 @@ def sweep(scenario: Scenario | str | PathLike[str] | Mapping[str, Any], key: str
           key2: str | None = None, values2: str | Sequence[float] | None = None, *, threads: int | None = None,
           overrides: Mapping[str, Any] | None = None, **kw: Any) -> pd.DataFrame:
     """`ehs sweep`: the DataFrame of sweep.csv."""
+class Identification:
+    """`ehs identify`'s outcome: groups (DataFrame), fit (fit.json), toml, scenario, fit_csv."""
+    groups: pd.DataFrame
+    fit: dict[str, Any]
+    toml: str
+    scenario: Scenario
+    fit_csv: pd.DataFrame
+def identify(log: str | PathLike[str] | pd.DataFrame | Mapping[str, Any],
+             scenario: Scenario | str | PathLike[str] | Mapping[str, Any], *,
+             overrides: Mapping[str, Any] | None = None, segment_s: float = 0.5, max_relative_std_error: float = 0.2,
+             sigmas: float = 3.0, **kw: Any) -> Identification:
+    """`ehs identify LOG --scenario FILE`: the groups of model (6) fitted to an excitation log."""

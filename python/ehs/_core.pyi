@@ -64,6 +64,9 @@ def tune(wn_rad_s: float, zeta: float, file: str = "", k3: float = 350.0, k4: fl
 def check(scenario: Scenario, window: int = 1, along_simulated: bool = False, worst_case_file: str = "",
           overrides: Sequence[tuple[str, str]] = ..., random_points: int = 16, seed: int = 1) -> str:
     """`ehs check`: its --json text; with worst_case_file also the worst point of that file's box."""
+def identify(scenario: Scenario, log_csv: str, origin: str = "<log>", segment_s: float = 0.5,
+             max_relative_std_error: float = 0.2, sigmas: float = 3.0) -> dict[str, str]:
+    """`ehs identify` of a log's CSV text (GIL released): dict(identified_toml, fit_json, fit_csv)."""
 DrawRecord = tuple[int, list[float], str, str, dict[str, float]]
 """A Monte Carlo draw: (index, values per box range, outcome, message, metrics)."""
 def montecarlo_draws(text: str, origin: str, overrides: Sequence[tuple[str, str]], runs: int, seed: int,

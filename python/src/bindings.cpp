@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "ehs/identify/identify.hpp"
 #include "ehs/io/controllers.hpp"
 #include "ehs/io/design.hpp"
 #include "ehs/io/montecarlo.hpp"
@@ -143,6 +144,36 @@ class PyController {
   std::string type_;
   std::unique_ptr<rt::AxisController> c_;
 };
+
+// --- identification (docs/identification.md) ---------------------------------------------------
+
+/// `ehs identify`: the log (CSV text, read as the CLI reads a file) fitted to the scenario's axis;
+/// the files it writes, as text. An unusable log or group raises ScenarioError (the CLI's exit 2).
+py::dict identify_axis(const io::Scenario& s, const std::string& log_csv, const std::string& origin, double segment_s,
+                       double max_relative_std_error, double sigmas) {
+  std::string toml, json, csv;
+  {
+    py::gil_scoped_release release;
+    try {
+      const identify::AxisLog log = identify::parse_axis_log(log_csv, origin);
+      identify::FitOptions o;
+      o.segment_s = segment_s;
+      o.max_relative_std_error = max_relative_std_error;
+      if (!(sigmas >= 0.0 && sigmas <= 100.0)) throw identify::IdentifyError("identify: sigmas must be in [0, 100]");
+      const identify::Identification id = identify::identify_axis(log, s, o, origin);
+      toml = identify::identified_toml(id, sigmas);
+      json = identify::fit_json(id, sigmas);
+      csv = identify::fit_csv(id, log);
+    } catch (const identify::IdentifyError& e) {
+      throw io::ScenarioError(e.what());
+    }
+  }
+  py::dict d;
+  d["identified_toml"] = toml;
+  d["fit_json"] = json;
+  d["fit_csv"] = csv;
+  return d;
+}
 
 // --- design tools ---------------------------------------------------------------------------
 
@@ -366,6 +397,11 @@ PYBIND11_MODULE(_core, m) {
         py::arg("overrides") = OverrideList{}, py::arg("random_points") = 16, py::arg("seed") = 1,
         "`ehs check`: the report as its --json text; with worst_case_file (the scenario file and its --set "
         "overrides) also the worst point of the file's [montecarlo] box.");
+  m.def("identify", &identify_axis, py::arg("scenario"), py::arg("log_csv"), py::arg("origin") = "<log>",
+        py::arg("segment_s") = identify::FitOptions{}.segment_s,
+        py::arg("max_relative_std_error") = identify::FitOptions{}.max_relative_std_error, py::arg("sigmas") = 3.0,
+        "`ehs identify`: the log's CSV text fitted to the scenario's axis (GIL released); dict(identified_toml, "
+        "fit_json, fit_csv) of the files the CLI writes.");
   m.def("montecarlo_draws", &montecarlo_draws, py::arg("text"), py::arg("origin"), py::arg("overrides"),
         py::arg("runs"), py::arg("seed"), py::arg("threads") = 1, py::arg("first") = 0, py::arg("nominal") = true,
         "Draws first .. first+runs-1 of the Monte Carlo study of TOML text (GIL released): dict(keys, draws, "

@@ -2,6 +2,7 @@
 
 #include <ceres/ceres.h>
 #include <fmt/format.h>
+#include <glog/logging.h>
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -514,6 +515,9 @@ FitResult fit_impl(const AxisLog& log, const typename Model::Known& known, const
 FitResult fit_model6(const AxisLog& log, const Model6::Known& known, const std::array<double, Model6::kGroups>& nominal,
                      const FitOptions& o) {
   if (auto e = o.validate(); !e.empty()) throw IdentifyError(e);
+  // Ceres reports a rank-deficient covariance as a glog warning; the fit names the group itself.
+  // Only when the host has not set glog up (then its settings are its own).
+  if (!google::IsGoogleLoggingInitialized()) FLAGS_minloglevel = google::GLOG_ERROR;
   const double duration = log.t_s.back() - log.t_s.front();
   const double need = 2.0 * o.segment_s;
   if (log.size() < 50 || duration < need) {

@@ -23,7 +23,9 @@ const char* kOutRule =
 }
 
 bool holds_ehs_result(const fs::path& d) {
-  for (const char* f : {"trace.csv", "metrics.json", "comparison.json", "summary.md", "replay.csv"}) {
+  // fit.json, excitation.json, recovery.md: ehs identify, ehs excite, ehs recovery (docs/identification.md).
+  for (const char* f : {"trace.csv", "metrics.json", "comparison.json", "summary.md", "replay.csv", "fit.json",
+                        "excitation.json", "recovery.md"}) {
     std::error_code ec;
     if (fs::exists(d / f, ec)) return true;
   }

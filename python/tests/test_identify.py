@@ -1,0 +1,48 @@
+"""ehs.identify (docs/identification.md) against `ehs identify`: the same log as a path and as a
+DataFrame gives the CLI's estimates exactly; a bad DataFrame is refused with the CLI's message."""
+import json
+import os
+import subprocess
+import tempfile
+
+import pandas as pd
+import pytest
+
+import ehs
+
+CLI = os.environ["EHS_CLI"]
+SOURCE = os.environ["EHS_SOURCE_DIR"]
+SCENARIO = os.path.join(SOURCE, "scenarios", "paper", "experiment_1khz_fast.toml")
+
+
+@pytest.fixture(scope="module")
+def cli_run():
+    tmp = tempfile.TemporaryDirectory(prefix="ehs-pyid-")
+    ex, out = os.path.join(tmp.name, "ex"), os.path.join(tmp.name, "id")
+    subprocess.run([CLI, "excite", SCENARIO, "--out", ex, "--set", "excitation.duration_s=4"], check=True,
+                   capture_output=True)
+    subprocess.run([CLI, "identify", os.path.join(ex, "log.csv"), "--scenario", SCENARIO, "--out", out], check=True,
+                   capture_output=True)
+    with open(os.path.join(out, "fit.json")) as f:
+        fit = json.load(f)
+    yield os.path.join(ex, "log.csv"), fit
+    tmp.cleanup()
+
+
+def test_path_and_dataframe_match_the_cli(cli_run):
+    log, fit = cli_run
+    want = [g["estimate"] for g in fit["groups"]]
+    a = ehs.identify(log, SCENARIO)
+    assert list(a.groups["estimate"]) == want
+    df = pd.read_csv(log, float_precision="round_trip")
+    b = ehs.identify(df, SCENARIO)
+    assert list(b.groups["estimate"]) == want
+    assert b.scenario.name == "experiment_1khz_fast"
+    assert set(b.fit_csv.columns) >= {"time_s", "position_m", "simulated_position_m"}
+
+
+def test_bad_dataframe_is_refused_with_the_cli_message(cli_run):
+    log, _ = cli_run
+    df = pd.read_csv(log).drop(columns=["current_mA"])
+    with pytest.raises(ehs.ScenarioError, match="the required column 'current_mA' is missing"):
+        ehs.identify(df, SCENARIO)

@@ -1,0 +1,169 @@
+#!/usr/bin/python3
+"""ehs excite, identify and recovery end to end (docs/identification.md): the excitation log of
+experiment_1khz_fast's simulated axis is identified, identified.toml runs and feeds ehs montecarlo
+(its [montecarlo] box loads); bad logs and bad settings are refused with exit 2, naming the line
+and column or the key, and leave --out as it was. Usage: cli_identify_test.py EHS_BINARY SOURCE_DIR."""
+import csv
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import tomllib
+import unittest
+
+EHS = None
+SRC = None
+
+
+def scenario():
+    return os.path.join(SRC, "scenarios", "paper", "experiment_1khz_fast.toml")
+
+
+def ehs(*args):
+    return subprocess.run([EHS, *args], capture_output=True, text=True, timeout=300)
+
+
+class Identify(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="ehs-identify-")
+        cls.excite = os.path.join(cls.tmp, "excite")
+        r = ehs("excite", scenario(), "--out", cls.excite, "--set", "excitation.duration_s=6",
+                "--set", "sensors.position.noise_std_m=2e-6", "--set", "sensors.pressure.noise_std_Pa=2e4")
+        assert r.returncode == 0, r.stderr
+        cls.log = os.path.join(cls.excite, "log.csv")
+        cls.id = os.path.join(cls.tmp, "id")
+        r = ehs("identify", cls.log, "--scenario", scenario(), "--out", cls.id)
+        assert r.returncode == 0, r.stderr
+        cls.stdout = r.stdout
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def test_excite_writes_the_rig_log_and_the_profile(self):
+        with open(self.log) as f:
+            rows = list(csv.DictReader(f))
+        self.assertEqual(list(rows[0].keys()), ["time_s", "current_mA", "position_m", "load_pressure_Pa"])
+        self.assertEqual(len(rows), 6001)
+        # The position is an ADC reading: a multiple of the 12-bit step over +-43 mm.
+        q = 0.086 / 4096
+        for r in rows[::500]:
+            k = (float(r["position_m"]) + 0.043) / q
+            self.assertAlmostEqual(k, round(k), places=6)
+        with open(os.path.join(self.excite, "profile.csv")) as f:
+            prof = list(csv.DictReader(f))
+        self.assertEqual(len(prof), 6001)
+        self.assertLessEqual(max(abs(float(p["excitation_mA"])) for p in prof), 3.0 + 1e-12)
+        with open(os.path.join(self.excite, "excitation.json")) as f:
+            self.assertEqual(json.load(f)["duration_s"], 6)
+
+    def test_identified_groups_are_close_to_the_truth(self):
+        with open(os.path.join(self.id, "fit.json")) as f:
+            fit = json.load(f)
+        g = {x["name"]: x for x in fit["groups"]}
+        # The scenario's true plant: docs/paper-deviations.md item 5 pattern on Table I.
+        m, k, b, ap = 12.0, 4000.0, 800.0, 4.812e-4
+        truth = {"a1": k / m, "a2": b / m, "a3": ap / m, "F_L": 1000.0}
+        for name, t in truth.items():
+            self.assertLess(abs(g[name]["estimate"] - t) / t, 0.05, name)
+            lo, hi = g[name]["ci95"]
+            self.assertLess(lo, g[name]["estimate"])
+            self.assertGreater(hi, g[name]["estimate"])
+        self.assertIn("a1   =", self.stdout)
+
+    def test_identified_scenario_runs_and_feeds_montecarlo(self):
+        path = os.path.join(self.id, "identified.toml")
+        with open(path, "rb") as f:
+            t = tomllib.load(f)
+        self.assertEqual(t["montecarlo"]["default_relative"], 0.0)
+        self.assertIn("uncertainty.kv", t["montecarlo"]["ranges"])
+        r = ehs("run", path, "--set", "sim.duration_s=0.5", "--out", os.path.join(self.tmp, "run"))
+        self.assertEqual(r.returncode, 0, r.stderr)
+        r = ehs("montecarlo", path, "--runs", "3", "--set", "sim.duration_s=0.5", "--out",
+                os.path.join(self.tmp, "mc"), "--no-plots")
+        self.assertEqual(r.returncode, 0, r.stderr)
+
+    def bad_log(self, name, mutate):
+        with open(self.log) as f:
+            lines = f.read().splitlines()
+        lines = mutate(lines)
+        path = os.path.join(self.tmp, name + ".csv")
+        with open(path, "w") as f:
+            f.write("\n".join(lines) + "\n")
+        out = os.path.join(self.tmp, "out-" + name)
+        shutil.copytree(self.id, out)  # a previous result: kept as it was
+        with open(os.path.join(out, "fit.json")) as f:
+            before = f.read()
+        r = ehs("identify", path, "--scenario", scenario(), "--out", out)
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertEqual(sorted(os.listdir(out)), ["fit.csv", "fit.json", "identified.toml"])
+        with open(os.path.join(out, "fit.json")) as f:
+            self.assertEqual(f.read(), before)
+        self.assertEqual([e for e in os.listdir(self.tmp) if "staging" in e], [])
+        return r.stderr
+
+    def test_nan_is_named_by_line_and_column(self):
+        def nan(lines):
+            f = lines[5].split(",")
+            f[2] = "nan"
+            lines[5] = ",".join(f)
+            return lines
+        self.assertIn("line 6, column 'position_m': must be finite", self.bad_log("nan", nan))
+
+    def test_missing_column_is_named(self):
+        def drop(lines):
+            return [",".join(l.split(",")[:2] + l.split(",")[3:]) for l in lines]
+        self.assertIn("the required column 'position_m' is missing", self.bad_log("nocol", drop))
+
+    def test_time_going_back_is_named(self):
+        def back(lines):
+            lines[10], lines[11] = lines[11], lines[10]
+            return lines
+        self.assertIn("line 12, column 'time_s': the time must increase strictly", self.bad_log("back", back))
+
+    def test_too_short(self):
+        self.assertIn("too short", self.bad_log("short", lambda lines: lines[:300]))
+
+    def test_constant_current_names_the_group(self):
+        def flat(lines):
+            out = [lines[0]]
+            for l in lines[1:]:
+                f = l.split(",")
+                f[1] = "0.5"
+                out.append(",".join(f))
+            return out
+        self.assertIn("group b_u (valve gain)", self.bad_log("flat", flat))
+
+    def test_bad_excitation_setting(self):
+        r = ehs("excite", scenario(), "--out", os.path.join(self.tmp, "bad"), "--set", "excitation.f_end_Hz=900")
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("excitation.f_end_Hz: must be < half the sample rate, 500 Hz (got 900)", r.stderr)
+        r = ehs("excite", scenario(), "--out", os.path.join(self.tmp, "bad"), "--set", "excitation.amplitud_mA=1")
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("did you mean excitation.amplitude_mA?", r.stderr)
+        self.assertFalse(os.path.exists(os.path.join(self.tmp, "bad")))
+
+    def test_identify_replaces_its_own_result(self):
+        out = os.path.join(self.tmp, "again")
+        shutil.copytree(self.id, out)
+        r = ehs("identify", self.log, "--scenario", scenario(), "--out", out, "--sigmas", "2")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(os.path.join(out, "fit.json")) as f:
+            self.assertEqual(json.load(f)["montecarlo_sigmas"], 2.0)
+
+    def test_recovery_one_draw(self):
+        out = os.path.join(self.tmp, "rec")
+        r = ehs("recovery", scenario(), "--out", out, "--draws", "1", "--set", "excitation.duration_s=4")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(os.path.join(out, "recovery.md")) as f:
+            md = f.read()
+        self.assertIn("| h2 |", md)
+        self.assertIn("1 of 1", md)
+
+
+if __name__ == "__main__":
+    EHS, SRC = sys.argv[1], sys.argv[2]
+    unittest.main(argv=sys.argv[:1])

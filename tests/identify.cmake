@@ -1,0 +1,13 @@
+# ehs excite / identify / recovery end to end (tests/cli_identify_test.py) and ehs.identify from
+# Python against the CLI (python/tests/test_identify.py); docs/identification.md.
+if(TARGET ehs AND TARGET ehs_identify)
+  add_test(NAME cli_identify
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli_identify_test.py $<TARGET_FILE:ehs> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(cli_identify PROPERTIES TIMEOUT 300)
+endif()
+if(TARGET ehs_python AND TARGET ehs AND TARGET ehs_identify)
+  add_test(NAME python_identify
+    COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/python/tests/test_identify.py)
+  set_tests_properties(python_identify PROPERTIES TIMEOUT 300
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;EHS_CLI=$<TARGET_FILE:ehs>;EHS_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+endif()
