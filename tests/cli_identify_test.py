@@ -60,6 +60,14 @@ class Identify(unittest.TestCase):
         with open(os.path.join(self.excite, "excitation.json")) as f:
             self.assertEqual(json.load(f)["duration_s"], 6)
 
+    def test_outputs(self):
+        self.assertEqual(sorted(os.listdir(self.id)), ["fit.csv", "fit.json", "fit.png", "identified.toml"])
+        with open(os.path.join(self.id, "fit.csv")) as f:
+            rows = list(csv.DictReader(f))
+        # The fit's own simulation: within a few noise levels of the log everywhere.
+        worst = max(abs(float(r["simulated_position_m"]) - float(r["position_m"])) for r in rows)
+        self.assertLess(worst, 40e-6)
+
     def test_identified_groups_are_close_to_the_truth(self):
         with open(os.path.join(self.id, "fit.json")) as f:
             fit = json.load(f)
@@ -99,7 +107,7 @@ class Identify(unittest.TestCase):
             before = f.read()
         r = ehs("identify", path, "--scenario", scenario(), "--out", out)
         self.assertEqual(r.returncode, 2, r.stderr)
-        self.assertEqual(sorted(os.listdir(out)), ["fit.csv", "fit.json", "identified.toml"])
+        self.assertEqual(sorted(os.listdir(out)), sorted(os.listdir(self.id)))
         with open(os.path.join(out, "fit.json")) as f:
             self.assertEqual(f.read(), before)
         self.assertEqual([e for e in os.listdir(self.tmp) if "staging" in e], [])

@@ -1,7 +1,8 @@
 // ehs identify LOG.csv --scenario FILE --out DIR [--set KEY=VALUE]... [--segment-s S] [--sigmas N]:
 // a grey-box fit of the identifiable groups of model (6) to an excitation log (docs/identification.md).
-// Writes, atomically (staged beside DIR, swapped in as a whole): identified.toml (the scenario with
-// the estimated plant and a [montecarlo] box of +-N standard errors), fit.json, fit.csv.
+// Writes, atomically (staged beside DIR, plotted, swapped in as a whole): identified.toml (the
+// scenario with the estimated plant and a [montecarlo] box of +-N standard errors), fit.json,
+// fit.csv and fit.png (scripts/plot_identify.py; --no-plots skips it).
 // A bad log (missing column, NaN, time not increasing, too short, a group not excited): exit 2,
 // naming the line and column or the group and why.
 #include <fmt/format.h>
@@ -18,8 +19,10 @@ void add_identify_command(CLI::App& app, Runner& run) {
     std::vector<std::string> sets;
     identify::FitOptions fit;
     double sigmas = 3.0;
+    PlotOptions plots;
   };
   auto opt = std::make_shared<Options>();
+  opt->plots.scripts = {"plot_identify.py"};
   auto* cmd = app.add_subcommand("identify", "Fit the identifiable groups of model (6) to an excitation log; writes "
                                              "DIR/identified.toml, fit.json, fit.csv");
   cmd->add_option("log", opt->log, "log CSV: time_s, current_mA, position_m [, load_pressure_Pa]")->required();
@@ -33,6 +36,7 @@ void add_identify_command(CLI::App& app, Runner& run) {
   cmd->add_option("--sigmas", opt->sigmas, "half-width of the [montecarlo] box in standard errors")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 100.0));
+  add_plot_options(*cmd, opt->plots);
   cmd->callback([&run, opt] {
     run = [opt] {
       io::check_output_dir(opt->out);
@@ -42,7 +46,7 @@ void add_identify_command(CLI::App& app, Runner& run) {
       try {
         const identify::AxisLog log = identify::read_axis_log(opt->log);
         const identify::Identification id = identify::identify_axis(log, s, opt->fit, opt->log);
-        io::publish_directory(opt->out, identify::identification_files(id, log, opt->sigmas));
+        publish_results(opt->out, identify::identification_files(id, log, opt->sigmas), opt->plots);
         fmt::print("{}: {} rows, {} segments, {} iterations, {:.2f} s; position residual rms {:.3g} um", opt->log,
                    log.size(), id.fit.segments, id.fit.iterations, id.fit.solve_time_s, id.fit.position.rms * 1e6);
         if (id.fit.pressure.samples > 0) fmt::print(", pressure residual rms {:.3g} kPa", id.fit.pressure.rms * 1e-3);

@@ -439,6 +439,12 @@ FitResult fit_impl(const AxisLog& log, const typename Model::Known& known, const
     }
   }
   res.final_cost = summary.final_cost;
+  for (std::size_t j = 0; j < segs.size(); ++j) {
+    std::array<double, 3> x{};
+    for (std::size_t i = 0; i < NS && i < 3; ++i) x[i] = states[j][i] * Model::kStateScale[i];
+    res.segment_states.push_back(x);
+    res.segment_begin.push_back(segs[j].begin);
+  }
   res.termination = summary.message;
   const double dof = static_cast<double>(summary.num_residuals - summary.num_effective_parameters);
   res.variance_factor = dof > 0 ? 2.0 * summary.final_cost / dof : 1.0;

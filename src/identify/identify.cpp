@@ -255,30 +255,19 @@ std::string fit_json(const Identification& id, double sigmas) {
 }
 
 std::string fit_csv(const Identification& id, const AxisLog& log) {
-  // The identified model run over each segment of the fit's length from the smoothed measured
-  // state at its start (not from the fit's estimated segment states): a validation view.
+  // The identified model over each segment of the fit from the fit's own segment start state:
+  // what the output error compared with the log.
   const FitResult& f = id.fit;
   std::array<double, Model6::kGroups> g{};
   for (std::size_t k = 0; k < Model6::kGroups; ++k) g[k] = f.groups[k].value;
   const Model6::Known known = known_of(id.scenario);
-  const double dt = (log.t_s.back() - log.t_s.front()) / static_cast<double>(log.size() - 1);
-  const auto xs = savitzky_golay(log.position_m, dt, 10);
-  std::vector<double> ps;
-  if (log.has_pressure()) ps = savitzky_golay(log.load_pressure_Pa, dt, 10)[0];
-  const std::size_t L = f.segments > 0 ? (log.size() + f.segments - 1) / f.segments : log.size();
   const int sub = static_cast<int>(std::max<std::size_t>(1, f.rk4_substeps));
   std::string out = log.has_pressure() ? "time_s,position_m,simulated_position_m,load_pressure_Pa,simulated_load_pressure_Pa\n"
                                        : "time_s,position_m,simulated_position_m\n";
   std::array<double, 3> x{};
+  std::size_t seg = 0;
   for (std::size_t k = 0; k < log.size(); ++k) {
-    if (k % L == 0) {
-      const double v = xs[1][k], a = xs[2][k];
-      const double pl = log.has_pressure()
-                            ? ps[k]
-                            : (a + g[Model6::A1] * xs[0][k] + g[Model6::A2] * v) / g[Model6::A3] +
-                                  (g[Model6::FL] + sim::friction_force_N(known.friction, v)) / known.Ap_m2;
-      x = {xs[0][k], v, pl};
-    }
+    if (seg < f.segment_begin.size() && f.segment_begin[seg] == k) x = f.segment_states[seg++];
     out += fmt::format("{:.10g},{:.10g},{:.10g}", log.t_s[k], log.position_m[k], x[0]);
     if (log.has_pressure()) out += fmt::format(",{:.10g},{:.10g}", log.load_pressure_Pa[k], x[2]);
     out += '\n';

@@ -150,6 +150,9 @@ struct FitResult {
   double initial_cost = 0.0, final_cost = 0.0, variance_factor = 1.0;
   double solve_time_s = 0.0;
   std::string termination;  ///< Ceres' message
+  /// The fitted start state (x1, x2, x3 in SI) and first sample of every segment.
+  std::vector<std::array<double, 3>> segment_states;
+  std::vector<std::size_t> segment_begin;
 };
 
 /// Refused logs and unidentifiable groups: the message names the line and column or the group.

@@ -1,7 +1,7 @@
 // Identification of a scenario's axis from a log (docs/identification.md): the log file, the
 // fit of model (6) (fit.hpp) with A_p, P_s and friction from the scenario, and the results
 // directory of `ehs identify`: identified.toml (the scenario with the estimated plant and a
-// [montecarlo] box of +-N sigma), fit.json and fit.csv (measured vs simulated, for figures).
+// [montecarlo] box of +-N sigma), fit.json and fit.csv (measured vs simulated, for fit.png).
 #pragma once
 
 #include <string>
@@ -51,7 +51,8 @@ struct Identification {
 [[nodiscard]] std::string identified_toml(const Identification& id, double sigmas);
 /// fit.json: estimates, standard errors, 95 % intervals, correlation, residual statistics.
 [[nodiscard]] std::string fit_json(const Identification& id, double sigmas);
-/// fit.csv: time, measured and simulated (per segment) position and pressure.
+/// fit.csv: time, measured and simulated position and pressure (the model over each segment from
+/// the fit's segment start state).
 [[nodiscard]] std::string fit_csv(const Identification& id, const AxisLog& log);
 /// The files of `ehs identify --out DIR`.
 [[nodiscard]] std::vector<io::OutputFile> identification_files(const Identification& id, const AxisLog& log,
