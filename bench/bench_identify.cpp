@@ -13,7 +13,8 @@
 namespace {
 
 void BM_Identify20s(benchmark::State& state) {
-  ehs::io::Scenario s = ehs::io::load_scenario(std::string(EHS_SOURCE_DIR) + "/scenarios/paper/experiment_1khz_fast.toml");
+  ehs::io::Scenario s =
+      ehs::io::load_scenario(std::string(EHS_SOURCE_DIR) + "/scenarios/paper/experiment_1khz_fast.toml");
   s.sensors.position.noise_std_m = 2e-6;
   s.sensors.pressure.noise_std_Pa = 2e4;
   ehs::identify::ExcitationSettings e;
@@ -32,7 +33,13 @@ void BM_Identify20s(benchmark::State& state) {
   state.counters["lm_iterations"] = static_cast<double>(iterations);
 }
 
-BENCHMARK(BM_Identify20s)->ArgNames({"pressure"})->Arg(1)->Arg(0)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
+BENCHMARK(BM_Identify20s)
+    ->ArgNames({"pressure"})
+    ->Arg(1)
+    ->Arg(0)
+    ->Iterations(1)
+    ->UseRealTime()
+    ->Unit(benchmark::kSecond);
 
 }  // namespace
 BENCHMARK_MAIN();

@@ -5,13 +5,13 @@
 // with a [montecarlo] box; fit.json has no inf/nan).
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <fstream>
-#include <regex>
 #include <functional>
-#include <sstream>
 #include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
 #include <string>
 
 #include "ehs/identify/excitation.hpp"
@@ -63,7 +63,8 @@ TEST(IdentifyModel6, GroupsAndPlantRoundTrip) {
   const auto g = Model6::groups_of(truth, 1234.0);
   const model::PlantParams p = Model6::plant_of(g, s.plant);  // another V_t, C_d, w: same groups
   const auto g2 = Model6::groups_of(p, 1234.0);
-  for (std::size_t k = 0; k < Model6::kGroups; ++k) EXPECT_NEAR(g2[k] / g[k], 1.0, 1e-12) << Model6::kInfo[k].name;
+  for (std::size_t k = 0; k < Model6::kGroups; ++k)
+    EXPECT_NEAR(g2[k] / g[k], 1.0, 1e-12) << Model6::kInfo[k].name;
   EXPECT_NEAR(p.m_kg, truth.m_kg, 1e-12 * truth.m_kg);  // A_p given: the mass itself
 }
 
@@ -150,7 +151,8 @@ TEST(IdentifyFit, OutputsLoadBackAsAScenarioWithABox) {
   const io::McBox box = io::parse_montecarlo_box(toml, "identified.toml", back);
   ASSERT_EQ(box.ranges.size(), 8u);
   // uncertainty.m's half-width: 3 standard errors of log a3.
-  const auto m = std::find_if(box.ranges.begin(), box.ranges.end(), [](const io::McRange& r) { return r.key == "uncertainty.m"; });
+  const auto m = std::find_if(box.ranges.begin(), box.ranges.end(),
+                              [](const io::McRange& r) { return r.key == "uncertainty.m"; });
   ASSERT_NE(m, box.ranges.end());
   EXPECT_NEAR(m->width, 3.0 * id.fit.groups[Model6::A3].param_std, 1e-12);
   const std::string json = identify::fit_json(id, 3.0);
@@ -167,7 +169,8 @@ TEST(IdentifyFit, OutputsLoadBackAsAScenarioWithABox) {
 const char* kHeader = "time_s,current_mA,position_m,load_pressure_Pa\n";
 
 TEST(IdentifyLog, MissingColumnIsNamed) {
-  const std::string e = expect_identify_error([] { (void)identify::parse_axis_log("time_s,position_m\n0,0\n", "x.csv"); });
+  const std::string e =
+      expect_identify_error([] { (void)identify::parse_axis_log("time_s,position_m\n0,0\n", "x.csv"); });
   EXPECT_NE(e.find("line 1 (header): the required column 'current_mA' is missing"), std::string::npos) << e;
 }
 
@@ -209,7 +212,8 @@ TEST(IdentifyLog, CsvRoundTrip) {
 TEST(IdentifyFit, TooShortLogIsRefused) {
   const io::Scenario s = fast_axis();
   const identify::ExcitationRun run = identify::run_excitation(s, short_chirp(0.5));
-  const std::string e = expect_identify_error([&] { (void)identify::identify_axis(run.log, s, {}, "short"); });
+  const std::string e =
+      expect_identify_error([&] { (void)identify::identify_axis(run.log, s, {}, "short"); });
   EXPECT_NE(e.find("too short"), std::string::npos) << e;
 }
 
@@ -236,7 +240,8 @@ TEST(IdentifyFit, LowBandLogNamesTheGroupsItDoesNotExcite) {
   const identify::ExcitationRun run = identify::run_excitation(s, e);
   identify::FitOptions o;
   o.max_relative_std_error = 0.05;
-  const std::string msg = expect_identify_error([&] { (void)identify::identify_axis(run.log, s, o, "slow"); });
+  const std::string msg =
+      expect_identify_error([&] { (void)identify::identify_axis(run.log, s, o, "slow"); });
   EXPECT_NE(msg.find("too poorly excited to identify"), std::string::npos) << msg;
   EXPECT_NE(msg.find("h2 ("), std::string::npos) << msg;
   EXPECT_NE(msg.find("relative standard error"), std::string::npos) << msg;
@@ -254,8 +259,8 @@ TEST(IdentifyFit, OptionsAreChecked) {
 
 TEST(IdentifyExcitation, TableAndOverridesAreRead) {
   std::vector<io::Override> rest;
-  const auto e = identify::parse_excitation("[excitation]\nsignal = \"multisine\"\namplitude_mA = 2.5\n", "f.toml",
-                                            {{"excitation.tones", "12"}, {"plant.m", "11"}}, rest);
+  const auto e = identify::parse_excitation("[excitation]\nsignal = \"multisine\"\namplitude_mA = 2.5\n",
+                                            "f.toml", {{"excitation.tones", "12"}, {"plant.m", "11"}}, rest);
   EXPECT_EQ(e.signal, identify::ExcitationSignal::Multisine);
   EXPECT_EQ(e.amplitude_mA, 2.5);
   EXPECT_EQ(e.tones, 12);
@@ -284,10 +289,12 @@ TEST(IdentifyExcitation, BadSettingsAreNamed) {
             "f.toml: excitation.amplitud_mA: unknown setting; did you mean excitation.amplitude_mA?");
   EXPECT_EQ(msg("[excitation]\nsignal = \"prbs\"\n"),
             "f.toml: excitation.signal: must be one of: chirp, multisine (got prbs)");
-  EXPECT_EQ(msg("", {{"excitation.amplitude_mA", "-1"}}), "excitation.amplitude_mA: must be finite and > 0 (got -1)");
+  EXPECT_EQ(msg("", {{"excitation.amplitude_mA", "-1"}}),
+            "excitation.amplitude_mA: must be finite and > 0 (got -1)");
   EXPECT_EQ(msg("[excitation]\nf_start_Hz = 10.0\nf_end_Hz = 5.0\n"),
             "excitation.f_end_Hz: must be > excitation.f_start_Hz = 10 (got 5)");
-  EXPECT_EQ(msg("[excitation]\nf_end_Hz = 600.0\n"), "excitation.f_end_Hz: must be < half the sample rate, 500 Hz (got 600)");
+  EXPECT_EQ(msg("[excitation]\nf_end_Hz = 600.0\n"),
+            "excitation.f_end_Hz: must be < half the sample rate, 500 Hz (got 600)");
   EXPECT_EQ(msg("[excitation]\nsetpoint_m = 0.03\n"),
             "excitation.setpoint_m: must be inside half the stroke, |x| < 0.0215 m (got 0.03)");
 }

@@ -20,8 +20,12 @@ struct SettingsJson {
   void number(double& x, const param::Info& i, const param::Range&) {
     *out += fmt::format("  \"{}\": {},\n", i.name, param::format_number(x));
   }
-  void integer(int& x, const param::Info& i, const param::Range&) { *out += fmt::format("  \"{}\": {},\n", i.name, x); }
-  void flag(bool& x, const param::Info& i) { *out += fmt::format("  \"{}\": {},\n", i.name, x ? "true" : "false"); }
+  void integer(int& x, const param::Info& i, const param::Range&) {
+    *out += fmt::format("  \"{}\": {},\n", i.name, x);
+  }
+  void flag(bool& x, const param::Info& i) {
+    *out += fmt::format("  \"{}\": {},\n", i.name, x ? "true" : "false");
+  }
   template <class E>
   void choice(E& x, const param::Info& i, const param::Choices<E>& c) {
     *out += fmt::format("  \"{}\": \"{}\",\n", i.name, c.name_of(x));
@@ -36,8 +40,9 @@ void add_excite_command(CLI::App& app, Runner& run) {
     std::vector<std::string> sets;
   };
   auto opt = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("excite", "Run the [excitation] experiment on the scenario's simulated axis; writes "
-                                           "DIR/log.csv, profile.csv, excitation.json");
+  auto* cmd = app.add_subcommand("excite",
+                                 "Run the [excitation] experiment on the scenario's simulated axis; writes "
+                                 "DIR/log.csv, profile.csv, excitation.json");
   cmd->add_option("file", opt->file, "scenario file (TOML) with an optional [excitation] table")->required();
   cmd->add_option("--out", opt->out, "output directory")->required();
   cmd->add_option("--set", opt->sets, "override a key, excitation.* or a scenario key (repeatable)");
@@ -57,12 +62,14 @@ void add_excite_command(CLI::App& app, Runner& run) {
       SettingsJson j{&settings};
       identify::ExcitationSettings copy = e;
       copy.describe(j);
-      settings += fmt::format("  \"sample_time_s\": {},\n  \"rows\": {}\n}}\n", param::format_number(s.axis.sample_time_s),
-                              r.log.size());
-      io::publish_directory(opt->out, {io::OutputFile("log.csv", identify::axis_log_csv(r.log)),
-                                       io::OutputFile("profile.csv", identify::excitation_profile_csv(e, s.axis.sample_time_s)),
-                                       io::OutputFile("excitation.json", std::move(settings))});
-      fmt::print("{}: {} rows over {:.4g} s -> {}/log.csv\n", opt->file, r.log.size(), e.duration_s, opt->out);
+      settings += fmt::format("  \"sample_time_s\": {},\n  \"rows\": {}\n}}\n",
+                              param::format_number(s.axis.sample_time_s), r.log.size());
+      io::publish_directory(
+          opt->out, {io::OutputFile("log.csv", identify::axis_log_csv(r.log)),
+                     io::OutputFile("profile.csv", identify::excitation_profile_csv(e, s.axis.sample_time_s)),
+                     io::OutputFile("excitation.json", std::move(settings))});
+      fmt::print("{}: {} rows over {:.4g} s -> {}/log.csv\n", opt->file, r.log.size(), e.duration_s,
+                 opt->out);
       return kExitOk;
     };
   });

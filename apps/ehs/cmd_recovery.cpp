@@ -19,17 +19,22 @@ void add_recovery_command(CLI::App& app, Runner& run) {
     identify::RecoveryOptions r;
   };
   auto opt = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("recovery", "Recovery study of ehs identify on seeded simulated plants; writes "
-                                             "DIR/recovery.md and recovery.csv");
+  auto* cmd = app.add_subcommand("recovery",
+                                 "Recovery study of ehs identify on seeded simulated plants; writes "
+                                 "DIR/recovery.md and recovery.csv");
   cmd->add_option("file", opt->file, "scenario file (TOML) with an optional [excitation] table")->required();
   cmd->add_option("--out", opt->out, "output directory")->required();
-  cmd->add_option("--draws", opt->r.draws, "number of true plants drawn")->capture_default_str()->check(CLI::Range(1, 10000));
+  cmd->add_option("--draws", opt->r.draws, "number of true plants drawn")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 10000));
   cmd->add_option("--seed", opt->r.seed, "seed: draw i depends only on (seed, i)")->capture_default_str();
   cmd->add_option("--relative", opt->r.relative, "half-width of the uniform draw of each plant parameter")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 0.9));
-  cmd->add_option("--position-noise-m", opt->r.position_noise_m, "position noise before the ADC [m]")->capture_default_str();
-  cmd->add_option("--pressure-noise-Pa", opt->r.pressure_noise_Pa, "load-pressure noise [Pa]")->capture_default_str();
+  cmd->add_option("--position-noise-m", opt->r.position_noise_m, "position noise before the ADC [m]")
+      ->capture_default_str();
+  cmd->add_option("--pressure-noise-Pa", opt->r.pressure_noise_Pa, "load-pressure noise [Pa]")
+      ->capture_default_str();
   cmd->add_option("--set", opt->sets, "override a key, excitation.* or a scenario key (repeatable)");
   cmd->callback([&run, opt] {
     run = [opt] {

@@ -1,6 +1,7 @@
 #include "ehs/identify/excitation.hpp"
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +9,6 @@
 #include <map>
 #include <numbers>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "ehs/sim/sampled_loop.hpp"
 #include "ehs/sim/sensors.hpp"
@@ -25,7 +25,8 @@ std::string ExcitationSettings::validate(double ts, double stroke_m, std::string
     return fmt::format("{}f_end_Hz: must be < half the sample rate, {} Hz (got {})", p, 0.5 / ts, f_end_Hz);
   }
   if (!(std::abs(setpoint_m) < 0.5 * stroke_m)) {
-    return fmt::format("{}setpoint_m: must be inside half the stroke, |x| < {} m (got {})", p, 0.5 * stroke_m, setpoint_m);
+    return fmt::format("{}setpoint_m: must be inside half the stroke, |x| < {} m (got {})", p, 0.5 * stroke_m,
+                       setpoint_m);
   }
   return {};
 }
@@ -35,7 +36,8 @@ ExcitationGenerator::ExcitationGenerator(const ExcitationSettings& e) : e_(e) {
   const int n = e.tones;
   double last = 0.0;
   for (int i = 1; i <= n; ++i) {
-    const double f = n == 1 ? e.f_start_Hz : e.f_start_Hz * std::pow(e.f_end_Hz / e.f_start_Hz, (i - 1.0) / (n - 1.0));
+    const double f =
+        n == 1 ? e.f_start_Hz : e.f_start_Hz * std::pow(e.f_end_Hz / e.f_start_Hz, (i - 1.0) / (n - 1.0));
     const double h = std::max(1.0, std::round(f / e.f_start_Hz)) * e.f_start_Hz;  // a harmonic of f0
     if (h <= last) continue;
     last = h;
@@ -55,7 +57,8 @@ ExcitationGenerator::ExcitationGenerator(const ExcitationSettings& e) : e_(e) {
 
 double ExcitationGenerator::raw(double t) const noexcept {
   double s = 0.0;
-  for (std::size_t i = 0; i < f_Hz_.size(); ++i) s += std::sin(2.0 * std::numbers::pi * f_Hz_[i] * t + phase_[i]);
+  for (std::size_t i = 0; i < f_Hz_.size(); ++i)
+    s += std::sin(2.0 * std::numbers::pi * f_Hz_[i] * t + phase_[i]);
   return s;
 }
 
@@ -63,13 +66,15 @@ double ExcitationGenerator::current_mA(double t) const noexcept {
   const double fade = e_.fade_s > 0.0 ? std::min(1.0, t / e_.fade_s) : 1.0;
   if (e_.signal == ExcitationSignal::Chirp) {
     const double r = e_.f_end_Hz / e_.f_start_Hz, T = e_.duration_s;
-    const double phase = 2.0 * std::numbers::pi * e_.f_start_Hz * T * (std::pow(r, t / T) - 1.0) / std::log(r);
+    const double phase =
+        2.0 * std::numbers::pi * e_.f_start_Hz * T * (std::pow(r, t / T) - 1.0) / std::log(r);
     return fade * e_.amplitude_mA * std::sin(phase);
   }
   return fade * e_.amplitude_mA * scale_ * raw(t);
 }
 
-ExcitationController::ExcitationController(const ExcitationSettings& e, double ts, double rated, double stroke)
+ExcitationController::ExcitationController(const ExcitationSettings& e, double ts, double rated,
+                                           double stroke)
     : e_(e), gen_(e), ts_(ts), rated_(rated), stroke_(stroke) {}
 
 rt::Status ExcitationController::step(const rt::AxisInput& in, rt::AxisOutput& out) noexcept {
@@ -140,8 +145,8 @@ class Reader {
     if (auto* g = take(i)) {
       auto v = g->first->value_exact<std::string>();
       if (!v || !c.parse(*v, x)) {
-        throw io::ScenarioError(fmt::format("{}: excitation.{}: must be {} (got {})", g->second, i.name, c.text(),
-                                            v ? *v : std::string("a non-string")));
+        throw io::ScenarioError(fmt::format("{}: excitation.{}: must be {} (got {})", g->second, i.name,
+                                            c.text(), v ? *v : std::string("a non-string")));
       }
     }
   }
@@ -153,8 +158,9 @@ class Reader {
     e.describe(nv);
     const auto& [key, g] = *given_.begin();
     const auto near = io::nearest_name(key, names);
-    throw io::ScenarioError(fmt::format("{}: excitation.{}: unknown setting{}", g.second, key,
-                                        near.distance <= 2 ? fmt::format("; did you mean excitation.{}?", near.name) : ""));
+    throw io::ScenarioError(
+        fmt::format("{}: excitation.{}: unknown setting{}", g.second, key,
+                    near.distance <= 2 ? fmt::format("; did you mean excitation.{}?", near.name) : ""));
   }
 
  private:
@@ -197,9 +203,11 @@ ExcitationSettings parse_excitation(const std::string& text, const std::string& 
       continue;
     }
     try {
-      docs.push_back(toml::parse(std::string_view(docs_text.emplace_back("v = " + o.value)), std::string_view("--set")));
+      docs.push_back(
+          toml::parse(std::string_view(docs_text.emplace_back("v = " + o.value)), std::string_view("--set")));
     } catch (const toml::parse_error&) {
-      docs.push_back(toml::parse(std::string_view(docs_text.emplace_back("v = \"" + o.value + "\"")), std::string_view("--set")));  // a bare word: a choice's name
+      docs.push_back(toml::parse(std::string_view(docs_text.emplace_back("v = \"" + o.value + "\"")),
+                                 std::string_view("--set")));  // a bare word: a choice's name
     }
     given[o.key.substr(11)] = {docs.back().get("v"), "--set " + o.key};
   }
@@ -220,11 +228,12 @@ ExcitationSettings load_excitation(const std::string& path, const std::vector<io
 }
 
 ExcitationRun run_excitation(const io::Scenario& s, const ExcitationSettings& e) {
-  if (auto err = e.validate(s.axis.sample_time_s, s.axis.stroke_m); !err.empty()) throw io::ScenarioError(err);
+  if (auto err = e.validate(s.axis.sample_time_s, s.axis.stroke_m); !err.empty())
+    throw io::ScenarioError(err);
   sim::SampledLoopSpec spec = io::sampled_spec(s);
   spec.duration_s = e.duration_s;
-  spec.max_trace_rows = std::max<std::int64_t>(spec.max_trace_rows,
-                                               static_cast<std::int64_t>(e.duration_s / s.axis.sample_time_s) + 2);
+  spec.max_trace_rows = std::max<std::int64_t>(
+      spec.max_trace_rows, static_cast<std::int64_t>(e.duration_s / s.axis.sample_time_s) + 2);
   // At rest at the set point, holding the load (x3 = F_L / A_p of the true plant).
   spec.x0 = {e.setpoint_m, 0.0, sim::load_force_N(spec.load, 0.0) / spec.true_params.Ap_m2};
   ExcitationController c(e, s.axis.sample_time_s, s.axis.rated_current_mA, s.axis.stroke_m);
@@ -265,8 +274,12 @@ struct KeyRows {
   void row(const param::Info& i, const std::string& def, const std::string& rule) {
     out += fmt::format("| `excitation.{}` | {} | {} | {} | {} |\n", i.name, i.unit, def, rule, i.doc);
   }
-  void number(double& x, const param::Info& i, const param::Range& r) { row(i, param::format_number(x), r.text()); }
-  void integer(int& x, const param::Info& i, const param::Range& r) { row(i, std::to_string(x), r.text(true)); }
+  void number(double& x, const param::Info& i, const param::Range& r) {
+    row(i, param::format_number(x), r.text());
+  }
+  void integer(int& x, const param::Info& i, const param::Range& r) {
+    row(i, std::to_string(x), r.text(true));
+  }
   void flag(bool& x, const param::Info& i) { row(i, x ? "true" : "false", "true or false"); }
   template <class E>
   void choice(E& x, const param::Info& i, const param::Choices<E>& c) {

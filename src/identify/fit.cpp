@@ -7,9 +7,9 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cmath>
 #include <memory>
 #include <numeric>
 
@@ -28,7 +28,7 @@ model::PlantParams Model6::plant_of(const std::array<double, kGroups>& g, const 
   p.k_N_per_m = g[A1] * p.m_kg;
   p.b_Ns_per_m = g[A2] * p.m_kg;
   p.beta_e_Pa = g[H2] * base.Vt_m3 / (4.0 * base.Ap_m2);  // h2 = 4 beta_e A_p / V_t
-  const double ctl = g[H3] * base.Ap_m2 / g[H2];            // h3 / h2 = C_tl / A_p
+  const double ctl = g[H3] * base.Ap_m2 / g[H2];          // h3 / h2 = C_tl / A_p
   const double ctl_base = base.Cil_m5_per_Ns + 0.5 * base.Cel_m5_per_Ns;
   if (ctl_base > 0.0) {
     p.Cil_m5_per_Ns = base.Cil_m5_per_Ns * ctl / ctl_base;
@@ -38,7 +38,8 @@ model::PlantParams Model6::plant_of(const std::array<double, kGroups>& g, const 
     p.Cel_m5_per_Ns = 0.0;
   }
   // b_u = 4 beta_e C_d w k_v / (V_t sqrt(rho))
-  p.kv_m_per_mA = g[BU] * base.Vt_m3 * std::sqrt(base.rho_kg_per_m3) / (4.0 * p.beta_e_Pa * base.Cd * base.w_m);
+  p.kv_m_per_mA =
+      g[BU] * base.Vt_m3 * std::sqrt(base.rho_kg_per_m3) / (4.0 * p.beta_e_Pa * base.Cd * base.w_m);
   return p;
 }
 
@@ -47,12 +48,16 @@ std::string FitOptions::validate() const {
     return fmt::format("identify.{}: must be {} (got {})", key, rule, v);
   };
   if (!(segment_s >= 0.05 && segment_s <= 5.0)) return bad("segment_s", "in [0.05, 5]", segment_s);
-  if (!(huber_delta > 0.0 && std::isfinite(huber_delta))) return bad("huber_delta", "finite and > 0", huber_delta);
-  if (!(max_step_omega > 0.0 && max_step_omega <= 1.0)) return bad("max_step_omega", "in (0, 1]", max_step_omega);
+  if (!(huber_delta > 0.0 && std::isfinite(huber_delta)))
+    return bad("huber_delta", "finite and > 0", huber_delta);
+  if (!(max_step_omega > 0.0 && max_step_omega <= 1.0))
+    return bad("max_step_omega", "in (0, 1]", max_step_omega);
   if (max_iterations < 1 || max_iterations > 1000) return bad("max_iterations", "in 1..1000", max_iterations);
-  if (!(bound_factor > 1.0 && std::isfinite(bound_factor))) return bad("bound_factor", "finite and > 1", bound_factor);
+  if (!(bound_factor > 1.0 && std::isfinite(bound_factor)))
+    return bad("bound_factor", "finite and > 1", bound_factor);
   if (!(max_relative_std_error > 0.0)) return bad("max_relative_std_error", "> 0", max_relative_std_error);
-  if (savgol_half_width < 2 || savgol_half_width > 200) return bad("savgol_half_width", "in 2..200", savgol_half_width);
+  if (savgol_half_width < 2 || savgol_half_width > 200)
+    return bad("savgol_half_width", "in 2..200", savgol_half_width);
   return {};
 }
 
@@ -90,16 +95,21 @@ std::array<std::vector<double>, 3> savitzky_golay(const std::vector<double>& y, 
 
 namespace {
 
-double mean_dt(const AxisLog& log) { return (log.t_s.back() - log.t_s.front()) / static_cast<double>(log.size() - 1); }
+double mean_dt(const AxisLog& log) {
+  return (log.t_s.back() - log.t_s.front()) / static_cast<double>(log.size() - 1);
+}
 
 double friction_N(const sim::FrictionParams& f, double v) { return sim::friction_force_N(f, v); }
 
-bool plausible(double v, double nominal) { return std::isfinite(v) && v > nominal / 4.0 && v < nominal * 4.0; }
+bool plausible(double v, double nominal) {
+  return std::isfinite(v) && v > nominal / 4.0 && v < nominal * 4.0;
+}
 
 }  // namespace
 
-bool equation_error_start(const AxisLog& log, const Model6::Known& known, const std::array<double, Model6::kGroups>& nominal,
-                          int half_width, std::array<double, Model6::kGroups>& out, std::string& why) {
+bool equation_error_start(const AxisLog& log, const Model6::Known& known,
+                          const std::array<double, Model6::kGroups>& nominal, int half_width,
+                          std::array<double, Model6::kGroups>& out, std::string& why) {
   using M6 = Model6;
   if (!log.has_pressure()) {
     why = "no load-pressure column: the equation error needs P_L";
@@ -160,7 +170,7 @@ struct Shared {
   typename Model::Known known;
   std::array<double, Model::kGroups> start{};
   std::array<double, Model::kGroups> scale{};  ///< non-log groups: value = scale * parameter
-  std::vector<int> substeps;                    ///< per interval k -> k+1
+  std::vector<int> substeps;                   ///< per interval k -> k+1
   double sigma_y = 1e-6, sigma_p = 1e4;
   double delta = 3.0;
   std::array<double, Model::kStates> cont_sigma{};
@@ -220,7 +230,8 @@ void simulate(const Shared<Model>& s, const Segment& seg, const T* g, const T* x
 }
 
 template <class Model, class T>
-void segment_residuals(const Shared<Model>& s, const Segment& seg, const T* q, const T* x0, const T* x1, T* r) {
+void segment_residuals(const Shared<Model>& s, const Segment& seg, const T* q, const T* x0, const T* x1,
+                       T* r) {
   T g[Model::kGroups];
   groups_from(s, q, g);
   T xe[Model::kStates];
@@ -231,7 +242,8 @@ void segment_residuals(const Shared<Model>& s, const Segment& seg, const T* q, c
     if (s.pressure) r[i++] = huber((x[2] - log.load_pressure_Pa[k]) / s.sigma_p, s.delta);
   });
   if (x1 != nullptr) {
-    for (std::size_t j = 0; j < Model::kStates; ++j) r[i++] = (xe[j] - x1[j] * Model::kStateScale[j]) / s.cont_sigma[j];
+    for (std::size_t j = 0; j < Model::kStates; ++j)
+      r[i++] = (xe[j] - x1[j] * Model::kStateScale[j]) / s.cont_sigma[j];
   }
 }
 
@@ -296,7 +308,8 @@ Eigen::MatrixXd group_information(ceres::Problem& problem, double* q, std::size_
 }
 
 template <class Model>
-FitResult fit_impl(const AxisLog& log, const typename Model::Known& known, const std::array<double, Model::kGroups>& nominal,
+FitResult fit_impl(const AxisLog& log, const typename Model::Known& known,
+                   const std::array<double, Model::kGroups>& nominal,
                    const std::array<double, Model::kGroups>& start, const FitOptions& o) {
   constexpr std::size_t G = Model::kGroups, NS = Model::kStates;
   const auto t_begin = std::chrono::steady_clock::now();
@@ -344,10 +357,12 @@ FitResult fit_impl(const AxisLog& log, const typename Model::Known& known, const
       pl = ps[k];
     } else {
       const double ff = sim::friction_force_N(known.friction, v);
-      pl = (a + start[Model::A1] * x + start[Model::A2] * v) / start[Model::A3] + (start[Model::FL] + ff) / known.Ap_m2;
+      pl = (a + start[Model::A1] * x + start[Model::A2] * v) / start[Model::A3] +
+           (start[Model::FL] + ff) / known.Ap_m2;
     }
     states[j] = {x, v, std::clamp(pl, -0.95 * known.Ps_Pa, 0.95 * known.Ps_Pa)};
-    for (std::size_t i = 0; i < NS; ++i) states[j][i] /= Model::kStateScale[i];  // the parameters are scaled states
+    for (std::size_t i = 0; i < NS; ++i)
+      states[j][i] /= Model::kStateScale[i];  // the parameters are scaled states
   }
 
   std::array<double, G> q{};
@@ -367,7 +382,8 @@ FitResult fit_impl(const AxisLog& log, const typename Model::Known& known, const
     for (auto& st : states) problem->AddParameterBlock(st.data(), static_cast<int>(NS));
     for (std::size_t j = 0; j < segs.size(); ++j) {
       const Segment& sg = segs[j];
-      const int nres = static_cast<int>((sg.end - sg.begin) * (sh->pressure ? 2 : 1) + (sg.has_next ? NS : 0));
+      const int nres =
+          static_cast<int>((sg.end - sg.begin) * (sh->pressure ? 2 : 1) + (sg.has_next ? NS : 0));
       if (sg.has_next) {
         auto* cf = new ceres::AutoDiffCostFunction<SegmentCost<Model>, ceres::DYNAMIC, G, NS, NS>(
             new SegmentCost<Model>{sh.get(), sg}, nres);
@@ -410,11 +426,13 @@ FitResult fit_impl(const AxisLog& log, const typename Model::Known& known, const
       std::fprintf(stderr, "identify pass %d: %s\n", pass, summary.BriefReport().c_str());
       std::array<double, G> gg;
       groups_from(*sh, q.data(), gg.data());
-      for (std::size_t k = 0; k < G; ++k) std::fprintf(stderr, "  %s = %.6g (start %.6g)\n", Model::kInfo[k].name.data(), gg[k], start[k]);
+      for (std::size_t k = 0; k < G; ++k)
+        std::fprintf(stderr, "  %s = %.6g (start %.6g)\n", Model::kInfo[k].name.data(), gg[k], start[k]);
     }
     if (pass == 0) res.initial_cost = summary.initial_cost;
     res.iterations += summary.iterations.size();
-    if (!std::isfinite(summary.final_cost)) throw IdentifyError("identify: the fit diverged (non-finite cost)");
+    if (!std::isfinite(summary.final_cost))
+      throw IdentifyError("identify: the fit diverged (non-finite cost)");
 
     // Residuals at the estimate, in physical units.
     std::array<double, G> g;
@@ -464,10 +482,11 @@ FitResult fit_impl(const AxisLog& log, const typename Model::Known& known, const
     Eigen::Index worst = 0;
     w.maxCoeff(&worst);
     const auto& gi = Model::kInfo[static_cast<std::size_t>(worst)];
-    throw IdentifyError(fmt::format(
-        "identify: group {} ({}) is not identifiable from this log: the information matrix is singular in its "
-        "direction; {}",
-        gi.name, gi.meaning, gi.needs));
+    throw IdentifyError(
+        fmt::format("identify: group {} ({}) is not identifiable from this log: the information matrix is "
+                    "singular in its "
+                    "direction; {}",
+                    gi.name, gi.meaning, gi.needs));
   }
   std::array<double, G> g;
   groups_from(*sh, q.data(), g.data());
@@ -505,8 +524,9 @@ FitResult fit_impl(const AxisLog& log, const typename Model::Known& known, const
       e.rel_std_error = e.std_error / std::max(std::abs(e.value), 0.01 * known.Ap_m2 * known.Ps_Pa);
     }
     if (!(e.rel_std_error <= o.max_relative_std_error)) {
-      poorly += fmt::format("{}{} ({}): relative standard error {:.3g} % > {:.3g} %; {}", poorly.empty() ? "" : "; ",
-                            gi.name, gi.meaning, 100.0 * e.rel_std_error, 100.0 * o.max_relative_std_error, gi.needs);
+      poorly += fmt::format("{}{} ({}): relative standard error {:.3g} % > {:.3g} %; {}",
+                            poorly.empty() ? "" : "; ", gi.name, gi.meaning, 100.0 * e.rel_std_error,
+                            100.0 * o.max_relative_std_error, gi.needs);
     }
     res.groups.push_back(std::move(e));
   }
@@ -518,8 +538,8 @@ FitResult fit_impl(const AxisLog& log, const typename Model::Known& known, const
 
 }  // namespace
 
-FitResult fit_model6(const AxisLog& log, const Model6::Known& known, const std::array<double, Model6::kGroups>& nominal,
-                     const FitOptions& o) {
+FitResult fit_model6(const AxisLog& log, const Model6::Known& known,
+                     const std::array<double, Model6::kGroups>& nominal, const FitOptions& o) {
   if (auto e = o.validate(); !e.empty()) throw IdentifyError(e);
   // Ceres reports a rank-deficient covariance as a glog warning; the fit names the group itself.
   // Only when the host has not set glog up (then its settings are its own).
@@ -527,21 +547,24 @@ FitResult fit_model6(const AxisLog& log, const Model6::Known& known, const std::
   const double duration = log.t_s.back() - log.t_s.front();
   const double need = 2.0 * o.segment_s;
   if (log.size() < 50 || duration < need) {
-    throw IdentifyError(fmt::format("identify: the log is too short to identify the groups: {} rows over {:.4g} s; at "
-                                    "least 50 rows and 2 segments of identify.segment_s = {:.4g} s are needed",
-                                    log.size(), duration, o.segment_s));
+    throw IdentifyError(
+        fmt::format("identify: the log is too short to identify the groups: {} rows over {:.4g} s; at "
+                    "least 50 rows and 2 segments of identify.segment_s = {:.4g} s are needed",
+                    log.size(), duration, o.segment_s));
   }
   // The current must change: it is the only input.
   const auto [umin, umax] = std::minmax_element(log.current_mA.begin(), log.current_mA.end());
   if (*umax - *umin <= 0.0) {
-    throw IdentifyError(fmt::format("identify: group b_u (valve gain) and every other group are not excited: the column "
-                                    "current_mA is constant ({} mA) over the whole log",
-                                    *umin));
+    throw IdentifyError(
+        fmt::format("identify: group b_u (valve gain) and every other group are not excited: the column "
+                    "current_mA is constant ({} mA) over the whole log",
+                    *umin));
   }
   const auto [xmin, xmax] = std::minmax_element(log.position_m.begin(), log.position_m.end());
   if (*xmax - *xmin <= 0.0) {
-    throw IdentifyError("identify: group a1 (k/m) and the mechanical groups are not excited: the column position_m is "
-                        "constant over the whole log (the piston did not move)");
+    throw IdentifyError(
+        "identify: group a1 (k/m) and the mechanical groups are not excited: the column position_m is "
+        "constant over the whole log (the piston did not move)");
   }
   std::array<double, Model6::kGroups> start = nominal;
   FitResult r;

@@ -61,9 +61,10 @@ AxisLog parse_axis_log(const std::string& text, const std::string& origin) {
       if (head[i] == wanted[c]) idx[c] = i;
     }
     if (c < 3 && !idx[c]) {
-      bad_log(origin, fmt::format("line 1 (header): the required column '{}' is missing (required: {}, {}, {}; "
-                                  "optional: {})",
-                                  wanted[c], kLogTime, kLogCurrent, kLogPosition, kLogPressure));
+      bad_log(origin,
+              fmt::format("line 1 (header): the required column '{}' is missing (required: {}, {}, {}; "
+                          "optional: {})",
+                          wanted[c], kLogTime, kLogCurrent, kLogPosition, kLogPressure));
     }
   }
   AxisLog log;
@@ -78,8 +79,8 @@ AxisLog parse_axis_log(const std::string& text, const std::string& origin) {
       if (!idx[c]) continue;
       const std::size_t i = *idx[c];
       if (i >= f.size()) {
-        bad_log(origin, fmt::format("line {}, column '{}': missing (the row has {} fields, the header {})", line_no,
-                                    wanted[c], f.size(), head.size()));
+        bad_log(origin, fmt::format("line {}, column '{}': missing (the row has {} fields, the header {})",
+                                    line_no, wanted[c], f.size(), head.size()));
       }
       const auto v = parse_number(f[i]);
       if (!v) {
@@ -87,12 +88,14 @@ AxisLog parse_axis_log(const std::string& text, const std::string& origin) {
                                     std::string(f[i].substr(0, 40))));
       }
       if (!std::isfinite(*v)) {
-        bad_log(origin, fmt::format("line {}, column '{}': must be finite (got {}); identification needs every sample",
-                                    line_no, wanted[c], std::string(f[i].substr(0, 40))));
+        bad_log(
+            origin,
+            fmt::format("line {}, column '{}': must be finite (got {}); identification needs every sample",
+                        line_no, wanted[c], std::string(f[i].substr(0, 40))));
       }
       if (c == 0 && !(*v > last_t)) {
-        bad_log(origin, fmt::format("line {}, column '{}': the time must increase strictly (got {} after {})", line_no,
-                                    wanted[c], *v, last_t));
+        bad_log(origin, fmt::format("line {}, column '{}': the time must increase strictly (got {} after {})",
+                                    line_no, wanted[c], *v, last_t));
       }
       if (c == 0) last_t = *v;
       dest[c]->push_back(*v);
@@ -100,13 +103,15 @@ AxisLog parse_axis_log(const std::string& text, const std::string& origin) {
   }
   if (log.t_s.empty()) bad_log(origin, "has no data row");
   // Nearly uniform sampling: the equation error's filters and the segments assume it.
-  const double dt = (log.t_s.back() - log.t_s.front()) / std::max<double>(1.0, static_cast<double>(log.size() - 1));
+  const double dt =
+      (log.t_s.back() - log.t_s.front()) / std::max<double>(1.0, static_cast<double>(log.size() - 1));
   for (std::size_t k = 1; k < log.size(); ++k) {
     const double d = log.t_s[k] - log.t_s[k - 1];
     if (d > 10.0 * dt) {
-      bad_log(origin, fmt::format("line {}, column '{}': a gap of {:.4g} s in the time stamps (the mean interval is "
-                                  "{:.4g} s); split the log at the gap",
-                                  k + 2, kLogTime, d, dt));
+      bad_log(origin,
+              fmt::format("line {}, column '{}': a gap of {:.4g} s in the time stamps (the mean interval is "
+                          "{:.4g} s); split the log at the gap",
+                          k + 2, kLogTime, d, dt));
     }
   }
   return log;
@@ -137,7 +142,8 @@ std::array<double, Model6::kGroups> nominal_groups(const io::Scenario& s) {
   return Model6::groups_of(s.plant, s.load.value_N);
 }
 
-Identification identify_axis(const AxisLog& log, const io::Scenario& s, const FitOptions& o, const std::string& origin) {
+Identification identify_axis(const AxisLog& log, const io::Scenario& s, const FitOptions& o,
+                             const std::string& origin) {
   Identification id;
   id.scenario = s;
   id.log_origin = origin;
@@ -188,7 +194,8 @@ std::string montecarlo_box_toml(const Identification& id, double sigmas) {
       {"uncertainty.kv", combo_std(f, {{M::BU, 1.0}, {M::H2, -1.0}})},
   };
   std::string t = fmt::format(
-      "\n[montecarlo]  # +-{:g} standard errors of the identification (docs/identification.md); the controller keeps "
+      "\n[montecarlo]  # +-{:g} standard errors of the identification (docs/identification.md); the "
+      "controller keeps "
       "the estimate\ndefault_relative = 0.0\n\n[montecarlo.ranges]\n",
       sigmas);
   for (const Row& r : rows) {
@@ -204,7 +211,8 @@ std::string montecarlo_box_toml(const Identification& id, double sigmas) {
 std::string identified_toml(const Identification& id, double sigmas) {
   std::string head = fmt::format(
       "# The axis identified by `ehs identify` from {} (docs/identification.md): [plant] is the estimate\n"
-      "# (groups a1..b_u and F_L of model (6); A_p, P_s, V_t, C_d, w, rho and the friction as in the scenario given),\n"
+      "# (groups a1..b_u and F_L of model (6); A_p, P_s, V_t, C_d, w, rho and the friction as in the "
+      "scenario given),\n"
       "# the simulated plant is the estimate (no uncertainty), [montecarlo] spans +-{:g} standard errors.\n",
       id.log_origin, sigmas);
   return head + io::to_toml(id.identified) + montecarlo_box_toml(id, sigmas);
@@ -217,15 +225,23 @@ std::string fit_json(const Identification& id, double sigmas) {
   json j;
   j["log"] = id.log_origin;
   j["model"] = "eq. (6) with friction (33) given and a constant load";
-  j["given"] = {{"Ap_m2", id.scenario.plant.Ap_m2}, {"Ps_Pa", id.scenario.plant.Ps_Pa}, {"friction", "scenario's [friction]"}};
+  j["given"] = {{"Ap_m2", id.scenario.plant.Ap_m2},
+                {"Ps_Pa", id.scenario.plant.Ps_Pa},
+                {"friction", "scenario's [friction]"}};
   j["start"] = f.start_source;
   json groups = json::array();
   const auto truth_nominal = nominal_groups(id.scenario);
   for (std::size_t k = 0; k < f.groups.size(); ++k) {
     const GroupEstimate& g = f.groups[k];
-    groups.push_back({{"name", g.name}, {"unit", g.unit}, {"meaning", g.meaning}, {"nominal", num(truth_nominal[k])},
-                      {"start", num(g.start)}, {"estimate", num(g.value)}, {"std_error", num(g.std_error)},
-                      {"relative_std_error", num(g.rel_std_error)}, {"ci95", {num(g.ci95_lo), num(g.ci95_hi)}},
+    groups.push_back({{"name", g.name},
+                      {"unit", g.unit},
+                      {"meaning", g.meaning},
+                      {"nominal", num(truth_nominal[k])},
+                      {"start", num(g.start)},
+                      {"estimate", num(g.value)},
+                      {"std_error", num(g.std_error)},
+                      {"relative_std_error", num(g.rel_std_error)},
+                      {"ci95", {num(g.ci95_lo), num(g.ci95_hi)}},
                       {"parameter", Model6::kInfo[k].log_parameter ? "log" : "linear"},
                       {"information", num(g.param_std > 0 ? 1.0 / (g.param_std * g.param_std) : 0.0)}});
   }
@@ -238,19 +254,28 @@ std::string fit_json(const Identification& id, double sigmas) {
   }
   j["correlation"] = corr;
   auto stats = [&](const ResidualStats& s, const char* unit) {
-    return json{{"samples", s.samples}, {"rms", num(s.rms)}, {"max_abs", num(s.max_abs)},
-                {"noise_level", num(s.noise_level)}, {"unit", unit}};
+    return json{{"samples", s.samples},
+                {"rms", num(s.rms)},
+                {"max_abs", num(s.max_abs)},
+                {"noise_level", num(s.noise_level)},
+                {"unit", unit}};
   };
   j["residuals"] = {{"position", stats(f.position, "m")}};
   if (f.pressure.samples > 0) j["residuals"]["load_pressure"] = stats(f.pressure, "Pa");
-  j["solver"] = {{"segments", f.segments},       {"rk4_substeps_per_sample", f.rk4_substeps},
-                 {"iterations", f.iterations},   {"initial_cost", num(f.initial_cost)},
+  j["solver"] = {{"segments", f.segments},          {"rk4_substeps_per_sample", f.rk4_substeps},
+                 {"iterations", f.iterations},      {"initial_cost", num(f.initial_cost)},
                  {"final_cost", num(f.final_cost)}, {"variance_factor", num(f.variance_factor)},
-                 {"time_s", num(f.solve_time_s)}, {"termination", f.termination}};
+                 {"time_s", num(f.solve_time_s)},   {"termination", f.termination}};
   j["montecarlo_sigmas"] = sigmas;
   const auto& p = id.identified.plant;
-  j["plant"] = {{"m", p.m_kg},           {"k", p.k_N_per_m}, {"b", p.b_Ns_per_m},        {"beta_e", p.beta_e_Pa},
-                {"Cil", p.Cil_m5_per_Ns}, {"Cel", p.Cel_m5_per_Ns}, {"kv", p.kv_m_per_mA}, {"load_N", id.identified.load.value_N}};
+  j["plant"] = {{"m", p.m_kg},
+                {"k", p.k_N_per_m},
+                {"b", p.b_Ns_per_m},
+                {"beta_e", p.beta_e_Pa},
+                {"Cil", p.Cil_m5_per_Ns},
+                {"Cel", p.Cel_m5_per_Ns},
+                {"kv", p.kv_m_per_mA},
+                {"load_N", id.identified.load.value_N}};
   return j.dump(2) + "\n";
 }
 
@@ -262,8 +287,10 @@ std::string fit_csv(const Identification& id, const AxisLog& log) {
   for (std::size_t k = 0; k < Model6::kGroups; ++k) g[k] = f.groups[k].value;
   const Model6::Known known = known_of(id.scenario);
   const int sub = static_cast<int>(std::max<std::size_t>(1, f.rk4_substeps));
-  std::string out = log.has_pressure() ? "time_s,position_m,simulated_position_m,load_pressure_Pa,simulated_load_pressure_Pa\n"
-                                       : "time_s,position_m,simulated_position_m\n";
+  std::string out =
+      log.has_pressure()
+          ? "time_s,position_m,simulated_position_m,load_pressure_Pa,simulated_load_pressure_Pa\n"
+          : "time_s,position_m,simulated_position_m\n";
   std::array<double, 3> x{};
   std::size_t seg = 0;
   for (std::size_t k = 0; k < log.size(); ++k) {
@@ -289,7 +316,8 @@ std::string fit_csv(const Identification& id, const AxisLog& log) {
   return out;
 }
 
-std::vector<io::OutputFile> identification_files(const Identification& id, const AxisLog& log, double sigmas) {
+std::vector<io::OutputFile> identification_files(const Identification& id, const AxisLog& log,
+                                                 double sigmas) {
   std::vector<io::OutputFile> files;
   files.emplace_back("identified.toml", identified_toml(id, sigmas));
   files.emplace_back("fit.json", fit_json(id, sigmas));

@@ -24,7 +24,8 @@ double median(std::vector<double> v) {
 
 RecoveryStudy run_recovery_study(const io::Scenario& base, const RecoveryOptions& o) {
   if (o.draws < 1) throw io::ScenarioError("recovery: draws must be >= 1");
-  if (!(o.relative >= 0.0 && o.relative < 1.0)) throw io::ScenarioError("recovery: relative must be in [0, 1)");
+  if (!(o.relative >= 0.0 && o.relative < 1.0))
+    throw io::ScenarioError("recovery: relative must be in [0, 1)");
   if (!(o.position_noise_m >= 0.0) || !(o.pressure_noise_Pa >= 0.0)) {
     throw io::ScenarioError("recovery: the noise levels must be >= 0");
   }
@@ -92,8 +93,10 @@ std::string recovery_markdown(const RecoveryStudy& r) {
   std::size_t failed = 0;
   for (const auto& d : r.draws) failed += !d.error.empty();
   std::string t = fmt::format(
-      "{} draws (seed {}), plant parameters uniform within +-{:g} % (A_p, P_s given), {} excitation of {:g} mA over "
-      "{:g}-{:g} Hz for {:g} s, position noise {:g} um before the ADC, pressure noise {:g} kPa; {} draws refused or "
+      "{} draws (seed {}), plant parameters uniform within +-{:g} % (A_p, P_s given), {} excitation of {:g} "
+      "mA over "
+      "{:g}-{:g} Hz for {:g} s, position noise {:g} um before the ADC, pressure noise {:g} kPa; {} draws "
+      "refused or "
       "failed; median fit time {:.2f} s.\n\n",
       r.draws.size(), o.seed, 100.0 * o.relative,
       o.excitation.signal == ExcitationSignal::Chirp ? "chirp" : "multisine", o.excitation.amplitude_mA,
@@ -113,8 +116,9 @@ std::string recovery_csv(const RecoveryStudy& r) {
   for (const auto& d : r.draws) {
     for (std::size_t k = 0; k < Model6::kGroups; ++k) {
       if (d.error.empty()) {
-        t += fmt::format("{},{},{:.10g},{:.10g},{:.6g},{:.10g},{:.10g},{},{:.4f},\n", d.index, Model6::kInfo[k].name,
-                         d.truth[k], d.estimate[k], (d.estimate[k] - d.truth[k]) / d.truth[k], d.ci_lo[k], d.ci_hi[k],
+        t += fmt::format("{},{},{:.10g},{:.10g},{:.6g},{:.10g},{:.10g},{},{:.4f},\n", d.index,
+                         Model6::kInfo[k].name, d.truth[k], d.estimate[k],
+                         (d.estimate[k] - d.truth[k]) / d.truth[k], d.ci_lo[k], d.ci_hi[k],
                          d.truth[k] >= d.ci_lo[k] && d.truth[k] <= d.ci_hi[k] ? 1 : 0, d.fit_time_s);
       } else {
         std::string e = d.error;

@@ -43,26 +43,32 @@ struct ExcitationSettings {
   template <class V>
   void describe(V& v) {
     using namespace param;
-    v.choice(signal, {"signal", "-", "excitation on the valve current: exponential chirp or Schroeder multisine"},
-             Choices<ExcitationSignal>{{{"chirp", ExcitationSignal::Chirp}, {"multisine", ExcitationSignal::Multisine}}});
-    v.number(amplitude_mA, {"amplitude_mA", "mA", "peak current of the excitation (about 5-30 % of the rated current)"},
+    v.choice(signal,
+             {"signal", "-", "excitation on the valve current: exponential chirp or Schroeder multisine"},
+             Choices<ExcitationSignal>{
+                 {{"chirp", ExcitationSignal::Chirp}, {"multisine", ExcitationSignal::Multisine}}});
+    v.number(amplitude_mA,
+             {"amplitude_mA", "mA", "peak current of the excitation (about 5-30 % of the rated current)"},
              positive());
     v.number(f_start_Hz, {"f_start_Hz", "Hz", "lowest frequency of the band"}, positive("< f_end_Hz"));
-    v.number(f_end_Hz, {"f_end_Hz", "Hz",
-                        "highest frequency of the band (up to about 0.7 of the hydraulic natural frequency)"},
+    v.number(f_end_Hz,
+             {"f_end_Hz", "Hz",
+              "highest frequency of the band (up to about 0.7 of the hydraulic natural frequency)"},
              positive("> f_start_Hz, < half the sample rate"));
     v.integer(tones, {"tones", "-", "number of tones of the multisine"}, closed(1, 1000));
     v.number(duration_s, {"duration_s", "s", "length of the experiment"}, half_open(0.0, 3600.0));
     v.number(fade_s, {"fade_s", "s", "the excitation's amplitude rises linearly from 0 over this time"},
              non_negative());
-    v.number(position_gain_mA_per_m, {"position_gain_mA_per_m", "mA/m",
-                                      "gain K_p of the slow proportional position loop that keeps the piston in the stroke"},
+    v.number(position_gain_mA_per_m,
+             {"position_gain_mA_per_m", "mA/m",
+              "gain K_p of the slow proportional position loop that keeps the piston in the stroke"},
              non_negative());
     v.number(setpoint_m, {"setpoint_m", "m", "set point of the position loop"}, finite("inside the stroke"));
     v.flag(log_pressure, {"log_pressure", "-", "the log has the load pressure (through sensors.pressure)"});
   }
   /// Field rules and the cross-field rules (band order, Nyquist, stroke) for sample time Ts.
-  [[nodiscard]] std::string validate(double sample_time_s, double stroke_m, std::string_view prefix = "excitation.") const;
+  [[nodiscard]] std::string validate(double sample_time_s, double stroke_m,
+                                     std::string_view prefix = "excitation.") const;
 };
 
 /// The excitation e(t) [mA] (with its fade), without the position loop; prepared once (the
@@ -83,7 +89,8 @@ class ExcitationGenerator {
 /// Rejects a non-finite or out-of-stroke sample (current 0 for it).
 class ExcitationController final : public rt::AxisController {
  public:
-  ExcitationController(const ExcitationSettings& e, double sample_time_s, double rated_current_mA, double stroke_m);
+  ExcitationController(const ExcitationSettings& e, double sample_time_s, double rated_current_mA,
+                       double stroke_m);
   rt::Status step(const rt::AxisInput& in, rt::AxisOutput& out) noexcept override;
   void reset() noexcept override {}
   [[nodiscard]] double sample_time_s() const noexcept override { return ts_; }
@@ -97,16 +104,17 @@ class ExcitationController final : public rt::AxisController {
 /// The [excitation] table of the scenario file at `path` (defaults where absent) with the
 /// overrides whose key starts with "excitation." applied; the others are the scenario's and are
 /// returned in `scenario_overrides`. Throws io::ScenarioError naming the key and the rule.
-[[nodiscard]] ExcitationSettings load_excitation(const std::string& path, const std::vector<io::Override>& overrides,
+[[nodiscard]] ExcitationSettings load_excitation(const std::string& path,
+                                                 const std::vector<io::Override>& overrides,
                                                  std::vector<io::Override>& scenario_overrides);
 [[nodiscard]] ExcitationSettings parse_excitation(const std::string& toml_text, const std::string& origin,
                                                   const std::vector<io::Override>& overrides,
                                                   std::vector<io::Override>& scenario_overrides);
 
 struct ExcitationRun {
-  AxisLog log;                 ///< what the rig records
+  AxisLog log;                                ///< what the rig records
   std::vector<double> x1_true_m, x3_true_Pa;  ///< the simulator's true states (for tests and figures)
-  std::string message;         ///< why the run stopped early (empty: completed)
+  std::string message;                        ///< why the run stopped early (empty: completed)
   bool completed = true;
 };
 

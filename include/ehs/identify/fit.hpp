@@ -45,7 +45,7 @@ struct GroupInfo {
   std::string_view name;
   std::string_view unit;
   std::string_view meaning;
-  bool log_parameter;  ///< fitted as log(value / start); else as value / scale (may be <= 0)
+  bool log_parameter;      ///< fitted as log(value / start); else as value / scale (may be <= 0)
   std::string_view needs;  ///< what excites it (said when a log does not)
 };
 
@@ -71,7 +71,8 @@ struct Model6 {
        "leakage needs a load pressure held over seconds (a longer log, a load, or the pressure column)"},
       {"b_u", "Pa/(s sqrt(Pa) mA)", "4 beta_e C_d w k_v / (V_t sqrt(rho)): valve gain", true,
        "the valve gain needs a varying current"},
-      {"F_L", "N", "constant external load force", false, "the load needs a held pressure or the pressure column"},
+      {"F_L", "N", "constant external load force", false,
+       "the load needs a held pressure or the pressure column"},
   }};
 
   /// What the fit takes as given: A_p (the cylinder's drawing), P_s, the friction curve (33).
@@ -90,21 +91,23 @@ struct Model6 {
     const auto& f = k.friction;
     const T v = x[1];
     const T q = v / f.cs_m_per_s;
-    const T ff = f.fv_Ns_per_m * v + tanh(f.tanh_slope_s_per_m * v) * (f.fc_N + (f.fs_N - f.fc_N) * exp(-q * q));
+    const T ff =
+        f.fv_Ns_per_m * v + tanh(f.tanh_slope_s_per_m * v) * (f.fc_N + (f.fs_N - f.fc_N) * exp(-q * q));
     const T inv_m = g[A3] / k.Ap_m2;
     dx[0] = v;
     dx[1] = -g[A1] * x[0] - g[A2] * v + g[A3] * x[2] - inv_m * (g[FL] + ff);  // (5)
     const double sg = u > 0.0 ? 1.0 : (u < 0.0 ? -1.0 : 0.0);
     T drop = k.Ps_Pa - sg * x[2];
-    if (drop < T(1.0)) drop = T(1.0);                                        // beyond P_s: no flow
-    dx[2] = -g[H2] * v - g[H3] * x[2] + g[BU] * sqrt(drop) * u;               // (6)
+    if (drop < T(1.0)) drop = T(1.0);                            // beyond P_s: no flow
+    dx[2] = -g[H2] * v - g[H3] * x[2] + g[BU] * sqrt(drop) * u;  // (6)
   }
 
   /// The groups of a physical plant (with its constant load).
   [[nodiscard]] static std::array<double, kGroups> groups_of(const model::PlantParams& p, double load_N);
   /// A plant whose groups are g: m, k, b, beta_e, C_il, C_el, k_v from g; A_p, P_s, V_t, C_d, w,
   /// rho and the ratio C_il : C_el kept from `base`.
-  [[nodiscard]] static model::PlantParams plant_of(const std::array<double, kGroups>& g, const model::PlantParams& base);
+  [[nodiscard]] static model::PlantParams plant_of(const std::array<double, kGroups>& g,
+                                                   const model::PlantParams& base);
   /// Hydraulic natural frequency sqrt(a1 + a3 h2) [rad/s] (sets the RK4 step).
   [[nodiscard]] static double natural_frequency_rad_s(const std::array<double, kGroups>& g) {
     return std::sqrt(g[A1] + g[A3] * g[H2]);
@@ -113,26 +116,26 @@ struct Model6 {
 
 /// Settings of the fit (docs/identification.md).
 struct FitOptions {
-  double segment_s = 0.5;             ///< multiple-shooting segment length [s] (0.2-1 s)
-  double huber_delta = 3.0;           ///< Huber threshold in units of the residual's noise level
-  double max_step_omega = 0.4;        ///< RK4 sub-step h with omega_n h <= this
-  int max_iterations = 60;            ///< Levenberg-Marquardt iterations
-  double bound_factor = 4.0;          ///< log groups within [start / f, start * f]
+  double segment_s = 0.5;               ///< multiple-shooting segment length [s] (0.2-1 s)
+  double huber_delta = 3.0;             ///< Huber threshold in units of the residual's noise level
+  double max_step_omega = 0.4;          ///< RK4 sub-step h with omega_n h <= this
+  int max_iterations = 60;              ///< Levenberg-Marquardt iterations
+  double bound_factor = 4.0;            ///< log groups within [start / f, start * f]
   double max_relative_std_error = 0.2;  ///< a group less well determined than this: not identified
-  int savgol_half_width = 10;         ///< equation error: Savitzky-Golay half window [samples]
-  bool equation_error_start = true;   ///< false: start from the nominal groups
+  int savgol_half_width = 10;           ///< equation error: Savitzky-Golay half window [samples]
+  bool equation_error_start = true;     ///< false: start from the nominal groups
   [[nodiscard]] std::string validate() const;
 };
 
 /// One identified group.
 struct GroupEstimate {
   std::string name, unit, meaning;
-  double start = 0.0;        ///< starting value (equation error or nominal)
+  double start = 0.0;  ///< starting value (equation error or nominal)
   double value = 0.0;
-  double std_error = 0.0;    ///< in the group's unit (first order through the log for log groups)
+  double std_error = 0.0;      ///< in the group's unit (first order through the log for log groups)
   double rel_std_error = 0.0;  ///< std_error / |value|
   double ci95_lo = 0.0, ci95_hi = 0.0;
-  double param_std = 0.0;    ///< std of the fitted parameter (log groups: of log(value))
+  double param_std = 0.0;  ///< std of the fitted parameter (log groups: of log(value))
 };
 
 struct ResidualStats {
@@ -164,15 +167,18 @@ class IdentifyError : public std::runtime_error {
 /// Fits Model6 to the log. `nominal` gives the fallback start; `known` the given quantities.
 /// Throws IdentifyError for a log that cannot identify a group (naming it and why).
 [[nodiscard]] FitResult fit_model6(const AxisLog& log, const Model6::Known& known,
-                                   const std::array<double, Model6::kGroups>& nominal, const FitOptions& o = {});
+                                   const std::array<double, Model6::kGroups>& nominal,
+                                   const FitOptions& o = {});
 
 /// Equation-error starting values (needs the pressure column); false if not available or implausible
 /// (outside [nominal / 4, nominal * 4]); `why` says why.
-bool equation_error_start(const AxisLog& log, const Model6::Known& known, const std::array<double, Model6::kGroups>& nominal,
-                          int half_width, std::array<double, Model6::kGroups>& out, std::string& why);
+bool equation_error_start(const AxisLog& log, const Model6::Known& known,
+                          const std::array<double, Model6::kGroups>& nominal, int half_width,
+                          std::array<double, Model6::kGroups>& out, std::string& why);
 
 /// Savitzky-Golay (cubic) smoothing and derivatives at each sample of a (nearly) uniformly sampled
 /// signal; ends use the nearest full window. d[0] = value, d[1] = first, d[2] = second derivative.
-[[nodiscard]] std::array<std::vector<double>, 3> savitzky_golay(const std::vector<double>& y, double dt_s, int half_width);
+[[nodiscard]] std::array<std::vector<double>, 3> savitzky_golay(const std::vector<double>& y, double dt_s,
+                                                                int half_width);
 
 }  // namespace ehs::identify

@@ -34,8 +34,8 @@ inline constexpr const char* kLogPressure = "load_pressure_Pa";
 [[nodiscard]] std::array<double, Model6::kGroups> nominal_groups(const io::Scenario& s);
 
 struct Identification {
-  io::Scenario scenario;          ///< as given
-  io::Scenario identified;        ///< plant = the estimate, no uncertainty, constant load = the estimate
+  io::Scenario scenario;    ///< as given
+  io::Scenario identified;  ///< plant = the estimate, no uncertainty, constant load = the estimate
   FitResult fit;
   std::string log_origin;
 };

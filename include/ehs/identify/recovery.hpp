@@ -19,10 +19,10 @@ namespace ehs::identify {
 struct RecoveryOptions {
   std::size_t draws = 20;
   std::uint64_t seed = 1;
-  double relative = 0.2;             ///< half-width of the uniform draw of each plant parameter
-  double position_noise_m = 2e-6;    ///< added before the position ADC
-  double pressure_noise_Pa = 2e4;    ///< load-pressure sensor noise
-  ExcitationSettings excitation;     ///< the scenario file's [excitation] (or defaults)
+  double relative = 0.2;           ///< half-width of the uniform draw of each plant parameter
+  double position_noise_m = 2e-6;  ///< added before the position ADC
+  double pressure_noise_Pa = 2e4;  ///< load-pressure sensor noise
+  ExcitationSettings excitation;   ///< the scenario file's [excitation] (or defaults)
   FitOptions fit;
 };
 
