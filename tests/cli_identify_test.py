@@ -94,6 +94,48 @@ class Identify(unittest.TestCase):
                 os.path.join(self.tmp, "mc"), "--no-plots")
         self.assertEqual(r.returncode, 0, r.stderr)
 
+    def test_workflow_design_for_the_identified_axis(self):
+        """docs/identification.md's workflow: from one 20 s excitation log, the Table I design without
+        an input-gain factor reaches <= 100 um steady peak on the identified plant and on the
+        scenario's true plant, and holds every draw of the identified box (none diverges, worst <= 2x)."""
+        ex, idd = os.path.join(self.tmp, "wf-excite"), os.path.join(self.tmp, "wf-id")
+        r = ehs("excite", scenario(), "--out", ex, "--set", "sensors.position.noise_std_m=2e-6",
+                "--set", "sensors.pressure.noise_std_Pa=2e4")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        r = ehs("identify", os.path.join(ex, "log.csv"), "--scenario", scenario(), "--out", idd, "--no-plots")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        design = ["--set", "controller.input_gain_factor=1", "--set", "controller.k1=299.76421871114377",
+                  "--set", "controller.k2=500.3975812888562", "--set", "controller.k3=350",
+                  "--set", "controller.kappa=0.55", "--set", "observer.bandwidth_rad_s=2000",
+                  "--set", "controller.law_lead_samples=0.5"]
+        ident = os.path.join(idd, "identified.toml")
+        r = ehs("run", ident, *design, "--out", os.path.join(self.tmp, "wf-run"))
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(os.path.join(self.tmp, "wf-run", "metrics.json")) as f:
+            nominal = json.load(f)["steady_peak_error_m"]
+        self.assertLess(nominal, 100e-6)
+        # The same design on the scenario's true plant (its uncertainty pattern), the controller's model the estimate.
+        with open(ident, "rb") as f:
+            est = tomllib.load(f)["plant"]
+        with open(scenario(), "rb") as f:
+            orig = tomllib.load(f)
+        truth_sets = []
+        for k, v in est.items():
+            t = orig["plant"][k] * (1 + orig.get("uncertainty", {}).get(k, 0.0))
+            truth_sets += ["--set", f"plant.{k}={v!r}", "--set", f"uncertainty.{k}={t / v - 1!r}"]
+        r = ehs("run", scenario(), *truth_sets, *design, "--out", os.path.join(self.tmp, "wf-truth"))
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(os.path.join(self.tmp, "wf-truth", "metrics.json")) as f:
+            self.assertLess(json.load(f)["steady_peak_error_m"], 100e-6)
+        mc = os.path.join(self.tmp, "wf-mc")
+        r = ehs("montecarlo", ident, *design, "--runs", "100", "--seed", "1", "--threads", "2", "--out", mc, "--no-plots")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(os.path.join(mc, "runs.csv")) as f:
+            runs = list(csv.DictReader(f))
+        self.assertEqual(len(runs), 100)
+        self.assertTrue(all(x["outcome"] == "ok" for x in runs), [x["outcome"] for x in runs])
+        self.assertLess(max(float(x["steady_peak_error_m"]) for x in runs), 2 * nominal)
+
     def bad_log(self, name, mutate):
         with open(self.log) as f:
             lines = f.read().splitlines()

@@ -321,7 +321,9 @@ class Identification:
 
 
 def _log_csv(log):
-    """(CSV text, origin) of a log: a path, a pandas DataFrame or a dict of columns."""
+    """(CSV text, origin) of a log: a path, CSV text, a pandas DataFrame or a dict of columns."""
+    if isinstance(log, str) and "\n" in log:
+        return log, "<string>"
     if isinstance(log, (str, _os.PathLike)) and "\n" not in _os.fspath(log):
         path = _os.fspath(log)
         try:
@@ -337,7 +339,7 @@ def _log_csv(log):
 def identify(log, scenario, *, overrides=None, segment_s=0.5, max_relative_std_error=0.2, sigmas=3.0, **kw):
     """``ehs identify LOG --scenario FILE``: fits the groups of model (6) to an excitation log.
 
-    ``log``: a CSV path, a DataFrame or a dict with the columns time_s, current_mA, position_m and
+    ``log``: a CSV path, CSV text, a DataFrame or a dict with the columns time_s, current_mA, position_m and
     optionally load_pressure_Pa (read exactly as the CLI reads a file, so a bad value is named by
     its line and column). ``scenario``: anything ``check`` takes (A_p, P_s and friction come from it).
     Returns an Identification. Raises ScenarioError with the CLI's message.

@@ -39,6 +39,9 @@ def test_path_and_dataframe_match_the_cli(cli_run):
     assert list(b.groups["estimate"]) == want
     assert b.scenario.name == "experiment_1khz_fast"
     assert set(b.fit_csv.columns) >= {"time_s", "position_m", "simulated_position_m"}
+    with open(log) as fh:
+        c = ehs.identify(fh.read(), SCENARIO)  # CSV text
+    assert list(c.groups["estimate"]) == want
 
 
 def test_bad_dataframe_is_refused_with_the_cli_message(cli_run):
