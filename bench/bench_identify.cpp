@@ -1,7 +1,7 @@
 // ehs identify's fit (identify::fit_model6) of a 20 s, 1 kHz excitation log of experiment_1khz_fast's
 // axis (the default chirp, 12-bit ADC plus 2 um position noise, 20 kPa pressure noise), one thread.
 // Goal (docs/identification.md): <= 10 s per identification on one core. The log is made once,
-// outside the timing; each iteration is one identification from the nominal-plant start.
+// outside the timing; each iteration is one identification (every candidate start, both passes).
 //   build/bin/bench_identify --benchmark_repetitions=5
 #include <benchmark/benchmark.h>
 

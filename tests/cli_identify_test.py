@@ -57,6 +57,21 @@ class Identify(unittest.TestCase):
             prof = list(csv.DictReader(f))
         self.assertEqual(len(prof), 6001)
         self.assertLessEqual(max(abs(float(p["excitation_mA"])) for p in prof), 3.0 + 1e-12)
+        with open(os.path.join(self.excite, "profile.h")) as f:
+            h = f.read()
+        self.assertIn("#define EHS_EXCITATION_SAMPLES 6001u", h)
+        values = h[h.index("{") + 1:h.index("};")].replace("f", "").split(",")
+        values = [float(v) for v in values if v.strip()]
+        self.assertEqual(len(values), 6001)
+        for k in (0, 100, 4321, 6000):
+            self.assertAlmostEqual(values[k], float(prof[k]["excitation_mA"]), places=5)
+        if shutil.which("cc"):
+            src = os.path.join(self.tmp, "use.c")
+            with open(src, "w") as f:
+                f.write('#include "profile.h"\nint main(void) { return ehs_excitation_mA[0] != 0.0f; }\n')
+            r = subprocess.run(["cc", "-std=c99", "-Wall", "-Werror", "-I", self.excite, src, "-o",
+                                os.path.join(self.tmp, "use")], capture_output=True, text=True)
+            self.assertEqual(r.returncode, 0, r.stderr)
         with open(os.path.join(self.excite, "excitation.json")) as f:
             self.assertEqual(json.load(f)["duration_s"], 6)
 

@@ -112,6 +112,15 @@ TEST(IdentifyFit, NoiseFreeLogGivesTheTrueGroups) {
     EXPECT_NEAR(id.fit.groups[k].value / truth[k], 1.0, 2e-3) << Model6::kInfo[k].name;
   }
   EXPECT_LT(id.fit.position.rms, 1e-7);
+  // The equation error (docs/identification.md): on an unquantised log every group is plausible and
+  // the hydraulic ones within a few per cent.
+  std::array<double, Model6::kGroups> ee{};
+  std::string why;
+  ASSERT_TRUE(identify::equation_error_start(run.log, identify::known_of(s), identify::nominal_groups(s), 10,
+                                             ee, why));
+  EXPECT_EQ(why, "");
+  for (std::size_t k : {Model6::H2, Model6::BU})
+    EXPECT_NEAR(ee[k] / truth[k], 1.0, 0.05) << Model6::kInfo[k].name;
 }
 
 // The same without the pressure column: position alone, the 12-bit ADC and noise.

@@ -2,8 +2,8 @@
 // on the scenario's simulated axis (docs/identification.md): the [excitation] table of FILE (a
 // chirp or multisine on the valve current over a slow P position loop). Writes, atomically:
 // log.csv (what a rig records: time_s, current_mA, position_m through the position ADC and, with
-// excitation.log_pressure, load_pressure_Pa through the pressure sensor), profile.csv (the
-// excitation current alone, for a PLC) and excitation.json (the settings).
+// excitation.log_pressure, load_pressure_Pa through the pressure sensor), profile.csv and
+// profile.h (the excitation current alone, for a PLC: CSV and a C99 header) and excitation.json.
 #include <fmt/format.h>
 
 #include "commands.hpp"
@@ -67,6 +67,8 @@ void add_excite_command(CLI::App& app, Runner& run) {
       io::publish_directory(
           opt->out, {io::OutputFile("log.csv", identify::axis_log_csv(r.log)),
                      io::OutputFile("profile.csv", identify::excitation_profile_csv(e, s.axis.sample_time_s)),
+                     io::OutputFile("profile.h",
+                                    identify::excitation_profile_header(e, s.axis.sample_time_s, opt->file)),
                      io::OutputFile("excitation.json", std::move(settings))});
       fmt::print("{}: {} rows over {:.4g} s -> {}/log.csv\n", opt->file, r.log.size(), e.duration_s,
                  opt->out);

@@ -288,6 +288,44 @@ struct KeyRows {
 };
 }  // namespace
 
+namespace {
+
+// A C floating literal: shortest round trip, with a '.' where it would read as an integer.
+std::string c_literal(double x) {
+  std::string t = param::format_number(x);
+  if (t.find_first_of(".e") == std::string::npos) t += ".0";
+  return t;
+}
+
+}  // namespace
+
+std::string excitation_profile_header(const ExcitationSettings& e, double ts, const std::string& origin) {
+  const auto n = static_cast<std::size_t>(std::floor(e.duration_s / ts + 1e-9)) + 1;
+  const ExcitationGenerator gen(e);
+  std::string origin_c = origin;
+  for (std::size_t at = origin_c.find("*/"); at != std::string::npos; at = origin_c.find("*/"))
+    origin_c.replace(at, 2, "* /");
+  std::string out = fmt::format(
+      "/* Excitation profile written by `ehs excite` from {} (docs/identification.md).\n"
+      " * Every sample k (t = k * EHS_EXCITATION_SAMPLE_TIME_S) the PLC applies\n"
+      " *   u_k = EHS_EXCITATION_POSITION_GAIN_MA_PER_M * (EHS_EXCITATION_SETPOINT_M - y_k) + "
+      "ehs_excitation_mA[k]\n"
+      " * saturated at its rated current, and logs time_s, current_mA (u_k), position_m (y_k)\n"
+      " * [, load_pressure_Pa] for `ehs identify`. */\n"
+      "#ifndef EHS_EXCITATION_PROFILE_H\n#define EHS_EXCITATION_PROFILE_H\n\n"
+      "#define EHS_EXCITATION_SAMPLE_TIME_S {}\n#define EHS_EXCITATION_SAMPLES {}u\n"
+      "#define EHS_EXCITATION_POSITION_GAIN_MA_PER_M {}\n#define EHS_EXCITATION_SETPOINT_M {}\n\n"
+      "static const float ehs_excitation_mA[EHS_EXCITATION_SAMPLES] = {{\n",
+      origin_c, c_literal(ts), n, c_literal(e.position_gain_mA_per_m), c_literal(e.setpoint_m));
+  for (std::size_t k = 0; k < n; ++k) {
+    out += fmt::format("{}{}f,{}", k % 8 == 0 ? "  " : " ",
+                       c_literal(static_cast<float>(gen.current_mA(static_cast<double>(k) * ts))),
+                       k % 8 == 7 || k + 1 == n ? "\n" : "");
+  }
+  out += "};\n\n#endif /* EHS_EXCITATION_PROFILE_H */\n";
+  return out;
+}
+
 std::string excitation_keys_markdown() {
   KeyRows rows;
   rows.out = "| key | unit | default | rule | meaning |\n|---|---|---|---|---|\n";

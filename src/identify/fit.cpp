@@ -122,16 +122,34 @@ bool equation_error_start(const AxisLog& log, const Model6::Known& known,
   // Force balance (5): A_p P_L - F_F(v) = m a + k x + b v + F_L.
   Eigen::MatrixXd A(n, 4);
   Eigen::VectorXd rhs(n);
-  // Continuity (6): dP_L/dt = -h2 v - h3 P_L + b_u sqrt(P_s - sgn(u) P_L) u.
-  Eigen::MatrixXd B(n, 3);
-  Eigen::VectorXd rhs2(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const double v = x[1][i], a = x[2][i], pl = p[0][i], u = log.current_mA[i];
+    const double v = x[1][i], a = x[2][i], pl = p[0][i];
     A.row(static_cast<Eigen::Index>(i)) << a, x[0][i], v, 1.0;
     rhs[static_cast<Eigen::Index>(i)] = known.Ap_m2 * pl - friction_N(known.friction, v);
+  }
+  // Continuity (6), dP_L/dt = -h2 v - h3 P_L + b_u sqrt(P_s - sgn(u) P_L) u, integrated from the
+  // first sample: P_L - P_L,0 = -h2 (x - x_0) - h3 C_p + b_u C_u with the running integrals C_p of
+  // P_L and C_u of sqrt(P_s - sgn(u) P_L) u (no derivative of the quantised position). Every term
+  // then goes through the same Savitzky-Golay smoothing (linear: the equation still holds), which
+  // takes out the quantisation error of x that h2 multiplies, and the equation is differenced over
+  // windows of W samples so that no error accumulates over the whole log.
+  std::vector<double> cp(n, 0.0), cu(n, 0.0);
+  for (std::size_t k = 1; k < n; ++k) {
+    const double dt_k = log.t_s[k] - log.t_s[k - 1];
+    const double u = log.current_mA[k - 1], pl = log.load_pressure_Pa[k - 1];
     const double sg = u > 0 ? 1.0 : (u < 0 ? -1.0 : 0.0);
-    B.row(static_cast<Eigen::Index>(i)) << -v, -pl, std::sqrt(std::max(known.Ps_Pa - sg * pl, 0.0)) * u;
-    rhs2[static_cast<Eigen::Index>(i)] = p[1][i];
+    cp[k] = cp[k - 1] + 0.5 * (log.load_pressure_Pa[k - 1] + log.load_pressure_Pa[k]) * dt_k;
+    cu[k] = cu[k - 1] + std::sqrt(std::max(known.Ps_Pa - sg * pl, 0.0)) * u * dt_k;
+  }
+  const std::vector<double> xs = x[0], ps = p[0], cps = savitzky_golay(cp, dt, half_width)[0],
+                            cus = savitzky_golay(cu, dt, half_width)[0];
+  const std::size_t W = 50;
+  Eigen::MatrixXd B(n, 3);
+  Eigen::VectorXd rhs2(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t j = k - k % W;
+    B.row(static_cast<Eigen::Index>(k)) << -(xs[k] - xs[j]), -(cps[k] - cps[j]), cus[k] - cus[j];
+    rhs2[static_cast<Eigen::Index>(k)] = ps[k] - ps[j];
   }
   const Eigen::Vector4d mech = A.colPivHouseholderQr().solve(rhs);
   const Eigen::Vector3d hyd = B.colPivHouseholderQr().solve(rhs2);
@@ -309,8 +327,8 @@ Eigen::MatrixXd group_information(ceres::Problem& problem, double* q, std::size_
 
 template <class Model>
 FitResult fit_impl(const AxisLog& log, const typename Model::Known& known,
-                   const std::array<double, Model::kGroups>& nominal,
-                   const std::array<double, Model::kGroups>& start, const FitOptions& o) {
+                   const std::vector<std::array<double, Model::kGroups>>& starts, const FitOptions& o,
+                   std::size_t& chosen) {
   constexpr std::size_t G = Model::kGroups, NS = Model::kStates;
   const auto t_begin = std::chrono::steady_clock::now();
   const std::size_t n = log.size();
@@ -318,21 +336,26 @@ FitResult fit_impl(const AxisLog& log, const typename Model::Known& known,
   auto sh = std::make_unique<Shared<Model>>();
   sh->log = &log;
   sh->known = known;
-  sh->start = start;
   sh->pressure = log.has_pressure();
   sh->delta = o.huber_delta;
-  for (std::size_t k = 0; k < G; ++k) {
-    sh->scale[k] = std::max(std::abs(start[k]), 0.01 * known.Ap_m2 * known.Ps_Pa);
-  }
-  const double h_max = o.max_step_omega / Model::natural_frequency_rad_s(start);
-  sh->substeps.resize(n - 1);
-  std::size_t max_sub = 1;
-  for (std::size_t k = 0; k + 1 < n; ++k) {
-    sh->substeps[k] = std::max(1, static_cast<int>(std::ceil((log.t_s[k + 1] - log.t_s[k]) / h_max - 1e-9)));
-    max_sub = std::max<std::size_t>(max_sub, static_cast<std::size_t>(sh->substeps[k]));
-  }
   sh->sigma_y = std::max(noise_level(log.position_m, dt), 1e-7);
   if (sh->pressure) sh->sigma_p = std::max(noise_level(log.load_pressure_Pa, dt), 100.0);
+  std::size_t max_sub = 1;
+  std::array<double, G> start{};
+  auto adopt = [&](const std::array<double, G>& st) {
+    start = st;
+    sh->start = st;
+    for (std::size_t k = 0; k < G; ++k)
+      sh->scale[k] = std::max(std::abs(st[k]), 0.01 * known.Ap_m2 * known.Ps_Pa);
+    const double h_max = o.max_step_omega / Model::natural_frequency_rad_s(st);
+    sh->substeps.assign(n - 1, 1);
+    max_sub = 1;
+    for (std::size_t k = 0; k + 1 < n; ++k) {
+      sh->substeps[k] =
+          std::max(1, static_cast<int>(std::ceil((log.t_s[k + 1] - log.t_s[k]) / h_max - 1e-9)));
+      max_sub = std::max<std::size_t>(max_sub, static_cast<std::size_t>(sh->substeps[k]));
+    }
+  };
 
   // Segments of about segment_s; a short remainder joins the last one.
   const std::size_t L = std::max<std::size_t>(10, static_cast<std::size_t>(std::llround(o.segment_s / dt)));
@@ -349,32 +372,35 @@ FitResult fit_impl(const AxisLog& log, const typename Model::Known& known,
   std::vector<double> ps;
   if (sh->pressure) ps = savitzky_golay(log.load_pressure_Pa, dt, std::max(3, o.savgol_half_width))[0];
   std::vector<std::array<double, NS>> states(segs.size());
-  for (std::size_t j = 0; j < segs.size(); ++j) {
-    const std::size_t k = segs[j].begin;
-    const double x = xs[0][k], v = xs[1][k], a = xs[2][k];
-    double pl;
-    if (sh->pressure) {
-      pl = ps[k];
-    } else {
-      const double ff = sim::friction_force_N(known.friction, v);
-      pl = (a + start[Model::A1] * x + start[Model::A2] * v) / start[Model::A3] +
-           (start[Model::FL] + ff) / known.Ap_m2;
+  auto initial_states = [&] {
+    for (std::size_t j = 0; j < segs.size(); ++j) {
+      const std::size_t k = segs[j].begin;
+      const double x = xs[0][k], v = xs[1][k], a = xs[2][k];
+      double pl;
+      if (sh->pressure) {
+        pl = ps[k];
+      } else {
+        const double ff = sim::friction_force_N(known.friction, v);
+        pl = (a + start[Model::A1] * x + start[Model::A2] * v) / start[Model::A3] +
+             (start[Model::FL] + ff) / known.Ap_m2;
+      }
+      states[j] = {x, v, std::clamp(pl, -0.95 * known.Ps_Pa, 0.95 * known.Ps_Pa)};
+      for (std::size_t i = 0; i < NS; ++i)
+        states[j][i] /= Model::kStateScale[i];  // the parameters are scaled states
     }
-    states[j] = {x, v, std::clamp(pl, -0.95 * known.Ps_Pa, 0.95 * known.Ps_Pa)};
-    for (std::size_t i = 0; i < NS; ++i)
-      states[j][i] /= Model::kStateScale[i];  // the parameters are scaled states
-  }
-
+  };
   std::array<double, G> q{};
-  for (std::size_t k = 0; k < G; ++k) q[k] = Model::kInfo[k].log_parameter ? 0.0 : start[k] / sh->scale[k];
+  auto initial_q = [&] {
+    for (std::size_t k = 0; k < G; ++k) q[k] = Model::kInfo[k].log_parameter ? 0.0 : start[k] / sh->scale[k];
+  };
 
   FitResult res;
   res.segments = segs.size();
-  res.rk4_substeps = max_sub;
   ceres::Solver::Summary summary;
   std::unique_ptr<ceres::Problem> problem;
-  // Two passes: the second with the noise levels re-estimated from the first pass's residuals.
-  for (int pass = 0; pass < 2; ++pass) {
+  // One pass of the fit from (q, states); pass 0 ends by re-estimating the noise levels from its
+  // output-error residuals, for pass 1.
+  auto run_pass = [&](int pass) {
     sh->cont_sigma = {0.1 * sh->sigma_y, 0.1 * sh->sigma_y / dt, 0.1 * (sh->pressure ? sh->sigma_p : 1e4)};
     ceres::Problem::Options po;
     problem = std::make_unique<ceres::Problem>(po);
@@ -429,7 +455,6 @@ FitResult fit_impl(const AxisLog& log, const typename Model::Known& known,
       for (std::size_t k = 0; k < G; ++k)
         std::fprintf(stderr, "  %s = %.6g (start %.6g)\n", Model::kInfo[k].name.data(), gg[k], start[k]);
     }
-    if (pass == 0) res.initial_cost = summary.initial_cost;
     res.iterations += summary.iterations.size();
     if (!std::isfinite(summary.final_cost))
       throw IdentifyError("identify: the fit diverged (non-finite cost)");
@@ -455,7 +480,48 @@ FitResult fit_impl(const AxisLog& log, const typename Model::Known& known,
       sh->sigma_y = std::max(res.position.rms, 1e-8);
       if (sh->pressure) sh->sigma_p = std::max(res.pressure.rms, 1.0);
     }
+  };
+
+  // Pass 0 from every candidate start (equation error, nominal, ...), with the same noise levels,
+  // so that the final costs compare: a start in another basin of the output error (the equation
+  // error's h2 and b_u from a quantised position can be off by a factor of 3) converges to a wrong
+  // minimum with a confident covariance. The lowest cost goes on to pass 1.
+  const double sigma_y0 = sh->sigma_y, sigma_p0 = sh->sigma_p;
+  double best = INFINITY;
+  chosen = 0;
+  std::array<double, G> best_q{};
+  std::vector<std::array<double, NS>> best_states;
+  double best_sy = sigma_y0, best_sp = sigma_p0, best_initial = 0.0;
+  for (std::size_t c = 0; c < starts.size(); ++c) {
+    if (std::find(starts.begin(), starts.begin() + static_cast<std::ptrdiff_t>(c), starts[c]) !=
+        starts.begin() + static_cast<std::ptrdiff_t>(c)) {
+      continue;  // the same start as an earlier candidate
+    }
+    adopt(starts[c]);
+    initial_states();
+    initial_q();
+    sh->sigma_y = sigma_y0;
+    sh->sigma_p = sigma_p0;
+    run_pass(0);
+    if (summary.final_cost < best) {
+      best = summary.final_cost;
+      chosen = c;
+      best_q = q;
+      best_states = states;
+      best_sy = sh->sigma_y;
+      best_sp = sh->sigma_p;
+      best_initial = summary.initial_cost;
+    }
   }
+  if (!std::isfinite(best)) throw IdentifyError("identify: the fit diverged (non-finite cost)");
+  adopt(starts[chosen]);
+  q = best_q;
+  states = best_states;
+  sh->sigma_y = best_sy;
+  sh->sigma_p = best_sp;
+  run_pass(1);
+  res.initial_cost = best_initial;
+  res.rk4_substeps = max_sub;
   res.final_cost = summary.final_cost;
   for (std::size_t j = 0; j < segs.size(); ++j) {
     std::array<double, 3> x{};
@@ -530,7 +596,6 @@ FitResult fit_impl(const AxisLog& log, const typename Model::Known& known,
     }
     res.groups.push_back(std::move(e));
   }
-  (void)nominal;
   if (!poorly.empty()) throw IdentifyError("identify: the log is too poorly excited to identify " + poorly);
   res.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_begin).count();
   return res;
@@ -567,15 +632,24 @@ FitResult fit_model6(const AxisLog& log, const Model6::Known& known,
         "constant over the whole log (the piston did not move)");
   }
   std::array<double, Model6::kGroups> start = nominal;
-  FitResult r;
   std::string why;
-  if (o.equation_error_start && equation_error_start(log, known, nominal, o.savgol_half_width, start, why)) {
-    r = fit_impl<Model6>(log, known, nominal, start, o);
-    r.start_source = why.empty() ? "equation error" : "equation error (" + why + ")";
-  } else {
-    r = fit_impl<Model6>(log, known, nominal, nominal, o);
-    r.start_source = o.equation_error_start ? "nominal (" + why + ")" : "nominal";
+  const bool ee =
+      o.equation_error_start && equation_error_start(log, known, nominal, o.savgol_half_width, start, why);
+  std::vector<std::array<double, Model6::kGroups>> starts{nominal};
+  std::vector<std::string> names{ee ? "nominal (the equation error's start fitted the log less well)"
+                                    : (o.equation_error_start ? "nominal (" + why + ")" : "nominal")};
+  if (ee) {
+    starts.push_back(start);
+    names.push_back(why.empty() ? "equation error" : "equation error (" + why + ")");
+    // The force balance's groups with the nominal hydraulic ones.
+    std::array<double, Model6::kGroups> mixed = nominal;
+    for (auto k : {Model6::A1, Model6::A2, Model6::A3, Model6::FL}) mixed[k] = start[k];
+    starts.push_back(mixed);
+    names.push_back("equation error for a1, a2, a3, F_L; nominal h2, h3, b_u");
   }
+  std::size_t chosen = 0;
+  FitResult r = fit_impl<Model6>(log, known, starts, o, chosen);
+  r.start_source = names[chosen];
   return r;
 }
 

@@ -125,6 +125,12 @@ struct ExcitationRun {
 /// The current profile for a PLC: time_s, excitation_mA (the excitation alone, at Ts).
 [[nodiscard]] std::string excitation_profile_csv(const ExcitationSettings& e, double sample_time_s);
 
+/// The same as a C99 header for a PLC project: the excitation current per sample as a static const
+/// float array, with the sample time, the count, the position loop's gain and set point (the PLC
+/// applies u_k = K_p (x_set - y_k) + ehs_excitation_mA[k], saturated at its rated current).
+[[nodiscard]] std::string excitation_profile_header(const ExcitationSettings& e, double sample_time_s,
+                                                    const std::string& origin);
+
 /// Markdown table of the [excitation] keys (docs/identification.md has it; a test compares).
 [[nodiscard]] std::string excitation_keys_markdown();
 
