@@ -49,8 +49,9 @@ class ConfigError : public std::runtime_error {
 /// The scenario's top-level sections that configure the simulation (and the design tools'
 /// sections a scenario file may carry), not the controller: a scenario file is accepted whole,
 /// these are skipped (a test checks the list against the scenario's sections).
-inline constexpr std::array<std::string_view, 9> kSimulationSections{
-    "scenario", "compare", "uncertainty", "friction", "load", "sim", "sensors", "actuator", "montecarlo"};
+inline constexpr std::array<std::string_view, 10> kSimulationSections{
+    "scenario", "compare", "uncertainty", "friction", "load", "sim", "sensors", "actuator", "montecarlo",
+    "excitation"};  // excitation: ehs excite's table (docs/identification.md)
 
 /// observer.*: the HGESO design, all poles at -bandwidth (pole placement), or the gains l1..l4,
 /// epsilon of (38) as given; which one is decided by the keys a file gives (use_gains is not a
