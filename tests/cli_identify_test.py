@@ -109,6 +109,7 @@ class Identify(unittest.TestCase):
                 os.path.join(self.tmp, "mc"), "--no-plots")
         self.assertEqual(r.returncode, 0, r.stderr)
 
+    @unittest.skipIf(os.environ.get("EHS_SANITIZE"), "a 20 s identification: slow under sanitizers")
     def test_workflow_design_for_the_identified_axis(self):
         """docs/identification.md's workflow: from one 20 s excitation log, the Table I design without
         an input-gain factor reaches <= 100 um steady peak on the identified plant and on the

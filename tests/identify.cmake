@@ -3,7 +3,8 @@
 if(TARGET ehs AND TARGET ehs_identify)
   add_test(NAME cli_identify
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli_identify_test.py $<TARGET_FILE:ehs> ${CMAKE_SOURCE_DIR})
-  set_tests_properties(cli_identify PROPERTIES TIMEOUT 300)
+  # EHS_SANITIZE: the 20 s workflow is skipped in sanitizer builds (tests/cli_identify_test.py).
+  set_tests_properties(cli_identify PROPERTIES TIMEOUT 300 ENVIRONMENT "EHS_SANITIZE=${EHS_SANITIZE}")
 endif()
 if(TARGET ehs_python AND TARGET ehs AND TARGET ehs_identify)
   add_test(NAME python_identify
