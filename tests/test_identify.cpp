@@ -256,6 +256,50 @@ TEST(IdentifyFit, LowBandLogNamesTheGroupsItDoesNotExcite) {
   EXPECT_NE(msg.find("relative standard error"), std::string::npos) << msg;
 }
 
+TEST(IdentifyFit, EveryOptionRuleIsChecked) {
+  struct Case {
+    void (*set)(identify::FitOptions&);
+    const char* message;
+  };
+  const Case cases[] = {
+      {[](identify::FitOptions& o) { o.segment_s = 6.0; },
+       "identify.segment_s: must be in [0.05, 5] (got 6)"},
+      {[](identify::FitOptions& o) { o.huber_delta = 0.0; },
+       "identify.huber_delta: must be finite and > 0 (got 0)"},
+      {[](identify::FitOptions& o) { o.max_step_omega = 1.5; },
+       "identify.max_step_omega: must be in (0, 1] (got 1.5)"},
+      {[](identify::FitOptions& o) { o.max_iterations = 0; },
+       "identify.max_iterations: must be in 1..1000 (got 0)"},
+      {[](identify::FitOptions& o) { o.bound_factor = 1.0; },
+       "identify.bound_factor: must be finite and > 1 (got 1)"},
+      {[](identify::FitOptions& o) { o.max_relative_std_error = 0.0; },
+       "identify.max_relative_std_error: must be > 0 (got 0)"},
+      {[](identify::FitOptions& o) { o.savgol_half_width = 1; },
+       "identify.savgol_half_width: must be in 2..200 (got 1)"},
+  };
+  for (const Case& c : cases) {
+    identify::FitOptions o;
+    c.set(o);
+    EXPECT_EQ(o.validate(), c.message);
+  }
+  EXPECT_EQ(identify::FitOptions{}.validate(), "");
+}
+
+TEST(IdentifyFit, StillPistonNamesTheMechanicalGroups) {
+  const io::Scenario s = fast_axis();
+  identify::AxisLog log;
+  for (int i = 0; i < 3000; ++i) {
+    log.t_s.push_back(i * 1e-3);
+    log.current_mA.push_back(std::sin(i * 0.01));
+    log.position_m.push_back(0.001);
+  }
+  const std::string e = expect_identify_error([&] { (void)identify::identify_axis(log, s, {}, "still"); });
+  EXPECT_NE(
+      e.find("group a1 (k/m) and the mechanical groups are not excited: the column position_m is constant"),
+      std::string::npos)
+      << e;
+}
+
 TEST(IdentifyFit, OptionsAreChecked) {
   const io::Scenario s = fast_axis();
   identify::FitOptions o;
