@@ -40,7 +40,8 @@ RecoveryStudy run_recovery_study(const io::Scenario& base, const RecoveryOptions
     std::mt19937_64 gen(sim::stream_seed(o.seed, i));
     param::for_each_number(s.uncertainty.rel, [&](const param::Info& info, double& x) {
       const double u = static_cast<double>(gen() >> 11) * 0x1.0p-53;
-      if (info.name == "Ap" || info.name == "Ps") return;  // given: the drawing, the supply gauge
+      // Given: the bore and area ratio (the drawing), the supply (its gauge).
+      if (info.name == "Ap" || info.name == "Ps" || info.name == "area_ratio") return;
       x = o.relative * (2.0 * u - 1.0);
     });
     s.sim.seed = static_cast<std::int64_t>(sim::stream_seed(o.seed, 1000 + i) >> 1);
