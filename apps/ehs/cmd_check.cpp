@@ -67,8 +67,10 @@ void add_check_command(CLI::App& app, Runner& run) {
       ->capture_default_str()->check(CLI::Range(1, 1000));
   cmd->add_flag("--along-simulated", opt->along_simulated,
                 "linearise along the simulated trajectory instead of the reference");
-  cmd->callback([&run, opt] {
-    run = [opt] {
+  cmd->callback([&run, opt, cmd] {
+    run = [opt, cmd] {
+      const bool json = cmd->get_option("--json")->count() > 0;
+      if (json) io::check_output_file(opt->json, "--json");  // before any work (an empty name too)
       std::vector<io::Override> overrides;
       for (const auto& s : opt->sets) overrides.push_back(io::parse_override(s));
       const io::Scenario s = io::load_scenario(opt->file, overrides);
@@ -80,7 +82,7 @@ void add_check_command(CLI::App& app, Runner& run) {
       print_report(r);
       for (const auto& why : r.reasons) fmt::print("  reason: {}\n", why);
       analysis::CheckVerdict verdict = r.verdict;
-      std::string json = io::check_json(s, r);
+      std::string report = io::check_json(s, r);
       if (opt->worst_case) {
         const io::WorstCase w = io::worst_case_check(opt->file, overrides, opt->random_points, opt->seed);
         fmt::print("worst case over {} points of the box ({} vertices over the {} most influential parameters, {} random):\n",
@@ -90,11 +92,9 @@ void add_check_command(CLI::App& app, Runner& run) {
         fmt::print("  replay: {}\n", w.replay);
         for (const auto& why : w.worst.reasons) fmt::print("  reason: {}\n", why);
         if (static_cast<int>(w.worst.verdict) > static_cast<int>(verdict)) verdict = w.worst.verdict;
-        json = io::check_json(s, r, &w);
+        report = io::check_json(s, r, &w);
       }
-      if (!opt->json.empty()) {
-        io::write_file_atomic(opt->json, json);
-      }
+      if (json) io::write_file_atomic(opt->json, report);
       return check_exit_code(verdict);
     };
   });

@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "commands.hpp"
+#include "ehs/io/publication.hpp"
 #include "ehs/config/c_params.hpp"
 #include "ehs/config/controller_config.hpp"
 #include "ehs/io/scenario.hpp"
@@ -116,31 +117,29 @@ bool is_c_identifier(const std::string& s) {
   return true;
 }
 
-// PATH replaced as a whole: a temporary file beside it, flushed, then renamed over it.
-void write_atomically(const std::string& path, const std::string& text) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  std::error_code ec;
-  if (fs::is_directory(target, ec)) throw io::ScenarioError(fmt::format("--out {}: is a directory", path));
-  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  if (!fs::is_directory(dir, ec)) {
-    throw io::ScenarioError(fmt::format("--out {}: the directory {} does not exist", path, dir.string()));
+// Why `s` (a C identifier) cannot name the exported struct: a keyword of C99-C23 or C++ (the header
+// is also included from C++), an identifier reserved to the implementation (_X..., __...), or a
+// name the header itself uses; empty if it can.
+std::string reserved_reason(const std::string& s) {
+  static const char* const kKeywords[] = {
+      "auto", "break", "case", "char", "const", "continue", "default", "do", "double", "else", "enum", "extern",
+      "float", "for", "goto", "if", "inline", "int", "long", "register", "restrict", "return", "short", "signed",
+      "sizeof", "static", "struct", "switch", "typedef", "union", "unsigned", "void", "volatile", "while", "alignas",
+      "alignof", "bool", "constexpr", "false", "nullptr", "static_assert", "thread_local", "true", "typeof",
+      "typeof_unqual", "asm", "catch", "class", "const_cast", "delete", "dynamic_cast", "explicit", "export",
+      "friend", "mutable", "namespace", "new", "noexcept", "operator", "private", "protected", "public",
+      "reinterpret_cast", "static_cast", "template", "this", "throw", "try", "typeid", "typename", "using",
+      "virtual", "wchar_t", "char8_t", "char16_t", "char32_t", "concept", "requires", "co_await", "co_return",
+      "co_yield", "decltype", "and", "or", "not", "xor", "bitand", "bitor", "compl", "and_eq", "or_eq", "xor_eq",
+      "not_eq", "NAN", "INFINITY", "NULL"};
+  for (const char* k : kKeywords) {
+    if (s == k) return "is a keyword of C or C++ (or a macro the header uses)";
   }
-  const fs::path tmp = dir / fmt::format(".{}.tmp.{}", target.filename().string(), static_cast<long>(::getpid()));
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f << text;
-    f.flush();
-    if (!f) {
-      fs::remove(tmp, ec);
-      throw std::runtime_error(fmt::format("--out {}: cannot write {}", path, tmp.string()));
-    }
+  if (s.size() >= 2 && s[0] == '_' && (s[1] == '_' || std::isupper(static_cast<unsigned char>(s[1])))) {
+    return "is reserved to the C implementation (starts with __ or _ and a capital letter)";
   }
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw std::runtime_error(fmt::format("--out {}: cannot rename into place: {}", path, ec.message()));
-  }
+  if (s.rfind("ehs_rt", 0) == 0 || s.rfind("EHS_RT", 0) == 0) return "starts with ehs_rt, the prefix of ehs_rt.h's names";
+  return {};
 }
 
 }  // namespace
@@ -167,6 +166,10 @@ void add_export_command(CLI::App& app, Runner& run) {
                                             "with a digit; at most 63) (got \"{}\")",
                                             opt->name));
       }
+      if (const std::string why = reserved_reason(opt->name); !why.empty()) {
+        throw io::ScenarioError(fmt::format("--name {}: {}; the header would not compile", opt->name, why));
+      }
+      if (!opt->out.empty()) io::check_output_file(opt->out, "--out");  // before any work
       std::vector<io::Override> overrides;
       for (const auto& s : opt->sets) overrides.push_back(io::parse_override(s));
       const io::Scenario s = io::load_scenario(opt->file, overrides);
@@ -181,7 +184,7 @@ void add_export_command(CLI::App& app, Runner& run) {
       if (opt->out.empty()) {
         fmt::print("{}", text);
       } else {
-        write_atomically(opt->out, text);
+        io::write_file_atomic(opt->out, text);
       }
       return kExitOk;
     };

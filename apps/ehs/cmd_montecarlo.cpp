@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "ehs/io/montecarlo.hpp"
+#include "ehs/io/publication.hpp"
 
 namespace ehs::app {
 
@@ -37,6 +38,7 @@ void add_montecarlo_command(CLI::App& app, Runner& run) {
   add_plot_options(*cmd, opt->plots);
   cmd->callback([&run, opt] {
     run = [opt] {
+      io::check_output_dir(opt->out);  // bad --out: exit 2 before any draw
       std::vector<io::Override> overrides;
       for (const auto& s : opt->sets) overrides.push_back(io::parse_override(s));
       io::MonteCarloOptions o;
@@ -81,6 +83,12 @@ void add_montecarlo_command(CLI::App& app, Runner& run) {
                  opt->file, r.draws.size(), r.threads, r.wall_time_s, diverged, refused, io::percentile(peaks, 50),
                  io::percentile(peaks, 99), peaks.empty() ? 0.0 : *std::max_element(peaks.begin(), peaks.end()),
                  r.nominal.metrics.steady_peak_error_m * 1e6, opt->out);
+      // A study in which no draw completed has no result: exit 3, not 0 (README.md, exit codes).
+      if (peaks.empty()) {
+        fmt::print(stderr, "ehs: {}: no draw completed ({} diverged, {} refused; see {}/summary.md)\n", opt->file,
+                   diverged, refused, opt->out);
+        return kExitDiverged;
+      }
       return kExitOk;
     };
   });

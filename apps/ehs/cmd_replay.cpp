@@ -192,6 +192,10 @@ Log read_log(const std::string& path, const std::map<std::string, std::string>& 
         bad_log(path, fmt::format("line {}, column '{}': '{}' is not a number", line_no, log.header[c],
                                   std::string(f[i].substr(0, 40))));
       }
+      if (std::isinf(*v)) {
+        bad_log(path, fmt::format("line {}, column '{}': '{}' is infinite (a logged value is finite, or nan = not "
+                                  "measured)", line_no, log.header[c], std::string(f[i].substr(0, 40))));
+      }
       r.v[c] = *v;
     }
     const double t = r.v[time];
@@ -225,6 +229,9 @@ std::string json_string(std::string_view s) {
 }
 
 std::string json_number(double v) { return std::isfinite(v) ? fmt::format("{}", v) : "null"; }
+
+/// A replay.csv cell: the shortest round-trip text, empty for NaN (not given: docs/realtime-core.md).
+std::string csv_number(double v) { return std::isfinite(v) ? fmt::format("{}", v) : std::string(); }
 
 }  // namespace
 
@@ -303,18 +310,20 @@ void add_replay_command(CLI::App& app, Runner& run) {
                                : "t,setpoint,position,command,status\n";
       std::map<std::string, long> status_counts;
       double max_diff = 0.0, sum_sq = 0.0, max_rel = 0.0;
-      std::size_t compared = 0;
+      std::size_t compared = 0, accepted = 0, non_finite = 0;
       for (const LogRow& r : log.rows) {
         rt::AxisInput in = input_of(r.v);
         if (opt->adc) in.position_m = s.sensors.position.measure(r.v[kPosition], 0.0);
         rt::AxisOutput out;
         const rt::Status st = controller->step(in, out);
         ++status_counts[rt::status_name(st)];
-        csv += fmt::format("{},{},{},{},{}", in.time_s, out.reference_m, in.position_m, out.current_mA,
-                           static_cast<int>(st));
+        if (static_cast<int>(st) >= 0) ++accepted;
+        if (!std::isfinite(out.reference_m) || !std::isfinite(out.current_mA)) ++non_finite;
+        csv += fmt::format("{},{},{},{},{}", csv_number(in.time_s), csv_number(out.reference_m),
+                           csv_number(in.position_m), csv_number(out.current_mA), static_cast<int>(st));
         if (logged) {
           const double d = out.current_mA - r.v[kCurrent];
-          csv += fmt::format(",{},{}", r.v[kCurrent], d);
+          csv += fmt::format(",{},{}", csv_number(r.v[kCurrent]), csv_number(d));
           if (std::isfinite(d)) {
             max_diff = std::max(max_diff, std::fabs(d));
             max_rel = std::max(max_rel, std::fabs(d) / std::max(1.0, std::fabs(r.v[kCurrent])));
@@ -387,6 +396,17 @@ void add_replay_command(CLI::App& app, Runner& run) {
                                        io::OutputFile("summary.json", std::move(sj))});
       fmt::print("{}: replayed {} rows of {}{} -> {}\n", s.name, log.rows.size(), opt->log,
                  logged ? fmt::format(", max |command - logged| {:.3g} mA", max_diff) : "", opt->out);
+      // A replay in which the controller took no sample, or gave a non-finite output, went badly:
+      // exit 3 (README.md, exit codes); the result is written for the diagnosis.
+      if (accepted == 0) {
+        fmt::print(stderr, "ehs: replay of {}: the controller rejected every sample (status counts in {}/summary.json)\n",
+                   opt->log, opt->out);
+        return kExitDiverged;
+      }
+      if (non_finite > 0) {
+        fmt::print(stderr, "ehs: replay of {}: {} rows with a non-finite setpoint or command\n", opt->log, non_finite);
+        return kExitDiverged;
+      }
       return kExitOk;
     };
   });

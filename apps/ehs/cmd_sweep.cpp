@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "ehs/io/publication.hpp"
 #include "ehs/io/sweep.hpp"
 
 namespace ehs::app {
@@ -31,6 +32,7 @@ void add_sweep_command(CLI::App& app, Runner& run) {
   add_plot_options(*cmd, opt->plots);
   cmd->callback([&run, opt] {
     run = [opt] {
+      io::check_output_dir(opt->out);  // bad --out: exit 2 before any run
       std::vector<io::Override> overrides;
       for (const auto& s : opt->sets) overrides.push_back(io::parse_override(s));
       const auto values = io::parse_sweep_values(opt->values, "--values");
@@ -44,6 +46,11 @@ void add_sweep_command(CLI::App& app, Runner& run) {
       for (const auto& p : r.points) bad += p.outcome != io::DrawOutcome::Ok;
       fmt::print("{}: {} runs of {}{}, {} diverged or refused -> {}\n", opt->file, r.points.size(), opt->key,
                  opt->key2.empty() ? "" : " x " + opt->key2, bad, opt->out);
+      // A study in which no run completed has no result: exit 3, not 0 (README.md, exit codes).
+      if (bad == r.points.size()) {
+        fmt::print(stderr, "ehs: {}: no run of the sweep completed (see {}/sweep.md)\n", opt->file, opt->out);
+        return kExitDiverged;
+      }
       return kExitOk;
     };
   });

@@ -3,8 +3,11 @@
 // scenario, and JSON (docs/design-tools.md).
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "commands.hpp"
 #include "ehs/io/publication.hpp"
+#include "ehs/io/scenario.hpp"
 #include "ehs/io/tune_report.hpp"
 
 namespace ehs::app {
@@ -32,11 +35,18 @@ void add_tune_command(CLI::App& app, Runner& run) {
   cmd->add_option("--max-load-pressure-fraction", opt->q.range.max_load_pressure_fraction,
                   "operating range of (47)-(48): |P_L| <= this * P_s")->capture_default_str();
   cmd->add_option("--json", opt->json, "also write everything as JSON to this file");
-  cmd->callback([&run, opt] {
-    run = [opt] {
+  cmd->callback([&run, opt, cmd] {
+    run = [opt, cmd] {
+      const bool json = cmd->get_option("--json")->count() > 0;
+      if (json) io::check_output_file(opt->json, "--json");  // before any work (an empty name too)
+      for (const char* o : {"--sample-time", "--kappa"}) {
+        if (cmd->get_option(o)->count() > 0 && std::isnan(o[2] == 's' ? opt->q.sample_time_s : opt->q.kappa)) {
+          throw io::ScenarioError(fmt::format("tune: {}: nan is not a value (leave the option out for the default)", o));
+        }
+      }
       const io::TuneReport r = io::tune_report(opt->q);
       fmt::print("{}", r.toml);
-      if (!opt->json.empty()) io::write_file_atomic(opt->json, r.json);
+      if (json) io::write_file_atomic(opt->json, r.json);
       return kExitOk;
     };
   });

@@ -198,8 +198,8 @@ def tune(wn_rad_s, zeta, scenario=None, *, k3=350.0, k4=1.0, v=0.001, observer_b
     file = "" if scenario is None else _os.fspath(scenario)
     text, js = _lib().tune(float(wn_rad_s), float(zeta), file, float(k3), float(k4), float(v),
                            float(observer_bandwidth_rad_s), float(epsilon),
-                           0.0 if sample_time_s is None else float(sample_time_s),
-                           0.0 if kappa is None else float(kappa), float(max_current_mA),
+                           float("nan") if sample_time_s is None else float(sample_time_s),
+                           float("nan") if kappa is None else float(kappa), float(max_current_mA),
                            float(max_load_pressure_fraction))
     out = json.loads(js)
     out["toml"] = text

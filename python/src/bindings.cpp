@@ -357,10 +357,10 @@ PYBIND11_MODULE(_core, m) {
       py::arg("wn_rad_s"), py::arg("zeta"), py::arg("file") = std::string(), py::arg("k3") = io::TuneRequest{}.k3,
       py::arg("k4") = io::TuneRequest{}.k4, py::arg("v") = io::TuneRequest{}.v,
       py::arg("observer_bandwidth_rad_s") = io::TuneRequest{}.observer_bandwidth_rad_s,
-      py::arg("epsilon") = io::TuneRequest{}.epsilon, py::arg("sample_time_s") = 0.0, py::arg("kappa") = 0.0,
+      py::arg("epsilon") = io::TuneRequest{}.epsilon, py::arg("sample_time_s") = io::TuneRequest{}.sample_time_s, py::arg("kappa") = io::TuneRequest{}.kappa,
       py::arg("max_current_mA") = analysis::OperatingRange{}.max_current_mA,
       py::arg("max_load_pressure_fraction") = analysis::OperatingRange{}.max_load_pressure_fraction,
-      "`ehs tune`: (TOML text it prints, JSON text of --json). sample_time_s/kappa 0 = the file's (else 1 ms, 0.5).");
+      "`ehs tune`: (TOML text it prints, JSON text of --json). sample_time_s/kappa NaN = the file's (else 1 ms, 0.5).");
   m.def("check", &check, py::arg("scenario"), py::arg("window") = analysis::SampledCheckOptions{}.window,
         py::arg("along_simulated") = false, py::arg("worst_case_file") = std::string(),
         py::arg("overrides") = OverrideList{}, py::arg("random_points") = 16, py::arg("seed") = 1,

@@ -16,14 +16,14 @@ namespace {
 
 const char* kOutRule =
     "--out must name a directory to create, or an existing directory that is empty or holds an ehs result "
-    "(trace.csv, metrics.json, comparison.json or summary.md at its top); it is replaced as a whole";
+    "(trace.csv, metrics.json, comparison.json, summary.md, replay.csv or sweep.csv at its top); it is replaced as a whole";
 
 [[noreturn]] void out_error(const std::string& dir, const std::string& why) {
   throw ScenarioError("--out " + (dir.empty() ? std::string("''") : dir) + ": " + why + "; " + kOutRule);
 }
 
 bool holds_ehs_result(const fs::path& d) {
-  for (const char* f : {"trace.csv", "metrics.json", "comparison.json", "summary.md", "replay.csv"}) {
+  for (const char* f : {"trace.csv", "metrics.json", "comparison.json", "summary.md", "replay.csv", "sweep.csv"}) {
     std::error_code ec;
     if (fs::exists(d / f, ec)) return true;
   }

@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "ehs/io/scenario.hpp"
 #include "out_dir.hpp"
 #include "publication_signals.hpp"
 
@@ -264,7 +265,42 @@ void publish_directory(const std::string& dir, const std::vector<OutputFile>& fi
   pub.commit();
 }
 
+void check_output_file(const std::string& path, const std::string& option) {
+  const std::string rule = "it must name a regular file to create or replace (written whole: a temporary beside it, "
+                           "then renamed over it)";
+  if (path.empty()) throw ScenarioError(option + " '': is empty; " + rule);
+  const fs::path target(path);
+  if (target.filename().empty() || target.filename() == "." || target.filename() == "..") {
+    throw ScenarioError(option + " " + path + ": is not a file name; " + rule);
+  }
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0) {
+    const auto m = st.st_mode;
+    const char* what = S_ISDIR(m)    ? "a directory"
+                       : S_ISCHR(m)  ? "a character device"
+                       : S_ISBLK(m)  ? "a block device"
+                       : S_ISFIFO(m) ? "a FIFO (named pipe)"
+                       : S_ISSOCK(m) ? "a socket"
+                       : S_ISREG(m)  ? nullptr
+                                     : "not a regular file";
+    if (what != nullptr) throw ScenarioError(option + " " + path + ": is " + what + ", not a regular file; " + rule);
+  } else if (errno != ENOENT) {
+    throw ScenarioError(option + " " + path + ": " + std::strerror(errno) + "; " + rule);
+  } else {
+    struct stat lst {};
+    if (::lstat(path.c_str(), &lst) == 0) {
+      throw ScenarioError(option + " " + path + ": is a symbolic link whose target does not exist (dangling); " + rule);
+    }
+    const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) {
+      throw ScenarioError(option + " " + path + ": the directory " + dir.string() + " does not exist; " + rule);
+    }
+  }
+}
+
 void write_file_atomic(const std::string& path, const std::string& content) {
+  check_output_file(path, "output");
   const fs::path target(path);
   if (target.filename().empty()) throw std::runtime_error("cannot write " + path + ": not a file name");
   const fs::path tmp = target.parent_path() / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()));

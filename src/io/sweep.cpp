@@ -119,6 +119,18 @@ SweepResult run_sweep(const std::string& file, const std::vector<Override>& base
   const Scenario s = parse_scenario(text, file, base);
   (void)scenario_number(s, key);  // a numeric key, or a message naming it
   if (!key2.empty()) (void)scenario_number(s, key2);
+  if (!key2.empty() && key2 == key) {
+    throw ScenarioError(fmt::format("--key2 {}: the same key as --key (a grid needs two different keys)", key2));
+  }
+  if (values.empty()) throw ScenarioError("--values: give at least one value");
+  if (!key2.empty() && values2.empty()) throw ScenarioError("--values2: give at least one value");
+  for (const auto* vs : {&values, &values2}) {
+    for (double v : *vs) {
+      if (!std::isfinite(v)) {
+        throw ScenarioError(fmt::format("{}: '{}' is not a finite number", vs == &values ? "--values" : "--values2", v));
+      }
+    }
+  }
   const std::vector<double> v2 = key2.empty() ? std::vector<double>{0.0} : values2;
   for (double b : v2) {
     for (double a : values) {

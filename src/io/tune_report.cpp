@@ -20,6 +20,11 @@ std::string num(double v) {
   if (t.find_first_of(".eEn") == std::string::npos) t += ".0";
   return t;
 }
+/// A JSON number: the shortest round-trip text; a value that is not finite as a string ("inf").
+std::string jnum(double v) {
+  if (std::isfinite(v)) return fmt::format("{}", v);
+  return std::isnan(v) ? "\"nan\"" : (v > 0 ? "\"inf\"" : "\"-inf\"");
+}
 std::string cplx(std::complex<double> z) { return fmt::format("{:.6g}{:+.6g}i", z.real(), z.imag()); }
 }  // namespace
 
@@ -33,8 +38,19 @@ TuneReport tune_report(const TuneRequest& q) {
     Ts = p.axis.sample_time_s;
     kappa = p.kappa;
   }
-  if (q.sample_time_s > 0.0) Ts = q.sample_time_s;
-  if (q.kappa > 0.0) kappa = q.kappa;
+  // Given (not NaN): by the scenario's own rules for axis.sample_time_s and controller.kappa.
+  if (!std::isnan(q.sample_time_s)) {
+    Ts = q.sample_time_s;
+    rt::HgesoControllerParams d;
+    d.axis.sample_time_s = Ts;
+    if (auto e = d.validate(); !e.empty()) throw io::ScenarioError("tune: --sample-time: " + e);
+  }
+  if (!std::isnan(q.kappa)) {
+    kappa = q.kappa;
+    rt::HgesoControllerParams d;
+    d.kappa = kappa;
+    if (auto e = d.validate(); !e.empty()) throw io::ScenarioError("tune: --kappa: " + e);
+  }
   analysis::SensitivityGains sg;
   try {
     sg = analysis::sensitivity_gains(q.wn_rad_s, q.zeta);
@@ -66,6 +82,21 @@ TuneReport tune_report(const TuneRequest& q) {
   const double kd = p.kd_bound_rad_s();
   const double fastest = std::max(sg.k2_fast, q.k3 + kd);
 
+  // Gains that overflow (--wn 1e308: w_n^2 = inf) are not a design: refused, naming the gain.
+  {
+    const std::pair<const char*, double> gains[] = {
+        {"k1", sg.k1_slow}, {"k2", sg.k2_fast}, {"k1 k2 = w_n^2", q.wn_rad_s * q.wn_rad_s},
+        {"k1 + k2 = 2 zeta w_n", 2 * q.zeta * q.wn_rad_s}, {"observer Lc1", Lc[0]}, {"observer Lc2", Lc[1]},
+        {"observer Lc3", Lc[2]}, {"observer Lc4", Lc[3]}, {"l1", hg.l[0]}, {"l2", hg.l[1]}, {"l3", hg.l[2]},
+        {"l4", hg.l[3]}, {"lambda_max(P_eta)", oc.lambda_max_P}, {"gamma_A1", oc.gamma_A1}, {"gamma_phi", oc.gamma_phi}};
+    for (const auto& [name, v] : gains) {
+      if (!std::isfinite(v)) {
+        throw io::ScenarioError(fmt::format("tune: --wn {} rad/s, --zeta {}, --observer-bandwidth {} rad/s, --epsilon {} "
+                                            "give {} = {}: not finite (the settings are out of any useful range)",
+                                            q.wn_rad_s, q.zeta, q.observer_bandwidth_rad_s, q.epsilon, name, v));
+      }
+    }
+  }
   std::string t;
   t += fmt::format("# ehs tune: Section III steps 1-6 with w_n = {} rad/s, zeta = {}\n", q.wn_rad_s, q.zeta);
   t += fmt::format("# (28): k1 k2 = w_n^2 = {:.6g}, k1 + k2 = 2 zeta w_n = {:.6g}. Two solutions: (k1, k2) = "
@@ -97,7 +128,7 @@ TuneReport tune_report(const TuneRequest& q) {
   rep.toml = t;
   {
     std::string P;
-    for (std::size_t i = 0; i < 16; ++i) P += (i ? ", " : "") + num(oc.P_eta[i]);
+    for (std::size_t i = 0; i < 16; ++i) P += (i ? ", " : "") + jnum(oc.P_eta[i]);
     rep.json = fmt::format(
         "{{\"wn_rad_s\": {}, \"zeta\": {}, \"k1\": {}, \"k2\": {}, \"k1_alt\": {}, \"k2_alt\": {}, \"k3\": {}, "
         "\"k4\": {}, \"v\": {}, \"sample_time_s\": {}, \"kappa\": {}, \"kd_bound_rad_s\": {}, "
@@ -105,16 +136,16 @@ TuneReport tune_report(const TuneRequest& q) {
         "\"epsilon\": {}, \"eig_A_eta\": [{}], \"P_eta\": [{}], \"lambda_max_P_eta\": {}, \"gamma_A1\": {}, "
         "\"gamma_phi\": {}, \"epsilon_bound\": {}, \"bound_satisfied\": {}, \"epsilon_max\": {}, "
         "\"operating_range\": {{\"max_current_mA\": {}, \"max_load_pressure_fraction\": {}}}}}\n",
-        q.wn_rad_s, q.zeta, num(sg.k1_slow), num(sg.k2_fast), num(sg.k1_alt), num(sg.k2_alt), num(q.k3),
-        num(q.k4), num(q.v), num(Ts), num(kappa), num(kd), num(q.observer_bandwidth_rad_s), num(Lc[0]),
-        num(Lc[1]), num(Lc[2]), num(Lc[3]), num(hg.l[0]), num(hg.l[1]), num(hg.l[2]), num(hg.l[3]),
-        num(hg.epsilon),
-        fmt::format("[{}, {}], [{}, {}], [{}, {}], [{}, {}]", num(oc.eig_A_eta[0].real()), num(oc.eig_A_eta[0].imag()),
-                    num(oc.eig_A_eta[1].real()), num(oc.eig_A_eta[1].imag()), num(oc.eig_A_eta[2].real()),
-                    num(oc.eig_A_eta[2].imag()), num(oc.eig_A_eta[3].real()), num(oc.eig_A_eta[3].imag())),
-        P, num(oc.lambda_max_P), num(oc.gamma_A1), num(oc.gamma_phi), num(oc.epsilon_bound),
-        oc.satisfied ? "true" : "false", num(oc.epsilon_max), num(q.range.max_current_mA),
-        num(q.range.max_load_pressure_fraction));
+        jnum(q.wn_rad_s), jnum(q.zeta), jnum(sg.k1_slow), jnum(sg.k2_fast), jnum(sg.k1_alt), jnum(sg.k2_alt), jnum(q.k3),
+        jnum(q.k4), jnum(q.v), jnum(Ts), jnum(kappa), jnum(kd), jnum(q.observer_bandwidth_rad_s), jnum(Lc[0]),
+        jnum(Lc[1]), jnum(Lc[2]), jnum(Lc[3]), jnum(hg.l[0]), jnum(hg.l[1]), jnum(hg.l[2]), jnum(hg.l[3]),
+        jnum(hg.epsilon),
+        fmt::format("[{}, {}], [{}, {}], [{}, {}], [{}, {}]", jnum(oc.eig_A_eta[0].real()), jnum(oc.eig_A_eta[0].imag()),
+                    jnum(oc.eig_A_eta[1].real()), jnum(oc.eig_A_eta[1].imag()), jnum(oc.eig_A_eta[2].real()),
+                    jnum(oc.eig_A_eta[2].imag()), jnum(oc.eig_A_eta[3].real()), jnum(oc.eig_A_eta[3].imag())),
+        P, jnum(oc.lambda_max_P), jnum(oc.gamma_A1), jnum(oc.gamma_phi), jnum(oc.epsilon_bound),
+        oc.satisfied ? "true" : "false", jnum(oc.epsilon_max), jnum(q.range.max_current_mA),
+        jnum(q.range.max_load_pressure_fraction));
   }
   return rep;
 }

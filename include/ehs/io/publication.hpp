@@ -60,9 +60,16 @@ void stop_helper_group_on_signal(pid_t pgid) noexcept;
 /// Publication of `files` as the whole directory `dir` (no plotting step).
 void publish_directory(const std::string& dir, const std::vector<OutputFile>& files);
 
+/// Checks `path` as the value of the file option `option` (--json, --out of `ehs export`) before
+/// any work: a non-empty name whose directory exists and which is a new path or an existing regular
+/// file (or a link to one). A device, FIFO, socket or directory is refused by name (it would be
+/// replaced by the rename of write_file_atomic, never written through). Throws io::ScenarioError (exit 2).
+void check_output_file(const std::string& path, const std::string& option);
+
 /// One file written whole or not at all: `content` into a temporary sibling ".NAME.tmp-<pid>" of
 /// `path`, flushed, then renamed over `path` (an existing file is replaced only by a complete one).
 /// Throws std::runtime_error naming the path (the temporary is removed). Used for --json reports.
+/// A target that is not a regular file is refused first (check_output_file, option "output").
 void write_file_atomic(const std::string& path, const std::string& content);
 
 /// Test hook: if the environment variable EHS_TEST_FAIL_AT equals `step`, throws

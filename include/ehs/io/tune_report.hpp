@@ -4,6 +4,7 @@
 // module (ehs.tune); the same text and numbers as apps/ehs/cmd_tune.cpp.
 #pragma once
 
+#include <limits>
 #include <string>
 
 #include "ehs/analysis/tune.hpp"
@@ -15,8 +16,10 @@ struct TuneRequest {
   double wn_rad_s = 0, zeta = 0;
   double k3 = 350.0, k4 = 1.0, v = 0.001;
   double observer_bandwidth_rad_s = 2000.0, epsilon = 0.1;
-  double sample_time_s = 0.0;  ///< 0: the file's, else 1 ms
-  double kappa = 0.0;          ///< 0: the file's, else 0.5
+  /// NaN = not given: the file's, else 1 ms. Given, it must be in axis.sample_time_s's range.
+  double sample_time_s = std::numeric_limits<double>::quiet_NaN();
+  /// NaN = not given: the file's, else 0.5. Given, it must be in controller.kappa's range ((0, 1] or inf).
+  double kappa = std::numeric_limits<double>::quiet_NaN();
   analysis::OperatingRange range;
 };
 
@@ -25,7 +28,9 @@ struct TuneReport {
   std::string json;  ///< what `ehs tune --json` writes
 };
 
-/// Throws ScenarioError on invalid settings (the message of `ehs tune`).
+/// Throws ScenarioError on invalid settings (the message of `ehs tune`), and on settings whose
+/// gains are not finite (e.g. --wn 1e308: k1 k2 = w_n^2 overflows). In the JSON a number that is
+/// not finite (only kappa = inf and the k_d bound it gives) is the string "inf" (docs/design-tools.md).
 [[nodiscard]] TuneReport tune_report(const TuneRequest& q);
 
 }  // namespace ehs::io
