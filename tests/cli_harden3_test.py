@@ -204,6 +204,33 @@ class Harden3(unittest.TestCase):
                                capture_output=True, text=True)
             self.assertEqual(r.returncode, 0, r.stderr)
 
+    # Option ranges and the wall-time budget of ehs check.
+    def test_check_options_out_of_range_are_refused(self):
+        for args, part in ((["--worst-case", "--random-points", "18446744073709551615"], "--random-points"),
+                           (["--worst-case", "--random-points", "-1"], "--random-points"),
+                           (["--window", "0"], "--window"), (["--window", "1001"], "--window")):
+            r = self.ehs("check", scenario("experiment_1khz"), *args, timeout=30)
+            self.assertEqual(r.returncode, 2, f"{args}: {r.stderr}")
+            self.assertIn(part, r.stderr)
+
+    def test_check_stops_on_the_wall_time_budget(self):
+        for args in (["--window", "1000"], ["--worst-case", "--random-points", "100000"]):
+            r = self.ehs("check", scenario("experiment_1khz"), "--set", "sim.max_wall_time_s=0.5", *args, timeout=60)
+            self.assertEqual(r.returncode, 3, f"{args}: {r.stderr}")
+            self.assertIn("wall-time budget spent", r.stderr)
+            self.assertIn("sim.max_wall_time_s = 0.5 s", r.stderr)
+
+    def test_seed_out_of_range_is_refused(self):
+        for seed in ("-1", "18446744073709551616", "1e23", "1.5", ""):
+            for cmd in (["montecarlo", scenario("experiment_1khz"), "--runs", "1", "--no-plots", "--out",
+                         self.path("mc")], ["check", scenario("experiment_1khz"), "--worst-case"]):
+                r = self.ehs(*cmd, "--seed", seed, timeout=30)
+                self.assertEqual(r.returncode, 2, f"{cmd[0]} --seed {seed}: {r.stderr}")
+                self.assertIn("--seed", r.stderr)
+        r = self.ehs("montecarlo", scenario("experiment_1khz"), "--set", "sim.duration_s=0.2", "--runs", "1",
+                     "--seed", "18446744073709551615", "--no-plots", "--out", self.path("mc"))
+        self.assertEqual(r.returncode, 0, r.stderr)
+
 
 if __name__ == "__main__":
     EHS, SRC = sys.argv[1], sys.argv[2]

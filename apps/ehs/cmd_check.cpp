@@ -39,19 +39,49 @@ int check_exit_code(analysis::CheckVerdict v) {
   return kExitError;
 }
 
+struct CheckOptions {
+  std::string file, json;
+  std::vector<std::string> sets;
+  bool worst_case = false;
+  std::size_t random_points = 16;
+  std::uint64_t seed = 1;
+  std::size_t window = analysis::SampledCheckOptions{}.window;
+  bool along_simulated = false;
+};
+
+int run_check(const CheckOptions& opt, bool json) {
+  if (json) io::check_output_file(opt.json, "--json");  // before any work (an empty name too)
+  std::vector<io::Override> overrides;
+  for (const auto& s : opt.sets) overrides.push_back(io::parse_override(s));
+  const io::Scenario s = io::load_scenario(opt.file, overrides);
+  analysis::SampledCheckOptions co;
+  co.window = opt.window;
+  co.along_reference = !opt.along_simulated;
+  const analysis::SampledCheckReport r = io::check_scenario(s, co);
+  fmt::print("{}: {}\n", s.name, analysis::verdict_name(r.verdict));
+  print_report(r);
+  for (const auto& why : r.reasons) fmt::print("  reason: {}\n", why);
+  analysis::CheckVerdict verdict = r.verdict;
+  std::string report = io::check_json(s, r);
+  if (opt.worst_case) {
+    const io::WorstCase w = io::worst_case_check(opt.file, overrides, opt.random_points, opt.seed);
+    fmt::print("worst case over {} points of the box ({} vertices over the {} most influential parameters, {} random):\n",
+               w.points_evaluated, w.vertices, w.vertex_keys.size(), w.random_points);
+    fmt::print("  worst: {} (spectral radius {:.4f}, verdict {})\n", w.worst_label, w.worst.max_spectral_radius,
+               analysis::verdict_name(w.worst.verdict));
+    fmt::print("  replay: {}\n", w.replay);
+    for (const auto& why : w.worst.reasons) fmt::print("  reason: {}\n", why);
+    if (static_cast<int>(w.worst.verdict) > static_cast<int>(verdict)) verdict = w.worst.verdict;
+    report = io::check_json(s, r, &w);
+  }
+  if (json) io::write_file_atomic(opt.json, report);
+  return check_exit_code(verdict);
+}
+
 }  // namespace
 
 void add_check_command(CLI::App& app, Runner& run) {
-  struct Options {
-    std::string file, json;
-    std::vector<std::string> sets;
-    bool worst_case = false;
-    std::size_t random_points = 16;
-    std::uint64_t seed = 1;
-    std::size_t window = analysis::SampledCheckOptions{}.window;
-    bool along_simulated = false;
-  };
-  auto opt = std::make_shared<Options>();
+  auto opt = std::make_shared<CheckOptions>();
   auto* cmd = app.add_subcommand(
       "check", "Pre-flight check of a sampled design: spectral radius along the reference, margins, current, rules. "
                "Exit 0 stable, 4 marginal, 5 unstable");
@@ -60,42 +90,23 @@ void add_check_command(CLI::App& app, Runner& run) {
   cmd->add_option("--set", opt->sets, "override a key (repeatable)");
   cmd->add_flag("--worst-case", opt->worst_case,
                 "search the [montecarlo] box (default +-20 %) at its vertices and random points; report the worst");
-  cmd->add_option("--random-points", opt->random_points, "random points of the --worst-case search")->capture_default_str();
-  cmd->add_option("--seed", opt->seed, "seed of the --worst-case random points")->capture_default_str();
+  cmd->add_option("--random-points", opt->random_points, "random points of the --worst-case search")
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t{0}, io::kMaxRandomPoints));
+  cmd->add_option("--seed", opt->seed, "seed of the --worst-case random points")->capture_default_str()->check(seed_validator());
   cmd->add_option("--json", opt->json, "also write the report as JSON to this file");
   cmd->add_option("--window", opt->window, "samples per window of the radius (1 = frozen-time radius)")
-      ->capture_default_str()->check(CLI::Range(1, 1000));
+      ->capture_default_str()->check(CLI::Range(std::size_t{1}, io::kMaxCheckWindow));
   cmd->add_flag("--along-simulated", opt->along_simulated,
                 "linearise along the simulated trajectory instead of the reference");
   cmd->callback([&run, opt, cmd] {
     run = [opt, cmd] {
-      const bool json = cmd->get_option("--json")->count() > 0;
-      if (json) io::check_output_file(opt->json, "--json");  // before any work (an empty name too)
-      std::vector<io::Override> overrides;
-      for (const auto& s : opt->sets) overrides.push_back(io::parse_override(s));
-      const io::Scenario s = io::load_scenario(opt->file, overrides);
-      analysis::SampledCheckOptions co;
-      co.window = opt->window;
-      co.along_reference = !opt->along_simulated;
-      const analysis::SampledCheckReport r = io::check_scenario(s, co);
-      fmt::print("{}: {}\n", s.name, analysis::verdict_name(r.verdict));
-      print_report(r);
-      for (const auto& why : r.reasons) fmt::print("  reason: {}\n", why);
-      analysis::CheckVerdict verdict = r.verdict;
-      std::string report = io::check_json(s, r);
-      if (opt->worst_case) {
-        const io::WorstCase w = io::worst_case_check(opt->file, overrides, opt->random_points, opt->seed);
-        fmt::print("worst case over {} points of the box ({} vertices over the {} most influential parameters, {} random):\n",
-                   w.points_evaluated, w.vertices, w.vertex_keys.size(), w.random_points);
-        fmt::print("  worst: {} (spectral radius {:.4f}, verdict {})\n", w.worst_label, w.worst.max_spectral_radius,
-                   analysis::verdict_name(w.worst.verdict));
-        fmt::print("  replay: {}\n", w.replay);
-        for (const auto& why : w.worst.reasons) fmt::print("  reason: {}\n", why);
-        if (static_cast<int>(w.worst.verdict) > static_cast<int>(verdict)) verdict = w.worst.verdict;
-        report = io::check_json(s, r, &w);
+      try {
+        return run_check(*opt, cmd->get_option("--json")->count() > 0);
+      } catch (const analysis::CheckBudgetSpent& e) {  // a check that ran out of time went badly: exit 3
+        fmt::print(stderr, "ehs: error: {}\n", e.what());
+        return kExitDiverged;
       }
-      if (json) io::write_file_atomic(opt->json, report);
-      return check_exit_code(verdict);
     };
   });
 }

@@ -31,7 +31,7 @@ void add_montecarlo_command(CLI::App& app, Runner& run) {
   cmd->add_option("file", opt->file, "scenario file (TOML)")->required();
   cmd->add_option("--set", opt->sets, "override a key for every draw (repeatable)");
   cmd->add_option("--runs", opt->runs, "number of draws")->capture_default_str()->check(CLI::Range(1, 10000000));
-  cmd->add_option("--seed", opt->seed, "seed: draw i depends only on (seed, i)")->capture_default_str();
+  cmd->add_option("--seed", opt->seed, "seed: draw i depends only on (seed, i)")->capture_default_str()->check(seed_validator());
   cmd->add_option("--threads", opt->threads, "worker threads (0 = all cores)")->capture_default_str();
   cmd->add_option("--out", opt->out, "output directory")->required();
   cmd->add_flag("--traces", opt->traces, "also write traces/draw_N.csv for every draw");

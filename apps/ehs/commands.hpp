@@ -3,6 +3,8 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <charconv>
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -18,6 +20,22 @@ inline constexpr int kExitDiverged = 3;
 /// ehs check verdicts (0 = stable): docs/design-tools.md.
 inline constexpr int kExitCheckMarginal = 4;
 inline constexpr int kExitCheckUnstable = 5;
+
+/// --seed: a whole number in [0, 2^64 - 1] written in decimal digits (no sign, exponent or
+/// fraction: "-1", "1e23" and 2^64 would otherwise wrap or saturate to some other seed).
+inline CLI::Validator seed_validator() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        std::uint64_t v = 0;
+        const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+        if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos || r.ec != std::errc() ||
+            r.ptr != s.data() + s.size()) {
+          return "must be a whole number in [0, 18446744073709551615] (decimal digits), got '" + s + "'";
+        }
+        return {};
+      },
+      "SEED in [0, 2^64-1]");
+}
 
 /// Registers a subcommand on `app`; `run` is set to the function that executes it when chosen.
 using Runner = std::function<int()>;

@@ -3,6 +3,8 @@
 // trajectory, the delay and gain margins, the current needed.
 #include "ehs/analysis/sampled_check.hpp"
 
+#include <chrono>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -75,15 +77,33 @@ std::vector<std::string> sampled_rules(const rt::HgesoControllerParams& p, const
 namespace {
 SampledCheckReport check_on(const SampledLoopLinearisation& lin, const rt::HgesoControllerParams& p,
                             const sim::SampledLoopSpec& spec, const SampledCheckOptions& o);
+// When this thread's check began (the budget counts the linearisation's simulation too).
+std::chrono::steady_clock::time_point& check_started() {
+  thread_local std::chrono::steady_clock::time_point t;
+  return t;
+}
+// Throws CheckBudgetSpent once the check has run longer than o.max_wall_time_s.
+void check_budget(const SampledCheckOptions& o) {
+  if (!(o.max_wall_time_s < std::numeric_limits<double>::infinity())) return;
+  const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - check_started()).count();
+  if (el > o.max_wall_time_s) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "check: wall-time budget spent after %.3g s (sim.max_wall_time_s = %g s)", el,
+                  o.max_wall_time_s);
+    throw CheckBudgetSpent(buf);
+  }
+}
 }
 
 SampledCheckReport check_sampled_loop(const rt::HgesoControllerParams& p, const sim::SampledLoopSpec& spec,
                                       const SampledCheckOptions& o) {
+  check_started() = std::chrono::steady_clock::now();
   return check_on(SampledLoopLinearisation(p, spec, o.along_reference, o.simulate), p, spec, o);
 }
 
 SampledCheckReport check_sampled_loop(const rt::HgesoControllerParams& p, const sim::SampledLoopSpec& spec,
                                       const sim::RunResult& run, const SampledCheckOptions& o) {
+  check_started() = std::chrono::steady_clock::now();
   return check_on(SampledLoopLinearisation(p, spec, run, o.along_reference), p, spec, o);
 }
 
@@ -117,6 +137,7 @@ SampledCheckReport check_on(const SampledLoopLinearisation& lin, const rt::Hgeso
   }
   const double base = lin.base_delay_s();
   for (std::size_t k : pts) {
+    check_budget(o);
     const double rho = lin.window_radius(k, o.window, 1.0, base, o.relative_step);
     r.times_s.push_back(lin.points()[k].t);
     r.radii.push_back(rho);
@@ -142,6 +163,7 @@ SampledCheckReport check_on(const SampledLoopLinearisation& lin, const rt::Hgeso
     auto worst = [&](double gain, double delay) {
       double m = 0.0;
       for (std::size_t k : mp) {
+        check_budget(o);
         const double rho = lin.window_radius(k, o.window, gain, delay, o.relative_step);
         if (!(rho <= m)) m = rho;
         if (!(m < 1.0)) break;

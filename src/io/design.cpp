@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <chrono>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -187,8 +189,14 @@ analysis::SampledCheckReport check_scenario(const Scenario& s, const analysis::S
     throw ScenarioError(s.name + ": check analyses controller.type = \"proposed\" (HGESO + (55)), not \"" +
                         s.controller.type + "\"");
   }
+  if (o.window < 1 || o.window > kMaxCheckWindow) {
+    throw ScenarioError(fmt::format("{}: window (--window) = {}: must be a whole number of samples in [1, {}]", s.name,
+                                    o.window, kMaxCheckWindow));
+  }
+  analysis::SampledCheckOptions budgeted = o;  // the scenario's wall-time budget bounds the check too
+  budgeted.max_wall_time_s = std::min(o.max_wall_time_s, s.sim.run.max_wall_time_s);
   try {
-    return analysis::check_sampled_loop(proposed_controller_params(s), sampled_spec(s), o);
+    return analysis::check_sampled_loop(proposed_controller_params(s), sampled_spec(s), budgeted);
   } catch (const std::invalid_argument& e) {
     throw ScenarioError(s.name + ": " + e.what());
   }
@@ -209,8 +217,25 @@ analysis::SampledCheckReport quick_check(const Scenario& s, const sim::RunResult
 
 WorstCase worst_case_check(const std::string& path, const std::vector<Override>& overrides, std::size_t random_points,
                            std::uint64_t seed) {
+  if (random_points > kMaxRandomPoints) {
+    throw ScenarioError(fmt::format("random points (--random-points) = {}: must be in [0, {}]", random_points,
+                                    kMaxRandomPoints));
+  }
   const Scenario base = load_scenario(path, overrides);
   const McBox box = load_montecarlo_box(path, base);
+  // The whole search runs under the scenario's wall-time budget (sim.max_wall_time_s).
+  std::size_t w_points_so_far = 0;
+  const auto t_start = std::chrono::steady_clock::now();
+  const double budget_s = base.sim.run.max_wall_time_s;
+  auto remaining_s = [&](bool spent = false) {
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    if (spent || el > budget_s) {
+      throw analysis::CheckBudgetSpent(fmt::format(
+          "check --worst-case: wall-time budget spent after {:.3g} s and {} points (sim.max_wall_time_s = {} s)", el,
+          w_points_so_far, budget_s));
+    }
+    return budget_s - el;
+  };
   std::ifstream in(path, std::ios::binary);
   std::stringstream ss;
   ss << in.rdbuf();
@@ -231,10 +256,15 @@ WorstCase worst_case_check(const std::string& path, const std::vector<Override>&
     const std::vector<Override> d = as_overrides(box, values);
     o.insert(o.end(), d.begin(), d.end());
     ++w.points_evaluated;
+    w_points_so_far = w.points_evaluated;
     double sc = std::numeric_limits<double>::infinity();
     try {
       const Scenario s = parse_scenario(text, path, o);
-      sc = score(check_scenario(s, quick));
+      analysis::SampledCheckOptions q = quick;
+      q.max_wall_time_s = remaining_s();
+      sc = score(check_scenario(s, q));
+    } catch (const analysis::CheckBudgetSpent&) {
+      remaining_s(true);  // the search's budget, named as such
     } catch (const ScenarioError&) {
       // a refused combination (e.g. a parameter out of its rule) is not a design point
       return -1.0;
@@ -283,7 +313,15 @@ WorstCase worst_case_check(const std::string& path, const std::vector<Override>&
   }
   std::vector<Override> o = overrides;
   o.insert(o.end(), worst_o.begin(), worst_o.end());
-  w.worst = check_scenario(parse_scenario(text, path, o));
+  {
+    analysis::SampledCheckOptions full;
+    full.max_wall_time_s = remaining_s();
+    try {
+      w.worst = check_scenario(parse_scenario(text, path, o), full);
+    } catch (const analysis::CheckBudgetSpent&) {
+      remaining_s(true);
+    }
+  }
   w.worst_overrides = worst_o;
   std::vector<std::string> parts;
   for (std::size_t j = 0; j < worst_o.size(); ++j) {

@@ -18,6 +18,8 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -47,6 +49,15 @@ struct SampledCheckOptions {
   /// Simulate the scenario too (trajectory_completed, steady_peak_error_m, current); along the
   /// reference the radius does not need it.
   bool simulate = true;
+  /// Wall-time budget of the whole check [s] (inf = none); spent: CheckBudgetSpent is thrown.
+  double max_wall_time_s = std::numeric_limits<double>::infinity();
+};
+
+/// A check (or a worst-case search) that spent its wall-time budget (SampledCheckOptions::
+/// max_wall_time_s; the scenario's sim.max_wall_time_s in io::check_scenario). `ehs check`: exit 3.
+class CheckBudgetSpent : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 /// Delay margins are searched up to this many sample periods beyond the configured delay.

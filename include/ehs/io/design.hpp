@@ -61,7 +61,12 @@ struct McBox {
 [[nodiscard]] std::string replay_line(const std::string& file, const std::vector<Override>& overrides,
                                       const std::string& out_dir);
 
+/// Bounds of the check's options (ScenarioError beyond them): samples per window, random points.
+inline constexpr std::size_t kMaxCheckWindow = 1000;
+inline constexpr std::size_t kMaxRandomPoints = 100000;
+
 /// The check of a scenario (sim.mode = "sampled", controller.type = "proposed"; else ScenarioError).
+/// It runs under the scenario's sim.max_wall_time_s (analysis::CheckBudgetSpent when spent).
 [[nodiscard]] analysis::SampledCheckReport check_scenario(const Scenario& s, const analysis::SampledCheckOptions& o = {});
 /// The verdict only (radius, current, rules; no margins), on the trajectory of a completed run.
 [[nodiscard]] analysis::SampledCheckReport quick_check(const Scenario& s, const sim::RunResult& run);
@@ -77,7 +82,8 @@ struct WorstCase {
 /// Searches the box of the file: one-at-a-time screening of each key at its two ends, the
 /// vertices of the box over the (up to 5) most influential keys, and `random_points` seeded
 /// uniform points of the whole box; the worst is the largest spectral radius (a stopped
-/// trajectory counts as infinite), checked again with margins.
+/// trajectory counts as infinite), checked again with margins. The whole search runs under the
+/// file's sim.max_wall_time_s (analysis::CheckBudgetSpent when spent); random_points <= kMaxRandomPoints.
 [[nodiscard]] WorstCase worst_case_check(const std::string& path, const std::vector<Override>& overrides,
                                          std::size_t random_points, std::uint64_t seed);
 
