@@ -231,6 +231,14 @@ class Harden3(unittest.TestCase):
                      "--seed", "18446744073709551615", "--no-plots", "--out", self.path("mc"))
         self.assertEqual(r.returncode, 0, r.stderr)
 
+    def test_duration_that_is_not_a_whole_number_of_samples(self):
+        r = self.ehs("run", scenario("experiment_1khz"), "--set", "axis.sample_time_s=0.0007", "--set",
+                     "sim.output_interval_s=0.0007", "--out", self.path("run"))
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("sim.duration_s: in sim.mode = \"sampled\" it must be a whole multiple of axis.sample_time_s "
+                      "(got 4 / 7e-04 = 5714.28", r.stderr)
+        self.assertFalse(os.path.exists(self.path("run")))
+
 
 if __name__ == "__main__":
     EHS, SRC = sys.argv[1], sys.argv[2]

@@ -81,6 +81,16 @@ std::string Scenario::validate() const {
                        param::format_number(axis.sample_time_s), param::format_number(sim.run.duration_s));
   }
   {
+    // A duration that is not a whole number of samples would be cut short without a word.
+    const double n = sim.run.duration_s / axis.sample_time_s;
+    if (std::abs(n - std::round(n)) > 1e-9 * n) {
+      return fmt::format("sim.duration_s: in sim.mode = \"sampled\" it must be a whole multiple of axis.sample_time_s "
+                         "(got {} / {} = {} samples)",
+                         param::format_number(sim.run.duration_s), param::format_number(axis.sample_time_s),
+                         param::format_number(n));
+    }
+  }
+  {
     const double k = sim.run.output_interval_s / axis.sample_time_s;
     if (std::abs(k - std::round(k)) > 1e-9 * k) {
       return fmt::format("sim.output_interval_s: in sim.mode = \"sampled\" it must be a whole multiple of "

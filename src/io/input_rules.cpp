@@ -60,7 +60,8 @@ std::string input_rules_markdown() {
     md += fmt::format("| `{}` | {} | {} | `{}` | {} |\n", k.key, k.unit, cell(k.rule), v.empty() ? "-" : cell(v), cell(msg));
   }
   md += "\n## Rules between settings\n\n"
-        "- `axis.sample_time_s` must be <= `sim.duration_s`, and `sim.output_interval_s` a whole multiple of it (sampled mode).\n"
+        "- `axis.sample_time_s` must be <= `sim.duration_s`, and `sim.duration_s` and `sim.output_interval_s` whole "
+        "multiples of it (sampled mode).\n"
         "- The sample count (`sim.duration_s / axis.sample_time_s`) and the trace rows (`sim.duration_s / "
         "sim.output_interval_s`) must not exceed `sim.max_trace_rows`.\n"
         "- The simulated plant (`plant.* x (1 + uncertainty.*)`) must satisfy the plant's rules, each factor within "
