@@ -113,7 +113,15 @@ std::string DiscreteHgesoParams::validate(const model::Coefficients& c, double s
     }
   }
   int n_finite = 0;
-  for (double g : gains) n_finite += std::isfinite(g) ? 1 : 0;
+  for (std::size_t i = 0; i < gains.size(); ++i) {
+    if (std::isinf(gains[i])) {  // NaN = designed; an infinite gain is neither a gain nor "designed"
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "observer.gains: Lc%zu = %s: must be finite (or all four NaN = designed from "
+                    "observer.bandwidth_rad_s)", i + 1, gains[i] > 0 ? "inf" : "-inf");
+      return buf;
+    }
+    n_finite += std::isfinite(gains[i]) ? 1 : 0;
+  }
   if (n_finite != 0 && n_finite != 4) {
     return "observer.gains: give all four current-estimator gains Lc1..Lc4 (finite) or none";
   }

@@ -109,7 +109,9 @@ struct AxisSettings {
 /// used as they are, and every derivative not given (NaN) comes from the setpoint shaper
 /// (setpoint_shaper.hpp), which runs on setpoint_m at reference.shaper_bandwidth_rad_s. The
 /// shaper starts bumplessly (from the current built-in reference sample, or from (y, 0, 0, 0)
-/// at start-up) when streaming begins.
+/// at start-up) when streaming begins. A streamed setpoint_m beyond +-axis.stroke_m is clamped to
+/// the stroke (the axis cannot go there; 1e308 would overflow the shaper), and a setpoint whose
+/// given derivatives are not finite is never used: reference_m is always finite.
 /// Enable: `enabled = false` gives 0 mA and Status::Disabled while the observer keeps tracking;
 /// on enabling, the command continues from the last output (0) and the difference to the law's
 /// command decays as exp(-t / axis.fault_decay_s): no jump (bumpless transfer). While disabled a

@@ -23,6 +23,7 @@
 //   3. the setpoint, the diagnostics (also into z_hat) and k_d are written; every field finite.
 //      On a rejected sample (whose time stamp cannot be trusted) reference_m is the setpoint of
 //      the last accepted sample; a non-finite setpoint is never written (the last finite one is).
+//      A streamed setpoint_m beyond +-stroke_m is clamped to the stroke.
 // A law declares its hooks with EHS_RT_SAMPLED_LAW_HOOKS(Class) and checks its settings with
 // checked(params) in its constructor.
 //
@@ -308,16 +309,24 @@ class SampledController : public AxisController {
       shaper_.initialise(start ? ReferenceSample{in.position_m, 0.0, 0.0, 0.0} : last_setpoint_);
       streaming_ = true;
     } else {
+      // A streamed position beyond the stroke cannot be reached: it is clamped to +-stroke_m
+      // (1e308 would otherwise overflow the shaper's state to Inf).
+      const double sp = std::fmin(std::fmax(in.setpoint_m, -axis_.stroke_m), axis_.stroke_m);
       const double n = std::round(interval_s / axis_.sample_time_s);  // whole periods (late samples)
-      shaper_.advance(in.setpoint_m, n > 0.0 ? static_cast<int>(n < 11.0 ? n : 11.0) : 0);
+      shaper_.advance(sp, n > 0.0 ? static_cast<int>(n < 11.0 ? n : 11.0) : 0);
     }
     const bool all_given = std::isfinite(in.setpoint_velocity_m_s) && std::isfinite(in.setpoint_acceleration_m_s2) &&
                            std::isfinite(in.setpoint_jerk_m_s3);
     ReferenceSample r = shaper_.sample();
-    if (all_given) r.r = in.setpoint_m;
+    if (all_given) r.r = std::fmin(std::fmax(in.setpoint_m, -axis_.stroke_m), axis_.stroke_m);
     if (std::isfinite(in.setpoint_velocity_m_s)) r.rd = in.setpoint_velocity_m_s;
     if (std::isfinite(in.setpoint_acceleration_m_s2)) r.rdd = in.setpoint_acceleration_m_s2;
     if (std::isfinite(in.setpoint_jerk_m_s3)) r.rddd = in.setpoint_jerk_m_s3;
+    if (!(std::isfinite(r.r) && std::isfinite(r.rd) && std::isfinite(r.rdd) && std::isfinite(r.rddd))) {
+      // Never a non-finite setpoint: the last finite one, and the shaper restarts from it.
+      r = last_setpoint_;
+      shaper_.initialise(r);
+    }
     last_setpoint_ = r;
     return Setpoint(nullptr, in.time_s, r);
   }

@@ -1,0 +1,114 @@
+// Third hardening round of the real-time core and its C ABI: a streamed setpoint far beyond the
+// stroke never gives a non-finite reference_m (it is clamped to the stroke), random streamed
+// setpoints keep every output field finite, and an infinite observer gain is refused by name.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "ehs/rt/conventional_backstepping.hpp"
+#include "ehs/rt/ehs_rt.h"
+#include "ehs/rt/hgeso_controller.hpp"
+#include "ehs/rt/ladrc.hpp"
+#include "ehs/rt/pid.hpp"
+
+using namespace ehs::rt;
+
+namespace {
+
+std::vector<std::pair<const char*, std::function<std::unique_ptr<AxisController>()>>> controllers() {
+  return {{"proposed", [] { return std::make_unique<HgesoBacksteppingController>(HgesoControllerParams{}); }},
+          {"backstepping", [] { return std::make_unique<ConventionalBackstepping>(ConventionalBacksteppingParams{}); }},
+          {"backstepping_tuned",
+           [] { return std::make_unique<ConventionalBackstepping>(tuned_1khz_variant(ConventionalBacksteppingParams{})); }},
+          {"pid", [] { return std::make_unique<PidController>(PidControllerParams{}); }},
+          {"ladrc", [] { return std::make_unique<LadrcController>(LadrcControllerParams{}); }}};
+}
+
+void expect_finite(const char* name, const AxisOutput& out, std::size_t k) {
+  EXPECT_TRUE(std::isfinite(out.current_mA)) << name << " sample " << k;
+  EXPECT_TRUE(std::isfinite(out.reference_m)) << name << " sample " << k;
+  EXPECT_TRUE(std::isfinite(out.k_d)) << name << " sample " << k;
+  for (double z : out.z_hat) EXPECT_TRUE(std::isfinite(z)) << name << " sample " << k;
+  for (double d : out.diagnostics) EXPECT_TRUE(std::isfinite(d)) << name << " sample " << k;
+}
+
+}  // namespace
+
+// 1e308 streamed as position only for two samples: the shaper's state would overflow to Inf.
+TEST(StreamedSetpointHarden, FarBeyondTheStrokeIsClampedNotInfinite) {
+  for (const auto& [name, make] : controllers()) {
+    auto c = make();
+    const double Ts = c->sample_time_s();
+    AxisOutput out;
+    AxisInput in{0.0, 0.0};
+    in.load_pressure_Pa = 0.0;  // for the (72) forms that use the sensor
+    in.setpoint_m = 0.0;
+    ASSERT_GE(static_cast<int>(c->step(in, out)), 0) << name;
+    for (int k = 1; k <= 3; ++k) {
+      in.time_s = k * Ts;
+      in.setpoint_m = k <= 2 ? 1e308 : -1e308;
+      const Status st = c->step(in, out);
+      EXPECT_NE(st, Status::NonFiniteCommand) << name << " sample " << k;
+      expect_finite(name, out, static_cast<std::size_t>(k));
+      EXPECT_LE(std::fabs(out.reference_m), AxisSettings{}.stroke_m) << name;
+    }
+  }
+}
+
+// Seeded random streams (position only, or with derivatives) of plausible, huge and extreme
+// values: every output field finite at every sample. Seed and count are fixed (replayable).
+TEST(StreamedSetpointHarden, RandomStreamsKeepEveryOutputFinite) {
+  constexpr std::uint64_t kSeed = 18;
+  constexpr int kSamples = 4000;
+  std::mt19937_64 g(kSeed);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  auto pick = [&](double scale) {
+    switch (g() % 8) {
+      case 0: return std::numeric_limits<double>::max() * (g() & 1 ? 1 : -1);
+      case 1: return 1e308 * unit(g);
+      case 2: return 1e30 * unit(g);
+      case 3: return std::numeric_limits<double>::quiet_NaN();
+      default: return scale * unit(g);
+    }
+  };
+  for (const auto& [name, make] : controllers()) {
+    auto c = make();
+    const double Ts = c->sample_time_s();
+    AxisOutput out;
+    for (int k = 0; k < kSamples; ++k) {
+      AxisInput in{k * Ts, 0.001 * unit(g)};
+      in.load_pressure_Pa = 1e5 * unit(g);
+      in.setpoint_m = pick(0.02);
+      if (g() % 3 == 0) {
+        in.setpoint_velocity_m_s = pick(0.1);
+        in.setpoint_acceleration_m_s2 = pick(1.0);
+        in.setpoint_jerk_m_s3 = pick(20.0);
+      }
+      (void)c->step(in, out);
+      expect_finite(name, out, static_cast<std::size_t>(k));
+      if (::testing::Test::HasFailure()) return;
+    }
+  }
+}
+
+// The rule of observer_Lc1..4 is "finite, NaN = designed": +-Inf is neither, and is refused.
+TEST(RtCAbiRules, InfiniteObserverGainIsRefusedByName) {
+  for (const double bad : {INFINITY, -INFINITY}) {
+    ehs_rt_params p;
+    ehs_rt_default_params(&p);
+    p.observer_Lc1 = bad;
+    ehs_rt_controller* h = nullptr;
+    char err[256] = {0};
+    EXPECT_NE(ehs_rt_create(&p, &h, err, sizeof err), EHS_RT_OK);
+    EXPECT_EQ(h, nullptr);
+    EXPECT_NE(std::string(err).find("Lc1 = "), std::string::npos) << err;
+    EXPECT_NE(std::string(err).find("must be finite"), std::string::npos) << err;
+  }
+}
