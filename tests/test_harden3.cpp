@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "ehs/config/ehs_config.h"
 #include "ehs/rt/conventional_backstepping.hpp"
 #include "ehs/rt/ehs_rt.h"
 #include "ehs/rt/hgeso_controller.hpp"
@@ -111,4 +112,35 @@ TEST(RtCAbiRules, InfiniteObserverGainIsRefusedByName) {
     EXPECT_NE(std::string(err).find("Lc1 = "), std::string::npos) << err;
     EXPECT_NE(std::string(err).find("must be finite"), std::string::npos) << err;
   }
+}
+
+// The configuration library bounds the nesting before toml++ (whose recursion on a deeply dotted
+// header or key overflowed the stack: SIGSEGV) and before the JSON conversion.
+TEST(ConfigLibraryLimits, DeepTomlAndJsonAreRefusedNotACrash) {
+  std::string header = "[";
+  for (int i = 0; i < 40000; ++i) header += "a.";
+  header += "b]\nx = 1\n";
+  std::string dotted = "[controller]\n";
+  for (int i = 0; i < 40000; ++i) dotted += "a.";
+  dotted += "b = 1\n";
+  std::string inline_tables = "[controller]\nk1 = ";
+  for (int i = 0; i < 40000; ++i) inline_tables += "[";
+  for (const std::string* text : {&header, &dotted, &inline_tables}) {
+    ehs_rt_controller* h = nullptr;
+    char err[512] = {0};
+    EXPECT_NE(ehs_config_create_from_toml(text->c_str(), &h, err, sizeof err), EHS_RT_OK);
+    EXPECT_EQ(h, nullptr);
+    EXPECT_NE(std::string(err).find("nesting deeper than 16 levels"), std::string::npos) << err;
+  }
+  std::string json = "{\"controller\": ";
+  for (int i = 0; i < 100000; ++i) json += "[";
+  for (int i = 0; i < 100000; ++i) json += "]";
+  json += "}";
+  ehs_rt_controller* h = nullptr;
+  char err[512] = {0};
+  EXPECT_NE(ehs_config_create_from_json(json.c_str(), &h, err, sizeof err), EHS_RT_OK);
+  EXPECT_NE(std::string(err).find("nesting deeper than 16 levels"), std::string::npos) << err;
+  // The shipped kind of text still loads.
+  EXPECT_EQ(ehs_config_create_from_toml("[controller]\ntype = \"proposed\"\n", &h, err, sizeof err), EHS_RT_OK) << err;
+  ehs_rt_destroy(h);
 }

@@ -2,6 +2,7 @@
 // one toml::table, whose leaves are assigned to the fields by walking the descriptions. The
 // controllers of a configuration are in config_controllers.cpp.
 #include "ehs/config/controller_config.hpp"
+#include "ehs/config/toml_depth.hpp"
 #include "ehs/config/controller_rows.hpp"
 #include "ehs/model/describe_walk.hpp"
 
@@ -288,7 +289,22 @@ std::unique_ptr<toml::node> to_toml(const nlohmann::json& j, const std::string& 
 
 }  // namespace
 
+namespace {
+constexpr std::size_t kMaxConfigBytes = 1024 * 1024;  // as a scenario (ehs/io/toml_limits.hpp)
+constexpr int kMaxConfigDepth = 16;
+}  // namespace
+
 ControllerConfig parse_toml(std::string_view text) {
+  // Bounded before toml++ sees it: its recursion on a deeply dotted key or header overflows the stack.
+  if (text.size() > kMaxConfigBytes) {
+    throw ConfigError("the text is " + std::to_string(text.size()) + " bytes, more than the limit of " +
+                      std::to_string(kMaxConfigBytes) + " bytes of a configuration");
+  }
+  if (const TomlDepth d = toml_nesting_depth(text, kMaxConfigDepth + 1); d.depth > kMaxConfigDepth) {
+    throw ConfigError(std::to_string(d.line) + ": nesting deeper than " + std::to_string(kMaxConfigDepth) +
+                      " levels (table headers, dotted keys, arrays and inline tables; configuration keys have 2), "
+                      "refused before parsing");
+  }
   toml::table root;
   try {
     root = toml::parse(text, std::string_view("config"));
@@ -301,9 +317,20 @@ ControllerConfig parse_toml(std::string_view text) {
 }
 
 ControllerConfig parse_json(std::string_view text) {
+  if (text.size() > kMaxConfigBytes) {
+    throw ConfigError("JSON: the text is " + std::to_string(text.size()) + " bytes, more than the limit of " +
+                      std::to_string(kMaxConfigBytes) + " bytes of a configuration");
+  }
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(text.begin(), text.end());
+    // The depth is bounded while parsing (the conversion to a table below recurses).
+    j = nlohmann::json::parse(text.begin(), text.end(), [](int depth, nlohmann::json::parse_event_t, nlohmann::json&) {
+      if (depth > kMaxConfigDepth) {
+        throw ConfigError("JSON: nesting deeper than " + std::to_string(kMaxConfigDepth) +
+                          " levels (configuration keys have 2), refused");
+      }
+      return true;
+    });
   } catch (const nlohmann::json::parse_error& e) {
     throw ConfigError(std::string("JSON syntax error: ") + e.what());
   }
