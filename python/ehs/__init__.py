@@ -66,6 +66,10 @@ def _flatten(d, prefix=""):
 
 
 def _overrides(overrides, kw):
+    for k in kw:  # a scenario key is section__key; anything else is a mistyped option
+        if "__" not in k:
+            raise TypeError(f"unexpected keyword argument '{k}' (not an option of this function; a scenario key "
+                            f"is written section__key, e.g. controller__k4=0)")
     pairs = _flatten(overrides) if overrides else []
     pairs += [(k.replace("__", "."), _text(v)) for k, v in kw.items()]
     return pairs
@@ -126,6 +130,28 @@ def run(scenario, overrides=None, **kw):
 
 
 # --- design tools: tune, check, montecarlo, sweep (as the CLI's commands) ----------------------
+
+def _whole(value, name, lo, hi):
+    """The CLI's rule for a count option: a whole number (an int, not 2.5 or True) in [lo, hi]."""
+    import operator
+    if isinstance(value, bool):
+        raise TypeError(f"{name} must be a whole number, not {value!r}")
+    try:
+        v = operator.index(value)
+    except TypeError:
+        raise TypeError(f"{name} must be a whole number (int), not {value!r}") from None
+    if not lo <= v <= hi:
+        raise _lib().ScenarioError(f"{name}: must be in [{lo}, {hi}] (got {v})")
+    return v
+
+
+def _threads(threads):
+    return _cores() if threads is None else _whole(threads, "threads", 1, 4096)
+
+
+_MAX_SEED = 2 ** 64 - 1
+_MAX_RUNS = 10_000_000  # as ehs montecarlo --runs
+
 
 def _cores():
     return max(1, len(_os.sched_getaffinity(0)) if hasattr(_os, "sched_getaffinity") else (_os.cpu_count() or 1))
@@ -195,6 +221,10 @@ def tune(wn_rad_s, zeta, scenario=None, *, k3=350.0, k4=1.0, v=0.001, observer_b
     default to the file's (else 1 ms, 0.5). Raises ScenarioError with the CLI's message.
     """
     import json
+    import math
+    for name, x in (("sample_time_s", sample_time_s), ("kappa", kappa)):
+        if x is not None and math.isnan(float(x)):
+            raise _lib().ScenarioError(f"tune: {name}: nan is not a value (None = the default)")
     file = "" if scenario is None else _os.fspath(scenario)
     text, js = _lib().tune(float(wn_rad_s), float(zeta), file, float(k3), float(k4), float(v),
                            float(observer_bandwidth_rad_s), float(epsilon),
@@ -220,8 +250,8 @@ def check(scenario, worst_case=False, *, overrides=None, random_points=16, seed=
     core = _lib()
     with _ScenarioFile(scenario, overrides, kw) as f:
         s = core.load_scenario(f.path, f.pairs) if f.is_file else core.parse_scenario(f.text, f.origin, f.pairs)
-        js = core.check(s, int(window), bool(along_simulated), f.path if worst_case else "", f.pairs,
-                        int(random_points), int(seed))
+        js = core.check(s, _whole(window, "window", 1, 1000), bool(along_simulated), f.path if worst_case else "",
+                        f.pairs, _whole(random_points, "random_points", 0, 100000), _whole(seed, "seed", 0, _MAX_SEED))
     report = json.loads(js)
     c = report["check"]
     return pd.DataFrame({"t_s": c["radius_times_s"], "spectral_radius": c["radius"]}), report
@@ -248,11 +278,9 @@ def montecarlo(scenario, runs=100, seed=1, threads=None, client=None, *, overrid
     import time
     core = _lib()
     text, origin, _, pairs = _source(scenario, overrides, kw)
-    runs, seed = int(runs), int(seed)
-    if runs < 1:
-        raise core.ScenarioError(f"montecarlo: runs must be >= 1, got {runs}")
+    runs, seed = _whole(runs, "runs", 1, _MAX_RUNS), _whole(seed, "seed", 0, _MAX_SEED)
     if client is None:
-        nthreads = _cores() if threads is None else max(1, int(threads))
+        nthreads = _threads(threads)
         r = core.montecarlo_draws(text, origin, pairs, runs, seed, nthreads, 0, True)
         draws, nominal, wall, used = r["draws"], r["nominal"], r["wall_time_s"], r["threads"]
     else:
@@ -289,7 +317,7 @@ def sweep(scenario, key, values, key2=None, values2=None, *, threads=None, overr
         raise core.ScenarioError("--key2 and --values2 go together")
     vals = as_list(values, "--values")
     vals2 = as_list(values2, "--values2") if key2 is not None else []
-    nthreads = _cores() if threads is None else max(1, int(threads))
+    nthreads = _threads(threads)
     with _ScenarioFile(scenario, overrides, kw) as f:
         csv = core.sweep(f.path, f.pairs, key, vals, key2 or "", vals2, nthreads)
     return _read_csv(csv)

@@ -8,7 +8,14 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <optional>
+#include <thread>
 #include <cstddef>
 #include <memory>
 #include <string>
@@ -24,6 +31,7 @@
 #include "ehs/io/scenario.hpp"
 #include "ehs/rt/axis_controller.hpp"
 #include "ehs/sim/recorder.hpp"
+#include "ehs/sim/run_budget.hpp"
 
 namespace py = pybind11;
 using namespace ehs;
@@ -51,12 +59,59 @@ struct PyRunResult {
   std::size_t saturated_samples = 0;
 };
 
-PyRunResult run(const io::Scenario& s) {
-  io::RunOutcome o;
+/// Runs `work` (no Python inside) on a worker thread with the GIL released, while the calling
+/// thread checks Python's signals every 20 ms (PyErr_CheckSignals): on a KeyboardInterrupt (or any
+/// signal handler that raises) the work is asked to stop (sim::stop_requested(): runs end within
+/// 64 steps, study loops start nothing new), waited for, and the exception is raised. An
+/// exception of the work is raised in the caller's thread (pybind11 translates ScenarioError).
+template <class F>
+auto interruptible(F&& work) -> decltype(work()) {
+  using R = decltype(work());
+  std::optional<R> result;
+  std::exception_ptr error;
+  std::mutex m;
+  std::condition_variable cv;
+  bool done = false;
+  std::thread worker;
   {
     py::gil_scoped_release release;
-    o = io::run_scenario(s);
+    worker = std::thread([&] {
+      try {
+        result.emplace(work());
+      } catch (...) {
+        error = std::current_exception();
+      }
+      const std::lock_guard<std::mutex> lock(m);
+      done = true;
+      cv.notify_one();
+    });
   }
+  bool interrupted = false;
+  for (;;) {
+    {
+      py::gil_scoped_release release;
+      std::unique_lock<std::mutex> lock(m);
+      if (cv.wait_for(lock, std::chrono::milliseconds(20), [&] { return done; })) break;
+    }
+    if (!interrupted && PyErr_CheckSignals() != 0) {
+      interrupted = true;
+      sim::stop_requested().store(true);
+    }
+  }
+  {
+    py::gil_scoped_release release;
+    worker.join();
+  }
+  if (interrupted) {
+    sim::stop_requested().store(false);
+    throw py::error_already_set();
+  }
+  if (error) std::rethrow_exception(error);
+  return std::move(*result);
+}
+
+PyRunResult run(const io::Scenario& s) {
+  io::RunOutcome o = interruptible([&] { return io::run_scenario(s); });
   PyRunResult r;
   r.status = o.result.status == sim::RunStatus::Completed ? "completed" : "diverged";
   r.message = o.result.message;
@@ -149,14 +204,16 @@ class PyController {
 /// The `ehs check` report of a scenario (and of the worst point of its file's box) as its --json text.
 std::string check(const io::Scenario& s, std::size_t window, bool along_simulated, const std::string& worst_case_file,
                   const OverrideList& overrides, std::size_t random_points, std::uint64_t seed) {
-  py::gil_scoped_release release;
-  analysis::SampledCheckOptions co;
-  co.window = window;
-  co.along_reference = !along_simulated;
-  const analysis::SampledCheckReport r = io::check_scenario(s, co);
-  if (worst_case_file.empty()) return io::check_json(s, r);
-  const io::WorstCase w = io::worst_case_check(worst_case_file, to_overrides(overrides), random_points, seed);
-  return io::check_json(s, r, &w);
+  const auto o = to_overrides(overrides);
+  return interruptible([&] {
+    analysis::SampledCheckOptions co;
+    co.window = window;
+    co.along_reference = !along_simulated;
+    const analysis::SampledCheckReport r = io::check_scenario(s, co);
+    if (worst_case_file.empty()) return io::check_json(s, r);
+    const io::WorstCase w = io::worst_case_check(worst_case_file, o, random_points, seed);
+    return io::check_json(s, r, &w);
+  });
 }
 
 /// A Monte Carlo draw as a picklable tuple: (index, values, outcome, message, metrics).
@@ -196,15 +253,14 @@ io::DrawResult from_record(const py::handle& h) {
 /// Draws first .. first + runs - 1 of the study (and the nominal run if asked) as records.
 py::dict montecarlo_draws(const std::string& text, const std::string& origin, const OverrideList& overrides,
                           std::size_t runs, std::uint64_t seed, unsigned threads, std::uint64_t first, bool nominal) {
-  io::MonteCarloResult r;
-  {
-    py::gil_scoped_release release;
+  const auto ov = to_overrides(overrides);
+  io::MonteCarloResult r = interruptible([&] {
     io::MonteCarloOptions o;
     o.runs = runs;
     o.seed = seed;
     o.threads = std::max(1u, threads);
-    r = io::run_montecarlo_text(text, origin, to_overrides(overrides), o, first, nominal);
-  }
+    return io::run_montecarlo_text(text, origin, ov, o, first, nominal);
+  });
   py::list draws;
   for (const auto& d : r.draws) draws.append(to_record(d));
   py::list keys;
@@ -248,10 +304,12 @@ py::dict montecarlo_files(const std::string& text, const std::string& origin, co
 std::string sweep(const std::string& file, const OverrideList& overrides, const std::string& key,
                   const std::vector<double>& values, const std::string& key2, const std::vector<double>& values2,
                   unsigned threads) {
-  py::gil_scoped_release release;
   if (values.empty()) throw io::ScenarioError("sweep: no values of " + key);
   if (!key2.empty() && values2.empty()) throw io::ScenarioError("sweep: no values of " + key2);
-  const io::SweepResult r = io::run_sweep(file, to_overrides(overrides), key, values, key2, values2, std::max(1u, threads));
+  const auto ov = to_overrides(overrides);
+  const io::SweepResult r = interruptible(
+      [&] { return io::run_sweep(file, ov, key, values, key2, values2, std::max(1u, threads)); });
+  py::gil_scoped_release release;
   for (const auto& f : io::sweep_files(r)) {
     if (f.relative_path == "sweep.csv") return f.content;
   }

@@ -5,6 +5,8 @@
 
 #include <chrono>
 
+#include "ehs/sim/run_budget.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -84,6 +86,7 @@ std::chrono::steady_clock::time_point& check_started() {
 }
 // Throws CheckBudgetSpent once the check has run longer than o.max_wall_time_s.
 void check_budget(const SampledCheckOptions& o) {
+  if (sim::stop_requested().load(std::memory_order_relaxed)) throw CheckBudgetSpent("check: interrupted (a stop was requested)");
   if (!(o.max_wall_time_s < std::numeric_limits<double>::infinity())) return;
   const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - check_started()).count();
   if (el > o.max_wall_time_s) {

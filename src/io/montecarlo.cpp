@@ -1,4 +1,5 @@
 #include "ehs/io/montecarlo.hpp"
+#include "ehs/sim/run_budget.hpp"
 
 #include <fmt/format.h>
 
@@ -316,6 +317,7 @@ MonteCarloResult run_montecarlo_text(const std::string& text, const std::string&
   std::atomic<std::size_t> next{0};
   auto worker = [&] {
     for (std::size_t k = next++; k < o.runs; k = next++) {
+      if (sim::stop_requested().load(std::memory_order_relaxed)) break;  // an interrupted host call
       DrawResult d = run_one(text, origin, draw_overrides(r, r.draws[k]), o.keep_traces);
       d.index = first + k;
       d.values = std::move(r.draws[k].values);

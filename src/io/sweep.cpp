@@ -13,6 +13,7 @@
 #include "ehs/analysis/phase_lag.hpp"
 #include "ehs/analysis/tune.hpp"
 #include "ehs/io/runner.hpp"
+#include "ehs/sim/run_budget.hpp"
 
 namespace ehs::io {
 
@@ -143,6 +144,7 @@ SweepResult run_sweep(const std::string& file, const std::vector<Override>& base
   std::atomic<std::size_t> next{0};
   auto worker = [&] {
     for (std::size_t i = next++; i < r.points.size(); i = next++) {
+      if (sim::stop_requested().load(std::memory_order_relaxed)) break;  // an interrupted host call
       std::vector<Override> o = base;
       o.push_back({key, exact(r.points[i].value)});
       if (!key2.empty()) o.push_back({key2, exact(r.points[i].value2)});

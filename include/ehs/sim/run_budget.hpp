@@ -3,6 +3,7 @@
 // exit 3) with a message that names the setting to change. No library type appears here.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstddef>
@@ -10,6 +11,15 @@
 #include <string>
 
 namespace ehs::sim {
+
+/// A request to stop every run in progress, set by an embedding host (the Python module, on a
+/// KeyboardInterrupt): RunBudget::exhausted() then returns true within 64 calls and message()
+/// says the run was interrupted; the study loops (Monte Carlo, sweep, check) stop starting work.
+/// The host clears it once the interrupted call has returned.
+inline std::atomic<bool>& stop_requested() noexcept {
+  static std::atomic<bool> flag{false};
+  return flag;
+}
 
 /// The budget of one run: at most max_steps_per_s * duration_s + kMinStepBudget integrator steps
 /// (accepted and rejected) and max_wall_time_s of wall time. A run that spends it stops (the
@@ -32,7 +42,12 @@ class RunBudget {
       steps_ = steps;
       return true;
     }
-    if ((++calls_ & 63u) == 0 && std::isfinite(max_wall_s_)) {
+    if ((++calls_ & 63u) == 0 && stop_requested().load(std::memory_order_relaxed)) {
+      why_ = Why::Stopped;
+      steps_ = steps;
+      return true;
+    }
+    if ((calls_ & 63u) == 0 && std::isfinite(max_wall_s_)) {
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
       if (wall > max_wall_s_) {
         why_ = Why::Wall;
@@ -46,7 +61,9 @@ class RunBudget {
   /// Why the budget was spent, naming the setting (call after exhausted() returned true).
   [[nodiscard]] std::string message() const {
     char buf[400];
-    if (why_ == Why::Wall) {
+    if (why_ == Why::Stopped) {
+      std::snprintf(buf, sizeof buf, "interrupted after %zu integrator steps (a stop was requested)", steps_);
+    } else if (why_ == Why::Wall) {
       std::snprintf(buf, sizeof buf,
                     "wall-time budget spent: more than sim.max_wall_time_s = %g s after %zu integrator steps "
                     "(raise sim.max_wall_time_s, or shorten sim.duration_s)",
@@ -62,7 +79,7 @@ class RunBudget {
   }
 
  private:
-  enum class Why { None, Steps, Wall };
+  enum class Why { None, Steps, Wall, Stopped };
   double max_steps_;
   double max_steps_per_s_;
   double max_wall_s_;
