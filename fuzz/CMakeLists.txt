@@ -11,15 +11,16 @@ if(NOT TARGET ehs_io)
 endif()
 
 set(EHS_FUZZ_SANITIZE -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-foreach(lib ehs_model ehs_rt ehs_sim ehs_analysis ehs_io)
+foreach(lib ehs_model ehs_rt ehs_sim ehs_analysis ehs_config ehs_io)
   target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link ${EHS_FUZZ_SANITIZE})
 endforeach()
 
-foreach(target fuzz_scenario fuzz_rt_samples fuzz_override)
+foreach(target fuzz_scenario fuzz_rt_samples fuzz_override fuzz_config)
   add_executable(${target} ${CMAKE_CURRENT_SOURCE_DIR}/${target}.cpp)
   target_link_libraries(${target} PRIVATE ehs_io)
   target_compile_options(${target} PRIVATE -fsanitize=fuzzer ${EHS_FUZZ_SANITIZE} ${EHS_WARNINGS})
   target_link_options(${target} PRIVATE -fsanitize=fuzzer ${EHS_FUZZ_SANITIZE})
   target_compile_definitions(${target} PRIVATE EHS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endforeach()
+target_link_libraries(fuzz_config PRIVATE ehs_config)
 target_link_libraries(fuzz_scenario PRIVATE tomlplusplus::tomlplusplus)  # the scanner against the parser

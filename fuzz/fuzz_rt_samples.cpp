@@ -1,8 +1,9 @@
 // Fuzz target: arbitrary sample sequences for every controller of the real-time core, each made
 // by io::make_controller from the shipped 1 kHz scenario with one controller.type. The bytes are
 // decoded into samples whose time stamps advance, repeat, go back or jump, and whose position and
-// pressure are normal, NaN, Inf, huge or denormal values or raw bit patterns. After every step
-// every output field must be finite, the current within the rated current, and the status one
+// pressure (and a streamed setpoint with or without derivatives) are normal, NaN, Inf, huge or
+// denormal values or raw bit patterns. After every step every output field (the diagnostics too)
+// must be finite, the current within the rated current, and the status one
 // of rt::Status (named by rt::status_name); and no sequence may lock a controller out (below).
 #include <algorithm>
 #include <cmath>
@@ -92,6 +93,10 @@ void check_output(const Axis& a, const ehs::rt::AxisOutput& out, ehs::rt::Status
                    "%s: output %s = %g at sample %zu (status %s; input t = %g, y = %g, p = %g)", a.type.c_str(),
                    names[i], fields[i], k, name, in.time_s, in.position_m, in.load_pressure_Pa);
   }
+  for (std::size_t i = 0; i < out.diagnostics.size(); ++i) {
+    EHS_FUZZ_CHECK(std::isfinite(out.diagnostics[i]), "%s: output diagnostics[%zu] = %g at sample %zu (status %s)",
+                   a.type.c_str(), i, out.diagnostics[i], k, name);
+  }
   EHS_FUZZ_CHECK(std::abs(out.current_mA) <= a.rated_mA * (1.0 + 1e-12), "%s: |current| %g mA beyond %g mA",
                  a.type.c_str(), out.current_mA, a.rated_mA);
 }
@@ -145,6 +150,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       in.position_m = value(b, m & 0x0f, 0.05);
       const std::uint8_t pm = b.byte();
       if (pm % 3 != 0) in.load_pressure_Pa = value(b, pm / 3, 1.2e7);
+      // A streamed setpoint (position only, or with its derivatives) of any value, or none.
+      const std::uint8_t sm = b.byte();
+      if (sm % 4 != 0) in.setpoint_m = value(b, sm / 4, 0.05);
+      if (sm % 4 == 2) {
+        in.setpoint_velocity_m_s = value(b, b.byte(), 0.2);
+        in.setpoint_acceleration_m_s2 = value(b, b.byte(), 2.0);
+        in.setpoint_jerk_m_s3 = value(b, b.byte(), 50.0);
+      }
       ehs::rt::AxisOutput out;
       const ehs::rt::Status st = a.controller->step(in, out);
       check_output(a, out, st, in, k);

@@ -26,7 +26,7 @@ secs="${1:-60}"
 # A fixed seed (EHS_FUZZ_SEED, default 1) makes a CI run replayable; a long session can vary it.
 seed="${EHS_FUZZ_SEED:-1}"
 build="${EHS_FUZZ_BUILD_DIR:-build-fuzz}"
-targets="${EHS_FUZZ_TARGETS:-fuzz_scenario fuzz_rt_samples fuzz_override}"
+targets="${EHS_FUZZ_TARGETS:-fuzz_scenario fuzz_rt_samples fuzz_override fuzz_config}"
 launcher=()
 if command -v ccache >/dev/null; then
   launcher=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
@@ -40,7 +40,7 @@ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clan
 # shellcheck disable=SC2086
 cmake --build "$build" -j"$(nproc)" --target $targets
 
-declare -A max_len=([fuzz_scenario]=16384 [fuzz_rt_samples]=4096 [fuzz_override]=1024)
+declare -A max_len=([fuzz_scenario]=16384 [fuzz_rt_samples]=4096 [fuzz_override]=1024 [fuzz_config]=16384)
 dict=()
 failed=()
 for t in $targets; do
