@@ -471,7 +471,7 @@ TEST(ContinuousLoop, RejectsEachInvalidComponentOfTheSpec) {
   EXPECT_TRUE(ehs::test::names_field_and_rule(thrown_by(s, sim), "nominal.m", "must be finite and > 0"));
   s = paper_spec(0.5);
   s.true_params.Ps_Pa = 0.0;
-  EXPECT_TRUE(ehs::test::names_field_and_rule(thrown_by(s, sim), "true_params.Ps", "must be finite and > 0"));
+  EXPECT_TRUE(ehs::test::names_field_and_rule(thrown_by(s, sim), "true_params.Ps", "must be in [1e+05, 1e+08]"));
   s = paper_spec(0.5);
   s.friction.cs_m_per_s = 0.0;
   EXPECT_TRUE(ehs::test::names_field_and_rule(thrown_by(s, sim), "friction.cs", "must be"));

@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <cstdint>
+#include <fstream>
+#include <map>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -13,6 +15,7 @@
 #include <vector>
 
 #include "ehs/config/ehs_config.h"
+#include "ehs/io/scenario.hpp"
 #include "ehs/rt/conventional_backstepping.hpp"
 #include "ehs/rt/ehs_rt.h"
 #include "ehs/rt/hgeso_controller.hpp"
@@ -143,4 +146,65 @@ TEST(ConfigLibraryLimits, DeepTomlAndJsonAreRefusedNotACrash) {
   // The shipped kind of text still loads.
   EXPECT_EQ(ehs_config_create_from_toml("[controller]\ntype = \"proposed\"\n", &h, err, sizeof err), EHS_RT_OK) << err;
   ehs_rt_destroy(h);
+}
+
+// The four doors: the same bad setting (tests/data/four_doors.tsv, also fed to `ehs run --set` and
+// ehs.load by python/tests/test_harden3.py) through the scenario loader, the C ABI and the
+// configuration library; each names the same key and holds the same rule.
+namespace {
+struct DoorCase {
+  std::string key, value, rule;
+};
+std::vector<DoorCase> door_cases() {
+  std::ifstream in(std::string(EHS_SOURCE_DIR) + "/tests/data/four_doors.tsv");
+  std::vector<DoorCase> out;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    const auto a = line.find('\t'), b = line.find('\t', a + 1);
+    out.push_back({line.substr(0, a), line.substr(a + 1, b - a - 1), line.substr(b + 1)});
+  }
+  return out;
+}
+}  // namespace
+
+TEST(FourDoors, TheSameKeyAndRuleOnEveryDoor) {
+  const std::map<std::string, double ehs_rt_params::*> c_field = {
+      {"plant.Ps", &ehs_rt_params::Ps_Pa},   {"plant.Ap", &ehs_rt_params::Ap_m2}, {"plant.beta_e", &ehs_rt_params::beta_e_Pa},
+      {"plant.kv", &ehs_rt_params::kv_m_per_mA}, {"plant.Vt", &ehs_rt_params::Vt_m3}, {"plant.m", &ehs_rt_params::m_kg},
+      {"controller.k4", &ehs_rt_params::k4}};
+  const auto cases = door_cases();
+  ASSERT_GE(cases.size(), 10u);
+  for (const auto& c : cases) {
+    const std::string want_key = c.key + ":";
+    // The scenario loader (ehs run --set, ehs.load).
+    std::string loader;
+    try {
+      (void)ehs::io::load_scenario(std::string(EHS_SOURCE_DIR) + "/scenarios/paper/experiment_1khz.toml",
+                                   {{c.key, c.value}});
+    } catch (const ehs::io::ScenarioError& e) {
+      loader = e.what();
+    }
+    // The C ABI.
+    ehs_rt_params p;
+    ehs_rt_default_params(&p);
+    ASSERT_TRUE(c_field.count(c.key)) << c.key;
+    p.*c_field.at(c.key) = std::stod(c.value);
+    ehs_rt_controller* h = nullptr;
+    char err[512] = {0};
+    EXPECT_NE(ehs_rt_create(&p, &h, err, sizeof err), EHS_RT_OK) << c.key << " = " << c.value;
+    const std::string abi = err;
+    // The configuration library.
+    const auto dot = c.key.find('.');
+    std::string v = c.value;
+    if (v.find_first_of(".eE") == std::string::npos) v += ".0";
+    const std::string text = "[" + c.key.substr(0, dot) + "]\n" + c.key.substr(dot + 1) + " = " + v + "\n";
+    char err2[512] = {0};
+    EXPECT_NE(ehs_config_create_from_toml(text.c_str(), &h, err2, sizeof err2), EHS_RT_OK) << text;
+    const std::string config = err2;
+    for (const auto& [door, msg] : {std::pair<const char*, const std::string*>{"loader", &loader}, {"C ABI", &abi},
+                                    {"config", &config}}) {
+      EXPECT_NE(msg->find(want_key), std::string::npos) << door << ": " << c.key << " = " << c.value << ": " << *msg;
+      EXPECT_NE(msg->find(c.rule), std::string::npos) << door << ": " << c.key << " = " << c.value << ": " << *msg;
+    }
+  }
 }

@@ -91,7 +91,7 @@ TEST(HgesoController, ValidateNamesFieldAndRuleAndConstructorThrowsIt) {
     EXPECT_EQ(message_of(p), p.validate());
   };
   expect([](HgesoControllerParams& p) { p.plant.Vt_m3 = -1.0; }, "plant.Vt: must be finite and > 0");
-  expect([](HgesoControllerParams& p) { p.gains.k1 = 0.0; }, "gains.k1: must be finite and > 0");
+  expect([](HgesoControllerParams& p) { p.gains.k1 = 0.0; }, "controller.k1: must be finite and > 0");
   expect([&](HgesoControllerParams& p) { p.reference.amplitude_m = nan; }, "reference.amplitude");
   expect([](HgesoControllerParams& p) { p.axis.sample_time_s = 0.0; }, "axis.sample_time_s: must be in [1e-06, 1]");
   expect([](HgesoControllerParams& p) { p.observer.bandwidth_rad_s = -5.0; },

@@ -194,7 +194,7 @@ TEST(RtRuntimeParams, RefusedChangeKeepsTheOldParametersAndNamesTheField) {
   bad.gains.k1 = -5.0;
   ParamsUpdate r = a.prepare_params(bad);
   EXPECT_EQ(r.result, ParamsUpdate::Result::Refused);
-  EXPECT_NE(r.message.find("gains.k1"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("controller.k1"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("-5"), std::string::npos) << r.message;
   EXPECT_FALSE(a.params_pending());
 
@@ -367,7 +367,7 @@ TEST(RtRuntimeParams, CAbi) {
   ehs_rt_params q = p;
   q.k1 = -1.0;
   EXPECT_EQ(ehs_rt_update_params(c, &q, err, sizeof err), EHS_RT_INVALID_PARAMS);
-  EXPECT_NE(std::string(err).find("gains.k1"), std::string::npos) << err;
+  EXPECT_NE(std::string(err).find("controller.k1"), std::string::npos) << err;
   EXPECT_EQ(ehs_rt_params_pending(c), 0);
 
   q.k1 = 2.0 * p.k1;

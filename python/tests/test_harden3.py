@@ -94,3 +94,36 @@ def test_long_calls_stop_on_ctrl_c(call):
     assert late < 1.0
     # The stop request is cleared: the next call runs to its end.
     assert ehs.run(S, sim__duration_s=0.2).status == "completed"
+
+
+def door_cases():
+    with open(os.path.join(SRC, "tests", "data", "four_doors.tsv")) as f:
+        rows = [line.rstrip("\n").split("\t") for line in f if line.strip() and not line.startswith("#")]
+    assert len(rows) >= 10
+    return rows
+
+
+@pytest.mark.parametrize("key,value,rule", door_cases())
+def test_four_doors_cli_and_python(key, value, rule, tmp_path):
+    """The CLI and Python doors of tests/data/four_doors.tsv (the C ABI and the configuration
+    library: tests/test_harden3.cpp): the same key and rule named."""
+    import subprocess
+    cli = os.environ.get("EHS_CLI")
+    if cli:
+        r = subprocess.run([cli, "run", S, "--set", f"{key}={value}", "--out", str(tmp_path / "out")],
+                           capture_output=True, text=True, timeout=60)
+        assert r.returncode == 2, r.stderr
+        assert f"{key}: {rule}" in r.stderr
+    with pytest.raises(ehs.ScenarioError) as e:
+        ehs.load(S, {key: float(value)})
+    assert f"{key}: {rule}" in str(e.value)
+
+
+def test_run_warns_of_a_failed_check_as_the_cli_does():
+    with pytest.warns(RuntimeWarning, match="pre-flight check finds this design unstable"):
+        r = ehs.run(S, sim__duration_s=1.0, observer__bandwidth_rad_s=700.0)
+    assert r.check_verdict == "unstable"
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # the shipped design: no warning
+        assert ehs.run(S).check_verdict == "stable"

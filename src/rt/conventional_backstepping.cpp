@@ -35,7 +35,7 @@ std::string ConventionalBacksteppingParams::validate() const {
   if (auto m = axis.validate("axis."); !m.empty()) return m;
   if (auto m = plant.validate("plant."); !m.empty()) return m;
   if (auto m = check_model_coefficients(plant); !m.empty()) return m;
-  if (auto m = gains.validate("gains."); !m.empty()) return m;
+  if (auto m = gains.validate("backstepping."); !m.empty()) return m;
   if (auto m = reference.validate("reference."); !m.empty()) return m;
   if (!std::isfinite(velocity_filter_rad_s) || velocity_filter_rad_s < 0.0)
     return "backstepping.velocity_filter_rad_s: must be finite and >= 0 (0 = off)";

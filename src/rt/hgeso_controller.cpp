@@ -24,7 +24,7 @@ std::string HgesoControllerParams::validate() const {
   if (std::string e = axis.validate("axis."); !e.empty()) return e;
   if (std::string e = plant.validate("plant."); !e.empty()) return e;
   if (std::string e = check_model_coefficients(plant); !e.empty()) return e;
-  if (std::string e = gains.validate("gains."); !e.empty()) return e;
+  if (std::string e = gains.validate("controller."); !e.empty()) return e;
   if (std::string e = reference.validate("reference."); !e.empty()) return e;
   if (std::string e = observer.validate(model::derive_coefficients(plant), axis.sample_time_s); !e.empty()) return e;
   param::Checker sampled;

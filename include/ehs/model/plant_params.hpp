@@ -33,6 +33,14 @@ struct PlantParams {
   double kv_m_per_mA = 1.33e-5;            ///< torque-motor gain
   double Ps_Pa = 12.0e6;                   ///< supply pressure
 
+  /// Plausible ranges of the settings most often written in another unit (bar for Pa, cm^2 for
+  /// m^2, ...): a slip by 1e5 or 1e-3 falls outside them and is named as such on every door (the
+  /// scenario loader, Python, the C ABI and the configuration library all validate through here).
+  static constexpr double kMinPs_Pa = 1e5, kMaxPs_Pa = 1e8;
+  static constexpr double kMinAp_m2 = 1e-6, kMaxAp_m2 = 1.0;
+  static constexpr double kMinBetaE_Pa = 1e7, kMaxBetaE_Pa = 1e10;
+  static constexpr double kMinKv_m_per_mA = 1e-7, kMaxKv_m_per_mA = 1e-3;
+
   template <class V>
   void describe(V& v) {
     using namespace param;
@@ -40,15 +48,19 @@ struct PlantParams {
     v.number(k_N_per_m, {"k", "N/m", "load spring"}, non_negative());
     v.number(b_Ns_per_m, {"b", "N s/m", "viscous damping"}, non_negative());
     v.number(Cd, {"Cd", "-", "discharge coefficient"}, positive());
-    v.number(Ap_m2, {"Ap", "m^2", "piston area"}, positive());
-    v.number(beta_e_Pa, {"beta_e", "Pa", "effective bulk modulus"}, positive());
+    v.number(Ap_m2, {"Ap", "m^2", "piston area"},
+             closed(kMinAp_m2, kMaxAp_m2, "1 mm^2 to 1 m^2: an area written in cm^2 or mm^2 is a unit slip"));
+    v.number(beta_e_Pa, {"beta_e", "Pa", "effective bulk modulus"},
+             closed(kMinBetaE_Pa, kMaxBetaE_Pa, "0.01 to 10 GPa: a modulus written in bar, MPa or GPa is a unit slip"));
     v.number(Vt_m3, {"Vt", "m^3", "total actuator volume"}, positive());
     v.number(Cil_m5_per_Ns, {"Cil", "m^5/(N s)", "internal leakage"}, non_negative());
     v.number(Cel_m5_per_Ns, {"Cel", "m^5/(N s)", "external leakage"}, non_negative());
     v.number(w_m, {"w", "m", "spool area gradient"}, positive());
     v.number(rho_kg_per_m3, {"rho", "kg/m^3", "oil density"}, positive());
-    v.number(kv_m_per_mA, {"kv", "m/mA", "torque-motor gain"}, positive());
-    v.number(Ps_Pa, {"Ps", "Pa", "supply pressure"}, positive());
+    v.number(kv_m_per_mA, {"kv", "m/mA", "torque-motor gain"},
+             closed(kMinKv_m_per_mA, kMaxKv_m_per_mA, "0.1 um/mA to 1 mm/mA: a gain written in mm/mA or um/mA is a unit slip"));
+    v.number(Ps_Pa, {"Ps", "Pa", "supply pressure"},
+             closed(kMinPs_Pa, kMaxPs_Pa, "1 to 1000 bar: a pressure written in bar or MPa is a unit slip"));
   }
 
   /// Empty if valid; otherwise the first problem, naming prefix + the field's key, the rule and

@@ -20,15 +20,15 @@ typedef struct ehs_rt_params {
   double k_N_per_m; /* [N/m] load spring; finite and >= 0; default 5000 */
   double b_Ns_per_m; /* [N s/m] viscous damping; finite and >= 0; default 1000 */
   double Cd; /* [-] discharge coefficient; finite and > 0; default 0.6 */
-  double Ap_m2; /* [m^2] piston area; finite and > 0; default 0.0004812 */
-  double beta_e_Pa; /* [Pa] effective bulk modulus; finite and > 0; default 1.8e+09 */
+  double Ap_m2; /* [m^2] piston area; in [1e-06, 1] (1 mm^2 to 1 m^2: an area written in cm^2 or mm^2 is a unit slip); default 0.0004812 */
+  double beta_e_Pa; /* [Pa] effective bulk modulus; in [1e+07, 1e+10] (0.01 to 10 GPa: a modulus written in bar, MPa or GPa is a unit slip); default 1.8e+09 */
   double Vt_m3; /* [m^3] total actuator volume; finite and > 0; default 6.2e-05 */
   double Cil_m5_per_Ns; /* [m^5/(N s)] internal leakage; finite and >= 0; default 2.488e-14 */
   double Cel_m5_per_Ns; /* [m^5/(N s)] external leakage; finite and >= 0; default 1.666e-14 */
   double w_m; /* [m] spool area gradient; finite and > 0; default 0.0052 */
   double rho_kg_per_m3; /* [kg/m^3] oil density; finite and > 0; default 840 */
-  double kv_m_per_mA; /* [m/mA] torque-motor gain; finite and > 0; default 1.33e-05 */
-  double Ps_Pa; /* [Pa] supply pressure; finite and > 0; default 1.2e+07 */
+  double kv_m_per_mA; /* [m/mA] torque-motor gain; in [1e-07, 0.001] (0.1 um/mA to 1 mm/mA: a gain written in mm/mA or um/mA is a unit slip); default 1.33e-05 */
+  double Ps_Pa; /* [Pa] supply pressure; in [1e+05, 1e+08] (1 to 1000 bar: a pressure written in bar or MPa is a unit slip); default 1.2e+07 */
   double k1; /* [1/s] backstepping gain k1 of (55); finite and > 0; default 300 */
   double k2; /* [1/s] backstepping gain k2 of (55); finite and > 0; default 500 */
   double k3; /* [1/s] backstepping gain k3 of (55) (Table I's "k4 = 350", docs/paper-deviations.md item 1); finite and > 0; default 350 */
@@ -116,15 +116,15 @@ typedef struct ehs_rt_backstepping_params {
   double k_N_per_m; /* [N/m] load spring; finite and >= 0; default 5000 */
   double b_Ns_per_m; /* [N s/m] viscous damping; finite and >= 0; default 1000 */
   double Cd; /* [-] discharge coefficient; finite and > 0; default 0.6 */
-  double Ap_m2; /* [m^2] piston area; finite and > 0; default 0.0004812 */
-  double beta_e_Pa; /* [Pa] effective bulk modulus; finite and > 0; default 1.8e+09 */
+  double Ap_m2; /* [m^2] piston area; in [1e-06, 1] (1 mm^2 to 1 m^2: an area written in cm^2 or mm^2 is a unit slip); default 0.0004812 */
+  double beta_e_Pa; /* [Pa] effective bulk modulus; in [1e+07, 1e+10] (0.01 to 10 GPa: a modulus written in bar, MPa or GPa is a unit slip); default 1.8e+09 */
   double Vt_m3; /* [m^3] total actuator volume; finite and > 0; default 6.2e-05 */
   double Cil_m5_per_Ns; /* [m^5/(N s)] internal leakage; finite and >= 0; default 2.488e-14 */
   double Cel_m5_per_Ns; /* [m^5/(N s)] external leakage; finite and >= 0; default 1.666e-14 */
   double w_m; /* [m] spool area gradient; finite and > 0; default 0.0052 */
   double rho_kg_per_m3; /* [kg/m^3] oil density; finite and > 0; default 840 */
-  double kv_m_per_mA; /* [m/mA] torque-motor gain; finite and > 0; default 1.33e-05 */
-  double Ps_Pa; /* [Pa] supply pressure; finite and > 0; default 1.2e+07 */
+  double kv_m_per_mA; /* [m/mA] torque-motor gain; in [1e-07, 0.001] (0.1 um/mA to 1 mm/mA: a gain written in mm/mA or um/mA is a unit slip); default 1.33e-05 */
+  double Ps_Pa; /* [Pa] supply pressure; in [1e+05, 1e+08] (1 to 1000 bar: a pressure written in bar or MPa is a unit slip); default 1.2e+07 */
   double k0b; /* [1/s] integral gain of (72) (printed: 10); finite and >= 0; default 10 */
   double k1b; /* [1/s] gain k1b of (72) (printed: 1300); finite and > 0; default 1300 */
   double k2b; /* [1/s] gain k2b of (72) (printed: 6000); finite and > 0; default 6000 */
@@ -252,15 +252,15 @@ typedef struct ehs_rt_ladrc_params {
   double k_N_per_m; /* [N/m] load spring; finite and >= 0; default 5000 */
   double b_Ns_per_m; /* [N s/m] viscous damping; finite and >= 0; default 1000 */
   double Cd; /* [-] discharge coefficient; finite and > 0; default 0.6 */
-  double Ap_m2; /* [m^2] piston area; finite and > 0; default 0.0004812 */
-  double beta_e_Pa; /* [Pa] effective bulk modulus; finite and > 0; default 1.8e+09 */
+  double Ap_m2; /* [m^2] piston area; in [1e-06, 1] (1 mm^2 to 1 m^2: an area written in cm^2 or mm^2 is a unit slip); default 0.0004812 */
+  double beta_e_Pa; /* [Pa] effective bulk modulus; in [1e+07, 1e+10] (0.01 to 10 GPa: a modulus written in bar, MPa or GPa is a unit slip); default 1.8e+09 */
   double Vt_m3; /* [m^3] total actuator volume; finite and > 0; default 6.2e-05 */
   double Cil_m5_per_Ns; /* [m^5/(N s)] internal leakage; finite and >= 0; default 2.488e-14 */
   double Cel_m5_per_Ns; /* [m^5/(N s)] external leakage; finite and >= 0; default 1.666e-14 */
   double w_m; /* [m] spool area gradient; finite and > 0; default 0.0052 */
   double rho_kg_per_m3; /* [kg/m^3] oil density; finite and > 0; default 840 */
-  double kv_m_per_mA; /* [m/mA] torque-motor gain; finite and > 0; default 1.33e-05 */
-  double Ps_Pa; /* [Pa] supply pressure; finite and > 0; default 1.2e+07 */
+  double kv_m_per_mA; /* [m/mA] torque-motor gain; in [1e-07, 0.001] (0.1 um/mA to 1 mm/mA: a gain written in mm/mA or um/mA is a unit slip); default 1.33e-05 */
+  double Ps_Pa; /* [Pa] supply pressure; in [1e+05, 1e+08] (1 to 1000 bar: a pressure written in bar or MPa is a unit slip); default 1.2e+07 */
   int order; /* [-] order n of linear ADRC (ESO of order n + 1); in 1..3; default 1 */
   double controller_bandwidth_rad_s; /* [rad/s] controller bandwidth omega_c; finite and > 0; default 40 */
   double observer_bandwidth_rad_s; /* [rad/s] ESO bandwidth omega_o (discrete poles at exp(-omega_o Ts)); finite and > 0; default 400 */
