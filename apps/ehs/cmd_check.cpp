@@ -21,7 +21,11 @@ void print_report(const analysis::SampledCheckReport& r) {
   fmt::print("  delay margin: {:.3g} ms beyond the configured delay ({:.2f} samples{})\n", r.delay_margin_s * 1e3,
              r.delay_margin_s / r.sample_time_s,
              r.delay_margin_s / r.sample_time_s >= analysis::kMaxDelayMarginSamples - 1e-9 ? ", search limit" : "");
-  fmt::print("  gain margin on the plant's b_u: x{:.3g} .. x{:.3g}\n", r.gain_margin_low, r.gain_margin_high);
+  if (!(r.max_spectral_radius < 1.0)) {  // no margin to speak of: the nominal loop is already unstable
+    fmt::print("  gain margin on the plant's b_u: none (the loop is unstable at the nominal b_u)\n");
+  } else {
+    fmt::print("  gain margin on the plant's b_u: x{:.3g} .. x{:.3g}\n", r.gain_margin_low, r.gain_margin_high);
+  }
   fmt::print("  current needed {:.4g} mA of rated {:.4g} mA ({} saturated samples)\n", r.max_current_mA,
              r.rated_current_mA, r.saturated_samples);
   fmt::print("  k_d bound {:.4g} rad/s at Ts = {:.4g} ms; simulated steady peak error {:.4g} um{}\n", r.kd_bound_rad_s,
@@ -58,7 +62,7 @@ int run_check(const CheckOptions& opt, bool json) {
   co.window = opt.window;
   co.along_reference = !opt.along_simulated;
   const analysis::SampledCheckReport r = io::check_scenario(s, co);
-  fmt::print("{}: {}\n", s.name, analysis::verdict_name(r.verdict));
+  fmt::print("{}: {}{}\n", s.name, analysis::verdict_name(r.verdict), opt.worst_case ? " (the scenario as given)" : "");
   print_report(r);
   for (const auto& why : r.reasons) fmt::print("  reason: {}\n", why);
   analysis::CheckVerdict verdict = r.verdict;
@@ -73,6 +77,8 @@ int run_check(const CheckOptions& opt, bool json) {
     for (const auto& why : w.worst.reasons) fmt::print("  reason: {}\n", why);
     if (static_cast<int>(w.worst.verdict) > static_cast<int>(verdict)) verdict = w.worst.verdict;
     report = io::check_json(s, r, &w);
+    // One verdict for the exit code: the worse of the scenario's and the worst point's.
+    fmt::print("verdict: {} (the worse of the scenario's and the worst case's)\n", analysis::verdict_name(verdict));
   }
   if (json) io::write_file_atomic(opt.json, report);
   return check_exit_code(verdict);

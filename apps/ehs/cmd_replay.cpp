@@ -192,7 +192,7 @@ Log read_log(const std::string& path, const std::map<std::string, std::string>& 
         bad_log(path, fmt::format("line {}, column '{}': '{}' is not a number", line_no, log.header[c],
                                   std::string(f[i].substr(0, 40))));
       }
-      if (std::isinf(*v)) {
+      if (std::isinf(*v) && c != time) {  // the time's own rule below says "must be finite"
         bad_log(path, fmt::format("line {}, column '{}': '{}' is infinite (a logged value is finite, or nan = not "
                                   "measured)", line_no, log.header[c], std::string(f[i].substr(0, 40))));
       }

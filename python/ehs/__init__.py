@@ -111,6 +111,7 @@ class Result:
         self.trace = dict(raw.trace)
         self.wall_time_s = raw.wall_time_s
         self.samples = raw.samples
+        self.check_verdict = raw.check_verdict  # as metrics.json's check_verdict of `ehs run`
 
     def dataframe(self):
         """The trace as a pandas DataFrame (columns as trace.csv)."""
@@ -126,7 +127,11 @@ def run(scenario, overrides=None, **kw):
     core = _lib()
     if not isinstance(scenario, core.Scenario) or overrides or kw:
         scenario = load(scenario, overrides, **kw)
-    return Result(core.run(scenario))
+    raw = core.run(scenario)
+    if raw.check_warning:  # `ehs run` prints it as "ehs: warning: ..."
+        import warnings
+        warnings.warn(raw.check_warning, RuntimeWarning, stacklevel=2)
+    return Result(raw)
 
 
 # --- design tools: tune, check, montecarlo, sweep (as the CLI's commands) ----------------------

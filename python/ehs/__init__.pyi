@@ -23,6 +23,7 @@ class Result:
     trace: dict[str, npt.NDArray[np.float64]]
     wall_time_s: float
     samples: int
+    check_verdict: str  # as metrics.json's check_verdict; a verdict other than stable also warns (RuntimeWarning)
     def dataframe(self) -> pd.DataFrame: """The trace as a pandas DataFrame."""
 
 def run(scenario: Scenario | str | PathLike[str] | Mapping[str, Any],

@@ -29,6 +29,8 @@ class RunResult:
     samples: int
     rejected_samples: int
     saturated_samples: int
+    check_verdict: str  # the pre-flight check's verdict as `ehs run` records it ('' = not applicable)
+    check_warning: str  # `ehs run`'s warning when the verdict is not stable (else '')
 
 class Controller:
     """The sampled controller of a scenario (any controller.type)."""

@@ -57,6 +57,8 @@ struct PyRunResult {
   std::size_t samples = 0;
   std::size_t rejected_samples = 0;
   std::size_t saturated_samples = 0;
+  std::string check_verdict;  ///< the pre-flight check's verdict, as `ehs run` records it ("" = not applicable)
+  std::string check_warning;  ///< `ehs run`'s warning when the verdict is not "stable" (else empty)
 };
 
 /// Runs `work` (no Python inside) on a worker thread with the GIL released, while the calling
@@ -111,8 +113,15 @@ auto interruptible(F&& work) -> decltype(work()) {
 }
 
 PyRunResult run(const io::Scenario& s) {
-  io::RunOutcome o = interruptible([&] { return io::run_scenario(s); });
+  std::string verdict, warning;
+  io::RunOutcome o = interruptible([&] {
+    io::RunOutcome r = io::run_scenario(s);
+    verdict = io::run_check_verdict(s, r.result, warning);  // as `ehs run` (docs/design-tools.md)
+    return r;
+  });
   PyRunResult r;
+  r.check_verdict = verdict;
+  r.check_warning = warning;
   r.status = o.result.status == sim::RunStatus::Completed ? "completed" : "diverged";
   r.message = o.result.message;
   const auto& m = o.metrics;
@@ -378,7 +387,10 @@ PYBIND11_MODULE(_core, m) {
       .def_readonly("wall_time_s", &PyRunResult::wall_time_s)
       .def_readonly("samples", &PyRunResult::samples)
       .def_readonly("rejected_samples", &PyRunResult::rejected_samples)
-      .def_readonly("saturated_samples", &PyRunResult::saturated_samples);
+      .def_readonly("saturated_samples", &PyRunResult::saturated_samples)
+      .def_readonly("check_verdict", &PyRunResult::check_verdict,
+                    "the pre-flight check's verdict as `ehs run` records it in metrics.json ('' = not applicable)")
+      .def_readonly("check_warning", &PyRunResult::check_warning, "`ehs run`'s warning when the verdict is not stable");
   m.def("run", &run, py::arg("scenario"),
         "Simulates the scenario (the GIL is released while it runs). Raises ScenarioError on settings "
         "the simulator refuses; divergence is reported in .status.");
