@@ -3,7 +3,9 @@
 // setpoints keep every output field finite, and an infinite observer gain is refused by name.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstdint>
 #include <fstream>
 #include <map>
@@ -17,6 +19,9 @@
 #include "ehs/config/ehs_config.h"
 #include "ehs/io/scenario.hpp"
 #include "ehs/rt/conventional_backstepping.hpp"
+#include "ehs/rt/discrete_hgeso.hpp"
+#include "ehs/rt/setpoint_shaper.hpp"
+#include "ehs/model/normal_form.hpp"
 #include "ehs/rt/ehs_rt.h"
 #include "ehs/rt/hgeso_controller.hpp"
 #include "ehs/rt/ladrc.hpp"
@@ -207,4 +212,120 @@ TEST(FourDoors, TheSameKeyAndRuleOnEveryDoor) {
       EXPECT_NE(msg->find(c.rule), std::string::npos) << door << ": " << c.key << " = " << c.value << ": " << *msg;
     }
   }
+}
+
+// Position-only streaming of a jerk-limited S-curve (0 -> 20 mm -> -10 mm; v 0.1 m/s, a 1 m/s^2,
+// j 20 m/s^3) at 1 kHz, on the closed loop of a small plant model (the nominal plant linearised
+// at rest, exactly discretised). The error against the streamed profile: with its exact
+// derivatives, position only through the cubic fit (reference.shaper_bandwidth_rad_s = inf), and
+// position only through the default shaper (w^4/(s+w)^4 at 100 rad/s, about 40 ms behind).
+namespace {
+struct ProfilePoint {
+  double r, rd, rdd, rddd;
+};
+// Exact integration of a piecewise-constant jerk: every segment is a whole number of 1 ms samples.
+std::vector<ProfilePoint> s_curve(double Ts) {
+  const double j = 20.0, a = 1.0, v = 0.1, Tj = a / j;  // 50 ms of jerk, 50 ms at a, 50 ms of jerk
+  std::vector<std::pair<double, double>> segs;          // (jerk, duration)
+  auto move = [&](double distance) {
+    const double s = distance > 0 ? 1.0 : -1.0;
+    const double accel_dist = v * (v / a + Tj);  // accelerate and decelerate: 2 x v (v/a + Tj) / 2
+    const double cruise = (std::fabs(distance) - accel_dist) / v;
+    for (const auto& [jj, d] : std::vector<std::pair<double, double>>{
+             {s * j, Tj}, {0.0, v / a - Tj}, {-s * j, Tj}, {0.0, cruise}, {-s * j, Tj}, {0.0, v / a - Tj}, {s * j, Tj}}) {
+      segs.emplace_back(jj, d);
+    }
+  };
+  segs.emplace_back(0.0, 0.2);
+  move(0.020);
+  segs.emplace_back(0.0, 0.3);
+  move(-0.030);
+  segs.emplace_back(0.0, 0.3);
+  std::vector<ProfilePoint> out{{0, 0, 0, 0}};
+  ProfilePoint p{0, 0, 0, 0};
+  for (const auto& [jj, d] : segs) {
+    const long n = std::lround(d / Ts);
+    for (long k = 0; k < n; ++k) {
+      p.r += p.rd * Ts + p.rdd * Ts * Ts / 2 + jj * Ts * Ts * Ts / 6;
+      p.rd += p.rdd * Ts + jj * Ts * Ts / 2;
+      p.rdd += jj * Ts;
+      p.rddd = jj;
+      out.push_back(p);
+    }
+  }
+  return out;
+}
+
+struct SmallPlant {  // as tests/test_rt_setpoint.cpp: the nominal plant at rest, ZOH-discretised
+  ehs::rt::DiscreteObserverModel m;
+  double b;
+  std::array<double, 4> z{0, 0, 0, 0};
+  SmallPlant(const ehs::model::Coefficients& c, double Ts)
+      : m(ehs::rt::discretise_observer(c, Ts)), b(ehs::model::beta(c, 0, 0, 0, 1.0)) {}
+  void advance(double u) {
+    std::array<double, 4> n{};
+    for (std::size_t i = 0; i < 4; ++i) {
+      n[i] = m.Gamma[i] * b * u;
+      for (std::size_t j = 0; j < 4; ++j) n[i] += m.Phi[4 * i + j] * z[j];
+    }
+    z = n;
+  }
+};
+
+enum class Stream { Exact, Fit, Shaper };
+// Peak |y - profile| over the whole run.
+double s_curve_error(Stream how) {
+  HgesoControllerParams p;
+  p.reference.shaper_bandwidth_rad_s = how == Stream::Fit ? INFINITY : 100.0;
+  HgesoBacksteppingController c(p);
+  const double Ts = p.axis.sample_time_s;
+  SmallPlant plant(ehs::model::derive_coefficients(p.plant), Ts);
+  const auto prof = s_curve(Ts);
+  double peak = 0.0;
+  AxisOutput out;
+  for (std::size_t k = 0; k < prof.size(); ++k) {
+    AxisInput in{static_cast<double>(k) * Ts, plant.z[0]};
+    in.setpoint_m = prof[k].r;
+    if (how == Stream::Exact) {
+      in.setpoint_velocity_m_s = prof[k].rd;
+      in.setpoint_acceleration_m_s2 = prof[k].rdd;
+      in.setpoint_jerk_m_s3 = prof[k].rddd;
+    }
+    EXPECT_FALSE(is_error(c.step(in, out)));
+    peak = std::max(peak, std::fabs(plant.z[0] - prof[k].r));
+    plant.advance(out.current_mA);
+  }
+  return peak;
+}
+}  // namespace
+
+TEST(StreamedSetpointHarden, PositionOnlySCurveThroughTheFitTracksLikeExactDerivatives) {
+  const auto prof = s_curve(1e-3);
+  EXPECT_NEAR(prof.back().r, -0.010, 1e-12);  // 0 -> 20 mm -> -10 mm, at rest
+  EXPECT_NEAR(prof.back().rd, 0.0, 1e-12);
+  const double exact = s_curve_error(Stream::Exact), fit = s_curve_error(Stream::Fit),
+               shaper = s_curve_error(Stream::Shaper);
+  std::printf("[ measured ] S-curve streamed at 1 kHz, peak |y - profile|: exact derivatives %.2f um, position only "
+              "with the cubic fit %.2f um (%.2f x), with the shaper %.1f um\n",
+              exact * 1e6, fit * 1e6, fit / exact, shaper * 1e6);
+  EXPECT_LE(fit, 3.0 * exact);
+  EXPECT_GT(shaper, 10.0 * exact);  // the shaper's 4/w = 40 ms lag, for contrast
+}
+
+// The fit is exact on a cubic stream: its setpoint and derivatives at the newest sample.
+TEST(SetpointShaperFit, ExactOnACubic) {
+  const double Ts = 1e-3;
+  SetpointShaper f(INFINITY, Ts);
+  auto cubic = [](double t) { return ReferenceSample{0.01 + 0.1 * t + 0.5 * t * t + 20.0 * t * t * t / 6.0,
+                                                      0.1 + t + 10.0 * t * t, 1.0 + 20.0 * t, 20.0}; };
+  f.initialise(cubic(0.0));
+  for (int k = 1; k <= 20; ++k) {
+    f.advance(cubic(k * Ts).r);
+    const ReferenceSample a = f.sample(), e = cubic(k * Ts);
+    EXPECT_NEAR(a.r, e.r, 1e-12);
+    EXPECT_NEAR(a.rd, e.rd, 1e-8);
+    EXPECT_NEAR(a.rdd, e.rdd, 1e-4);
+    EXPECT_NEAR(a.rddd, e.rddd, 1e-1);
+  }
+  EXPECT_THROW(SetpointShaper(0.0, Ts), std::invalid_argument);
 }

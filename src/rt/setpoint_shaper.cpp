@@ -8,8 +8,28 @@
 namespace ehs::rt {
 
 SetpointShaper::SetpointShaper(double w, double Ts) {
-  if (!(std::isfinite(w) && w > 0.0)) throw std::invalid_argument("reference.shaper_bandwidth_rad_s: must be finite and > 0");
+  if (!(w > 0.0)) throw std::invalid_argument("reference.shaper_bandwidth_rad_s: must be > 0 (inf = the cubic fit)");
   if (!(std::isfinite(Ts) && Ts > 0.0)) throw std::invalid_argument("axis.sample_time_s: must be finite and > 0");
+  Ts_ = Ts;
+  if (std::isinf(w)) {
+    // Least squares in tau = t / Ts (sample i at tau = i - (N - 1)): c = pinv(V) y with V's
+    // columns 1, tau, tau^2/2, tau^3/6; derivative d of the time signal is c_d / Ts^d.
+    fit_ = true;
+    constexpr int N = static_cast<int>(kFitSamples);
+    Eigen::Matrix<double, N, 4> V;
+    for (int i = 0; i < N; ++i) {
+      const double tau = i - (N - 1);
+      V(i, 0) = 1.0;
+      V(i, 1) = tau;
+      V(i, 2) = tau * tau / 2.0;
+      V(i, 3) = tau * tau * tau / 6.0;
+    }
+    const Eigen::Matrix<double, 4, N> P = (V.transpose() * V).ldlt().solve(V.transpose());
+    for (int d = 0; d < 4; ++d) {
+      for (int i = 0; i < N; ++i) W_[static_cast<std::size_t>(d * N + i)] = P(d, i) / std::pow(Ts, d);
+    }
+    return;
+  }
   // Time-scaled coordinates tau = w t, x~_i = x_i / w^i: A~ has the coefficients of (s + 1)^4.
   Eigen::Matrix<double, 5, 5> M = Eigen::Matrix<double, 5, 5>::Zero();
   M(0, 1) = M(1, 2) = M(2, 3) = 1.0;
@@ -25,7 +45,34 @@ SetpointShaper::SetpointShaper(double w, double Ts) {
   }
 }
 
+void SetpointShaper::initialise(const ReferenceSample& s) noexcept {
+  x_ = {s.r, s.rd, s.rdd, s.rddd};
+  if (!fit_) return;
+  // The window as if the stream had followed s's polynomial: the fit starts where s is.
+  for (std::size_t i = 0; i < kFitSamples; ++i) {
+    const double t = (static_cast<double>(i) - static_cast<double>(kFitSamples - 1)) * Ts_;
+    y_[i] = s.r + t * (s.rd + t * (s.rdd / 2.0 + t * s.rddd / 6.0));
+  }
+}
+
+ReferenceSample SetpointShaper::sample() const noexcept {
+  if (!fit_) return {x_[0], x_[1], x_[2], x_[3]};
+  std::array<double, 4> c{};
+  for (std::size_t d = 0; d < 4; ++d) {
+    for (std::size_t i = 0; i < kFitSamples; ++i) c[d] += W_[d * kFitSamples + i] * y_[i];
+  }
+  return {c[0], c[1], c[2], c[3]};
+}
+
 void SetpointShaper::advance(double u, int periods) noexcept {
+  if (fit_) {
+    const double last = y_[kFitSamples - 1];
+    for (int k = 1; k <= periods; ++k) {  // missed periods: linear between the last and u
+      for (std::size_t i = 0; i + 1 < kFitSamples; ++i) y_[i] = y_[i + 1];
+      y_[kFitSamples - 1] = last + (u - last) * static_cast<double>(k) / static_cast<double>(periods);
+    }
+    return;
+  }
   for (int k = 0; k < periods; ++k) {
     std::array<double, 4> n{};
     for (std::size_t i = 0; i < 4; ++i) {

@@ -64,8 +64,10 @@ struct ReferenceParams {
     v.number(filter_bandwidth_rad_s, {"filter_bandwidth_rad_s", "rad/s",
                                       "bandwidth of the 4th-order critically damped step prefilter"}, positive());
     v.number(shaper_bandwidth_rad_s, {"shaper_bandwidth_rad_s", "rad/s",
-                                      "bandwidth w of the shaper w^4/(s+w)^4 of a streamed position setpoint"},
-             positive());
+                                      "bandwidth w of the shaper w^4/(s+w)^4 of a streamed position setpoint; inf = "
+                                      "no shaper: a cubic fit over the last 8 samples (no lag on a smooth stream)"},
+             param::Range{0.0, std::numeric_limits<double>::infinity(), false, true, true,
+                          "inf = the cubic fit, docs/realtime-core.md"});
     v.number(smooth_start_s, {"smooth_start_s", "s",
                               "smooth start: x1d - offset is faded in over [0, smooth_start_s] by a C3 smoothstep, "
                               "so x1d starts at rest (0 = off)"},
