@@ -245,9 +245,10 @@ std::unique_ptr<toml::node> to_toml(const nlohmann::json& j, const std::string& 
         } else if (n->is_array()) {
           t->insert(k, std::move(*n->as_array()));
         } else {
+          const std::string& name = k;  // a structured binding is not capturable before clang 16 (fuzz build)
           n->visit([&](auto& x) {
             using X = std::remove_cvref_t<decltype(x)>;
-            if constexpr (!std::is_same_v<X, toml::table> && !std::is_same_v<X, toml::array>) t->insert(k, x);
+            if constexpr (!std::is_same_v<X, toml::table> && !std::is_same_v<X, toml::array>) t->insert(name, x);
           });
         }
       }
