@@ -1,6 +1,6 @@
 // ehs check FILE [--set KEY=VALUE]... [--worst-case] [--json PATH]: the pre-flight check of a
 // sampled proposed design (docs/design-tools.md). Exit codes: 0 stable, 4 marginal, 5 unstable,
-// 2 bad input, 1 anything else.
+// 2 bad input, 3 the check spent sim.max_wall_time_s, 1 anything else.
 #include <fmt/format.h>
 
 #include <fstream>
