@@ -239,6 +239,29 @@ class Harden3(unittest.TestCase):
                       "(got 4 / 7e-04 = 5714.28", r.stderr)
         self.assertFalse(os.path.exists(self.path("run")))
 
+    def test_every_json_written_is_strict_json(self):
+        # run, compare (with a controller that stops), check --json (worst case), montecarlo,
+        # sweep and replay: no inf/nan token anywhere (docs/outputs.md).
+        short = ["--set", "sim.duration_s=0.2"]
+        cases = [["run", scenario("experiment_1khz"), *short, "--out", self.path("j_run")],
+                 ["run", scenario("experiment_1khz"), *short, "--set", "controller.kappa=inf", "--out",
+                  self.path("j_run_inf")],
+                 ["compare", scenario("table2"), *STOPS, "--controllers", "proposed,pid", "--no-plots", "--out",
+                  self.path("j_cmp")],
+                 ["check", scenario("experiment_1khz"), "--set", "observer.bandwidth_rad_s=700", "--worst-case",
+                  "--random-points", "2", "--json", self.path("j_check.json")],
+                 ["montecarlo", scenario("experiment_1khz"), *short, "--runs", "2", "--no-plots", "--out",
+                  self.path("j_mc")],
+                 ["sweep", scenario("experiment_1khz"), *short, "--key", "controller.k4", "--values", "0,1",
+                  "--no-plots", "--out", self.path("j_sw")]]
+        for args in cases:
+            r = self.ehs(*args)
+            self.assertIn(r.returncode, (0, 3, 5), f"{args}: {r.stderr}")
+        found = list(json_files(self.tmp))
+        self.assertGreaterEqual(len(found), 8, found)
+        for p in found:
+            strict_json(p)
+
 
 if __name__ == "__main__":
     EHS, SRC = sys.argv[1], sys.argv[2]
