@@ -262,6 +262,17 @@ class Harden3(unittest.TestCase):
         for p in found:
             strict_json(p)
 
+    def test_sweep_records_and_warns_of_a_failed_check(self):
+        out = self.path("sw_check")
+        r = self.ehs("sweep", scenario("experiment_1khz"), "--key", "observer.bandwidth_rad_s", "--values",
+                     "700,2500", "--no-plots", "--out", out)  # 2500: the shipped (stable) design
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("the pre-flight check finds 1 of the 2 designs not stable", r.stderr)
+        import csv
+        with open(os.path.join(out, "sweep.csv")) as f:
+            verdicts = [row["check_verdict"] for row in csv.DictReader(f)]
+        self.assertEqual(verdicts[0], "unstable")
+
 
 if __name__ == "__main__":
     EHS, SRC = sys.argv[1], sys.argv[2]

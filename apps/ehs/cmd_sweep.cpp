@@ -42,8 +42,15 @@ void add_sweep_command(CLI::App& app, Runner& run) {
       const unsigned threads = opt->threads > 0 ? opt->threads : std::max(1u, std::thread::hardware_concurrency());
       const io::SweepResult r = io::run_sweep(opt->file, overrides, opt->key, values, opt->key2, values2, threads);
       publish_results(opt->out, io::sweep_files(r), opt->plots);
-      std::size_t bad = 0;
-      for (const auto& p : r.points) bad += p.outcome != io::DrawOutcome::Ok;
+      std::size_t bad = 0, not_stable = 0;
+      for (const auto& p : r.points) {
+        bad += p.outcome != io::DrawOutcome::Ok;
+        not_stable += !p.check_verdict.empty() && p.check_verdict != "stable";
+      }
+      if (not_stable > 0) {  // as `ehs run` warns of its one design
+        fmt::print(stderr, "ehs: warning: the pre-flight check finds {} of the {} designs not stable (sweep.csv, "
+                   "check_verdict; see `ehs check`)\n", not_stable, r.points.size());
+      }
       fmt::print("{}: {} runs of {}{}, {} diverged or refused -> {}\n", opt->file, r.points.size(), opt->key,
                  opt->key2.empty() ? "" : " x " + opt->key2, bad, opt->out);
       // A study in which no run completed has no result: exit 3, not 0 (README.md, exit codes).

@@ -325,4 +325,11 @@ def sweep(scenario, key, values, key2=None, values2=None, *, threads=None, overr
     nthreads = _threads(threads)
     with _ScenarioFile(scenario, overrides, kw) as f:
         csv = core.sweep(f.path, f.pairs, key, vals, key2 or "", vals2, nthreads)
-    return _read_csv(csv)
+    df = _read_csv(csv)
+    bad = df["check_verdict"].fillna("").astype(str)
+    bad = bad[(bad != "") & (bad != "stable")]
+    if len(bad):  # as `ehs sweep` (and `ehs run` of one design) warns
+        import warnings
+        warnings.warn(f"the pre-flight check finds {len(bad)} of the {len(df)} designs not stable "
+                      f"(column check_verdict; see ehs.check)", RuntimeWarning, stacklevel=2)
+    return df

@@ -127,3 +127,9 @@ def test_run_warns_of_a_failed_check_as_the_cli_does():
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # the shipped design: no warning
         assert ehs.run(S).check_verdict == "stable"
+
+
+def test_sweep_warns_of_a_failed_check_as_the_cli_does():
+    with pytest.warns(RuntimeWarning, match="finds 1 of the 2 designs not stable"):
+        df = ehs.sweep(S, "observer.bandwidth_rad_s", [700.0, 2500.0])
+    assert list(df["check_verdict"]) == ["unstable", "stable"]

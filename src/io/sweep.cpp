@@ -12,6 +12,7 @@
 
 #include "ehs/analysis/phase_lag.hpp"
 #include "ehs/analysis/tune.hpp"
+#include "ehs/io/design.hpp"
 #include "ehs/io/runner.hpp"
 #include "ehs/sim/run_budget.hpp"
 
@@ -71,6 +72,8 @@ SweepPoint run_point(const std::string& text, const std::string& file, std::vect
   try {
     const Scenario s = parse_scenario(text, file, o);
     const RunOutcome r = run_scenario(s);
+    std::string warning;
+    p.check_verdict = run_check_verdict(s, r.result, warning);  // as `ehs run` (docs/design-tools.md)
     p.metrics = r.metrics;
     p.k1 = s.controller.gains.k1;
     p.k2 = s.controller.gains.k2;
@@ -165,7 +168,7 @@ std::vector<OutputFile> sweep_files(const SweepResult& r) {
   const bool two = !r.key2.empty();
   std::string csv = r.key + (two ? "," + r.key2 : std::string()) +
                     ",steady_peak_error_m,peak_error_m,rms_error_m,steady_rms_error_m,max_abs_current_mA,phase_lag_s,"
-                    "phase_lag_deg,error_to_amplitude,sensitivity_27_normalised,outcome,message\n";
+                    "phase_lag_deg,error_to_amplitude,sensitivity_27_normalised,check_verdict,outcome,message\n";
   std::string md = fmt::format("# Sweep of {}{} on {}\n\n| {}{} | steady peak [um] | RMS [um] | max current [mA] | phase lag [deg] "
                                "| e / A | k1 k2 abs(E1/E3)(jw) of (27) | outcome |\n|---|{}---|---|---|---|---|---|---|\n",
                                r.key, two ? " and " + r.key2 : "", r.file, r.key, two ? " | " + r.key2 : "", two ? "---|" : "");
@@ -182,7 +185,7 @@ std::vector<OutputFile> sweep_files(const SweepResult& r) {
     csv += exact(p.value) + (two ? "," + exact(p.value2) : std::string()) + "," + num(p.metrics.steady_peak_error_m) + "," +
            num(p.metrics.peak_error_m) + "," + num(p.metrics.rms_error_m) + "," + num(p.metrics.steady_rms_error_m) + "," +
            num(p.metrics.max_abs_current_mA) + "," + num(p.phase_lag_s) + "," + num(lag_deg) + "," + num(ratio) + "," +
-           num(sens) + "," + outcome_name(p.outcome) + ",\"" + p.message + "\"\n";
+           num(sens) + "," + p.check_verdict + "," + outcome_name(p.outcome) + ",\"" + p.message + "\"\n";
     md += fmt::format("| {}{} | {:.4g} | {:.4g} | {:.4g} | {:.3g} | {:.3g} | {:.3g} | {} |\n", p.value,
                       two ? fmt::format(" | {}", p.value2) : std::string(), p.metrics.steady_peak_error_m * 1e6,
                       p.metrics.rms_error_m * 1e6, p.metrics.max_abs_current_mA, lag_deg, ratio, sens,

@@ -24,6 +24,7 @@ struct SweepPoint {
   double phase_lag_s = 0;  ///< output behind the reference over the steady half (NaN if not a sine)
   double reference_frequency_Hz = 0, reference_amplitude_m = 0;
   double k1 = 0, k2 = 0;   ///< of that run's controller, for (27)
+  std::string check_verdict;  ///< the pre-flight check's verdict, as `ehs run` records it ("" = not applicable)
 };
 
 struct SweepResult {
