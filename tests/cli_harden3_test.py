@@ -142,11 +142,15 @@ class Harden3(unittest.TestCase):
         self.addCleanup(sock.close)
         targets = [(fifo, "a FIFO (named pipe)", stat.S_ISFIFO), (sock_path, "a socket", stat.S_ISSOCK),
                    (self.tmp, "a directory", stat.S_ISDIR)]
-        if os.geteuid() == 0:  # mknod needs root
+        if os.geteuid() == 0:  # mknod needs root (and a container that allows it)
             dev = self.path("null")
-            os.mknod(dev, 0o666 | stat.S_IFCHR, os.makedev(1, 3))
-            targets.append((dev, "a character device", stat.S_ISCHR))
-        targets.append(("/dev/full", "a character device", stat.S_ISCHR))
+            try:
+                os.mknod(dev, 0o666 | stat.S_IFCHR, os.makedev(1, 3))
+                targets.append((dev, "a character device", stat.S_ISCHR))
+            except OSError:
+                pass
+        if os.path.exists("/dev/full"):  # a full device: the reproducer exited 0 writing to it
+            targets.append(("/dev/full", "a character device", stat.S_ISCHR))
         return targets
 
     def test_special_files_are_refused_as_outputs(self):
