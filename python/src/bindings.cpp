@@ -66,9 +66,20 @@ struct PyRunResult {
 /// signal handler that raises) the work is asked to stop (sim::stop_requested(): runs end within
 /// 64 steps, study loops start nothing new), waited for, and the exception is raised. An
 /// exception of the work is raised in the caller's thread (pybind11 translates ScenarioError).
+/// Interrupts so far: the stop request is process-wide, so a call that another thread's Ctrl-C
+/// stopped raises KeyboardInterrupt too instead of returning a cut-short result.
+std::atomic<unsigned> g_interrupts{0};
+
 template <class F>
 auto interruptible(F&& work) -> decltype(work()) {
   using R = decltype(work());
+  const unsigned interrupts_at_start = g_interrupts.load();
+  // A stop request still being cleared by an interrupted call would cut this one short: wait it
+  // out (counted first, then waited for: an interrupt in between is seen by the count).
+  while (sim::stop_requested().load()) {
+    py::gil_scoped_release release;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
   std::optional<R> result;
   std::exception_ptr error;
   std::mutex m;
@@ -97,7 +108,8 @@ auto interruptible(F&& work) -> decltype(work()) {
     }
     if (!interrupted && PyErr_CheckSignals() != 0) {
       interrupted = true;
-      sim::stop_requested().store(true);
+      sim::stop_requested().store(true);  // before the count: see the wait at the start
+      ++g_interrupts;
     }
   }
   {
@@ -106,6 +118,10 @@ auto interruptible(F&& work) -> decltype(work()) {
   }
   if (interrupted) {
     sim::stop_requested().store(false);
+    throw py::error_already_set();
+  }
+  if (g_interrupts.load() != interrupts_at_start) {  // stopped by another thread's interrupt
+    PyErr_SetNone(PyExc_KeyboardInterrupt);
     throw py::error_already_set();
   }
   if (error) std::rethrow_exception(error);
