@@ -97,7 +97,9 @@ if(EHS_BUILD_APPS)
     $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
   list(APPEND EHS_CONFIG_INSTALL_TARGETS ehs_config)
   ehs_layer(io)
-  target_link_libraries(ehs_io PUBLIC ehs_analysis PRIVATE tomlplusplus::tomlplusplus fmt::fmt nlohmann_json::nlohmann_json)
+  # The TOML depth scanner is the configuration library's (ehs/config/toml_depth.hpp): one for both doors.
+  target_link_libraries(ehs_io PUBLIC ehs_analysis PRIVATE ehs_config tomlplusplus::tomlplusplus fmt::fmt
+    nlohmann_json::nlohmann_json)
   file(GLOB EHS_APP_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/ehs/*.cpp)
   add_executable(ehs ${EHS_APP_SRC})
   target_link_libraries(ehs PRIVATE ehs_io ehs_config CLI11::CLI11 fmt::fmt)

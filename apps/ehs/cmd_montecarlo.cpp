@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "ehs/io/montecarlo.hpp"
+#include "ehs/io/publication.hpp"
 
 namespace ehs::app {
 
@@ -31,13 +32,14 @@ void add_montecarlo_command(CLI::App& app, Runner& run) {
   cmd->add_option("file", opt->file, "scenario file (TOML)")->required();
   cmd->add_option("--set", opt->sets, "override a key for every draw (repeatable)");
   cmd->add_option("--runs", opt->runs, "number of draws")->capture_default_str()->check(CLI::Range(1, 10000000));
-  cmd->add_option("--seed", opt->seed, "seed: draw i depends only on (seed, i)")->capture_default_str();
+  cmd->add_option("--seed", opt->seed, "seed: draw i depends only on (seed, i)")->capture_default_str()->check(seed_validator());
   cmd->add_option("--threads", opt->threads, "worker threads (0 = all cores)")->capture_default_str();
   cmd->add_option("--out", opt->out, "output directory")->required();
   cmd->add_flag("--traces", opt->traces, "also write traces/draw_N.csv for every draw");
   add_plot_options(*cmd, opt->plots);
   cmd->callback([&run, opt] {
     run = [opt] {
+      io::check_output_dir(opt->out);  // bad --out: exit 2 before any draw
       std::vector<io::Override> overrides;
       for (const auto& s : opt->sets) overrides.push_back(io::parse_override(s));
       io::MonteCarloOptions o;
@@ -82,6 +84,12 @@ void add_montecarlo_command(CLI::App& app, Runner& run) {
                  opt->file, r.draws.size(), r.threads, r.wall_time_s, diverged, refused, io::percentile(peaks, 50),
                  io::percentile(peaks, 99), peaks.empty() ? 0.0 : *std::max_element(peaks.begin(), peaks.end()),
                  r.nominal.metrics.steady_peak_error_m * 1e6, opt->out);
+      // A study in which no draw completed has no result: exit 3, not 0 (README.md, exit codes).
+      if (peaks.empty()) {
+        fmt::print(stderr, "ehs: {}: no draw completed ({} diverged, {} refused; see {}/summary.md)\n", opt->file,
+                   diverged, refused, opt->out);
+        return kExitDiverged;
+      }
       return kExitOk;
     };
   });

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "ehs/io/publication.hpp"
 #include "ehs/io/sweep.hpp"
 
 namespace ehs::app {
@@ -32,6 +33,7 @@ void add_sweep_command(CLI::App& app, Runner& run) {
   add_plot_options(*cmd, opt->plots);
   cmd->callback([&run, opt] {
     run = [opt] {
+      io::check_output_dir(opt->out);  // bad --out: exit 2 before any run
       std::vector<io::Override> overrides;
       for (const auto& s : opt->sets) overrides.push_back(io::parse_override(s));
       const auto values = io::parse_sweep_values(opt->values, "--values");
@@ -41,10 +43,22 @@ void add_sweep_command(CLI::App& app, Runner& run) {
       const unsigned threads = opt->threads > 0 ? opt->threads : std::max(1u, std::thread::hardware_concurrency());
       const io::SweepResult r = io::run_sweep(opt->file, overrides, opt->key, values, opt->key2, values2, threads);
       publish_results(opt->out, io::sweep_files(r), opt->plots);
-      std::size_t bad = 0;
-      for (const auto& p : r.points) bad += p.outcome != io::DrawOutcome::Ok;
+      std::size_t bad = 0, not_stable = 0;
+      for (const auto& p : r.points) {
+        bad += p.outcome != io::DrawOutcome::Ok;
+        not_stable += !p.check_verdict.empty() && p.check_verdict != "stable";
+      }
+      if (not_stable > 0) {  // as `ehs run` warns of its one design
+        fmt::print(stderr, "ehs: warning: the pre-flight check finds {} of the {} designs not stable (sweep.csv, "
+                   "check_verdict; see `ehs check`)\n", not_stable, r.points.size());
+      }
       fmt::print("{}: {} runs of {}{}, {} diverged or refused -> {}\n", opt->file, r.points.size(), opt->key,
                  opt->key2.empty() ? "" : " x " + opt->key2, bad, opt->out);
+      // A study in which no run completed has no result: exit 3, not 0 (README.md, exit codes).
+      if (bad == r.points.size()) {
+        fmt::print(stderr, "ehs: {}: no run of the sweep completed (see {}/sweep.md)\n", opt->file, opt->out);
+        return kExitDiverged;
+      }
       return kExitOk;
     };
   });

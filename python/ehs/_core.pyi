@@ -30,7 +30,8 @@ class RunResult:
     samples: int
     rejected_samples: int
     saturated_samples: int
-    check_warning: str  # the pre-flight check's warning ehs run prints (empty if none)
+    check_verdict: str  # the pre-flight check's verdict as `ehs run` records it ('' = not applicable)
+    check_warning: str  # `ehs run`'s warning when the verdict is not stable (else '')
 
 class Controller:
     """The sampled controller of a scenario (any controller.type)."""

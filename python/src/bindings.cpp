@@ -10,9 +10,16 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdint>
+#include <exception>
+#include <mutex>
+#include <optional>
 #include <span>
+#include <thread>
 #include <cstddef>
 #include <memory>
 #include <string>
@@ -31,6 +38,7 @@
 #include "ehs/io/scenario.hpp"
 #include "ehs/rt/axis_controller.hpp"
 #include "ehs/sim/recorder.hpp"
+#include "ehs/sim/run_budget.hpp"
 
 namespace py = pybind11;
 using namespace ehs;
@@ -56,16 +64,87 @@ struct PyRunResult {
   std::size_t samples = 0;
   std::size_t rejected_samples = 0;
   std::size_t saturated_samples = 0;
-  std::string check_warning;  ///< ehs run's pre-flight warning (empty if none)
+  std::string check_verdict;  ///< the pre-flight check's verdict, as `ehs run` records it ("" = not applicable)
+  std::string check_warning;  ///< `ehs run`'s warning when the verdict is not "stable" (else empty)
 };
 
-PyRunResult run(const io::Scenario& s) {
-  io::RunOutcome o;
+/// Runs `work` (no Python inside) on a worker thread with the GIL released, while the calling
+/// thread checks Python's signals every 20 ms (PyErr_CheckSignals): on a KeyboardInterrupt (or any
+/// signal handler that raises) the work is asked to stop (sim::stop_requested(): runs end within
+/// 64 steps, study loops start nothing new), waited for, and the exception is raised. An
+/// exception of the work is raised in the caller's thread (pybind11 translates ScenarioError).
+/// Interrupts so far: the stop request is process-wide, so a call that another thread's Ctrl-C
+/// stopped raises KeyboardInterrupt too instead of returning a cut-short result.
+std::atomic<unsigned> g_interrupts{0};
+
+template <class F>
+auto interruptible(F&& work) -> decltype(work()) {
+  using R = decltype(work());
+  const unsigned interrupts_at_start = g_interrupts.load();
+  // A stop request still being cleared by an interrupted call would cut this one short: wait it
+  // out (counted first, then waited for: an interrupt in between is seen by the count).
+  while (sim::stop_requested().load()) {
+    py::gil_scoped_release release;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  std::optional<R> result;
+  std::exception_ptr error;
+  std::mutex m;
+  std::condition_variable cv;
+  bool done = false;
+  std::thread worker;
   {
     py::gil_scoped_release release;
-    o = io::run_scenario(s);
+    worker = std::thread([&] {
+      try {
+        result.emplace(work());
+      } catch (...) {
+        error = std::current_exception();
+      }
+      const std::lock_guard<std::mutex> lock(m);
+      done = true;
+      cv.notify_one();
+    });
   }
+  bool interrupted = false;
+  for (;;) {
+    {
+      py::gil_scoped_release release;
+      std::unique_lock<std::mutex> lock(m);
+      if (cv.wait_for(lock, std::chrono::milliseconds(20), [&] { return done; })) break;
+    }
+    if (!interrupted && PyErr_CheckSignals() != 0) {
+      interrupted = true;
+      sim::stop_requested().store(true);  // before the count: see the wait at the start
+      ++g_interrupts;
+    }
+  }
+  {
+    py::gil_scoped_release release;
+    worker.join();
+  }
+  if (interrupted) {
+    sim::stop_requested().store(false);
+    throw py::error_already_set();
+  }
+  if (g_interrupts.load() != interrupts_at_start) {  // stopped by another thread's interrupt
+    PyErr_SetNone(PyExc_KeyboardInterrupt);
+    throw py::error_already_set();
+  }
+  if (error) std::rethrow_exception(error);
+  return std::move(*result);
+}
+
+PyRunResult run(const io::Scenario& s) {
+  std::string verdict, warning;
+  io::RunOutcome o = interruptible([&] {
+    io::RunOutcome r = io::run_scenario(s);
+    verdict = io::run_check_verdict(s, r.result, warning);  // as `ehs run` (docs/design-tools.md)
+    return r;
+  });
   PyRunResult r;
+  r.check_verdict = verdict;
+  r.check_warning = warning;
   r.status = o.result.status == sim::RunStatus::Completed ? "completed" : "diverged";
   r.message = o.result.message;
   // The entries of metrics.json, from the function that writes it (io::metrics_json; a number
@@ -317,14 +396,16 @@ py::dict identify_axis(const io::Scenario& s, const std::string& log_csv, const 
 /// The `ehs check` report of a scenario (and of the worst point of its file's box) as its --json text.
 std::string check(const io::Scenario& s, std::size_t window, bool along_simulated, const std::string& worst_case_file,
                   const OverrideList& overrides, std::size_t random_points, std::uint64_t seed) {
-  py::gil_scoped_release release;
-  analysis::SampledCheckOptions co;
-  co.window = window;
-  co.along_reference = !along_simulated;
-  const analysis::SampledCheckReport r = io::check_scenario(s, co);
-  if (worst_case_file.empty()) return io::check_json(s, r);
-  const io::WorstCase w = io::worst_case_check(worst_case_file, to_overrides(overrides), random_points, seed);
-  return io::check_json(s, r, &w);
+  const auto o = to_overrides(overrides);
+  return interruptible([&] {
+    analysis::SampledCheckOptions co;
+    co.window = window;
+    co.along_reference = !along_simulated;
+    const analysis::SampledCheckReport r = io::check_scenario(s, co);
+    if (worst_case_file.empty()) return io::check_json(s, r);
+    const io::WorstCase w = io::worst_case_check(worst_case_file, o, random_points, seed);
+    return io::check_json(s, r, &w);
+  });
 }
 
 /// A Monte Carlo draw as a picklable tuple: (index, values, outcome, message, metrics).
@@ -364,15 +445,14 @@ io::DrawResult from_record(const py::handle& h) {
 /// Draws first .. first + runs - 1 of the study (and the nominal run if asked) as records.
 py::dict montecarlo_draws(const std::string& text, const std::string& origin, const OverrideList& overrides,
                           std::size_t runs, std::uint64_t seed, unsigned threads, std::uint64_t first, bool nominal) {
-  io::MonteCarloResult r;
-  {
-    py::gil_scoped_release release;
+  const auto ov = to_overrides(overrides);
+  io::MonteCarloResult r = interruptible([&] {
     io::MonteCarloOptions o;
     o.runs = runs;
     o.seed = seed;
     o.threads = std::max(1u, threads);
-    r = io::run_montecarlo_text(text, origin, to_overrides(overrides), o, first, nominal);
-  }
+    return io::run_montecarlo_text(text, origin, ov, o, first, nominal);
+  });
   py::list draws;
   for (const auto& d : r.draws) draws.append(to_record(d));
   py::list keys;
@@ -416,10 +496,12 @@ py::dict montecarlo_files(const std::string& text, const std::string& origin, co
 std::string sweep(const std::string& file, const OverrideList& overrides, const std::string& key,
                   const std::vector<double>& values, const std::string& key2, const std::vector<double>& values2,
                   unsigned threads) {
-  py::gil_scoped_release release;
   if (values.empty()) throw io::ScenarioError("sweep: no values of " + key);
   if (!key2.empty() && values2.empty()) throw io::ScenarioError("sweep: no values of " + key2);
-  const io::SweepResult r = io::run_sweep(file, to_overrides(overrides), key, values, key2, values2, std::max(1u, threads));
+  const auto ov = to_overrides(overrides);
+  const io::SweepResult r = interruptible(
+      [&] { return io::run_sweep(file, ov, key, values, key2, values2, std::max(1u, threads)); });
+  py::gil_scoped_release release;
   for (const auto& f : io::sweep_files(r)) {
     if (f.relative_path == "sweep.csv") return f.content;
   }
@@ -489,8 +571,9 @@ PYBIND11_MODULE(_core, m) {
       .def_readonly("samples", &PyRunResult::samples)
       .def_readonly("rejected_samples", &PyRunResult::rejected_samples)
       .def_readonly("saturated_samples", &PyRunResult::saturated_samples)
-      .def_readonly("check_warning", &PyRunResult::check_warning,
-                    "the pre-flight check's warning that ehs run prints (empty if none)");
+      .def_readonly("check_verdict", &PyRunResult::check_verdict,
+                    "the pre-flight check's verdict as `ehs run` records it in metrics.json ('' = not applicable)")
+      .def_readonly("check_warning", &PyRunResult::check_warning, "`ehs run`'s warning when the verdict is not stable");
   m.def("run", &run, py::arg("scenario"),
         "Simulates the scenario (the GIL is released while it runs). Raises ScenarioError on settings "
         "the simulator refuses; divergence is reported in .status.");
@@ -527,10 +610,10 @@ PYBIND11_MODULE(_core, m) {
       py::arg("wn_rad_s"), py::arg("zeta"), py::arg("file") = std::string(), py::arg("k3") = io::TuneRequest{}.k3,
       py::arg("k4") = io::TuneRequest{}.k4, py::arg("v") = io::TuneRequest{}.v,
       py::arg("observer_bandwidth_rad_s") = io::TuneRequest{}.observer_bandwidth_rad_s,
-      py::arg("epsilon") = io::TuneRequest{}.epsilon, py::arg("sample_time_s") = 0.0, py::arg("kappa") = 0.0,
+      py::arg("epsilon") = io::TuneRequest{}.epsilon, py::arg("sample_time_s") = io::TuneRequest{}.sample_time_s, py::arg("kappa") = io::TuneRequest{}.kappa,
       py::arg("max_current_mA") = analysis::OperatingRange{}.max_current_mA,
       py::arg("max_load_pressure_fraction") = analysis::OperatingRange{}.max_load_pressure_fraction,
-      "`ehs tune`: (TOML text it prints, JSON text of --json). sample_time_s/kappa 0 = the file's (else 1 ms, 0.5).");
+      "`ehs tune`: (TOML text it prints, JSON text of --json). sample_time_s/kappa NaN = the file's (else 1 ms, 0.5).");
   m.def("check", &check, py::arg("scenario"), py::arg("window") = analysis::SampledCheckOptions{}.window,
         py::arg("along_simulated") = false, py::arg("worst_case_file") = std::string(),
         py::arg("overrides") = OverrideList{}, py::arg("random_points") = 16, py::arg("seed") = 1,

@@ -17,7 +17,8 @@ namespace {
 
 const char* kOutRule =
     "--out must name a directory to create, or an existing directory that is empty or holds an ehs result "
-    "(trace.csv, metrics.json, comparison.json, summary.md, replay.csv or effects.json at its top); it is replaced as a whole";
+    "(trace.csv, metrics.json, comparison.json, summary.md, replay.csv, sweep.csv, effects.json, fit.json, "
+    "excitation.json or recovery.md at its top); it is replaced as a whole";
 
 [[noreturn]] void out_error(const std::string& dir, const std::string& why) {
   throw ScenarioError("--out " + (dir.empty() ? std::string("''") : dir) + ": " + why + "; " + kOutRule);
@@ -25,8 +26,8 @@ const char* kOutRule =
 
 bool holds_ehs_result(const fs::path& d) {
   // fit.json, excitation.json, recovery.md: ehs identify, ehs excite, ehs recovery (docs/identification.md).
-  for (const char* f : {"trace.csv", "metrics.json", "comparison.json", "summary.md", "replay.csv", "effects.json",
-                        "fit.json", "excitation.json", "recovery.md"}) {
+  for (const char* f : {"trace.csv", "metrics.json", "comparison.json", "summary.md", "replay.csv", "sweep.csv",
+                        "effects.json", "fit.json", "excitation.json", "recovery.md"}) {
     std::error_code ec;
     if (fs::exists(d / f, ec)) return true;
   }

@@ -13,7 +13,9 @@
 
 #include "ehs/analysis/phase_lag.hpp"
 #include "ehs/analysis/tune.hpp"
+#include "ehs/io/design.hpp"
 #include "ehs/io/runner.hpp"
+#include "ehs/sim/run_budget.hpp"
 
 namespace ehs::io {
 
@@ -71,6 +73,8 @@ SweepPoint run_point(const std::string& text, const std::string& file, std::vect
   try {
     const Scenario s = parse_scenario(text, file, o);
     const RunOutcome r = run_scenario(s);
+    std::string warning;
+    p.check_verdict = run_check_verdict(s, r.result, warning);  // as `ehs run` (docs/design-tools.md)
     p.metrics = r.metrics;
     p.k1 = s.controller.gains.k1;
     p.k2 = s.controller.gains.k2;
@@ -120,6 +124,18 @@ SweepResult run_sweep(const std::string& file, const std::vector<Override>& base
   const Scenario s = parse_scenario(text, file, base);
   (void)scenario_number(s, key);  // a numeric key, or a message naming it
   if (!key2.empty()) (void)scenario_number(s, key2);
+  if (!key2.empty() && key2 == key) {
+    throw ScenarioError(fmt::format("--key2 {}: the same key as --key (a grid needs two different keys)", key2));
+  }
+  if (values.empty()) throw ScenarioError("--values: give at least one value");
+  if (!key2.empty() && values2.empty()) throw ScenarioError("--values2: give at least one value");
+  for (const auto* vs : {&values, &values2}) {
+    for (double v : *vs) {
+      if (!std::isfinite(v)) {
+        throw ScenarioError(fmt::format("{}: '{}' is not a finite number", vs == &values ? "--values" : "--values2", v));
+      }
+    }
+  }
   const std::vector<double> v2 = key2.empty() ? std::vector<double>{0.0} : values2;
   for (double b : v2) {
     for (double a : values) {
@@ -132,6 +148,7 @@ SweepResult run_sweep(const std::string& file, const std::vector<Override>& base
   std::atomic<std::size_t> next{0};
   auto worker = [&] {
     for (std::size_t i = next++; i < r.points.size(); i = next++) {
+      if (sim::stop_requested().load(std::memory_order_relaxed)) break;  // an interrupted host call
       std::vector<Override> o = base;
       o.push_back({key, exact(r.points[i].value)});
       if (!key2.empty()) o.push_back({key2, exact(r.points[i].value2)});
@@ -152,7 +169,7 @@ std::vector<OutputFile> sweep_files(const SweepResult& r) {
   const bool two = !r.key2.empty();
   std::string csv = r.key + (two ? "," + r.key2 : std::string()) +
                     ",steady_peak_error_m,peak_error_m,rms_error_m,steady_rms_error_m,max_abs_current_mA,phase_lag_s,"
-                    "phase_lag_deg,error_to_amplitude,sensitivity_27_normalised,outcome,message\n";
+                    "phase_lag_deg,error_to_amplitude,sensitivity_27_normalised,check_verdict,outcome,message\n";
   std::string md = fmt::format("# Sweep of {}{} on {}\n\n| {}{} | steady peak [um] | RMS [um] | max current [mA] | phase lag [deg] "
                                "| e / A | k1 k2 abs(E1/E3)(jw) of (27) | outcome |\n|---|{}---|---|---|---|---|---|---|\n",
                                r.key, two ? " and " + r.key2 : "", r.file, r.key, two ? " | " + r.key2 : "", two ? "---|" : "");
@@ -169,7 +186,7 @@ std::vector<OutputFile> sweep_files(const SweepResult& r) {
     csv += exact(p.value) + (two ? "," + exact(p.value2) : std::string()) + "," + num(p.metrics.steady_peak_error_m) + "," +
            num(p.metrics.peak_error_m) + "," + num(p.metrics.rms_error_m) + "," + num(p.metrics.steady_rms_error_m) + "," +
            num(p.metrics.max_abs_current_mA) + "," + num(p.phase_lag_s) + "," + num(lag_deg) + "," + num(ratio) + "," +
-           num(sens) + "," + outcome_name(p.outcome) + ",\"" + p.message + "\"\n";
+           num(sens) + "," + p.check_verdict + "," + outcome_name(p.outcome) + ",\"" + p.message + "\"\n";
     md += fmt::format("| {}{} | {:.4g} | {:.4g} | {:.4g} | {:.3g} | {:.3g} | {:.3g} | {} |\n", p.value,
                       two ? fmt::format(" | {}", p.value2) : std::string(), p.metrics.steady_peak_error_m * 1e6,
                       p.metrics.rms_error_m * 1e6, p.metrics.max_abs_current_mA, lag_deg, ratio, sens,
