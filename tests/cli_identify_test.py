@@ -138,7 +138,8 @@ class Identify(unittest.TestCase):
             orig = tomllib.load(f)
         truth_sets = []
         for k, v in est.items():
-            t = orig["plant"][k] * (1 + orig.get("uncertainty", {}).get(k, 0.0))
+            # A key the scenario file leaves out (plant.area_ratio) has its default, as the estimate.
+            t = orig["plant"].get(k, v) * (1 + orig.get("uncertainty", {}).get(k, 0.0))
             truth_sets += ["--set", f"plant.{k}={v!r}", "--set", f"uncertainty.{k}={t / v - 1!r}"]
         r = ehs("run", scenario(), *truth_sets, *design, "--out", os.path.join(self.tmp, "wf-truth"))
         self.assertEqual(r.returncode, 0, r.stderr)
