@@ -287,7 +287,7 @@ class Result:
         >>> err_m = (df["x1"] - df["x1d"]).abs().max()
         """
         import pandas as pd
-        cols = list(_lib().trace_columns)
+        cols = list(self.trace)  # trace.csv's columns in order (a two-chamber run's p_A, p_B, F_stop too)
         df = pd.DataFrame({c: self.trace[c] for c in cols})
         return df.set_index(cols[0])
 

@@ -35,3 +35,10 @@ def test_rules_are_named_as_on_the_cli():
         ehs.run(AXIS, true_plant__fluid__air_fraction=0.5)
     with pytest.raises(ehs.ScenarioError, match=r"plant\.area_ratio: must be in \(0, 1\]"):
         ehs.run(AXIS, plant__area_ratio=1.2)
+
+
+def test_dataframe_has_the_chamber_columns():
+    df = ehs.run(AXIS, sim__duration_s=1.0).to_pandas()
+    assert df.index.name == "t"
+    for c in ("x1", "x3", "p_A", "p_B", "F_stop"):
+        assert c in df.columns
