@@ -177,7 +177,7 @@ TEST(FourDoors, TheSameKeyAndRuleOnEveryDoor) {
   const std::map<std::string, double ehs_rt_params::*> c_field = {
       {"plant.Ps", &ehs_rt_params::Ps_Pa},   {"plant.Ap", &ehs_rt_params::Ap_m2}, {"plant.beta_e", &ehs_rt_params::beta_e_Pa},
       {"plant.kv", &ehs_rt_params::kv_m_per_mA}, {"plant.Vt", &ehs_rt_params::Vt_m3}, {"plant.m", &ehs_rt_params::m_kg},
-      {"controller.k4", &ehs_rt_params::k4}};
+      {"controller.k4", &ehs_rt_params::k4}, {"plant.area_ratio", &ehs_rt_params::area_ratio}};
   const auto cases = door_cases();
   ASSERT_GE(cases.size(), 10u);
   for (const auto& c : cases) {
