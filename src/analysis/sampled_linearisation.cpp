@@ -32,45 +32,27 @@ using QC = std::array<double, 6>;  // the two-chamber plant: x, v, p_A, p_B, spo
 /// differences are clean (an error-controlled integrator's step choices are not).
 int substeps_for(double dt) { return std::max(4, static_cast<int>(std::ceil(dt / 25e-6))); }
 
-/// Integrates plant + spool over [t0, t1) under the held coil current u.
-void integrate_plant(const sim::TruePlant& plant, const sim::SpoolParams& spool, Q& q, double u, double t0,
+/// Integrates plant + spool over [t0, t1) under the held coil current u: the state is the plant's
+/// N - 2 states ((6)'s x1, x2, x3 or the two-chamber plant's x, v, p_A, p_B) and the spool's two.
+template <class Plant, std::size_t N>
+void integrate_plant(const Plant& plant, const sim::SpoolParams& spool, std::array<double, N>& q, double u, double t0,
                      double t1) {
+  constexpr std::size_t P = N - 2;
   if (!(t1 > t0)) return;
   const double omega = 2.0 * std::numbers::pi * spool.bandwidth_Hz;
-  auto rhs = [&](const Q& s, Q& ds, double t) {
-    const double i = spool.order == 0 ? u : s[3];
-    const sim::PlantState dx = plant.derivative<true>({s[0], s[1], s[2]}, i, t);  // as the simulator
-    ds[0] = dx[0];
-    ds[1] = dx[1];
-    ds[2] = dx[2];
-    double sp[2] = {s[3], s[4]};
+  auto rhs = [&](const std::array<double, N>& s, std::array<double, N>& ds, double t) {
+    const double i = spool.order == 0 ? u : s[P];
+    std::array<double, P> x;
+    for (std::size_t j = 0; j < P; ++j) x[j] = s[j];
+    const auto dx = plant.template derivative<true>(x, i, t);  // as the simulator
+    for (std::size_t j = 0; j < P; ++j) ds[j] = dx[j];
+    double sp[2] = {s[P], s[P + 1]};
     double dsp[2] = {0.0, 0.0};
     sim::spool_derivative(spool, omega, sp, u, dsp);
-    ds[3] = dsp[0];
-    ds[4] = dsp[1];
+    ds[P] = dsp[0];
+    ds[P + 1] = dsp[1];
   };
-  odeint::runge_kutta4<Q> rk;
-  const int n = substeps_for(t1 - t0);
-  const double h = (t1 - t0) / n;
-  for (int j = 0; j < n; ++j) rk.do_step(rhs, q, t0 + j * h, h);
-}
-
-/// The same for the two-chamber plant.
-void integrate_chambers(const sim::TwoChamberPlant& plant, const sim::SpoolParams& spool, QC& q, double u, double t0,
-                        double t1) {
-  if (!(t1 > t0)) return;
-  const double omega = 2.0 * std::numbers::pi * spool.bandwidth_Hz;
-  auto rhs = [&](const QC& s, QC& ds, double t) {
-    const double i = spool.order == 0 ? u : s[4];
-    const sim::ChamberState dx = plant.derivative<true>({s[0], s[1], s[2], s[3]}, i, t);
-    for (int j = 0; j < 4; ++j) ds[j] = dx[j];
-    double sp[2] = {s[4], s[5]};
-    double dsp[2] = {0.0, 0.0};
-    sim::spool_derivative(spool, omega, sp, u, dsp);
-    ds[4] = dsp[0];
-    ds[5] = dsp[1];
-  };
-  odeint::runge_kutta4<QC> rk;
+  odeint::runge_kutta4<std::array<double, N>> rk;
   const int n = substeps_for(t1 - t0);
   const double h = (t1 - t0) / n;
   for (int j = 0; j < n; ++j) rk.do_step(rhs, q, t0 + j * h, h);
@@ -317,8 +299,8 @@ std::vector<double> SampledLoopLinearisation::map(const std::vector<double>& s, 
     const sim::TwoChamberPlant plant(tp, spec_.friction, spec_.load, ts);
     QC q{s[0], s[1], s[2], s[3], 0.0, 0.0};
     for (std::size_t j = 0; j < L.spool; ++j) q[4 + j] = s[4 + j];
-    if (d.f > 0.0) integrate_chambers(plant, spec_.spool, q, s[L.hist + d.m + 1], t_k, t_k + d.f * Ts);
-    integrate_chambers(plant, spec_.spool, q, s[L.hist + d.m], t_k + d.f * Ts, t_k + Ts);
+    if (d.f > 0.0) integrate_plant(plant, spec_.spool, q, s[L.hist + d.m + 1], t_k, t_k + d.f * Ts);
+    integrate_plant(plant, spec_.spool, q, s[L.hist + d.m], t_k + d.f * Ts, t_k + Ts);
     q6 = q;
   } else {
     const sim::TruePlant plant(tp, spec_.friction, spec_.load);
