@@ -96,21 +96,30 @@ if(EHS_BUILD_APPS)
   target_link_libraries(ehs_config PUBLIC ehs_rt PRIVATE tomlplusplus::tomlplusplus
     $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
   list(APPEND EHS_CONFIG_INSTALL_TARGETS ehs_config)
-  ehs_layer(io)
+  # The toolkit above analysis, one library per job (docs/architecture.md):
+  #   scenario  reading, validating and assembling a scenario file (toml++, the rules, the registry);
+  #   results   what a run writes: trace, metrics, publication of an output directory;
+  #   studies   run, compare, design checks, Monte Carlo, sweep, replay, effects, tune reports.
   # The TOML depth scanner is the configuration library's (ehs/config/toml_depth.hpp): one for both doors.
-  target_link_libraries(ehs_io PUBLIC ehs_analysis PRIVATE ehs_config tomlplusplus::tomlplusplus fmt::fmt
+  ehs_layer(scenario)
+  target_link_libraries(ehs_scenario PUBLIC ehs_analysis PRIVATE ehs_config tomlplusplus::tomlplusplus fmt::fmt
     nlohmann_json::nlohmann_json)
+  ehs_layer(results)
+  target_link_libraries(ehs_results PUBLIC ehs_scenario PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
+  ehs_layer(studies)
+  target_link_libraries(ehs_studies PUBLIC ehs_results ehs_scenario PRIVATE ehs_config tomlplusplus::tomlplusplus
+    fmt::fmt nlohmann_json::nlohmann_json)
   file(GLOB EHS_APP_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/ehs/*.cpp)
   add_executable(ehs ${EHS_APP_SRC})
-  target_link_libraries(ehs PRIVATE ehs_io ehs_config CLI11::CLI11 fmt::fmt)
+  target_link_libraries(ehs PRIVATE ehs_studies ehs_config CLI11::CLI11 fmt::fmt)
   target_compile_options(ehs PRIVATE ${EHS_WARNINGS})
   target_compile_definitions(ehs PRIVATE EHS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  list(APPEND EHS_INSTALL_TARGETS ehs_io)
+  list(APPEND EHS_INSTALL_TARGETS ehs_scenario ehs_results ehs_studies)
   # Identification of an axis from its logs (ehs identify / ehs excite, docs/identification.md):
   # Ceres Solver (Debian libceres-dev), for this library only.
   find_package(Ceres REQUIRED)
   ehs_layer(identify)
-  target_link_libraries(ehs_identify PUBLIC ehs_io PRIVATE Ceres::ceres Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus
+  target_link_libraries(ehs_identify PUBLIC ehs_studies PRIVATE Ceres::ceres Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus
     nlohmann_json::nlohmann_json)
   target_link_libraries(ehs PRIVATE ehs_identify)
   install(TARGETS ehs RUNTIME DESTINATION bin)
@@ -126,8 +135,8 @@ if(EHS_BUILD_PYTHON)
   if(NOT pybind11_FOUND)
     message(FATAL_ERROR "EHS_BUILD_PYTHON=ON needs pybind11 (Debian: pybind11-dev python3-dev)")
   endif()
-  if(NOT TARGET ehs_io)
-    message(FATAL_ERROR "EHS_BUILD_PYTHON=ON needs EHS_BUILD_APPS=ON (the module wraps ehs::io)")
+  if(NOT TARGET ehs_studies)
+    message(FATAL_ERROR "EHS_BUILD_PYTHON=ON needs EHS_BUILD_APPS=ON (the module wraps the scenario, results and studies libraries)")
   endif()
   add_subdirectory(python)
 endif()

@@ -15,7 +15,7 @@
 #include <string>
 
 #include "ehs/analysis/metrics.hpp"
-#include "ehs/io/scenario.hpp"
+#include "ehs/scenario/scenario.hpp"
 #include "ehs/sim/continuous_loop.hpp"
 
 namespace {
@@ -24,9 +24,9 @@ using ehs::sim::ContinuousIntegrator;
 
 void run(benchmark::State& state, const std::string& file, double tighten, ContinuousIntegrator integrator,
          bool recorded_cvode = false) {
-  const auto s = ehs::io::load_scenario(std::string(EHS_SOURCE_DIR) + "/scenarios/paper/" + file);
-  const auto spec = ehs::io::continuous_spec(s);
-  auto sim = ehs::io::continuous_sim(s);
+  const auto s = ehs::scenario::load_scenario(std::string(EHS_SOURCE_DIR) + "/scenarios/paper/" + file);
+  const auto spec = ehs::scenario::continuous_spec(s);
+  auto sim = ehs::scenario::continuous_sim(s);
   sim.rel_tol /= tighten;
   sim.abs_tol /= tighten;
   sim.integrator = integrator;

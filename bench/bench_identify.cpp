@@ -14,8 +14,8 @@
 namespace {
 
 void BM_Identify20s(benchmark::State& state) {
-  ehs::io::Scenario s =
-      ehs::io::load_scenario(std::string(EHS_SOURCE_DIR) + "/scenarios/paper/experiment_1khz_fast.toml");
+  ehs::scenario::Scenario s =
+      ehs::scenario::load_scenario(std::string(EHS_SOURCE_DIR) + "/scenarios/paper/experiment_1khz_fast.toml");
   s.sensors.position.noise_std_m = 2e-6;
   s.sensors.pressure.noise_std_Pa = 2e4;
   ehs::identify::ExcitationSettings e;

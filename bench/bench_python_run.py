@@ -8,10 +8,10 @@ The same scenario (default scenarios/paper/fig1_sine.toml) is run N times (defau
 warm-up each) both ways, interleaved so that a change of machine load hits both alike:
 
   CLI     `ehs run FILE --out TMP`; the time taken is metrics.json's wall_time_s, the
-          time the C++ run (io::run_scenario: simulation and metrics) takes inside the process,
+          time the C++ run (studies::run_scenario: simulation and metrics) takes inside the process,
           without process start-up, parsing or writing the files;
   Python  ehs.run(scenario) on a Scenario loaded once, timed around the call in this process:
-          the same io::run_scenario plus the conversion of the trace to numpy arrays and the
+          the same studies::run_scenario plus the conversion of the trace to numpy arrays and the
           Result object (RunResult.wall_time_s, the C++ part alone, is reported too).
 
 Goal: median Python time within 10 % of the median CLI time (ratio <= 1.10). Exit status 1 if

@@ -11,12 +11,12 @@
 #include <string>
 #include <vector>
 
-#include "ehs/io/runner.hpp"
-#include "ehs/io/scenario.hpp"
+#include "ehs/studies/runner.hpp"
+#include "ehs/scenario/scenario.hpp"
 
 namespace {
 
-std::vector<ehs::io::Override> all_effects() {
+std::vector<ehs::scenario::Override> all_effects() {
   return {{"true_plant.model", "two_chamber"},  {"actuator.spool.order", "2"},
           {"actuator.spool.bandwidth_Hz", "100"}, {"true_plant.fluid.air_fraction", "0.005"},
           {"true_plant.cylinder.hose_volume_A_m3", "1.55e-5"}, {"true_plant.cylinder.hose_volume_B_m3", "1.55e-5"},
@@ -25,13 +25,13 @@ std::vector<ehs::io::Override> all_effects() {
           {"uncertainty.area_ratio", "-0.4"}, {"sim.delay_samples", "1"}};
 }
 
-void run(benchmark::State& state, const std::string& file, std::vector<ehs::io::Override> o) {
-  const auto s = ehs::io::load_scenario(std::string(EHS_SOURCE_DIR) + "/scenarios/paper/" + file, o);
-  ehs::io::RunOptions options;
+void run(benchmark::State& state, const std::string& file, std::vector<ehs::scenario::Override> o) {
+  const auto s = ehs::scenario::load_scenario(std::string(EHS_SOURCE_DIR) + "/scenarios/paper/" + file, o);
+  ehs::studies::RunOptions options;
   options.keep_trace = false;
-  ehs::io::RunOutcome r;
+  ehs::studies::RunOutcome r;
   for (auto _ : state) {
-    r = ehs::io::run_scenario(s, options);
+    r = ehs::studies::run_scenario(s, options);
     if (r.result.status != ehs::sim::RunStatus::Completed) {
       state.SkipWithError(r.result.message.c_str());
       return;
@@ -43,9 +43,9 @@ void run(benchmark::State& state, const std::string& file, std::vector<ehs::io::
   state.counters["rhs_evals"] = static_cast<double>(r.result.stats.rhs_evaluations);
 }
 
-const std::vector<ehs::io::Override> kLoadPressure{{"sim.duration_s", "10"}};
-const std::vector<ehs::io::Override> kTwoChamber{{"sim.duration_s", "10"}, {"true_plant.model", "two_chamber"}};
-std::vector<ehs::io::Override> with_effects() {
+const std::vector<ehs::scenario::Override> kLoadPressure{{"sim.duration_s", "10"}};
+const std::vector<ehs::scenario::Override> kTwoChamber{{"sim.duration_s", "10"}, {"true_plant.model", "two_chamber"}};
+std::vector<ehs::scenario::Override> with_effects() {
   auto o = all_effects();
   o.push_back({"sim.duration_s", "10"});
   return o;
@@ -57,7 +57,7 @@ std::vector<ehs::io::Override> with_effects() {
 EHS_BENCH(sampled10s_loadpressure, "experiment_1khz.toml", kLoadPressure);
 EHS_BENCH(sampled10s_twochamber, "experiment_1khz.toml", kTwoChamber);
 EHS_BENCH(sampled10s_twochamber_effects, "experiment_1khz.toml", with_effects());
-EHS_BENCH(fig1_loadpressure, "fig1_sine.toml", std::vector<ehs::io::Override>{});
-EHS_BENCH(fig1_twochamber, "fig1_sine.toml", std::vector<ehs::io::Override>{{"true_plant.model", "two_chamber"}});
+EHS_BENCH(fig1_loadpressure, "fig1_sine.toml", std::vector<ehs::scenario::Override>{});
+EHS_BENCH(fig1_twochamber, "fig1_sine.toml", std::vector<ehs::scenario::Override>{{"true_plant.model", "two_chamber"}});
 
 BENCHMARK_MAIN();

@@ -6,7 +6,7 @@
 #   component  targets                                   needs at find_package() time
 #   rt         ehs::model ehs::rt (static), ehs::rt_shared nothing (C/C++ runtime only)
 #   config     ehs::config (static), ehs::config_shared   toml++ (the static library links it)
-#   full       ehs::sim ehs::analysis (ehs::io)           Eigen, Boost, SUNDIALS (, fmt, toml++)
+#   full       ehs::sim ehs::analysis (scenario results studies) Eigen, Boost, SUNDIALS (, fmt, toml++)
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
@@ -89,7 +89,7 @@ set(EHS_PC_FILES ehs-rt)
 if(EHS_HAVE_CONFIG)
   list(APPEND EHS_PC_FILES ehs-config)
 endif()
-if(TARGET ehs_io)
+if(TARGET ehs_studies)
   list(APPEND EHS_PC_FILES ehs)
 endif()
 foreach(pc ${EHS_PC_FILES})

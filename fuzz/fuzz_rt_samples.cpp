@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Fuzz target: arbitrary sample sequences for every controller of the real-time core, each made
-// by io::make_controller from the shipped 1 kHz scenario with one controller.type. The bytes are
+// by scenario::make_controller from the shipped 1 kHz scenario with one controller.type. The bytes are
 // decoded into samples whose time stamps advance, repeat, go back or jump, and whose position and
 // pressure (and a streamed setpoint with or without derivatives) are normal, NaN, Inf, huge or
 // denormal values or raw bit patterns. After every step every output field (the diagnostics too)
@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "ehs/io/runner.hpp"
-#include "ehs/io/scenario.hpp"
+#include "ehs/studies/runner.hpp"
+#include "ehs/scenario/scenario.hpp"
 #include "ehs/rt/axis_controller.hpp"
 #include "fuzz_common.hpp"
 
@@ -35,10 +35,10 @@ std::vector<Axis> make_axes() {
   const std::string text = ehs::fuzz::read_source_file("scenarios/paper/table2.toml");
   std::vector<Axis> axes;
   for (const char* type : {"proposed", "backstepping", "backstepping_1khz", "backstepping_tuned", "pid", "ladrc"}) {
-    const ehs::io::Scenario s = ehs::io::parse_scenario(text, "table2.toml", {{"controller.type", type}});
+    const ehs::scenario::Scenario s = ehs::scenario::parse_scenario(text, "table2.toml", {{"controller.type", type}});
     const bool needs_pressure =
-        ehs::io::is_backstepping(type) && s.backstepping.pressure == ehs::rt::PressureSource::Sensor;
-    axes.push_back({type, ehs::io::make_controller(s), s.axis.rated_current_mA, needs_pressure});
+        ehs::scenario::is_backstepping(type) && s.backstepping.pressure == ehs::rt::PressureSource::Sensor;
+    axes.push_back({type, ehs::scenario::make_controller(s), s.axis.rated_current_mA, needs_pressure});
   }
   return axes;
 }

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Fuzz target: arbitrary bytes as a scenario file, through the path of `ehs run`
-// (io::parse_scenario with its checks, then io::run_scenario and io::run_files), with the run
+// (scenario::parse_scenario with its checks, then studies::run_scenario and studies::run_files), with the run
 // cut short by overrides so that one input takes milliseconds. Bad input must end in
-// io::ScenarioError; anything else escaping (another exception, a crash, a sanitizer report) is a
-// finding. Checked as well: the nesting scanner counts at least the depth toml++ builds; the resolved scenario (io::to_toml) loads again and resolves to the
+// scenario::ScenarioError; anything else escaping (another exception, a crash, a sanitizer report) is a
+// finding. Checked as well: the nesting scanner counts at least the depth toml++ builds; the resolved scenario (scenario::to_toml) loads again and resolves to the
 // same text, and a run either completes with a finite trace or stops with a message.
 #include <algorithm>
 #include <cmath>
@@ -14,16 +14,16 @@
 
 #include <toml++/toml.h>
 
-#include "ehs/io/runner.hpp"
-#include "ehs/io/scenario.hpp"
-#include "ehs/io/toml_limits.hpp"
+#include "ehs/studies/runner.hpp"
+#include "ehs/scenario/scenario.hpp"
+#include "ehs/scenario/toml_limits.hpp"
 #include "fuzz_common.hpp"
 
 namespace {
 
-using ehs::io::Override;
-using ehs::io::Scenario;
-using ehs::io::ScenarioError;
+using ehs::scenario::Override;
+using ehs::scenario::Scenario;
+using ehs::scenario::ScenarioError;
 
 std::string fmt_double(double v) {
   char buf[64];
@@ -33,7 +33,7 @@ std::string fmt_double(double v) {
 
 // Overrides that bound one run: at most 20 ms simulated, a small step budget and wall time.
 std::vector<Override> short_run(const Scenario& s) {
-  const bool sampled = s.sim.mode == ehs::io::SimMode::Sampled;
+  const bool sampled = s.sim.mode == ehs::scenario::SimMode::Sampled;
   double duration = std::min(s.sim.run.duration_s, 0.02);
   if (sampled) duration = std::max(duration, s.axis.sample_time_s);
   std::vector<Override> o = {{"sim.duration_s", fmt_double(duration)},
@@ -60,7 +60,7 @@ int tree_depth(const toml::node& n) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   // The scanner never under-counts what the TOML parser builds (else deep input could get past it).
-  if (const int scanned = ehs::io::toml_nesting_depth(text); scanned <= ehs::io::kMaxTomlDepth) {
+  if (const int scanned = ehs::scenario::toml_nesting_depth(text); scanned <= ehs::scenario::kMaxTomlDepth) {
     try {
       const toml::table parsed = toml::parse(text);
       const int built = tree_depth(parsed) - 1;  // the root table is not a level
@@ -70,26 +70,26 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   Scenario s;
   try {
-    s = ehs::io::parse_scenario(text, "fuzz.toml");
+    s = ehs::scenario::parse_scenario(text, "fuzz.toml");
   } catch (const ScenarioError&) {
     return 0;  // refused with a message: the expected outcome for most inputs
   }
   // The resolved scenario loads again and resolves to the same text.
-  const std::string resolved = ehs::io::to_toml(s);
+  const std::string resolved = ehs::scenario::to_toml(s);
   try {
-    const Scenario again = ehs::io::parse_scenario(resolved, "resolved.toml");
-    EHS_FUZZ_CHECK(ehs::io::to_toml(again) == resolved, "to_toml does not round-trip");
+    const Scenario again = ehs::scenario::parse_scenario(resolved, "resolved.toml");
+    EHS_FUZZ_CHECK(ehs::scenario::to_toml(again) == resolved, "to_toml does not round-trip");
   } catch (const ScenarioError& e) {
     EHS_FUZZ_CHECK(false, "the resolved scenario does not load: %s", e.what());
   }
   Scenario short_s;
   try {
-    short_s = ehs::io::parse_scenario(text, "fuzz.toml", short_run(s));
+    short_s = ehs::scenario::parse_scenario(text, "fuzz.toml", short_run(s));
   } catch (const ScenarioError&) {
     return 0;  // e.g. a sample time that no longer fits the shortened run
   }
   try {
-    const ehs::io::RunOutcome o = ehs::io::run_scenario(short_s);
+    const ehs::studies::RunOutcome o = ehs::studies::run_scenario(short_s);
     if (o.result.status == ehs::sim::RunStatus::Diverged) {
       EHS_FUZZ_CHECK(!o.result.message.empty(), "a stopped run without a message");
       return 0;
@@ -99,7 +99,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       EHS_FUZZ_CHECK(std::isfinite(r.t) && std::isfinite(r.x1) && std::isfinite(r.u), "non-finite trace row at t = %g",
                      r.t);
     }
-    const auto files = ehs::io::run_files(short_s, o);
+    const auto files = ehs::studies::run_files(short_s, o);
     EHS_FUZZ_CHECK(files.size() == 4, "run_files gave %zu files (trace.csv, trace.columns.json, metrics.json, scenario.toml)", files.size());
   } catch (const ScenarioError&) {
     return 0;  // refused at setup (e.g. a controller's own rule)

@@ -17,7 +17,7 @@ endforeach()
 
 pybind11_add_module(ehs_python MODULE ${CMAKE_CURRENT_SOURCE_DIR}/src/bindings.cpp)
 set_target_properties(ehs_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${EHS_PY_PACKAGE_DIR})
-target_link_libraries(ehs_python PRIVATE ehs_io ehs_identify)  # ehs_identify: ehs.identify
+target_link_libraries(ehs_python PRIVATE ehs_studies ehs_identify)  # ehs_identify: ehs.identify
 target_compile_options(ehs_python PRIVATE ${EHS_WARNINGS})
 # Installed beside the pure-Python package (cmake/ehsPython.cmake); it links the static libraries,
 # so it needs no RUNPATH.

@@ -2,8 +2,8 @@
 find_package(GTest REQUIRED)
 # Every tests/test_*.cpp goes into one GoogleTest binary; ctest lists each test case.
 file(GLOB EHS_TEST_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-if(NOT TARGET ehs_io)
-  # Without the apps (EHS_BUILD_APPS=OFF) there is no ehs::io: its tests (test_io_*.cpp) go too.
+if(NOT TARGET ehs_studies)
+  # Without the apps (EHS_BUILD_APPS=OFF) there are no scenario, results and studies libraries: their tests (test_io_*.cpp) go too.
   list(FILTER EHS_TEST_SRC EXCLUDE REGEX "/test_io_[^/]*\\.cpp$")
 endif()
 if(NOT TARGET ehs_identify)
@@ -12,8 +12,8 @@ endif()
 add_executable(ehs_tests ${EHS_TEST_SRC})
 target_link_libraries(ehs_tests PRIVATE ehs_analysis GTest::gtest_main GTest::gmock Eigen3::Eigen Boost::headers
   SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense SUNDIALS::nvecserial)  # test_cvode_eigen_lu.cpp (src/sim's solver)
-if(TARGET ehs_io)
-  target_link_libraries(ehs_tests PRIVATE ehs_io)
+if(TARGET ehs_studies)
+  target_link_libraries(ehs_tests PRIVATE ehs_studies)
   target_compile_definitions(ehs_tests PRIVATE EHS_HAVE_IO=1)
 endif()
 if(TARGET ehs_identify)

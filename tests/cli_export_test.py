@@ -9,7 +9,7 @@ A small C99 driver steps a controller through a fixed input sequence and prints 
 bit-exactly (%a). It is built three ways: from the `ehs export --format c` fragment, from
 ehs_config_create_from_toml of the scenario text, from ehs_config_create_from_json of the
 `ehs export --format json` output. The three must print the same lines. (That the controller of
-ehs_config_create_from_toml steps bit-identically to ehs::io::make_controller's is
+ehs_config_create_from_toml steps bit-identically to ehs::scenario::make_controller's is
 tests/test_config.cpp.)
 """
 import json

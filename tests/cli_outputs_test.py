@@ -17,7 +17,7 @@ import threading
 import unittest
 
 EHS = SRC = None
-# Publication steps of EHS_TEST_FAIL_AT / EHS_TEST_KILL_AT, in order (ehs/io/publication.hpp).
+# Publication steps of EHS_TEST_FAIL_AT / EHS_TEST_KILL_AT, in order (ehs/results/publication.hpp).
 RUN_STEPS = ["staged", "written", "locked", "swapped", "done"]
 
 

@@ -291,7 +291,7 @@ if(TARGET ehs_config_shared)
       -P ${CMAKE_CURRENT_LIST_FILE})
   set_tests_properties(ehs_pkg_pkgconfig_config PROPERTIES FIXTURES_REQUIRED ehs_pkg_installed TIMEOUT 300)
 endif()
-if(TARGET ehs_io)
+if(TARGET ehs_studies)
   add_test(NAME ehs_pkg_pkgconfig_full
     COMMAND ${CMAKE_COMMAND} -DSTEP=pkgconfig_full ${_pkg_common}
       -DCXX=${CMAKE_CXX_COMPILER} -DSRC=${CMAKE_SOURCE_DIR}/examples/consumer_full/main.cpp

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include <array>
 // The configuration library (ehs/config): the same keys, rules and messages as the scenario
-// loader, and the same controllers as ehs::io::make_controller.
+// loader, and the same controllers as ehs::scenario::make_controller.
 #ifdef EHS_HAVE_IO
 #include <gtest/gtest.h>
 
@@ -15,8 +15,8 @@
 #include "ehs/config/controller_config.hpp"
 #include "ehs/config/controller_rows.hpp"
 #include "ehs/config/ehs_config.h"
-#include "ehs/io/controllers.hpp"
-#include "ehs/io/scenario.hpp"
+#include "ehs/scenario/controllers.hpp"
+#include "ehs/scenario/scenario.hpp"
 
 namespace {
 
@@ -85,7 +85,7 @@ struct KeyRow {
 };
 std::map<std::string, KeyRow> scenario_key_rows() {
   std::map<std::string, KeyRow> m;
-  for (const auto& k : io::scenario_keys()) m[k.key] = {k.unit, k.rule};
+  for (const auto& k : scenario::scenario_keys()) m[k.key] = {k.unit, k.rule};
   return m;
 }
 
@@ -121,17 +121,17 @@ TEST(Config, KeysUnitsAndRulesAreTheScenarios) {
 }
 
 TEST(Config, SkipsEverySectionTheScenarioLoaderSkips) {
-  for (const char* f : io::kForeignSections) {
+  for (const char* f : scenario::kForeignSections) {
     EXPECT_NE(std::find(config::kSimulationSections.begin(), config::kSimulationSections.end(), f),
               config::kSimulationSections.end())
         << f;
   }
   // A scenario's simulation sections, and only those, are skipped.
   std::set<std::string> top;
-  for (const auto& k : io::scenario_keys()) top.insert(k.key.substr(0, k.key.find('.')));
+  for (const auto& k : scenario::scenario_keys()) top.insert(k.key.substr(0, k.key.find('.')));
   for (const std::string_view s : config::kSimulationSections) {
-    const bool foreign = std::find_if(std::begin(io::kForeignSections), std::end(io::kForeignSections),
-                                      [&](const char* f) { return s == f; }) != std::end(io::kForeignSections);
+    const bool foreign = std::find_if(std::begin(scenario::kForeignSections), std::end(scenario::kForeignSections),
+                                      [&](const char* f) { return s == f; }) != std::end(scenario::kForeignSections);
     EXPECT_TRUE(top.count(std::string(s)) || foreign) << s << " is not a scenario section";
   }
   EXPECT_EQ(config::parse_toml("[montecarlo]\nruns = 3\n[sim]\nmode = 1\n[controller]\ntype = \"pid\"\n").controller.type,
@@ -145,7 +145,7 @@ TEST(Config, ControllerTypesAreTheRegistrys) {
   std::set<std::string> config_sections;
   for (const auto& k : config::keys(config::ControllerConfig{})) config_sections.insert(k.key.substr(0, k.key.find('.')));
   std::vector<std::string_view> created;
-  for (const auto& row : io::controllers()) {
+  for (const auto& row : scenario::controllers()) {
     SCOPED_TRACE(std::string(row.name));
     const std::string type = "[controller]\ntype = \"" + std::string(row.name) + "\"\n";
     const auto c = std::find(config::kControllerTypes.begin(), config::kControllerTypes.end(), row.name);
@@ -177,7 +177,7 @@ TEST(Config, ControllerTypesAreTheRegistrys) {
 
 TEST(Config, Experiment1kHzStepsBitIdenticallyToTheScenarioController) {
   const std::string text = read_text(kScenario);
-  const auto expected = io::make_controller(io::parse_scenario(text, kScenario));
+  const auto expected = scenario::make_controller(scenario::parse_scenario(text, kScenario));
   ehs_rt_controller* c = nullptr;
   char err[512];
   ASSERT_EQ(ehs_config_create_from_toml(text.c_str(), &c, err, sizeof err), EHS_RT_OK) << err;
@@ -186,7 +186,7 @@ TEST(Config, Experiment1kHzStepsBitIdenticallyToTheScenarioController) {
   // The comparison sees a change of one gain in its last digit.
   const std::string other = with(text, "k1 = 300.0", "k1 = 300.00000000000006");
   ASSERT_EQ(ehs_config_create_from_toml(other.c_str(), &c, err, sizeof err), EHS_RT_OK) << err;
-  const auto again = io::make_controller(io::parse_scenario(text, kScenario));
+  const auto again = scenario::make_controller(scenario::parse_scenario(text, kScenario));
   EXPECT_NE(first_difference(*again, c, 1e-3), -1);
   ehs_rt_destroy(c);
 }
@@ -196,7 +196,7 @@ TEST(Config, EveryControllerTypeStepsLikeTheScenarios) {
   for (const std::string_view type : config::kControllerTypes) {
     SCOPED_TRACE(std::string(type));
     const std::string text = with(base, "type = \"proposed\"", "type = \"" + std::string(type) + "\"");
-    const auto expected = io::make_controller(io::parse_scenario(text, "t.toml"));
+    const auto expected = scenario::make_controller(scenario::parse_scenario(text, "t.toml"));
     ehs_rt_controller* c = nullptr;
     char err[512];
     ASSERT_EQ(ehs_config_create_from_toml(text.c_str(), &c, err, sizeof err), EHS_RT_OK) << err;
@@ -208,8 +208,8 @@ TEST(Config, EveryControllerTypeStepsLikeTheScenarios) {
 // The message of `ehs run` (io's loader) without its "FILE: " prefix.
 std::string io_message(const std::string& text) {
   try {
-    (void)io::parse_scenario(text, "f.toml");
-  } catch (const io::ScenarioError& e) {
+    (void)scenario::parse_scenario(text, "f.toml");
+  } catch (const scenario::ScenarioError& e) {
     const std::string m = e.what();
     EXPECT_EQ(m.rfind("f.toml: ", 0), 0u) << m;
     return m.substr(std::strlen("f.toml: "));

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "ehs/config/controller_rows.hpp"
-#include "ehs/io/scenario.hpp"
+#include "ehs/scenario/scenario.hpp"
 
 namespace {
 
@@ -23,7 +23,7 @@ struct SectionAddresses {
 };
 
 template <class R>
-void expect_own_section(io::Scenario& s, const SectionAddresses& a, int& checked) {
+void expect_own_section(scenario::Scenario& s, const SectionAddresses& a, int& checked) {
   if constexpr (config::rows::kHasOwnSection<R>) {
     SCOPED_TRACE(std::string(R::name));
     const std::string name(R::section.name);
@@ -38,7 +38,7 @@ void expect_own_section(io::Scenario& s, const SectionAddresses& a, int& checked
 
 template <class... R>
 int expect_own_sections(config::rows::List<R...>) {
-  io::Scenario s;
+  scenario::Scenario s;
   SectionAddresses a;
   s.describe(a);
   int checked = 0;

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "ehs/config/ehs_config.h"
-#include "ehs/io/scenario.hpp"
+#include "ehs/scenario/scenario.hpp"
 #include "ehs/rt/conventional_backstepping.hpp"
 #include "ehs/rt/discrete_hgeso.hpp"
 #include "ehs/rt/setpoint_shaper.hpp"
@@ -185,9 +185,9 @@ TEST(FourDoors, TheSameKeyAndRuleOnEveryDoor) {
     // The scenario loader (ehs run --set, ehs.load).
     std::string loader;
     try {
-      (void)ehs::io::load_scenario(std::string(EHS_SOURCE_DIR) + "/scenarios/paper/experiment_1khz.toml",
+      (void)ehs::scenario::load_scenario(std::string(EHS_SOURCE_DIR) + "/scenarios/paper/experiment_1khz.toml",
                                    {{c.key, c.value}});
-    } catch (const ehs::io::ScenarioError& e) {
+    } catch (const ehs::scenario::ScenarioError& e) {
       loader = e.what();
     }
     // The C ABI.

@@ -18,8 +18,8 @@
 #include "ehs/identify/excitation.hpp"
 #include "ehs/identify/identify.hpp"
 #include "ehs/identify/recovery.hpp"
-#include "ehs/io/design.hpp"
-#include "ehs/io/scenario.hpp"
+#include "ehs/studies/design.hpp"
+#include "ehs/scenario/scenario.hpp"
 
 namespace {
 
@@ -38,8 +38,8 @@ constexpr bool kSanitized = false;
 constexpr bool kSanitized = false;
 #endif
 
-io::Scenario fast_axis() {
-  return io::load_scenario(std::string(EHS_SOURCE_DIR) + "/scenarios/paper/experiment_1khz_fast.toml");
+scenario::Scenario fast_axis() {
+  return scenario::load_scenario(std::string(EHS_SOURCE_DIR) + "/scenarios/paper/experiment_1khz_fast.toml");
 }
 
 identify::ExcitationSettings short_chirp(double duration_s) {
@@ -59,7 +59,7 @@ std::string expect_identify_error(const std::function<void()>& f) {
 }
 
 TEST(IdentifyModel6, GroupsAndPlantRoundTrip) {
-  const io::Scenario s = fast_axis();
+  const scenario::Scenario s = fast_axis();
   const model::PlantParams truth = s.uncertainty.apply(s.plant);
   const auto g = Model6::groups_of(truth, 1234.0);
   const model::PlantParams p = Model6::plant_of(g, s.plant);  // another V_t, C_d, w: same groups
@@ -70,7 +70,7 @@ TEST(IdentifyModel6, GroupsAndPlantRoundTrip) {
 }
 
 TEST(IdentifyModel6, RightHandSideIsTheTruePlants) {
-  const io::Scenario s = fast_axis();
+  const scenario::Scenario s = fast_axis();
   const model::PlantParams truth = s.uncertainty.apply(s.plant);
   sim::TruePlant plant(truth, s.friction, s.load);
   const auto g = Model6::groups_of(truth, s.load.value_N);
@@ -103,7 +103,7 @@ TEST(IdentifySavitzkyGolay, CubicIsExact) {
 
 // A noise-free, unquantised log: output error recovers every group to RK4's accuracy.
 TEST(IdentifyFit, NoiseFreeLogGivesTheTrueGroups) {
-  io::Scenario s = fast_axis();
+  scenario::Scenario s = fast_axis();
   s.sensors.position.adc_bits = 0;
   const identify::ExcitationRun run = identify::run_excitation(s, short_chirp(kSanitized ? 2.0 : 6.0));
   ASSERT_TRUE(run.completed) << run.message;
@@ -127,7 +127,7 @@ TEST(IdentifyFit, NoiseFreeLogGivesTheTrueGroups) {
 // The same without the pressure column: position alone, the 12-bit ADC and noise.
 TEST(IdentifyFit, PositionOnlyLogWithAdcAndNoise) {
   if (kSanitized) GTEST_SKIP() << "slow under sanitizers";
-  io::Scenario s = fast_axis();
+  scenario::Scenario s = fast_axis();
   s.sensors.position.noise_std_m = 2e-6;
   identify::ExcitationSettings e = short_chirp(10.0);
   e.log_pressure = false;
@@ -149,20 +149,20 @@ TEST(IdentifyFit, PositionOnlyLogWithAdcAndNoise) {
 }
 
 TEST(IdentifyFit, OutputsLoadBackAsAScenarioWithABox) {
-  io::Scenario s = fast_axis();
+  scenario::Scenario s = fast_axis();
   const identify::ExcitationRun run = identify::run_excitation(s, short_chirp(kSanitized ? 2.0 : 4.0));
   ASSERT_TRUE(run.completed);
   const identify::Identification id = identify::identify_axis(run.log, s, {}, "log.csv");
   const std::string toml = identify::identified_toml(id, 3.0);
-  const io::Scenario back = io::parse_scenario(toml, "identified.toml");
+  const scenario::Scenario back = scenario::parse_scenario(toml, "identified.toml");
   const auto g = Model6::groups_of(back.plant, back.load.value_N);
   for (std::size_t k = 0; k < Model6::kGroups; ++k) EXPECT_NEAR(g[k] / id.fit.groups[k].value, 1.0, 1e-12);
   EXPECT_EQ(back.uncertainty.apply(back.plant).m_kg, back.plant.m_kg);  // the simulated plant is the estimate
-  const io::McBox box = io::parse_montecarlo_box(toml, "identified.toml", back);
+  const studies::McBox box = studies::parse_montecarlo_box(toml, "identified.toml", back);
   ASSERT_EQ(box.ranges.size(), 8u);
   // uncertainty.m's half-width: 3 standard errors of log a3.
   const auto m = std::find_if(box.ranges.begin(), box.ranges.end(),
-                              [](const io::McRange& r) { return r.key == "uncertainty.m"; });
+                              [](const studies::McRange& r) { return r.key == "uncertainty.m"; });
   ASSERT_NE(m, box.ranges.end());
   EXPECT_NEAR(m->width, 3.0 * id.fit.groups[Model6::A3].param_std, 1e-12);
   const std::string json = identify::fit_json(id, 3.0);
@@ -220,7 +220,7 @@ TEST(IdentifyLog, CsvRoundTrip) {
 }
 
 TEST(IdentifyFit, TooShortLogIsRefused) {
-  const io::Scenario s = fast_axis();
+  const scenario::Scenario s = fast_axis();
   const identify::ExcitationRun run = identify::run_excitation(s, short_chirp(0.5));
   const std::string e =
       expect_identify_error([&] { (void)identify::identify_axis(run.log, s, {}, "short"); });
@@ -228,7 +228,7 @@ TEST(IdentifyFit, TooShortLogIsRefused) {
 }
 
 TEST(IdentifyFit, ConstantCurrentNamesTheValveGain) {
-  const io::Scenario s = fast_axis();
+  const scenario::Scenario s = fast_axis();
   identify::AxisLog log;
   for (int i = 0; i < 3000; ++i) {
     log.t_s.push_back(i * 1e-3);
@@ -242,7 +242,7 @@ TEST(IdentifyFit, ConstantCurrentNamesTheValveGain) {
 
 // A slow chirp (1-5 Hz) does not reach the hydraulic mode (~200 Hz): the groups that need it are named.
 TEST(IdentifyFit, LowBandLogNamesTheGroupsItDoesNotExcite) {
-  io::Scenario s = fast_axis();
+  scenario::Scenario s = fast_axis();
   s.sensors.position.noise_std_m = 2e-6;
   identify::ExcitationSettings e = short_chirp(kSanitized ? 2.0 : 3.0);
   e.f_end_Hz = 5.0;
@@ -287,7 +287,7 @@ TEST(IdentifyFit, EveryOptionRuleIsChecked) {
 }
 
 TEST(IdentifyFit, StillPistonNamesTheMechanicalGroups) {
-  const io::Scenario s = fast_axis();
+  const scenario::Scenario s = fast_axis();
   identify::AxisLog log;
   for (int i = 0; i < 3000; ++i) {
     log.t_s.push_back(i * 1e-3);
@@ -302,7 +302,7 @@ TEST(IdentifyFit, StillPistonNamesTheMechanicalGroups) {
 }
 
 TEST(IdentifyFit, OptionsAreChecked) {
-  const io::Scenario s = fast_axis();
+  const scenario::Scenario s = fast_axis();
   identify::FitOptions o;
   o.segment_s = 0.0;
   const std::string e = expect_identify_error([&] { (void)identify::identify_axis({}, s, o, "x"); });
@@ -312,7 +312,7 @@ TEST(IdentifyFit, OptionsAreChecked) {
 // ---- excitation settings
 
 TEST(IdentifyExcitation, TableAndOverridesAreRead) {
-  std::vector<io::Override> rest;
+  std::vector<scenario::Override> rest;
   const auto e = identify::parse_excitation("[excitation]\nsignal = \"multisine\"\namplitude_mA = 2.5\n",
                                             "f.toml", {{"excitation.tones", "12"}, {"plant.m", "11"}}, rest);
   EXPECT_EQ(e.signal, identify::ExcitationSignal::Multisine);
@@ -329,12 +329,12 @@ TEST(IdentifyExcitation, TableAndOverridesAreRead) {
 }
 
 TEST(IdentifyExcitation, BadSettingsAreNamed) {
-  std::vector<io::Override> rest;
-  auto msg = [&](const std::string& toml, std::vector<io::Override> sets = {}) {
+  std::vector<scenario::Override> rest;
+  auto msg = [&](const std::string& toml, std::vector<scenario::Override> sets = {}) {
     try {
       const auto e = identify::parse_excitation(toml, "f.toml", sets, rest);
       if (auto v = e.validate(1e-3, 0.043); !v.empty()) return v;
-    } catch (const io::ScenarioError& e) {
+    } catch (const scenario::ScenarioError& e) {
       return std::string(e.what());
     }
     return std::string();
@@ -363,7 +363,7 @@ TEST(IdentifyExcitation, KeysAreDocumented) {
 }
 
 TEST(IdentifyExcitation, ExperimentStaysInsideTheStroke) {
-  const io::Scenario s = fast_axis();
+  const scenario::Scenario s = fast_axis();
   const identify::ExcitationRun run = identify::run_excitation(s, short_chirp(kSanitized ? 2.0 : 20.0));
   ASSERT_TRUE(run.completed) << run.message;
   double xmax = 0;
@@ -377,7 +377,7 @@ TEST(IdentifyExcitation, ExperimentStaysInsideTheStroke) {
 
 TEST(IdentifyRecovery, SeededDrawsAreRecovered) {
   if (kSanitized) GTEST_SKIP() << "slow under sanitizers";
-  const io::Scenario s = fast_axis();
+  const scenario::Scenario s = fast_axis();
   identify::RecoveryOptions o;
   o.draws = 3;
   o.excitation.duration_s = 8.0;

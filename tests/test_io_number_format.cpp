@@ -11,7 +11,7 @@
 #include <random>
 #include <string>
 
-#include "ehs/io/number_format.hpp"
+#include "ehs/results/number_format.hpp"
 
 namespace {
 
@@ -21,7 +21,7 @@ std::string reference(double v) {
 }
 std::string fast(double v) {
   char b[64];
-  return std::string(b, ehs::io::format_g10(b, v));
+  return std::string(b, ehs::results::format_g10(b, v));
 }
 
 TEST(NumberFormat, SameAsToCharsGeneral10) {

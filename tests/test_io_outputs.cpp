@@ -17,13 +17,13 @@
 
 #include "ehs/analysis/comparison.hpp"
 #include "ehs/analysis/metrics.hpp"
-#include "ehs/io/compare.hpp"
-#include "ehs/io/input_file.hpp"
-#include "ehs/io/output.hpp"
-#include "ehs/io/publication.hpp"
-#include "ehs/io/runner.hpp"
-#include "ehs/io/scenario.hpp"
-#include "ehs/io/trace_columns.hpp"
+#include "ehs/studies/compare.hpp"
+#include "ehs/scenario/input_file.hpp"
+#include "ehs/results/output.hpp"
+#include "ehs/results/publication.hpp"
+#include "ehs/studies/runner.hpp"
+#include "ehs/scenario/scenario.hpp"
+#include "ehs/results/trace_columns.hpp"
 #include "ehs/sim/sampled_loop.hpp"
 
 using namespace ehs;
@@ -49,9 +49,9 @@ void expect_same(const analysis::TrackingMetrics& a, const analysis::TrackingMet
 }
 
 // The full trace of a sampled scenario (every sample), as the loop gave it before streaming.
-sim::RunResult full_sampled_trace(const io::Scenario& s) {
-  const auto c = io::make_controller(s);
-  return sim::simulate_sampled(io::sampled_spec(s), *c);
+sim::RunResult full_sampled_trace(const scenario::Scenario& s) {
+  const auto c = scenario::make_controller(s);
+  return sim::simulate_sampled(scenario::sampled_spec(s), *c);
 }
 
 std::string read_file(const fs::path& p) {
@@ -85,7 +85,7 @@ std::vector<std::string> staging_left(const fs::path& parent) {
 std::string error_of(const std::function<void()>& f) {
   try {
     f();
-  } catch (const io::ScenarioError& e) {
+  } catch (const scenario::ScenarioError& e) {
     return e.what();
   }
   return "";
@@ -96,9 +96,9 @@ std::string error_of(const std::function<void()>& f) {
 // A real sampled run, decimated trace (every 10th sample): the streamed metrics are those of the
 // whole trace, and only the decimated rows are kept.
 TEST(Outputs, StreamedMetricsEqualTheWholeTraceSampled) {
-  const io::Scenario s =
-      io::load_scenario(paper("experiment_1khz"), {{"sim.duration_s", "2.0"}, {"sim.output_interval_s", "0.01"}});
-  const io::RunOutcome o = io::run_scenario(s);
+  const scenario::Scenario s =
+      scenario::load_scenario(paper("experiment_1khz"), {{"sim.duration_s", "2.0"}, {"sim.output_interval_s", "0.01"}});
+  const studies::RunOutcome o = studies::run_scenario(s);
   const sim::RunResult full = full_sampled_trace(s);
   ASSERT_EQ(full.trace.size(), 2001u);
   EXPECT_EQ(o.result.trace.size(), 201u);  // every 10th of 2001 samples
@@ -107,35 +107,35 @@ TEST(Outputs, StreamedMetricsEqualTheWholeTraceSampled) {
 }
 
 TEST(Outputs, StreamedMetricsEqualTheWholeTraceContinuous) {
-  const io::Scenario s = io::load_scenario(paper("fig1_sine"), {{"sim.duration_s", "1.0"}});
-  const io::RunOutcome o = io::run_scenario(s);
+  const scenario::Scenario s = scenario::load_scenario(paper("fig1_sine"), {{"sim.duration_s", "1.0"}});
+  const studies::RunOutcome o = studies::run_scenario(s);
   expect_same(o.metrics, analysis::tracking_metrics(o.result.trace));
 }
 
 // A run that stops early: "steady" is the second half of what was run, as for the whole trace.
 TEST(Outputs, StreamedMetricsOfARunThatStopped) {
-  const io::Scenario s = io::load_scenario(paper("experiment_1khz"),
+  const scenario::Scenario s = scenario::load_scenario(paper("experiment_1khz"),
                                            {{"axis.stroke_m", "0.01"}, {"reference.amplitude_m", "0.009"}, {"reference.frequency_Hz", "2"},
                                             {"controller.k1", "3000"}, {"sim.output_interval_s", "0.01"}});
-  const io::RunOutcome o = io::run_scenario(s);
+  const studies::RunOutcome o = studies::run_scenario(s);
   ASSERT_EQ(o.result.status, sim::RunStatus::Diverged);
   const sim::RunResult full = full_sampled_trace(s);
   ASSERT_EQ(full.status, sim::RunStatus::Diverged);
   expect_same(o.metrics, analysis::tracking_metrics(full.trace));
   EXPECT_LT(o.metrics.duration_s, 4.0);
   // Without the second pass the steady part is what was reached of the planned second half.
-  io::RunOptions once;
+  studies::RunOptions once;
   once.exact_metrics_if_stopped = false;
-  const io::RunOutcome q = io::run_scenario(s, once);
+  const studies::RunOutcome q = studies::run_scenario(s, once);
   EXPECT_EQ(q.metrics.duration_s, 4.0);
   EXPECT_EQ(q.metrics.peak_error_m, o.metrics.peak_error_m);
 }
 
 // ehs compare's metrics (phase lag on the kept steady part only) equal those of the whole trace.
 TEST(Outputs, ComparisonMetricsEqualTheWholeTrace) {
-  const io::Scenario s =
-      io::load_scenario(paper("table2"), {{"sim.duration_s", "2.0"}, {"sim.output_interval_s", "0.01"}});
-  const auto runs = io::compare_controllers(s, {"proposed", "pid"});
+  const scenario::Scenario s =
+      scenario::load_scenario(paper("table2"), {{"sim.duration_s", "2.0"}, {"sim.output_interval_s", "0.01"}});
+  const auto runs = studies::compare_controllers(s, {"proposed", "pid"});
   for (const auto& r : runs) {
     const analysis::ComparisonMetrics want = analysis::comparison_metrics(full_sampled_trace(r.scenario));
     const auto& got = r.metrics;
@@ -186,15 +186,15 @@ TEST(Outputs, TraceCsvHasTheBytesOfPrintf10g) {
       want += i + 1 < columns ? ',' : '\n';
     }
   }
-  EXPECT_EQ(io::trace_csv(rows, columns), want);
+  EXPECT_EQ(results::trace_csv(rows, columns), want);
   }
 }
 
 TEST(Outputs, TraceColumnsSidecarNamesEveryColumnWithAUnit) {
-  const io::Scenario s = io::load_scenario(paper("fig1_sine"));
-  const auto cols = io::trace_columns(s);
+  const scenario::Scenario s = scenario::load_scenario(paper("fig1_sine"));
+  const auto cols = results::trace_columns(s);
   ASSERT_EQ(cols.size(), sim::kBaseTraceColumnCount);
-  ASSERT_EQ(cols.size(), io::trace_column_count(s));
+  ASSERT_EQ(cols.size(), results::trace_column_count(s));
   for (std::size_t i = 0; i < cols.size(); ++i) {
     EXPECT_EQ(cols[i].name, sim::kTraceColumns[i]);
     EXPECT_FALSE(cols[i].unit.empty()) << cols[i].name;
@@ -202,33 +202,33 @@ TEST(Outputs, TraceColumnsSidecarNamesEveryColumnWithAUnit) {
   }
   EXPECT_EQ(cols[4].unit, "Pa");
   EXPECT_EQ(cols[13].unit, "m/s^3");  // the proposed controller's disturbance estimate
-  const std::string js = io::trace_columns_json(s);
+  const std::string js = results::trace_columns_json(s);
   EXPECT_NE(js.find("\"unit\" : \"mA\""), std::string::npos);
-  io::Scenario b = s;
+  scenario::Scenario b = s;
   b.controller.type = "backstepping";
-  EXPECT_EQ(io::trace_columns(b)[12].unit, "Pa");  // (72) uses the load pressure
+  EXPECT_EQ(results::trace_columns(b)[12].unit, "Pa");  // (72) uses the load pressure
 }
 
 TEST(Outputs, ScenarioFileMustBeARegularFileUnderTheCap) {
   TempDir tmp;
   const std::string dir = tmp.path.string();
-  std::string e = error_of([&] { (void)io::read_scenario_text(dir); });
+  std::string e = error_of([&] { (void)scenario::read_scenario_text(dir); });
   EXPECT_NE(e.find(dir + ": is a directory"), std::string::npos) << e;
   EXPECT_NE(e.find("must be a regular file"), std::string::npos) << e;
-  e = error_of([&] { (void)io::read_scenario_text("/dev/zero"); });
+  e = error_of([&] { (void)scenario::read_scenario_text("/dev/zero"); });
   EXPECT_NE(e.find("/dev/zero: is a character device"), std::string::npos) << e;
   const fs::path fifo = tmp.path / "fifo";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-  e = error_of([&] { (void)io::read_scenario_text(fifo.string()); });  // does not block
+  e = error_of([&] { (void)scenario::read_scenario_text(fifo.string()); });  // does not block
   EXPECT_NE(e.find("is a FIFO"), std::string::npos) << e;
   const fs::path big = tmp.path / "big.toml";
-  std::ofstream(big) << std::string(io::kMaxScenarioFileBytes + 1, '#');
-  e = error_of([&] { (void)io::read_scenario_text(big.string()); });
+  std::ofstream(big) << std::string(scenario::kMaxScenarioFileBytes + 1, '#');
+  e = error_of([&] { (void)scenario::read_scenario_text(big.string()); });
   EXPECT_NE(e.find("has 1048577 bytes"), std::string::npos) << e;
   const fs::path ok = tmp.path / "ok.toml";
-  std::ofstream(ok) << std::string(io::kMaxScenarioFileBytes, '#');
-  EXPECT_EQ(io::read_scenario_text(ok.string()).size(), io::kMaxScenarioFileBytes);
-  e = error_of([&] { (void)io::load_scenario(dir); });  // the loader goes through the same rule
+  std::ofstream(ok) << std::string(scenario::kMaxScenarioFileBytes, '#');
+  EXPECT_EQ(scenario::read_scenario_text(ok.string()).size(), scenario::kMaxScenarioFileBytes);
+  e = error_of([&] { (void)scenario::load_scenario(dir); });  // the loader goes through the same rule
   EXPECT_NE(e.find("is a directory"), std::string::npos) << e;
 }
 
@@ -250,29 +250,29 @@ TEST(Outputs, OutMustBeANewPathOrAResultsDirectory) {
       {"/", "root"},
   };
   for (const auto& [out, needle] : cases) {
-    const std::string e = error_of([&] { io::check_output_dir(out); });
+    const std::string e = error_of([&] { results::check_output_dir(out); });
     EXPECT_EQ(e.rfind("--out ", 0), 0u) << out << ": " << e;
     EXPECT_NE(e.find(needle), std::string::npos) << out << ": " << e;
     EXPECT_NE(e.find("--out must name a directory"), std::string::npos) << e;
   }
   EXPECT_EQ(read_file(file), "keep\n");
   EXPECT_EQ(read_file(other / "notes.txt"), "mine\n");
-  EXPECT_EQ(error_of([&] { io::check_output_dir((tmp.path / "new" / "deeper").string()); }), "");
+  EXPECT_EQ(error_of([&] { results::check_output_dir((tmp.path / "new" / "deeper").string()); }), "");
   fs::create_directory(tmp.path / "empty");
-  EXPECT_EQ(error_of([&] { io::check_output_dir((tmp.path / "empty").string()); }), "");
+  EXPECT_EQ(error_of([&] { results::check_output_dir((tmp.path / "empty").string()); }), "");
 }
 
 TEST(Outputs, PublicationReplacesTheDirectoryAsAWhole) {
   TempDir tmp;
   const fs::path out = tmp.path / "res";
-  io::publish_directory(out.string(), {{"metrics.json", std::string("1\n")}, {"sub/a.txt", std::string("a1\n")}});
+  results::publish_directory(out.string(), {{"metrics.json", std::string("1\n")}, {"sub/a.txt", std::string("a1\n")}});
   EXPECT_EQ(read_file(out / "metrics.json"), "1\n");
-  io::publish_directory(out.string(), {{"metrics.json", std::string("2\n")}});
+  results::publish_directory(out.string(), {{"metrics.json", std::string("2\n")}});
   EXPECT_EQ(read_file(out / "metrics.json"), "2\n");
   EXPECT_FALSE(fs::exists(out / "sub"));  // the old directory went as a whole
   EXPECT_TRUE(staging_left(tmp.path).empty());
   // A file that would leave the directory is refused.
-  EXPECT_THROW(io::publish_directory(out.string(), {{"../escape.txt", std::string("x")}}), std::runtime_error);
+  EXPECT_THROW(results::publish_directory(out.string(), {{"../escape.txt", std::string("x")}}), std::runtime_error);
   EXPECT_FALSE(fs::exists(tmp.path / "escape.txt"));
   EXPECT_EQ(read_file(out / "metrics.json"), "2\n");
 }
@@ -280,10 +280,10 @@ TEST(Outputs, PublicationReplacesTheDirectoryAsAWhole) {
 TEST(Outputs, InjectedFailureAtEveryStepLeavesTheOldResult) {
   TempDir tmp;
   const fs::path out = tmp.path / "res";
-  io::publish_directory(out.string(), {{"metrics.json", std::string("old\n")}});
+  results::publish_directory(out.string(), {{"metrics.json", std::string("old\n")}});
   for (const char* step : {"staged", "written", "locked"}) {
     ::setenv("EHS_TEST_FAIL_AT", step, 1);
-    EXPECT_THROW(io::publish_directory(out.string(), {{"metrics.json", std::string("new\n")}}), std::runtime_error)
+    EXPECT_THROW(results::publish_directory(out.string(), {{"metrics.json", std::string("new\n")}}), std::runtime_error)
         << step;
     ::unsetenv("EHS_TEST_FAIL_AT");
     EXPECT_EQ(read_file(out / "metrics.json"), "old\n") << step;
@@ -291,7 +291,7 @@ TEST(Outputs, InjectedFailureAtEveryStepLeavesTheOldResult) {
   }
   // After the swap a failure no longer undoes the new result (it is complete), and nothing is left.
   ::setenv("EHS_TEST_FAIL_AT", "swapped", 1);
-  EXPECT_THROW(io::publish_directory(out.string(), {{"metrics.json", std::string("new\n")}}), std::runtime_error);
+  EXPECT_THROW(results::publish_directory(out.string(), {{"metrics.json", std::string("new\n")}}), std::runtime_error);
   ::unsetenv("EHS_TEST_FAIL_AT");
   EXPECT_EQ(read_file(out / "metrics.json"), "new\n");
   EXPECT_TRUE(staging_left(tmp.path).empty());
@@ -317,9 +317,9 @@ TEST(Outputs, StaleStagingOfDeadProcessesIsRemoved) {
   const fs::path aside = tmp.path / (".res.old-" + std::to_string(child));
   fs::create_directory(aside);
   std::ofstream(aside / "metrics.json") << "old\n";
-  io::check_output_dir((tmp.path / "res").string());
+  results::check_output_dir((tmp.path / "res").string());
   {
-    io::Publication p((tmp.path / "res").string());
+    results::Publication p((tmp.path / "res").string());
     EXPECT_FALSE(fs::exists(dead));
     EXPECT_TRUE(fs::exists(live));
     EXPECT_FALSE(fs::exists(other));

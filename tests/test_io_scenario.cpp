@@ -4,11 +4,13 @@
 
 #include <cmath>
 
-#include "ehs/io/output.hpp"
-#include "ehs/io/runner.hpp"
-#include "ehs/io/scenario.hpp"
+#include "ehs/results/output.hpp"
+#include "ehs/studies/runner.hpp"
+#include "ehs/scenario/scenario.hpp"
 
-using namespace ehs::io;
+using namespace ehs::scenario;
+using namespace ehs::results;
+using namespace ehs::studies;
 namespace rt = ehs::rt;
 
 namespace {

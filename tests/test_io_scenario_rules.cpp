@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Joint and derived rules on a whole scenario (ehs/io/scenario_rules.hpp): each case is refused
+// Joint and derived rules on a whole scenario (ehs/scenario/scenario_rules.hpp): each case is refused
 // before the run with a message naming the key, the rule and the value.
 #include <gtest/gtest.h>
 
@@ -9,20 +9,20 @@
 #include <string>
 #include <vector>
 
-#include "ehs/io/scenario.hpp"
-#include "ehs/io/scenario_rules.hpp"
+#include "ehs/scenario/scenario.hpp"
+#include "ehs/scenario/scenario_rules.hpp"
 
 namespace {
 
-using ehs::io::Override;
+using ehs::scenario::Override;
 
 std::string paper(const std::string& name) { return std::string(EHS_SOURCE_DIR) + "/scenarios/paper/" + name + ".toml"; }
 
 // The message of loading `name` with overrides, or "" if it loads.
 std::string refusal(const std::string& name, const std::vector<Override>& o) {
   try {
-    (void)ehs::io::load_scenario(paper(name), o);
-  } catch (const ehs::io::ScenarioError& e) {
+    (void)ehs::scenario::load_scenario(paper(name), o);
+  } catch (const ehs::scenario::ScenarioError& e) {
     return e.what();
   }
   return {};
@@ -44,8 +44,8 @@ TEST(ScenarioRules, EveryShippedScenarioPasses) {
   for (const auto& dir : {"scenarios/paper"}) {
     for (const auto& e : std::filesystem::directory_iterator(std::string(EHS_SOURCE_DIR) + "/" + dir)) {
       if (e.path().extension() != ".toml") continue;
-      const auto s = ehs::io::load_scenario(e.path().string());
-      EXPECT_EQ(ehs::io::joint_rules(s), "") << e.path();
+      const auto s = ehs::scenario::load_scenario(e.path().string());
+      EXPECT_EQ(ehs::scenario::joint_rules(s), "") << e.path();
       ++n;
     }
   }
@@ -111,7 +111,7 @@ TEST(ScenarioRules, ReferenceBoundsOfASmoothedStep) {
   r.amplitude_m = 0.01;
   r.offset_m = 0.002;
   r.filter_bandwidth_rad_s = 30.0;
-  const auto b = ehs::io::reference_bounds(r, 4.0);
+  const auto b = ehs::scenario::reference_bounds(r, 4.0);
   EXPECT_NEAR(b.max_abs_position_m, 0.012, 1e-9);
   // A w tau^3 e^-tau / 6 at tau = 3; checked against the reference's own derivative there.
   EXPECT_NEAR(b.max_abs_velocity_m_per_s, ehs::rt::Reference(r).at(3.0 / 30.0).rd, 1e-12);
@@ -129,9 +129,9 @@ TEST(ScenarioRules, TextSettingsAreOneLineOfPrintableText) {
   // A multi-line description containing three single quotes made the resolved scenario.toml unloadable.
   const std::string text = "[scenario]\nname = \"s\"\ndescription = \"\"\"two\nlines ''' x\"\"\"\n";
   try {
-    (void)ehs::io::parse_scenario(text, "t.toml");
+    (void)ehs::scenario::parse_scenario(text, "t.toml");
     FAIL() << "accepted";
-  } catch (const ehs::io::ScenarioError& e) {
+  } catch (const ehs::scenario::ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("scenario.description: must be one line of printable text (control "
                                          "character 0x0A at offset 3)"),
               std::string::npos)
@@ -150,15 +150,15 @@ TEST(ScenarioRules, SampleTimeLongerThanTheRunIsRefused) {
 TEST(ScenarioRules, BudgetKeysAreValidatedAndRoundTrip) {
   EXPECT_TRUE(refused("fig1_sine", {{"sim.max_steps_per_s", "0"}}, {"sim.max_steps_per_s: must be finite and > 0"}));
   EXPECT_TRUE(refused("fig1_sine", {{"sim.max_wall_time_s", "nan"}}, {"sim.max_wall_time_s"}));
-  const auto s = ehs::io::load_scenario(paper("fig1_sine"), {{"sim.max_steps_per_s", "5e5"},
+  const auto s = ehs::scenario::load_scenario(paper("fig1_sine"), {{"sim.max_steps_per_s", "5e5"},
                                                              {"sim.max_wall_time_s", "inf"},
                                                              {"sim.max_trace_rows", "5000"}});
-  const auto again = ehs::io::parse_scenario(ehs::io::to_toml(s), "resolved");
+  const auto again = ehs::scenario::parse_scenario(ehs::scenario::to_toml(s), "resolved");
   EXPECT_EQ(again.sim.run.max_steps_per_s, 5e5);
   EXPECT_TRUE(std::isinf(again.sim.run.max_wall_time_s));
   EXPECT_EQ(again.sim.run.max_trace_rows, 5000);
-  EXPECT_EQ(ehs::io::sampled_spec(again).integration.max_steps_per_s, 5e5);
-  EXPECT_EQ(ehs::io::sampled_spec(again).max_trace_rows, 5000);
+  EXPECT_EQ(ehs::scenario::sampled_spec(again).integration.max_steps_per_s, 5e5);
+  EXPECT_EQ(ehs::scenario::sampled_spec(again).max_trace_rows, 5000);
 }
 
 }  // namespace

@@ -1,16 +1,16 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Input limits before parsing (ehs/io/toml_limits.hpp) and `--set` values as one TOML value.
+// Input limits before parsing (ehs/scenario/toml_limits.hpp) and `--set` values as one TOML value.
 #include <gtest/gtest.h>
 
 #include <string>
 
-#include "ehs/io/scenario.hpp"
-#include "ehs/io/toml_limits.hpp"
+#include "ehs/scenario/scenario.hpp"
+#include "ehs/scenario/toml_limits.hpp"
 
 namespace {
 
-using ehs::io::OverrideValue;
-using ehs::io::ScenarioError;
+using ehs::scenario::OverrideValue;
+using ehs::scenario::ScenarioError;
 
 std::string repeat(const std::string& s, int n) {
   std::string out;
@@ -18,9 +18,9 @@ std::string repeat(const std::string& s, int n) {
   return out;
 }
 
-std::string load_error(const std::string& text, const std::vector<ehs::io::Override>& o = {}) {
+std::string load_error(const std::string& text, const std::vector<ehs::scenario::Override>& o = {}) {
   try {
-    (void)ehs::io::parse_scenario(text, "t.toml", o);
+    (void)ehs::scenario::parse_scenario(text, "t.toml", o);
   } catch (const ScenarioError& e) {
     return e.what();
   }
@@ -28,21 +28,21 @@ std::string load_error(const std::string& text, const std::vector<ehs::io::Overr
 }
 
 TEST(TomlLimits, DepthCountsHeadersDottedKeysArraysAndInlineTables) {
-  EXPECT_EQ(ehs::io::toml_nesting_depth("[sensors.position]\nadc_bits = 12\n"), 3);
-  EXPECT_EQ(ehs::io::toml_nesting_depth("a.b.c.d = 1\n"), 4);
-  EXPECT_EQ(ehs::io::toml_nesting_depth("[a]\nb.c = [[1], {d.e = 2}]\n"), 7);  // a.b.c + [ + { + d.e
+  EXPECT_EQ(ehs::scenario::toml_nesting_depth("[sensors.position]\nadc_bits = 12\n"), 3);
+  EXPECT_EQ(ehs::scenario::toml_nesting_depth("a.b.c.d = 1\n"), 4);
+  EXPECT_EQ(ehs::scenario::toml_nesting_depth("[a]\nb.c = [[1], {d.e = 2}]\n"), 7);  // a.b.c + [ + { + d.e
   // After an array of tables, each component may hide one more level (toml++ builds 2 for [[s]]).
-  EXPECT_EQ(ehs::io::toml_nesting_depth("[[a.b]]\nc = 1\n"), 6);
-  EXPECT_EQ(ehs::io::toml_nesting_depth("[[s]]\n"), 2);
-  EXPECT_EQ(ehs::io::toml_nesting_depth("x.y = 1\n[[s]]\n"), 2);
+  EXPECT_EQ(ehs::scenario::toml_nesting_depth("[[a.b]]\nc = 1\n"), 6);
+  EXPECT_EQ(ehs::scenario::toml_nesting_depth("[[s]]\n"), 2);
+  EXPECT_EQ(ehs::scenario::toml_nesting_depth("x.y = 1\n[[s]]\n"), 2);
   // Dots and brackets inside strings, quoted keys and comments are not levels.
-  EXPECT_EQ(ehs::io::toml_nesting_depth("\"a.b.c\" = 'x.y[z'  # [q.r.s.t]\n"), 1);
-  EXPECT_EQ(ehs::io::toml_nesting_depth("a = \"\"\"\n[x.y.z.w]\n\"\"\"\nb = '''[[[['''\n"), 1);
-  EXPECT_EQ(ehs::io::toml_nesting_depth("a = \"esc \\\" [x.y]\"\n"), 1);
+  EXPECT_EQ(ehs::scenario::toml_nesting_depth("\"a.b.c\" = 'x.y[z'  # [q.r.s.t]\n"), 1);
+  EXPECT_EQ(ehs::scenario::toml_nesting_depth("a = \"\"\"\n[x.y.z.w]\n\"\"\"\nb = '''[[[['''\n"), 1);
+  EXPECT_EQ(ehs::scenario::toml_nesting_depth("a = \"esc \\\" [x.y]\"\n"), 1);
   // A byte order mark does not hide the first line.
-  EXPECT_EQ(ehs::io::toml_nesting_depth("\xEF\xBB\xBF[a.b.c.d.e]\n"), 5);
+  EXPECT_EQ(ehs::scenario::toml_nesting_depth("\xEF\xBB\xBF[a.b.c.d.e]\n"), 5);
   // Numbers with dots are not levels either.
-  EXPECT_EQ(ehs::io::toml_nesting_depth("x = 1.5e3\ny = [1.0, 2.5]\n"), 2);
+  EXPECT_EQ(ehs::scenario::toml_nesting_depth("x = 1.5e3\ny = [1.0, 2.5]\n"), 2);
 }
 
 TEST(TomlLimits, DeepTableHeaderIsRefusedBeforeParsing) {
@@ -69,7 +69,7 @@ TEST(TomlLimits, DepthAtTheLimitIsLeftToTheParser) {
 }
 
 TEST(TomlLimits, OversizedTextIsRefused) {
-  const std::string big = "# " + std::string(ehs::io::kMaxTomlBytes, 'x') + "\n";
+  const std::string big = "# " + std::string(ehs::scenario::kMaxTomlBytes, 'x') + "\n";
   const std::string e = load_error(big);
   EXPECT_NE(e.find("more than the limit of 1048576 bytes"), std::string::npos) << e;
 }
@@ -77,32 +77,32 @@ TEST(TomlLimits, OversizedTextIsRefused) {
 TEST(TomlLimits, ShippedScenariosPassTheScanner) {
   for (const char* f : {"scenarios/paper/fig1_sine.toml", "scenarios/paper/table2.toml",
                         "scenarios/paper/experiment_1khz.toml"}) {
-    EXPECT_NO_THROW((void)ehs::io::load_scenario(std::string(EHS_SOURCE_DIR) + "/" + f)) << f;
+    EXPECT_NO_THROW((void)ehs::scenario::load_scenario(std::string(EHS_SOURCE_DIR) + "/" + f)) << f;
   }
 }
 
 TEST(OverrideValue, ParsesExactlyOneValue) {
-  auto v = ehs::io::parse_override_value("controller.k4", "0");
+  auto v = ehs::scenario::parse_override_value("controller.k4", "0");
   EXPECT_EQ(v.kind, OverrideValue::Kind::Integer);
-  v = ehs::io::parse_override_value("controller.k4", "1.5e3  # comment");
+  v = ehs::scenario::parse_override_value("controller.k4", "1.5e3  # comment");
   EXPECT_EQ(v.kind, OverrideValue::Kind::Real);
   EXPECT_EQ(std::get<double>(v.value), 1500.0);
-  v = ehs::io::parse_override_value("sim.computation_delay", "true");
+  v = ehs::scenario::parse_override_value("sim.computation_delay", "true");
   EXPECT_EQ(v.kind, OverrideValue::Kind::Boolean);
-  v = ehs::io::parse_override_value("scenario.name", "\"quoted\"");
+  v = ehs::scenario::parse_override_value("scenario.name", "\"quoted\"");
   EXPECT_EQ(v.kind, OverrideValue::Kind::String);
   EXPECT_EQ(std::get<std::string>(v.value), "quoted");
-  v = ehs::io::parse_override_value("scenario.name", "bare words");
+  v = ehs::scenario::parse_override_value("scenario.name", "bare words");
   EXPECT_EQ(v.kind, OverrideValue::Kind::Raw);
   EXPECT_EQ(std::get<std::string>(v.value), "bare words");
-  v = ehs::io::parse_override_value("scenario.name", "2024-01-02");  // a date is its text
+  v = ehs::scenario::parse_override_value("scenario.name", "2024-01-02");  // a date is its text
   EXPECT_EQ(v.kind, OverrideValue::Kind::Raw);
 }
 
 TEST(OverrideValue, RefusesNewlinesArraysTablesDepthAndSize) {
   auto msg = [](const std::string& value) {
     try {
-      (void)ehs::io::parse_override_value("controller.k4", value);
+      (void)ehs::scenario::parse_override_value("controller.k4", value);
     } catch (const ScenarioError& e) {
       return std::string(e.what());
     }
@@ -128,9 +128,9 @@ TEST(OverrideValue, SetWithATableHeaderIsRefusedByTheLoader) {
   const std::string e = load_error(text, {{"controller.k4", "1\n[plant]\nm = 1e-300"}});
   EXPECT_NE(e.find("--set controller.k4: the value must be one line"), std::string::npos) << e;
   // A text key still takes non-TOML text as the string, and TOML strings unquoted.
-  const auto s = ehs::io::parse_scenario(text, "t.toml", {{"scenario.name", "my_run"}});
+  const auto s = ehs::scenario::parse_scenario(text, "t.toml", {{"scenario.name", "my_run"}});
   EXPECT_EQ(s.name, "my_run");
-  const auto q = ehs::io::parse_scenario(text, "t.toml", {{"scenario.description", "\"a b\""}});
+  const auto q = ehs::scenario::parse_scenario(text, "t.toml", {{"scenario.description", "\"a b\""}});
   EXPECT_EQ(q.description, "a b");
   EXPECT_NE(load_error(text, {{"controller.k4", "fast"}}).find("is not a number"), std::string::npos);
 }

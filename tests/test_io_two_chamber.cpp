@@ -10,12 +10,15 @@
 #include <string>
 #include <vector>
 
-#include "ehs/io/design.hpp"
-#include "ehs/io/runner.hpp"
-#include "ehs/io/scenario.hpp"
-#include "ehs/io/trace_columns.hpp"
+#include "ehs/studies/design.hpp"
+#include "ehs/studies/runner.hpp"
+#include "ehs/scenario/scenario.hpp"
+#include "ehs/results/trace_columns.hpp"
 
-namespace ehs::io {
+namespace ehs::test_io {
+using namespace ehs::scenario;
+using namespace ehs::results;
+using namespace ehs::studies;
 namespace {
 
 std::string paper(const std::string& name) { return std::string(EHS_SOURCE_DIR) + "/scenarios/paper/" + name; }
@@ -135,9 +138,12 @@ TEST(TwoChamberRuns, ScenarioRulesNameTheKey) {
 }
 
 }  // namespace
-}  // namespace ehs::io
+}  // namespace ehs::test_io
 
-namespace ehs::io {
+namespace ehs::test_io {
+using namespace ehs::scenario;
+using namespace ehs::results;
+using namespace ehs::studies;
 namespace {
 
 std::string axis(const std::string& name) { return std::string(EHS_SOURCE_DIR) + "/scenarios/axes/" + name; }
@@ -191,9 +197,12 @@ TEST(Axes, CheckSaysStableExactlyWhereTheSingleRodRunTracks) {
 }
 
 }  // namespace
-}  // namespace ehs::io
+}  // namespace ehs::test_io
 
-namespace ehs::io {
+namespace ehs::test_io {
+using namespace ehs::scenario;
+using namespace ehs::results;
+using namespace ehs::studies;
 namespace {
 
 TEST(Axes, DoubleRodAxisTracksTheSlowSineAndChecksStable) {
@@ -206,4 +215,4 @@ TEST(Axes, DoubleRodAxisTracksTheSlowSineAndChecksStable) {
 }
 
 }  // namespace
-}  // namespace ehs::io
+}  // namespace ehs::test_io

@@ -7,10 +7,10 @@
 #include <fstream>
 
 #include "commands.hpp"
-#include "ehs/io/publication.hpp"
+#include "ehs/results/publication.hpp"
 #include "ehs/analysis/sampled_check.hpp"
-#include "ehs/io/design.hpp"
-#include "ehs/io/scenario.hpp"
+#include "ehs/studies/design.hpp"
+#include "ehs/scenario/scenario.hpp"
 
 namespace ehs::app {
 
@@ -55,21 +55,21 @@ struct CheckOptions {
 };
 
 int run_check(const CheckOptions& opt, bool json) {
-  if (json) io::check_output_file(opt.json, "--json");  // before any work (an empty name too)
-  std::vector<io::Override> overrides;
-  for (const auto& s : opt.sets) overrides.push_back(io::parse_override(s));
-  const io::Scenario s = io::load_scenario(opt.file, overrides);
+  if (json) results::check_output_file(opt.json, "--json");  // before any work (an empty name too)
+  std::vector<scenario::Override> overrides;
+  for (const auto& s : opt.sets) overrides.push_back(scenario::parse_override(s));
+  const scenario::Scenario s = scenario::load_scenario(opt.file, overrides);
   analysis::SampledCheckOptions co;
   co.window = opt.window;
   co.along_reference = !opt.along_simulated;
-  const analysis::SampledCheckReport r = io::check_scenario(s, co);
+  const analysis::SampledCheckReport r = studies::check_scenario(s, co);
   fmt::print("{}: {}{}\n", s.name, analysis::verdict_name(r.verdict), opt.worst_case ? " (the scenario as given)" : "");
   print_report(r);
   for (const auto& why : r.reasons) fmt::print("  reason: {}\n", why);
   analysis::CheckVerdict verdict = r.verdict;
-  std::string report = io::check_json(s, r);
+  std::string report = studies::check_json(s, r);
   if (opt.worst_case) {
-    const io::WorstCase w = io::worst_case_check(opt.file, overrides, opt.random_points, opt.seed);
+    const studies::WorstCase w = studies::worst_case_check(opt.file, overrides, opt.random_points, opt.seed);
     fmt::print("worst case over {} points of the box ({} vertices over the {} most influential parameters, {} random):\n",
                w.points_evaluated, w.vertices, w.vertex_keys.size(), w.random_points);
     fmt::print("  worst: {} (spectral radius {:.4f}, verdict {})\n", w.worst_label, w.worst.max_spectral_radius,
@@ -77,11 +77,11 @@ int run_check(const CheckOptions& opt, bool json) {
     fmt::print("  replay: {}\n", w.replay);
     for (const auto& why : w.worst.reasons) fmt::print("  reason: {}\n", why);
     if (static_cast<int>(w.worst.verdict) > static_cast<int>(verdict)) verdict = w.worst.verdict;
-    report = io::check_json(s, r, &w);
+    report = studies::check_json(s, r, &w);
     // One verdict for the exit code: the worse of the scenario's and the worst point's.
     fmt::print("verdict: {} (the worse of the scenario's and the worst case's)\n", analysis::verdict_name(verdict));
   }
-  if (json) io::write_file_atomic(opt.json, report);
+  if (json) results::write_file_atomic(opt.json, report);
   return check_exit_code(verdict);
 }
 
@@ -99,11 +99,11 @@ void add_check_command(CLI::App& app, Runner& run) {
                 "search the [montecarlo] box (default +-20 %) at its vertices and random points; report the worst");
   cmd->add_option("--random-points", opt->random_points, "random points of the --worst-case search")
       ->capture_default_str()
-      ->check(CLI::Range(std::size_t{0}, io::kMaxRandomPoints));
+      ->check(CLI::Range(std::size_t{0}, studies::kMaxRandomPoints));
   cmd->add_option("--seed", opt->seed, "seed of the --worst-case random points")->capture_default_str()->check(seed_validator());
   cmd->add_option("--json", opt->json, "also write the report as JSON to this file");
   cmd->add_option("--window", opt->window, "samples per window of the radius (1 = frozen-time radius)")
-      ->capture_default_str()->check(CLI::Range(std::size_t{1}, io::kMaxCheckWindow));
+      ->capture_default_str()->check(CLI::Range(std::size_t{1}, studies::kMaxCheckWindow));
   cmd->add_flag("--along-simulated", opt->along_simulated,
                 "linearise along the simulated trajectory instead of the reference");
   cmd->callback([&run, opt, cmd] {

@@ -7,8 +7,8 @@
 #include <algorithm>
 
 #include "commands.hpp"
-#include "ehs/io/publication.hpp"
-#include "ehs/io/compare.hpp"
+#include "ehs/results/publication.hpp"
+#include "ehs/studies/compare.hpp"
 
 namespace ehs::app {
 
@@ -26,24 +26,24 @@ void add_compare_command(CLI::App& app, Runner& run) {
   cmd->add_option("--set", opt->sets, "override a key (repeatable)");
   cmd->add_option("--controllers", opt->controllers,
                   "comma-separated controller.type names (default: the scenario's compare.controllers, else "
-                  "the registry's default list, " + io::default_comparison() + ")");
+                  "the registry's default list, " + scenario::default_comparison() + ")");
   cmd->add_option("--out", opt->out, "output directory (replaced as a whole on success)")->required();
   add_plot_options(*cmd, opt->plots);
   cmd->callback([&run, opt] {
     run = [opt] {
-      std::vector<io::Override> overrides;
-      for (const auto& s : opt->sets) overrides.push_back(io::parse_override(s));
-      const io::Scenario s = io::load_scenario(opt->file, overrides);
+      std::vector<scenario::Override> overrides;
+      for (const auto& s : opt->sets) overrides.push_back(scenario::parse_override(s));
+      const scenario::Scenario s = scenario::load_scenario(opt->file, overrides);
       std::string list = opt->controllers;
-      if (list.empty()) list = s.compare.controllers.empty() ? io::default_comparison() : s.compare.controllers;
+      if (list.empty()) list = s.compare.controllers.empty() ? scenario::default_comparison() : s.compare.controllers;
       std::vector<std::string> types;
       try {
-        types = io::parse_controller_list(list);
-      } catch (const io::ScenarioError& e) {
-        throw io::ScenarioError(std::string("--controllers: ") + e.what());
+        types = scenario::parse_controller_list(list);
+      } catch (const scenario::ScenarioError& e) {
+        throw scenario::ScenarioError(std::string("--controllers: ") + e.what());
       }
-      io::check_output_dir(opt->out);  // bad --out: exit 2 before the run (after the scenario's own errors)
-      const auto runs = io::compare_controllers(s, types);
+      results::check_output_dir(opt->out);  // bad --out: exit 2 before the run (after the scenario's own errors)
+      const auto runs = studies::compare_controllers(s, types);
       for (const auto& r : runs) {
         const auto& m = r.metrics;
         fmt::print("{:<20} peak {:8.4f} mm  steady peak {:8.4f} mm  lag {:7.2f} ms  peak current {:6.2f} mA  "
@@ -52,7 +52,7 @@ void add_compare_command(CLI::App& app, Runner& run) {
                    m.steady_peak_error_m * 1e3, m.phase_lag_s * 1e3, m.peak_current_mA, m.current_total_variation_mA,
                    m.completed ? "" : "  (stopped: " + m.message + ")");
       }
-      publish_results(opt->out, io::comparison_files(s, runs), opt->plots);
+      publish_results(opt->out, studies::comparison_files(s, runs), opt->plots);
       fmt::print("wrote {} (comparison.md, comparison.json, figures, one directory per controller)\n", opt->out);
       // A comparison in which no controller finished the run is a run that went badly.
       const bool any = std::any_of(runs.begin(), runs.end(), [](const auto& r) { return r.metrics.completed; });

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // ehs effects FILE [--set KEY=VALUE]... [--controllers a,b,..] --out DIR: the scenario's
 // controllers on the two-chamber plant, each effect of a real axis switched on alone, then all of
-// them (io/effects.hpp, docs/fidelity.md); writes DIR/effects.md, effects.csv, effects.json and
+// them (studies/effects.hpp, docs/fidelity.md); writes DIR/effects.md, effects.csv, effects.json and
 // the figure effects.{png,pdf,svg}.
 #include <fmt/format.h>
 
@@ -9,9 +9,9 @@
 #include <cstdio>
 
 #include "commands.hpp"
-#include "ehs/io/controllers.hpp"
-#include "ehs/io/effects.hpp"
-#include "ehs/io/publication.hpp"
+#include "ehs/scenario/controllers.hpp"
+#include "ehs/studies/effects.hpp"
+#include "ehs/results/publication.hpp"
 
 namespace ehs::app {
 
@@ -33,16 +33,16 @@ void add_effects_command(CLI::App& app, Runner& run) {
   add_plot_options(*cmd, opt->plots);
   cmd->callback([&run, opt] {
     run = [opt] {
-      std::vector<io::Override> overrides;
-      for (const auto& s : opt->sets) overrides.push_back(io::parse_override(s));
+      std::vector<scenario::Override> overrides;
+      for (const auto& s : opt->sets) overrides.push_back(scenario::parse_override(s));
       std::vector<std::string> types;
       try {
-        types = io::parse_controller_list(opt->controllers);
-      } catch (const io::ScenarioError& e) {
-        throw io::ScenarioError(std::string("--controllers: ") + e.what());
+        types = scenario::parse_controller_list(opt->controllers);
+      } catch (const scenario::ScenarioError& e) {
+        throw scenario::ScenarioError(std::string("--controllers: ") + e.what());
       }
-      io::check_output_dir(opt->out);  // bad --out: exit 2 before any run
-      const io::EffectsResult r = io::run_effects(opt->file, overrides, types, [](std::size_t done, std::size_t total) {
+      results::check_output_dir(opt->out);  // bad --out: exit 2 before any run
+      const studies::EffectsResult r = studies::run_effects(opt->file, overrides, types, [](std::size_t done, std::size_t total) {
         std::fprintf(stderr, "\rehs effects: %zu of %zu runs", done, total);
         if (done == total) std::fputc('\n', stderr);
       });
@@ -60,7 +60,7 @@ void add_effects_command(CLI::App& app, Runner& run) {
         }
         fmt::print("\n");
       }
-      publish_results(opt->out, io::effects_files(r), opt->plots);
+      publish_results(opt->out, studies::effects_files(r), opt->plots);
       fmt::print("wrote {} (effects.md, effects.csv, effects.json, figure)\n", opt->out);
       if (!base_ok || !any_ok) {
         fmt::print(stderr, "ehs: {}: {} (see effects.md)\n", opt->file,

@@ -10,7 +10,7 @@
 #include "commands.hpp"
 #include "ehs/identify/excitation.hpp"
 #include "ehs/identify/identify.hpp"
-#include "ehs/io/publication.hpp"
+#include "ehs/results/publication.hpp"
 
 namespace ehs::app {
 namespace {
@@ -49,11 +49,11 @@ void add_excite_command(CLI::App& app, Runner& run) {
   cmd->add_option("--set", opt->sets, "override a key, excitation.* or a scenario key (repeatable)");
   cmd->callback([&run, opt] {
     run = [opt] {
-      io::check_output_dir(opt->out);
-      std::vector<io::Override> all, scenario_sets;
-      for (const auto& s : opt->sets) all.push_back(io::parse_override(s));
+      results::check_output_dir(opt->out);
+      std::vector<scenario::Override> all, scenario_sets;
+      for (const auto& s : opt->sets) all.push_back(scenario::parse_override(s));
       const identify::ExcitationSettings e = identify::load_excitation(opt->file, all, scenario_sets);
-      const io::Scenario s = io::load_scenario(opt->file, scenario_sets);
+      const scenario::Scenario s = scenario::load_scenario(opt->file, scenario_sets);
       const identify::ExcitationRun r = identify::run_excitation(s, e);
       if (!r.completed) {
         fmt::print(stderr, "ehs: error: the excitation experiment stopped: {}\n", r.message);
@@ -65,12 +65,12 @@ void add_excite_command(CLI::App& app, Runner& run) {
       copy.describe(j);
       settings += fmt::format("  \"sample_time_s\": {},\n  \"rows\": {}\n}}\n",
                               param::format_number(s.axis.sample_time_s), r.log.size());
-      io::publish_directory(
-          opt->out, {io::OutputFile("log.csv", identify::axis_log_csv(r.log)),
-                     io::OutputFile("profile.csv", identify::excitation_profile_csv(e, s.axis.sample_time_s)),
-                     io::OutputFile("profile.h",
+      results::publish_directory(
+          opt->out, {results::OutputFile("log.csv", identify::axis_log_csv(r.log)),
+                     results::OutputFile("profile.csv", identify::excitation_profile_csv(e, s.axis.sample_time_s)),
+                     results::OutputFile("profile.h",
                                     identify::excitation_profile_header(e, s.axis.sample_time_s, opt->file)),
-                     io::OutputFile("excitation.json", std::move(settings))});
+                     results::OutputFile("excitation.json", std::move(settings))});
       fmt::print("{}: {} rows over {:.4g} s -> {}/log.csv\n", opt->file, r.log.size(), e.duration_s,
                  opt->out);
       return kExitOk;

@@ -15,10 +15,10 @@
 #include <unistd.h>
 
 #include "commands.hpp"
-#include "ehs/io/publication.hpp"
+#include "ehs/results/publication.hpp"
 #include "ehs/config/c_params.hpp"
 #include "ehs/config/controller_config.hpp"
-#include "ehs/io/scenario.hpp"
+#include "ehs/scenario/scenario.hpp"
 #include "ehs/version.hpp"
 
 namespace ehs::app {
@@ -163,29 +163,29 @@ void add_export_command(CLI::App& app, Runner& run) {
   cmd->callback([&run, opt] {
     run = [opt] {
       if (!is_c_identifier(opt->name)) {
-        throw io::ScenarioError(fmt::format("--name: must be a C identifier (letters, digits, '_'; not starting "
+        throw scenario::ScenarioError(fmt::format("--name: must be a C identifier (letters, digits, '_'; not starting "
                                             "with a digit; at most 63) (got \"{}\")",
                                             opt->name));
       }
       if (const std::string why = reserved_reason(opt->name); !why.empty()) {
-        throw io::ScenarioError(fmt::format("--name {}: {}; the header would not compile", opt->name, why));
+        throw scenario::ScenarioError(fmt::format("--name {}: {}; the header would not compile", opt->name, why));
       }
-      if (!opt->out.empty()) io::check_output_file(opt->out, "--out");  // before any work
-      std::vector<io::Override> overrides;
-      for (const auto& s : opt->sets) overrides.push_back(io::parse_override(s));
-      const io::Scenario s = io::load_scenario(opt->file, overrides);
+      if (!opt->out.empty()) results::check_output_file(opt->out, "--out");  // before any work
+      std::vector<scenario::Override> overrides;
+      for (const auto& s : opt->sets) overrides.push_back(scenario::parse_override(s));
+      const scenario::Scenario s = scenario::load_scenario(opt->file, overrides);
       // The controller part through the configuration library: the resolved scenario read back.
       config::ControllerConfig c;
       try {
-        c = config::parse_toml(io::to_toml(s));
+        c = config::parse_toml(scenario::to_toml(s));
       } catch (const config::ConfigError& e) {
-        throw io::ScenarioError(fmt::format("{}: {}", opt->file, e.what()));
+        throw scenario::ScenarioError(fmt::format("{}: {}", opt->file, e.what()));
       }
       const std::string text = opt->format == "c" ? export_c(c, s.name, opt->file, opt->name) : export_json(c);
       if (opt->out.empty()) {
         fmt::print("{}", text);
       } else {
-        io::write_file_atomic(opt->out, text);
+        results::write_file_atomic(opt->out, text);
       }
       return kExitOk;
     };

@@ -10,7 +10,7 @@
 
 #include "commands.hpp"
 #include "ehs/identify/identify.hpp"
-#include "ehs/io/publication.hpp"
+#include "ehs/results/publication.hpp"
 
 namespace ehs::app {
 
@@ -45,10 +45,10 @@ void add_identify_command(CLI::App& app, Runner& run) {
   add_plot_options(*cmd, opt->plots);
   cmd->callback([&run, opt] {
     run = [opt] {
-      io::check_output_dir(opt->out);
-      std::vector<io::Override> overrides;
-      for (const auto& s : opt->sets) overrides.push_back(io::parse_override(s));
-      const io::Scenario s = io::load_scenario(opt->scenario, overrides);
+      results::check_output_dir(opt->out);
+      std::vector<scenario::Override> overrides;
+      for (const auto& s : opt->sets) overrides.push_back(scenario::parse_override(s));
+      const scenario::Scenario s = scenario::load_scenario(opt->scenario, overrides);
       try {
         const identify::AxisLog log = identify::read_axis_log(opt->log);
         const identify::Identification id = identify::identify_axis(log, s, opt->fit, opt->log);
@@ -65,7 +65,7 @@ void add_identify_command(CLI::App& app, Runner& run) {
         }
         fmt::print("-> {}\n", opt->out);
       } catch (const identify::IdentifyError& e) {
-        throw io::ScenarioError(e.what());  // bad input: exit 2
+        throw scenario::ScenarioError(e.what());  // bad input: exit 2
       }
       return kExitOk;
     };

@@ -9,8 +9,8 @@
 #include <thread>
 
 #include "commands.hpp"
-#include "ehs/io/montecarlo.hpp"
-#include "ehs/io/publication.hpp"
+#include "ehs/studies/montecarlo.hpp"
+#include "ehs/results/publication.hpp"
 
 namespace ehs::app {
 
@@ -39,10 +39,10 @@ void add_montecarlo_command(CLI::App& app, Runner& run) {
   add_plot_options(*cmd, opt->plots);
   cmd->callback([&run, opt] {
     run = [opt] {
-      io::check_output_dir(opt->out);  // bad --out: exit 2 before any draw
-      std::vector<io::Override> overrides;
-      for (const auto& s : opt->sets) overrides.push_back(io::parse_override(s));
-      io::MonteCarloOptions o;
+      results::check_output_dir(opt->out);  // bad --out: exit 2 before any draw
+      std::vector<scenario::Override> overrides;
+      for (const auto& s : opt->sets) overrides.push_back(scenario::parse_override(s));
+      studies::MonteCarloOptions o;
       o.runs = opt->runs;
       o.seed = opt->seed;
       o.threads = opt->threads > 0 ? opt->threads : std::max(1u, std::thread::hardware_concurrency());
@@ -70,19 +70,19 @@ void add_montecarlo_command(CLI::App& app, Runner& run) {
           std::fflush(stdout);
         }
       };
-      const io::MonteCarloResult r = io::run_montecarlo(opt->file, overrides, o);
-      publish_results(opt->out, io::montecarlo_files(r), opt->plots);
+      const studies::MonteCarloResult r = studies::run_montecarlo(opt->file, overrides, o);
+      publish_results(opt->out, studies::montecarlo_files(r), opt->plots);
       std::size_t diverged = 0, refused = 0;
       std::vector<double> peaks;
       for (const auto& d : r.draws) {
-        diverged += d.outcome == io::DrawOutcome::Diverged;
-        refused += d.outcome == io::DrawOutcome::Refused;
-        if (d.outcome == io::DrawOutcome::Ok) peaks.push_back(d.metrics.steady_peak_error_m * 1e6);
+        diverged += d.outcome == studies::DrawOutcome::Diverged;
+        refused += d.outcome == studies::DrawOutcome::Refused;
+        if (d.outcome == studies::DrawOutcome::Ok) peaks.push_back(d.metrics.steady_peak_error_m * 1e6);
       }
       fmt::print("{}: {} draws on {} threads in {:.2f} s: {} diverged, {} refused; steady peak p50 {:.4g} um, p99 {:.4g} um, "
                  "max {:.4g} um (nominal {:.4g} um) -> {}\n",
-                 opt->file, r.draws.size(), r.threads, r.wall_time_s, diverged, refused, io::percentile(peaks, 50),
-                 io::percentile(peaks, 99), peaks.empty() ? 0.0 : *std::max_element(peaks.begin(), peaks.end()),
+                 opt->file, r.draws.size(), r.threads, r.wall_time_s, diverged, refused, studies::percentile(peaks, 50),
+                 studies::percentile(peaks, 99), peaks.empty() ? 0.0 : *std::max_element(peaks.begin(), peaks.end()),
                  r.nominal.metrics.steady_peak_error_m * 1e6, opt->out);
       // A study in which no draw completed has no result: exit 3, not 0 (README.md, exit codes).
       if (peaks.empty()) {

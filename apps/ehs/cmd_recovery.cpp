@@ -9,7 +9,7 @@
 
 #include "commands.hpp"
 #include "ehs/identify/recovery.hpp"
-#include "ehs/io/publication.hpp"
+#include "ehs/results/publication.hpp"
 
 namespace ehs::app {
 
@@ -39,15 +39,15 @@ void add_recovery_command(CLI::App& app, Runner& run) {
   cmd->add_option("--set", opt->sets, "override a key, excitation.* or a scenario key (repeatable)");
   cmd->callback([&run, opt] {
     run = [opt] {
-      io::check_output_dir(opt->out);
-      std::vector<io::Override> all, scenario_sets;
-      for (const auto& s : opt->sets) all.push_back(io::parse_override(s));
+      results::check_output_dir(opt->out);
+      std::vector<scenario::Override> all, scenario_sets;
+      for (const auto& s : opt->sets) all.push_back(scenario::parse_override(s));
       opt->r.excitation = identify::load_excitation(opt->file, all, scenario_sets);
-      const io::Scenario s = io::load_scenario(opt->file, scenario_sets);
+      const scenario::Scenario s = scenario::load_scenario(opt->file, scenario_sets);
       const identify::RecoveryStudy study = identify::run_recovery_study(s, opt->r);
       const std::string md = identify::recovery_markdown(study);
-      io::publish_directory(opt->out, {io::OutputFile("recovery.md", md),
-                                       io::OutputFile("recovery.csv", identify::recovery_csv(study))});
+      results::publish_directory(opt->out, {results::OutputFile("recovery.md", md),
+                                       results::OutputFile("recovery.csv", identify::recovery_csv(study))});
       fmt::print("{}-> {}\n", md, opt->out);
       return kExitOk;
     };

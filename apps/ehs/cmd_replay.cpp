@@ -4,7 +4,7 @@
 //
 // Runs the scenario's sampled controller (make_controller: the same construction as `ehs run`)
 // over a logged sequence of samples, row by row, as the real-time task would have run it, and
-// writes, atomically (io::publish_directory: staged beside DIR, swapped in as a whole):
+// writes, atomically (results::publish_directory: staged beside DIR, swapped in as a whole):
 //   replay.csv           t, setpoint, position, command, status (+ logged_command, difference)
 //   replay.columns.json  the unit and meaning of every column
 //   summary.json         rows, time span, columns used, status counts, command differences
@@ -45,9 +45,9 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "ehs/io/controllers.hpp"
-#include "ehs/io/publication.hpp"
-#include "ehs/io/scenario.hpp"
+#include "ehs/scenario/controllers.hpp"
+#include "ehs/results/publication.hpp"
+#include "ehs/scenario/scenario.hpp"
 #include "ehs/rt/axis_controller.hpp"
 
 namespace ehs::app {
@@ -100,7 +100,7 @@ rt::AxisInput input_of(const std::vector<double>& row) {
 }
 
 [[noreturn]] void bad_log(const std::string& log, const std::string& what) {
-  throw io::ScenarioError(fmt::format("replay log {}: {}", log, what));
+  throw scenario::ScenarioError(fmt::format("replay log {}: {}", log, what));
 }
 
 std::string_view trim(std::string_view s) {
@@ -272,23 +272,23 @@ void add_replay_command(CLI::App& app, Runner& run) {
         const auto& names = log_columns().names;
         const bool known = std::find(names.begin(), names.end(), name) != names.end();
         if (eq == std::string::npos || eq + 1 == c.size() || !known) {
-          throw io::ScenarioError(fmt::format("--column: must be NAME=HEADER with NAME one of {} (got '{}')",
+          throw scenario::ScenarioError(fmt::format("--column: must be NAME=HEADER with NAME one of {} (got '{}')",
                                               fmt::join(names, ", "), c));
         }
         rename[name] = c.substr(eq + 1);
       }
-      std::vector<io::Override> overrides;
-      for (const auto& s : opt->sets) overrides.push_back(io::parse_override(s));
-      const io::Scenario s = io::load_scenario(opt->scenario, overrides);
-      if (s.sim.mode != io::SimMode::Sampled) {
-        throw io::ScenarioError(s.name + ": sim.mode: replay needs a sampled controller (sim.mode = \"sampled\")");
+      std::vector<scenario::Override> overrides;
+      for (const auto& s : opt->sets) overrides.push_back(scenario::parse_override(s));
+      const scenario::Scenario s = scenario::load_scenario(opt->scenario, overrides);
+      if (s.sim.mode != scenario::SimMode::Sampled) {
+        throw scenario::ScenarioError(s.name + ": sim.mode: replay needs a sampled controller (sim.mode = \"sampled\")");
       }
-      io::check_output_dir(opt->out);
+      results::check_output_dir(opt->out);
       Log log = read_log(opt->log, rename);
       const LogColumns& lc = log_columns();
       const std::size_t kTime = lc.at("time_s"), kPosition = lc.at("position_m"), kSetpoint = lc.at("setpoint_m"),
                         kCurrent = lc.at("current_mA");
-      const auto controller = io::make_controller(s);
+      const auto controller = scenario::make_controller(s);
       controller->reset();
       if (opt->nominal_times) {
         const double Ts = controller->sample_time_s();
@@ -392,9 +392,9 @@ void add_replay_command(CLI::App& app, Runner& run) {
       }
       sj += "}\n";
 
-      io::publish_directory(opt->out, {io::OutputFile("replay.csv", std::move(csv)),
-                                       io::OutputFile("replay.columns.json", std::move(cols)),
-                                       io::OutputFile("summary.json", std::move(sj))});
+      results::publish_directory(opt->out, {results::OutputFile("replay.csv", std::move(csv)),
+                                       results::OutputFile("replay.columns.json", std::move(cols)),
+                                       results::OutputFile("summary.json", std::move(sj))});
       fmt::print("{}: replayed {} rows of {}{} -> {}\n", s.name, log.rows.size(), opt->log,
                  logged ? fmt::format(", max |command - logged| {:.3g} mA", max_diff) : "", opt->out);
       // A replay in which the controller took no sample, or gave a non-finite output, went badly:

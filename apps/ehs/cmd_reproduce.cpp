@@ -22,9 +22,9 @@
 #include <string_view>
 
 #include "commands.hpp"
-#include "ehs/io/compare.hpp"
-#include "ehs/io/publication.hpp"
-#include "ehs/io/runner.hpp"
+#include "ehs/studies/compare.hpp"
+#include "ehs/results/publication.hpp"
+#include "ehs/studies/runner.hpp"
 #include "plot_stream.hpp"
 
 namespace ehs::app {
@@ -126,26 +126,26 @@ void add_reproduce_command(CLI::App& app, Runner& run) {
       const auto secs_since = [](clock::time_point t0) { return std::chrono::duration<double>(clock::now() - t0).count(); };
       std::vector<fs::path> files;
       if (!fs::is_directory(opt->scenarios)) {
-        throw io::ScenarioError("--scenarios " + opt->scenarios + ": not a directory");
+        throw scenario::ScenarioError("--scenarios " + opt->scenarios + ": not a directory");
       }
       for (const auto& e : fs::directory_iterator(opt->scenarios)) {
         if (e.path().extension() == ".toml") files.push_back(e.path());
       }
       std::sort(files.begin(), files.end());
-      if (files.empty()) throw io::ScenarioError("--scenarios " + opt->scenarios + ": no .toml files");
+      if (files.empty()) throw scenario::ScenarioError("--scenarios " + opt->scenarios + ": no .toml files");
       // Every scenario loaded and checked first: bad input stops the reproduction before anything
       // runs or is written.
       struct Item {
-        io::Scenario s;
+        scenario::Scenario s;
         std::vector<std::string> types;  ///< compare.controllers, parsed; empty: a single run
       };
       std::vector<Item> items;
       for (const auto& f : files) {
-        Item it{io::load_scenario(f.string()), {}};
-        if (!it.s.compare.controllers.empty()) it.types = io::parse_controller_list(it.s.compare.controllers);
+        Item it{scenario::load_scenario(f.string()), {}};
+        if (!it.s.compare.controllers.empty()) it.types = scenario::parse_controller_list(it.s.compare.controllers);
         items.push_back(std::move(it));
       }
-      io::Publication pub(opt->out);  // checks --out; staging directory beside it (ehs/io/publication.hpp)
+      results::Publication pub(opt->out);  // checks --out; staging directory beside it (ehs/results/publication.hpp)
       // The plotting process starts now, so that its imports overlap the simulations; it draws
       // each scenario's figures as soon as its files are written (plot_stream.hpp).
       std::optional<PlotStream> plots;
@@ -166,14 +166,14 @@ void add_reproduce_command(CLI::App& app, Runner& run) {
       std::vector<SummaryRow> rows;
       std::vector<std::string> comparisons;
       for (std::size_t i = 0; i < n; ++i) {
-        const io::Scenario& s = items[i].s;
+        const scenario::Scenario& s = items[i].s;
         const auto t0 = clock::now();
         const std::string step = fmt::format("[{}/{}]", i + 1, n);
-        std::vector<io::OutputFile> out;
+        std::vector<results::OutputFile> out;
         if (!items[i].types.empty()) {
           const auto& types = items[i].types;
           fmt::print("{} {}: comparing {} controllers ({})\n", step, s.name, types.size(), s.compare.controllers);
-          const auto runs = io::compare_controllers(s, types);
+          const auto runs = studies::compare_controllers(s, types);
           for (const auto& r : runs) {
             const std::string& c = r.scenario.controller.type;
             fmt::print("      {:<18} steady peak error {:9.3f} um  max |u| {:6.2f} mA  ({:.0f} ms){}\n", c,
@@ -182,18 +182,18 @@ void add_reproduce_command(CLI::App& app, Runner& run) {
                        r.metrics.completed ? "" : "  (stopped: " + r.metrics.message + ")");
             rows.push_back({s.name + "/" + c, s.description, r.outcome.metrics, r.outcome.wall_time_s});
           }
-          out = io::comparison_files(s, runs, s.name + "/");
+          out = studies::comparison_files(s, runs, s.name + "/");
           comparisons.push_back(s.name);
         } else {
           fmt::print("{} {}: {}\n", step, s.name, s.description);
-          const io::RunOutcome o = io::run_scenario(s);
+          const studies::RunOutcome o = studies::run_scenario(s);
           if (o.result.status == sim::RunStatus::Diverged) {
             fmt::print(stderr, "ehs: {}: {}\n", s.name, o.result.message);
             return kExitDiverged;  // the plotting process is stopped, the staging directory removed
           }
           fmt::print("      steady peak error {:9.3f} um  max |u| {:6.2f} mA  (simulation {:.0f} ms)\n",
                      o.metrics.steady_peak_error_m * 1e6, o.metrics.max_abs_current_mA, o.wall_time_s * 1e3);
-          out = io::run_files(s, o, s.name + "/");
+          out = studies::run_files(s, o, s.name + "/");
           rows.push_back({s.name, s.description, o.metrics, o.wall_time_s});
         }
         pub.write(out);
@@ -206,7 +206,7 @@ void add_reproduce_command(CLI::App& app, Runner& run) {
       if (plots) {
         fmt::print("runs done in {:.2f} s; waiting for the figures\n", runs_s);
         plots->finish();  // throws (exit 1) if any figure failed: nothing is published then
-        io::test_hook("plotted");
+        results::test_hook("plotted");
       }
       pub.commit();
       fmt::print("wrote {} (summary.md, {}one directory per scenario) in {:.1f} s (runs {:.2f} s)\n", opt->out,

@@ -3,9 +3,9 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
-#include "ehs/io/design.hpp"
-#include "ehs/io/publication.hpp"
-#include "ehs/io/runner.hpp"
+#include "ehs/studies/design.hpp"
+#include "ehs/results/publication.hpp"
+#include "ehs/studies/runner.hpp"
 
 namespace ehs::app {
 
@@ -21,16 +21,16 @@ void add_run_command(CLI::App& app, Runner& run) {
   cmd->add_option("--out", opt->out, "output directory (replaced as a whole on success; docs/outputs.md)")->required();
   cmd->callback([&run, opt] {
     run = [opt] {
-      std::vector<io::Override> overrides;
-      for (const auto& s : opt->sets) overrides.push_back(io::parse_override(s));
-      const io::Scenario s = io::load_scenario(opt->file, overrides);
-      io::check_output_dir(opt->out);  // bad --out: exit 2 before the run (after the scenario's own errors)
-      io::RunOptions options;
+      std::vector<scenario::Override> overrides;
+      for (const auto& s : opt->sets) overrides.push_back(scenario::parse_override(s));
+      const scenario::Scenario s = scenario::load_scenario(opt->file, overrides);
+      results::check_output_dir(opt->out);  // bad --out: exit 2 before the run (after the scenario's own errors)
+      studies::RunOptions options;
       options.exact_metrics_if_stopped = false;  // a stopped run exits 3 without its metrics
       options.format_trace_csv = true;           // overlaps the simulation (docs/outputs.md, "Speed")
-      io::RunOutcome o = io::run_scenario(s, options);
+      studies::RunOutcome o = studies::run_scenario(s, options);
       std::string warning;  // the pre-flight check's verdict (docs/design-tools.md)
-      const std::string verdict = io::run_check_verdict(s, o.result, warning);
+      const std::string verdict = studies::run_check_verdict(s, o.result, warning);
       if (!warning.empty()) fmt::print(stderr, "ehs: warning: {}\n", warning);
       if (o.result.status == sim::RunStatus::Diverged) {
         fmt::print(stderr, "ehs: {}: {}\n", s.name, o.result.message);
@@ -40,8 +40,8 @@ void add_run_command(CLI::App& app, Runner& run) {
       no_plots.enabled = false;
       const auto m = o.metrics;
       const double wall_s = o.wall_time_s;
-      auto files = io::run_files(s, std::move(o));
-      io::add_check_verdict(files, verdict);
+      auto files = studies::run_files(s, std::move(o));
+      studies::add_check_verdict(files, verdict);
       publish_results(opt->out, files, no_plots);
       fmt::print("{}: steady peak error {:.4g} um, peak {:.4g} um, max |u| {:.4g} mA ({:.3f} s wall) -> {}\n", s.name,
                  m.steady_peak_error_m * 1e6, m.peak_error_m * 1e6, m.max_abs_current_mA, wall_s, opt->out);

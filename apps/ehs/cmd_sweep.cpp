@@ -6,8 +6,8 @@
 #include <thread>
 
 #include "commands.hpp"
-#include "ehs/io/publication.hpp"
-#include "ehs/io/sweep.hpp"
+#include "ehs/results/publication.hpp"
+#include "ehs/studies/sweep.hpp"
 
 namespace ehs::app {
 
@@ -33,19 +33,19 @@ void add_sweep_command(CLI::App& app, Runner& run) {
   add_plot_options(*cmd, opt->plots);
   cmd->callback([&run, opt] {
     run = [opt] {
-      io::check_output_dir(opt->out);  // bad --out: exit 2 before any run
-      std::vector<io::Override> overrides;
-      for (const auto& s : opt->sets) overrides.push_back(io::parse_override(s));
-      const auto values = io::parse_sweep_values(opt->values, "--values");
+      results::check_output_dir(opt->out);  // bad --out: exit 2 before any run
+      std::vector<scenario::Override> overrides;
+      for (const auto& s : opt->sets) overrides.push_back(scenario::parse_override(s));
+      const auto values = studies::parse_sweep_values(opt->values, "--values");
       std::vector<double> values2;
-      if (opt->key2.empty() != opt->values2.empty()) throw io::ScenarioError("--key2 and --values2 go together");
-      if (!opt->key2.empty()) values2 = io::parse_sweep_values(opt->values2, "--values2");
+      if (opt->key2.empty() != opt->values2.empty()) throw scenario::ScenarioError("--key2 and --values2 go together");
+      if (!opt->key2.empty()) values2 = studies::parse_sweep_values(opt->values2, "--values2");
       const unsigned threads = opt->threads > 0 ? opt->threads : std::max(1u, std::thread::hardware_concurrency());
-      const io::SweepResult r = io::run_sweep(opt->file, overrides, opt->key, values, opt->key2, values2, threads);
-      publish_results(opt->out, io::sweep_files(r), opt->plots);
+      const studies::SweepResult r = studies::run_sweep(opt->file, overrides, opt->key, values, opt->key2, values2, threads);
+      publish_results(opt->out, studies::sweep_files(r), opt->plots);
       std::size_t bad = 0, not_stable = 0;
       for (const auto& p : r.points) {
-        bad += p.outcome != io::DrawOutcome::Ok;
+        bad += p.outcome != studies::DrawOutcome::Ok;
         not_stable += !p.check_verdict.empty() && p.check_verdict != "stable";
       }
       if (not_stable > 0) {  // as `ehs run` warns of its one design

@@ -7,15 +7,15 @@
 #include <cmath>
 
 #include "commands.hpp"
-#include "ehs/io/publication.hpp"
-#include "ehs/io/scenario.hpp"
-#include "ehs/io/tune_report.hpp"
+#include "ehs/results/publication.hpp"
+#include "ehs/scenario/scenario.hpp"
+#include "ehs/studies/tune_report.hpp"
 
 namespace ehs::app {
 
 void add_tune_command(CLI::App& app, Runner& run) {
   struct Options {
-    io::TuneRequest q;
+    studies::TuneRequest q;
     std::string json;
   };
   auto opt = std::make_shared<Options>();
@@ -39,15 +39,15 @@ void add_tune_command(CLI::App& app, Runner& run) {
   cmd->callback([&run, opt, cmd] {
     run = [opt, cmd] {
       const bool json = cmd->get_option("--json")->count() > 0;
-      if (json) io::check_output_file(opt->json, "--json");  // before any work (an empty name too)
+      if (json) results::check_output_file(opt->json, "--json");  // before any work (an empty name too)
       for (const char* o : {"--sample-time", "--kappa"}) {
         if (cmd->get_option(o)->count() > 0 && std::isnan(o[2] == 's' ? opt->q.sample_time_s : opt->q.kappa)) {
-          throw io::ScenarioError(fmt::format("tune: {}: nan is not a value (leave the option out for the default)", o));
+          throw scenario::ScenarioError(fmt::format("tune: {}: nan is not a value (leave the option out for the default)", o));
         }
       }
-      const io::TuneReport r = io::tune_report(opt->q);
+      const studies::TuneReport r = studies::tune_report(opt->q);
       fmt::print("{}", r.toml);
-      if (json) io::write_file_atomic(opt->json, r.json);
+      if (json) results::write_file_atomic(opt->json, r.json);
       return kExitOk;
     };
   });

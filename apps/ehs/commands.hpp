@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "ehs/io/output.hpp"
+#include "ehs/results/output.hpp"
 
 namespace ehs::app {
 
@@ -68,7 +68,7 @@ void add_plot_options(CLI::App& cmd, PlotOptions& plots);
 
 /// Writes `files` into `out` as a whole (staged, plotted, renamed); throws on failure, leaving
 /// an existing `out` untouched.
-void publish_results(const std::string& out, const std::vector<io::OutputFile>& files, const PlotOptions& plots);
+void publish_results(const std::string& out, const std::vector<results::OutputFile>& files, const PlotOptions& plots);
 
 /// Where the installed or source-tree scenarios and scripts are.
 [[nodiscard]] std::string data_dir(const std::string& sub);

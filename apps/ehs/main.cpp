@@ -12,7 +12,7 @@
 #include <unistd.h>
 
 #include "commands.hpp"
-#include "ehs/io/scenario.hpp"
+#include "ehs/scenario/scenario.hpp"
 #include "ehs/version.hpp"
 
 namespace ehs::app {
@@ -39,7 +39,7 @@ std::string unknown_command_message(const CLI::App& app, const std::string& firs
     names.push_back(sub->get_name());
   }
   if (first == "--help" || first == "-h" || first == "--version") return {};
-  const auto [best, best_d] = ehs::io::nearest_name(first, names);
+  const auto [best, best_d] = ehs::scenario::nearest_name(first, names);
   const bool option = !first.empty() && first[0] == '-';
   std::string msg = fmt::format("unknown {} '{}'", option ? "option" : "command", first);
   if (!option && best_d <= 2) msg += fmt::format("; did you mean '{}'?", best);
@@ -87,7 +87,7 @@ int main(int argc, char** argv) {
   }
   try {
     return run();
-  } catch (const ehs::io::ScenarioError& e) {
+  } catch (const ehs::scenario::ScenarioError& e) {
     fmt::print(stderr, "ehs: error: {}\n", e.what());
     return kExitBadInput;
   } catch (const std::exception& e) {

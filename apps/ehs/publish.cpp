@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Writing a results directory as a whole (io::Publication): every file into a staging directory,
+// Writing a results directory as a whole (results::Publication): every file into a staging directory,
 // the figures plotted there, and only then the staging directory swapped in for DIR. A failure at
 // any step leaves an existing DIR untouched and no staging directory behind. The one publication
 // path of `ehs run`, `ehs compare` and `ehs reproduce`. Also the plotting process that `ehs
@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "ehs/io/publication.hpp"
+#include "ehs/results/publication.hpp"
 #include "plot_stream.hpp"
 
 extern char** environ;
@@ -41,7 +41,7 @@ std::string exit_text(int status) {
 // Starts argv[0] (searched on PATH) in a process group of its own, with `stdin_fd` (if >= 0) as
 // its stdin and this process's stdout and stderr, signals unblocked and at their defaults. The
 // publication's signal handler stops that group before it removes the staging directory
-// (io::stop_helper_group_on_signal): a Ctrl-C or SIGTERM of ehs never leaves a plotting process
+// (results::stop_helper_group_on_signal): a Ctrl-C or SIGTERM of ehs never leaves a plotting process
 // drawing from files that are being removed. The group is not the terminal's foreground group, so
 // the helper is started with SIGTTOU and SIGTTIN ignored (a terminal with `stty tostop` would
 // otherwise stop it at its first progress line). Returns the pid (= the group id); throws.
@@ -52,7 +52,7 @@ pid_t spawn_helper(std::vector<std::string> args, int stdin_fd, const std::strin
   for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&stop_signals, sig);
   ::sigprocmask(SIG_BLOCK, &stop_signals, &old_mask);
   // Orphans of the helper (its workers, when it is stopped) become our children, so that the
-  // signal handler can reap them instead of waiting for init to (io::stop_helper_group_on_signal).
+  // signal handler can reap them instead of waiting for init to (results::stop_helper_group_on_signal).
   ::prctl(PR_SET_CHILD_SUBREAPER, 1);
   struct sigaction ign {}, old_ttou {}, old_ttin {};
   ign.sa_handler = SIG_IGN;
@@ -81,7 +81,7 @@ pid_t spawn_helper(std::vector<std::string> args, int stdin_fd, const std::strin
   const int rc = ::posix_spawnp(&pid, argv[0], &actions, &attr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   posix_spawnattr_destroy(&attr);
-  if (rc == 0) io::stop_helper_group_on_signal(pid);
+  if (rc == 0) results::stop_helper_group_on_signal(pid);
   ::sigaction(SIGTTOU, &old_ttou, nullptr);
   ::sigaction(SIGTTIN, &old_ttin, nullptr);
   ::sigprocmask(SIG_SETMASK, &old_mask, nullptr);
@@ -101,7 +101,7 @@ int wait_helper(pid_t pid) {
       break;
     }
   }
-  io::stop_helper_group_on_signal(0);
+  results::stop_helper_group_on_signal(0);
   ::prctl(PR_SET_CHILD_SUBREAPER, 0);  // set by spawn_helper for this helper's lifetime
   return status;
 }
@@ -170,8 +170,8 @@ void PlotStream::finish() {
   if (status != 0) throw std::runtime_error("plotting failed (" + exit_text(status) + "): " + cmdline_);
 }
 
-void publish_results(const std::string& out, const std::vector<io::OutputFile>& files, const PlotOptions& plots) {
-  io::Publication pub(out);  // checks --out, stages beside it (see ehs/io/publication.hpp)
+void publish_results(const std::string& out, const std::vector<results::OutputFile>& files, const PlotOptions& plots) {
+  results::Publication pub(out);  // checks --out, stages beside it (see ehs/results/publication.hpp)
   pub.write(files);
   if (plots.enabled) {
     for (const auto& script : plots.scripts) {
@@ -181,7 +181,7 @@ void publish_results(const std::string& out, const std::vector<io::OutputFile>& 
       const int status = wait_helper(spawn_helper({plots.python, path, pub.staging_dir()}, -1, cmdline));
       if (status != 0) throw std::runtime_error("plotting failed (" + exit_text(status) + "): " + cmdline);
     }
-    io::test_hook("plotted");
+    results::test_hook("plotted");
   }
   pub.commit();  // the staging directory swapped in as a whole, under the lock beside --out
 }

@@ -3,13 +3,13 @@
 //   c++ -std=c++20 main.cpp $(pkg-config --cflags --libs ehs) -o full && ./full scenario.toml
 #include <cstdio>
 
-#include "ehs/io/controllers.hpp"
-#include "ehs/io/scenario.hpp"
+#include "ehs/scenario/controllers.hpp"
+#include "ehs/scenario/scenario.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2) return 2;
-  const ehs::io::Scenario s = ehs::io::load_scenario(argv[1]);
-  const auto c = ehs::io::make_controller(s);
+  const ehs::scenario::Scenario s = ehs::scenario::load_scenario(argv[1]);
+  const auto c = ehs::scenario::make_controller(s);
   std::printf("%s: %zu diagnostics\nconsumer_full ok\n", s.name.c_str(), c->diagnostics().size());
   return 0;
 }

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// ehs._core: the compiled part of the Python package (python/ehs). Thin wrappers over the io
-// layer's entry points (io::load_scenario, io::parse_scenario, io::apply_overrides, io::to_toml,
-// io::scenario_keys, io::run_scenario, io::make_controller, io::tune_report, io::check_scenario,
-// io::worst_case_check, io::run_montecarlo_text, io::run_sweep), so that Python sees the same keys,
+// ehs._core: the compiled part of the Python package (python/ehs). Thin wrappers over the
+// entry points of the scenario, results and studies libraries (scenario::load_scenario, scenario::parse_scenario, scenario::apply_overrides, scenario::to_toml,
+// scenario::scenario_keys, studies::run_scenario, scenario::make_controller, studies::tune_report, studies::check_scenario,
+// studies::worst_case_check, studies::run_montecarlo_text, studies::run_sweep), so that Python sees the same keys,
 // rules, messages and numbers as the `ehs` CLI. The C++ work runs with the GIL released. The friendlier API (keyword overrides, DataFrames) is in
 // python/ehs/__init__.py.
 #include <pybind11/numpy.h>
@@ -27,15 +27,15 @@
 #include <vector>
 
 #include "ehs/identify/identify.hpp"
-#include "ehs/io/controllers.hpp"
-#include "ehs/io/design.hpp"
-#include "ehs/io/montecarlo.hpp"
-#include "ehs/io/output.hpp"
-#include "ehs/io/sweep.hpp"
-#include "ehs/io/tune_report.hpp"
-#include "ehs/io/runner.hpp"
-#include "ehs/io/trace_columns.hpp"
-#include "ehs/io/scenario.hpp"
+#include "ehs/scenario/controllers.hpp"
+#include "ehs/studies/design.hpp"
+#include "ehs/studies/montecarlo.hpp"
+#include "ehs/results/output.hpp"
+#include "ehs/studies/sweep.hpp"
+#include "ehs/studies/tune_report.hpp"
+#include "ehs/studies/runner.hpp"
+#include "ehs/results/trace_columns.hpp"
+#include "ehs/scenario/scenario.hpp"
 #include "ehs/rt/axis_controller.hpp"
 #include "ehs/sim/recorder.hpp"
 #include "ehs/sim/run_budget.hpp"
@@ -47,14 +47,14 @@ namespace {
 
 using OverrideList = std::vector<std::pair<std::string, std::string>>;
 
-std::vector<io::Override> to_overrides(const OverrideList& list) {
-  std::vector<io::Override> out;
+std::vector<scenario::Override> to_overrides(const OverrideList& list) {
+  std::vector<scenario::Override> out;
   out.reserve(list.size());
-  for (const auto& [k, v] : list) out.push_back(io::Override{k, v});
+  for (const auto& [k, v] : list) out.push_back(scenario::Override{k, v});
   return out;
 }
 
-/// The outcome of io::run_scenario as Python values (built with the GIL held).
+/// The outcome of studies::run_scenario as Python values (built with the GIL held).
 struct PyRunResult {
   std::string status;   ///< "completed" or "diverged"
   std::string message;  ///< why a run stopped early (empty if it completed)
@@ -135,11 +135,11 @@ auto interruptible(F&& work) -> decltype(work()) {
   return std::move(*result);
 }
 
-PyRunResult run(const io::Scenario& s) {
+PyRunResult run(const scenario::Scenario& s) {
   std::string verdict, warning;
-  io::RunOutcome o = interruptible([&] {
-    io::RunOutcome r = io::run_scenario(s);
-    verdict = io::run_check_verdict(s, r.result, warning);  // as `ehs run` (docs/design-tools.md)
+  studies::RunOutcome o = interruptible([&] {
+    studies::RunOutcome r = studies::run_scenario(s);
+    verdict = studies::run_check_verdict(s, r.result, warning);  // as `ehs run` (docs/design-tools.md)
     return r;
   });
   PyRunResult r;
@@ -147,9 +147,9 @@ PyRunResult run(const io::Scenario& s) {
   r.check_warning = warning;
   r.status = o.result.status == sim::RunStatus::Completed ? "completed" : "diverged";
   r.message = o.result.message;
-  // The entries of metrics.json, from the function that writes it (io::metrics_json; a number
+  // The entries of metrics.json, from the function that writes it (results::metrics_json; a number
   // metrics.json leaves out because it is not finite is NaN here), and ehs run's check_verdict.
-  const io::JsonObject j = io::metrics_json(o.metrics, o.result.stats, s.name, o.wall_time_s);
+  const results::JsonObject j = results::metrics_json(o.metrics, o.result.stats, s.name, o.wall_time_s);
   for (const auto& [k, v] : j.strings) r.metrics[py::str(k)] = v;
   for (const auto& [k, v] : j.numbers) r.metrics[py::str(k)] = std::isfinite(v) ? v : std::nan("");
   {
@@ -157,14 +157,14 @@ PyRunResult run(const io::Scenario& s) {
     std::string verdict;
     {
       py::gil_scoped_release release;
-      verdict = io::run_check_verdict(s, o.result, warning);
+      verdict = studies::run_check_verdict(s, o.result, warning);
     }
     if (!verdict.empty()) r.metrics["check_verdict"] = verdict;
     r.check_warning = warning;
   }
   const auto& rows = o.result.trace;
   const auto n = static_cast<py::ssize_t>(rows.size());
-  const std::size_t trace_columns = io::trace_column_count(s);
+  const std::size_t trace_columns = results::trace_column_count(s);
   for (std::size_t c = 0; c < trace_columns; ++c) {
     py::array_t<double> col(n);
     auto w = col.mutable_unchecked<1>();
@@ -245,7 +245,7 @@ py::dict output_dict(rt::Status st, const rt::AxisOutput& out, std::span<const r
 /// A sampled controller of a scenario (any controller.type), stepped from Python.
 class PyController {
  public:
-  explicit PyController(const io::Scenario& s) : type_(s.controller.type), c_(io::make_controller(s)) {}
+  explicit PyController(const scenario::Scenario& s) : type_(s.controller.type), c_(scenario::make_controller(s)) {}
 
   /// One sample. The input is AxisInput, field by field from its description (the C ABI's
   /// ehs_rt_input): time_s, position_m, load_pressure_Pa positionally or by name, every other
@@ -365,7 +365,7 @@ class PyController {
 
 /// `ehs identify`: the log (CSV text, read as the CLI reads a file) fitted to the scenario's axis;
 /// the files it writes, as text. An unusable log or group raises ScenarioError (the CLI's exit 2).
-py::dict identify_axis(const io::Scenario& s, const std::string& log_csv, const std::string& origin, double segment_s,
+py::dict identify_axis(const scenario::Scenario& s, const std::string& log_csv, const std::string& origin, double segment_s,
                        double max_relative_std_error, double sigmas) {
   std::string toml, json, csv;
   {
@@ -381,7 +381,7 @@ py::dict identify_axis(const io::Scenario& s, const std::string& log_csv, const 
       json = identify::fit_json(id, sigmas);
       csv = identify::fit_csv(id, log);
     } catch (const identify::IdentifyError& e) {
-      throw io::ScenarioError(e.what());
+      throw scenario::ScenarioError(e.what());
     }
   }
   py::dict d;
@@ -394,17 +394,17 @@ py::dict identify_axis(const io::Scenario& s, const std::string& log_csv, const 
 // --- design tools ---------------------------------------------------------------------------
 
 /// The `ehs check` report of a scenario (and of the worst point of its file's box) as its --json text.
-std::string check(const io::Scenario& s, std::size_t window, bool along_simulated, const std::string& worst_case_file,
+std::string check(const scenario::Scenario& s, std::size_t window, bool along_simulated, const std::string& worst_case_file,
                   const OverrideList& overrides, std::size_t random_points, std::uint64_t seed) {
   const auto o = to_overrides(overrides);
   return interruptible([&] {
     analysis::SampledCheckOptions co;
     co.window = window;
     co.along_reference = !along_simulated;
-    const analysis::SampledCheckReport r = io::check_scenario(s, co);
-    if (worst_case_file.empty()) return io::check_json(s, r);
-    const io::WorstCase w = io::worst_case_check(worst_case_file, o, random_points, seed);
-    return io::check_json(s, r, &w);
+    const analysis::SampledCheckReport r = studies::check_scenario(s, co);
+    if (worst_case_file.empty()) return studies::check_json(s, r);
+    const studies::WorstCase w = studies::worst_case_check(worst_case_file, o, random_points, seed);
+    return studies::check_json(s, r, &w);
   });
 }
 
@@ -419,22 +419,22 @@ constexpr double analysis::TrackingMetrics::*kMetricMembers[] = {
     &analysis::TrackingMetrics::max_abs_current_mA, &analysis::TrackingMetrics::current_total_variation_mA,
     &analysis::TrackingMetrics::duration_s};
 
-DrawRecord to_record(const io::DrawResult& d) {
+DrawRecord to_record(const studies::DrawResult& d) {
   py::dict m;
   for (std::size_t k = 0; k < std::size(kMetricNames); ++k) m[kMetricNames[k]] = d.metrics.*kMetricMembers[k];
-  return py::make_tuple(d.index, d.values, std::string(io::outcome_name(d.outcome)), d.message, m);
+  return py::make_tuple(d.index, d.values, std::string(studies::outcome_name(d.outcome)), d.message, m);
 }
 
-io::DrawResult from_record(const py::handle& h) {
+studies::DrawResult from_record(const py::handle& h) {
   const auto t = h.cast<py::tuple>();
   if (t.size() != 5) throw py::value_error("a Monte Carlo draw record is (index, values, outcome, message, metrics)");
-  io::DrawResult d;
+  studies::DrawResult d;
   d.index = t[0].cast<std::uint64_t>();
   d.values = t[1].cast<std::vector<double>>();
   const auto outcome = t[2].cast<std::string>();
-  if (outcome == "ok") d.outcome = io::DrawOutcome::Ok;
-  else if (outcome == "diverged") d.outcome = io::DrawOutcome::Diverged;
-  else if (outcome == "refused") d.outcome = io::DrawOutcome::Refused;
+  if (outcome == "ok") d.outcome = studies::DrawOutcome::Ok;
+  else if (outcome == "diverged") d.outcome = studies::DrawOutcome::Diverged;
+  else if (outcome == "refused") d.outcome = studies::DrawOutcome::Refused;
   else throw py::value_error("unknown draw outcome '" + outcome + "'");
   d.message = t[3].cast<std::string>();
   const auto m = t[4].cast<py::dict>();
@@ -446,12 +446,12 @@ io::DrawResult from_record(const py::handle& h) {
 py::dict montecarlo_draws(const std::string& text, const std::string& origin, const OverrideList& overrides,
                           std::size_t runs, std::uint64_t seed, unsigned threads, std::uint64_t first, bool nominal) {
   const auto ov = to_overrides(overrides);
-  io::MonteCarloResult r = interruptible([&] {
-    io::MonteCarloOptions o;
+  studies::MonteCarloResult r = interruptible([&] {
+    studies::MonteCarloOptions o;
     o.runs = runs;
     o.seed = seed;
     o.threads = std::max(1u, threads);
-    return io::run_montecarlo_text(text, origin, ov, o, first, nominal);
+    return studies::run_montecarlo_text(text, origin, ov, o, first, nominal);
   });
   py::list draws;
   for (const auto& d : r.draws) draws.append(to_record(d));
@@ -469,23 +469,23 @@ py::dict montecarlo_draws(const std::string& text, const std::string& origin, co
 /// runs.csv and summary.json (the text `ehs montecarlo` writes) of gathered draw records.
 py::dict montecarlo_files(const std::string& text, const std::string& origin, const OverrideList& overrides,
                           const py::list& draws, const py::handle& nominal, double wall_time_s, unsigned threads) {
-  io::MonteCarloResult r;
+  studies::MonteCarloResult r;
   r.file = origin;
   r.base_overrides = to_overrides(overrides);
   for (const auto& h : draws) r.draws.push_back(from_record(h));
   r.nominal = from_record(nominal);
   r.wall_time_s = wall_time_s;
   r.threads = threads;
-  std::vector<io::OutputFile> files;
+  std::vector<results::OutputFile> files;
   {
     py::gil_scoped_release release;
-    r.box = io::parse_montecarlo_box(text, origin, io::parse_scenario(text, origin, r.base_overrides));
+    r.box = studies::parse_montecarlo_box(text, origin, scenario::parse_scenario(text, origin, r.base_overrides));
     for (const auto& d : r.draws) {
       if (d.values.size() != r.box.ranges.size())
-        throw io::ScenarioError("montecarlo: a draw has " + std::to_string(d.values.size()) + " values, the box " +
+        throw scenario::ScenarioError("montecarlo: a draw has " + std::to_string(d.values.size()) + " values, the box " +
                                 std::to_string(r.box.ranges.size()) + " ranges");
     }
-    files = io::montecarlo_files(r);
+    files = studies::montecarlo_files(r);
   }
   py::dict out;
   for (const auto& f : files) out[py::str(f.relative_path)] = py::bytes(f.content);
@@ -496,13 +496,13 @@ py::dict montecarlo_files(const std::string& text, const std::string& origin, co
 std::string sweep(const std::string& file, const OverrideList& overrides, const std::string& key,
                   const std::vector<double>& values, const std::string& key2, const std::vector<double>& values2,
                   unsigned threads) {
-  if (values.empty()) throw io::ScenarioError("sweep: no values of " + key);
-  if (!key2.empty() && values2.empty()) throw io::ScenarioError("sweep: no values of " + key2);
+  if (values.empty()) throw scenario::ScenarioError("sweep: no values of " + key);
+  if (!key2.empty() && values2.empty()) throw scenario::ScenarioError("sweep: no values of " + key2);
   const auto ov = to_overrides(overrides);
-  const io::SweepResult r = interruptible(
-      [&] { return io::run_sweep(file, ov, key, values, key2, values2, std::max(1u, threads)); });
+  const studies::SweepResult r = interruptible(
+      [&] { return studies::run_sweep(file, ov, key, values, key2, values2, std::max(1u, threads)); });
   py::gil_scoped_release release;
-  for (const auto& f : io::sweep_files(r)) {
+  for (const auto& f : studies::sweep_files(r)) {
     if (f.relative_path == "sweep.csv") return f.content;
   }
   return {};
@@ -512,34 +512,34 @@ std::string sweep(const std::string& file, const OverrideList& overrides, const 
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "ehs compiled core: scenarios, runs and real-time controllers (see the ehs package)";
-  py::register_exception<io::ScenarioError>(m, "ScenarioError", PyExc_ValueError);
+  py::register_exception<scenario::ScenarioError>(m, "ScenarioError", PyExc_ValueError);
 
-  py::class_<io::Scenario>(m, "Scenario", "A resolved, validated scenario (one TOML file's run).")
-      .def_property_readonly("name", [](const io::Scenario& s) { return s.name; }, "scenario.name")
-      .def_property_readonly("controller_type", [](const io::Scenario& s) { return s.controller.type; },
+  py::class_<scenario::Scenario>(m, "Scenario", "A resolved, validated scenario (one TOML file's run).")
+      .def_property_readonly("name", [](const scenario::Scenario& s) { return s.name; }, "scenario.name")
+      .def_property_readonly("controller_type", [](const scenario::Scenario& s) { return s.controller.type; },
                              "controller.type")
-      .def("to_toml", [](const io::Scenario& s) { return io::to_toml(s); },
+      .def("to_toml", [](const scenario::Scenario& s) { return scenario::to_toml(s); },
            "The fully resolved scenario as TOML text (what scenario.toml of a run holds).")
-      .def("copy", [](const io::Scenario& s) { return io::Scenario(s); }, "An independent copy.")
-      .def("__repr__", [](const io::Scenario& s) { return "<ehs.Scenario '" + s.name + "'>"; });
+      .def("copy", [](const scenario::Scenario& s) { return scenario::Scenario(s); }, "An independent copy.")
+      .def("__repr__", [](const scenario::Scenario& s) { return "<ehs.Scenario '" + s.name + "'>"; });
 
   m.def(
       "load_scenario",
-      [](const std::string& path, const OverrideList& o) { return io::load_scenario(path, to_overrides(o)); },
+      [](const std::string& path, const OverrideList& o) { return scenario::load_scenario(path, to_overrides(o)); },
       py::arg("path"), py::arg("overrides") = OverrideList{},
       "Loads a scenario file and applies (key, value) overrides as --set does.");
   m.def(
       "parse_scenario",
       [](const std::string& text, const std::string& origin, const OverrideList& o) {
-        return io::parse_scenario(text, origin, to_overrides(o));
+        return scenario::parse_scenario(text, origin, to_overrides(o));
       },
       py::arg("text"), py::arg("origin") = "<string>", py::arg("overrides") = OverrideList{},
       "Parses TOML text as a scenario file named `origin` in messages.");
   m.def(
       "apply_overrides",
-      [](const io::Scenario& s, const OverrideList& o) {
-        io::Scenario c = s;
-        io::apply_overrides(c, to_overrides(o));
+      [](const scenario::Scenario& s, const OverrideList& o) {
+        scenario::Scenario c = s;
+        scenario::apply_overrides(c, to_overrides(o));
         return c;
       },
       py::arg("scenario"), py::arg("overrides"), "A copy of the scenario with (key, value) overrides applied.");
@@ -547,7 +547,7 @@ PYBIND11_MODULE(_core, m) {
       "scenario_keys",
       [] {
         py::list out;
-        for (const auto& k : io::scenario_keys()) {
+        for (const auto& k : scenario::scenario_keys()) {
           py::dict d;
           d["name"] = k.key;
           d["unit"] = k.unit;
@@ -587,7 +587,7 @@ PYBIND11_MODULE(_core, m) {
       "tune",
       [](double wn, double zeta, const std::string& file, double k3, double k4, double v, double bw, double epsilon,
          double Ts, double kappa, double max_current_mA, double max_pl_fraction) {
-        io::TuneRequest q;
+        studies::TuneRequest q;
         q.file = file;
         q.wn_rad_s = wn;
         q.zeta = zeta;
@@ -600,17 +600,17 @@ PYBIND11_MODULE(_core, m) {
         q.kappa = kappa;
         q.range.max_current_mA = max_current_mA;
         q.range.max_load_pressure_fraction = max_pl_fraction;
-        io::TuneReport rep;
+        studies::TuneReport rep;
         {
           py::gil_scoped_release release;
-          rep = io::tune_report(q);
+          rep = studies::tune_report(q);
         }
         return py::make_tuple(rep.toml, rep.json);
       },
-      py::arg("wn_rad_s"), py::arg("zeta"), py::arg("file") = std::string(), py::arg("k3") = io::TuneRequest{}.k3,
-      py::arg("k4") = io::TuneRequest{}.k4, py::arg("v") = io::TuneRequest{}.v,
-      py::arg("observer_bandwidth_rad_s") = io::TuneRequest{}.observer_bandwidth_rad_s,
-      py::arg("epsilon") = io::TuneRequest{}.epsilon, py::arg("sample_time_s") = io::TuneRequest{}.sample_time_s, py::arg("kappa") = io::TuneRequest{}.kappa,
+      py::arg("wn_rad_s"), py::arg("zeta"), py::arg("file") = std::string(), py::arg("k3") = studies::TuneRequest{}.k3,
+      py::arg("k4") = studies::TuneRequest{}.k4, py::arg("v") = studies::TuneRequest{}.v,
+      py::arg("observer_bandwidth_rad_s") = studies::TuneRequest{}.observer_bandwidth_rad_s,
+      py::arg("epsilon") = studies::TuneRequest{}.epsilon, py::arg("sample_time_s") = studies::TuneRequest{}.sample_time_s, py::arg("kappa") = studies::TuneRequest{}.kappa,
       py::arg("max_current_mA") = analysis::OperatingRange{}.max_current_mA,
       py::arg("max_load_pressure_fraction") = analysis::OperatingRange{}.max_load_pressure_fraction,
       "`ehs tune`: (TOML text it prints, JSON text of --json). sample_time_s/kappa NaN = the file's (else 1 ms, 0.5).");
@@ -632,7 +632,7 @@ PYBIND11_MODULE(_core, m) {
   m.def("montecarlo_files", &montecarlo_files, py::arg("text"), py::arg("origin"), py::arg("overrides"),
         py::arg("draws"), py::arg("nominal"), py::arg("wall_time_s"), py::arg("threads"),
         "The files `ehs montecarlo` writes (runs.csv, summary.json, summary.md) of gathered draw records, as bytes.");
-  m.def("parse_sweep_values", &io::parse_sweep_values, py::arg("text"), py::arg("option"),
+  m.def("parse_sweep_values", &studies::parse_sweep_values, py::arg("text"), py::arg("option"),
         "Values as `ehs sweep --values` reads them: \"1,2,5\", \"start:stop:n\" or \"start:stop:n:log\".");
   m.def("sweep", &sweep, py::arg("file"), py::arg("overrides"), py::arg("key"), py::arg("values"),
         py::arg("key2") = std::string(), py::arg("values2") = std::vector<double>{}, py::arg("threads") = 1,
@@ -641,7 +641,7 @@ PYBIND11_MODULE(_core, m) {
   py::class_<PyController>(m, "Controller",
                            "The sampled controller of a scenario (any controller.type). One thread at a time "
                            "per controller (step_many runs without the GIL).")
-      .def(py::init<const io::Scenario&>(), py::arg("scenario"))
+      .def(py::init<const scenario::Scenario&>(), py::arg("scenario"))
       .def("step", &PyController::step, py::arg("time_s"), py::arg("position_m"),
            py::arg("load_pressure_Pa") = rt::AxisInput::kNotGiven,
            "One sample; the other fields of ehs_rt_input by name (setpoint_m, setpoint_velocity_m_s, "

@@ -30,7 +30,7 @@ def test_check_window_out_of_range(window):
 
 
 def test_check_window_is_refused_in_the_library_too():
-    # The rule lives in io::check_scenario: the binding itself refuses it (no Python-side check).
+    # The rule lives in studies::check_scenario: the binding itself refuses it (no Python-side check).
     from ehs import _core
     s = _core.load_scenario(S, [])
     with pytest.raises(ehs.ScenarioError, match=r"--window\) = 0"):

@@ -292,7 +292,7 @@ std::unique_ptr<toml::node> to_toml(const nlohmann::json& j, const std::string& 
 }  // namespace
 
 namespace {
-constexpr std::size_t kMaxConfigBytes = 1024 * 1024;  // as a scenario (ehs/io/toml_limits.hpp)
+constexpr std::size_t kMaxConfigBytes = 1024 * 1024;  // as a scenario (ehs/scenario/toml_limits.hpp)
 constexpr int kMaxConfigDepth = 16;
 }  // namespace
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The TOML depth scanner (ehs/config/toml_depth.hpp; the levels are defined in ehs/io/toml_limits.hpp).
+// The TOML depth scanner (ehs/config/toml_depth.hpp; the levels are defined in ehs/scenario/toml_limits.hpp).
 #include "ehs/config/toml_depth.hpp"
 
 #include <string_view>

@@ -118,7 +118,7 @@ class Reader {
       if (auto v = g->first->value<double>()) {
         x = *v;
       } else {
-        throw io::ScenarioError(fmt::format("{}: excitation.{}: must be a number", g->second, i.name));
+        throw scenario::ScenarioError(fmt::format("{}: excitation.{}: must be a number", g->second, i.name));
       }
     }
   }
@@ -128,7 +128,7 @@ class Reader {
       if (auto v = g->first->template value_exact<std::int64_t>()) {
         x = static_cast<Int>(*v);
       } else {
-        throw io::ScenarioError(fmt::format("{}: excitation.{}: must be an integer", g->second, i.name));
+        throw scenario::ScenarioError(fmt::format("{}: excitation.{}: must be an integer", g->second, i.name));
       }
     }
   }
@@ -137,7 +137,7 @@ class Reader {
       if (auto v = g->first->value_exact<bool>()) {
         x = *v;
       } else {
-        throw io::ScenarioError(fmt::format("{}: excitation.{}: must be true or false", g->second, i.name));
+        throw scenario::ScenarioError(fmt::format("{}: excitation.{}: must be true or false", g->second, i.name));
       }
     }
   }
@@ -146,7 +146,7 @@ class Reader {
     if (auto* g = take(i)) {
       auto v = g->first->value_exact<std::string>();
       if (!v || !c.parse(*v, x)) {
-        throw io::ScenarioError(fmt::format("{}: excitation.{}: must be {} (got {})", g->second, i.name,
+        throw scenario::ScenarioError(fmt::format("{}: excitation.{}: must be {} (got {})", g->second, i.name,
                                             c.text(), v ? *v : std::string("a non-string")));
       }
     }
@@ -158,8 +158,8 @@ class Reader {
     KeyNames nv{&names};
     e.describe(nv);
     const auto& [key, g] = *given_.begin();
-    const auto near = io::nearest_name(key, names);
-    throw io::ScenarioError(
+    const auto near = scenario::nearest_name(key, names);
+    throw scenario::ScenarioError(
         fmt::format("{}: excitation.{}: unknown setting{}", g.second, key,
                     near.distance <= 2 ? fmt::format("; did you mean excitation.{}?", near.name) : ""));
   }
@@ -179,18 +179,18 @@ class Reader {
 }  // namespace
 
 ExcitationSettings parse_excitation(const std::string& text, const std::string& origin,
-                                    const std::vector<io::Override>& overrides,
-                                    std::vector<io::Override>& scenario_overrides) {
+                                    const std::vector<scenario::Override>& overrides,
+                                    std::vector<scenario::Override>& scenario_overrides) {
   toml::table root;
   try {
     root = toml::parse(text, origin);
   } catch (const toml::parse_error& e) {
-    throw io::ScenarioError(fmt::format("{}: {}", origin, e.description()));
+    throw scenario::ScenarioError(fmt::format("{}: {}", origin, e.description()));
   }
   std::map<std::string, std::pair<const toml::node*, std::string>> given;
   if (auto* node = root.get("excitation")) {
     const toml::table* t = node->as_table();
-    if (!t) throw io::ScenarioError(origin + ": excitation: must be a table");
+    if (!t) throw scenario::ScenarioError(origin + ": excitation: must be a table");
     for (const auto& [k, v] : *t) given[std::string(k.str())] = {&v, origin};
   }
   std::vector<toml::table> docs;
@@ -198,7 +198,7 @@ ExcitationSettings parse_excitation(const std::string& text, const std::string& 
   docs.reserve(overrides.size());
   docs_text.reserve(2 * overrides.size());
   scenario_overrides.clear();
-  for (const io::Override& o : overrides) {
+  for (const scenario::Override& o : overrides) {
     if (o.key.rfind("excitation.", 0) != 0) {
       scenario_overrides.push_back(o);
       continue;
@@ -219,19 +219,19 @@ ExcitationSettings parse_excitation(const std::string& text, const std::string& 
   return e;
 }
 
-ExcitationSettings load_excitation(const std::string& path, const std::vector<io::Override>& overrides,
-                                   std::vector<io::Override>& scenario_overrides) {
+ExcitationSettings load_excitation(const std::string& path, const std::vector<scenario::Override>& overrides,
+                                   std::vector<scenario::Override>& scenario_overrides) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw io::ScenarioError(path + ": cannot be read");
+  if (!in) throw scenario::ScenarioError(path + ": cannot be read");
   std::ostringstream ss;
   ss << in.rdbuf();
   return parse_excitation(ss.str(), path, overrides, scenario_overrides);
 }
 
-ExcitationRun run_excitation(const io::Scenario& s, const ExcitationSettings& e) {
+ExcitationRun run_excitation(const scenario::Scenario& s, const ExcitationSettings& e) {
   if (auto err = e.validate(s.axis.sample_time_s, s.axis.stroke_m); !err.empty())
-    throw io::ScenarioError(err);
-  sim::SampledLoopSpec spec = io::sampled_spec(s);
+    throw scenario::ScenarioError(err);
+  sim::SampledLoopSpec spec = scenario::sampled_spec(s);
   spec.duration_s = e.duration_s;
   spec.max_trace_rows = std::max<std::int64_t>(
       spec.max_trace_rows, static_cast<std::int64_t>(e.duration_s / s.axis.sample_time_s) + 2);

@@ -11,7 +11,7 @@
 #include <sstream>
 #include <string_view>
 
-#include "ehs/io/design.hpp"
+#include "ehs/studies/design.hpp"
 
 namespace ehs::identify {
 
@@ -137,13 +137,13 @@ std::string axis_log_csv(const AxisLog& log) {
   return out;
 }
 
-Model6::Known known_of(const io::Scenario& s) { return {s.plant.Ap_m2, s.plant.Ps_Pa, s.friction}; }
+Model6::Known known_of(const scenario::Scenario& s) { return {s.plant.Ap_m2, s.plant.Ps_Pa, s.friction}; }
 
-std::array<double, Model6::kGroups> nominal_groups(const io::Scenario& s) {
+std::array<double, Model6::kGroups> nominal_groups(const scenario::Scenario& s) {
   return Model6::groups_of(s.plant, s.load.value_N);
 }
 
-Identification identify_axis(const AxisLog& log, const io::Scenario& s, const FitOptions& o,
+Identification identify_axis(const AxisLog& log, const scenario::Scenario& s, const FitOptions& o,
                              const std::string& origin) {
   Identification id;
   id.scenario = s;
@@ -201,11 +201,11 @@ std::string montecarlo_box_toml(const Identification& id, double sigmas) {
       sigmas);
   for (const Row& r : rows) {
     t += fmt::format("\"{}\" = {{ distribution = \"uniform\", relative = {} }}\n", r.key,
-                     io::exact(std::min(sigmas * r.sd, 0.9)));
+                     studies::exact(std::min(sigmas * r.sd, 0.9)));
   }
   const GroupEstimate& fl = f.groups[M::FL];
   t += fmt::format("\"load.value_N\" = {{ distribution = \"uniform\", absolute = {}, center = {} }}\n",
-                   io::exact(sigmas * fl.std_error), io::exact(fl.value));
+                   studies::exact(sigmas * fl.std_error), studies::exact(fl.value));
   return t;
 }
 
@@ -216,7 +216,7 @@ std::string identified_toml(const Identification& id, double sigmas) {
       "scenario given),\n"
       "# the simulated plant is the estimate (no uncertainty), [montecarlo] spans +-{:g} standard errors.\n",
       id.log_origin, sigmas);
-  return head + io::to_toml(id.identified) + montecarlo_box_toml(id, sigmas);
+  return head + scenario::to_toml(id.identified) + montecarlo_box_toml(id, sigmas);
 }
 
 std::string fit_json(const Identification& id, double sigmas) {
@@ -317,9 +317,9 @@ std::string fit_csv(const Identification& id, const AxisLog& log) {
   return out;
 }
 
-std::vector<io::OutputFile> identification_files(const Identification& id, const AxisLog& log,
+std::vector<results::OutputFile> identification_files(const Identification& id, const AxisLog& log,
                                                  double sigmas) {
-  std::vector<io::OutputFile> files;
+  std::vector<results::OutputFile> files;
   files.emplace_back("identified.toml", identified_toml(id, sigmas));
   files.emplace_back("fit.json", fit_json(id, sigmas));
   files.emplace_back("fit.csv", fit_csv(id, log));

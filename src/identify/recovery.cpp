@@ -23,18 +23,18 @@ double median(std::vector<double> v) {
 
 }  // namespace
 
-RecoveryStudy run_recovery_study(const io::Scenario& base, const RecoveryOptions& o) {
-  if (o.draws < 1) throw io::ScenarioError("recovery: draws must be >= 1");
+RecoveryStudy run_recovery_study(const scenario::Scenario& base, const RecoveryOptions& o) {
+  if (o.draws < 1) throw scenario::ScenarioError("recovery: draws must be >= 1");
   if (!(o.relative >= 0.0 && o.relative < 1.0))
-    throw io::ScenarioError("recovery: relative must be in [0, 1)");
+    throw scenario::ScenarioError("recovery: relative must be in [0, 1)");
   if (!(o.position_noise_m >= 0.0) || !(o.pressure_noise_Pa >= 0.0)) {
-    throw io::ScenarioError("recovery: the noise levels must be >= 0");
+    throw scenario::ScenarioError("recovery: the noise levels must be >= 0");
   }
   RecoveryStudy study;
   study.options = o;
   std::vector<double> times;
   for (std::size_t i = 0; i < o.draws; ++i) {
-    io::Scenario s = base;
+    scenario::Scenario s = base;
     s.uncertainty = sim::Uncertainty{};
     // Draw i's numbers depend only on (seed, i): uniform in [-relative, relative] per parameter.
     std::mt19937_64 gen(sim::stream_seed(o.seed, i));

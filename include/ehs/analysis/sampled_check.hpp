@@ -55,7 +55,7 @@ struct SampledCheckOptions {
 };
 
 /// A check (or a worst-case search) that spent its wall-time budget (SampledCheckOptions::
-/// max_wall_time_s; the scenario's sim.max_wall_time_s in io::check_scenario). `ehs check`: exit 3.
+/// max_wall_time_s; the scenario's sim.max_wall_time_s in studies::check_scenario). `ehs check`: exit 3.
 class CheckBudgetSpent : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;

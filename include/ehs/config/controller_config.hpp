@@ -3,15 +3,15 @@
 // TOML text or a JSON text of the same keys (controller.type, controller.*, observer.*, plant.*,
 // axis.*, reference.*, backstepping.*, pid.*, ladrc.*), for a PLC or embedded host that
 // configures the real-time core from a file. It depends on the real-time core and toml++ only
-// (not on the simulator or the io layer); docs/packaging.md.
+// (not on the simulator or the scenario library); docs/packaging.md.
 //
 // The keys are walked from the same describe() descriptions as the scenario loader of `ehs run`
 // (the section structs of rt/ and model/, and the controller, observer and backstepping sections
-// below, which the scenario (ehs/io/schema.hpp) uses as they are). A refused value gives the same message as `ehs run`:
+// below, which the scenario (ehs/scenario/schema.hpp) uses as they are). A refused value gives the same message as `ehs run`:
 // "KEY: must be RULE (got VALUE)" (`ehs run` prefixes the file name).
 //
 // The translation from the sections to the rt parameter structs (proposed_params() etc.) is a
-// template over the section holder: ehs::io's assembly (a Scenario) and this library (a
+// template over the section holder: ehs::scenario's assembly (a Scenario) and this library (a
 // ControllerConfig) use the same function.
 #pragma once
 
@@ -140,7 +140,7 @@ struct ControllerConfig {
 };
 
 // The translation of the sections into the rt parameter structs. S is anything with the
-// members of ControllerConfig (ehs::io::Scenario, ControllerConfig).
+// members of ControllerConfig (ehs::scenario::Scenario, ControllerConfig).
 template <class S>
 [[nodiscard]] rt::HgesoControllerParams proposed_params(const S& s) {
   rt::HgesoControllerParams p;

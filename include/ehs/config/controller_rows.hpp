@@ -2,15 +2,15 @@
 // The registry of sampled controllers: one row type per controller.type, in registry order
 // (Registry below). Adding a controller is its rt files and one row here; everything else is
 // derived from the rows:
-//  - ehs::io's registry (src/io/controllers.cpp): the values of controller.type, the factory,
+//  - ehs::scenario's registry (src/scenario/controllers.cpp): the values of controller.type, the factory,
 //    the validation of a scenario, `ehs compare`'s default list, the key reference;
 //  - a controller's own scenario section (Row::Section, named in Row::section): the scenario holds it
-//    (io::Scenario::section<T>()) and describes it after the named sections;
+//    (scenario::Scenario::section<T>()) and describes it after the named sections;
 //  - this library: the controllers it creates are the rows whose Params has a C ABI struct
 //    (one of ControllerParams; kControllerTypes), the own sections of the others are skipped
 //    (kSimulationOnlySections), their controller.type refused.
 // The rows live here, beside the configuration library's sections, because both the scenario
-// (ehs::io, above) and this library read them; they use the rt core and the section templates of
+// (ehs::scenario, above) and this library read them; they use the rt core and the section templates of
 // controller_config.hpp only. A row's params() is a template over the section holder (a
 // Scenario, or a ControllerConfig for the rows with a C ABI struct).
 #pragma once

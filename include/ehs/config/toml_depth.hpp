@@ -2,7 +2,7 @@
 // The nesting depth of a TOML text, measured without recursion before a parser sees it (toml++
 // builds nested tables recursively: a header [a.a. ... .a] of tens of thousands of components
 // overflows the stack). The one scanner of both doors that parse TOML: the configuration library
-// (config::parse_toml) and the scenario loader (io::check_toml_limits, ehs/io/toml_limits.hpp,
+// (config::parse_toml) and the scenario loader (scenario::check_toml_limits, ehs/scenario/toml_limits.hpp,
 // which defines what counts as a level).
 #pragma once
 

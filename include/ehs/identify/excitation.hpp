@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "ehs/identify/fit.hpp"
-#include "ehs/io/scenario.hpp"
+#include "ehs/scenario/scenario.hpp"
 #include "ehs/model/describe.hpp"
 #include "ehs/rt/axis_controller.hpp"
 
@@ -104,13 +104,13 @@ class ExcitationController final : public rt::AxisController {
 
 /// The [excitation] table of the scenario file at `path` (defaults where absent) with the
 /// overrides whose key starts with "excitation." applied; the others are the scenario's and are
-/// returned in `scenario_overrides`. Throws io::ScenarioError naming the key and the rule.
+/// returned in `scenario_overrides`. Throws scenario::ScenarioError naming the key and the rule.
 [[nodiscard]] ExcitationSettings load_excitation(const std::string& path,
-                                                 const std::vector<io::Override>& overrides,
-                                                 std::vector<io::Override>& scenario_overrides);
+                                                 const std::vector<scenario::Override>& overrides,
+                                                 std::vector<scenario::Override>& scenario_overrides);
 [[nodiscard]] ExcitationSettings parse_excitation(const std::string& toml_text, const std::string& origin,
-                                                  const std::vector<io::Override>& overrides,
-                                                  std::vector<io::Override>& scenario_overrides);
+                                                  const std::vector<scenario::Override>& overrides,
+                                                  std::vector<scenario::Override>& scenario_overrides);
 
 struct ExcitationRun {
   AxisLog log;                                ///< what the rig records
@@ -120,8 +120,8 @@ struct ExcitationRun {
 };
 
 /// Runs the experiment on the scenario's simulated axis (sim.mode is taken as sampled; the plant
-/// starts at rest at the set point, holding its load). Throws io::ScenarioError on bad settings.
-[[nodiscard]] ExcitationRun run_excitation(const io::Scenario& s, const ExcitationSettings& e);
+/// starts at rest at the set point, holding its load). Throws scenario::ScenarioError on bad settings.
+[[nodiscard]] ExcitationRun run_excitation(const scenario::Scenario& s, const ExcitationSettings& e);
 
 /// The current profile for a PLC: time_s, excitation_mA (the excitation alone, at Ts).
 [[nodiscard]] std::string excitation_profile_csv(const ExcitationSettings& e, double sample_time_s);

@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "ehs/identify/fit.hpp"
-#include "ehs/io/output.hpp"
-#include "ehs/io/scenario.hpp"
+#include "ehs/results/output.hpp"
+#include "ehs/scenario/scenario.hpp"
 
 namespace ehs::identify {
 
@@ -30,19 +30,19 @@ inline constexpr const char* kLogPressure = "load_pressure_Pa";
 [[nodiscard]] std::string axis_log_csv(const AxisLog& log);
 
 /// What the fit takes from the scenario: A_p, P_s (nominal plant) and the friction curve.
-[[nodiscard]] Model6::Known known_of(const io::Scenario& s);
+[[nodiscard]] Model6::Known known_of(const scenario::Scenario& s);
 /// The nominal groups of the scenario (its plant.*, load.value_N), the fit's fallback start.
-[[nodiscard]] std::array<double, Model6::kGroups> nominal_groups(const io::Scenario& s);
+[[nodiscard]] std::array<double, Model6::kGroups> nominal_groups(const scenario::Scenario& s);
 
 struct Identification {
-  io::Scenario scenario;    ///< as given
-  io::Scenario identified;  ///< plant = the estimate, no uncertainty, constant load = the estimate
+  scenario::Scenario scenario;    ///< as given
+  scenario::Scenario identified;  ///< plant = the estimate, no uncertainty, constant load = the estimate
   FitResult fit;
   std::string log_origin;
 };
 
 /// Fits the log to the scenario's axis. Throws IdentifyError (bad log, unidentifiable group).
-[[nodiscard]] Identification identify_axis(const AxisLog& log, const io::Scenario& s, const FitOptions& o,
+[[nodiscard]] Identification identify_axis(const AxisLog& log, const scenario::Scenario& s, const FitOptions& o,
                                            const std::string& log_origin);
 
 /// The [montecarlo] table of +-sigmas standard errors (uniform) on the plant parameters the
@@ -56,7 +56,7 @@ struct Identification {
 /// the fit's segment start state).
 [[nodiscard]] std::string fit_csv(const Identification& id, const AxisLog& log);
 /// The files of `ehs identify --out DIR`.
-[[nodiscard]] std::vector<io::OutputFile> identification_files(const Identification& id, const AxisLog& log,
+[[nodiscard]] std::vector<results::OutputFile> identification_files(const Identification& id, const AxisLog& log,
                                                                double sigmas);
 
 }  // namespace ehs::identify

@@ -13,7 +13,7 @@
 
 #include "ehs/identify/excitation.hpp"
 #include "ehs/identify/fit.hpp"
-#include "ehs/io/scenario.hpp"
+#include "ehs/scenario/scenario.hpp"
 
 namespace ehs::identify {
 
@@ -47,8 +47,8 @@ struct RecoveryStudy {
   double median_fit_time_s = 0.0;
 };
 
-/// Runs the study on the scenario (sensors and axis from it). Throws io::ScenarioError on bad settings.
-[[nodiscard]] RecoveryStudy run_recovery_study(const io::Scenario& s, const RecoveryOptions& o);
+/// Runs the study on the scenario (sensors and axis from it). Throws scenario::ScenarioError on bad settings.
+[[nodiscard]] RecoveryStudy run_recovery_study(const scenario::Scenario& s, const RecoveryOptions& o);
 /// The per-group table (markdown) and the per-draw rows (CSV).
 [[nodiscard]] std::string recovery_markdown(const RecoveryStudy& r);
 [[nodiscard]] std::string recovery_csv(const RecoveryStudy& r);

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Walks over the descriptions (describe.hpp) that every text front end needs: the key path of a
 // field (PathVisitor) and the nearest known name for a misspelt one ("did you mean"). Shared by
-// the scenario loader (ehs::io) and the configuration library (ehs::config). Standard library only.
+// the scenario loader (ehs::scenario) and the configuration library (ehs::config). Standard library only.
 #pragma once
 
 #include <algorithm>

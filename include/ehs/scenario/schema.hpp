@@ -1,0 +1,191 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The scenario: one run (plant, friction, load, uncertainty, observer, controller, reference,
+// axis, simulation, sensors, actuator, baselines) as a composition of the real parameter structs
+// of model/, rt/ and sim/. Each struct describes its own fields (describe(), beside the struct);
+// Scenario::describe() only names the sections. A scenario key is the path of names:
+// plant.m, controller.k1, sensors.position.adc_bits, ...
+//
+// This header is the lowest part of ehs::scenario: the schema types. Reading and writing TOML is in
+// scenario.hpp (scenario_toml.cpp, scenario_keys.cpp), turning a scenario into simulator and controller settings in
+// scenario.hpp (assembly.cpp), the controllers in controllers.hpp.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "ehs/config/controller_config.hpp"
+#include "ehs/config/controller_rows.hpp"
+#include "ehs/model/describe.hpp"
+#include "ehs/model/plant_params.hpp"
+#include "ehs/rt/axis_controller.hpp"
+#include "ehs/rt/backstepping.hpp"
+#include "ehs/rt/conventional_backstepping.hpp"
+#include "ehs/rt/hgeso.hpp"
+#include "ehs/rt/hgeso_controller.hpp"
+#include "ehs/rt/ladrc.hpp"
+#include "ehs/rt/pid.hpp"
+#include "ehs/rt/reference.hpp"
+#include "ehs/sim/continuous_settings.hpp"
+#include "ehs/sim/sampled_settings.hpp"
+#include "ehs/sim/sensors.hpp"
+#include "ehs/sim/true_plant.hpp"
+#include "ehs/sim/two_chamber.hpp"
+
+namespace ehs::scenario {
+
+/// Bad input: the message names the setting and the rule. The CLI maps it to exit code 2.
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The names of the controller registry (controllers.hpp), in registry order.
+[[nodiscard]] std::span<const std::string_view> controller_names() noexcept;
+
+enum class SimMode { Continuous, Sampled };
+
+/// The scenario.* keys. They are Scenario::name and Scenario::description (read everywhere);
+/// this view describes them as one section.
+struct ScenarioInfo {
+  std::string& name;
+  std::string& description;
+  template <class V>
+  void describe(V& v) {
+    v.text(name, {"name", "-", "short name of the run, used in file and directory names"}, param::TextRule::FileName);
+    v.text(description, {"description", "-", "one line on what the scenario shows"}, param::TextRule::Any);
+  }
+};
+
+struct CompareSettings {
+  std::string controllers;  ///< empty: not a comparison
+  template <class V>
+  void describe(V& v) {
+    v.text(controllers,
+           {"controllers", "-",
+            "comma-separated controller.type names; if set, `ehs reproduce` compares them on this scenario (the "
+            "default of `ehs compare --controllers`)"},
+           param::TextRule::List);
+  }
+};
+
+/// [observer] and [controller] are the configuration library's sections (one description for
+/// the scenario and ehs_config); [controller]'s type names are the registry's.
+using ObserverSettings = config::ObserverSection;
+struct ControllerSettings : config::ControllerSection {
+  ControllerSettings() { type_names = controller_names(); }
+};
+
+struct SimSettings {
+  SimMode mode = SimMode::Continuous;
+  sim::ContinuousSimParams run;  ///< duration, tolerances, output interval, continuous integrator
+  sim::SampledIntegrator sampled_integrator = sim::SampledIntegrator::Fehlberg78;
+  bool computation_delay = false;
+  int delay_samples = 0;
+  std::int64_t seed = 1;
+  template <class V>
+  void describe(V& v) {
+    using namespace param;
+    v.choice(mode, {"mode", "-", "continuous-time loop (the paper's simulations) or sampled-data loop"},
+             Choices<SimMode>{{{"continuous", SimMode::Continuous}, {"sampled", SimMode::Sampled}}});
+    v.inline_fields(run);
+    v.choice(sampled_integrator, {"sampled_integrator", "-", "sampled mode: embedded RK pair between samples (odeint)"},
+             Choices<sim::SampledIntegrator>{{{"fehlberg78", sim::SampledIntegrator::Fehlberg78},
+                                              {"dopri5", sim::SampledIntegrator::Dopri5}}});
+    v.flag(computation_delay,
+           {"computation_delay", "-", "sampled mode: apply the command computed at sample k at k+1 (one-sample delay)"});
+    v.integer(delay_samples,
+              {"delay_samples", "-",
+               "sampled mode: further whole samples between the controller and the valve (a fieldbus cycle), after "
+               "computation_delay"},
+              closed(0, sim::kMaxDelaySamples));
+    v.integer(seed, {"seed", "-", "seed of every random draw (sensor noise); same seed, same run"}, at_least(0.0));
+  }
+};
+
+struct SensorSettings {
+  sim::PositionSensorParams position;
+  sim::PressureSensorParams pressure;
+  template <class V>
+  void describe(V& v) {
+    v.section(position, {"position", "-", "position sensor (sampled mode)"});
+    v.section(pressure, {"pressure", "-", "load-pressure sensor (sampled mode)"});
+  }
+};
+
+struct ActuatorSettings {
+  sim::ValveDriveParams drive;
+  sim::SpoolParams spool;
+  template <class V>
+  void describe(V& v) {
+    v.inline_fields(drive);
+    v.section(spool, {"spool", "-", "servo-valve spool dynamics (sampled mode)"});
+  }
+};
+
+using BacksteppingSettings = config::BacksteppingSection;  ///< [backstepping], the baseline (72)
+
+struct Scenario {
+  std::string name = "scenario";  ///< scenario.name
+  std::string description;        ///< scenario.description
+  CompareSettings compare;
+  model::PlantParams plant;
+  sim::Uncertainty uncertainty;
+  sim::FrictionParams friction;
+  sim::LoadParams load;
+  sim::TruePlantSettings true_plant;
+  ObserverSettings observer;
+  ControllerSettings controller;
+  rt::ReferenceParams reference;
+  rt::AxisSettings axis;  ///< shared by every sampled controller of the axis
+  SimSettings sim;
+  SensorSettings sensors;
+  ActuatorSettings actuator;
+  BacksteppingSettings backstepping;
+  rt::PidParams pid;
+  rt::LadrcParams ladrc;
+  /// The sections of the registry's controllers that have their own (Row::Section of
+  /// config/controller_rows.hpp), described after the named ones.
+  config::rows::OwnSections<config::rows::Registry> own_sections;
+
+  /// A controller's own section: s.section<Row::Section>().
+  template <class T>
+  [[nodiscard]] T& section() noexcept {
+    return own_sections.get<T>();
+  }
+  template <class T>
+  [[nodiscard]] const T& section() const noexcept {
+    return own_sections.get<T>();
+  }
+
+  template <class V>
+  void describe(V& v) {
+    ScenarioInfo info{name, description};
+    v.section(info, {"scenario", "-", "what the run is"});
+    v.section(compare, {"compare", "-", "comparison of controllers on this scenario"});
+    v.section(plant, {"plant", "-", "nominal plant, Table I (the controller and observer use it)"});
+    v.section(uncertainty, {"uncertainty", "-", "relative deviations of the simulated plant from the nominal one"});
+    v.section(friction, {"friction", "-", "friction (33) of the simulated plant"});
+    v.section(load, {"load", "-", "load force F_L(t) on the simulated plant"});
+    v.section(true_plant, {"true_plant", "-", "the simulated plant's model: (6) or the two-chamber cylinder (docs/fidelity.md)"});
+    v.section(observer, {"observer", "-", "HGESO (38)"});
+    v.section(controller, {"controller", "-", "controller type and the gains of (55), (13)"});
+    v.section(reference, {"reference", "-", "desired position x1d(t)"});
+    v.section(axis, {"axis", "-", "settings every sampled controller of the axis shares"});
+    v.section(sim, {"sim", "-", "simulation"});
+    v.section(sensors, {"sensors", "-", "sensor models (sampled mode)"});
+    v.section(actuator, {"actuator", "-", "valve drive and spool (sampled mode)"});
+    v.section(backstepping, {"backstepping", "-", "baseline (72), docs/baselines.md"});
+    v.section(pid, {"pid", "-", "baseline PID, docs/baselines.md"});
+    v.section(ladrc, {"ladrc", "-", "baseline linear ADRC, docs/baselines.md"});
+    own_sections.describe(v);
+  }
+
+  /// Empty if every setting is valid, alone and together; else the first problem, naming the
+  /// key, the rule and the value.
+  [[nodiscard]] std::string validate() const;
+};
+
+}  // namespace ehs::scenario
