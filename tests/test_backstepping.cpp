@@ -13,7 +13,7 @@
 
 #include "ehs/model/normal_form.hpp"
 #include "ehs/rt/backstepping.hpp"
-#include "ehs/sim/ode.hpp"
+#include "../src/sim/ode.hpp"
 #include "test_support.hpp"
 
 using ehs::model::Coefficients;

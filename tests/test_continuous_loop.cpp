@@ -16,8 +16,8 @@
 
 #include "ehs/analysis/metrics.hpp"
 #include "ehs/sim/continuous_loop.hpp"
-#include "ehs/sim/ode.hpp"
-#include "ehs/sim/ode_cvode.hpp"
+#include "../src/sim/ode.hpp"
+#include "../src/sim/ode_cvode.hpp"
 #include "test_support.hpp"
 
 using namespace ehs::sim;

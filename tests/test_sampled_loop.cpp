@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "ehs/rt/reference.hpp"
-#include "ehs/sim/ode.hpp"
+#include "../src/sim/ode.hpp"
 #include "ehs/sim/sampled_loop.hpp"
 
 using namespace ehs;

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "ehs/sim/continuous_loop.hpp"
 
-#include "ehs/sim/ode.hpp"
-#include "ehs/sim/ode_cvode.hpp"
+#include "ode.hpp"
+#include "ode_cvode.hpp"
 #include "ehs/sim/run_budget.hpp"
 
 #include <cmath>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "ehs/sim/ode_cvode.hpp"
+#include "ode_cvode.hpp"
 
 #include "cvode_eigen_lu.hpp"
 

@@ -114,7 +114,7 @@ struct ContinuousSimParams {
   /// Empty if valid; else the first problem naming prefix + the field, the rule and the value.
   [[nodiscard]] std::string validate(std::string_view prefix = {}) const;
   /// The rows of the trace: one at t = 0 and every output_interval_s up to duration_s (the
-  /// integrators' own count, ode.hpp / ode_cvode.hpp).
+  /// integrators' own count, src/sim/ode.hpp / src/sim/ode_cvode.hpp).
   [[nodiscard]] double output_rows() const noexcept;
 };
 

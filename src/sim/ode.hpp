@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
+// Internal to ehs::sim (Boost.Odeint stays out of the public headers).
 // Error-controlled integration of a fixed-size ODE with dense output, on Boost.Odeint's
 // Dormand-Prince 5(4) stepper. One loop for every continuous simulation in the project: it
 // steps, reports every output instant (interpolated by the stepper's dense output), and lets

@@ -8,7 +8,7 @@
 // continuous-simulation.md). CVODE runs in CV_ONE_STEP mode, one call per internal step, so its
 // limit on steps per call (CVodeSetMaxNumSteps) never applies; the stop predicate is the bound.
 //
-// No SUNDIALS type appears here: users of this header need neither its headers nor its package.
+// Internal to ehs::sim. No SUNDIALS type appears here.
 #pragma once
 
 #include <array>
@@ -17,7 +17,7 @@
 #include <utility>
 
 #include "ehs/sim/continuous_settings.hpp"
-#include "ehs/sim/ode.hpp"
+#include "ode.hpp"
 
 namespace ehs::sim {
 
