@@ -20,3 +20,10 @@ if(TARGET ehs_python AND TARGET ehs)
   set_tests_properties(python_two_chamber PROPERTIES TIMEOUT 300
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;EHS_CLI=$<TARGET_FILE:ehs>;EHS_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 endif()
+# ehs.replay: the same files as `ehs replay` (python/tests/test_replay.py).
+if(TARGET ehs_python AND TARGET ehs)
+  add_test(NAME python_replay
+    COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/python/tests/test_replay.py)
+  set_tests_properties(python_replay PROPERTIES TIMEOUT 300
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;EHS_CLI=$<TARGET_FILE:ehs>;EHS_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+endif()

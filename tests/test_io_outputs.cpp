@@ -203,7 +203,7 @@ TEST(Outputs, TraceColumnsSidecarNamesEveryColumnWithAUnit) {
   EXPECT_EQ(cols[4].unit, "Pa");
   EXPECT_EQ(cols[13].unit, "m/s^3");  // the proposed controller's disturbance estimate
   const std::string js = results::trace_columns_json(s);
-  EXPECT_NE(js.find("\"unit\" : \"mA\""), std::string::npos);
+  EXPECT_NE(js.find("\"unit\": \"mA\""), std::string::npos);
   scenario::Scenario b = s;
   b.controller.type = "backstepping";
   EXPECT_EQ(results::trace_columns(b)[12].unit, "Pa");  // (72) uses the load pressure

@@ -132,7 +132,7 @@ TEST(Output, JsonAndCsvAreWellFormed) {
   j.numbers = {{"a", 1.5}, {"inf", INFINITY}};
   j.strings = {{"s", "x\"y"}};
   const std::string js = j.dump();
-  EXPECT_NE(js.find("\"a\" : 1.5"), std::string::npos);
+  EXPECT_NE(js.find("\"a\": 1.5"), std::string::npos);
   EXPECT_EQ(js.find("inf"), std::string::npos);
   EXPECT_NE(js.find("x\\\"y"), std::string::npos);
 }

@@ -11,10 +11,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <cmath>
+#include <cstdlib>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <unistd.h>
 
 #include "commands.hpp"
+#include "ehs/results/json_text.hpp"
 #include "ehs/results/publication.hpp"
 #include "ehs/config/c_params.hpp"
 #include "ehs/config/controller_config.hpp"
@@ -56,58 +60,29 @@ std::string export_c(const config::ControllerConfig& c, const std::string& scena
   return out;
 }
 
-std::string json_string(const std::string& s) {
-  std::string o = "\"";
-  for (const char ch : s) {
-    const auto u = static_cast<unsigned char>(ch);
-    if (ch == '"' || ch == '\\') {
-      o += '\\';
-      o += ch;
-    } else if (u < 0x20) {
-      o += fmt::format("\\u{:04x}", static_cast<unsigned>(u));
-    } else {
-      o += ch;
-    }
-  }
-  return o + "\"";
-}
-
-std::string json_value(const config::KeyValue& k) {
+nlohmann::ordered_json json_value(const config::KeyValue& k) {
   using Kind = config::KeyValue::Kind;
-  if (k.kind == Kind::Text) return json_string(k.value);
-  if (k.kind == Kind::Number && (k.value == "inf" || k.value == "-inf" || k.value == "nan")) {
-    return json_string(k.value);  // JSON has no infinity or NaN (read back by ehs_config)
+  switch (k.kind) {
+    case Kind::Text: return k.value;
+    case Kind::Boolean: return k.value == "true";
+    case Kind::Integer: return std::stoll(k.value);
+    case Kind::Number: break;
   }
-  if (k.kind == Kind::Number && k.value.find_first_of(".eE") == std::string::npos) return k.value + ".0";
-  return k.value;
+  const double v = std::strtod(k.value.c_str(), nullptr);
+  if (!std::isfinite(v)) return k.value;  // JSON has no infinity or NaN: "inf" (read back by ehs_config)
+  return v;
 }
 
 std::string export_json(const config::ControllerConfig& c) {
-  const auto keys = config::keys(c);
-  std::vector<std::string> order;
-  std::map<std::string, std::vector<const config::KeyValue*>> by_section;
-  for (const auto& k : keys) {
-    const std::string sec = k.key.substr(0, k.key.find('.'));
-    if (!by_section.count(sec)) order.push_back(sec);
-    by_section[sec].push_back(&k);
+  // Every configuration key is "section.name" (no deeper sections); sections in description order.
+  nlohmann::ordered_json out = nlohmann::ordered_json::object(), units = nlohmann::ordered_json::object();
+  for (const auto& k : config::keys(c)) {
+    const auto dot = k.key.find('.');
+    out[k.key.substr(0, dot)][k.key.substr(dot + 1)] = json_value(k);
+    units[k.key] = k.unit;
   }
-  // Every configuration key is "section.name" (no deeper sections).
-  std::string out = "{\n";
-  for (const auto& sec : order) {
-    out += fmt::format("  {}: {{\n", json_string(sec));
-    const auto& ks = by_section[sec];
-    for (std::size_t i = 0; i < ks.size(); ++i) {
-      out += fmt::format("    {}: {}{}\n", json_string(ks[i]->key.substr(sec.size() + 1)), json_value(*ks[i]),
-                         i + 1 < ks.size() ? "," : "");
-    }
-    out += "  },\n";
-  }
-  out += "  \"units\": {\n";
-  for (std::size_t i = 0; i < keys.size(); ++i) {
-    out += fmt::format("    {}: {}{}\n", json_string(keys[i].key), json_string(keys[i].unit), i + 1 < keys.size() ? "," : "");
-  }
-  out += "  }\n}\n";
-  return out;
+  out["units"] = std::move(units);
+  return results::json_text(out);
 }
 
 bool is_c_identifier(const std::string& s) {

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "ehs/results/output.hpp"
 #include "ehs/scenario/scenario.hpp"
 
 namespace ehs::app {
@@ -15,7 +16,7 @@ void add_keys_command(CLI::App& app, Runner& run) {
   cmd->add_flag("--rules", *rules, "print docs/input-rules.md: each rule, a value breaking it and its message");
   cmd->callback([&run, json, rules] {
     run = [json, rules] {
-      fmt::print("{}", *json ? scenario::keys_json() : *rules ? scenario::input_rules_markdown() : scenario::keys_markdown());
+      fmt::print("{}", *json ? results::keys_json() : *rules ? scenario::input_rules_markdown() : scenario::keys_markdown());
       return kExitOk;
     };
   });

@@ -57,7 +57,8 @@ except ImportError:  # the source tree's python/ehs, used without a build (scrip
     __version__ = _source_tree_version()
 
 __all__ = ["plot", "load", "keys", "run", "Result", "Controller", "Scenario", "ScenarioError",
-           "tune", "check", "montecarlo", "sweep", "data_path", "identify", "Identification"]
+           "tune", "check", "montecarlo", "sweep", "data_path", "identify", "Identification",
+           "replay", "Replay"]
 
 _CORE_NAMES = ("Controller", "Scenario", "ScenarioError")
 
@@ -676,7 +677,7 @@ class Identification:
                                                                                  self.groups["estimate"])) + ">"
 
 
-def _log_csv(log):
+def _log_csv(log, what="identify"):
     """(CSV text, origin) of a log: a path, CSV text, a pandas DataFrame or a dict of columns."""
     if isinstance(log, str) and "\n" in log:
         return log, "<string>"
@@ -686,7 +687,7 @@ def _log_csv(log):
             with open(path) as fh:
                 return fh.read(), path
         except OSError as e:
-            raise _lib().ScenarioError(f"identify log {path}: cannot be read ({e.strerror})") from None
+            raise _lib().ScenarioError(f"{what} log {path}: cannot be read ({e.strerror})") from None
     import pandas as pd
     df = log if isinstance(log, pd.DataFrame) else pd.DataFrame(log)
     return df.to_csv(index=False, float_format="%.17g"), "<DataFrame>"
@@ -706,3 +707,54 @@ def identify(log, scenario, *, overrides=None, segment_s=0.5, max_relative_std_e
     s = core.load_scenario(path, pairs) if path is not None else core.parse_scenario(src, sorigin, pairs)
     return Identification(core.identify(s, text, origin, float(segment_s), float(max_relative_std_error),
                                         float(sigmas)))
+
+
+class Replay:
+    """The outcome of ``replay``: ``table`` (DataFrame of replay.csv: t, setpoint, position, command,
+    status, and logged_command, difference when the log has current_mA), ``summary`` (dict of
+    summary.json), ``columns`` (dict of replay.columns.json: unit and meaning of each column),
+    ``files`` (name -> text of the three files ``ehs replay`` writes) and ``ok`` (False when the
+    controller took no sample or gave a non-finite output: ``ehs replay`` exits 3)."""
+
+    def __init__(self, raw):
+        import io
+        import json
+        import pandas as pd
+        self.files = dict(raw["files"])
+        self.table = pd.read_csv(io.StringIO(self.files["replay.csv"]), float_precision="round_trip")
+        self.summary = json.loads(self.files["summary.json"])
+        self.columns = json.loads(self.files["replay.columns.json"])
+        self.ok = bool(raw["ok"])
+
+    def save(self, directory):
+        """Writes the three files into ``directory`` (created if needed)."""
+        _os.makedirs(directory, exist_ok=True)
+        for name, text in self.files.items():
+            with open(_os.path.join(directory, name), "w") as fh:
+                fh.write(text)
+
+    def __repr__(self):
+        return f"<ehs.Replay rows={self.summary['rows']} ok={self.ok}>"
+
+
+def replay(log, scenario, *, overrides=None, columns=None, adc=False, nominal_times=False, **kw):
+    """``ehs replay LOG --scenario FILE``: the scenario's sampled controller run over a logged sequence.
+
+    ``log``: a CSV path, CSV text, a DataFrame or a dict of columns (time_s and position_m required;
+    load_pressure_Pa, setpoint_m and its derivatives, current_mA optional; docs/outputs.md).
+    ``columns``: a dict {name: the log's header} (``--column NAME=HEADER``). ``adc``: pass the logged
+    position through the scenario's ADC first; ``nominal_times``: take each time as the nearest
+    sample instant. Returns a Replay; warns (RuntimeWarning) when the replay went badly (``ehs
+    replay`` exits 3 then). Raises ScenarioError with the CLI's message for a bad log or scenario.
+    """
+    core = _lib()
+    text, origin = _log_csv(log, "replay")
+    src, sorigin, path, pairs = _source(scenario, overrides, kw)
+    s = core.load_scenario(path, pairs) if path is not None else core.parse_scenario(src, sorigin, pairs)
+    specs = [f"{k}={v}" for k, v in (columns or {}).items()]
+    r = Replay(core.replay(s, text, origin, specs, bool(adc), bool(nominal_times)))
+    if not r.ok:
+        import warnings
+        warnings.warn(f"replay of {origin}: the controller took no sample or gave a non-finite output "
+                      f"(status counts: {r.summary['status_counts']})", RuntimeWarning, stacklevel=2)
+    return r

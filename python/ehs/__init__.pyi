@@ -62,3 +62,16 @@ def identify(log: str | PathLike[str] | pd.DataFrame | Mapping[str, Any],
              overrides: Mapping[str, Any] | None = None, segment_s: float = 0.5, max_relative_std_error: float = 0.2,
              sigmas: float = 3.0, **kw: Any) -> Identification:
     """`ehs identify LOG --scenario FILE`: the groups of model (6) fitted to an excitation log."""
+class Replay:
+    """`ehs replay`'s outcome: table (replay.csv), summary, columns, files, ok."""
+    table: pd.DataFrame
+    summary: dict[str, Any]
+    columns: dict[str, Any]
+    files: dict[str, str]
+    ok: bool
+    def save(self, directory: str | PathLike[str]) -> None: ...
+def replay(log: str | PathLike[str] | pd.DataFrame | Mapping[str, Any],
+           scenario: Scenario | str | PathLike[str] | Mapping[str, Any], *,
+           overrides: Mapping[str, Any] | None = None, columns: Mapping[str, str] | None = None, adc: bool = False,
+           nominal_times: bool = False, **kw: Any) -> Replay:
+    """`ehs replay LOG --scenario FILE`: the scenario's controller over a logged sequence."""

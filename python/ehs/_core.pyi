@@ -75,6 +75,9 @@ def check(scenario: Scenario, window: int = 1, along_simulated: bool = False, wo
 def identify(scenario: Scenario, log_csv: str, origin: str = "<log>", segment_s: float = 0.5,
              max_relative_std_error: float = 0.2, sigmas: float = 3.0) -> dict[str, str]:
     """`ehs identify` of a log's CSV text (GIL released): dict(identified_toml, fit_json, fit_csv)."""
+def replay(scenario: Scenario, log_csv: str, origin: str = "<log>", columns: Sequence[str] = ...,
+           adc: bool = False, nominal_times: bool = False) -> dict[str, Any]:
+    """`ehs replay` of a log's CSV text (GIL released): dict(files, rows, accepted, non_finite, ok)."""
 DrawRecord = tuple[int, list[float], str, str, dict[str, float]]
 """A Monte Carlo draw: (index, values per box range, outcome, message, metrics)."""
 def montecarlo_draws(text: str, origin: str, overrides: Sequence[tuple[str, str]], runs: int, seed: int,

@@ -33,6 +33,7 @@
 #include "ehs/results/output.hpp"
 #include "ehs/studies/sweep.hpp"
 #include "ehs/studies/tune_report.hpp"
+#include "ehs/studies/replay.hpp"
 #include "ehs/studies/runner.hpp"
 #include "ehs/results/trace_columns.hpp"
 #include "ehs/scenario/scenario.hpp"
@@ -391,6 +392,29 @@ py::dict identify_axis(const scenario::Scenario& s, const std::string& log_csv, 
   return d;
 }
 
+/// `ehs replay` of a log's CSV text: the files it writes (as text) and its counts.
+py::dict replay(const scenario::Scenario& s, const std::string& log_csv, const std::string& origin,
+                const std::vector<std::string>& columns, bool adc, bool nominal_times) {
+  studies::ReplayOptions o;
+  o.adc = adc;
+  o.nominal_times = nominal_times;
+  for (const auto& c : columns) studies::add_column_rename(o, c);
+  studies::ReplayResult r;
+  {
+    py::gil_scoped_release release;
+    r = studies::run_replay_text(s, log_csv, origin, o);
+  }
+  py::dict files;
+  for (const auto& f : r.files) files[py::str(f.relative_path)] = f.content;
+  py::dict d;
+  d["files"] = files;
+  d["rows"] = r.rows;
+  d["accepted"] = r.accepted;
+  d["non_finite"] = r.non_finite;
+  d["ok"] = r.ok();
+  return d;
+}
+
 // --- design tools ---------------------------------------------------------------------------
 
 /// The `ehs check` report of a scenario (and of the worst point of its file's box) as its --json text.
@@ -624,6 +648,10 @@ PYBIND11_MODULE(_core, m) {
         py::arg("max_relative_std_error") = identify::FitOptions{}.max_relative_std_error, py::arg("sigmas") = 3.0,
         "`ehs identify`: the log's CSV text fitted to the scenario's axis (GIL released); dict(identified_toml, "
         "fit_json, fit_csv) of the files the CLI writes.");
+  m.def("replay", &replay, py::arg("scenario"), py::arg("log_csv"), py::arg("origin") = "<log>",
+        py::arg("columns") = std::vector<std::string>{}, py::arg("adc") = false, py::arg("nominal_times") = false,
+        "`ehs replay`: the scenario's controller over the log's CSV text (GIL released); dict(files, rows, "
+        "accepted, non_finite, ok) with files the text of replay.csv, replay.columns.json, summary.json.");
   m.def("montecarlo_draws", &montecarlo_draws, py::arg("text"), py::arg("origin"), py::arg("overrides"),
         py::arg("runs"), py::arg("seed"), py::arg("threads") = 1, py::arg("first") = 0, py::arg("nominal") = true,
         "Draws first .. first+runs-1 of the Monte Carlo study of TOML text (GIL released): dict(keys, draws, "

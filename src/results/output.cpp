@@ -9,7 +9,10 @@
 #include <cstdint>
 #include <cstring>
 #include <sstream>
-#include <toml++/toml.h>
+#include <nlohmann/json.hpp>
+
+#include "ehs/results/json_text.hpp"
+#include "ehs/scenario/scenario.hpp"
 
 namespace ehs::results {
 
@@ -80,15 +83,13 @@ std::string trace_csv(const std::vector<sim::TraceRow>& trace, std::size_t colum
 }
 
 std::string JsonObject::dump() const {
-  toml::table t;
+  nlohmann::json t;  // keys sorted
   for (const auto& [k, v] : numbers) {
-    // JSON has no inf/nan: those are written as null by leaving them out of the numeric table.
-    if (std::isfinite(v)) t.insert(k, v);
+    // JSON has no inf/nan: a non-finite number is left out (docs/outputs.md).
+    if (std::isfinite(v)) t[k] = v;
   }
-  for (const auto& [k, v] : strings) t.insert(k, v);
-  std::ostringstream os;
-  os << toml::json_formatter{t};
-  return os.str() + "\n";
+  for (const auto& [k, v] : strings) t[k] = v;
+  return json_text(t);
 }
 
 JsonObject metrics_json(const analysis::TrackingMetrics& m, const sim::RunStats& stats,
@@ -106,6 +107,20 @@ JsonObject metrics_json(const analysis::TrackingMetrics& m, const sim::RunStats&
                {"rhs_evaluations", static_cast<double>(stats.rhs_evaluations)},
                {"wall_time_s", wall_time_s}};
   return j;
+}
+
+std::string keys_json() {
+  nlohmann::json arr = nlohmann::json::array();
+  for (const auto& k : scenario::scenario_keys()) {
+    nlohmann::json t{{"key", k.key},         {"unit", k.unit},   {"rule", k.rule},           {"meaning", k.meaning},
+                     {"default", k.default_value}, {"kind", k.kind}, {"lo_closed", k.lo_closed}, {"hi_closed", k.hi_closed},
+                     {"allow_inf", k.allow_inf}, {"text_rule", k.text_rule}, {"choices", k.choices}};
+    // JSON has no infinity: an absent bound is left out.
+    if (std::isfinite(k.lo)) t["lo"] = k.lo;
+    if (std::isfinite(k.hi)) t["hi"] = k.hi;
+    arr.push_back(std::move(t));
+  }
+  return json_text(arr);
 }
 
 }  // namespace ehs::results

@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "ehs/results/trace_columns.hpp"
 
-#include <sstream>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
-#include <toml++/toml.h>
+
+#include "ehs/results/json_text.hpp"
 
 #include "ehs/sim/recorder.hpp"
 
@@ -78,20 +79,9 @@ std::vector<TraceColumn> trace_columns(const scenario::Scenario& s) {
 }
 
 std::string trace_columns_json(const scenario::Scenario& s) {
-  toml::array cols;
-  for (const auto& c : trace_columns(s)) {
-    toml::table t;
-    t.insert("name", c.name);
-    t.insert("unit", c.unit);
-    t.insert("meaning", c.meaning);
-    cols.push_back(std::move(t));
-  }
-  toml::table root;
-  root.insert("file", "trace.csv");
-  root.insert("columns", std::move(cols));
-  std::ostringstream os;
-  os << toml::json_formatter{root};
-  return os.str() + "\n";
+  nlohmann::json cols = nlohmann::json::array();
+  for (const auto& c : trace_columns(s)) cols.push_back({{"name", c.name}, {"unit", c.unit}, {"meaning", c.meaning}});
+  return json_text(nlohmann::json{{"file", "trace.csv"}, {"columns", std::move(cols)}});
 }
 
 }  // namespace ehs::results

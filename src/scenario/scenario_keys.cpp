@@ -104,23 +104,4 @@ std::string keys_markdown() {
   return md;
 }
 
-std::string keys_json() {
-  toml::array arr;
-  for (const auto& k : scenario_keys()) {
-    toml::table t{{"key", k.key},         {"unit", k.unit},   {"rule", k.rule},           {"meaning", k.meaning},
-                  {"default", k.default_value}, {"kind", k.kind}, {"lo_closed", k.lo_closed}, {"hi_closed", k.hi_closed},
-                  {"allow_inf", k.allow_inf}, {"text_rule", k.text_rule}};
-    // JSON has no infinity: an absent bound is left out.
-    if (std::isfinite(k.lo)) t.insert("lo", k.lo);
-    if (std::isfinite(k.hi)) t.insert("hi", k.hi);
-    toml::array choices;
-    for (const auto& c : k.choices) choices.push_back(c);
-    t.insert("choices", std::move(choices));
-    arr.push_back(std::move(t));
-  }
-  std::ostringstream os;
-  os << toml::json_formatter{arr};
-  return os.str() + "\n";
-}
-
 }  // namespace ehs::scenario

@@ -4,8 +4,9 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <sstream>
-#include <toml++/toml.h>
+#include <nlohmann/json.hpp>
+
+#include "ehs/results/json_text.hpp"
 
 namespace ehs::studies {
 namespace {
@@ -76,16 +77,12 @@ std::string comparison_markdown(const scenario::Scenario& s, const std::vector<C
 }
 
 std::string comparison_json(const scenario::Scenario& s, const std::vector<ComparedRun>& runs) {
-  toml::table root;
-  root.insert("scenario", s.name);
-  root.insert("sample_time_s", s.axis.sample_time_s);
-  toml::array list;
+  nlohmann::json root{{"scenario", s.name}, {"sample_time_s", s.axis.sample_time_s}};
+  nlohmann::json list = nlohmann::json::array();
   for (const auto& r : runs) {
     const auto& m = r.metrics;
-    toml::table t;
-    t.insert("controller", r.scenario.controller.type);
-    t.insert("completed", m.completed);
-    if (!m.completed) t.insert("message", m.message);
+    nlohmann::json t{{"controller", r.scenario.controller.type}, {"completed", m.completed}};
+    if (!m.completed) t["message"] = m.message;
     // JSON has no NaN: an undefined value (e.g. the lag of a constant reference) is left out.
     const std::pair<const char*, double> numbers[] = {
         {"peak_error_m", m.peak_error_m},
@@ -99,14 +96,12 @@ std::string comparison_json(const scenario::Scenario& s, const std::vector<Compa
         {"duration_s", m.duration_s},
         {"wall_time_s", r.outcome.wall_time_s}};
     for (const auto& [k, v] : numbers) {
-      if (std::isfinite(v)) t.insert(k, v);
+      if (std::isfinite(v)) t[k] = v;
     }
     list.push_back(std::move(t));
   }
-  root.insert("controllers", std::move(list));
-  std::ostringstream os;
-  os << toml::json_formatter{root};
-  return os.str() + "\n";
+  root["controllers"] = std::move(list);
+  return results::json_text(root);
 }
 
 std::vector<results::OutputFile> comparison_files(const scenario::Scenario& s, const std::vector<ComparedRun>& runs,

@@ -9,10 +9,12 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 #include <toml++/toml.h>
 
+#include "ehs/results/json_text.hpp"
 #include "ehs/sim/sensors.hpp"
 
 namespace ehs::studies {
@@ -339,49 +341,38 @@ WorstCase worst_case_check(const std::string& path, const std::vector<scenario::
 }
 
 namespace {
-std::string jnum(double v) { return std::isfinite(v) ? exact(v) : std::string("null"); }
-std::string jstr(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    if (c == '\n') {
-      o += "\\n";
-      continue;
-    }
-    o += c;
-  }
-  return o + "\"";
-}
-std::string report_json(const analysis::SampledCheckReport& r) {
-  std::vector<std::string> reasons, rules;
-  for (const auto& x : r.reasons) reasons.push_back(jstr(x));
-  for (const auto& x : r.broken_rules) rules.push_back(jstr(x));
-  std::vector<std::string> ts, rs;
-  for (std::size_t i = 0; i < r.radii.size(); ++i) {
-    ts.push_back(jnum(r.times_s[i]));
-    rs.push_back(jnum(r.radii[i]));
-  }
-  return fmt::format(
-      "{{\"verdict\": {}, \"max_spectral_radius\": {}, \"time_of_max_s\": {}, \"median_spectral_radius\": {}, "
-      "\"delay_margin_s\": {}, \"gain_margin_low\": {}, \"gain_margin_high\": {}, \"max_current_mA\": {}, "
-      "\"rated_current_mA\": {}, \"saturated_samples\": {}, \"kd_bound_rad_s\": {}, \"sample_time_s\": {}, "
-      "\"trajectory_completed\": {}, \"steady_peak_error_m\": {}, \"reasons\": [{}], \"broken_rules\": [{}], "
-      "\"radius_times_s\": [{}], \"radius\": [{}]}}",
-      jstr(analysis::verdict_name(r.verdict)), jnum(r.max_spectral_radius), jnum(r.time_of_max_s),
-      jnum(r.median_spectral_radius), jnum(r.delay_margin_s), jnum(r.gain_margin_low), jnum(r.gain_margin_high),
-      jnum(r.max_current_mA), jnum(r.rated_current_mA), r.saturated_samples, jnum(r.kd_bound_rad_s),
-      jnum(r.sample_time_s), r.trajectory_completed ? "true" : "false", jnum(r.steady_peak_error_m),
-      fmt::join(reasons, ", "), fmt::join(rules, ", "), fmt::join(ts, ", "), fmt::join(rs, ", "));
+using J = nlohmann::ordered_json;  // a non-finite number is written as null (nlohmann-json's rule)
+J report_json(const analysis::SampledCheckReport& r) {
+  return {{"verdict", analysis::verdict_name(r.verdict)},
+          {"max_spectral_radius", r.max_spectral_radius},
+          {"time_of_max_s", r.time_of_max_s},
+          {"median_spectral_radius", r.median_spectral_radius},
+          {"delay_margin_s", r.delay_margin_s},
+          {"gain_margin_low", r.gain_margin_low},
+          {"gain_margin_high", r.gain_margin_high},
+          {"max_current_mA", r.max_current_mA},
+          {"rated_current_mA", r.rated_current_mA},
+          {"saturated_samples", r.saturated_samples},
+          {"kd_bound_rad_s", r.kd_bound_rad_s},
+          {"sample_time_s", r.sample_time_s},
+          {"trajectory_completed", r.trajectory_completed},
+          {"steady_peak_error_m", r.steady_peak_error_m},
+          {"reasons", r.reasons},
+          {"broken_rules", r.broken_rules},
+          {"radius_times_s", r.times_s},
+          {"radius", r.radii}};
 }
 }  // namespace
 
 std::string check_json(const scenario::Scenario& s, const analysis::SampledCheckReport& r, const WorstCase* worst) {
-  std::string out = fmt::format("{{\"scenario\": {}, \"check\": {}", jstr(s.name), report_json(r));
+  J out = {{"scenario", s.name}, {"check", report_json(r)}};
   if (worst) {
-    out += fmt::format(", \"worst_case\": {{\"combination\": {}, \"replay\": {}, \"points_evaluated\": {}, \"report\": {}}}",
-                       jstr(worst->worst_label), jstr(worst->replay), worst->points_evaluated, report_json(worst->worst));
+    out["worst_case"] = {{"combination", worst->worst_label},
+                         {"replay", worst->replay},
+                         {"points_evaluated", worst->points_evaluated},
+                         {"report", report_json(worst->worst)}};
   }
-  return out + "}\n";
+  return results::json_text(out);
 }
 
 std::string run_check_verdict(const scenario::Scenario& s, const sim::RunResult& run, std::string& warning) {
@@ -399,21 +390,11 @@ void add_check_verdict(std::vector<results::OutputFile>& files, const std::strin
   if (verdict.empty()) return;
   for (auto& f : files) {
     const std::string& n = f.relative_path;
-    if (n.size() >= 12 && n.compare(n.size() - 12, 12, "metrics.json") == 0) add_json_string(f.content, "check_verdict", verdict);
+    if (n.size() < 12 || n.compare(n.size() - 12, 12, "metrics.json") != 0) continue;
+    nlohmann::json j = nlohmann::json::parse(f.content);  // written by results::JsonObject: keys sorted
+    j["check_verdict"] = verdict;
+    f.content = results::json_text(j);
   }
-}
-
-void add_json_string(std::string& json, const std::string& key, const std::string& value) {
-  const auto close = json.rfind('}');
-  if (close == std::string::npos) return;
-  const auto last = json.find_last_not_of(" \t\r\n", close == 0 ? 0 : close - 1);
-  const bool empty = last == std::string::npos || json[last] == '{';
-  const std::size_t at = last == std::string::npos ? close : last + 1;
-  json.insert(at, std::string(empty ? "" : ",") + "\n    " + jstr(key) + " : " + jstr(value));
-  // drop the whitespace that stood between the last value and '}' (now after the insertion)
-  const auto brace = json.rfind('}');
-  const auto end_ins = json.rfind('\n', brace);
-  if (end_ins != std::string::npos && end_ins + 1 < brace) json.erase(end_ins + 1, brace - end_ins - 1);
 }
 
 }  // namespace ehs::studies

@@ -8,6 +8,9 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "ehs/results/csv.hpp"
+#include "ehs/results/json_text.hpp"
+
 namespace ehs::studies {
 
 std::vector<scenario::Override> effects_base() {
@@ -108,13 +111,6 @@ namespace {
 std::string um(double m) { return std::isfinite(m) ? fmt::format("{:.4g}", m * 1e6) : "-"; }
 std::string ms(double s) { return std::isfinite(s) ? fmt::format("{:.3g}", s * 1e3) : "-"; }
 
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-
 std::string markdown(const EffectsResult& r) {
   std::string md = "# Effects of a real axis on the design\n\n";
   md += fmt::format("Scenario `{}` on the two-chamber plant (docs/fidelity.md). Base: the plant in the limit of (6) "
@@ -153,17 +149,22 @@ std::string markdown(const EffectsResult& r) {
 }
 
 std::string csv(const EffectsResult& r) {
-  std::string out = "effect,controller,completed,steady_peak_error_m,peak_error_m,peak_current_mA,phase_lag_s\n";
+  results::CsvWriter out;
+  for (const char* h : {"effect", "controller", "completed", "steady_peak_error_m", "peak_error_m", "peak_current_mA",
+                        "phase_lag_s"}) {
+    out.cell(h);
+  }
+  out.end_row();
+  auto num = [](double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : std::string(); };
   for (const auto& row : r.rows) {
     for (std::size_t j = 0; j < row.runs.size(); ++j) {
       const auto& m = row.runs[j].metrics;
-      auto num = [](double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : std::string(); };
-      out += fmt::format("{},{},{},{},{},{},{}\n", csv_field(row.effect.name), csv_field(r.controllers[j]),
-                         m.completed ? "true" : "false", num(m.steady_peak_error_m), num(m.peak_error_m),
-                         num(m.peak_current_mA), num(m.phase_lag_s));
+      out.cell(row.effect.name).cell(r.controllers[j]).cell(m.completed ? "true" : "false");
+      out.cell(num(m.steady_peak_error_m)).cell(num(m.peak_error_m)).cell(num(m.peak_current_mA));
+      out.cell(num(m.phase_lag_s)).end_row();
     }
   }
-  return out;
+  return out.take();
 }
 
 std::string json(const EffectsResult& r) {
@@ -189,7 +190,7 @@ std::string json(const EffectsResult& r) {
     }
     j["effects"].push_back(std::move(e));
   }
-  return j.dump(2) + "\n";
+  return results::json_text(j);
 }
 
 }  // namespace

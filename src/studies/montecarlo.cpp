@@ -5,14 +5,16 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <sstream>
-#include <thread>
 
+#include "ehs/results/csv.hpp"
+#include "ehs/results/json_text.hpp"
+#include "ehs/studies/parallel.hpp"
 #include "ehs/studies/runner.hpp"
 
 namespace ehs::studies {
@@ -91,49 +93,20 @@ MonteCarloResult run_montecarlo(const std::string& file, const std::vector<scena
     r.draws[i].index = i;
     r.draws[i].values = draw_values(r.box, o.seed, i);
   }
-  std::atomic<std::size_t> next{0}, done{0};
-  auto worker = [&] {
-    for (std::size_t i = next++; i < o.runs; i = next++) {
-      DrawResult d = run_one(text, file, draw_overrides(r, r.draws[i]), o.keep_traces);
-      d.index = i;
-      d.values = std::move(r.draws[i].values);
-      r.draws[i] = std::move(d);
-      ++done;
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < r.threads; ++t) pool.emplace_back(worker);
-  if (o.progress) {
-    // The calling thread reports progress while the pool works, then joins the work itself.
-    std::thread reporter;
-    std::atomic<bool> stop{false};
-    reporter = std::thread([&] {
-      while (!stop.load()) {
-        o.progress(done.load(), o.runs);
-        std::this_thread::sleep_for(std::chrono::milliseconds(200));
-      }
-    });
-    worker();
-    for (auto& t : pool) t.join();
-    stop = true;
-    reporter.join();
-    o.progress(done.load(), o.runs);
-  } else {
-    worker();
-    for (auto& t : pool) t.join();
-  }
+  ParallelOptions po;
+  po.threads = r.threads;
+  po.progress = o.progress;
+  parallel_for(o.runs, po, [&](std::size_t i) {
+    DrawResult d = run_one(text, file, draw_overrides(r, r.draws[i]), o.keep_traces);
+    d.index = i;
+    d.values = std::move(r.draws[i].values);
+    r.draws[i] = std::move(d);
+  });
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }
 
 namespace {
-
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string o = "\"";
-  for (char c : s) o += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return o + "\"";
-}
 
 struct MetricDef {
   const char* name;
@@ -164,95 +137,98 @@ double pearson(const std::vector<double>& x, const std::vector<double>& y) {
   return sxx > 0 && syy > 0 ? sxy / std::sqrt(sxx * syy) : 0.0;
 }
 
-std::string jnum(double v) { return std::isfinite(v) ? fmt::format("{}", v) : std::string("null"); }
-
-}  // namespace
-
-std::vector<results::OutputFile> montecarlo_files(const MonteCarloResult& r) {
-  std::vector<results::OutputFile> files;
-  // runs.csv
-  std::string csv = "draw";
-  for (const auto& rg : r.box.ranges) csv += "," + rg.key;
-  for (const auto& m : kMetrics) csv += std::string(",") + m.name;
-  csv += ",outcome,message\n";
+std::string runs_csv(const MonteCarloResult& r) {
+  results::CsvWriter csv;
+  csv.cell("draw");
+  for (const auto& rg : r.box.ranges) csv.cell(rg.key);
+  for (const auto& m : kMetrics) csv.cell(m.name);
+  csv.cell("outcome").cell("message").end_row();
   for (const auto& d : r.draws) {
-    csv += fmt::format("{}", d.index);
-    for (double v : d.values) csv += "," + exact(v);
-    for (const auto& m : kMetrics) {
-      csv += "," + (d.outcome == DrawOutcome::Refused ? std::string() : exact(d.metrics.*m.member));
-    }
-    csv += std::string(",") + outcome_name(d.outcome) + "," + csv_field(d.message) + "\n";
+    csv.cell(fmt::format("{}", d.index));
+    for (double v : d.values) csv.cell(exact(v));
+    for (const auto& m : kMetrics) csv.cell(d.outcome == DrawOutcome::Refused ? std::string() : exact(d.metrics.*m.member));
+    csv.cell(outcome_name(d.outcome)).cell(d.message).end_row();
   }
-  files.push_back({"runs.csv", csv});
+  return csv.take();
+}
 
-  // Statistics over the draws that completed.
-  std::size_t counts[3] = {0, 0, 0};
-  for (const auto& d : r.draws) ++counts[static_cast<int>(d.outcome)];
+/// Statistics over the draws that completed: counts, columns, influence, the ten worst.
+struct Summary {
+  std::size_t counts[3] = {0, 0, 0};  ///< by DrawOutcome
   std::vector<const DrawResult*> ok;
-  for (const auto& d : r.draws) {
-    if (d.outcome == DrawOutcome::Ok) ok.push_back(&d);
-  }
-  auto column = [&](double analysis::TrackingMetrics::*m) {
+  /// (correlation of a range's value with log(steady peak error), range index), strongest first
+  std::vector<std::pair<double, std::size_t>> influence;
+  std::vector<const DrawResult*> worst;  ///< the ten worst completed by steady peak error
+  [[nodiscard]] std::vector<double> column(double analysis::TrackingMetrics::*m) const {
     std::vector<double> v;
     for (const auto* d : ok) v.push_back(d->metrics.*m);
     return v;
-  };
-  // Influence: correlation of each range's value with log(steady peak error), completed draws.
-  std::vector<std::pair<double, std::size_t>> infl;
-  {
-    std::vector<double> y;
-    for (const auto* d : ok) y.push_back(std::log(std::max(d->metrics.steady_peak_error_m, 1e-12)));
-    for (std::size_t j = 0; j < r.box.ranges.size(); ++j) {
-      std::vector<double> x;
-      for (const auto* d : ok) x.push_back(d->values[j]);
-      infl.emplace_back(pearson(x, y), j);
-    }
-    std::sort(infl.begin(), infl.end(), [](auto a, auto b) { return std::abs(a.first) > std::abs(b.first); });
   }
-  // The ten worst by steady peak error (diverged ones listed separately).
-  std::vector<const DrawResult*> worst = ok;
-  std::sort(worst.begin(), worst.end(), [](auto a, auto b) {
+};
+
+Summary summarise(const MonteCarloResult& r) {
+  Summary s;
+  for (const auto& d : r.draws) {
+    ++s.counts[static_cast<int>(d.outcome)];
+    if (d.outcome == DrawOutcome::Ok) s.ok.push_back(&d);
+  }
+  std::vector<double> y;
+  for (const auto* d : s.ok) y.push_back(std::log(std::max(d->metrics.steady_peak_error_m, 1e-12)));
+  for (std::size_t j = 0; j < r.box.ranges.size(); ++j) {
+    std::vector<double> x;
+    for (const auto* d : s.ok) x.push_back(d->values[j]);
+    s.influence.emplace_back(pearson(x, y), j);
+  }
+  std::sort(s.influence.begin(), s.influence.end(), [](auto a, auto b) { return std::abs(a.first) > std::abs(b.first); });
+  s.worst = s.ok;
+  std::sort(s.worst.begin(), s.worst.end(), [](auto a, auto b) {
     return a->metrics.steady_peak_error_m != b->metrics.steady_peak_error_m
                ? a->metrics.steady_peak_error_m > b->metrics.steady_peak_error_m
                : a->index < b->index;
   });
-  if (worst.size() > 10) worst.resize(10);
+  if (s.worst.size() > 10) s.worst.resize(10);
+  return s;
+}
 
-  std::string js = "{\n";
-  js += fmt::format("  \"file\": \"{}\",\n  \"runs\": {},\n  \"threads\": {},\n  \"wall_time_s\": {},\n", r.file,
-                    r.draws.size(), r.threads, jnum(r.wall_time_s));
-  js += fmt::format("  \"outcomes\": {{\"ok\": {}, \"diverged\": {}, \"refused\": {}}},\n", counts[0], counts[1], counts[2]);
-  js += fmt::format("  \"nominal\": {{\"outcome\": \"{}\", \"steady_peak_error_m\": {}, \"rms_error_m\": {}, "
-                    "\"max_abs_current_mA\": {}}},\n",
-                    outcome_name(r.nominal.outcome), jnum(r.nominal.metrics.steady_peak_error_m),
-                    jnum(r.nominal.metrics.rms_error_m), jnum(r.nominal.metrics.max_abs_current_mA));
+double max_of(const std::vector<double>& v) { return v.empty() ? std::nan("") : *std::max_element(v.begin(), v.end()); }
+
+std::string summary_json(const MonteCarloResult& r, const Summary& s) {
+  using J = nlohmann::ordered_json;  // a non-finite number is written as null (nlohmann-json's rule)
+  J js = {{"file", r.file},
+          {"runs", r.draws.size()},
+          {"threads", r.threads},
+          {"wall_time_s", r.wall_time_s},
+          {"outcomes", {{"ok", s.counts[0]}, {"diverged", s.counts[1]}, {"refused", s.counts[2]}}},
+          {"nominal", {{"outcome", outcome_name(r.nominal.outcome)},
+                       {"steady_peak_error_m", r.nominal.metrics.steady_peak_error_m},
+                       {"rms_error_m", r.nominal.metrics.rms_error_m},
+                       {"max_abs_current_mA", r.nominal.metrics.max_abs_current_mA}}}};
   for (const auto& [name, m] : {std::pair<const char*, double analysis::TrackingMetrics::*>{
                                     "steady_peak_error_m", &analysis::TrackingMetrics::steady_peak_error_m},
                                 {"rms_error_m", &analysis::TrackingMetrics::rms_error_m},
                                 {"max_abs_current_mA", &analysis::TrackingMetrics::max_abs_current_mA}}) {
-    const auto v = column(m);
-    js += fmt::format("  \"{}\": {{\"p50\": {}, \"p90\": {}, \"p99\": {}, \"max\": {}}},\n", name, jnum(percentile(v, 50)),
-                      jnum(percentile(v, 90)), jnum(percentile(v, 99)),
-                      jnum(v.empty() ? std::nan("") : *std::max_element(v.begin(), v.end())));
+    const auto v = s.column(m);
+    js[name] = {{"p50", percentile(v, 50)}, {"p90", percentile(v, 90)}, {"p99", percentile(v, 99)}, {"max", max_of(v)}};
   }
-  js += "  \"box\": [";
-  for (std::size_t j = 0; j < r.box.ranges.size(); ++j) {
-    const auto& g = r.box.ranges[j];
-    js += fmt::format("{}{{\"key\": \"{}\", \"distribution\": \"{}\", \"center\": {}, \"width\": {}}}", j ? ", " : "", g.key,
-                      g.distribution == Distribution::Uniform ? "uniform" : "normal", jnum(g.center), jnum(g.width));
+  J box = J::array(), influence = J::array();
+  for (const auto& g : r.box.ranges) {
+    box.push_back({{"key", g.key},
+                   {"distribution", g.distribution == Distribution::Uniform ? "uniform" : "normal"},
+                   {"center", g.center},
+                   {"width", g.width}});
   }
-  js += "],\n  \"influence\": [";
-  for (std::size_t j = 0; j < infl.size(); ++j) {
-    js += fmt::format("{}{{\"key\": \"{}\", \"correlation_with_log_steady_peak\": {}}}", j ? ", " : "",
-                      r.box.ranges[infl[j].second].key, jnum(infl[j].first));
+  for (const auto& [corr, j] : s.influence) {
+    influence.push_back({{"key", r.box.ranges[j].key}, {"correlation_with_log_steady_peak", corr}});
   }
-  js += "]\n}\n";
-  files.push_back({"summary.json", js});
+  js["box"] = std::move(box);
+  js["influence"] = std::move(influence);
+  return results::json_text(js);
+}
 
-  // summary.md
+std::string summary_md(const MonteCarloResult& r, const Summary& s) {
   const std::string dir = "replay";
   std::string md = fmt::format("# Monte Carlo: {}\n\n{} draws on {} threads in {:.2f} s; ok {}, diverged {}, refused {}.\n\n",
-                               r.file, r.draws.size(), r.threads, r.wall_time_s, counts[0], counts[1], counts[2]);
+                               r.file, r.draws.size(), r.threads, r.wall_time_s, s.counts[0], s.counts[1], s.counts[2]);
   md += fmt::format("Nominal (the scenario as given): steady peak error {:.4g} um ({}).\n\n",
                     r.nominal.metrics.steady_peak_error_m * 1e6, outcome_name(r.nominal.outcome));
   md += "| metric | p50 | p90 | p99 | max |\n|---|---|---|---|---|\n";
@@ -261,34 +237,44 @@ std::vector<results::OutputFile> montecarlo_files(const MonteCarloResult& r) {
             "steady peak error", &analysis::TrackingMetrics::steady_peak_error_m, 1e6, "um"},
         {"RMS error", &analysis::TrackingMetrics::rms_error_m, 1e6, "um"},
         {"peak current", &analysis::TrackingMetrics::max_abs_current_mA, 1.0, "mA"}}) {
-    const auto v = column(m);
+    const auto v = s.column(m);
     md += fmt::format("| {} [{}] | {:.4g} | {:.4g} | {:.4g} | {:.4g} |\n", name, unit, percentile(v, 50) * scale,
-                      percentile(v, 90) * scale, percentile(v, 99) * scale,
-                      (v.empty() ? std::nan("") : *std::max_element(v.begin(), v.end())) * scale);
+                      percentile(v, 90) * scale, percentile(v, 99) * scale, max_of(v) * scale);
   }
   md += "\nMost influential (correlation of the value with log steady peak error):";
-  for (std::size_t j = 0; j < std::min<std::size_t>(5, infl.size()); ++j) {
-    md += fmt::format(" {} {:+.2f}{}", r.box.ranges[infl[j].second].key, infl[j].first, j + 1 < std::min<std::size_t>(5, infl.size()) ? "," : ".");
+  const std::size_t shown = std::min<std::size_t>(5, s.influence.size());
+  for (std::size_t j = 0; j < shown; ++j) {
+    md += fmt::format(" {} {:+.2f}{}", r.box.ranges[s.influence[j].second].key, s.influence[j].first,
+                      j + 1 < shown ? "," : ".");
   }
   md += "\n\n## Diverged draws\n\n";
-  if (counts[1] == 0) md += "None.\n";
+  if (s.counts[1] == 0) md += "None.\n";
   for (const auto& d : r.draws) {
     if (d.outcome != DrawOutcome::Diverged) continue;
     md += fmt::format("- draw {}: {}\n\n      {}\n\n", d.index, d.message,
                       replay_line(r.file, draw_overrides(r, d), fmt::format("{}/{}", dir, d.index)));
   }
   md += "\n## The ten worst completed draws (steady peak error)\n\n";
-  for (const auto* d : worst) {
+  for (const auto* d : s.worst) {
     md += fmt::format("- draw {}: {:.4g} um\n\n      {}\n\n", d->index, d->metrics.steady_peak_error_m * 1e6,
                       replay_line(r.file, draw_overrides(r, *d), fmt::format("{}/{}", dir, d->index)));
   }
-  if (counts[2] > 0) {
+  if (s.counts[2] > 0) {
     md += "\n## Refused draws\n\n";
     for (const auto& d : r.draws) {
       if (d.outcome == DrawOutcome::Refused) md += fmt::format("- draw {}: {}\n", d.index, d.message);
     }
   }
-  files.push_back({"summary.md", md});
+  return md;
+}
+
+}  // namespace
+
+std::vector<results::OutputFile> montecarlo_files(const MonteCarloResult& r) {
+  const Summary s = summarise(r);
+  std::vector<results::OutputFile> files{{"runs.csv", runs_csv(r)},
+                                         {"summary.json", summary_json(r, s)},
+                                         {"summary.md", summary_md(r, s)}};
   for (const auto& d : r.draws) {
     if (!d.trace.empty()) files.push_back({fmt::format("traces/draw_{}.csv", d.index), results::trace_csv(d.trace)});
   }
@@ -315,20 +301,15 @@ MonteCarloResult run_montecarlo_text(const std::string& text, const std::string&
     r.draws[k].index = first + k;
     r.draws[k].values = draw_values(r.box, o.seed, first + k);
   }
-  std::atomic<std::size_t> next{0};
-  auto worker = [&] {
-    for (std::size_t k = next++; k < o.runs; k = next++) {
-      if (sim::stop_requested().load(std::memory_order_relaxed)) break;  // an interrupted host call
-      DrawResult d = run_one(text, origin, draw_overrides(r, r.draws[k]), o.keep_traces);
-      d.index = first + k;
-      d.values = std::move(r.draws[k].values);
-      r.draws[k] = std::move(d);
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < r.threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
+  ParallelOptions po;
+  po.threads = r.threads;
+  po.stop_on_request = true;  // an interrupted host call
+  parallel_for(o.runs, po, [&](std::size_t k) {
+    DrawResult d = run_one(text, origin, draw_overrides(r, r.draws[k]), o.keep_traces);
+    d.index = first + k;
+    d.values = std::move(r.draws[k].values);
+    r.draws[k] = std::move(d);
+  });
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }

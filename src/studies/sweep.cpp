@@ -3,17 +3,17 @@
 
 #include <fmt/format.h>
 
-#include <atomic>
 #include <cmath>
 #include <complex>
 #include <fstream>
 #include <limits>
 #include <sstream>
-#include <thread>
 
 #include "ehs/analysis/phase_lag.hpp"
 #include "ehs/analysis/tune.hpp"
+#include "ehs/results/csv.hpp"
 #include "ehs/studies/design.hpp"
+#include "ehs/studies/parallel.hpp"
 #include "ehs/studies/runner.hpp"
 #include "ehs/sim/run_budget.hpp"
 
@@ -145,31 +145,32 @@ SweepResult run_sweep(const std::string& file, const std::vector<scenario::Overr
       r.points.push_back(p);
     }
   }
-  std::atomic<std::size_t> next{0};
-  auto worker = [&] {
-    for (std::size_t i = next++; i < r.points.size(); i = next++) {
-      if (sim::stop_requested().load(std::memory_order_relaxed)) break;  // an interrupted host call
-      std::vector<scenario::Override> o = base;
-      o.push_back({key, exact(r.points[i].value)});
-      if (!key2.empty()) o.push_back({key2, exact(r.points[i].value2)});
-      SweepPoint p = run_point(text, file, o);
-      p.value = r.points[i].value;
-      p.value2 = r.points[i].value2;
-      r.points[i] = p;
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < std::max(1u, threads); ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
+  ParallelOptions po;
+  po.threads = threads;
+  po.stop_on_request = true;  // an interrupted host call
+  parallel_for(r.points.size(), po, [&](std::size_t i) {
+    std::vector<scenario::Override> o = base;
+    o.push_back({key, exact(r.points[i].value)});
+    if (!key2.empty()) o.push_back({key2, exact(r.points[i].value2)});
+    SweepPoint p = run_point(text, file, o);
+    p.value = r.points[i].value;
+    p.value2 = r.points[i].value2;
+    r.points[i] = p;
+  });
   return r;
 }
 
 std::vector<results::OutputFile> sweep_files(const SweepResult& r) {
   const bool two = !r.key2.empty();
-  std::string csv = r.key + (two ? "," + r.key2 : std::string()) +
-                    ",steady_peak_error_m,peak_error_m,rms_error_m,steady_rms_error_m,max_abs_current_mA,phase_lag_s,"
-                    "phase_lag_deg,error_to_amplitude,sensitivity_27_normalised,check_verdict,outcome,message\n";
+  results::CsvWriter csv;
+  csv.cell(r.key);
+  if (two) csv.cell(r.key2);
+  for (const char* h : {"steady_peak_error_m", "peak_error_m", "rms_error_m", "steady_rms_error_m", "max_abs_current_mA",
+                        "phase_lag_s", "phase_lag_deg", "error_to_amplitude", "sensitivity_27_normalised", "check_verdict",
+                        "outcome", "message"}) {
+    csv.cell(h);
+  }
+  csv.end_row();
   std::string md = fmt::format("# Sweep of {}{} on {}\n\n| {}{} | steady peak [um] | RMS [um] | max current [mA] | phase lag [deg] "
                                "| e / A | k1 k2 abs(E1/E3)(jw) of (27) | outcome |\n|---|{}---|---|---|---|---|---|---|\n",
                                r.key, two ? " and " + r.key2 : "", r.file, r.key, two ? " | " + r.key2 : "", two ? "---|" : "");
@@ -183,16 +184,19 @@ std::vector<results::OutputFile> sweep_files(const SweepResult& r) {
                                           : std::numeric_limits<double>::quiet_NaN();
     const bool ran = p.outcome != DrawOutcome::Refused;
     auto num = [&](double v) { return ran && std::isfinite(v) ? exact(v) : std::string(); };
-    csv += exact(p.value) + (two ? "," + exact(p.value2) : std::string()) + "," + num(p.metrics.steady_peak_error_m) + "," +
-           num(p.metrics.peak_error_m) + "," + num(p.metrics.rms_error_m) + "," + num(p.metrics.steady_rms_error_m) + "," +
-           num(p.metrics.max_abs_current_mA) + "," + num(p.phase_lag_s) + "," + num(lag_deg) + "," + num(ratio) + "," +
-           num(sens) + "," + p.check_verdict + "," + outcome_name(p.outcome) + ",\"" + p.message + "\"\n";
+    csv.cell(exact(p.value));
+    if (two) csv.cell(exact(p.value2));
+    for (double v : {p.metrics.steady_peak_error_m, p.metrics.peak_error_m, p.metrics.rms_error_m,
+                     p.metrics.steady_rms_error_m, p.metrics.max_abs_current_mA, p.phase_lag_s, lag_deg, ratio, sens}) {
+      csv.cell(num(v));
+    }
+    csv.cell(p.check_verdict).cell(outcome_name(p.outcome)).cell(p.message).end_row();
     md += fmt::format("| {}{} | {:.4g} | {:.4g} | {:.4g} | {:.3g} | {:.3g} | {:.3g} | {} |\n", p.value,
                       two ? fmt::format(" | {}", p.value2) : std::string(), p.metrics.steady_peak_error_m * 1e6,
                       p.metrics.rms_error_m * 1e6, p.metrics.max_abs_current_mA, lag_deg, ratio, sens,
                       outcome_name(p.outcome));
   }
-  return {{"sweep.csv", csv}, {"sweep.md", md}};
+  return {{"sweep.csv", csv.take()}, {"sweep.md", md}};
 }
 
 }  // namespace ehs::studies

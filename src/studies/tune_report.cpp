@@ -4,9 +4,13 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <complex>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
+
+#include "ehs/results/json_text.hpp"
 
 #include "ehs/scenario/scenario.hpp"
 #include "ehs/rt/discrete_hgeso.hpp"
@@ -21,17 +25,32 @@ std::string num(double v) {
   if (t.find_first_of(".eEn") == std::string::npos) t += ".0";
   return t;
 }
-/// A JSON number: the shortest round-trip text; a value that is not finite as a string ("inf").
-std::string jnum(double v) {
-  if (std::isfinite(v)) return fmt::format("{}", v);
-  return std::isnan(v) ? "\"nan\"" : (v > 0 ? "\"inf\"" : "\"-inf\"");
+/// A JSON number; a value that is not finite as a string ("inf", "-inf", "nan"; docs/outputs.md).
+nlohmann::ordered_json jnum(double v) {
+  if (std::isfinite(v)) return v;
+  return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
 }
 std::string cplx(std::complex<double> z) { return fmt::format("{:.6g}{:+.6g}i", z.real(), z.imag()); }
 }  // namespace
 
-TuneReport tune_report(const TuneRequest& q) {
+namespace {
+
+/// Everything a tune report shows, computed once.
+struct Design {
   model::PlantParams plant;
   double Ts = 1e-3, kappa = 0.5;
+  analysis::SensitivityGains sg;
+  rt::HgesoGains hg;
+  analysis::ObserverConditions oc;
+  std::array<double, 4> Lc{};
+  double kd = 0.0, fastest = 0.0;
+};
+
+/// The plant, Ts and kappa: the file's (if any), then the request's where given.
+void plant_and_sampling(const TuneRequest& q, Design& dz) {
+  model::PlantParams& plant = dz.plant;
+  double& Ts = dz.Ts;
+  double& kappa = dz.kappa;
   if (!q.file.empty()) {
     const scenario::Scenario s = scenario::load_scenario(q.file);
     const rt::HgesoControllerParams p = scenario::proposed_controller_params(s);
@@ -52,7 +71,33 @@ TuneReport tune_report(const TuneRequest& q) {
     d.kappa = kappa;
     if (auto e = d.validate(); !e.empty()) throw scenario::ScenarioError("tune: --kappa: " + e);
   }
-  analysis::SensitivityGains sg;
+}
+
+/// Gains that overflow (--wn 1e308: w_n^2 = inf) are not a design: refused, naming the gain.
+void check_finite(const TuneRequest& q, const Design& dz) {
+  const auto& [plant, Ts, kappa, sg, hg, oc, Lc, kd, fastest] = dz;
+  {
+    const std::pair<const char*, double> gains[] = {
+        {"k1", sg.k1_slow}, {"k2", sg.k2_fast}, {"k1 k2 = w_n^2", q.wn_rad_s * q.wn_rad_s},
+        {"k1 + k2 = 2 zeta w_n", 2 * q.zeta * q.wn_rad_s}, {"observer Lc1", Lc[0]}, {"observer Lc2", Lc[1]},
+        {"observer Lc3", Lc[2]}, {"observer Lc4", Lc[3]}, {"l1", hg.l[0]}, {"l2", hg.l[1]}, {"l3", hg.l[2]},
+        {"l4", hg.l[3]}, {"lambda_max(P_eta)", oc.lambda_max_P}, {"gamma_A1", oc.gamma_A1}, {"gamma_phi", oc.gamma_phi}};
+    for (const auto& [name, v] : gains) {
+      if (!std::isfinite(v)) {
+        throw scenario::ScenarioError(fmt::format("tune: --wn {} rad/s, --zeta {}, --observer-bandwidth {} rad/s, --epsilon {} "
+                                            "give {} = {}: not finite (the settings are out of any useful range)",
+                                            q.wn_rad_s, q.zeta, q.observer_bandwidth_rad_s, q.epsilon, name, v));
+      }
+    }
+  }
+}
+
+Design design_of(const TuneRequest& q) {
+  Design dz;
+  plant_and_sampling(q, dz);
+  const model::PlantParams& plant = dz.plant;
+  const double Ts = dz.Ts, kappa = dz.kappa;
+  analysis::SensitivityGains& sg = dz.sg;
   try {
     sg = analysis::sensitivity_gains(q.wn_rad_s, q.zeta);
   } catch (const std::invalid_argument& e) {
@@ -69,10 +114,10 @@ TuneReport tune_report(const TuneRequest& q) {
   p.kappa = kappa;
   p.observer.bandwidth_rad_s = q.observer_bandwidth_rad_s;
   if (auto e = p.validate(); !e.empty()) throw scenario::ScenarioError("tune: " + e);
-  const rt::HgesoGains hg = rt::HgesoGains::from_bandwidth(q.observer_bandwidth_rad_s, q.epsilon);
-  analysis::ObserverConditions oc;
+  dz.hg = rt::HgesoGains::from_bandwidth(q.observer_bandwidth_rad_s, q.epsilon);
+  analysis::ObserverConditions& oc = dz.oc;
   try {
-    oc = analysis::observer_conditions(plant, hg, q.range);
+    oc = analysis::observer_conditions(plant, dz.hg, q.range);
   } catch (const std::invalid_argument& e) {
     throw scenario::ScenarioError(std::string("tune: ") + e.what());
   }
@@ -80,24 +125,16 @@ TuneReport tune_report(const TuneRequest& q) {
   dp.bandwidth_rad_s = q.observer_bandwidth_rad_s;
   const rt::DiscreteHgeso dobs(model::derive_coefficients(plant), dp, Ts);
   const auto Lc = dobs.gains();
-  const double kd = p.kd_bound_rad_s();
-  const double fastest = std::max(sg.k2_fast, q.k3 + kd);
+  std::copy(Lc.begin(), Lc.end(), dz.Lc.begin());
+  dz.kd = p.kd_bound_rad_s();
+  dz.fastest = std::max(sg.k2_fast, q.k3 + dz.kd);
 
-  // Gains that overflow (--wn 1e308: w_n^2 = inf) are not a design: refused, naming the gain.
-  {
-    const std::pair<const char*, double> gains[] = {
-        {"k1", sg.k1_slow}, {"k2", sg.k2_fast}, {"k1 k2 = w_n^2", q.wn_rad_s * q.wn_rad_s},
-        {"k1 + k2 = 2 zeta w_n", 2 * q.zeta * q.wn_rad_s}, {"observer Lc1", Lc[0]}, {"observer Lc2", Lc[1]},
-        {"observer Lc3", Lc[2]}, {"observer Lc4", Lc[3]}, {"l1", hg.l[0]}, {"l2", hg.l[1]}, {"l3", hg.l[2]},
-        {"l4", hg.l[3]}, {"lambda_max(P_eta)", oc.lambda_max_P}, {"gamma_A1", oc.gamma_A1}, {"gamma_phi", oc.gamma_phi}};
-    for (const auto& [name, v] : gains) {
-      if (!std::isfinite(v)) {
-        throw scenario::ScenarioError(fmt::format("tune: --wn {} rad/s, --zeta {}, --observer-bandwidth {} rad/s, --epsilon {} "
-                                            "give {} = {}: not finite (the settings are out of any useful range)",
-                                            q.wn_rad_s, q.zeta, q.observer_bandwidth_rad_s, q.epsilon, name, v));
-      }
-    }
-  }
+  check_finite(q, dz);
+  return dz;
+}
+
+std::string design_toml(const TuneRequest& q, const Design& dz) {
+  const auto& [plant, Ts, kappa, sg, hg, oc, Lc, kd, fastest] = dz;
   std::string t;
   t += fmt::format("# ehs tune: Section III steps 1-6 with w_n = {} rad/s, zeta = {}\n", q.wn_rad_s, q.zeta);
   t += fmt::format("# (28): k1 k2 = w_n^2 = {:.6g}, k1 + k2 = 2 zeta w_n = {:.6g}. Two solutions: (k1, k2) = "
@@ -125,29 +162,38 @@ TuneReport tune_report(const TuneRequest& q) {
                    oc.gamma_A1, oc.gamma_phi, q.range.max_current_mA, q.range.max_load_pressure_fraction);
   t += fmt::format("# (49) with theta = 1/2: epsilon < {:.6g}: {} for epsilon = {} (largest epsilon with these l_i: {:.6g})\n",
                    oc.epsilon_bound, oc.satisfied ? "satisfied" : "NOT satisfied", q.epsilon, oc.epsilon_max);
+  return t;
+}
+
+std::string design_json(const TuneRequest& q, const Design& dz) {
+  const auto& [plant, Ts, kappa, sg, hg, oc, Lc, kd, fastest] = dz;
+  using J = nlohmann::ordered_json;
+  J P = J::array(), eig = J::array();
+  for (std::size_t i = 0; i < 16; ++i) P.push_back(jnum(oc.P_eta[i]));
+  for (const auto& z : oc.eig_A_eta) eig.push_back(J::array({jnum(z.real()), jnum(z.imag())}));
+  const J j = {{"wn_rad_s", jnum(q.wn_rad_s)}, {"zeta", jnum(q.zeta)}, {"k1", jnum(sg.k1_slow)},
+               {"k2", jnum(sg.k2_fast)}, {"k1_alt", jnum(sg.k1_alt)}, {"k2_alt", jnum(sg.k2_alt)},
+               {"k3", jnum(q.k3)}, {"k4", jnum(q.k4)}, {"v", jnum(q.v)}, {"sample_time_s", jnum(Ts)},
+               {"kappa", jnum(kappa)}, {"kd_bound_rad_s", jnum(kd)},
+               {"observer_bandwidth_rad_s", jnum(q.observer_bandwidth_rad_s)},
+               {"discrete_gains", {jnum(Lc[0]), jnum(Lc[1]), jnum(Lc[2]), jnum(Lc[3])}},
+               {"l", {jnum(hg.l[0]), jnum(hg.l[1]), jnum(hg.l[2]), jnum(hg.l[3])}},
+               {"epsilon", jnum(hg.epsilon)}, {"eig_A_eta", eig}, {"P_eta", P},
+               {"lambda_max_P_eta", jnum(oc.lambda_max_P)}, {"gamma_A1", jnum(oc.gamma_A1)},
+               {"gamma_phi", jnum(oc.gamma_phi)}, {"epsilon_bound", jnum(oc.epsilon_bound)},
+               {"bound_satisfied", oc.satisfied}, {"epsilon_max", jnum(oc.epsilon_max)},
+               {"operating_range", {{"max_current_mA", jnum(q.range.max_current_mA)},
+                                    {"max_load_pressure_fraction", jnum(q.range.max_load_pressure_fraction)}}}};
+  return results::json_text(j);
+}
+
+}  // namespace
+
+TuneReport tune_report(const TuneRequest& q) {
+  const Design dz = design_of(q);
   TuneReport rep;
-  rep.toml = t;
-  {
-    std::string P;
-    for (std::size_t i = 0; i < 16; ++i) P += (i ? ", " : "") + jnum(oc.P_eta[i]);
-    rep.json = fmt::format(
-        "{{\"wn_rad_s\": {}, \"zeta\": {}, \"k1\": {}, \"k2\": {}, \"k1_alt\": {}, \"k2_alt\": {}, \"k3\": {}, "
-        "\"k4\": {}, \"v\": {}, \"sample_time_s\": {}, \"kappa\": {}, \"kd_bound_rad_s\": {}, "
-        "\"observer_bandwidth_rad_s\": {}, \"discrete_gains\": [{}, {}, {}, {}], \"l\": [{}, {}, {}, {}], "
-        "\"epsilon\": {}, \"eig_A_eta\": [{}], \"P_eta\": [{}], \"lambda_max_P_eta\": {}, \"gamma_A1\": {}, "
-        "\"gamma_phi\": {}, \"epsilon_bound\": {}, \"bound_satisfied\": {}, \"epsilon_max\": {}, "
-        "\"operating_range\": {{\"max_current_mA\": {}, \"max_load_pressure_fraction\": {}}}}}\n",
-        jnum(q.wn_rad_s), jnum(q.zeta), jnum(sg.k1_slow), jnum(sg.k2_fast), jnum(sg.k1_alt), jnum(sg.k2_alt), jnum(q.k3),
-        jnum(q.k4), jnum(q.v), jnum(Ts), jnum(kappa), jnum(kd), jnum(q.observer_bandwidth_rad_s), jnum(Lc[0]),
-        jnum(Lc[1]), jnum(Lc[2]), jnum(Lc[3]), jnum(hg.l[0]), jnum(hg.l[1]), jnum(hg.l[2]), jnum(hg.l[3]),
-        jnum(hg.epsilon),
-        fmt::format("[{}, {}], [{}, {}], [{}, {}], [{}, {}]", jnum(oc.eig_A_eta[0].real()), jnum(oc.eig_A_eta[0].imag()),
-                    jnum(oc.eig_A_eta[1].real()), jnum(oc.eig_A_eta[1].imag()), jnum(oc.eig_A_eta[2].real()),
-                    jnum(oc.eig_A_eta[2].imag()), jnum(oc.eig_A_eta[3].real()), jnum(oc.eig_A_eta[3].imag())),
-        P, jnum(oc.lambda_max_P), jnum(oc.gamma_A1), jnum(oc.gamma_phi), jnum(oc.epsilon_bound),
-        oc.satisfied ? "true" : "false", jnum(oc.epsilon_max), jnum(q.range.max_current_mA),
-        jnum(q.range.max_load_pressure_fraction));
-  }
+  rep.toml = design_toml(q, dz);
+  rep.json = design_json(q, dz);
   return rep;
 }
 

@@ -50,6 +50,9 @@ struct JsonObject {
 [[nodiscard]] JsonObject metrics_json(const analysis::TrackingMetrics& m, const sim::RunStats& stats,
                                       const std::string& scenario_name, double wall_time_s);
 
+/// `ehs keys --json`: every scenario key with its unit, rule, default and bounds (a JSON array).
+[[nodiscard]] std::string keys_json();
+
 /// A file to write: name relative to the destination directory (may contain '/'), and content:
 /// `write` if set (it streams the bytes straight into the staged file), else `content`.
 struct OutputFile {

@@ -72,7 +72,6 @@ struct KeyInfo {
 /// Markdown reference of all keys (docs/scenario-keys.md is this text).
 [[nodiscard]] std::string keys_markdown();
 /// The same as JSON: an array of objects with every KeyInfo field (for tools and tests).
-[[nodiscard]] std::string keys_json();
 /// docs/input-rules.md: every key with its rule, a value that breaks it and the message that gives
 /// (obtained by loading it), plus the rules between settings (input_rules.cpp).
 [[nodiscard]] std::string input_rules_markdown();

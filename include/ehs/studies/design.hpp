@@ -99,6 +99,5 @@ struct WorstCase {
 void add_check_verdict(std::vector<results::OutputFile>& files, const std::string& verdict);
 
 /// Adds "key": "value" to a flat JSON object's text (metrics.json).
-void add_json_string(std::string& json, const std::string& key, const std::string& value);
 
 }  // namespace ehs::studies
