@@ -105,6 +105,61 @@ std::string summary_markdown(const std::vector<SummaryRow>& rows, const std::vec
   return md;
 }
 
+// A scenario of the reproduction: a single run, or a comparison of controllers.
+struct Item {
+  scenario::Scenario s;
+  std::vector<std::string> types;  ///< compare.controllers, parsed; empty: a single run
+};
+
+/// Every scenario of the directory, loaded and checked first: bad input stops the reproduction
+/// before anything runs or is written.
+std::vector<Item> load_items(const std::string& dir) {
+  std::vector<fs::path> files;
+  if (!fs::is_directory(dir)) throw scenario::ScenarioError("--scenarios " + dir + ": not a directory");
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() == ".toml") files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw scenario::ScenarioError("--scenarios " + dir + ": no .toml files");
+  std::vector<Item> items;
+  for (const auto& f : files) {
+    Item it{scenario::load_scenario(f.string()), {}};
+    if (!it.s.compare.controllers.empty()) it.types = scenario::parse_controller_list(it.s.compare.controllers);
+    items.push_back(std::move(it));
+  }
+  return items;
+}
+
+/// Runs one item (printing its lines); its files, or nothing if a single run diverged.
+std::optional<std::vector<results::OutputFile>> reproduce_item(const Item& item, const std::string& step,
+                                                               std::vector<SummaryRow>& rows,
+                                                               std::vector<std::string>& comparisons) {
+  const scenario::Scenario& s = item.s;
+  if (!item.types.empty()) {
+    fmt::print("{} {}: comparing {} controllers ({})\n", step, s.name, item.types.size(), s.compare.controllers);
+    const auto runs = studies::compare_controllers(s, item.types);
+    for (const auto& r : runs) {
+      const std::string& c = r.scenario.controller.type;
+      fmt::print("      {:<18} steady peak error {:9.3f} um  max |u| {:6.2f} mA  ({:.0f} ms){}\n", c,
+                 r.outcome.metrics.steady_peak_error_m * 1e6, r.outcome.metrics.max_abs_current_mA,
+                 r.outcome.wall_time_s * 1e3, r.metrics.completed ? "" : "  (stopped: " + r.metrics.message + ")");
+      rows.push_back({s.name + "/" + c, s.description, r.outcome.metrics, r.outcome.wall_time_s});
+    }
+    comparisons.push_back(s.name);
+    return studies::comparison_files(s, runs, s.name + "/");
+  }
+  fmt::print("{} {}: {}\n", step, s.name, s.description);
+  const studies::RunOutcome o = studies::run_scenario(s);
+  if (o.result.status == sim::RunStatus::Diverged) {
+    fmt::print(stderr, "ehs: {}: {}\n", s.name, o.result.message);
+    return std::nullopt;
+  }
+  fmt::print("      steady peak error {:9.3f} um  max |u| {:6.2f} mA  (simulation {:.0f} ms)\n",
+             o.metrics.steady_peak_error_m * 1e6, o.metrics.max_abs_current_mA, o.wall_time_s * 1e3);
+  rows.push_back({s.name, s.description, o.metrics, o.wall_time_s});
+  return studies::run_files(s, o, s.name + "/");
+}
+
 }  // namespace
 
 void add_reproduce_command(CLI::App& app, Runner& run) {
@@ -124,27 +179,7 @@ void add_reproduce_command(CLI::App& app, Runner& run) {
       using clock = std::chrono::steady_clock;
       const auto t_start = clock::now();
       const auto secs_since = [](clock::time_point t0) { return std::chrono::duration<double>(clock::now() - t0).count(); };
-      std::vector<fs::path> files;
-      if (!fs::is_directory(opt->scenarios)) {
-        throw scenario::ScenarioError("--scenarios " + opt->scenarios + ": not a directory");
-      }
-      for (const auto& e : fs::directory_iterator(opt->scenarios)) {
-        if (e.path().extension() == ".toml") files.push_back(e.path());
-      }
-      std::sort(files.begin(), files.end());
-      if (files.empty()) throw scenario::ScenarioError("--scenarios " + opt->scenarios + ": no .toml files");
-      // Every scenario loaded and checked first: bad input stops the reproduction before anything
-      // runs or is written.
-      struct Item {
-        scenario::Scenario s;
-        std::vector<std::string> types;  ///< compare.controllers, parsed; empty: a single run
-      };
-      std::vector<Item> items;
-      for (const auto& f : files) {
-        Item it{scenario::load_scenario(f.string()), {}};
-        if (!it.s.compare.controllers.empty()) it.types = scenario::parse_controller_list(it.s.compare.controllers);
-        items.push_back(std::move(it));
-      }
+      const std::vector<Item> items = load_items(opt->scenarios);
       results::Publication pub(opt->out);  // checks --out; staging directory beside it (ehs/results/publication.hpp)
       // The plotting process starts now, so that its imports overlap the simulations; it draws
       // each scenario's figures as soon as its files are written (plot_stream.hpp).
@@ -169,34 +204,9 @@ void add_reproduce_command(CLI::App& app, Runner& run) {
         const scenario::Scenario& s = items[i].s;
         const auto t0 = clock::now();
         const std::string step = fmt::format("[{}/{}]", i + 1, n);
-        std::vector<results::OutputFile> out;
-        if (!items[i].types.empty()) {
-          const auto& types = items[i].types;
-          fmt::print("{} {}: comparing {} controllers ({})\n", step, s.name, types.size(), s.compare.controllers);
-          const auto runs = studies::compare_controllers(s, types);
-          for (const auto& r : runs) {
-            const std::string& c = r.scenario.controller.type;
-            fmt::print("      {:<18} steady peak error {:9.3f} um  max |u| {:6.2f} mA  ({:.0f} ms){}\n", c,
-                       r.outcome.metrics.steady_peak_error_m * 1e6, r.outcome.metrics.max_abs_current_mA,
-                       r.outcome.wall_time_s * 1e3,
-                       r.metrics.completed ? "" : "  (stopped: " + r.metrics.message + ")");
-            rows.push_back({s.name + "/" + c, s.description, r.outcome.metrics, r.outcome.wall_time_s});
-          }
-          out = studies::comparison_files(s, runs, s.name + "/");
-          comparisons.push_back(s.name);
-        } else {
-          fmt::print("{} {}: {}\n", step, s.name, s.description);
-          const studies::RunOutcome o = studies::run_scenario(s);
-          if (o.result.status == sim::RunStatus::Diverged) {
-            fmt::print(stderr, "ehs: {}: {}\n", s.name, o.result.message);
-            return kExitDiverged;  // the plotting process is stopped, the staging directory removed
-          }
-          fmt::print("      steady peak error {:9.3f} um  max |u| {:6.2f} mA  (simulation {:.0f} ms)\n",
-                     o.metrics.steady_peak_error_m * 1e6, o.metrics.max_abs_current_mA, o.wall_time_s * 1e3);
-          out = studies::run_files(s, o, s.name + "/");
-          rows.push_back({s.name, s.description, o.metrics, o.wall_time_s});
-        }
-        pub.write(out);
+        const auto out = reproduce_item(items[i], step, rows, comparisons);
+        if (!out) return kExitDiverged;  // the plotting process is stopped, the staging directory removed
+        pub.write(*out);
         if (plots) plots->ready(s.name);
         fmt::print("{} {}: done in {:.2f} s (files written{})\n", step, s.name, secs_since(t0),
                    plots ? ", figures queued" : "");

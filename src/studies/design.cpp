@@ -55,6 +55,10 @@ McRange make_range(const scenario::Scenario& s, const std::string& key, Distribu
 
 double uniform01(std::mt19937_64& g) { return static_cast<double>(g() >> 11) * 0x1.0p-53; }
 
+}  // namespace
+
+std::string exact(double v) { return fmt::format("{}", v); }
+
 std::string shell_quote(const std::string& s) {
   if (s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._-+=/:,") == std::string::npos) {
     return s;
@@ -64,9 +68,6 @@ std::string shell_quote(const std::string& s) {
   return out + "'";
 }
 
-}  // namespace
-
-std::string exact(double v) { return fmt::format("{}", v); }
 
 double scenario_number(const scenario::Scenario& s, const std::string& key) {
   // Through the resolved scenario's TOML: one generic path for every key, no member reads.
@@ -219,125 +220,6 @@ analysis::SampledCheckReport quick_check(const scenario::Scenario& s, const sim:
   scenario::Scenario horizon = s;
   horizon.sim.run.duration_s = std::min(s.sim.run.duration_s, kQuickCheckHorizon_s);
   return analysis::check_sampled_loop(scenario::proposed_controller_params(horizon), scenario::sampled_spec(horizon), o);
-}
-
-WorstCase worst_case_check(const std::string& path, const std::vector<scenario::Override>& overrides, std::size_t random_points,
-                           std::uint64_t seed) {
-  if (random_points > kMaxRandomPoints) {
-    throw scenario::ScenarioError(fmt::format("random points (--random-points) = {}: must be in [0, {}]", random_points,
-                                    kMaxRandomPoints));
-  }
-  const scenario::Scenario base = scenario::load_scenario(path, overrides);
-  const McBox box = load_montecarlo_box(path, base);
-  // The whole search runs under the scenario's wall-time budget (sim.max_wall_time_s).
-  std::size_t w_points_so_far = 0;
-  const auto t_start = std::chrono::steady_clock::now();
-  const double budget_s = base.sim.run.max_wall_time_s;
-  auto remaining_s = [&](bool spent = false) {
-    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-    if (spent || el > budget_s) {
-      throw analysis::CheckBudgetSpent(fmt::format(
-          "check --worst-case: wall-time budget spent after {:.3g} s and {} points (sim.max_wall_time_s = {} s)", el,
-          w_points_so_far, budget_s));
-    }
-    return budget_s - el;
-  };
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
-  analysis::SampledCheckOptions quick;
-  quick.margins = false;
-  quick.points = 100;
-  quick.window = 1;
-  quick.simulate = false;  // the radius along the reference needs no simulation
-  auto score = [](const analysis::SampledCheckReport& r) {
-    return r.trajectory_completed ? r.max_spectral_radius : std::numeric_limits<double>::infinity();
-  };
-  WorstCase w;
-  double worst_score = -1.0;
-  std::vector<scenario::Override> worst_o;
-  auto evaluate = [&](const std::vector<double>& values) {
-    std::vector<scenario::Override> o = overrides;
-    const std::vector<scenario::Override> d = as_overrides(box, values);
-    o.insert(o.end(), d.begin(), d.end());
-    ++w.points_evaluated;
-    w_points_so_far = w.points_evaluated;
-    double sc = std::numeric_limits<double>::infinity();
-    try {
-      const scenario::Scenario s = scenario::parse_scenario(text, path, o);
-      analysis::SampledCheckOptions q = quick;
-      q.max_wall_time_s = remaining_s();
-      sc = score(check_scenario(s, q));
-    } catch (const analysis::CheckBudgetSpent&) {
-      remaining_s(true);  // the search's budget, named as such
-    } catch (const scenario::ScenarioError&) {
-      // a refused combination (e.g. a parameter out of its rule) is not a design point
-      return -1.0;
-    }
-    if (sc > worst_score) {
-      worst_score = sc;
-      worst_o = d;
-    }
-    return sc;
-  };
-  std::vector<double> center;
-  for (const auto& r : box.ranges) center.push_back(r.center);
-  auto end_of = [](const McRange& r, int sign) {
-    return r.center + sign * (r.distribution == Distribution::Normal ? 2.0 : 1.0) * r.width;
-  };
-  // One at a time: the influence of each key.
-  std::vector<std::pair<double, std::size_t>> influence;
-  for (std::size_t j = 0; j < box.ranges.size(); ++j) {
-    if (box.ranges[j].width == 0.0) continue;
-    double m = 0.0;
-    for (int sign : {-1, 1}) {
-      std::vector<double> v = center;
-      v[j] = end_of(box.ranges[j], sign);
-      m = std::max(m, evaluate(v));
-    }
-    influence.emplace_back(m, j);
-  }
-  std::sort(influence.begin(), influence.end(), [](auto a, auto b) { return a.first > b.first; });
-  const std::size_t nv = std::min<std::size_t>(5, influence.size());
-  for (std::size_t i = 0; i < nv; ++i) w.vertex_keys.push_back(box.ranges[influence[i].second].key);
-  for (std::size_t mask = 0; mask < (std::size_t{1} << nv); ++mask) {
-    std::vector<double> v = center;
-    for (std::size_t i = 0; i < nv; ++i) v[influence[i].second] = end_of(box.ranges[influence[i].second], (mask >> i) & 1 ? 1 : -1);
-    evaluate(v);
-    ++w.vertices;
-  }
-  std::mt19937_64 g(sim::stream_seed(seed, 0x5eed));
-  for (std::size_t i = 0; i < random_points; ++i) {
-    std::vector<double> v = center;
-    for (std::size_t j = 0; j < box.ranges.size(); ++j) {
-      const double u = static_cast<double>(g() >> 11) * 0x1.0p-53;
-      v[j] = end_of(box.ranges[j], -1) + (end_of(box.ranges[j], 1) - end_of(box.ranges[j], -1)) * u;
-    }
-    evaluate(v);
-    ++w.random_points;
-  }
-  std::vector<scenario::Override> o = overrides;
-  o.insert(o.end(), worst_o.begin(), worst_o.end());
-  {
-    analysis::SampledCheckOptions full;
-    full.max_wall_time_s = remaining_s();
-    try {
-      w.worst = check_scenario(scenario::parse_scenario(text, path, o), full);
-    } catch (const analysis::CheckBudgetSpent&) {
-      remaining_s(true);
-    }
-  }
-  w.worst_overrides = worst_o;
-  std::vector<std::string> parts;
-  for (std::size_t j = 0; j < worst_o.size(); ++j) {
-    if (std::stod(worst_o[j].value) != box.ranges[j].center) parts.push_back(worst_o[j].key + "=" + worst_o[j].value);
-  }
-  w.worst_label = parts.empty() ? "the center of the box" : fmt::format("{}", fmt::join(parts, ", "));
-  std::string line = "ehs check " + shell_quote(path);
-  for (const auto& x : o) line += " --set " + shell_quote(x.key + "=" + x.value);
-  w.replay = line;
-  return w;
 }
 
 namespace {

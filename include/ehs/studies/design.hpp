@@ -59,6 +59,8 @@ struct McBox {
 [[nodiscard]] std::vector<scenario::Override> as_overrides(const McBox& box, const std::vector<double>& values);
 
 /// `ehs run FILE --set k=v ... --out DIR` for the overrides (shell-quoted where needed).
+/// `s` as one POSIX shell word (quoted only if it needs it), for the replay lines the studies print.
+[[nodiscard]] std::string shell_quote(const std::string& s);
 [[nodiscard]] std::string replay_line(const std::string& file, const std::vector<scenario::Override>& overrides,
                                       const std::string& out_dir);
 
