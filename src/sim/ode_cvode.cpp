@@ -76,6 +76,29 @@ std::size_t count(void* mem, int (*get)(void*, long*)) {
   return get(mem, &v) == CV_SUCCESS && v > 0 ? static_cast<std::size_t>(v) : 0;
 }
 
+/// CvodeSettings (docs/continuous-simulation.md) on the solver `m`.
+void apply_settings(void* m, const CvodeSettings& settings) {
+  check_setup(CVodeSetMaxOrd(m, static_cast<int>(settings.max_order)), "CVodeSetMaxOrd");
+  check_setup(CVodeSetStabLimDet(m, settings.stability_limit_detection ? SUNTRUE : SUNFALSE), "CVodeSetStabLimDet");
+  check_setup(CVodeSetMaxNonlinIters(m, static_cast<int>(settings.max_nonlinear_iterations)), "CVodeSetMaxNonlinIters");
+  check_setup(CVodeSetJacEvalFrequency(m, static_cast<long>(settings.jacobian_every_steps)), "CVodeSetJacEvalFrequency");
+  check_setup(CVodeSetLSetupFrequency(m, static_cast<long>(settings.setup_every_steps)), "CVodeSetLSetupFrequency");
+  if (settings.max_step_s > 0.0) check_setup(CVodeSetMaxStep(m, settings.max_step_s), "CVodeSetMaxStep");
+  if (settings.initial_step_s > 0.0) check_setup(CVodeSetInitStep(m, settings.initial_step_s), "CVodeSetInitStep");
+}
+
+/// CVODE's counters after the run.
+void read_stats(void* m, CvodeStats& stats) {
+  stats.steps = count(m, CVodeGetNumSteps);
+  stats.rhs_evaluations = count(m, CVodeGetNumRhsEvals) + count(m, CVodeGetNumLinRhsEvals);
+  stats.jacobian_evaluations = count(m, CVodeGetNumJacEvals);
+  stats.newton_iterations = count(m, CVodeGetNumNonlinSolvIters);
+  stats.error_test_failures = count(m, CVodeGetNumErrTestFails);
+  stats.convergence_failures = count(m, CVodeGetNumNonlinSolvConvFails);
+  int q = 0;
+  if (CVodeGetLastOrder(m, &q) == CV_SUCCESS) stats.last_order = q;
+}
+
 }  // namespace
 
 CvodeStats integrate_dense_cvode(const CvodeProblem& problem, const double* x0, double duration_s,
@@ -111,13 +134,7 @@ CvodeStats integrate_dense_cvode(const CvodeProblem& problem, const double* x0, 
                         : SUNLinSol_Dense(x.get(), J.get(), raw_context));
   if (!ls) throw std::runtime_error(eigen ? "CVODE setup: the Eigen LU solver failed" : "CVODE setup: SUNLinSol_Dense failed");
   check_setup(CVodeSetLinearSolver(m, ls.get(), J.get()), "CVodeSetLinearSolver");  // DQ Jacobian
-  check_setup(CVodeSetMaxOrd(m, static_cast<int>(settings.max_order)), "CVodeSetMaxOrd");
-  check_setup(CVodeSetStabLimDet(m, settings.stability_limit_detection ? SUNTRUE : SUNFALSE), "CVodeSetStabLimDet");
-  check_setup(CVodeSetMaxNonlinIters(m, static_cast<int>(settings.max_nonlinear_iterations)), "CVodeSetMaxNonlinIters");
-  check_setup(CVodeSetJacEvalFrequency(m, static_cast<long>(settings.jacobian_every_steps)), "CVodeSetJacEvalFrequency");
-  check_setup(CVodeSetLSetupFrequency(m, static_cast<long>(settings.setup_every_steps)), "CVodeSetLSetupFrequency");
-  if (settings.max_step_s > 0.0) check_setup(CVodeSetMaxStep(m, settings.max_step_s), "CVodeSetMaxStep");
-  if (settings.initial_step_s > 0.0) check_setup(CVodeSetInitStep(m, settings.initial_step_s), "CVodeSetInitStep");
+  apply_settings(m, settings);
 
   const auto n_out = static_cast<std::size_t>(std::floor(duration_s / output_interval_s + 1e-9)) + 1;
   const double t_last = static_cast<double>(n_out - 1) * output_interval_s;
@@ -153,14 +170,7 @@ CvodeStats integrate_dense_cvode(const CvodeProblem& problem, const double* x0, 
     }
     if (problem.stop(problem.context, tc, xs)) break;
   }
-  stats.steps = count(m, CVodeGetNumSteps);
-  stats.rhs_evaluations = count(m, CVodeGetNumRhsEvals) + count(m, CVodeGetNumLinRhsEvals);
-  stats.jacobian_evaluations = count(m, CVodeGetNumJacEvals);
-  stats.newton_iterations = count(m, CVodeGetNumNonlinSolvIters);
-  stats.error_test_failures = count(m, CVodeGetNumErrTestFails);
-  stats.convergence_failures = count(m, CVodeGetNumNonlinSolvConvFails);
-  int q = 0;
-  if (CVodeGetLastOrder(m, &q) == CV_SUCCESS) stats.last_order = q;
+  read_stats(m, stats);
   return stats;
 }
 
