@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # The API reference from the headers (docs/Doxyfile.in; Debian: doxygen, scripts/install-deps.sh):
 #   cmake --build build --target ehs_api_docs   ->  build/docs/api/html/index.html
-# Warnings are errors; ctest api_reference (tests/api_reference.cmake) builds it in every test run.
+# Warnings are errors; ctest api_reference (tests/release/api_reference.cmake) builds it in every test run.
 find_package(Doxygen QUIET)
 if(DOXYGEN_EXECUTABLE)
   set(EHS_API_DOCS_DIR ${CMAKE_BINARY_DIR}/docs/api)

@@ -27,7 +27,7 @@
  * Build against an installed ehs (docs/packaging.md; the installed copy is under share/ehs/examples):
  *   cc -std=c99 posix_1khz.c $(pkg-config --cflags --libs ehs-rt) -lm -o posix_1khz
  * with PKG_CONFIG_PATH=<prefix>/lib/pkgconfig; it runs without LD_LIBRARY_PATH. In this build:
- * tests/examples.cmake. */
+ * tests/release/examples.cmake. */
 #define _POSIX_C_SOURCE 200809L
 
 #include <errno.h>

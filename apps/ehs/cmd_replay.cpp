@@ -11,7 +11,7 @@
 //
 // The log's columns, the bad-log rules, --adc and --nominal-times: studies/replay.hpp. Both flags
 // together make the replay of an `ehs run` trace (every sample written) reproduce its command u
-// to the 10 digits it was printed with (tests/cli_replay_test.py).
+// to the 10 digits it was printed with (tests/cli/cli_replay_test.py).
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 

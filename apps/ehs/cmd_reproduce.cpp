@@ -40,7 +40,7 @@ struct SummaryRow {
 
 /// What the paper reports for a row of summary.md, and the target this reproduction aims at.
 /// Sources: the paper's text and Table II; the targets are the ones docs/figures.md lists (with
-/// where each comes from); tests/cli_test.py checks the bounds.
+/// where each comes from); tests/cli/cli_test.py checks the bounds.
 struct PaperValue {
   std::string_view row;  ///< "scenario" or "scenario/controller"
   std::string_view paper, target;

@@ -2,7 +2,7 @@
 // printf's "%.10g" of a double, byte for byte (std::to_chars with chars_format::general and
 // precision 10, C++20 [charconv.to.chars]), for trace.csv: a fast path for finite values whose
 // correctly rounded 10 digits are certain from one exactly-scaled multiplication (4x faster),
-// else std::to_chars itself. The fast path is checked against std::to_chars in tests/test_io_number_format.cpp.
+// else std::to_chars itself. The fast path is checked against std::to_chars in tests/results/test_number_format.cpp.
 #pragma once
 
 #include <bit>

@@ -7,7 +7,7 @@ position figures of the same size builds the axes once. A kept figure is reset t
 had right after its axes were made (what `build` returned): the artists added since are removed,
 the data limits recomputed, autoscaling back on, the tick locators and formatters that saving
 froze (save()'s _freeze_ticks) put back, the titles emptied. What the figure functions draw after
-that is exactly what a fresh figure gets (tests/test_plots.py compares the SVG of both).
+that is exactly what a fresh figure gets (tests/cli/test_plots.py compares the SVG of both).
 """
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 

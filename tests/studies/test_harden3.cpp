@@ -1,0 +1,332 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Third hardening round of the real-time core and its C ABI: a streamed setpoint far beyond the
+// stroke never gives a non-finite reference_m (it is clamped to the stroke), random streamed
+// setpoints keep every output field finite, and an infinite observer gain is refused by name.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdint>
+#include <fstream>
+#include <map>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "ehs/config/ehs_config.h"
+#include "ehs/scenario/scenario.hpp"
+#include "ehs/rt/conventional_backstepping.hpp"
+#include "ehs/rt/discrete_hgeso.hpp"
+#include "ehs/rt/setpoint_shaper.hpp"
+#include "ehs/model/normal_form.hpp"
+#include "ehs/rt/ehs_rt.h"
+#include "ehs/rt/hgeso_controller.hpp"
+#include "ehs/rt/ladrc.hpp"
+#include "ehs/rt/pid.hpp"
+
+using namespace ehs::rt;
+
+namespace {
+
+std::vector<std::pair<const char*, std::function<std::unique_ptr<AxisController>()>>> controllers() {
+  return {{"proposed", [] { return std::make_unique<HgesoBacksteppingController>(HgesoControllerParams{}); }},
+          {"backstepping", [] { return std::make_unique<ConventionalBackstepping>(ConventionalBacksteppingParams{}); }},
+          {"backstepping_tuned",
+           [] { return std::make_unique<ConventionalBackstepping>(tuned_1khz_variant(ConventionalBacksteppingParams{})); }},
+          {"pid", [] { return std::make_unique<PidController>(PidControllerParams{}); }},
+          {"ladrc", [] { return std::make_unique<LadrcController>(LadrcControllerParams{}); }}};
+}
+
+void expect_finite(const char* name, const AxisOutput& out, std::size_t k) {
+  EXPECT_TRUE(std::isfinite(out.current_mA)) << name << " sample " << k;
+  EXPECT_TRUE(std::isfinite(out.reference_m)) << name << " sample " << k;
+  EXPECT_TRUE(std::isfinite(out.k_d)) << name << " sample " << k;
+  for (double z : out.z_hat) EXPECT_TRUE(std::isfinite(z)) << name << " sample " << k;
+  for (double d : out.diagnostics) EXPECT_TRUE(std::isfinite(d)) << name << " sample " << k;
+}
+
+}  // namespace
+
+// 1e308 streamed as position only for two samples: the shaper's state would overflow to Inf.
+TEST(StreamedSetpointHarden, FarBeyondTheStrokeIsClampedNotInfinite) {
+  for (const auto& [name, make] : controllers()) {
+    auto c = make();
+    const double Ts = c->sample_time_s();
+    AxisOutput out;
+    AxisInput in{0.0, 0.0};
+    in.load_pressure_Pa = 0.0;  // for the (72) forms that use the sensor
+    in.setpoint_m = 0.0;
+    ASSERT_GE(static_cast<int>(c->step(in, out)), 0) << name;
+    for (int k = 1; k <= 3; ++k) {
+      in.time_s = k * Ts;
+      in.setpoint_m = k <= 2 ? 1e308 : -1e308;
+      const Status st = c->step(in, out);
+      EXPECT_NE(st, Status::NonFiniteCommand) << name << " sample " << k;
+      expect_finite(name, out, static_cast<std::size_t>(k));
+      EXPECT_LE(std::fabs(out.reference_m), AxisSettings{}.stroke_m) << name;
+    }
+  }
+}
+
+// Seeded random streams (position only, or with derivatives) of plausible, huge and extreme
+// values: every output field finite at every sample. Seed and count are fixed (replayable).
+TEST(StreamedSetpointHarden, RandomStreamsKeepEveryOutputFinite) {
+  constexpr std::uint64_t kSeed = 18;
+  constexpr int kSamples = 4000;
+  std::mt19937_64 g(kSeed);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  auto pick = [&](double scale) {
+    switch (g() % 8) {
+      case 0: return std::numeric_limits<double>::max() * (g() & 1 ? 1 : -1);
+      case 1: return 1e308 * unit(g);
+      case 2: return 1e30 * unit(g);
+      case 3: return std::numeric_limits<double>::quiet_NaN();
+      default: return scale * unit(g);
+    }
+  };
+  for (const auto& [name, make] : controllers()) {
+    auto c = make();
+    const double Ts = c->sample_time_s();
+    AxisOutput out;
+    for (int k = 0; k < kSamples; ++k) {
+      AxisInput in{k * Ts, 0.001 * unit(g)};
+      in.load_pressure_Pa = 1e5 * unit(g);
+      in.setpoint_m = pick(0.02);
+      if (g() % 3 == 0) {
+        in.setpoint_velocity_m_s = pick(0.1);
+        in.setpoint_acceleration_m_s2 = pick(1.0);
+        in.setpoint_jerk_m_s3 = pick(20.0);
+      }
+      (void)c->step(in, out);
+      expect_finite(name, out, static_cast<std::size_t>(k));
+      if (::testing::Test::HasFailure()) return;
+    }
+  }
+}
+
+// The rule of observer_Lc1..4 is "finite, NaN = designed": +-Inf is neither, and is refused.
+TEST(RtCAbiRules, InfiniteObserverGainIsRefusedByName) {
+  for (const double bad : {INFINITY, -INFINITY}) {
+    ehs_rt_params p;
+    ehs_rt_default_params(&p);
+    p.observer_Lc1 = bad;
+    ehs_rt_controller* h = nullptr;
+    char err[256] = {0};
+    EXPECT_NE(ehs_rt_create(&p, &h, err, sizeof err), EHS_RT_OK);
+    EXPECT_EQ(h, nullptr);
+    EXPECT_NE(std::string(err).find("Lc1 = "), std::string::npos) << err;
+    EXPECT_NE(std::string(err).find("must be finite"), std::string::npos) << err;
+  }
+}
+
+// The configuration library bounds the nesting before toml++ (whose recursion on a deeply dotted
+// header or key overflowed the stack: SIGSEGV) and before the JSON conversion.
+TEST(ConfigLibraryLimits, DeepTomlAndJsonAreRefusedNotACrash) {
+  std::string header = "[";
+  for (int i = 0; i < 40000; ++i) header += "a.";
+  header += "b]\nx = 1\n";
+  std::string dotted = "[controller]\n";
+  for (int i = 0; i < 40000; ++i) dotted += "a.";
+  dotted += "b = 1\n";
+  std::string inline_tables = "[controller]\nk1 = ";
+  for (int i = 0; i < 40000; ++i) inline_tables += "[";
+  for (const std::string* text : {&header, &dotted, &inline_tables}) {
+    ehs_rt_controller* h = nullptr;
+    char err[512] = {0};
+    EXPECT_NE(ehs_config_create_from_toml(text->c_str(), &h, err, sizeof err), EHS_RT_OK);
+    EXPECT_EQ(h, nullptr);
+    EXPECT_NE(std::string(err).find("nesting deeper than 16 levels"), std::string::npos) << err;
+  }
+  std::string json = "{\"controller\": ";
+  for (int i = 0; i < 100000; ++i) json += "[";
+  for (int i = 0; i < 100000; ++i) json += "]";
+  json += "}";
+  ehs_rt_controller* h = nullptr;
+  char err[512] = {0};
+  EXPECT_NE(ehs_config_create_from_json(json.c_str(), &h, err, sizeof err), EHS_RT_OK);
+  EXPECT_NE(std::string(err).find("nesting deeper than 16 levels"), std::string::npos) << err;
+  // The shipped kind of text still loads.
+  EXPECT_EQ(ehs_config_create_from_toml("[controller]\ntype = \"proposed\"\n", &h, err, sizeof err), EHS_RT_OK) << err;
+  ehs_rt_destroy(h);
+}
+
+// The four doors: the same bad setting (tests/data/four_doors.tsv, also fed to `ehs run --set` and
+// ehs.load by tests/python/test_harden3.py) through the scenario loader, the C ABI and the
+// configuration library; each names the same key and holds the same rule.
+namespace {
+struct DoorCase {
+  std::string key, value, rule;
+};
+std::vector<DoorCase> door_cases() {
+  std::ifstream in(std::string(EHS_SOURCE_DIR) + "/tests/data/four_doors.tsv");
+  std::vector<DoorCase> out;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    const auto a = line.find('\t'), b = line.find('\t', a + 1);
+    out.push_back({line.substr(0, a), line.substr(a + 1, b - a - 1), line.substr(b + 1)});
+  }
+  return out;
+}
+}  // namespace
+
+TEST(FourDoors, TheSameKeyAndRuleOnEveryDoor) {
+  const std::map<std::string, double ehs_rt_params::*> c_field = {
+      {"plant.Ps", &ehs_rt_params::Ps_Pa},   {"plant.Ap", &ehs_rt_params::Ap_m2}, {"plant.beta_e", &ehs_rt_params::beta_e_Pa},
+      {"plant.kv", &ehs_rt_params::kv_m_per_mA}, {"plant.Vt", &ehs_rt_params::Vt_m3}, {"plant.m", &ehs_rt_params::m_kg},
+      {"controller.k4", &ehs_rt_params::k4}, {"plant.area_ratio", &ehs_rt_params::area_ratio}};
+  const auto cases = door_cases();
+  ASSERT_GE(cases.size(), 10u);
+  for (const auto& c : cases) {
+    const std::string want_key = c.key + ":";
+    // The scenario loader (ehs run --set, ehs.load).
+    std::string loader;
+    try {
+      (void)ehs::scenario::load_scenario(std::string(EHS_SOURCE_DIR) + "/scenarios/paper/experiment_1khz.toml",
+                                   {{c.key, c.value}});
+    } catch (const ehs::scenario::ScenarioError& e) {
+      loader = e.what();
+    }
+    // The C ABI.
+    ehs_rt_params p;
+    ehs_rt_default_params(&p);
+    ASSERT_TRUE(c_field.count(c.key)) << c.key;
+    p.*c_field.at(c.key) = std::stod(c.value);
+    ehs_rt_controller* h = nullptr;
+    char err[512] = {0};
+    EXPECT_NE(ehs_rt_create(&p, &h, err, sizeof err), EHS_RT_OK) << c.key << " = " << c.value;
+    const std::string abi = err;
+    // The configuration library.
+    const auto dot = c.key.find('.');
+    std::string v = c.value;
+    if (v.find_first_of(".eE") == std::string::npos) v += ".0";
+    const std::string text = "[" + c.key.substr(0, dot) + "]\n" + c.key.substr(dot + 1) + " = " + v + "\n";
+    char err2[512] = {0};
+    EXPECT_NE(ehs_config_create_from_toml(text.c_str(), &h, err2, sizeof err2), EHS_RT_OK) << text;
+    const std::string config = err2;
+    for (const auto& [door, msg] : {std::pair<const char*, const std::string*>{"loader", &loader}, {"C ABI", &abi},
+                                    {"config", &config}}) {
+      EXPECT_NE(msg->find(want_key), std::string::npos) << door << ": " << c.key << " = " << c.value << ": " << *msg;
+      EXPECT_NE(msg->find(c.rule), std::string::npos) << door << ": " << c.key << " = " << c.value << ": " << *msg;
+    }
+  }
+}
+
+// Position-only streaming of a jerk-limited S-curve (0 -> 20 mm -> -10 mm; v 0.1 m/s, a 1 m/s^2,
+// j 20 m/s^3) at 1 kHz, on the closed loop of a small plant model (the nominal plant linearised
+// at rest, exactly discretised). The error against the streamed profile: with its exact
+// derivatives, position only through the cubic fit (reference.shaper_bandwidth_rad_s = inf), and
+// position only through the default shaper (w^4/(s+w)^4 at 100 rad/s, about 40 ms behind).
+namespace {
+struct ProfilePoint {
+  double r, rd, rdd, rddd;
+};
+// Exact integration of a piecewise-constant jerk: every segment is a whole number of 1 ms samples.
+std::vector<ProfilePoint> s_curve(double Ts) {
+  const double j = 20.0, a = 1.0, v = 0.1, Tj = a / j;  // 50 ms of jerk, 50 ms at a, 50 ms of jerk
+  std::vector<std::pair<double, double>> segs;          // (jerk, duration)
+  auto move = [&](double distance) {
+    const double s = distance > 0 ? 1.0 : -1.0;
+    const double accel_dist = v * (v / a + Tj);  // accelerate and decelerate: 2 x v (v/a + Tj) / 2
+    const double cruise = (std::fabs(distance) - accel_dist) / v;
+    for (const auto& [jj, d] : std::vector<std::pair<double, double>>{
+             {s * j, Tj}, {0.0, v / a - Tj}, {-s * j, Tj}, {0.0, cruise}, {-s * j, Tj}, {0.0, v / a - Tj}, {s * j, Tj}}) {
+      segs.emplace_back(jj, d);
+    }
+  };
+  segs.emplace_back(0.0, 0.2);
+  move(0.020);
+  segs.emplace_back(0.0, 0.3);
+  move(-0.030);
+  segs.emplace_back(0.0, 0.3);
+  std::vector<ProfilePoint> out{{0, 0, 0, 0}};
+  ProfilePoint p{0, 0, 0, 0};
+  for (const auto& [jj, d] : segs) {
+    const long n = std::lround(d / Ts);
+    for (long k = 0; k < n; ++k) {
+      p.r += p.rd * Ts + p.rdd * Ts * Ts / 2 + jj * Ts * Ts * Ts / 6;
+      p.rd += p.rdd * Ts + jj * Ts * Ts / 2;
+      p.rdd += jj * Ts;
+      p.rddd = jj;
+      out.push_back(p);
+    }
+  }
+  return out;
+}
+
+struct SmallPlant {  // as tests/rt/test_rt_setpoint.cpp: the nominal plant at rest, ZOH-discretised
+  ehs::rt::DiscreteObserverModel m;
+  double b;
+  std::array<double, 4> z{0, 0, 0, 0};
+  SmallPlant(const ehs::model::Coefficients& c, double Ts)
+      : m(ehs::rt::discretise_observer(c, Ts)), b(ehs::model::beta(c, 0, 0, 0, 1.0)) {}
+  void advance(double u) {
+    std::array<double, 4> n{};
+    for (std::size_t i = 0; i < 4; ++i) {
+      n[i] = m.Gamma[i] * b * u;
+      for (std::size_t j = 0; j < 4; ++j) n[i] += m.Phi[4 * i + j] * z[j];
+    }
+    z = n;
+  }
+};
+
+enum class Stream { Exact, Fit, Shaper };
+// Peak |y - profile| over the whole run.
+double s_curve_error(Stream how) {
+  HgesoControllerParams p;
+  p.reference.shaper_bandwidth_rad_s = how == Stream::Fit ? INFINITY : 100.0;
+  HgesoBacksteppingController c(p);
+  const double Ts = p.axis.sample_time_s;
+  SmallPlant plant(ehs::model::derive_coefficients(p.plant), Ts);
+  const auto prof = s_curve(Ts);
+  double peak = 0.0;
+  AxisOutput out;
+  for (std::size_t k = 0; k < prof.size(); ++k) {
+    AxisInput in{static_cast<double>(k) * Ts, plant.z[0]};
+    in.setpoint_m = prof[k].r;
+    if (how == Stream::Exact) {
+      in.setpoint_velocity_m_s = prof[k].rd;
+      in.setpoint_acceleration_m_s2 = prof[k].rdd;
+      in.setpoint_jerk_m_s3 = prof[k].rddd;
+    }
+    EXPECT_FALSE(is_error(c.step(in, out)));
+    peak = std::max(peak, std::fabs(plant.z[0] - prof[k].r));
+    plant.advance(out.current_mA);
+  }
+  return peak;
+}
+}  // namespace
+
+TEST(StreamedSetpointHarden, PositionOnlySCurveThroughTheFitTracksLikeExactDerivatives) {
+  const auto prof = s_curve(1e-3);
+  EXPECT_NEAR(prof.back().r, -0.010, 1e-12);  // 0 -> 20 mm -> -10 mm, at rest
+  EXPECT_NEAR(prof.back().rd, 0.0, 1e-12);
+  const double exact = s_curve_error(Stream::Exact), fit = s_curve_error(Stream::Fit),
+               shaper = s_curve_error(Stream::Shaper);
+  std::printf("[ measured ] S-curve streamed at 1 kHz, peak |y - profile|: exact derivatives %.2f um, position only "
+              "with the cubic fit %.2f um (%.2f x), with the shaper %.1f um\n",
+              exact * 1e6, fit * 1e6, fit / exact, shaper * 1e6);
+  EXPECT_LE(fit, 3.0 * exact);
+  EXPECT_GT(shaper, 10.0 * exact);  // the shaper's 4/w = 40 ms lag, for contrast
+}
+
+// The fit is exact on a cubic stream: its setpoint and derivatives at the newest sample.
+TEST(SetpointShaperFit, ExactOnACubic) {
+  const double Ts = 1e-3;
+  SetpointShaper f(INFINITY, Ts);
+  auto cubic = [](double t) { return ReferenceSample{0.01 + 0.1 * t + 0.5 * t * t + 20.0 * t * t * t / 6.0,
+                                                      0.1 + t + 10.0 * t * t, 1.0 + 20.0 * t, 20.0}; };
+  f.initialise(cubic(0.0));
+  for (int k = 1; k <= 20; ++k) {
+    f.advance(cubic(k * Ts).r);
+    const ReferenceSample a = f.sample(), e = cubic(k * Ts);
+    EXPECT_NEAR(a.r, e.r, 1e-12);
+    EXPECT_NEAR(a.rd, e.rd, 1e-8);
+    EXPECT_NEAR(a.rdd, e.rdd, 1e-4);
+    EXPECT_NEAR(a.rddd, e.rddd, 1e-1);
+  }
+  EXPECT_THROW(SetpointShaper(0.0, Ts), std::invalid_argument);
+}
