@@ -20,6 +20,7 @@
 #include "ehs/studies/runner.hpp"
 #include "ehs/scenario/scenario.hpp"
 #include "ehs/rt/axis_controller.hpp"
+#include "ehs/scenario/controllers.hpp"
 #include "fuzz_common.hpp"
 
 namespace {
@@ -34,7 +35,9 @@ struct Axis {
 std::vector<Axis> make_axes() {
   const std::string text = ehs::fuzz::read_source_file("scenarios/paper/table2.toml");
   std::vector<Axis> axes;
-  for (const char* type : {"proposed", "backstepping", "backstepping_1khz", "backstepping_tuned", "pid", "ladrc"}) {
+  // Every controller of the registry (scenario::controllers()): a new row is fuzzed without an edit here.
+  for (const auto& row : ehs::scenario::controllers()) {
+    const std::string type(row.name);
     const ehs::scenario::Scenario s = ehs::scenario::parse_scenario(text, "table2.toml", {{"controller.type", type}});
     const bool needs_pressure =
         ehs::scenario::is_backstepping(type) && s.backstepping.pressure == ehs::rt::PressureSource::Sensor;

@@ -237,3 +237,15 @@ def test_diverged_run_reports_status_and_cli_message():
     r = ehs.run(path, controller__k1=1e7, reference__smooth_start_s=0)
     assert r.status == "diverged" and r.message == expected[0]
     assert r.trace["t"][-1] < 4.0 and np.all(np.isfinite(r.trace["u"]))
+
+
+def test_every_registry_controller_has_a_plot_label():
+    """The figures name every controller of the registry (`ehs keys`' controller table) by a label
+    of ehs.plot, so that a new controller cannot appear in a figure under its bare key unnoticed."""
+    import re
+    from ehs.plot._data import CONTROLLER_NAMES
+    text = subprocess.run([os.environ["EHS_CLI"], "keys"], check=True, capture_output=True, text=True).stdout
+    table = text[text.index("## Controllers"):]
+    names = re.findall(r"^\| `(\w+)` \|", table, re.M)
+    assert len(names) >= 7
+    assert [n for n in names if n not in CONTROLLER_NAMES] == []
