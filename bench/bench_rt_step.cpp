@@ -26,30 +26,38 @@ using namespace ehs;
 
 namespace {
 
-/// streamed = false: the built-in sine reference; true: the same sine streamed as a position
-/// setpoint only, so that the setpoint shaper produces its derivatives every step.
-template <bool streamed>
+/// Stream::None: the built-in sine reference; otherwise the same sine streamed as a position
+/// setpoint only, its derivatives made every step by the cubic fit (the default) or the shaper
+/// w^4/(s+w)^4 at 100 rad/s.
+enum class Stream { None, Shaper, Fit };
+rt::HgesoControllerParams params_for(Stream s) {
+  rt::HgesoControllerParams p;
+  if (s == Stream::Shaper) p.reference.shaper_bandwidth_rad_s = 100.0;
+  return p;
+}
+template <Stream stream>
 struct Loop {
-  rt::HgesoBacksteppingController ctl{rt::HgesoControllerParams{}};
+  rt::HgesoBacksteppingController ctl{params_for(stream)};
   rt::AxisOutput out;
   long k = 0;
   double step() noexcept {
     const double t = static_cast<double>(k++) * 1e-3;
     rt::AxisInput in{t, 0.02 * std::sin(3.14159 * t - 0.001), 0.0};
-    if constexpr (streamed) in.setpoint_m = 0.02 * std::sin(3.14159 * t);
+    if constexpr (stream != Stream::None) in.setpoint_m = 0.02 * std::sin(3.14159 * t);
     ctl.step(in, out);
     return out.current_mA;
   }
 };
 
-template <bool streamed>
+template <Stream stream>
 void BM_Step(benchmark::State& state) {
-  Loop<streamed> loop;
+  Loop<stream> loop;
   for (auto _ : state) benchmark::DoNotOptimize(loop.step());
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_Step<false>)->Name("BM_Step");
-BENCHMARK(BM_Step<true>)->Name("BM_StepShaper");
+BENCHMARK(BM_Step<Stream::None>)->Name("BM_Step");
+BENCHMARK(BM_Step<Stream::Shaper>)->Name("BM_StepShaper");
+BENCHMARK(BM_Step<Stream::Fit>)->Name("BM_StepFit");
 
 void BM_CStep(benchmark::State& state) {
   ehs_rt_params p;
@@ -77,7 +85,7 @@ void BM_CStep(benchmark::State& state) {
 }
 BENCHMARK(BM_CStep);
 
-template <bool streamed>
+template <Stream streamed>
 void BM_StepPercentiles(benchmark::State& state) {
   using clock = std::chrono::steady_clock;
   constexpr int n = 1000000;
@@ -108,8 +116,12 @@ void BM_StepPercentiles(benchmark::State& state) {
     state.counters["clock_ns"] = clock_ns;
   }
 }
-BENCHMARK(BM_StepPercentiles<false>)->Name("BM_StepPercentiles")->Iterations(1)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_StepPercentiles<true>)->Name("BM_StepShaperPercentiles")->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_StepPercentiles<Stream::None>)->Name("BM_StepPercentiles")->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_StepPercentiles<Stream::Shaper>)
+    ->Name("BM_StepShaperPercentiles")
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_StepPercentiles<Stream::Fit>)->Name("BM_StepFitPercentiles")->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "ehs/config/controller_config.hpp"
 #include "ehs/config/ehs_config.h"
 #include "ehs/io/scenario.hpp"
 #include "ehs/rt/conventional_backstepping.hpp"
@@ -177,9 +178,12 @@ TEST(FourDoors, TheSameKeyAndRuleOnEveryDoor) {
   const std::map<std::string, double ehs_rt_params::*> c_field = {
       {"plant.Ps", &ehs_rt_params::Ps_Pa},   {"plant.Ap", &ehs_rt_params::Ap_m2}, {"plant.beta_e", &ehs_rt_params::beta_e_Pa},
       {"plant.kv", &ehs_rt_params::kv_m_per_mA}, {"plant.Vt", &ehs_rt_params::Vt_m3}, {"plant.m", &ehs_rt_params::m_kg},
-      {"controller.k4", &ehs_rt_params::k4}, {"plant.area_ratio", &ehs_rt_params::area_ratio}};
+      {"controller.k4", &ehs_rt_params::k4}, {"plant.area_ratio", &ehs_rt_params::area_ratio},
+      {"axis.rated_current_mA", &ehs_rt_params::rated_current_mA}};
+  const std::map<std::string, double ehs_rt_backstepping_params::*> c_backstepping_field = {
+      {"backstepping.load_force_N", &ehs_rt_backstepping_params::load_force_N}};
   const auto cases = door_cases();
-  ASSERT_GE(cases.size(), 10u);
+  ASSERT_GE(cases.size(), 14u);
   for (const auto& c : cases) {
     const std::string want_key = c.key + ":";
     // The scenario loader (ehs run --set, ehs.load).
@@ -190,14 +194,21 @@ TEST(FourDoors, TheSameKeyAndRuleOnEveryDoor) {
     } catch (const ehs::io::ScenarioError& e) {
       loader = e.what();
     }
-    // The C ABI.
-    ehs_rt_params p;
-    ehs_rt_default_params(&p);
-    ASSERT_TRUE(c_field.count(c.key)) << c.key;
-    p.*c_field.at(c.key) = std::stod(c.value);
+    // The C ABI: the proposed controller's struct, or the baseline's for its own keys.
     ehs_rt_controller* h = nullptr;
     char err[512] = {0};
-    EXPECT_NE(ehs_rt_create(&p, &h, err, sizeof err), EHS_RT_OK) << c.key << " = " << c.value;
+    if (c_backstepping_field.count(c.key)) {
+      ehs_rt_backstepping_params p;
+      ehs_rt_default_backstepping_params(&p, EHS_RT_BACKSTEPPING_PRINTED);
+      p.*c_backstepping_field.at(c.key) = std::stod(c.value);
+      EXPECT_NE(ehs_rt_create_backstepping(&p, &h, err, sizeof err), EHS_RT_OK) << c.key << " = " << c.value;
+    } else {
+      ehs_rt_params p;
+      ehs_rt_default_params(&p);
+      ASSERT_TRUE(c_field.count(c.key)) << c.key;
+      p.*c_field.at(c.key) = std::stod(c.value);
+      EXPECT_NE(ehs_rt_create(&p, &h, err, sizeof err), EHS_RT_OK) << c.key << " = " << c.value;
+    }
     const std::string abi = err;
     // The configuration library.
     const auto dot = c.key.find('.');
@@ -218,8 +229,9 @@ TEST(FourDoors, TheSameKeyAndRuleOnEveryDoor) {
 // Position-only streaming of a jerk-limited S-curve (0 -> 20 mm -> -10 mm; v 0.1 m/s, a 1 m/s^2,
 // j 20 m/s^3) at 1 kHz, on the closed loop of a small plant model (the nominal plant linearised
 // at rest, exactly discretised). The error against the streamed profile: with its exact
-// derivatives, position only through the cubic fit (reference.shaper_bandwidth_rad_s = inf), and
-// position only through the default shaper (w^4/(s+w)^4 at 100 rad/s, about 40 ms behind).
+// derivatives, position only through the cubic fit (reference.shaper_bandwidth_rad_s = inf, the
+// default), and position only through the shaper (w^4/(s+w)^4 at 100 rad/s, about 40 ms behind;
+// the default up to C ABI 1.6).
 namespace {
 struct ProfilePoint {
   double r, rd, rdd, rddd;
@@ -273,11 +285,11 @@ struct SmallPlant {  // as tests/test_rt_setpoint.cpp: the nominal plant at rest
   }
 };
 
-enum class Stream { Exact, Fit, Shaper };
+enum class Stream { Exact, Fit, Shaper, Default };
 // Peak |y - profile| over the whole run.
 double s_curve_error(Stream how) {
   HgesoControllerParams p;
-  p.reference.shaper_bandwidth_rad_s = how == Stream::Fit ? INFINITY : 100.0;
+  if (how != Stream::Default) p.reference.shaper_bandwidth_rad_s = how == Stream::Shaper ? 100.0 : INFINITY;
   HgesoBacksteppingController c(p);
   const double Ts = p.axis.sample_time_s;
   SmallPlant plant(ehs::model::derive_coefficients(p.plant), Ts);
@@ -311,6 +323,66 @@ TEST(StreamedSetpointHarden, PositionOnlySCurveThroughTheFitTracksLikeExactDeriv
               exact * 1e6, fit * 1e6, fit / exact, shaper * 1e6);
   EXPECT_LE(fit, 3.0 * exact);
   EXPECT_GT(shaper, 10.0 * exact);  // the shaper's 4/w = 40 ms lag, for contrast
+  EXPECT_EQ(s_curve_error(Stream::Default), fit);  // the fit is the default
+}
+
+// The fit is the default on every door: the rt parameter structs, the C ABI's defaults (each
+// params struct), the configuration library and the scenario loader (ehs run, Python).
+TEST(StreamedSetpointHarden, TheFitIsTheDefaultOnEveryDoor) {
+  EXPECT_TRUE(std::isinf(ReferenceParams{}.shaper_bandwidth_rad_s));
+  EXPECT_TRUE(std::isinf(HgesoControllerParams{}.reference.shaper_bandwidth_rad_s));
+  ehs_rt_params a;
+  ehs_rt_default_params(&a);
+  ehs_rt_backstepping_params b;
+  ehs_rt_default_backstepping_params(&b, EHS_RT_BACKSTEPPING_PRINTED);
+  ehs_rt_pid_params c;
+  ehs_rt_default_pid_params(&c);
+  ehs_rt_ladrc_params d;
+  ehs_rt_default_ladrc_params(&d);
+  for (const double w : {a.reference_shaper_bandwidth_rad_s, b.reference_shaper_bandwidth_rad_s,
+                         c.reference_shaper_bandwidth_rad_s, d.reference_shaper_bandwidth_rad_s}) {
+    EXPECT_TRUE(std::isinf(w) && w > 0) << w;
+  }
+  EXPECT_TRUE(std::isinf(ehs::config::parse_toml("[controller]\ntype = \"proposed\"\n").reference.shaper_bandwidth_rad_s));
+  const auto s = ehs::io::load_scenario(std::string(EHS_SOURCE_DIR) + "/scenarios/paper/experiment_1khz.toml", {});
+  EXPECT_TRUE(std::isinf(s.reference.shaper_bandwidth_rad_s));
+  // The shaper is still an option, on the C ABI too.
+  a.reference_shaper_bandwidth_rad_s = 100.0;
+  ehs_rt_controller* h = nullptr;
+  char err[256] = {0};
+  ASSERT_EQ(ehs_rt_create(&a, &h, err, sizeof err), EHS_RT_OK) << err;
+  ehs_rt_destroy(h);
+}
+
+// The default's lag on a smooth stream: at every sample of the S-curve the fit's setpoint is
+// within what the profile covers in 2 periods (|r_fit - r| <= 2 Ts max|v|), and its velocity
+// within 2 periods of the profile's acceleration (|rd_fit - rd| <= 2 Ts max|a|).
+TEST(SetpointShaperFit, LagOnAnSCurveIsAtMostTwoSamples) {
+  const double Ts = 1e-3, v_max = 0.1, a_max = 1.0;
+  const auto prof = s_curve(Ts);
+  SetpointShaper f(ReferenceParams{}.shaper_bandwidth_rad_s, Ts);
+  ASSERT_TRUE(f.fit());
+  f.initialise({prof[0].r, 0, 0, 0});
+  double peak_r = 0.0, peak_rd = 0.0;
+  for (std::size_t k = 1; k < prof.size(); ++k) {
+    f.advance(prof[k].r);
+    peak_r = std::max(peak_r, std::fabs(f.sample().r - prof[k].r));
+    peak_rd = std::max(peak_rd, std::fabs(f.sample().rd - prof[k].rd));
+  }
+  std::printf("[ measured ] the fit on the S-curve: peak |r_fit - r| %.3g um (%.3g periods at v_max), peak |rd_fit - "
+              "rd| %.3g mm/s (%.3g periods at a_max)\n",
+              peak_r * 1e6, peak_r / (v_max * Ts), peak_rd * 1e3, peak_rd / (a_max * Ts));
+  EXPECT_LE(peak_r, 2.0 * Ts * v_max);
+  EXPECT_LE(peak_rd, 2.0 * Ts * a_max);
+  // The shaper at 100 rad/s, for contrast: 4/w = 40 periods behind during the cruise.
+  SetpointShaper sh(100.0, Ts);
+  sh.initialise({prof[0].r, 0, 0, 0});
+  double shaper_r = 0.0;
+  for (std::size_t k = 1; k < prof.size(); ++k) {
+    sh.advance(prof[k].r);
+    shaper_r = std::max(shaper_r, std::fabs(sh.sample().r - prof[k].r));
+  }
+  EXPECT_GT(shaper_r, 20.0 * Ts * v_max);
 }
 
 // The fit is exact on a cubic stream: its setpoint and derivatives at the newest sample.

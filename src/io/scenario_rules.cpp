@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "ehs/model/plant_params.hpp"
+#include "ehs/rt/plausibility.hpp"
 #include "ehs/rt/reference.hpp"
 
 namespace ehs::io {
@@ -83,6 +84,13 @@ std::string joint_rules(const Scenario& s) {
       }
     }
   }
+  // The joint rules of the controller's settings: the real-time core's own (every controller's
+  // validate() calls them, so the C ABI and the configuration library refuse the same), here for
+  // every mode (a continuous run creates no sampled controller).
+  if (auto e = rt::check_joint_rules(s.plant, s.axis.rated_current_mA); !e.empty()) return e;
+  if (auto e = rt::check_compensated_load(s.plant, s.backstepping.gains.load_force_N); !e.empty()) return e;
+  // What remains below concerns the simulation only: the simulated plant, friction and load, the
+  // run's reference and duration.
   const model::PlantParams& nominal = s.plant;
   const model::PlantParams true_plant = s.uncertainty.apply(s.plant);
 

@@ -35,8 +35,9 @@ ConventionalBacksteppingTerms conventional_backstepping_law(const model::Coeffic
 std::string ConventionalBacksteppingParams::validate() const {
   if (auto m = axis.validate("axis."); !m.empty()) return m;
   if (auto m = plant.validate("plant."); !m.empty()) return m;
-  if (auto m = check_model_coefficients(plant); !m.empty()) return m;
+  if (auto m = check_joint_rules(plant, axis.rated_current_mA); !m.empty()) return m;
   if (auto m = gains.validate("backstepping."); !m.empty()) return m;
+  if (auto m = check_compensated_load(plant, gains.load_force_N); !m.empty()) return m;
   if (auto m = reference.validate("reference."); !m.empty()) return m;
   if (!std::isfinite(velocity_filter_rad_s) || velocity_filter_rad_s < 0.0)
     return "backstepping.velocity_filter_rad_s: must be finite and >= 0 (0 = off)";

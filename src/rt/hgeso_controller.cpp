@@ -30,6 +30,7 @@ std::string HgesoControllerParams::validate() const {
     if (!factor.error.empty()) return factor.error;
   }
   if (std::string e = check_model_coefficients(model_plant()); !e.empty()) return e;
+  if (std::string e = check_joint_rules(plant, axis.rated_current_mA); !e.empty()) return e;
   if (std::string e = gains.validate("controller."); !e.empty()) return e;
   if (std::string e = reference.validate("reference."); !e.empty()) return e;
   if (std::string e = observer.validate(model::derive_coefficients(model_plant()), axis.sample_time_s); !e.empty())

@@ -109,7 +109,7 @@ double ladrc_law(int n, double wc, double b0, const std::array<double, 4>& x, co
 std::string LadrcControllerParams::validate() const {
   if (auto m = axis.validate("axis."); !m.empty()) return m;
   if (auto m = plant.validate("plant."); !m.empty()) return m;
-  if (auto m = check_model_coefficients(plant); !m.empty()) return m;
+  if (auto m = check_joint_rules(plant, axis.rated_current_mA); !m.empty()) return m;
   if (auto m = ladrc.validate("ladrc."); !m.empty()) return m;
   if (auto m = reference.validate("reference."); !m.empty()) return m;
   return {};

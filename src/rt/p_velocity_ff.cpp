@@ -4,12 +4,14 @@
 #include <cmath>
 
 #include "ehs/model/normal_form.hpp"
+#include "ehs/rt/plausibility.hpp"
 
 namespace ehs::rt {
 
 std::string PVelocityFfControllerParams::validate(std::string_view law_prefix) const {
   if (auto m = axis.validate("axis."); !m.empty()) return m;
   if (auto m = plant.validate("plant."); !m.empty()) return m;
+  if (auto m = check_joint_rules(plant, axis.rated_current_mA); !m.empty()) return m;
   if (auto m = law.validate(law_prefix); !m.empty()) return m;
   if (auto m = reference.validate("reference."); !m.empty()) return m;
   return {};

@@ -3,6 +3,12 @@
 // implausible, and quantities derived from several settings (sample counts, coefficients of
 // (6)) that must stay finite and bounded. Scenario::validate() applies them last, after every
 // setting passed its own rule, so each rule may assume finite, individually valid values.
+// The joint rules of what a controller is created from (plant, current limit, the load (72)
+// compensates) are the real-time core's (ehs/rt/plausibility.hpp), which every controller's
+// validate() calls: the C ABI and the configuration library refuse the same settings with the same
+// message; joint_rules() calls them too (first), then adds the simulation's own: the simulated
+// plant (uncertainty), friction and load against the piston, the run's reference against the
+// stroke and the current, sample counts.
 #pragma once
 
 #include <string>

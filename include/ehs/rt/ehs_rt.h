@@ -41,9 +41,14 @@
  * appended input_gain_factor to ehs_rt_params (the controller's model of the valve gain is
  * input_gain_factor x kv_m_per_mA; before, `ehs export` folded it into kv_m_per_mA); 0x00010006
  * appended area_ratio to every params struct (the single-rod load-pressure model, docs/fidelity.md;
- * 1 = the double rod of the paper, as before).
+ * 1 = the double rod of the paper, as before); 0x00010007 changed the default of
+ * reference_shaper_bandwidth_rad_s (every params struct) from 100 to inf: a streamed position
+ * setpoint's derivatives come from the cubic fit over the last 8 samples (no lag on a smooth
+ * stream) unless a finite bandwidth selects the shaper w^4/(s+w)^4 (set 100 for the behaviour of
+ * 1.1-1.6; a client that relies on the shaper checks ehs_rt_abi_version() >= 0x00010007 or sets
+ * the field; docs/realtime-core.md).
  *
- * TWO VERSIONS: the ABI version above (major.minor, 1.6) is the contract of this header; the
+ * TWO VERSIONS: the ABI version above (major.minor, 1.7) is the contract of this header; the
  * library version (ehs_rt_library_version(), e.g. "0.1.0") is the version of ehs itself,
  * project(VERSION) in CMakeLists.txt, which ehs --version, ehs.__version__ and the .pc files also
  * report. The SONAME libehs_rt.so.N carries the library's major version N. The two move together
@@ -74,7 +79,7 @@
 extern "C" {
 #endif
 
-#define EHS_RT_ABI_VERSION 0x00010006u
+#define EHS_RT_ABI_VERSION 0x00010007u
 
 typedef enum ehs_rt_status {
   EHS_RT_OK = 0,

@@ -56,7 +56,7 @@ typedef struct ehs_rt_params {
   double fault_decay_s; /* [s] fault policy: decay time constant of the held current; finite and > 0; default 0.02 */
   int reinit_after_faults; /* [-] fault policy: re-initialise the observer after more consecutive faults than this; >= 0; default 20 */
   /* version 1.1 */
-  double reference_shaper_bandwidth_rad_s; /* [rad/s] bandwidth w of the shaper w^4/(s+w)^4 of a streamed position setpoint; inf = no shaper: a cubic fit over the last 8 samples (no lag on a smooth stream); > 0 (inf = no bound) (inf = the cubic fit, docs/realtime-core.md); default 100 */
+  double reference_shaper_bandwidth_rad_s; /* [rad/s] derivatives of a streamed position setpoint: inf = a cubic fit over the last 8 samples (no lag on a smooth stream); finite = the bandwidth w of the shaper w^4/(s+w)^4 (ramp lag 4/w; for a stepwise or noisy stream); > 0 (inf = no bound) (inf = the cubic fit, docs/realtime-core.md); default inf */
   /* version 1.2 */
   double dhat_max_m_s3; /* [m/s^3] bound on the disturbance estimate |d_hat| that (15) compensates and (13) uses (limits a transient of the observer, e.g. after a fault); 0 = no compensation; >= 0 (inf = no bound); default inf */
   /* version 1.3 */
@@ -155,7 +155,7 @@ typedef struct ehs_rt_backstepping_params {
   double fault_decay_s; /* [s] fault policy: decay time constant of the held current; finite and > 0; default 0.02 */
   int reinit_after_faults; /* [-] fault policy: re-initialise the observer after more consecutive faults than this; >= 0; default 20 */
   /* version 1.1 */
-  double reference_shaper_bandwidth_rad_s; /* [rad/s] bandwidth w of the shaper w^4/(s+w)^4 of a streamed position setpoint; inf = no shaper: a cubic fit over the last 8 samples (no lag on a smooth stream); > 0 (inf = no bound) (inf = the cubic fit, docs/realtime-core.md); default 100 */
+  double reference_shaper_bandwidth_rad_s; /* [rad/s] derivatives of a streamed position setpoint: inf = a cubic fit over the last 8 samples (no lag on a smooth stream); finite = the bandwidth w of the shaper w^4/(s+w)^4 (ramp lag 4/w; for a stepwise or noisy stream); > 0 (inf = no bound) (inf = the cubic fit, docs/realtime-core.md); default inf */
   /* version 1.3 */
   double reference_smooth_start_s; /* [s] smooth start: x1d - offset is faded in over [0, smooth_start_s] by a C3 smoothstep, so x1d starts at rest (0 = off); finite and >= 0; default 0 */
   /* version 1.6 */
@@ -227,7 +227,7 @@ typedef struct ehs_rt_pid_params {
   double fault_decay_s; /* [s] fault policy: decay time constant of the held current; finite and > 0; default 0.02 */
   int reinit_after_faults; /* [-] fault policy: re-initialise the observer after more consecutive faults than this; >= 0; default 20 */
   /* version 1.1 */
-  double reference_shaper_bandwidth_rad_s; /* [rad/s] bandwidth w of the shaper w^4/(s+w)^4 of a streamed position setpoint; inf = no shaper: a cubic fit over the last 8 samples (no lag on a smooth stream); > 0 (inf = no bound) (inf = the cubic fit, docs/realtime-core.md); default 100 */
+  double reference_shaper_bandwidth_rad_s; /* [rad/s] derivatives of a streamed position setpoint: inf = a cubic fit over the last 8 samples (no lag on a smooth stream); finite = the bandwidth w of the shaper w^4/(s+w)^4 (ramp lag 4/w; for a stepwise or noisy stream); > 0 (inf = no bound) (inf = the cubic fit, docs/realtime-core.md); default inf */
   /* version 1.3 */
   double reference_smooth_start_s; /* [s] smooth start: x1d - offset is faded in over [0, smooth_start_s] by a C3 smoothstep, so x1d starts at rest (0 = off); finite and >= 0; default 0 */
 } ehs_rt_pid_params;
@@ -292,7 +292,7 @@ typedef struct ehs_rt_ladrc_params {
   double fault_decay_s; /* [s] fault policy: decay time constant of the held current; finite and > 0; default 0.02 */
   int reinit_after_faults; /* [-] fault policy: re-initialise the observer after more consecutive faults than this; >= 0; default 20 */
   /* version 1.1 */
-  double reference_shaper_bandwidth_rad_s; /* [rad/s] bandwidth w of the shaper w^4/(s+w)^4 of a streamed position setpoint; inf = no shaper: a cubic fit over the last 8 samples (no lag on a smooth stream); > 0 (inf = no bound) (inf = the cubic fit, docs/realtime-core.md); default 100 */
+  double reference_shaper_bandwidth_rad_s; /* [rad/s] derivatives of a streamed position setpoint: inf = a cubic fit over the last 8 samples (no lag on a smooth stream); finite = the bandwidth w of the shaper w^4/(s+w)^4 (ramp lag 4/w; for a stepwise or noisy stream); > 0 (inf = no bound) (inf = the cubic fit, docs/realtime-core.md); default inf */
   /* version 1.3 */
   double reference_smooth_start_s; /* [s] smooth start: x1d - offset is faded in over [0, smooth_start_s] by a C3 smoothstep, so x1d starts at rest (0 = off); finite and >= 0; default 0 */
   /* version 1.6 */

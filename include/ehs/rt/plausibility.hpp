@@ -15,6 +15,23 @@ namespace ehs::rt {
 /// 10 Hz .. 1 kHz).
 inline constexpr double kMaxHydraulicFrequency_rad_s = 1e5;
 
+/// The valve opening at the rated current, plant.kv * axis.rated_current_mA, must lie in
+/// [kMinValveOpening_m, kMaxValveOpening_m]: servo valves open 0.1 .. 2 mm at their rated current.
+inline constexpr double kMinValveOpening_m = 1e-6;
+inline constexpr double kMaxValveOpening_m = 1e-2;
+
+/// The joint rules of a controller's settings (rules between keys that each passed their own):
+/// every controller's validate() calls this with its nominal plant and its axis's current limit,
+/// so the scenario loader (ehs run, --set, Python), the C ABI and the configuration library refuse
+/// the same settings with the same message ("KEY: must ... (got ...)", scenario keys). Empty if
+/// they pass. Assumes plant.validate() and the axis settings' field rules passed.
+[[nodiscard]] std::string check_joint_rules(const model::PlantParams& plant, double rated_current_mA);
+
+/// The load F_L that the conventional backstepping (72) compensates (backstepping.load_force_N):
+/// |F_L| below the piston's largest force plant.Ps * plant.Ap (else the load pressure it assumes,
+/// |F_L| / A_p, would reach the supply pressure). Empty if it passes.
+[[nodiscard]] std::string check_compensated_load(const model::PlantParams& plant, double load_force_N);
+
 /// Empty if the hydraulic natural frequency derived from `plant` is at most
 /// kMaxHydraulicFrequency_rad_s (and finite); else a message naming it, the plant fields to check
 /// and the value. Assumes plant.validate() is empty: that checks each coefficient of (6) (finite,

@@ -18,6 +18,7 @@
 // Real-time core: standard library only, no allocation, no exceptions.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <string_view>
 
@@ -46,9 +47,10 @@ struct ReferenceParams {
   double offset_m = 0.0;
   double step_time_s = 0.0;
   double filter_bandwidth_rad_s = 30.0;
-  /// Bandwidth w of the setpoint shaper w^4/(s + w)^4 applied to a streamed position setpoint
-  /// (setpoint_shaper.hpp); its ramp lag is 4/w.
-  double shaper_bandwidth_rad_s = 100.0;
+  /// How the derivatives of a streamed position setpoint are made (setpoint_shaper.hpp): inf (the
+  /// default) = the cubic fit over the last 8 samples (no lag on a smooth stream); finite = the
+  /// bandwidth w of the shaper w^4/(s + w)^4 (ramp lag 4/w), for a stepwise or noisy stream.
+  double shaper_bandwidth_rad_s = std::numeric_limits<double>::infinity();
   /// Smooth start over [0, smooth_start_s] (header comment); 0 = off (the plain reference).
   double smooth_start_s = 0.0;
 
@@ -65,8 +67,9 @@ struct ReferenceParams {
     v.number(filter_bandwidth_rad_s, {"filter_bandwidth_rad_s", "rad/s",
                                       "bandwidth of the 4th-order critically damped step prefilter"}, positive());
     v.number(shaper_bandwidth_rad_s, {"shaper_bandwidth_rad_s", "rad/s",
-                                      "bandwidth w of the shaper w^4/(s+w)^4 of a streamed position setpoint; inf = "
-                                      "no shaper: a cubic fit over the last 8 samples (no lag on a smooth stream)"},
+                                      "derivatives of a streamed position setpoint: inf = a cubic fit over the last 8 "
+                                      "samples (no lag on a smooth stream); finite = the bandwidth w of the shaper "
+                                      "w^4/(s+w)^4 (ramp lag 4/w; for a stepwise or noisy stream)"},
              param::Range{0.0, std::numeric_limits<double>::infinity(), false, true, true,
                           "inf = the cubic fit, docs/realtime-core.md"});
     v.number(smooth_start_s, {"smooth_start_s", "s",

@@ -24,7 +24,8 @@
 //   3. the setpoint, the diagnostics (also into z_hat) and k_d are written; every field finite.
 //      On a rejected sample (whose time stamp cannot be trusted) reference_m is the setpoint of
 //      the last accepted sample; a non-finite setpoint is never written (the last finite one is).
-//      A streamed setpoint_m beyond +-stroke_m is clamped to the stroke.
+//      A streamed setpoint_m beyond +-stroke_m is clamped to the stroke, and so is the setpoint
+//      the fit (or the shaper) makes of a position-only stream.
 // A law declares its hooks with EHS_RT_SAMPLED_LAW_HOOKS(Class) and checks its settings with
 // checked(params) in its constructor.
 //
@@ -319,7 +320,9 @@ class SampledController : public AxisController {
     const bool all_given = std::isfinite(in.setpoint_velocity_m_s) && std::isfinite(in.setpoint_acceleration_m_s2) &&
                            std::isfinite(in.setpoint_jerk_m_s3);
     ReferenceSample r = shaper_.sample();
-    if (all_given) r.r = std::fmin(std::fmax(in.setpoint_m, -axis_.stroke_m), axis_.stroke_m);
+    // The fit's (or the shaper's) setpoint is clamped too: the cubic through the last samples can
+    // overshoot them at a reversal (+stroke, then -stroke: 1.14 x the stroke).
+    r.r = std::fmin(std::fmax(all_given ? in.setpoint_m : r.r, -axis_.stroke_m), axis_.stroke_m);
     if (std::isfinite(in.setpoint_velocity_m_s)) r.rd = in.setpoint_velocity_m_s;
     if (std::isfinite(in.setpoint_acceleration_m_s2)) r.rdd = in.setpoint_acceleration_m_s2;
     if (std::isfinite(in.setpoint_jerk_m_s3)) r.rddd = in.setpoint_jerk_m_s3;
