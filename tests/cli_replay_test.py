@@ -106,8 +106,9 @@ class Replay(unittest.TestCase):
             f.write("time_s,position_m,setpoint_m\n")
             for k in range(300):
                 f.write(f"{k * 1e-3},0.0,0.001\n")
+        # A stepwise stream: the shaper (a finite reference.shaper_bandwidth_rad_s) is its option.
         out = os.path.join(self.tmp, "stream")
-        r = self.replay(log, out)
+        r = self.replay(log, out, "--set", "reference.shaper_bandwidth_rad_s=100")
         self.assertEqual(r.returncode, 0, r.stderr)
         rows, summary, columns = self.read_replay(out)
         self.assertEqual(summary["setpoint"], "streamed")
@@ -118,6 +119,15 @@ class Replay(unittest.TestCase):
         self.assertTrue(all(b >= a - 1e-15 for a, b in zip(sp, sp[1:])))
         self.assertGreater(sp[-1], 0.0009)  # and reaches the streamed setpoint
         self.assertEqual(columns["columns"][3]["unit"], "mA")
+        # The default, the cubic fit over the last 8 samples: the streamed setpoint itself once 8
+        # samples of the constant are in its window (no lag), having overshot it after the step.
+        out = os.path.join(self.tmp, "stream_fit")
+        r = self.replay(log, out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        sp = [float(r["setpoint"]) for r in self.read_replay(out)[0]]
+        self.assertEqual(sp[0], 0.0)
+        self.assertGreater(max(sp), 0.001)
+        self.assertTrue(all(abs(x - 0.001) < 1e-15 for x in sp[9:]), sp[:12])
 
     def test_replaces_an_earlier_result_as_a_whole(self):
         out = os.path.join(self.tmp, "again")

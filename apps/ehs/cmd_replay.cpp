@@ -18,7 +18,8 @@
 //   setpoint_m                  optional: streamed setpoint (AxisInput); absent = the
 //                               scenario's built-in reference at time_s
 //   setpoint_velocity_m_s, setpoint_acceleration_m_s2, setpoint_jerk_m_s3
-//                               optional derivatives of the streamed setpoint (absent = shaper)
+//                               optional derivatives of the streamed setpoint (absent = the cubic
+//                               fit, or the shaper at a finite reference.shaper_bandwidth_rad_s)
 //   current_mA                  optional: the logged command, compared with the replayed one
 // Bad log (missing file or column, a value that is not a number, a non-finite or non-increasing
 // time, no data row): exit 2, naming the line and the column. Other columns are ignored.
@@ -253,7 +254,7 @@ void add_replay_command(CLI::App& app, Runner& run) {
   }
   cmd->add_option("log", opt->log,
                   fmt::format("log CSV with the columns {} (setpoint_m absent: the built-in reference; its "
-                              "derivatives absent: the shaper)",
+                              "derivatives absent: the cubic fit, or the shaper at a finite reference.shaper_bandwidth_rad_s)",
                               fmt::join(described, ", ")))
       ->required();
   cmd->add_option("--scenario", opt->scenario, "scenario file (TOML) whose controller is replayed")->required();
