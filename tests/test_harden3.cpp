@@ -226,6 +226,56 @@ TEST(FourDoors, TheSameKeyAndRuleOnEveryDoor) {
   }
 }
 
+// The controller's joint rules (ehs/rt/plausibility.hpp) on every C ABI struct that holds a plant,
+// on the run-time update, and in a continuous scenario (which creates no sampled controller; the
+// loader calls the same function).
+TEST(FourDoors, JointRulesOnEveryControllerWithAPlantAndInEveryMode) {
+  const std::string rule = "axis.rated_current_mA: must give a valve opening plant.kv * axis.rated_current_mA";
+  char err[512] = {0};
+  ehs_rt_controller* h = nullptr;
+  ehs_rt_params a;
+  ehs_rt_default_params(&a);
+  a.rated_current_mA = 0.05;
+  EXPECT_EQ(ehs_rt_create(&a, &h, err, sizeof err), EHS_RT_INVALID_PARAMS);
+  EXPECT_NE(std::string(err).find(rule), std::string::npos) << err;
+  ehs_rt_backstepping_params b;
+  ehs_rt_default_backstepping_params(&b, EHS_RT_BACKSTEPPING_TUNED);
+  b.rated_current_mA = 5e4;
+  EXPECT_EQ(ehs_rt_create_backstepping(&b, &h, err, sizeof err), EHS_RT_INVALID_PARAMS);
+  EXPECT_NE(std::string(err).find(rule), std::string::npos) << err;
+  ehs_rt_ladrc_params l;
+  ehs_rt_default_ladrc_params(&l);
+  l.rated_current_mA = 0.05;
+  EXPECT_EQ(ehs_rt_create_ladrc(&l, &h, err, sizeof err), EHS_RT_INVALID_PARAMS);
+  EXPECT_NE(std::string(err).find(rule), std::string::npos) << err;
+  // The shipped values pass; a running controller refuses the change and keeps its parameters.
+  ehs_rt_default_params(&a);
+  ASSERT_EQ(ehs_rt_create(&a, &h, err, sizeof err), EHS_RT_OK) << err;
+  a.rated_current_mA = 0.05;
+  EXPECT_EQ(ehs_rt_update_params(h, &a, err, sizeof err), EHS_RT_INVALID_PARAMS);
+  EXPECT_NE(std::string(err).find(rule), std::string::npos) << err;
+  ehs_rt_destroy(h);
+  // A continuous scenario: the same message from the loader.
+  std::string msg;
+  try {
+    (void)ehs::io::load_scenario(std::string(EHS_SOURCE_DIR) + "/scenarios/paper/fig1_sine.toml",
+                                 {{"axis.rated_current_mA", "0.05"}});
+  } catch (const ehs::io::ScenarioError& e) {
+    msg = e.what();
+  }
+  EXPECT_NE(msg.find(rule), std::string::npos) << msg;
+  msg.clear();
+  try {
+    (void)ehs::io::load_scenario(std::string(EHS_SOURCE_DIR) + "/scenarios/paper/fig1_sine.toml",
+                                 {{"backstepping.load_force_N", "6000"}});
+  } catch (const ehs::io::ScenarioError& e) {
+    msg = e.what();
+  }
+  EXPECT_NE(msg.find("backstepping.load_force_N: must be below the piston's largest force plant.Ps * plant.Ap"),
+            std::string::npos)
+      << msg;
+}
+
 // Position-only streaming of a jerk-limited S-curve (0 -> 20 mm -> -10 mm; v 0.1 m/s, a 1 m/s^2,
 // j 20 m/s^3) at 1 kHz, on the closed loop of a small plant model (the nominal plant linearised
 // at rest, exactly discretised). The error against the streamed profile: with its exact
