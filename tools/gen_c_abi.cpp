@@ -100,7 +100,8 @@ std::vector<CStruct> described_structs() {
       // Its minimum size is not its first version's: ehs_rt.h defines EHS_RT_INPUT_MIN_SIZE.
       collect("ehs_rt_input",
               "one sample's input (ehs::rt::AxisInput; ehs_rt_default_input: nothing given, enabled). setpoint_m "
-              "NaN: the built-in reference; finite: a streamed setpoint whose missing derivatives come from the shaper",
+              "NaN: the built-in reference; finite: a streamed setpoint whose missing derivatives come from the fit or "
+              "the shaper (reference_shaper_bandwidth_rad_s)",
               rt::AxisInput{}, false),
   };
 }

@@ -107,9 +107,9 @@ struct AxisSettings {
 ///
 /// Setpoint: with setpoint_m NaN (the default) the controller follows its built-in reference
 /// (ReferenceParams). With setpoint_m finite the setpoint is streamed: the given derivatives are
-/// used as they are, and every derivative not given (NaN) comes from the setpoint shaper
-/// (setpoint_shaper.hpp), which runs on setpoint_m at reference.shaper_bandwidth_rad_s. The
-/// shaper starts bumplessly (from the current built-in reference sample, or from (y, 0, 0, 0)
+/// used as they are, and every derivative not given (NaN) comes from setpoint_shaper.hpp, which
+/// runs on setpoint_m: the cubic fit over the last 8 samples (reference.shaper_bandwidth_rad_s =
+/// inf, the default) or the shaper w^4/(s+w)^4 at a finite bandwidth. It starts bumplessly (from the current built-in reference sample, or from (y, 0, 0, 0)
 /// at start-up) when streaming begins. A streamed setpoint_m beyond +-axis.stroke_m is clamped to
 /// the stroke (the axis cannot go there; 1e308 would overflow the shaper), and a setpoint whose
 /// given derivatives are not finite is never used: reference_m is always finite.
@@ -145,11 +145,11 @@ struct AxisInput {
              finite_or_nan("NaN = not measured"));
     v.number(setpoint_m, {"setpoint_m", "m", "streamed setpoint x1d"}, finite_or_nan("NaN = the built-in reference"));
     v.number(setpoint_velocity_m_s, {"setpoint_velocity_m_s", "m/s", "its first derivative"},
-             finite_or_nan("NaN = from the shaper"));
+             finite_or_nan("NaN = from the fit or the shaper"));
     v.number(setpoint_acceleration_m_s2, {"setpoint_acceleration_m_s2", "m/s^2", "its second derivative"},
-             finite_or_nan("NaN = from the shaper"));
+             finite_or_nan("NaN = from the fit or the shaper"));
     v.number(setpoint_jerk_m_s3, {"setpoint_jerk_m_s3", "m/s^3", "its third derivative"},
-             finite_or_nan("NaN = from the shaper"));
+             finite_or_nan("NaN = from the fit or the shaper"));
     v.flag(enabled, {"enabled", "-", "false (0): 0 mA and status disabled, the observer keeps tracking"});
   }
 };

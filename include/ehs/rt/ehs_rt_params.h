@@ -337,7 +337,7 @@ typedef struct ehs_rt_ladrc_params {
   X(double, area_ratio)
 #define EHS_RT_LADRC_PARAMS_MIN_SIZE offsetof(ehs_rt_ladrc_params, reference_shaper_bandwidth_rad_s) /* the first version's size (rule 4) */
 
-/* one sample's input (ehs::rt::AxisInput; ehs_rt_default_input: nothing given, enabled). setpoint_m NaN: the built-in reference; finite: a streamed setpoint whose missing derivatives come from the shaper */
+/* one sample's input (ehs::rt::AxisInput; ehs_rt_default_input: nothing given, enabled). setpoint_m NaN: the built-in reference; finite: a streamed setpoint whose missing derivatives come from the fit or the shaper (reference_shaper_bandwidth_rad_s) */
 typedef struct ehs_rt_input {
   size_t struct_size;
   /* version 1.0 */
@@ -345,9 +345,9 @@ typedef struct ehs_rt_input {
   double position_m; /* [m] measured piston position y; beyond +-stroke_m: out_of_stroke; finite (else non_finite_position); default 0 */
   double load_pressure_Pa; /* [Pa] measured load pressure x3 (used by (72) with a sensor); finite (NaN = not measured); default nan */
   double setpoint_m; /* [m] streamed setpoint x1d; finite (NaN = the built-in reference); default nan */
-  double setpoint_velocity_m_s; /* [m/s] its first derivative; finite (NaN = from the shaper); default nan */
-  double setpoint_acceleration_m_s2; /* [m/s^2] its second derivative; finite (NaN = from the shaper); default nan */
-  double setpoint_jerk_m_s3; /* [m/s^3] its third derivative; finite (NaN = from the shaper); default nan */
+  double setpoint_velocity_m_s; /* [m/s] its first derivative; finite (NaN = from the fit or the shaper); default nan */
+  double setpoint_acceleration_m_s2; /* [m/s^2] its second derivative; finite (NaN = from the fit or the shaper); default nan */
+  double setpoint_jerk_m_s3; /* [m/s^3] its third derivative; finite (NaN = from the fit or the shaper); default nan */
   int enabled; /* [-] false (0): 0 mA and status disabled, the observer keeps tracking; 0 or 1; default 1 */
 } ehs_rt_input;
 #define EHS_RT_INPUT_FIELDS_V1_0(X) \
