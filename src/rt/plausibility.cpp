@@ -17,8 +17,8 @@ std::string check_model_coefficients(const model::PlantParams& plant) {
     char buf[400];
     std::snprintf(buf, sizeof buf,
                   "plant: the hydraulic natural frequency sqrt(a1 + a3 h2) must be <= %g rad/s to be physically "
-                  "plausible (got %g rad/s); check plant.m_kg, plant.Ap_m2, plant.beta_e_Pa, plant.Vt_m3, "
-                  "plant.k_N_per_m",
+                  "plausible (got %g rad/s); check plant.m, plant.Ap, plant.beta_e, plant.Vt, "
+                  "plant.k",
                   kMaxHydraulicFrequency_rad_s, wh);
     return buf;
   }
