@@ -83,15 +83,25 @@ TEST(StatusPrecedence, CombineStatusIsTheDocumentedOrder) {
   EXPECT_EQ(combine_status(Status::Ok, Status::NonFiniteCommand), Status::NonFiniteCommand);
 }
 
-// Every controller, with a rated current so small that every command is clipped:
+// Every controller, with a rated current so small that every command is clipped (0.1 mA: still a
+// plausible valve opening plant.kv * rated current >= 1 um, ehs/rt/plausibility.hpp):
 // Saturated; a rejected sample keeps its own status; the next good one is Recovered although
 // clipped (Recovered over Saturated); then Saturated again. The same for each rejection kind.
 TEST(StatusPrecedence, SameForEveryController) {
   AxisSettings a;
-  a.rated_current_mA = 1e-6;
+  a.rated_current_mA = 0.1;
   for (const auto& c : every_controller()) {
     SCOPED_TRACE(c.name);
     auto ctl = c.make(a);
+    if (c.name == "ladrc3") {
+      // Its default b0 (the 3rd-order model gain) makes its first commands ~1e-4 mA at 5 mm, below
+      // any plausible rated current: with b0 1e4 times smaller it clips as the others do.
+      LadrcControllerParams p;
+      p.axis = a;
+      p.ladrc.order = 3;
+      p.ladrc.b0 = 1e-4 * ladrc_default_b0(ehs::model::derive_coefficients(p.plant), 3);
+      ctl = std::make_unique<LadrcController>(p);
+    }
     AxisOutput out;
     double t = 0.0;
     const double y = 0.005;  // 5 mm off the reference: a large command
@@ -277,7 +287,7 @@ TEST(RtHardening, ImplausibleSettingsAreRefusedByName) {
   EXPECT_NE(msg([](HgesoControllerParams& p) { p.axis.sample_time_s = 5.0; }).find("axis.sample_time_s"),
             std::string::npos);
   const std::string m = msg([](HgesoControllerParams& p) { p.plant.m_kg = 1e-300; });
-  EXPECT_NE(m.find("plant.m_kg"), std::string::npos) << m;
+  EXPECT_NE(m.find("plant.m,"), std::string::npos) << m;  // the scenario key, as every message of the core
   const std::string b = msg([](HgesoControllerParams& p) { p.plant.beta_e_Pa = 1e308; });
   EXPECT_NE(b.find("plant.beta_e"), std::string::npos) << b;
   // The baselines that use the plant model refuse it too.
@@ -286,7 +296,7 @@ TEST(RtHardening, ImplausibleSettingsAreRefusedByName) {
   EXPECT_NE(bp.validate().find("plant.beta_e"), std::string::npos);
   LadrcControllerParams lp;
   lp.plant.m_kg = 1e-300;
-  EXPECT_NE(lp.validate().find("plant.m_kg"), std::string::npos);
+  EXPECT_NE(lp.validate().find("plant.m,"), std::string::npos);
   PidControllerParams pp;
   pp.axis.sample_time_s = 1e-300;
   EXPECT_NE(pp.validate().find("axis.sample_time_s"), std::string::npos);

@@ -109,23 +109,42 @@ TEST(StreamedSetpoint, PositionOnlyIsShapedAndTracked) {
 
 namespace {
 std::vector<std::pair<const char*, std::function<std::unique_ptr<AxisController>()>>> controllers() {
-  return {{"proposed", [] { return std::make_unique<HgesoBacksteppingController>(HgesoControllerParams{}); }},
+  // With the shaper (reference.shaper_bandwidth_rad_s finite): the stream's gap to the held
+  // position is closed smoothly; the fit, the default, is for a smooth stream and closes it as a
+  // step (EnableDisable.TheFitClosesTheGapAsAStep).
+  constexpr double kShaper_rad_s = 100.0;
+  return {{"proposed",
+           [] {
+             HgesoControllerParams p;
+             p.reference.shaper_bandwidth_rad_s = kShaper_rad_s;
+             return std::make_unique<HgesoBacksteppingController>(p);
+           }},
           {"backstepping_observer",
            [] {
              ConventionalBacksteppingParams p;
              p = tuned_1khz_variant(p);
+             p.reference.shaper_bandwidth_rad_s = kShaper_rad_s;
              p.pressure_source = PressureSource::Observer;
              p.observer.bandwidth_rad_s = 1000.0;
              p.gains.k1b = 400.0;
              p.gains.k2b = 700.0;
              return std::make_unique<ConventionalBackstepping>(p);
            }},
-          {"pid", [] { return std::make_unique<PidController>(PidControllerParams{}); }},
-          {"ladrc", [] { return std::make_unique<LadrcController>(LadrcControllerParams{}); }}};
+          {"pid",
+           [] {
+             PidControllerParams p;
+             p.reference.shaper_bandwidth_rad_s = kShaper_rad_s;
+             return std::make_unique<PidController>(p);
+           }},
+          {"ladrc", [] {
+             LadrcControllerParams p;
+             p.reference.shaper_bandwidth_rad_s = kShaper_rad_s;
+             return std::make_unique<LadrcController>(p);
+           }}};
 }
 }  // namespace
 
-// Bumpless enable: disabled, the output is 0 (status Disabled) and the observer keeps tracking;
+// Bumpless enable (with the shaper): disabled, the output is 0 (status Disabled) and the observer keeps tracking;
 // at enable the command's change is no larger than the largest change of one normal sample.
 TEST(EnableDisable, BumplessForEveryController) {
   for (const auto& [name, make] : controllers()) {
@@ -160,6 +179,37 @@ TEST(EnableDisable, BumplessForEveryController) {
     EXPECT_LE(max_du_after, 1.0);
     EXPECT_NEAR(plant.z[0], 0.01, 2e-4);  // it tracked again after enabling
   }
+}
+
+// The default, the cubic fit, at the same enable in the middle of the move: the enable sample is
+// bumpless (the decay from 0), but the fit turns the 4 mm gap between the held position and the
+// stream into a step, spread over its 8-sample window: the command goes to the current limit for
+// a few samples (measured, printed), then the axis tracks again. docs/realtime-core.md says so.
+TEST(EnableDisable, TheFitClosesTheGapAsAStep) {
+  HgesoControllerParams p;
+  ASSERT_TRUE(std::isinf(p.reference.shaper_bandwidth_rad_s));
+  HgesoBacksteppingController c(p);
+  LinearPlant plant(kC, 1e-3);
+  AxisOutput out;
+  double u_prev = 0.0, max_normal_du = 0.0, du_at_enable = 0.0, max_du_after = 0.0;
+  const int disable_at = 300, enable_at = 500;
+  for (int k = 0; k <= 2000; ++k) {
+    AxisInput in{k * 1e-3, plant.z[0], 0.0};
+    in.setpoint_m = profile(k * 1e-3);
+    in.enabled = !(k >= disable_at && k < enable_at);
+    (void)c.step(in, out);
+    const double du = std::fabs(out.current_mA - u_prev);
+    if (k > 100 && k < disable_at) max_normal_du = std::max(max_normal_du, du);
+    if (k == enable_at) du_at_enable = du;
+    if (k > enable_at && k <= enable_at + 5) max_du_after = std::max(max_du_after, du);
+    u_prev = out.current_mA;
+    plant.advance(out.current_mA);
+  }
+  std::printf("[ measured ] the fit: max normal |du| %.4f mA, |du| at enable %.4f mA, max |du| over the next 5 samples "
+              "%.4f mA\n", max_normal_du, du_at_enable, max_du_after);
+  EXPECT_LE(du_at_enable, max_normal_du);
+  EXPECT_GT(max_du_after, 1.0);  // the step, unlike the shaper
+  EXPECT_NEAR(plant.z[0], 0.01, 2e-4);
 }
 
 // Timing faults on a closed loop: every 50th sample dropped (the DAC holds the last command), and
