@@ -39,7 +39,7 @@ void add_replay_command(CLI::App& app, Runner& run) {
   for (const auto& c : studies::replay_columns()) described.push_back(c.name + (c.required ? " (required)" : ""));
   cmd->add_option("log", opt->log,
                   fmt::format("log CSV with the columns {} (setpoint_m absent: the built-in reference; its "
-                              "derivatives absent: the shaper)",
+                              "derivatives absent: the cubic fit, or the shaper at a finite reference.shaper_bandwidth_rad_s)",
                               fmt::join(described, ", ")))
       ->required();
   cmd->add_option("--scenario", opt->scenario, "scenario file (TOML) whose controller is replayed")->required();

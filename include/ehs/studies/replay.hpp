@@ -12,7 +12,8 @@
 //   setpoint_m                  optional: streamed setpoint (AxisInput); absent = the
 //                               scenario's built-in reference at time_s
 //   setpoint_velocity_m_s, setpoint_acceleration_m_s2, setpoint_jerk_m_s3
-//                               optional derivatives of the streamed setpoint
+//                               optional derivatives of the streamed setpoint (absent = the cubic
+//                               fit, or the shaper at a finite reference.shaper_bandwidth_rad_s)
 //   current_mA                  optional: the logged command, compared with the replayed one
 // A bad log (missing file or column, a value that is not a number, a non-finite or non-increasing
 // time, no data row) throws scenario::ScenarioError naming the line and the column. Other columns
