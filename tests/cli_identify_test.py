@@ -214,6 +214,44 @@ class Identify(unittest.TestCase):
         self.assertIn("did you mean excitation.amplitude_mA?", r.stderr)
         self.assertFalse(os.path.exists(os.path.join(self.tmp, "bad")))
 
+    def test_validation_fraction_out_of_its_rule_is_refused(self):
+        out = os.path.join(self.tmp, "out-badval")
+        shutil.copytree(self.id, out)  # a previous result: kept as it was
+        with open(os.path.join(out, "fit.json")) as f:
+            before = f.read()
+        for value, message in (("0.7", "identify.validation_fraction: must be in [0, 0.5] (the held-out part at "
+                                       "least segment_s long) (got 0.7)"),
+                               ("0.05", "identify.validation_fraction: must leave a held-out part at least "
+                                        "identify.segment_s = 0.5 s long (got 0.05 of the log's 6 s: 0.299 s)")):
+            r = ehs("identify", self.log, "--scenario", scenario(), "--out", out, "--validation-fraction", value)
+            self.assertEqual(r.returncode, 2, r.stderr)
+            self.assertIn(message, r.stderr)
+            with open(os.path.join(out, "fit.json")) as f:
+                self.assertEqual(f.read(), before)
+
+    def test_validation_on_the_held_out_rows(self):
+        out = os.path.join(self.tmp, "val")
+        r = ehs("identify", self.log, "--scenario", scenario(), "--out", out, "--validation-fraction", "0.25",
+                "--no-plots")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(os.path.join(out, "fit.json")) as f:
+            fit = json.load(f)
+        v = fit["validation"]
+        self.assertEqual((fit["fit_rows"], v["first_row"], v["rows"], v["windows"]), (4501, 4501, 1500, 3))
+        self.assertEqual(fit["residuals"]["position"]["samples"], 4501)  # the fit saw only its rows
+        # On its own (6) plant the identified model predicts the held-out position to a few ADC steps
+        # (21 um), far better than the nominal plant (+-20 % away, docs/paper-deviations.md item 5).
+        self.assertLess(v["position_rms_um"], 30.0)
+        self.assertLess(v["position_rms_um"], 0.5 * v["nominal_position_rms_um"])
+        self.assertIn("validation on the held-out", r.stdout)
+        self.assertIn("position error rms", r.stdout)
+        with open(os.path.join(out, "fit.csv")) as f:
+            rows = list(csv.DictReader(f))
+        held = [x for x in rows if x["validation"] == "1"]
+        self.assertEqual(len(held), 1500)
+        e = [float(x["simulated_position_m"]) - float(x["position_m"]) for x in held]
+        self.assertAlmostEqual((sum(x * x for x in e) / len(e)) ** 0.5 * 1e6, v["position_rms_um"], places=3)
+
     def test_identify_replaces_its_own_result(self):
         out = os.path.join(self.tmp, "again")
         shutil.copytree(self.id, out)

@@ -274,9 +274,13 @@ TEST(IdentifyFit, EveryOptionRuleIsChecked) {
       {[](identify::FitOptions& o) { o.bound_factor = 1.0; },
        "identify.bound_factor: must be finite and > 1 (got 1)"},
       {[](identify::FitOptions& o) { o.max_relative_std_error = 0.0; },
-       "identify.max_relative_std_error: must be > 0 (got 0)"},
+       "identify.max_relative_std_error: must be finite and > 0 (got 0)"},
       {[](identify::FitOptions& o) { o.savgol_half_width = 1; },
        "identify.savgol_half_width: must be in 2..200 (got 1)"},
+      {[](identify::FitOptions& o) { o.validation_fraction = 0.6; },
+       "identify.validation_fraction: must be in [0, 0.5] (the held-out part at least segment_s long) (got 0.6)"},
+      {[](identify::FitOptions& o) { o.validation_fraction = -0.1; },
+       "identify.validation_fraction: must be in [0, 0.5] (the held-out part at least segment_s long) (got -0.1)"},
   };
   for (const Case& c : cases) {
     identify::FitOptions o;
@@ -284,6 +288,61 @@ TEST(IdentifyFit, EveryOptionRuleIsChecked) {
     EXPECT_EQ(o.validate(), c.message);
   }
   EXPECT_EQ(identify::FitOptions{}.validate(), "");
+}
+
+// The held-out part must hold one free run of segment_s: 3 s of log, 10 % held out (0.3 s) < 0.5 s.
+TEST(IdentifyFit, ValidationPartShorterThanASegmentIsRefused) {
+  const io::Scenario s = fast_axis();
+  const identify::ExcitationRun run = identify::run_excitation(s, short_chirp(3.0));
+  ASSERT_TRUE(run.completed);
+  identify::FitOptions o;
+  o.validation_fraction = 0.1;
+  const std::string e = expect_identify_error([&] { (void)identify::identify_axis(run.log, s, o, "x"); });
+  EXPECT_NE(e.find("identify.validation_fraction: must leave a held-out part at least identify.segment_s = 0.5 s "
+                   "long (got 0.1 of the log's 3 s: 0.299 s)"),
+            std::string::npos)
+      << e;
+}
+
+// Identification on a plant with effects model (6) lacks (docs/identification.md, "A plant the model
+// lacks"): the two-chamber single-rod axis with its 100 Hz valve (scenarios/axes/single_rod_1khz.toml),
+// a 1-30 Hz multisine, position only; the last quarter of the log is held out of the fit. The
+// identified model's free runs (0.5 s from the logged state) match the held-out position within
+// the stated bound, and far better than the nominal plant's.
+TEST(IdentifyValidation, TwoChamberPlantHeldOutPositionMatches) {
+  if (kSanitized) GTEST_SKIP() << "slow under sanitizers";
+  const io::Scenario s =
+      io::load_scenario(std::string(EHS_SOURCE_DIR) + "/scenarios/axes/single_rod_1khz.toml");
+  ASSERT_EQ(s.true_plant.model, sim::PlantModel::TwoChamber);
+  identify::ExcitationSettings e = short_chirp(8.0);
+  e.signal = identify::ExcitationSignal::Multisine;
+  e.f_end_Hz = 30.0;
+  e.log_pressure = false;
+  const identify::ExcitationRun run = identify::run_excitation(s, e);
+  ASSERT_TRUE(run.completed) << run.message;
+  identify::FitOptions o;
+  o.validation_fraction = 0.25;
+  o.max_relative_std_error = 10.0;  // the groups are not what is judged here (docs say why)
+  const identify::Identification id = identify::identify_axis(run.log, s, o, "single rod");
+  const identify::Validation& v = id.fit.validation;
+  EXPECT_EQ(id.fit.fit_rows, 6001u);
+  EXPECT_EQ(v.first_row, 6001u);
+  EXPECT_EQ(v.rows, 2000u);
+  EXPECT_EQ(v.windows, 4u);
+  EXPECT_TRUE(id.fit.groups[Model6::A1].fixed);  // k = 0: no spring, given
+  EXPECT_EQ(id.fit.groups[Model6::A1].value, 0.0);
+  // The stated bound (docs/identification.md): RMS <= 40 um, max <= 150 um (the ADC step is 21 um).
+  EXPECT_LT(v.position_rms_m, 40e-6);
+  EXPECT_LT(v.position_max_abs_m, 150e-6);
+  EXPECT_LT(v.position_rms_m, 0.1 * v.nominal_position_rms_m);
+  // The fit never saw those rows: the fit's own residual is over rows [0, 6001) only.
+  EXPECT_EQ(id.fit.position.samples, 6001u);
+  const auto j = nlohmann::json::parse(identify::fit_json(id, 3.0));
+  EXPECT_NEAR(j["validation"]["position_rms_um"].get<double>(), v.position_rms_m * 1e6, 1e-9);
+  EXPECT_EQ(j["validation"]["rows"].get<std::size_t>(), 2000u);
+  const std::string csv = identify::fit_csv(id, run.log);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 8002);
+  EXPECT_NE(identify::validation_summary(id).find("position error rms"), std::string::npos);
 }
 
 TEST(IdentifyFit, StillPistonNamesTheMechanicalGroups) {
@@ -360,6 +419,15 @@ TEST(IdentifyExcitation, KeysAreDocumented) {
   EXPECT_NE(ss.str().find(identify::excitation_keys_markdown()), std::string::npos)
       << "docs/identification.md lacks the current table of [excitation] keys:\n"
       << identify::excitation_keys_markdown();
+}
+
+TEST(IdentifyFit, OptionsAreDocumented) {
+  std::ifstream in(std::string(EHS_SOURCE_DIR) + "/docs/identification.md");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_NE(ss.str().find(identify::fit_options_markdown()), std::string::npos)
+      << "docs/identification.md lacks the current table of the fit's settings:\n"
+      << identify::fit_options_markdown();
 }
 
 TEST(IdentifyExcitation, ExperimentStaysInsideTheStroke) {

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// ehs identify LOG.csv --scenario FILE --out DIR [--set KEY=VALUE]... [--segment-s S] [--sigmas N]:
-// a grey-box fit of the identifiable groups of model (6) to an excitation log (docs/identification.md).
+// ehs identify LOG.csv --scenario FILE --out DIR [--set KEY=VALUE]... [--segment-s S] [--sigmas N]
+//              [--validation-fraction F] [... one option per identify setting]:
+// a grey-box fit of the identifiable groups of model (6) to an excitation log (docs/identification.md);
+// with --validation-fraction F the log's last F is held out and the identified model validated on it.
 // Writes, atomically (staged beside DIR, plotted, swapped in as a whole): identified.toml (the
 // scenario with the estimated plant and a [montecarlo] box of +-N standard errors), fit.json,
 // fit.csv and fit.png (scripts/plot_identify.py; --no-plots skips it).
@@ -8,11 +10,37 @@
 // naming the line and column or the group and why.
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "commands.hpp"
 #include "ehs/identify/identify.hpp"
 #include "ehs/io/publication.hpp"
 
 namespace ehs::app {
+namespace {
+
+// One --option per described setting of the fit (identify::FitOptions::describe): segment_s is
+// --segment-s; the rule is checked by the fit (exit 2 naming identify.KEY).
+struct FitOptionFlags {
+  CLI::App* cmd;
+  static std::string flag(const param::Info& i) {
+    std::string f = "--" + std::string(i.name);
+    std::replace(f.begin(), f.end(), '_', '-');
+    return f;
+  }
+  static std::string help(const param::Info& i) {
+    return std::string(i.doc) + (i.unit == "-" ? "" : " [" + std::string(i.unit) + "]");
+  }
+  void number(double& x, const param::Info& i, const param::Range&) {
+    cmd->add_option(flag(i), x, help(i))->capture_default_str();
+  }
+  void integer(int& x, const param::Info& i, const param::Range&) {
+    cmd->add_option(flag(i), x, help(i))->capture_default_str();
+  }
+  void flag(bool& x, const param::Info& i) { cmd->add_option(flag(i), x, help(i))->capture_default_str(); }
+};
+
+}  // namespace
 
 void add_identify_command(CLI::App& app, Runner& run) {
   struct Options {
@@ -34,11 +62,8 @@ void add_identify_command(CLI::App& app, Runner& run) {
       ->required();
   cmd->add_option("--out", opt->out, "output directory")->required();
   cmd->add_option("--set", opt->sets, "override a scenario key (repeatable)");
-  cmd->add_option("--segment-s", opt->fit.segment_s, "multiple-shooting segment length [s]")
-      ->capture_default_str();
-  cmd->add_option("--max-relative-std-error", opt->fit.max_relative_std_error,
-                  "refuse a group determined less well than this (relative standard error)")
-      ->capture_default_str();
+  FitOptionFlags flags{cmd};
+  opt->fit.describe(flags);
   cmd->add_option("--sigmas", opt->sigmas, "half-width of the [montecarlo] box in standard errors")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 100.0));
@@ -60,9 +85,15 @@ void add_identify_command(CLI::App& app, Runner& run) {
           fmt::print(", pressure residual rms {:.3g} kPa", id.fit.pressure.rms * 1e-3);
         fmt::print("\n");
         for (const auto& g : id.fit.groups) {
-          fmt::print("  {:4} = {:.6g} {} +- {:.3g} % (1 sigma)\n", g.name, g.value, g.unit,
-                     100.0 * g.rel_std_error);
+          if (g.fixed) {
+            fmt::print("  {:4} = {:.6g} {} (given: the scenario's value is 0, not fitted)\n", g.name, g.value,
+                       g.unit);
+          } else {
+            fmt::print("  {:4} = {:.6g} {} +- {:.3g} % (1 sigma)\n", g.name, g.value, g.unit,
+                       100.0 * g.rel_std_error);
+          }
         }
+        if (const std::string v = identify::validation_summary(id); !v.empty()) fmt::print("{}\n", v);
         fmt::print("-> {}\n", opt->out);
       } catch (const identify::IdentifyError& e) {
         throw io::ScenarioError(e.what());  // bad input: exit 2

@@ -60,5 +60,6 @@ class Identification:
 def identify(log: str | PathLike[str] | pd.DataFrame | Mapping[str, Any],
              scenario: Scenario | str | PathLike[str] | Mapping[str, Any], *,
              overrides: Mapping[str, Any] | None = None, segment_s: float = 0.5, max_relative_std_error: float = 0.2,
+             validation_fraction: float = 0.0, fit_options: Mapping[str, float | int | bool] | None = None,
              sigmas: float = 3.0, **kw: Any) -> Identification:
     """`ehs identify LOG --scenario FILE`: the groups of model (6) fitted to an excitation log."""

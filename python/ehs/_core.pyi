@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: BSD-3-Clause
 """Type stubs of ehs._core, the compiled part of ehs (python/src/bindings.cpp)."""
-from typing import Any, Sequence
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 import numpy.typing as npt
@@ -72,8 +72,8 @@ def tune(wn_rad_s: float, zeta: float, file: str = "", k3: float = 350.0, k4: fl
 def check(scenario: Scenario, window: int = 1, along_simulated: bool = False, worst_case_file: str = "",
           overrides: Sequence[tuple[str, str]] = ..., random_points: int = 16, seed: int = 1) -> str:
     """`ehs check`: its --json text; with worst_case_file also the worst point of that file's box."""
-def identify(scenario: Scenario, log_csv: str, origin: str = "<log>", segment_s: float = 0.5,
-             max_relative_std_error: float = 0.2, sigmas: float = 3.0) -> dict[str, str]:
+def identify(scenario: Scenario, log_csv: str, origin: str = "<log>", fit: Mapping[str, float | int | bool] = ...,
+             sigmas: float = 3.0) -> dict[str, str]:
     """`ehs identify` of a log's CSV text (GIL released): dict(identified_toml, fit_json, fit_csv)."""
 DrawRecord = tuple[int, list[float], str, str, dict[str, float]]
 """A Monte Carlo draw: (index, values per box range, outcome, message, metrics)."""

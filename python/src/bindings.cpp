@@ -363,18 +363,54 @@ class PyController {
 
 // --- identification (docs/identification.md) ---------------------------------------------------
 
+/// The fit's settings from a dict keyed by their described names (identify::FitOptions::describe,
+/// as the CLI's --segment-s ...); an unknown name is refused naming the known ones.
+struct FitOptionsFromDict {
+  const py::dict* d;
+  std::size_t used = 0;
+  std::string names;
+  template <class T>
+  void take(T& x, const param::Info& i) {
+    names += (names.empty() ? "" : ", ") + std::string(i.name);
+    const py::str key(std::string(i.name));
+    if (!d->contains(key)) return;
+    ++used;
+    try {
+      x = (*d)[key].cast<T>();
+    } catch (const py::cast_error&) {
+      throw io::ScenarioError("identify." + std::string(i.name) + ": must be a " +
+                              (std::is_same_v<T, bool> ? "bool" : (std::is_same_v<T, int> ? "int" : "number")));
+    }
+  }
+  void number(double& x, const param::Info& i, const param::Range&) { take(x, i); }
+  void integer(int& x, const param::Info& i, const param::Range&) { take(x, i); }
+  void flag(bool& x, const param::Info& i) { take(x, i); }
+};
+
+identify::FitOptions fit_options_of(const py::dict& d) {
+  identify::FitOptions o;
+  FitOptionsFromDict r{&d};
+  o.describe(r);
+  if (r.used != d.size()) {
+    for (const auto& [k, v] : d) {
+      const std::string key = py::str(k);
+      if ((", " + r.names + ", ").find(", " + key + ", ") == std::string::npos)
+        throw io::ScenarioError("identify." + key + ": unknown setting (the settings: " + r.names + ")");
+    }
+  }
+  return o;
+}
+
 /// `ehs identify`: the log (CSV text, read as the CLI reads a file) fitted to the scenario's axis;
 /// the files it writes, as text. An unusable log or group raises ScenarioError (the CLI's exit 2).
-py::dict identify_axis(const io::Scenario& s, const std::string& log_csv, const std::string& origin, double segment_s,
-                       double max_relative_std_error, double sigmas) {
+py::dict identify_axis(const io::Scenario& s, const std::string& log_csv, const std::string& origin,
+                       const py::dict& fit, double sigmas) {
   std::string toml, json, csv;
+  const identify::FitOptions o = fit_options_of(fit);
   {
     py::gil_scoped_release release;
     try {
       const identify::AxisLog log = identify::parse_axis_log(log_csv, origin);
-      identify::FitOptions o;
-      o.segment_s = segment_s;
-      o.max_relative_std_error = max_relative_std_error;
       if (!(sigmas >= 0.0 && sigmas <= 100.0)) throw identify::IdentifyError("identify: sigmas must be in [0, 100]");
       const identify::Identification id = identify::identify_axis(log, s, o, origin);
       toml = identify::identified_toml(id, sigmas);
@@ -620,10 +656,10 @@ PYBIND11_MODULE(_core, m) {
         "`ehs check`: the report as its --json text; with worst_case_file (the scenario file and its --set "
         "overrides) also the worst point of the file's [montecarlo] box.");
   m.def("identify", &identify_axis, py::arg("scenario"), py::arg("log_csv"), py::arg("origin") = "<log>",
-        py::arg("segment_s") = identify::FitOptions{}.segment_s,
-        py::arg("max_relative_std_error") = identify::FitOptions{}.max_relative_std_error, py::arg("sigmas") = 3.0,
-        "`ehs identify`: the log's CSV text fitted to the scenario's axis (GIL released); dict(identified_toml, "
-        "fit_json, fit_csv) of the files the CLI writes.");
+        py::arg("fit") = py::dict(), py::arg("sigmas") = 3.0,
+        "`ehs identify`: the log's CSV text fitted to the scenario's axis (GIL released); fit: the fit's settings "
+        "by name (segment_s, validation_fraction, ...: ehs identify's options); dict(identified_toml, fit_json, "
+        "fit_csv) of the files the CLI writes.");
   m.def("montecarlo_draws", &montecarlo_draws, py::arg("text"), py::arg("origin"), py::arg("overrides"),
         py::arg("runs"), py::arg("seed"), py::arg("threads") = 1, py::arg("first") = 0, py::arg("nominal") = true,
         "Draws first .. first+runs-1 of the Monte Carlo study of TOML text (GIL released): dict(keys, draws, "

@@ -50,3 +50,24 @@ def test_bad_dataframe_is_refused_with_the_cli_message(cli_run):
     df = pd.read_csv(log).drop(columns=["current_mA"])
     with pytest.raises(ehs.ScenarioError, match="the required column 'current_mA' is missing"):
         ehs.identify(df, SCENARIO)
+
+
+def test_validation_fraction_and_fit_options_match_the_cli(cli_run, tmp_path):
+    log, _ = cli_run
+    out = tmp_path / "val"
+    subprocess.run([CLI, "identify", log, "--scenario", SCENARIO, "--out", str(out), "--no-plots",
+                    "--validation-fraction", "0.25", "--huber-delta", "2.5"], check=True, capture_output=True)
+    with open(out / "fit.json") as f:
+        want = json.load(f)
+    a = ehs.identify(log, SCENARIO, validation_fraction=0.25, fit_options={"huber_delta": 2.5})
+    assert list(a.groups["estimate"]) == [g["estimate"] for g in want["groups"]]
+    assert a.fit["validation"] == want["validation"]
+    assert a.fit["validation"]["rows"] > 0
+
+
+def test_fit_option_rules_are_the_cli_rules(cli_run):
+    log, _ = cli_run
+    with pytest.raises(ehs.ScenarioError, match=r"identify.validation_fraction: must be in \[0, 0.5\]"):
+        ehs.identify(log, SCENARIO, validation_fraction=0.7)
+    with pytest.raises(ehs.ScenarioError, match="identify.huber_deltaa: unknown setting"):
+        ehs.identify(log, SCENARIO, fit_options={"huber_deltaa": 2.0})

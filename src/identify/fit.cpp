@@ -44,23 +44,7 @@ model::PlantParams Model6::plant_of(const std::array<double, kGroups>& g, const 
   return p;
 }
 
-std::string FitOptions::validate() const {
-  auto bad = [](const char* key, const char* rule, double v) {
-    return fmt::format("identify.{}: must be {} (got {})", key, rule, v);
-  };
-  if (!(segment_s >= 0.05 && segment_s <= 5.0)) return bad("segment_s", "in [0.05, 5]", segment_s);
-  if (!(huber_delta > 0.0 && std::isfinite(huber_delta)))
-    return bad("huber_delta", "finite and > 0", huber_delta);
-  if (!(max_step_omega > 0.0 && max_step_omega <= 1.0))
-    return bad("max_step_omega", "in (0, 1]", max_step_omega);
-  if (max_iterations < 1 || max_iterations > 1000) return bad("max_iterations", "in 1..1000", max_iterations);
-  if (!(bound_factor > 1.0 && std::isfinite(bound_factor)))
-    return bad("bound_factor", "finite and > 1", bound_factor);
-  if (!(max_relative_std_error > 0.0)) return bad("max_relative_std_error", "> 0", max_relative_std_error);
-  if (savgol_half_width < 2 || savgol_half_width > 200)
-    return bad("savgol_half_width", "in 2..200", savgol_half_width);
-  return {};
-}
+std::string FitOptions::validate() const { return param::check(*this, "identify."); }
 
 // ---- Savitzky-Golay
 
@@ -343,9 +327,16 @@ FitResult fit_impl(const AxisLog& log, const typename Model::Known& known,
   if (sh->pressure) sh->sigma_p = std::max(noise_level(log.load_pressure_Pa, dt), 100.0);
   std::size_t max_sub = 1;
   std::array<double, G> start{};
+  // A log group whose start is 0 (the scenario's k = 0: no spring) stays 0 whatever its
+  // parameter: it is given, not fitted (held constant, so that the information is not singular).
+  std::vector<int> fixed;
   auto adopt = [&](const std::array<double, G>& st) {
     start = st;
     sh->start = st;
+    fixed.clear();
+    for (std::size_t k = 0; k < G; ++k) {
+      if (Model::kInfo[k].log_parameter && st[k] == 0.0) fixed.push_back(static_cast<int>(k));
+    }
     for (std::size_t k = 0; k < G; ++k)
       sh->scale[k] = std::max(std::abs(st[k]), 0.01 * known.Ap_m2 * known.Ps_Pa);
     const double h_max = o.max_step_omega / Model::natural_frequency_rad_s(st);
@@ -421,8 +412,10 @@ FitResult fit_impl(const AxisLog& log, const typename Model::Known& known,
         problem->AddResidualBlock(cf, nullptr, q.data(), states[j].data());
       }
     }
+    if (!fixed.empty()) problem->SetManifold(q.data(), new ceres::SubsetManifold(static_cast<int>(G), fixed));
     for (std::size_t k = 0; k < G; ++k) {
       const int ik = static_cast<int>(k);
+      if (std::find(fixed.begin(), fixed.end(), ik) != fixed.end()) continue;
       if (Model::kInfo[k].log_parameter) {
         problem->SetParameterLowerBound(q.data(), ik, -std::log(o.bound_factor));
         problem->SetParameterUpperBound(q.data(), ik, std::log(o.bound_factor));
@@ -543,12 +536,17 @@ FitResult fit_impl(const AxisLog& log, const typename Model::Known& known,
   bool have_cov = cov.Compute(blocks, problem.get()) && cov.GetCovarianceBlock(q.data(), q.data(), C.data());
   if (!have_cov) {
     // Singular information: name the group the weakest direction points at.
-    const Eigen::MatrixXd I = group_information(*problem, q.data(), G);
+    // The Jacobian's columns are the tangent space: the free groups, in order.
+    std::vector<std::size_t> free_groups;
+    for (std::size_t k = 0; k < G; ++k) {
+      if (std::find(fixed.begin(), fixed.end(), static_cast<int>(k)) == fixed.end()) free_groups.push_back(k);
+    }
+    const Eigen::MatrixXd I = group_information(*problem, q.data(), free_groups.size());
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(I);
     const Eigen::VectorXd w = es.eigenvectors().col(0).cwiseAbs();
     Eigen::Index worst = 0;
     w.maxCoeff(&worst);
-    const auto& gi = Model::kInfo[static_cast<std::size_t>(worst)];
+    const auto& gi = Model::kInfo[free_groups[static_cast<std::size_t>(worst)]];
     throw IdentifyError(
         fmt::format("identify: group {} ({}) is not identifiable from this log: the information matrix is "
                     "singular in its "
@@ -578,6 +576,7 @@ FitResult fit_impl(const AxisLog& log, const typename Model::Known& known,
     e.start = start[k];
     e.value = g[k];
     e.param_std = std::sqrt(std::max(res.covariance[k][k], 0.0));
+    e.fixed = std::find(fixed.begin(), fixed.end(), static_cast<int>(k)) != fixed.end();
     if (gi.log_parameter) {
       e.std_error = e.value * e.param_std;
       e.ci95_lo = e.value * std::exp(-1.96 * e.param_std);
@@ -590,7 +589,7 @@ FitResult fit_impl(const AxisLog& log, const typename Model::Known& known,
       // A load is judged against the force scale of the axis, not its own value (which may be 0).
       e.rel_std_error = e.std_error / std::max(std::abs(e.value), 0.01 * known.Ap_m2 * known.Ps_Pa);
     }
-    if (!(e.rel_std_error <= o.max_relative_std_error)) {
+    if (!e.fixed && !(e.rel_std_error <= o.max_relative_std_error)) {
       poorly += fmt::format("{}{} ({}): relative standard error {:.3g} % > {:.3g} %; {}",
                             poorly.empty() ? "" : "; ", gi.name, gi.meaning, 100.0 * e.rel_std_error,
                             100.0 * o.max_relative_std_error, gi.needs);
@@ -602,11 +601,127 @@ FitResult fit_impl(const AxisLog& log, const typename Model::Known& known,
   return res;
 }
 
+// The held-out rows [first, n) of the log, in windows of segment_s (a short remainder joins the
+// last), each run free from the state read off the smoothed log (docs/identification.md).
+void free_run_errors(const AxisLog& log, std::size_t first, const Model6::Known& known,
+                     const std::array<double, Model6::kGroups>& g, const FitOptions& o, std::vector<double>& ey,
+                     std::vector<double>& ep, std::size_t& windows) {
+  using M6 = Model6;
+  const std::size_t n = log.size();
+  const double dt = mean_dt(log);
+  Shared<M6> sh;
+  sh.log = &log;
+  sh.known = known;
+  const double h_max = o.max_step_omega / M6::natural_frequency_rad_s(g);
+  sh.substeps.assign(n - 1, 1);
+  for (std::size_t k = 0; k + 1 < n; ++k)
+    sh.substeps[k] = std::max(1, static_cast<int>(std::ceil((log.t_s[k + 1] - log.t_s[k]) / h_max - 1e-9)));
+  // The smoothing of the held-out rows only: no fitted row enters the validation.
+  AxisLog part;
+  part.t_s.assign(log.t_s.begin() + static_cast<std::ptrdiff_t>(first), log.t_s.end());
+  part.position_m.assign(log.position_m.begin() + static_cast<std::ptrdiff_t>(first), log.position_m.end());
+  const int hw = std::max(3, o.savgol_half_width);
+  const auto xs = savitzky_golay(part.position_m, dt, hw);
+  std::vector<double> ps;
+  if (log.has_pressure()) {
+    ps = savitzky_golay(std::vector<double>(log.load_pressure_Pa.begin() + static_cast<std::ptrdiff_t>(first),
+                                            log.load_pressure_Pa.end()),
+                        dt, hw)[0];
+  }
+  const std::size_t L = std::max<std::size_t>(10, static_cast<std::size_t>(std::llround(o.segment_s / dt)));
+  ey.assign(n - first, 0.0);
+  ep.assign(log.has_pressure() ? n - first : 0, 0.0);
+  windows = 0;
+  for (std::size_t b = first; b < n;) {
+    std::size_t e = std::min(n, b + L);
+    if (n - e < L / 2) e = n;
+    const std::size_t i = b - first;
+    const double x = xs[0][i], v = xs[1][i], a = xs[2][i];
+    double pl;
+    if (log.has_pressure()) {
+      pl = ps[i];
+    } else {  // the force balance (5) with the groups
+      pl = (a + g[M6::A1] * x + g[M6::A2] * v) / g[M6::A3] +
+           (g[M6::FL] + sim::friction_force_N(known.friction, v)) / known.Ap_m2;
+    }
+    const std::array<double, 3> x0{x / M6::kStateScale[0], v / M6::kStateScale[1],
+                                   std::clamp(pl, -0.95 * known.Ps_Pa, 0.95 * known.Ps_Pa) / M6::kStateScale[2]};
+    double xe[3];
+    simulate(sh, Segment{b, e, false}, g.data(), x0.data(), xe, [&](std::size_t k, const double* xk) {
+      ey[k - first] = xk[0] - log.position_m[k];
+      if (log.has_pressure()) ep[k - first] = xk[2] - log.load_pressure_Pa[k];
+    });
+    ++windows;
+    b = e;
+  }
+}
+
+double max_abs_of(const std::vector<double>& e) {
+  double m = 0.0;
+  for (double v : e) m = std::max(m, std::abs(v));
+  return m;
+}
+
+Validation validate_model6(const AxisLog& log, std::size_t first, const Model6::Known& known,
+                           const std::array<double, Model6::kGroups>& g,
+                           const std::array<double, Model6::kGroups>& nominal, const FitOptions& o) {
+  Validation v;
+  v.first_row = first;
+  v.rows = log.size() - first;
+  v.t_begin_s = log.t_s[first];
+  v.t_end_s = log.t_s.back();
+  v.horizon_s = o.segment_s;
+  std::vector<double> ey, ep;
+  free_run_errors(log, first, known, g, o, ey, ep, v.windows);
+  v.position_rms_m = rms_of(ey);
+  v.position_max_abs_m = max_abs_of(ey);
+  v.pressure_rms_Pa = rms_of(ep);
+  v.pressure_max_abs_Pa = max_abs_of(ep);
+  v.simulated_position_m.resize(ey.size());
+  for (std::size_t i = 0; i < ey.size(); ++i) v.simulated_position_m[i] = ey[i] + log.position_m[first + i];
+  v.simulated_pressure_Pa.resize(ep.size());
+  for (std::size_t i = 0; i < ep.size(); ++i) v.simulated_pressure_Pa[i] = ep[i] + log.load_pressure_Pa[first + i];
+  std::size_t w = 0;
+  free_run_errors(log, first, known, nominal, o, ey, ep, w);
+  v.nominal_position_rms_m = rms_of(ey);
+  v.nominal_position_max_abs_m = max_abs_of(ey);
+  return v;
+}
+
 }  // namespace
 
-FitResult fit_model6(const AxisLog& log, const Model6::Known& known,
+FitResult fit_model6(const AxisLog& full, const Model6::Known& known,
                      const std::array<double, Model6::kGroups>& nominal, const FitOptions& o) {
   if (auto e = o.validate(); !e.empty()) throw IdentifyError(e);
+  if (full.size() < 2) {
+    throw IdentifyError(fmt::format("identify: the log is too short to identify the groups: {} rows", full.size()));
+  }
+  // The held-out part: the last validation_fraction of the rows, never seen by the fit.
+  const std::size_t n_val =
+      static_cast<std::size_t>(std::llround(o.validation_fraction * static_cast<double>(full.size())));
+  const std::size_t n_fit = full.size() - n_val;
+  if (n_val > 0) {
+    const double held = full.t_s.back() - full.t_s[n_fit];
+    if (!(held >= o.segment_s - 0.5 * mean_dt(full))) {
+      throw IdentifyError(fmt::format(
+          "identify.validation_fraction: must leave a held-out part at least identify.segment_s = {:.4g} s long "
+          "(got {:.4g} of the log's {:.4g} s: {:.4g} s)",
+          o.segment_s, o.validation_fraction, full.t_s.back() - full.t_s.front(), held));
+    }
+  }
+  AxisLog fit_part;
+  const AxisLog* fit_log = &full;
+  if (n_val > 0) {
+    auto head = [&](const std::vector<double>& v) {
+      return v.empty() ? v : std::vector<double>(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(n_fit));
+    };
+    fit_part.t_s = head(full.t_s);
+    fit_part.current_mA = head(full.current_mA);
+    fit_part.position_m = head(full.position_m);
+    fit_part.load_pressure_Pa = head(full.load_pressure_Pa);
+    fit_log = &fit_part;
+  }
+  const AxisLog& log = *fit_log;
   // Ceres reports a rank-deficient covariance as a glog warning; the fit names the group itself.
   // Only when the host has not set glog up (then its settings are its own).
   if (!google::IsGoogleLoggingInitialized()) FLAGS_minloglevel = google::GLOG_ERROR;
@@ -614,9 +729,11 @@ FitResult fit_model6(const AxisLog& log, const Model6::Known& known,
   const double need = 2.0 * o.segment_s;
   if (log.size() < 50 || duration < need) {
     throw IdentifyError(
-        fmt::format("identify: the log is too short to identify the groups: {} rows over {:.4g} s; at "
+        fmt::format("identify: the log is too short to identify the groups: {} rows over {:.4g} s{}; at "
                     "least 50 rows and 2 segments of identify.segment_s = {:.4g} s are needed",
-                    log.size(), duration, o.segment_s));
+                    log.size(), duration,
+                    n_val > 0 ? fmt::format(" (the fitted part, before the {} held-out rows)", n_val) : "",
+                    o.segment_s));
   }
   // The current must change: it is the only input.
   const auto [umin, umax] = std::minmax_element(log.current_mA.begin(), log.current_mA.end());
@@ -651,6 +768,12 @@ FitResult fit_model6(const AxisLog& log, const Model6::Known& known,
   std::size_t chosen = 0;
   FitResult r = fit_impl<Model6>(log, known, starts, o, chosen);
   r.start_source = names[chosen];
+  r.fit_rows = n_fit;
+  if (n_val > 0) {
+    std::array<double, Model6::kGroups> g{};
+    for (std::size_t k = 0; k < Model6::kGroups; ++k) g[k] = r.groups[k].value;
+    r.validation = validate_model6(full, n_fit, known, g, nominal, o);
+  }
   return r;
 }
 

@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -148,6 +149,7 @@ Identification identify_axis(const AxisLog& log, const io::Scenario& s, const Fi
   Identification id;
   id.scenario = s;
   id.log_origin = origin;
+  id.fit_options = o;
   id.fit = fit_model6(log, known_of(s), nominal_groups(s), o);
   std::array<double, Model6::kGroups> g{};
   for (std::size_t k = 0; k < Model6::kGroups; ++k) g[k] = id.fit.groups[k].value;
@@ -243,7 +245,8 @@ std::string fit_json(const Identification& id, double sigmas) {
                       {"std_error", num(g.std_error)},
                       {"relative_std_error", num(g.rel_std_error)},
                       {"ci95", {num(g.ci95_lo), num(g.ci95_hi)}},
-                      {"parameter", Model6::kInfo[k].log_parameter ? "log" : "linear"},
+                      {"parameter", g.fixed ? "given (nominal 0, not fitted)"
+                                                    : (Model6::kInfo[k].log_parameter ? "log" : "linear")},
                       {"information", num(g.param_std > 0 ? 1.0 / (g.param_std * g.param_std) : 0.0)}});
   }
   j["groups"] = groups;
@@ -267,6 +270,30 @@ std::string fit_json(const Identification& id, double sigmas) {
                  {"iterations", f.iterations},      {"initial_cost", num(f.initial_cost)},
                  {"final_cost", num(f.final_cost)}, {"variance_factor", num(f.variance_factor)},
                  {"time_s", num(f.solve_time_s)},   {"termination", f.termination}};
+  const Validation& v = f.validation;
+  if (v.rows > 0) {
+    json val{{"fraction", id.fit_options.validation_fraction},
+             {"first_row", v.first_row},
+             {"rows", v.rows},
+             {"t_begin_s", num(v.t_begin_s)},
+             {"t_end_s", num(v.t_end_s)},
+             {"horizon_s", num(v.horizon_s)},
+             {"windows", v.windows},
+             {"method", "each window of horizon_s run free under the logged current from the state read off the "
+                        "smoothed log; rows not used by the fit"},
+             {"position_rms_um", num(v.position_rms_m * 1e6)},
+             {"position_max_abs_um", num(v.position_max_abs_m * 1e6)},
+             {"nominal_position_rms_um", num(v.nominal_position_rms_m * 1e6)},
+             {"nominal_position_max_abs_um", num(v.nominal_position_max_abs_m * 1e6)}};
+    if (!v.simulated_pressure_Pa.empty()) {
+      val["load_pressure_rms_kPa"] = num(v.pressure_rms_Pa * 1e-3);
+      val["load_pressure_max_abs_kPa"] = num(v.pressure_max_abs_Pa * 1e-3);
+    }
+    j["validation"] = val;
+  } else {
+    j["validation"] = nullptr;
+  }
+  j["fit_rows"] = f.fit_rows;
   j["montecarlo_sigmas"] = sigmas;
   const auto& p = id.identified.plant;
   j["plant"] = {{"m", p.m_kg},
@@ -290,16 +317,26 @@ std::string fit_csv(const Identification& id, const AxisLog& log) {
   const int sub = static_cast<int>(std::max<std::size_t>(1, f.rk4_substeps));
   std::string out =
       log.has_pressure()
-          ? "time_s,position_m,simulated_position_m,load_pressure_Pa,simulated_load_pressure_Pa\n"
-          : "time_s,position_m,simulated_position_m\n";
+          ? "time_s,position_m,simulated_position_m,load_pressure_Pa,simulated_load_pressure_Pa,validation\n"
+          : "time_s,position_m,simulated_position_m,validation\n";
+  // The held-out rows: the validation's free runs (validation = 1).
+  const Validation& v = f.validation;
+  std::string tail;
+  for (std::size_t i = 0; i < v.rows; ++i) {
+    const std::size_t k = v.first_row + i;
+    tail += fmt::format("{:.10g},{:.10g},{:.10g}", log.t_s[k], log.position_m[k], v.simulated_position_m[i]);
+    if (log.has_pressure()) tail += fmt::format(",{:.10g},{:.10g}", log.load_pressure_Pa[k], v.simulated_pressure_Pa[i]);
+    tail += ",1\n";
+  }
+  const std::size_t fitted = v.rows > 0 ? v.first_row : log.size();
   std::array<double, 3> x{};
   std::size_t seg = 0;
-  for (std::size_t k = 0; k < log.size(); ++k) {
+  for (std::size_t k = 0; k < fitted; ++k) {
     if (seg < f.segment_begin.size() && f.segment_begin[seg] == k) x = f.segment_states[seg++];
     out += fmt::format("{:.10g},{:.10g},{:.10g}", log.t_s[k], log.position_m[k], x[0]);
     if (log.has_pressure()) out += fmt::format(",{:.10g},{:.10g}", log.load_pressure_Pa[k], x[2]);
-    out += '\n';
-    if (k + 1 == log.size()) break;
+    out += ",0\n";
+    if (k + 1 == fitted) break;
     const double h = (log.t_s[k + 1] - log.t_s[k]) / sub;
     const double u = log.current_mA[k];
     for (int j = 0; j < sub; ++j) {
@@ -314,7 +351,46 @@ std::string fit_csv(const Identification& id, const AxisLog& log) {
       for (int i = 0; i < 3; ++i) x[i] += h / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
     }
   }
-  return out;
+  return out + tail;
+}
+
+namespace {
+struct OptionRows {
+  std::string out;
+  static std::string flag(const param::Info& i) {
+    std::string f = "--" + std::string(i.name);
+    std::replace(f.begin(), f.end(), '_', '-');
+    return f;
+  }
+  void row(const param::Info& i, const std::string& def, const std::string& rule) {
+    out += fmt::format("| `{}` | `{}` | {} | {} | {} | {} |\n", flag(i), i.name, i.unit, def, rule, i.doc);
+  }
+  void number(double& x, const param::Info& i, const param::Range& r) { row(i, param::format_number(x), r.text()); }
+  void integer(int& x, const param::Info& i, const param::Range& r) { row(i, std::to_string(x), r.text(true)); }
+  void flag(bool& x, const param::Info& i) { row(i, x ? "true" : "false", "true or false"); }
+};
+}  // namespace
+
+std::string fit_options_markdown() {
+  OptionRows rows;
+  rows.out = "| option | ehs.identify | unit | default | rule | meaning |\n|---|---|---|---|---|---|\n";
+  FitOptions o;
+  o.describe(rows);
+  return rows.out;
+}
+
+std::string validation_summary(const Identification& id) {
+  const Validation& v = id.fit.validation;
+  if (v.rows == 0) return {};
+  std::string t = fmt::format(
+      "validation on the held-out {:.4g} s to {:.4g} s ({} rows, not fitted; {} free runs of {:.4g} s from the "
+      "logged state): position error rms {:.3g} um, max {:.3g} um",
+      v.t_begin_s, v.t_end_s, v.rows, v.windows, v.horizon_s, v.position_rms_m * 1e6, v.position_max_abs_m * 1e6);
+  if (!v.simulated_pressure_Pa.empty())
+    t += fmt::format("; pressure error rms {:.3g} kPa, max {:.3g} kPa", v.pressure_rms_Pa * 1e-3, v.pressure_max_abs_Pa * 1e-3);
+  t += fmt::format(" (the nominal plant: rms {:.3g} um, max {:.3g} um)", v.nominal_position_rms_m * 1e6,
+                   v.nominal_position_max_abs_m * 1e6);
+  return t;
 }
 
 std::vector<io::OutputFile> identification_files(const Identification& id, const AxisLog& log,

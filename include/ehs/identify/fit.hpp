@@ -26,6 +26,7 @@
 #include <string_view>
 #include <vector>
 
+#include "ehs/model/describe.hpp"
 #include "ehs/model/plant_params.hpp"
 #include "ehs/sim/true_plant.hpp"
 
@@ -115,7 +116,8 @@ struct Model6 {
   }
 };
 
-/// Settings of the fit (docs/identification.md).
+/// Settings of the fit (docs/identification.md), described once: the CLI's options of `ehs identify`
+/// (--segment-s, ...), ehs.identify's keywords and the table in docs/identification.md come from here.
 struct FitOptions {
   double segment_s = 0.5;               ///< multiple-shooting segment length [s] (0.2-1 s)
   double huber_delta = 3.0;             ///< Huber threshold in units of the residual's noise level
@@ -125,7 +127,49 @@ struct FitOptions {
   double max_relative_std_error = 0.2;  ///< a group less well determined than this: not identified
   int savgol_half_width = 10;           ///< equation error: Savitzky-Golay half window [samples]
   bool equation_error_start = true;     ///< false: start from the nominal groups
+  double validation_fraction = 0.0;     ///< share of the log (its end) held out of the fit, for validation
+
+  template <class V>
+  void describe(V& v) {
+    using namespace param;
+    v.number(segment_s, {"segment_s", "s", "multiple-shooting segment length (also the validation's free-run horizon)"},
+             closed(0.05, 5.0));
+    v.number(huber_delta, {"huber_delta", "-", "Huber threshold in noise levels of the residual"}, positive());
+    v.number(max_step_omega, {"max_step_omega", "-", "RK4 sub-step h with omega_n h <= this"}, half_open(0.0, 1.0));
+    v.integer(max_iterations, {"max_iterations", "-", "Levenberg-Marquardt iterations per pass"}, closed(1, 1000));
+    v.number(bound_factor, {"bound_factor", "-", "log groups are bounded to [start / f, start * f]"},
+             greater_than(1.0));
+    v.number(max_relative_std_error,
+             {"max_relative_std_error", "-",
+              "a group with a larger relative standard error is refused as not identified"},
+             positive());
+    v.integer(savgol_half_width,
+              {"savgol_half_width", "-", "half window of the equation error's Savitzky-Golay filter [samples]"},
+              closed(2, 200));
+    v.flag(equation_error_start,
+           {"equation_error_start", "-", "try the equation error's starting values beside the nominal ones"});
+    v.number(validation_fraction,
+             {"validation_fraction", "-",
+              "share of the log's rows, at its end, held out of the fit and used only to validate it (0: none)"},
+             closed(0.0, 0.5, "the held-out part at least segment_s long"));
+  }
+  /// The field rules above ("identify.KEY: must be RULE (got VALUE)").
   [[nodiscard]] std::string validate() const;
+};
+
+/// How well the identified model's simulated position matches a held-out part of the log
+/// (FitOptions::validation_fraction): the log's last rows, cut into windows of segment_s; each
+/// window's model run starts from the state read off the smoothed log at its first row (x, dx/dt
+/// from the Savitzky-Golay filter; P_L from the pressure column or, without it, from the force
+/// balance) and runs free under the logged current. None of these rows is seen by the fit.
+struct Validation {
+  std::size_t first_row = 0, rows = 0, windows = 0;
+  double t_begin_s = 0.0, t_end_s = 0.0, horizon_s = 0.0;
+  double position_rms_m = 0.0, position_max_abs_m = 0.0;
+  double pressure_rms_Pa = 0.0, pressure_max_abs_Pa = 0.0;  ///< 0 without the pressure column
+  /// The same windows run with the nominal groups (the scenario's plant before identification).
+  double nominal_position_rms_m = 0.0, nominal_position_max_abs_m = 0.0;
+  std::vector<double> simulated_position_m, simulated_pressure_Pa;  ///< per held-out row
 };
 
 /// One identified group.
@@ -137,6 +181,7 @@ struct GroupEstimate {
   double rel_std_error = 0.0;  ///< std_error / |value|
   double ci95_lo = 0.0, ci95_hi = 0.0;
   double param_std = 0.0;  ///< std of the fitted parameter (log groups: of log(value))
+  bool fixed = false;      ///< a log group whose nominal is 0 (no spring: k = 0): given as 0, not fitted
 };
 
 struct ResidualStats {
@@ -157,6 +202,8 @@ struct FitResult {
   /// The fitted start state (x1, x2, x3 in SI) and first sample of every segment.
   std::vector<std::array<double, 3>> segment_states;
   std::vector<std::size_t> segment_begin;
+  std::size_t fit_rows = 0;  ///< rows [0, fit_rows) of the log were fitted
+  Validation validation;     ///< rows = 0: no part held out
 };
 
 /// Refused logs and unidentifiable groups: the message names the line and column or the group.
@@ -165,7 +212,8 @@ class IdentifyError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Fits Model6 to the log. `nominal` gives the fallback start; `known` the given quantities.
+/// Fits Model6 to the log (its first 1 - validation_fraction of the rows) and validates the
+/// estimate on the rest. `nominal` gives the fallback start; `known` the given quantities.
 /// Throws IdentifyError for a log that cannot identify a group (naming it and why).
 [[nodiscard]] FitResult fit_model6(const AxisLog& log, const Model6::Known& known,
                                    const std::array<double, Model6::kGroups>& nominal,

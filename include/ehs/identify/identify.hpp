@@ -38,6 +38,7 @@ struct Identification {
   io::Scenario scenario;    ///< as given
   io::Scenario identified;  ///< plant = the estimate, no uncertainty, constant load = the estimate
   FitResult fit;
+  FitOptions fit_options;
   std::string log_origin;
 };
 
@@ -53,9 +54,15 @@ struct Identification {
 /// fit.json: estimates, standard errors, 95 % intervals, correlation, residual statistics.
 [[nodiscard]] std::string fit_json(const Identification& id, double sigmas);
 /// fit.csv: time, measured and simulated position and pressure (the model over each segment from
-/// the fit's segment start state).
+/// the fit's segment start state; on the held-out rows, validation = 1, the validation's free runs).
 [[nodiscard]] std::string fit_csv(const Identification& id, const AxisLog& log);
 /// The files of `ehs identify --out DIR`.
+/// Markdown table of the fit's settings (ehs identify's options, ehs.identify's names; docs/identification.md
+/// has it, a test compares).
+[[nodiscard]] std::string fit_options_markdown();
+/// The terminal's summary of the validation (empty if no part was held out): rows, windows, the
+/// position error's RMS and maximum in um, beside the nominal model's.
+[[nodiscard]] std::string validation_summary(const Identification& id);
 [[nodiscard]] std::vector<io::OutputFile> identification_files(const Identification& id, const AxisLog& log,
                                                                double sigmas);
 
