@@ -252,6 +252,43 @@ class Identify(unittest.TestCase):
         e = [float(x["simulated_position_m"]) - float(x["position_m"]) for x in held]
         self.assertAlmostEqual((sum(x * x for x in e) / len(e)) ** 0.5 * 1e6, v["position_rms_um"], places=3)
 
+    def test_velocity_ramps_and_the_friction_fit(self):
+        ex, fr = os.path.join(self.tmp, "ramps"), os.path.join(self.tmp, "friction")
+        sets = ["--set", "excitation.signal=velocity_ramps", "--set", "excitation.ramp_plateaus=6",
+                "--set", "excitation.ramp_speed_min_m_per_s=0.01"]
+        r = ehs("excite", scenario(), "--out", ex, *sets)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(os.path.join(ex, "profile.csv")) as f:
+            prof = list(csv.DictReader(f))
+        xs = [float(p["setpoint_m"]) for p in prof]
+        self.assertAlmostEqual(min(xs), -0.012, places=9)
+        self.assertAlmostEqual(max(xs), 0.012, places=9)
+        with open(os.path.join(ex, "profile.h")) as f:
+            h = f.read()
+        self.assertIn("ehs_excitation_setpoint_m[EHS_EXCITATION_SAMPLES]", h)
+        if shutil.which("cc"):
+            src = os.path.join(self.tmp, "ramps.c")
+            with open(src, "w") as f:
+                f.write('#include "profile.h"\nint main(void) { return ehs_excitation_setpoint_m[0] != 0.0f; }\n')
+            r = subprocess.run(["cc", "-std=c99", "-Wall", "-Werror", "-I", ex, src, "-o",
+                                os.path.join(self.tmp, "ramps-use")], capture_output=True, text=True)
+            self.assertEqual(r.returncode, 0, r.stderr)
+        r = ehs("identify", os.path.join(ex, "log.csv"), "--scenario", scenario(), "--friction", "--out", fr, *sets)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("fc = 51.3 (given", r.stdout)
+        with open(os.path.join(fr, "friction.json")) as f:
+            j = json.load(f)
+        self.assertEqual(len(j["plateaus"]), 12)
+        self.assertLess(abs(j["friction"]["fs_N"] / 621.4 - 1), 0.1)
+        with open(os.path.join(fr, "friction.toml"), "rb") as f:
+            self.assertIn("fs", tomllib.load(f)["friction"])
+        # The same log read with another [excitation] (a chirp): refused, exit 2, nothing written.
+        bad = os.path.join(self.tmp, "friction-bad")
+        r = ehs("identify", os.path.join(ex, "log.csv"), "--scenario", scenario(), "--friction", "--out", bad)
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn('excitation.signal must be "velocity_ramps"', r.stderr)
+        self.assertFalse(os.path.exists(bad))
+
     def test_identify_replaces_its_own_result(self):
         out = os.path.join(self.tmp, "again")
         shutil.copytree(self.id, out)

@@ -400,8 +400,21 @@ TEST(IdentifyExcitation, BadSettingsAreNamed) {
   };
   EXPECT_EQ(msg("[excitation]\namplitud_mA = 1\n"),
             "f.toml: excitation.amplitud_mA: unknown setting; did you mean excitation.amplitude_mA?");
-  EXPECT_EQ(msg("[excitation]\nsignal = \"prbs\"\n"),
-            "f.toml: excitation.signal: must be one of: chirp, multisine (got prbs)");
+  EXPECT_EQ(msg("[excitation]\nsignal = \"prb\"\n"),
+            "f.toml: excitation.signal: must be one of: chirp, multisine, prbs, velocity_ramps (got prb)");
+  EXPECT_EQ(msg("[excitation]\nsignal = \"prbs\"\nprbs_clock_s = 0.0005\n"),
+            "excitation.prbs_clock_s: must be >= the sample time 0.001 s (got 0.0005)");
+  EXPECT_EQ(msg("[excitation]\nsignal = \"prbs\"\nprbs_register_bits = 4\nprbs_seed = 16\n"),
+            "excitation.prbs_seed: must be < 2^excitation.prbs_register_bits = 16 (got 16)");
+  EXPECT_EQ(msg("[excitation]\nprbs_register_bits = 25\n"),
+            "excitation.prbs_register_bits: must be in 2..24 (got 25)");
+  EXPECT_EQ(msg("[excitation]\nprbs_seed = 0\n"),
+            "excitation.prbs_seed: must be in 1..16777215 (< 2^prbs_register_bits) (got 0)");
+  EXPECT_EQ(msg("[excitation]\nsignal = \"velocity_ramps\"\nramp_speed_min_m_per_s = 0.2\n"),
+            "excitation.ramp_speed_min_m_per_s: must be < excitation.ramp_speed_max_m_per_s = 0.15 (got 0.2)");
+  EXPECT_EQ(msg("[excitation]\nsignal = \"velocity_ramps\"\nramp_travel_m = 0.02\nsetpoint_m = 0.005\n"),
+            "excitation.ramp_travel_m: |setpoint_m| + travel must be inside half the stroke, < 0.0215 m (got 0.025)");
+  EXPECT_EQ(msg("[excitation]\nramp_plateaus = 1\n"), "excitation.ramp_plateaus: must be in 2..100 (got 1)");
   EXPECT_EQ(msg("", {{"excitation.amplitude_mA", "-1"}}),
             "excitation.amplitude_mA: must be finite and > 0 (got -1)");
   EXPECT_EQ(msg("[excitation]\nf_start_Hz = 10.0\nf_end_Hz = 5.0\n"),
@@ -439,6 +452,135 @@ TEST(IdentifyExcitation, ExperimentStaysInsideTheStroke) {
   EXPECT_LT(xmax, 0.5 * s.axis.stroke_m);
   EXPECT_GT(xmax, 1e-3);  // it moved
   ASSERT_TRUE(run.log.has_pressure());
+}
+
+// ---- PRBS and the friction ramps
+
+// Every register length's taps give the maximal period 2^n - 1 (each nonzero state once).
+TEST(IdentifyPrbs, EveryRegisterLengthIsMaximal) {
+  for (int n = 2; n <= (kSanitized ? 18 : 24); ++n) {
+    identify::Prbs r(n, 1);
+    std::uint64_t period = 0;
+    do {
+      (void)r.next();
+      ++period;
+    } while (r.state() != 1u && period <= (1ull << n));
+    EXPECT_EQ(period, (1ull << n) - 1) << "n = " << n;
+  }
+}
+
+TEST(IdentifyPrbs, CurrentIsPlusMinusAmplitudeSeededAndClocked) {
+  identify::ExcitationSettings e;
+  e.signal = identify::ExcitationSignal::Prbs;
+  e.amplitude_mA = 2.0;
+  e.fade_s = 0.0;
+  e.prbs_clock_s = 0.004;
+  e.duration_s = 10.0;
+  const identify::ExcitationGenerator a(e);
+  e.prbs_seed = 77;
+  const identify::ExcitationGenerator b(e);
+  int differ = 0, changes = 0, plus = 0;
+  for (int k = 0; k < 10000; ++k) {
+    const double t = k * 1e-3, u = a.current_mA(t);
+    EXPECT_EQ(std::abs(u), 2.0);
+    plus += u > 0;
+    differ += u != b.current_mA(t);
+    if (k % 4 != 0) {
+      EXPECT_EQ(u, a.current_mA(t - 1e-3)) << "held over a clock of 4 ms";
+    } else if (k > 0) {
+      changes += u != a.current_mA(t - 1e-3);
+    }
+  }
+  EXPECT_GT(differ, 1000);                // another seed, another sequence
+  EXPECT_NEAR(plus / 10000.0, 0.5, 0.05);  // balanced
+  EXPECT_GT(changes, 800);                 // about half of the 2500 clocks switch
+}
+
+TEST(IdentifyPrbs, LogIdentifiesTheAxis) {
+  if (kSanitized) GTEST_SKIP() << "slow under sanitizers";
+  io::Scenario s = fast_axis();
+  s.sensors.position.noise_std_m = 2e-6;
+  s.sensors.pressure.noise_std_Pa = 2e4;
+  identify::ExcitationSettings e = short_chirp(8.0);
+  e.signal = identify::ExcitationSignal::Prbs;
+  const identify::ExcitationRun run = identify::run_excitation(s, e);
+  ASSERT_TRUE(run.completed) << run.message;
+  const identify::Identification id = identify::identify_axis(run.log, s, {}, "prbs");
+  const auto truth = Model6::groups_of(s.uncertainty.apply(s.plant), s.load.value_N);
+  // a1: the PRBS's spectrum is flat, little of it at the spring's low frequencies (docs say).
+  for (std::size_t k = Model6::A2; k < Model6::kGroups; ++k)
+    EXPECT_NEAR(id.fit.groups[k].value / truth[k], 1.0, 0.01) << Model6::kInfo[k].name;
+}
+
+TEST(IdentifyRamps, ScheduleRunsBothWaysAtEverySpeed) {
+  identify::ExcitationSettings e;
+  e.signal = identify::ExcitationSignal::VelocityRamps;
+  const auto ph = identify::ramp_schedule(e);
+  ASSERT_EQ(ph.size(), 2u + 4u * static_cast<std::size_t>(e.ramp_plateaus));
+  EXPECT_EQ(ph[0].v_m_per_s, -e.ramp_speed_max_m_per_s);  // to the start
+  EXPECT_NEAR(ph[2].v_m_per_s, e.ramp_speed_min_m_per_s, 1e-15);
+  EXPECT_NEAR(ph[4].v_m_per_s, -e.ramp_speed_min_m_per_s, 1e-15);
+  EXPECT_NEAR(ph[ph.size() - 2].v_m_per_s, -e.ramp_speed_max_m_per_s, 1e-15);
+  const identify::ExcitationGenerator g(e, 100.0);
+  EXPECT_DOUBLE_EQ(g.duration_s(), ph.back().t1_s);
+  double lo = 0, hi = 0, last = 0;
+  for (double t = 0; t < g.duration_s(); t += 1e-3) {
+    const double x = g.setpoint_m(t);
+    lo = std::min(lo, x);
+    hi = std::max(hi, x);
+    EXPECT_LE(std::abs(x - last), e.ramp_speed_max_m_per_s * 1e-3 + 1e-12);  // continuous
+    last = x;
+  }
+  EXPECT_NEAR(lo, -e.ramp_travel_m, 1e-9);
+  EXPECT_NEAR(hi, e.ramp_travel_m, 1e-9);
+  EXPECT_DOUBLE_EQ(g.current_mA(ph[2].t0_s + 0.01), 100.0 * e.ramp_speed_min_m_per_s);  // the feed-forward
+}
+
+// The friction curve from the ramps of a synthetic log (the fast axis, its plant as the model, 2 um
+// position noise before the 12-bit ADC, 20 kPa pressure noise): the shipped friction (33) within
+// the stated tolerance (docs/identification.md): F_s 3 %, c_s 7 %, b + f_v 1 %; F_c given at the
+// paper's tanh slope; the load within 1 N.
+TEST(IdentifyRamps, FrictionFitRecoversTheShippedCurve) {
+  io::Scenario s = fast_axis();
+  s.uncertainty = sim::Uncertainty{};
+  s.sensors.position.noise_std_m = 2e-6;
+  s.sensors.pressure.noise_std_Pa = 2e4;
+  identify::ExcitationSettings e;
+  e.signal = identify::ExcitationSignal::VelocityRamps;
+  if (kSanitized) e.ramp_speed_min_m_per_s = 0.01;  // a shorter schedule
+  const identify::ExcitationRun run = identify::run_excitation(s, e);
+  ASSERT_TRUE(run.completed) << run.message;
+  const identify::FrictionFit f = identify::fit_friction(run.log, e, s);
+  const sim::FrictionParams& t = s.friction;  // the scenario's, as shipped
+  EXPECT_EQ(f.plateaus.size(), 2u * static_cast<std::size_t>(e.ramp_plateaus));
+  EXPECT_TRUE(f.fc_given);
+  EXPECT_EQ(f.friction.fc_N, t.fc_N);
+  EXPECT_NEAR(f.friction.fs_N / t.fs_N, 1.0, 0.03);
+  EXPECT_NEAR(f.friction.cs_m_per_s / t.cs_m_per_s, 1.0, 0.07);
+  const double b = s.plant.b_Ns_per_m;
+  EXPECT_NEAR((f.friction.fv_Ns_per_m + b) / (t.fv_Ns_per_m + b), 1.0, 0.01);
+  EXPECT_NEAR(f.load_N, s.load.value_N, 1.0);
+  EXPECT_GT(f.fs_se, 0.0);
+  const auto j = nlohmann::json::parse(identify::friction_json(f, "ramps"));
+  EXPECT_EQ(j["plateaus"].size(), f.plateaus.size());
+  EXPECT_TRUE(j["fc_given"].get<bool>());
+}
+
+TEST(IdentifyRamps, FrictionFitNeedsRampsAndPressure) {
+  const io::Scenario s = fast_axis();
+  identify::ExcitationSettings e;
+  identify::AxisLog log;
+  log.t_s = {0.0, 0.001};
+  log.current_mA = {0.0, 0.0};
+  log.position_m = {0.0, 0.0};
+  std::string m = expect_identify_error([&] { (void)identify::fit_friction(log, e, s); });
+  EXPECT_NE(m.find("excitation.signal must be \"velocity_ramps\""), std::string::npos) << m;
+  e.signal = identify::ExcitationSignal::VelocityRamps;
+  m = expect_identify_error([&] { (void)identify::fit_friction(log, e, s); });
+  EXPECT_NE(m.find("the log has no load_pressure_Pa column"), std::string::npos) << m;
+  log.load_pressure_Pa = {0.0, 0.0};
+  m = expect_identify_error([&] { (void)identify::fit_friction(log, e, s); });
+  EXPECT_NE(m.find("rows of the log after its settling (at least 10 are needed"), std::string::npos) << m;
 }
 
 // ---- the recovery study, shrunk (docs/identification.md has the full 20 draws of `ehs recovery`)

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // ehs excite FILE --out DIR [--set KEY=VALUE]...: the excitation experiment of an identification
 // on the scenario's simulated axis (docs/identification.md): the [excitation] table of FILE (a
-// chirp or multisine on the valve current over a slow P position loop). Writes, atomically:
+// chirp, multisine or PRBS on the valve current over a slow P position loop, or constant-velocity
+// ramps of the set point for the friction curve). Writes, atomically:
 // log.csv (what a rig records: time_s, current_mA, position_m through the position ADC and, with
 // excitation.log_pressure, load_pressure_Pa through the pressure sensor), profile.csv and
 // profile.h (the excitation current alone, for a PLC: CSV and a C99 header) and excitation.json.
@@ -65,14 +66,15 @@ void add_excite_command(CLI::App& app, Runner& run) {
       copy.describe(j);
       settings += fmt::format("  \"sample_time_s\": {},\n  \"rows\": {}\n}}\n",
                               param::format_number(s.axis.sample_time_s), r.log.size());
+      const double kff = identify::ramp_feedforward_mA_per_m_per_s(s);
       io::publish_directory(
-          opt->out, {io::OutputFile("log.csv", identify::axis_log_csv(r.log)),
-                     io::OutputFile("profile.csv", identify::excitation_profile_csv(e, s.axis.sample_time_s)),
-                     io::OutputFile("profile.h",
-                                    identify::excitation_profile_header(e, s.axis.sample_time_s, opt->file)),
-                     io::OutputFile("excitation.json", std::move(settings))});
-      fmt::print("{}: {} rows over {:.4g} s -> {}/log.csv\n", opt->file, r.log.size(), e.duration_s,
-                 opt->out);
+          opt->out,
+          {io::OutputFile("log.csv", identify::axis_log_csv(r.log)),
+           io::OutputFile("profile.csv", identify::excitation_profile_csv(e, s.axis.sample_time_s, kff)),
+           io::OutputFile("profile.h", identify::excitation_profile_header(e, s.axis.sample_time_s, opt->file, kff)),
+           io::OutputFile("excitation.json", std::move(settings))});
+      fmt::print("{}: {} rows over {:.4g} s -> {}/log.csv\n", opt->file, r.log.size(),
+                 r.log.t_s.empty() ? 0.0 : r.log.t_s.back(), opt->out);
       return kExitOk;
     };
   });

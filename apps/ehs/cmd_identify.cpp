@@ -13,6 +13,7 @@
 #include <algorithm>
 
 #include "commands.hpp"
+#include "ehs/identify/excitation.hpp"
 #include "ehs/identify/identify.hpp"
 #include "ehs/io/publication.hpp"
 
@@ -48,6 +49,7 @@ void add_identify_command(CLI::App& app, Runner& run) {
     std::vector<std::string> sets;
     identify::FitOptions fit;
     double sigmas = 3.0;
+    bool friction = false;
     PlotOptions plots;
   };
   auto opt = std::make_shared<Options>();
@@ -67,14 +69,41 @@ void add_identify_command(CLI::App& app, Runner& run) {
   cmd->add_option("--sigmas", opt->sigmas, "half-width of the [montecarlo] box in standard errors")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 100.0));
+  cmd->add_flag("--friction", opt->friction,
+               "fit the friction curve (33) to a velocity_ramps log (the scenario's [excitation] made it); writes "
+               "DIR/friction.json and friction.toml");
   add_plot_options(*cmd, opt->plots);
   cmd->callback([&run, opt] {
     run = [opt] {
       io::check_output_dir(opt->out);
-      std::vector<io::Override> overrides;
-      for (const auto& s : opt->sets) overrides.push_back(io::parse_override(s));
+      std::vector<io::Override> all, overrides;
+      for (const auto& s : opt->sets) all.push_back(io::parse_override(s));
+      const identify::ExcitationSettings ramps = identify::load_excitation(opt->scenario, all, overrides);
       const io::Scenario s = io::load_scenario(opt->scenario, overrides);
       try {
+        if (opt->friction) {
+          const identify::AxisLog log = identify::read_axis_log(opt->log);
+          const identify::FrictionFit f = identify::fit_friction(log, ramps, s);
+          const auto& fr = f.friction;
+          const std::string toml = fmt::format(
+              "# The friction curve (33) fitted by `ehs identify --friction` to {} (docs/identification.md)\n"
+              "[friction]\nfv = {}\nfc = {}\nfs = {}\ncs = {}\ntanh_slope = {}\n",
+              opt->log, param::format_number(fr.fv_Ns_per_m), param::format_number(fr.fc_N),
+              param::format_number(fr.fs_N), param::format_number(fr.cs_m_per_s),
+              param::format_number(fr.tanh_slope_s_per_m));
+          io::publish_directory(opt->out, {io::OutputFile("friction.json", identify::friction_json(f, opt->log)),
+                                           io::OutputFile("friction.toml", toml)});
+          fmt::print(
+              "{}: {} plateaus, force residual rms {:.3g} N\n  fv = {:.4g} +- {:.2g} N s/m (b = {:.4g} given)\n"
+              "  fc = {:.4g} {} N\n  fs = {:.4g} +- {:.2g} N\n  cs = {:.4g} +- {:.2g} m/s\n"
+              "  F_L = {:.4g} +- {:.2g} N\n-> {}\n",
+              opt->log, f.plateaus.size(), f.rms_force_N, fr.fv_Ns_per_m, f.fv_se, s.plant.b_Ns_per_m, fr.fc_N,
+              f.fc_given ? fmt::format("(given: at tanh_slope {:g} s/m the Coulomb term acts as viscous friction "
+                                       "over these speeds)", fr.tanh_slope_s_per_m)
+                         : fmt::format("+- {:.2g}", f.fc_se),
+              fr.fs_N, f.fs_se, fr.cs_m_per_s, f.cs_se, f.load_N, f.load_se, opt->out);
+          return kExitOk;
+        }
         const identify::AxisLog log = identify::read_axis_log(opt->log);
         const identify::Identification id = identify::identify_axis(log, s, opt->fit, opt->log);
         publish_results(opt->out, identify::identification_files(id, log, opt->sigmas), opt->plots);

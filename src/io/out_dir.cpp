@@ -18,16 +18,17 @@ namespace {
 const char* kOutRule =
     "--out must name a directory to create, or an existing directory that is empty or holds an ehs result "
     "(trace.csv, metrics.json, comparison.json, summary.md, replay.csv, sweep.csv, effects.json, fit.json, "
-    "excitation.json or recovery.md at its top); it is replaced as a whole";
+    "excitation.json, recovery.md or friction.json at its top); it is replaced as a whole";
 
 [[noreturn]] void out_error(const std::string& dir, const std::string& why) {
   throw ScenarioError("--out " + (dir.empty() ? std::string("''") : dir) + ": " + why + "; " + kOutRule);
 }
 
 bool holds_ehs_result(const fs::path& d) {
-  // fit.json, excitation.json, recovery.md: ehs identify, ehs excite, ehs recovery (docs/identification.md).
+  // fit.json, excitation.json, recovery.md, friction.json: ehs identify, ehs excite, ehs recovery,
+  // ehs identify --friction (docs/identification.md).
   for (const char* f : {"trace.csv", "metrics.json", "comparison.json", "summary.md", "replay.csv", "sweep.csv",
-                        "effects.json", "fit.json", "excitation.json", "recovery.md"}) {
+                        "effects.json", "fit.json", "excitation.json", "recovery.md", "friction.json"}) {
     std::error_code ec;
     if (fs::exists(d / f, ec)) return true;
   }
