@@ -114,7 +114,8 @@ class Identify(unittest.TestCase):
     def test_workflow_design_for_the_identified_axis(self):
         """docs/identification.md's workflow: from one 20 s excitation log, the Table I design without
         an input-gain factor reaches <= 100 um steady peak on the identified plant and on the
-        scenario's true plant, and holds every draw of the identified box (none diverges, worst <= 2x)."""
+        scenario's true plant, passes ehs check (stable), and holds every draw of the identified box
+        (none diverges, worst <= 2x)."""
         ex, idd = os.path.join(self.tmp, "wf-excite"), os.path.join(self.tmp, "wf-id")
         r = ehs("excite", scenario(), "--out", ex, "--set", "sensors.position.noise_std_m=2e-6",
                 "--set", "sensors.pressure.noise_std_Pa=2e4")
@@ -124,13 +125,18 @@ class Identify(unittest.TestCase):
         design = ["--set", "controller.input_gain_factor=1", "--set", "controller.k1=299.76421871114377",
                   "--set", "controller.k2=500.3975812888562", "--set", "controller.k3=350",
                   "--set", "controller.kappa=0.55", "--set", "observer.bandwidth_rad_s=2000",
-                  "--set", "controller.law_lead_samples=0.5"]
+                  "--set", "controller.law_lead_samples=0"]
         ident = os.path.join(idd, "identified.toml")
         r = ehs("run", ident, *design, "--out", os.path.join(self.tmp, "wf-run"))
         self.assertEqual(r.returncode, 0, r.stderr)
         with open(os.path.join(self.tmp, "wf-run", "metrics.json")) as f:
             nominal = json.load(f)["steady_peak_error_m"]
         self.assertLess(nominal, 100e-6)
+        # The pre-flight check passes it (docs/identification.md: with law_lead_samples 0.5 the gain
+        # margin on b_u was x1.16, "marginal"; a simulated plant with 16 % more valve gain doubled the error).
+        r = ehs("check", ident, *design)
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        self.assertIn(": stable", r.stdout.splitlines()[0])
         # The same design on the scenario's true plant (its uncertainty pattern), the controller's model the estimate.
         with open(ident, "rb") as f:
             est = tomllib.load(f)["plant"]
