@@ -583,6 +583,52 @@ TEST(IdentifyRamps, FrictionFitNeedsRampsAndPressure) {
   EXPECT_NE(m.find("rows of the log after its settling (at least 10 are needed"), std::string::npos) << m;
 }
 
+// Position only (docs/identification.md): the chirp from 0.3 Hz at 10 mA (position loop 600 mA/m)
+// meets the targets where the band from 1 Hz did not (h3 6.8 %, a2 5.8 % worst of 20). Shrunk: 3
+// draws of 10 s.
+TEST(IdentifyRecovery, PositionOnlyLowStartChirpIsRecovered) {
+  if (kSanitized) GTEST_SKIP() << "slow under sanitizers";
+  const io::Scenario s = fast_axis();
+  identify::RecoveryOptions o;
+  o.draws = 3;
+  o.excitation.duration_s = 10.0;
+  o.excitation.log_pressure = false;
+  o.excitation.amplitude_mA = 10.0;
+  o.excitation.f_start_Hz = 0.3;
+  o.excitation.position_gain_mA_per_m = 600.0;  // holds the 0.3 Hz excursions inside half the stroke
+  const identify::RecoveryStudy r = identify::run_recovery_study(s, o);
+  for (const auto& d : r.draws) EXPECT_TRUE(d.error.empty()) << d.error;
+  for (const auto& g : r.groups) {
+    EXPECT_LT(g.worst_abs_rel_error, 0.05) << g.name;
+    EXPECT_GE(g.covered, 2u) << g.name;
+  }
+  EXPECT_LT(r.max_abs_position_m, 0.5 * s.axis.stroke_m);  // inside half the stroke
+  EXPECT_GT(r.max_abs_position_m, 5e-3);
+}
+
+// ---- the recovery study's targets: each rule of the verdict broken once
+
+TEST(IdentifyRecovery, VerdictNamesEachMissedTarget) {
+  identify::GroupSummary g;
+  g.name = "h3";
+  g.median_abs_rel_error = 0.019;
+  g.worst_abs_rel_error = 0.049;
+  g.covered = 17;
+  g.counted = 20;
+  EXPECT_EQ(identify::recovery_verdict(g, 20), "met");
+  g.worst_abs_rel_error = 0.068;
+  EXPECT_EQ(identify::recovery_verdict(g, 20), "not met: worst 6.8 % > 5 %");
+  g.worst_abs_rel_error = 0.04;
+  g.median_abs_rel_error = 0.025;
+  EXPECT_EQ(identify::recovery_verdict(g, 20), "not met: median 2.5 % > 2 %");
+  g.median_abs_rel_error = 0.01;
+  g.covered = 16;
+  EXPECT_EQ(identify::recovery_verdict(g, 20), "not met: interval 16 of 20 < 85 %");
+  g.covered = 18;
+  g.counted = 18;
+  EXPECT_EQ(identify::recovery_verdict(g, 20), "not met: 2 of 20 draws refused or failed");
+}
+
 // ---- the recovery study, shrunk (docs/identification.md has the full 20 draws of `ehs recovery`)
 
 TEST(IdentifyRecovery, SeededDrawsAreRecovered) {
@@ -602,6 +648,7 @@ TEST(IdentifyRecovery, SeededDrawsAreRecovered) {
   EXPECT_NE(r.draws[0].truth[0], r.draws[1].truth[0]);
   const std::string md = identify::recovery_markdown(r);
   EXPECT_NE(md.find("| h2 |"), std::string::npos);
+  EXPECT_NE(md.find("Targets (docs/identification.md): median <= 2 %, worst <= 5 %"), std::string::npos) << md;
 }
 
 }  // namespace

@@ -32,6 +32,7 @@ RecoveryStudy run_recovery_study(const io::Scenario& base, const RecoveryOptions
   }
   RecoveryStudy study;
   study.options = o;
+  study.half_stroke_m = 0.5 * base.axis.stroke_m;
   std::vector<double> times;
   for (std::size_t i = 0; i < o.draws; ++i) {
     io::Scenario s = base;
@@ -53,6 +54,8 @@ RecoveryStudy run_recovery_study(const io::Scenario& base, const RecoveryOptions
     const auto tg = Model6::groups_of(truth, s.load.value_N);
     d.truth.assign(tg.begin(), tg.end());
     const ExcitationRun run = run_excitation(s, o.excitation);
+    for (double x : run.x1_true_m) d.max_abs_position_m = std::max(d.max_abs_position_m, std::abs(x));
+    study.max_abs_position_m = std::max(study.max_abs_position_m, d.max_abs_position_m);
     if (!run.completed) {
       d.error = "excitation stopped: " + run.message;
     } else {
@@ -90,43 +93,73 @@ RecoveryStudy run_recovery_study(const io::Scenario& base, const RecoveryOptions
   return study;
 }
 
+std::string recovery_verdict(const GroupSummary& g, std::size_t draws) {
+  std::string why;
+  auto add = [&](const std::string& w) { why += (why.empty() ? "" : "; ") + w; };
+  if (g.counted < draws) add(fmt::format("{} of {} draws refused or failed", draws - g.counted, draws));
+  if (g.counted == 0) return "not met: " + why;
+  if (g.median_abs_rel_error > kRecoveryMedianTarget)
+    add(fmt::format("median {:.3g} % > {:g} %", 100.0 * g.median_abs_rel_error, 100.0 * kRecoveryMedianTarget));
+  if (g.worst_abs_rel_error > kRecoveryWorstTarget)
+    add(fmt::format("worst {:.3g} % > {:g} %", 100.0 * g.worst_abs_rel_error, 100.0 * kRecoveryWorstTarget));
+  if (static_cast<double>(g.covered) < kRecoveryCoverageTarget * static_cast<double>(g.counted) - 1e-9)
+    add(fmt::format("interval {} of {} < {:g} %", g.covered, g.counted, 100.0 * kRecoveryCoverageTarget));
+  return why.empty() ? "met" : "not met: " + why;
+}
+
 std::string recovery_markdown(const RecoveryStudy& r) {
   const auto& o = r.options;
   std::size_t failed = 0;
   for (const auto& d : r.draws) failed += !d.error.empty();
+  const char* signal = "chirp";
+  switch (o.excitation.signal) {
+    case ExcitationSignal::Chirp: signal = "chirp"; break;
+    case ExcitationSignal::Multisine: signal = "multisine"; break;
+    case ExcitationSignal::Prbs: signal = "prbs"; break;
+    case ExcitationSignal::VelocityRamps: signal = "velocity_ramps"; break;
+  }
   std::string t = fmt::format(
       "{} draws (seed {}), plant parameters uniform within +-{:g} % (A_p, P_s given), {} excitation of {:g} "
       "mA over "
       "{:g}-{:g} Hz for {:g} s, position noise {:g} um before the ADC, pressure noise {:g} kPa; {} draws "
       "refused or "
-      "failed; median fit time {:.2f} s.\n\n",
-      r.draws.size(), o.seed, 100.0 * o.relative,
-      o.excitation.signal == ExcitationSignal::Chirp ? "chirp" : "multisine", o.excitation.amplitude_mA,
+      "failed; median fit time {:.2f} s; the piston's largest excursion {:.3g} mm (half the stroke: {:.3g} mm).\n\n",
+      r.draws.size(), o.seed, 100.0 * o.relative, signal, o.excitation.amplitude_mA,
       o.excitation.f_start_Hz, o.excitation.f_end_Hz, o.excitation.duration_s, o.position_noise_m * 1e6,
-      o.pressure_noise_Pa * 1e-3, failed, r.median_fit_time_s);
-  t += "| group | median relative error | worst relative error | 95 % interval holds the truth |\n";
-  t += "|---|---|---|---|\n";
+      o.pressure_noise_Pa * 1e-3, failed, r.median_fit_time_s, r.max_abs_position_m * 1e3, r.half_stroke_m * 1e3);
+  t += "| group | median relative error | worst relative error | 95 % interval holds the truth | targets |\n";
+  t += "|---|---|---|---|---|\n";
+  std::string missed;
   for (const auto& g : r.groups) {
-    t += fmt::format("| {} | {:.3f} % | {:.3f} % | {} of {} |\n", g.name, 100.0 * g.median_abs_rel_error,
-                     100.0 * g.worst_abs_rel_error, g.covered, g.counted);
+    t += fmt::format("| {} | {:.3f} % | {:.3f} % | {} of {} | {} |\n", g.name, 100.0 * g.median_abs_rel_error,
+                     100.0 * g.worst_abs_rel_error, g.covered, g.counted, recovery_verdict(g, r.draws.size()));
+    if (recovery_verdict(g, r.draws.size()) != "met") missed += (missed.empty() ? "" : ", ") + g.name;
   }
+  t += fmt::format(
+      "\nTargets (docs/identification.md): median <= {:g} %, worst <= {:g} %, the 95 % interval holds the truth in "
+      "at least {:g} % of the draws, every draw identified. {}\n",
+      100.0 * kRecoveryMedianTarget, 100.0 * kRecoveryWorstTarget, 100.0 * kRecoveryCoverageTarget,
+      missed.empty() ? std::string("Met by every group.")
+                     : "Not met by " + missed + ": not identified to these targets from this experiment.");
   return t;
 }
 
 std::string recovery_csv(const RecoveryStudy& r) {
-  std::string t = "draw,group,truth,estimate,relative_error,ci95_lo,ci95_hi,covered,fit_time_s,error\n";
+  std::string t = "draw,group,truth,estimate,relative_error,ci95_lo,ci95_hi,covered,fit_time_s,max_abs_position_m,error\n";
   for (const auto& d : r.draws) {
     for (std::size_t k = 0; k < Model6::kGroups; ++k) {
       if (d.error.empty()) {
-        t += fmt::format("{},{},{:.10g},{:.10g},{:.6g},{:.10g},{:.10g},{},{:.4f},\n", d.index,
+        t += fmt::format("{},{},{:.10g},{:.10g},{:.6g},{:.10g},{:.10g},{},{:.4f},{:.6g},\n", d.index,
                          Model6::kInfo[k].name, d.truth[k], d.estimate[k],
                          (d.estimate[k] - d.truth[k]) / d.truth[k], d.ci_lo[k], d.ci_hi[k],
-                         d.truth[k] >= d.ci_lo[k] && d.truth[k] <= d.ci_hi[k] ? 1 : 0, d.fit_time_s);
+                         d.truth[k] >= d.ci_lo[k] && d.truth[k] <= d.ci_hi[k] ? 1 : 0, d.fit_time_s,
+                         d.max_abs_position_m);
       } else {
         std::string e = d.error;
         std::replace(e.begin(), e.end(), ',', ';');
         std::replace(e.begin(), e.end(), '"', '\'');
-        t += fmt::format("{},{},{:.10g},,,,,,,\"{}\"\n", d.index, Model6::kInfo[k].name, d.truth[k], e);
+        t += fmt::format("{},{},{:.10g},,,,,,,{:.6g},\"{}\"\n", d.index, Model6::kInfo[k].name, d.truth[k],
+                         d.max_abs_position_m, e);
       }
     }
   }

@@ -31,6 +31,7 @@ struct RecoveryDraw {
   std::size_t index = 0;
   std::vector<double> truth, estimate, ci_lo, ci_hi;  ///< per group (Model6 order)
   double fit_time_s = 0.0;
+  double max_abs_position_m = 0.0;  ///< the true piston's largest excursion in the experiment
   std::string error;  ///< non-empty: the identification refused or failed
 };
 
@@ -45,7 +46,17 @@ struct RecoveryStudy {
   std::vector<RecoveryDraw> draws;
   std::vector<GroupSummary> groups;
   double median_fit_time_s = 0.0;
+  double max_abs_position_m = 0.0;  ///< over every draw's experiment
+  double half_stroke_m = 0.0;       ///< half the axis stroke (the excitation tests keep below it)
 };
+
+/// The targets of the study (docs/identification.md): per group, median and worst relative error,
+/// and the share of draws whose 95 % interval holds the truth (17 of 20).
+inline constexpr double kRecoveryMedianTarget = 0.02;
+inline constexpr double kRecoveryWorstTarget = 0.05;
+inline constexpr double kRecoveryCoverageTarget = 0.85;
+/// "met", or "not met: " and which target and by how much (a refused draw misses the target).
+[[nodiscard]] std::string recovery_verdict(const GroupSummary& g, std::size_t draws);
 
 /// Runs the study on the scenario (sensors and axis from it). Throws io::ScenarioError on bad settings.
 [[nodiscard]] RecoveryStudy run_recovery_study(const io::Scenario& s, const RecoveryOptions& o);
