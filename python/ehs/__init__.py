@@ -701,14 +701,15 @@ def identify(log, scenario, *, overrides=None, segment_s=0.5, max_relative_std_e
     its line and column). ``scenario``: anything ``check`` takes (A_p, P_s and friction come from it).
     ``validation_fraction``: the share of the log, at its end, held out of the fit and used to validate
     it (fit["validation"]: position error RMS and maximum in um). ``fit_options``: the fit's other
-    settings by name (``ehs identify``'s options: huber_delta, max_iterations, bound_factor, ...).
+    settings by name (``ehs identify``'s options: huber_delta, max_iterations, bound_factor, ...; a
+    name given there wins over the keyword).
     Returns an Identification. Raises ScenarioError with the CLI's message.
     """
     core = _lib()
     text, origin = _log_csv(log)
     src, sorigin, path, pairs = _source(scenario, overrides, kw)
     s = core.load_scenario(path, pairs) if path is not None else core.parse_scenario(src, sorigin, pairs)
-    fit = dict(fit_options or {})
-    fit.update(segment_s=float(segment_s), max_relative_std_error=float(max_relative_std_error),
-               validation_fraction=float(validation_fraction))
+    fit = {"segment_s": float(segment_s), "max_relative_std_error": float(max_relative_std_error),
+           "validation_fraction": float(validation_fraction)}
+    fit.update(fit_options or {})  # a name given in fit_options wins over the keyword's default
     return Identification(core.identify(s, text, origin, fit, float(sigmas)))

@@ -63,6 +63,8 @@ def test_validation_fraction_and_fit_options_match_the_cli(cli_run, tmp_path):
     assert list(a.groups["estimate"]) == [g["estimate"] for g in want["groups"]]
     assert a.fit["validation"] == want["validation"]
     assert a.fit["validation"]["rows"] > 0
+    b = ehs.identify(log, SCENARIO, fit_options={"validation_fraction": 0.25, "huber_delta": 2.5})
+    assert b.fit["validation"] == want["validation"]
 
 
 def test_fit_option_rules_are_the_cli_rules(cli_run):
