@@ -69,6 +69,34 @@ TEST(IdentifyModel6, GroupsAndPlantRoundTrip) {
   EXPECT_NEAR(p.m_kg, truth.m_kg, 1e-12 * truth.m_kg);  // A_p given: the mass itself
 }
 
+// A single rod (area ratio 0.609): the groups carry the valve's sqrt(2 / (1 + alpha^3)) and come back.
+TEST(IdentifyModel6, SingleRodGroupsAndPlantRoundTrip) {
+  const io::Scenario s =
+      io::load_scenario(std::string(EHS_SOURCE_DIR) + "/scenarios/axes/single_rod_1khz.toml");
+  ASSERT_LT(s.plant.area_ratio, 1.0);
+  const auto g = Model6::groups_of(s.plant, 0.0);
+  const model::PlantParams p = Model6::plant_of(g, s.plant);
+  EXPECT_NEAR(p.kv_m_per_mA / s.plant.kv_m_per_mA, 1.0, 1e-12);
+  const auto g2 = Model6::groups_of(p, 0.0);
+  for (std::size_t k = 0; k < Model6::kGroups; ++k)
+    if (g[k] != 0.0) EXPECT_NEAR(g2[k] / g[k], 1.0, 1e-12) << Model6::kInfo[k].name;
+}
+
+// The fit's valve drop is the controllers' (model::valve_drop_Pa), double and single rod.
+TEST(IdentifyModel6, ValveDropIsTheModelsOne) {
+  for (double alpha : {1.0, 0.609}) {
+    model::PlantParams p;
+    p.area_ratio = alpha;
+    const model::Coefficients c = model::derive_coefficients(p);
+    const Model6::Known k{p.Ap_m2, p.Ps_Pa, {}, alpha};
+    for (double sg : {-1.0, 0.0, 1.0}) {
+      for (double pl : {-3e6, 0.0, 2e6}) {
+        EXPECT_DOUBLE_EQ(Model6::valve_drop(k, sg, pl), model::valve_drop_Pa(c, sg, pl)) << alpha << " " << sg;
+      }
+    }
+  }
+}
+
 TEST(IdentifyModel6, RightHandSideIsTheTruePlants) {
   const io::Scenario s = fast_axis();
   const model::PlantParams truth = s.uncertainty.apply(s.plant);

@@ -38,9 +38,12 @@ model::PlantParams Model6::plant_of(const std::array<double, kGroups>& g, const 
     p.Cil_m5_per_Ns = ctl;
     p.Cel_m5_per_Ns = 0.0;
   }
-  // b_u = 4 beta_e C_d w k_v / (V_t sqrt(rho))
+  // b_u = 4 beta_e C_d w k_v / (V_t sqrt(rho)), times sqrt(2 / (1 + alpha^3)) for a single rod
+  // (model::derive_coefficients, docs/fidelity.md "Single rod").
+  const double a = base.area_ratio;
+  const double rod = a == 1.0 ? 1.0 : std::sqrt(2.0 / (1.0 + a * a * a));
   p.kv_m_per_mA =
-      g[BU] * base.Vt_m3 * std::sqrt(base.rho_kg_per_m3) / (4.0 * p.beta_e_Pa * base.Cd * base.w_m);
+      g[BU] * base.Vt_m3 * std::sqrt(base.rho_kg_per_m3) / (4.0 * p.beta_e_Pa * base.Cd * base.w_m * rod);
   return p;
 }
 
@@ -124,7 +127,7 @@ bool equation_error_start(const AxisLog& log, const Model6::Known& known,
     const double u = log.current_mA[k - 1], pl = log.load_pressure_Pa[k - 1];
     const double sg = u > 0 ? 1.0 : (u < 0 ? -1.0 : 0.0);
     cp[k] = cp[k - 1] + 0.5 * (log.load_pressure_Pa[k - 1] + log.load_pressure_Pa[k]) * dt_k;
-    cu[k] = cu[k - 1] + std::sqrt(std::max(known.Ps_Pa - sg * pl, 0.0)) * u * dt_k;
+    cu[k] = cu[k - 1] + std::sqrt(std::max(Model6::valve_drop(known, sg, pl), 0.0)) * u * dt_k;
   }
   const std::vector<double> xs = x[0], ps = p[0], cps = savitzky_golay(cp, dt, half_width)[0],
                             cus = savitzky_golay(cu, dt, half_width)[0];

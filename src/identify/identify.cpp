@@ -138,7 +138,9 @@ std::string axis_log_csv(const AxisLog& log) {
   return out;
 }
 
-Model6::Known known_of(const io::Scenario& s) { return {s.plant.Ap_m2, s.plant.Ps_Pa, s.friction}; }
+Model6::Known known_of(const io::Scenario& s) {
+  return {s.plant.Ap_m2, s.plant.Ps_Pa, s.friction, s.plant.area_ratio};
+}
 
 std::array<double, Model6::kGroups> nominal_groups(const io::Scenario& s) {
   return Model6::groups_of(s.plant, s.load.value_N);

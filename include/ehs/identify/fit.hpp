@@ -77,12 +77,23 @@ struct Model6 {
        "the load needs a held pressure or the pressure column"},
   }};
 
-  /// What the fit takes as given: A_p (the cylinder's drawing), P_s, the friction curve (33).
+  /// What the fit takes as given: A_p (the cylinder's drawing), P_s, the friction curve (33) and
+  /// the area ratio alpha = A_B / A_A (1: double rod; < 1: the single rod's valve drops).
   struct Known {
     double Ap_m2 = 4.812e-4;
     double Ps_Pa = 12e6;
     sim::FrictionParams friction;
+    double area_ratio = 1.0;
   };
+
+  /// The valve's drop under the root of (6): model::valve_drop_Pa (docs/fidelity.md, "Single rod":
+  /// P_s - sgn(u) P_L for a double rod, P_s - P_L extending and alpha P_s + P_L retracting for a
+  /// single rod), written in T for the Jacobian; a test compares the two.
+  template <class T>
+  static T valve_drop(const Known& k, double sign_u, const T& P_L) {
+    if (sign_u < 0.0) return T(k.area_ratio == 1.0 ? k.Ps_Pa : k.area_ratio * k.Ps_Pa) + P_L;
+    return T(k.Ps_Pa) - sign_u * P_L;
+  }
 
   /// dx/dt of (5)-(6) for the groups g and the held current u [mA]. T: double or ceres::Jet.
   template <class T>
@@ -99,7 +110,7 @@ struct Model6 {
     dx[0] = v;
     dx[1] = -g[A1] * x[0] - g[A2] * v + g[A3] * x[2] - inv_m * (g[FL] + ff);  // (5)
     const double sg = u > 0.0 ? 1.0 : (u < 0.0 ? -1.0 : 0.0);
-    T drop = k.Ps_Pa - sg * x[2];
+    T drop = valve_drop(k, sg, x[2]);
     if (drop < T(1.0)) drop = T(1.0);                            // beyond P_s: no flow
     dx[2] = -g[H2] * v - g[H3] * x[2] + g[BU] * sqrt(drop) * u;  // (6)
   }
