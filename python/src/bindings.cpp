@@ -389,7 +389,7 @@ struct FitOptionsFromDict {
 
 identify::FitOptions fit_options_of(const py::dict& d) {
   identify::FitOptions o;
-  FitOptionsFromDict r{&d};
+  FitOptionsFromDict r{&d, 0, {}};
   o.describe(r);
   if (r.used != d.size()) {
     for (const auto& [k, v] : d) {
