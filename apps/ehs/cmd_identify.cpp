@@ -3,6 +3,8 @@
 //              [--validation-fraction F] [... one option per identify setting]:
 // a grey-box fit of the identifiable groups of model (6) to an excitation log (docs/identification.md);
 // with --validation-fraction F the log's last F is held out and the identified model validated on it.
+// With --friction: the friction curve (33) fitted to a velocity_ramps log instead (friction.json,
+// friction.toml; the scenario's [excitation] gives the plateaus).
 // Writes, atomically (staged beside DIR, plotted, swapped in as a whole): identified.toml (the
 // scenario with the estimated plant and a [montecarlo] box of +-N standard errors), fit.json,
 // fit.csv and fit.png (scripts/plot_identify.py; --no-plots skips it).
@@ -85,14 +87,8 @@ void add_identify_command(CLI::App& app, Runner& run) {
           const identify::AxisLog log = identify::read_axis_log(opt->log);
           const identify::FrictionFit f = identify::fit_friction(log, ramps, s);
           const auto& fr = f.friction;
-          const std::string toml = fmt::format(
-              "# The friction curve (33) fitted by `ehs identify --friction` to {} (docs/identification.md)\n"
-              "[friction]\nfv = {}\nfc = {}\nfs = {}\ncs = {}\ntanh_slope = {}\n",
-              opt->log, param::format_number(fr.fv_Ns_per_m), param::format_number(fr.fc_N),
-              param::format_number(fr.fs_N), param::format_number(fr.cs_m_per_s),
-              param::format_number(fr.tanh_slope_s_per_m));
           io::publish_directory(opt->out, {io::OutputFile("friction.json", identify::friction_json(f, opt->log)),
-                                           io::OutputFile("friction.toml", toml)});
+                                           io::OutputFile("friction.toml", identify::friction_toml(f, opt->log))});
           fmt::print(
               "{}: {} plateaus, force residual rms {:.3g} N\n  fv = {:.4g} +- {:.2g} N s/m (b = {:.4g} given)\n"
               "  fc = {:.4g} {} N\n  fs = {:.4g} +- {:.2g} N\n  cs = {:.4g} +- {:.2g} m/s\n"

@@ -206,4 +206,16 @@ std::string friction_json(const FrictionFit& f, const std::string& origin) {
   return j.dump(2) + "\n";
 }
 
+std::string friction_toml(const FrictionFit& f, const std::string& origin) {
+  const auto& fr = f.friction;
+  std::string o = origin;
+  std::replace(o.begin(), o.end(), '\n', ' ');
+  return fmt::format(
+      "# The friction curve (33) fitted by `ehs identify --friction` to {} (docs/identification.md){}\n"
+      "[friction]\nfv = {}\nfc = {}\nfs = {}\ncs = {}\ntanh_slope = {}\n",
+      o, f.fc_given ? "; fc given (the tanh slope makes it viscous over the plateaus)" : "",
+      param::format_number(fr.fv_Ns_per_m), param::format_number(fr.fc_N), param::format_number(fr.fs_N),
+      param::format_number(fr.cs_m_per_s), param::format_number(fr.tanh_slope_s_per_m));
+}
+
 }  // namespace ehs::identify

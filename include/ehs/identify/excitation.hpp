@@ -236,5 +236,7 @@ struct FrictionFit {
 [[nodiscard]] FrictionFit fit_friction(const AxisLog& log, const ExcitationSettings& ramps, const io::Scenario& s,
                                        double settle_fraction = 0.3);
 [[nodiscard]] std::string friction_json(const FrictionFit& f, const std::string& origin);
+/// friction.toml: the estimate as a [friction] table for a scenario file.
+[[nodiscard]] std::string friction_toml(const FrictionFit& f, const std::string& origin);
 
 }  // namespace ehs::identify
