@@ -1,6 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// ehs identify LOG.csv --scenario FILE --out DIR [--set KEY=VALUE]... [--segment-s S] [--sigmas N]:
-// a grey-box fit of the identifiable groups of model (6) to an excitation log (docs/identification.md).
+// ehs identify LOG.csv --scenario FILE --out DIR [--set KEY=VALUE]... [--segment-s S] [--sigmas N]
+//              [--validation-fraction F] [... one option per identify setting]:
+// a grey-box fit of the identifiable groups of model (6) to an excitation log (docs/identification.md);
+// with --validation-fraction F the log's last F is held out and the identified model validated on it.
+// With --friction: the friction curve (33) fitted to a velocity_ramps log instead (friction.json,
+// friction.toml; the scenario's [excitation] gives the plateaus).
 // Writes, atomically (staged beside DIR, plotted, swapped in as a whole): identified.toml (the
 // scenario with the estimated plant and a [montecarlo] box of +-N standard errors), fit.json,
 // fit.csv and fit.png (scripts/plot_identify.py; --no-plots skips it).
@@ -8,11 +12,38 @@
 // naming the line and column or the group and why.
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "commands.hpp"
+#include "ehs/identify/excitation.hpp"
 #include "ehs/identify/identify.hpp"
 #include "ehs/results/publication.hpp"
 
 namespace ehs::app {
+namespace {
+
+// One --option per described setting of the fit (identify::FitOptions::describe): segment_s is
+// --segment-s; the rule is checked by the fit (exit 2 naming identify.KEY).
+struct FitOptionFlags {
+  CLI::App* cmd;
+  static std::string flag(const param::Info& i) {
+    std::string f = "--" + std::string(i.name);
+    std::replace(f.begin(), f.end(), '_', '-');
+    return f;
+  }
+  static std::string help(const param::Info& i) {
+    return std::string(i.doc) + (i.unit == "-" ? "" : " [" + std::string(i.unit) + "]");
+  }
+  void number(double& x, const param::Info& i, const param::Range&) {
+    cmd->add_option(flag(i), x, help(i))->capture_default_str();
+  }
+  void integer(int& x, const param::Info& i, const param::Range&) {
+    cmd->add_option(flag(i), x, help(i))->capture_default_str();
+  }
+  void flag(bool& x, const param::Info& i) { cmd->add_option(flag(i), x, help(i))->capture_default_str(); }
+};
+
+}  // namespace
 
 void add_identify_command(CLI::App& app, Runner& run) {
   struct Options {
@@ -20,6 +51,7 @@ void add_identify_command(CLI::App& app, Runner& run) {
     std::vector<std::string> sets;
     identify::FitOptions fit;
     double sigmas = 3.0;
+    bool friction = false;
     PlotOptions plots;
   };
   auto opt = std::make_shared<Options>();
@@ -34,22 +66,40 @@ void add_identify_command(CLI::App& app, Runner& run) {
       ->required();
   cmd->add_option("--out", opt->out, "output directory")->required();
   cmd->add_option("--set", opt->sets, "override a scenario key (repeatable)");
-  cmd->add_option("--segment-s", opt->fit.segment_s, "multiple-shooting segment length [s]")
-      ->capture_default_str();
-  cmd->add_option("--max-relative-std-error", opt->fit.max_relative_std_error,
-                  "refuse a group determined less well than this (relative standard error)")
-      ->capture_default_str();
+  FitOptionFlags flags{cmd};
+  opt->fit.describe(flags);
   cmd->add_option("--sigmas", opt->sigmas, "half-width of the [montecarlo] box in standard errors")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 100.0));
+  cmd->add_flag("--friction", opt->friction,
+               "fit the friction curve (33) to a velocity_ramps log (the scenario's [excitation] made it); writes "
+               "DIR/friction.json and friction.toml");
   add_plot_options(*cmd, opt->plots);
   cmd->callback([&run, opt] {
     run = [opt] {
       results::check_output_dir(opt->out);
-      std::vector<scenario::Override> overrides;
-      for (const auto& s : opt->sets) overrides.push_back(scenario::parse_override(s));
+      std::vector<scenario::Override> all, overrides;
+      for (const auto& s : opt->sets) all.push_back(scenario::parse_override(s));
+      const identify::ExcitationSettings ramps = identify::load_excitation(opt->scenario, all, overrides);
       const scenario::Scenario s = scenario::load_scenario(opt->scenario, overrides);
       try {
+        if (opt->friction) {
+          const identify::AxisLog log = identify::read_axis_log(opt->log);
+          const identify::FrictionFit f = identify::fit_friction(log, ramps, s);
+          const auto& fr = f.friction;
+          results::publish_directory(opt->out, {results::OutputFile("friction.json", identify::friction_json(f, opt->log)),
+                                           results::OutputFile("friction.toml", identify::friction_toml(f, opt->log))});
+          fmt::print(
+              "{}: {} plateaus, force residual rms {:.3g} N\n  fv = {:.4g} +- {:.2g} N s/m (b = {:.4g} given)\n"
+              "  fc = {:.4g} {} N\n  fs = {:.4g} +- {:.2g} N\n  cs = {:.4g} +- {:.2g} m/s\n"
+              "  F_L = {:.4g} +- {:.2g} N\n-> {}\n",
+              opt->log, f.plateaus.size(), f.rms_force_N, fr.fv_Ns_per_m, f.fv_se, s.plant.b_Ns_per_m, fr.fc_N,
+              f.fc_given ? fmt::format("(given: at tanh_slope {:g} s/m the Coulomb term acts as viscous friction "
+                                       "over these speeds)", fr.tanh_slope_s_per_m)
+                         : fmt::format("+- {:.2g}", f.fc_se),
+              fr.fs_N, f.fs_se, fr.cs_m_per_s, f.cs_se, f.load_N, f.load_se, opt->out);
+          return kExitOk;
+        }
         const identify::AxisLog log = identify::read_axis_log(opt->log);
         const identify::Identification id = identify::identify_axis(log, s, opt->fit, opt->log);
         publish_results(opt->out, identify::identification_files(id, log, opt->sigmas), opt->plots);
@@ -60,9 +110,15 @@ void add_identify_command(CLI::App& app, Runner& run) {
           fmt::print(", pressure residual rms {:.3g} kPa", id.fit.pressure.rms * 1e-3);
         fmt::print("\n");
         for (const auto& g : id.fit.groups) {
-          fmt::print("  {:4} = {:.6g} {} +- {:.3g} % (1 sigma)\n", g.name, g.value, g.unit,
-                     100.0 * g.rel_std_error);
+          if (g.fixed) {
+            fmt::print("  {:4} = {:.6g} {} (given: the scenario's value is 0, not fitted)\n", g.name, g.value,
+                       g.unit);
+          } else {
+            fmt::print("  {:4} = {:.6g} {} +- {:.3g} % (1 sigma)\n", g.name, g.value, g.unit,
+                       100.0 * g.rel_std_error);
+          }
         }
+        if (const std::string v = identify::validation_summary(id); !v.empty()) fmt::print("{}\n", v);
         fmt::print("-> {}\n", opt->out);
       } catch (const identify::IdentifyError& e) {
         throw scenario::ScenarioError(e.what());  // bad input: exit 2

@@ -114,7 +114,8 @@ class Identify(unittest.TestCase):
     def test_workflow_design_for_the_identified_axis(self):
         """docs/identification.md's workflow: from one 20 s excitation log, the Table I design without
         an input-gain factor reaches <= 100 um steady peak on the identified plant and on the
-        scenario's true plant, and holds every draw of the identified box (none diverges, worst <= 2x)."""
+        scenario's true plant, passes ehs check (stable), and holds every draw of the identified box
+        (none diverges, worst <= 2x)."""
         ex, idd = os.path.join(self.tmp, "wf-excite"), os.path.join(self.tmp, "wf-id")
         r = ehs("excite", scenario(), "--out", ex, "--set", "sensors.position.noise_std_m=2e-6",
                 "--set", "sensors.pressure.noise_std_Pa=2e4")
@@ -124,13 +125,18 @@ class Identify(unittest.TestCase):
         design = ["--set", "controller.input_gain_factor=1", "--set", "controller.k1=299.76421871114377",
                   "--set", "controller.k2=500.3975812888562", "--set", "controller.k3=350",
                   "--set", "controller.kappa=0.55", "--set", "observer.bandwidth_rad_s=2000",
-                  "--set", "controller.law_lead_samples=0.5"]
+                  "--set", "controller.law_lead_samples=0"]
         ident = os.path.join(idd, "identified.toml")
         r = ehs("run", ident, *design, "--out", os.path.join(self.tmp, "wf-run"))
         self.assertEqual(r.returncode, 0, r.stderr)
         with open(os.path.join(self.tmp, "wf-run", "metrics.json")) as f:
             nominal = json.load(f)["steady_peak_error_m"]
         self.assertLess(nominal, 100e-6)
+        # The pre-flight check passes it (docs/identification.md: with law_lead_samples 0.5 the gain
+        # margin on b_u was x1.16, "marginal"; a simulated plant with 16 % more valve gain doubled the error).
+        r = ehs("check", ident, *design)
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        self.assertIn(": stable", r.stdout.splitlines()[0])
         # The same design on the scenario's true plant (its uncertainty pattern), the controller's model the estimate.
         with open(ident, "rb") as f:
             est = tomllib.load(f)["plant"]
@@ -213,6 +219,81 @@ class Identify(unittest.TestCase):
         self.assertEqual(r.returncode, 2, r.stderr)
         self.assertIn("did you mean excitation.amplitude_mA?", r.stderr)
         self.assertFalse(os.path.exists(os.path.join(self.tmp, "bad")))
+
+    def test_validation_fraction_out_of_its_rule_is_refused(self):
+        out = os.path.join(self.tmp, "out-badval")
+        shutil.copytree(self.id, out)  # a previous result: kept as it was
+        with open(os.path.join(out, "fit.json")) as f:
+            before = f.read()
+        for value, message in (("0.7", "identify.validation_fraction: must be in [0, 0.5] (the held-out part at "
+                                       "least segment_s long) (got 0.7)"),
+                               ("0.05", "identify.validation_fraction: must leave a held-out part at least "
+                                        "identify.segment_s = 0.5 s long (got 0.05 of the log's 6 s: 0.299 s)")):
+            r = ehs("identify", self.log, "--scenario", scenario(), "--out", out, "--validation-fraction", value)
+            self.assertEqual(r.returncode, 2, r.stderr)
+            self.assertIn(message, r.stderr)
+            with open(os.path.join(out, "fit.json")) as f:
+                self.assertEqual(f.read(), before)
+
+    def test_validation_on_the_held_out_rows(self):
+        out = os.path.join(self.tmp, "val")
+        r = ehs("identify", self.log, "--scenario", scenario(), "--out", out, "--validation-fraction", "0.25",
+                "--no-plots")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(os.path.join(out, "fit.json")) as f:
+            fit = json.load(f)
+        v = fit["validation"]
+        self.assertEqual((fit["fit_rows"], v["first_row"], v["rows"], v["windows"]), (4501, 4501, 1500, 3))
+        self.assertEqual(fit["residuals"]["position"]["samples"], 4501)  # the fit saw only its rows
+        # On its own (6) plant the identified model predicts the held-out position to a few ADC steps
+        # (21 um), far better than the nominal plant (+-20 % away, docs/paper-deviations.md item 5).
+        self.assertLess(v["position_rms_um"], 30.0)
+        self.assertLess(v["position_rms_um"], 0.5 * v["nominal_position_rms_um"])
+        self.assertIn("validation on the held-out", r.stdout)
+        self.assertIn("position error rms", r.stdout)
+        with open(os.path.join(out, "fit.csv")) as f:
+            rows = list(csv.DictReader(f))
+        held = [x for x in rows if x["validation"] == "1"]
+        self.assertEqual(len(held), 1500)
+        e = [float(x["simulated_position_m"]) - float(x["position_m"]) for x in held]
+        self.assertAlmostEqual((sum(x * x for x in e) / len(e)) ** 0.5 * 1e6, v["position_rms_um"], places=3)
+
+    def test_velocity_ramps_and_the_friction_fit(self):
+        ex, fr = os.path.join(self.tmp, "ramps"), os.path.join(self.tmp, "friction")
+        sets = ["--set", "excitation.signal=velocity_ramps", "--set", "excitation.ramp_plateaus=6",
+                "--set", "excitation.ramp_speed_min_m_per_s=0.01"]
+        r = ehs("excite", scenario(), "--out", ex, *sets)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(os.path.join(ex, "profile.csv")) as f:
+            prof = list(csv.DictReader(f))
+        xs = [float(p["setpoint_m"]) for p in prof]
+        self.assertAlmostEqual(min(xs), -0.012, places=9)
+        self.assertAlmostEqual(max(xs), 0.012, places=9)
+        with open(os.path.join(ex, "profile.h")) as f:
+            h = f.read()
+        self.assertIn("ehs_excitation_setpoint_m[EHS_EXCITATION_SAMPLES]", h)
+        if shutil.which("cc"):
+            src = os.path.join(self.tmp, "ramps.c")
+            with open(src, "w") as f:
+                f.write('#include "profile.h"\nint main(void) { return ehs_excitation_setpoint_m[0] != 0.0f; }\n')
+            r = subprocess.run(["cc", "-std=c99", "-Wall", "-Werror", "-I", ex, src, "-o",
+                                os.path.join(self.tmp, "ramps-use")], capture_output=True, text=True)
+            self.assertEqual(r.returncode, 0, r.stderr)
+        r = ehs("identify", os.path.join(ex, "log.csv"), "--scenario", scenario(), "--friction", "--out", fr, *sets)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("fc = 51.3 (given", r.stdout)
+        with open(os.path.join(fr, "friction.json")) as f:
+            j = json.load(f)
+        self.assertEqual(len(j["plateaus"]), 12)
+        self.assertLess(abs(j["friction"]["fs_N"] / 621.4 - 1), 0.1)
+        with open(os.path.join(fr, "friction.toml"), "rb") as f:
+            self.assertIn("fs", tomllib.load(f)["friction"])
+        # The same log read with another [excitation] (a chirp): refused, exit 2, nothing written.
+        bad = os.path.join(self.tmp, "friction-bad")
+        r = ehs("identify", os.path.join(ex, "log.csv"), "--scenario", scenario(), "--friction", "--out", bad)
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn('excitation.signal must be "velocity_ramps"', r.stderr)
+        self.assertFalse(os.path.exists(bad))
 
     def test_identify_replaces_its_own_result(self):
         out = os.path.join(self.tmp, "again")

@@ -69,6 +69,34 @@ TEST(IdentifyModel6, GroupsAndPlantRoundTrip) {
   EXPECT_NEAR(p.m_kg, truth.m_kg, 1e-12 * truth.m_kg);  // A_p given: the mass itself
 }
 
+// A single rod (area ratio 0.609): the groups carry the valve's sqrt(2 / (1 + alpha^3)) and come back.
+TEST(IdentifyModel6, SingleRodGroupsAndPlantRoundTrip) {
+  const scenario::Scenario s =
+      scenario::load_scenario(std::string(EHS_SOURCE_DIR) + "/scenarios/axes/single_rod_1khz.toml");
+  ASSERT_LT(s.plant.area_ratio, 1.0);
+  const auto g = Model6::groups_of(s.plant, 0.0);
+  const model::PlantParams p = Model6::plant_of(g, s.plant);
+  EXPECT_NEAR(p.kv_m_per_mA / s.plant.kv_m_per_mA, 1.0, 1e-12);
+  const auto g2 = Model6::groups_of(p, 0.0);
+  for (std::size_t k = 0; k < Model6::kGroups; ++k)
+    if (g[k] != 0.0) EXPECT_NEAR(g2[k] / g[k], 1.0, 1e-12) << Model6::kInfo[k].name;
+}
+
+// The fit's valve drop is the controllers' (model::valve_drop_Pa), double and single rod.
+TEST(IdentifyModel6, ValveDropIsTheModelsOne) {
+  for (double alpha : {1.0, 0.609}) {
+    model::PlantParams p;
+    p.area_ratio = alpha;
+    const model::Coefficients c = model::derive_coefficients(p);
+    const Model6::Known k{p.Ap_m2, p.Ps_Pa, {}, alpha};
+    for (double sg : {-1.0, 0.0, 1.0}) {
+      for (double pl : {-3e6, 0.0, 2e6}) {
+        EXPECT_DOUBLE_EQ(Model6::valve_drop(k, sg, pl), model::valve_drop_Pa(c, sg, pl)) << alpha << " " << sg;
+      }
+    }
+  }
+}
+
 TEST(IdentifyModel6, RightHandSideIsTheTruePlants) {
   const scenario::Scenario s = fast_axis();
   const model::PlantParams truth = s.uncertainty.apply(s.plant);
@@ -274,9 +302,13 @@ TEST(IdentifyFit, EveryOptionRuleIsChecked) {
       {[](identify::FitOptions& o) { o.bound_factor = 1.0; },
        "identify.bound_factor: must be finite and > 1 (got 1)"},
       {[](identify::FitOptions& o) { o.max_relative_std_error = 0.0; },
-       "identify.max_relative_std_error: must be > 0 (got 0)"},
+       "identify.max_relative_std_error: must be finite and > 0 (got 0)"},
       {[](identify::FitOptions& o) { o.savgol_half_width = 1; },
        "identify.savgol_half_width: must be in 2..200 (got 1)"},
+      {[](identify::FitOptions& o) { o.validation_fraction = 0.6; },
+       "identify.validation_fraction: must be in [0, 0.5] (the held-out part at least segment_s long) (got 0.6)"},
+      {[](identify::FitOptions& o) { o.validation_fraction = -0.1; },
+       "identify.validation_fraction: must be in [0, 0.5] (the held-out part at least segment_s long) (got -0.1)"},
   };
   for (const Case& c : cases) {
     identify::FitOptions o;
@@ -284,6 +316,61 @@ TEST(IdentifyFit, EveryOptionRuleIsChecked) {
     EXPECT_EQ(o.validate(), c.message);
   }
   EXPECT_EQ(identify::FitOptions{}.validate(), "");
+}
+
+// The held-out part must hold one free run of segment_s: 3 s of log, 10 % held out (0.3 s) < 0.5 s.
+TEST(IdentifyFit, ValidationPartShorterThanASegmentIsRefused) {
+  const scenario::Scenario s = fast_axis();
+  const identify::ExcitationRun run = identify::run_excitation(s, short_chirp(3.0));
+  ASSERT_TRUE(run.completed);
+  identify::FitOptions o;
+  o.validation_fraction = 0.1;
+  const std::string e = expect_identify_error([&] { (void)identify::identify_axis(run.log, s, o, "x"); });
+  EXPECT_NE(e.find("identify.validation_fraction: must leave a held-out part at least identify.segment_s = 0.5 s "
+                   "long (got 0.1 of the log's 3 s: 0.299 s)"),
+            std::string::npos)
+      << e;
+}
+
+// Identification on a plant with effects model (6) lacks (docs/identification.md, "A plant the model
+// lacks"): the two-chamber single-rod axis with its 100 Hz valve (scenarios/axes/single_rod_1khz.toml),
+// a 1-30 Hz multisine, position only; the last quarter of the log is held out of the fit. The
+// identified model's free runs (0.5 s from the logged state) match the held-out position within
+// the stated bound, and far better than the nominal plant's.
+TEST(IdentifyValidation, TwoChamberPlantHeldOutPositionMatches) {
+  if (kSanitized) GTEST_SKIP() << "slow under sanitizers";
+  const scenario::Scenario s =
+      scenario::load_scenario(std::string(EHS_SOURCE_DIR) + "/scenarios/axes/single_rod_1khz.toml");
+  ASSERT_EQ(s.true_plant.model, sim::PlantModel::TwoChamber);
+  identify::ExcitationSettings e = short_chirp(8.0);
+  e.signal = identify::ExcitationSignal::Multisine;
+  e.f_end_Hz = 30.0;
+  e.log_pressure = false;
+  const identify::ExcitationRun run = identify::run_excitation(s, e);
+  ASSERT_TRUE(run.completed) << run.message;
+  identify::FitOptions o;
+  o.validation_fraction = 0.25;
+  o.max_relative_std_error = 10.0;  // the groups are not what is judged here (docs say why)
+  const identify::Identification id = identify::identify_axis(run.log, s, o, "single rod");
+  const identify::Validation& v = id.fit.validation;
+  EXPECT_EQ(id.fit.fit_rows, 6001u);
+  EXPECT_EQ(v.first_row, 6001u);
+  EXPECT_EQ(v.rows, 2000u);
+  EXPECT_EQ(v.windows, 4u);
+  EXPECT_TRUE(id.fit.groups[Model6::A1].fixed);  // k = 0: no spring, given
+  EXPECT_EQ(id.fit.groups[Model6::A1].value, 0.0);
+  // The stated bound (docs/identification.md): RMS <= 40 um, max <= 150 um (the ADC step is 21 um).
+  EXPECT_LT(v.position_rms_m, 40e-6);
+  EXPECT_LT(v.position_max_abs_m, 150e-6);
+  EXPECT_LT(v.position_rms_m, 0.1 * v.nominal_position_rms_m);
+  // The fit never saw those rows: the fit's own residual is over rows [0, 6001) only.
+  EXPECT_EQ(id.fit.position.samples, 6001u);
+  const auto j = nlohmann::json::parse(identify::fit_json(id, 3.0));
+  EXPECT_NEAR(j["validation"]["position_rms_um"].get<double>(), v.position_rms_m * 1e6, 1e-9);
+  EXPECT_EQ(j["validation"]["rows"].get<std::size_t>(), 2000u);
+  const std::string csv = identify::fit_csv(id, run.log);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 8002);
+  EXPECT_NE(identify::validation_summary(id).find("position error rms"), std::string::npos);
 }
 
 TEST(IdentifyFit, StillPistonNamesTheMechanicalGroups) {
@@ -341,8 +428,21 @@ TEST(IdentifyExcitation, BadSettingsAreNamed) {
   };
   EXPECT_EQ(msg("[excitation]\namplitud_mA = 1\n"),
             "f.toml: excitation.amplitud_mA: unknown setting; did you mean excitation.amplitude_mA?");
-  EXPECT_EQ(msg("[excitation]\nsignal = \"prbs\"\n"),
-            "f.toml: excitation.signal: must be one of: chirp, multisine (got prbs)");
+  EXPECT_EQ(msg("[excitation]\nsignal = \"prb\"\n"),
+            "f.toml: excitation.signal: must be one of: chirp, multisine, prbs, velocity_ramps (got prb)");
+  EXPECT_EQ(msg("[excitation]\nsignal = \"prbs\"\nprbs_clock_s = 0.0005\n"),
+            "excitation.prbs_clock_s: must be >= the sample time 0.001 s (got 0.0005)");
+  EXPECT_EQ(msg("[excitation]\nsignal = \"prbs\"\nprbs_register_bits = 4\nprbs_seed = 16\n"),
+            "excitation.prbs_seed: must be < 2^excitation.prbs_register_bits = 16 (got 16)");
+  EXPECT_EQ(msg("[excitation]\nprbs_register_bits = 25\n"),
+            "excitation.prbs_register_bits: must be in 2..24 (got 25)");
+  EXPECT_EQ(msg("[excitation]\nprbs_seed = 0\n"),
+            "excitation.prbs_seed: must be in 1..16777215 (< 2^prbs_register_bits) (got 0)");
+  EXPECT_EQ(msg("[excitation]\nsignal = \"velocity_ramps\"\nramp_speed_min_m_per_s = 0.2\n"),
+            "excitation.ramp_speed_min_m_per_s: must be < excitation.ramp_speed_max_m_per_s = 0.15 (got 0.2)");
+  EXPECT_EQ(msg("[excitation]\nsignal = \"velocity_ramps\"\nramp_travel_m = 0.02\nsetpoint_m = 0.005\n"),
+            "excitation.ramp_travel_m: |setpoint_m| + travel must be inside half the stroke, < 0.0215 m (got 0.025)");
+  EXPECT_EQ(msg("[excitation]\nramp_plateaus = 1\n"), "excitation.ramp_plateaus: must be in 2..100 (got 1)");
   EXPECT_EQ(msg("", {{"excitation.amplitude_mA", "-1"}}),
             "excitation.amplitude_mA: must be finite and > 0 (got -1)");
   EXPECT_EQ(msg("[excitation]\nf_start_Hz = 10.0\nf_end_Hz = 5.0\n"),
@@ -362,6 +462,15 @@ TEST(IdentifyExcitation, KeysAreDocumented) {
       << identify::excitation_keys_markdown();
 }
 
+TEST(IdentifyFit, OptionsAreDocumented) {
+  std::ifstream in(std::string(EHS_SOURCE_DIR) + "/docs/identification.md");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_NE(ss.str().find(identify::fit_options_markdown()), std::string::npos)
+      << "docs/identification.md lacks the current table of the fit's settings:\n"
+      << identify::fit_options_markdown();
+}
+
 TEST(IdentifyExcitation, ExperimentStaysInsideTheStroke) {
   const scenario::Scenario s = fast_axis();
   const identify::ExcitationRun run = identify::run_excitation(s, short_chirp(kSanitized ? 2.0 : 20.0));
@@ -371,6 +480,181 @@ TEST(IdentifyExcitation, ExperimentStaysInsideTheStroke) {
   EXPECT_LT(xmax, 0.5 * s.axis.stroke_m);
   EXPECT_GT(xmax, 1e-3);  // it moved
   ASSERT_TRUE(run.log.has_pressure());
+}
+
+// ---- PRBS and the friction ramps
+
+// Every register length's taps give the maximal period 2^n - 1 (each nonzero state once).
+TEST(IdentifyPrbs, EveryRegisterLengthIsMaximal) {
+  for (int n = 2; n <= (kSanitized ? 18 : 24); ++n) {
+    identify::Prbs r(n, 1);
+    std::uint64_t period = 0;
+    do {
+      (void)r.next();
+      ++period;
+    } while (r.state() != 1u && period <= (1ull << n));
+    EXPECT_EQ(period, (1ull << n) - 1) << "n = " << n;
+  }
+}
+
+TEST(IdentifyPrbs, CurrentIsPlusMinusAmplitudeSeededAndClocked) {
+  identify::ExcitationSettings e;
+  e.signal = identify::ExcitationSignal::Prbs;
+  e.amplitude_mA = 2.0;
+  e.fade_s = 0.0;
+  e.prbs_clock_s = 0.004;
+  e.duration_s = 10.0;
+  const identify::ExcitationGenerator a(e);
+  e.prbs_seed = 77;
+  const identify::ExcitationGenerator b(e);
+  int differ = 0, changes = 0, plus = 0;
+  for (int k = 0; k < 10000; ++k) {
+    const double t = k * 1e-3, u = a.current_mA(t);
+    EXPECT_EQ(std::abs(u), 2.0);
+    plus += u > 0;
+    differ += u != b.current_mA(t);
+    if (k % 4 != 0) {
+      EXPECT_EQ(u, a.current_mA(t - 1e-3)) << "held over a clock of 4 ms";
+    } else if (k > 0) {
+      changes += u != a.current_mA(t - 1e-3);
+    }
+  }
+  EXPECT_GT(differ, 1000);                // another seed, another sequence
+  EXPECT_NEAR(plus / 10000.0, 0.5, 0.05);  // balanced
+  EXPECT_GT(changes, 800);                 // about half of the 2500 clocks switch
+}
+
+TEST(IdentifyPrbs, LogIdentifiesTheAxis) {
+  if (kSanitized) GTEST_SKIP() << "slow under sanitizers";
+  scenario::Scenario s = fast_axis();
+  s.sensors.position.noise_std_m = 2e-6;
+  s.sensors.pressure.noise_std_Pa = 2e4;
+  identify::ExcitationSettings e = short_chirp(8.0);
+  e.signal = identify::ExcitationSignal::Prbs;
+  const identify::ExcitationRun run = identify::run_excitation(s, e);
+  ASSERT_TRUE(run.completed) << run.message;
+  const identify::Identification id = identify::identify_axis(run.log, s, {}, "prbs");
+  const auto truth = Model6::groups_of(s.uncertainty.apply(s.plant), s.load.value_N);
+  // a1: the PRBS's spectrum is flat, little of it at the spring's low frequencies (docs say).
+  for (std::size_t k = Model6::A2; k < Model6::kGroups; ++k)
+    EXPECT_NEAR(id.fit.groups[k].value / truth[k], 1.0, 0.01) << Model6::kInfo[k].name;
+}
+
+TEST(IdentifyRamps, ScheduleRunsBothWaysAtEverySpeed) {
+  identify::ExcitationSettings e;
+  e.signal = identify::ExcitationSignal::VelocityRamps;
+  const auto ph = identify::ramp_schedule(e);
+  ASSERT_EQ(ph.size(), 2u + 4u * static_cast<std::size_t>(e.ramp_plateaus));
+  EXPECT_EQ(ph[0].v_m_per_s, -e.ramp_speed_max_m_per_s);  // to the start
+  EXPECT_NEAR(ph[2].v_m_per_s, e.ramp_speed_min_m_per_s, 1e-15);
+  EXPECT_NEAR(ph[4].v_m_per_s, -e.ramp_speed_min_m_per_s, 1e-15);
+  EXPECT_NEAR(ph[ph.size() - 2].v_m_per_s, -e.ramp_speed_max_m_per_s, 1e-15);
+  const identify::ExcitationGenerator g(e, 100.0);
+  EXPECT_DOUBLE_EQ(g.duration_s(), ph.back().t1_s);
+  double lo = 0, hi = 0, last = 0;
+  for (double t = 0; t < g.duration_s(); t += 1e-3) {
+    const double x = g.setpoint_m(t);
+    lo = std::min(lo, x);
+    hi = std::max(hi, x);
+    EXPECT_LE(std::abs(x - last), e.ramp_speed_max_m_per_s * 1e-3 + 1e-12);  // continuous
+    last = x;
+  }
+  EXPECT_NEAR(lo, -e.ramp_travel_m, 1e-9);
+  EXPECT_NEAR(hi, e.ramp_travel_m, 1e-9);
+  EXPECT_DOUBLE_EQ(g.current_mA(ph[2].t0_s + 0.01), 100.0 * e.ramp_speed_min_m_per_s);  // the feed-forward
+}
+
+// The friction curve from the ramps of a synthetic log (the fast axis, its plant as the model, 2 um
+// position noise before the 12-bit ADC, 20 kPa pressure noise): the shipped friction (33) within
+// the stated tolerance (docs/identification.md): F_s 3 %, c_s 7 %, b + f_v 1 %; F_c given at the
+// paper's tanh slope; the load within 1 N.
+TEST(IdentifyRamps, FrictionFitRecoversTheShippedCurve) {
+  scenario::Scenario s = fast_axis();
+  s.uncertainty = sim::Uncertainty{};
+  s.sensors.position.noise_std_m = 2e-6;
+  s.sensors.pressure.noise_std_Pa = 2e4;
+  identify::ExcitationSettings e;
+  e.signal = identify::ExcitationSignal::VelocityRamps;
+  if (kSanitized) e.ramp_speed_min_m_per_s = 0.01;  // a shorter schedule
+  const identify::ExcitationRun run = identify::run_excitation(s, e);
+  ASSERT_TRUE(run.completed) << run.message;
+  const identify::FrictionFit f = identify::fit_friction(run.log, e, s);
+  const sim::FrictionParams& t = s.friction;  // the scenario's, as shipped
+  EXPECT_EQ(f.plateaus.size(), 2u * static_cast<std::size_t>(e.ramp_plateaus));
+  EXPECT_TRUE(f.fc_given);
+  EXPECT_EQ(f.friction.fc_N, t.fc_N);
+  EXPECT_NEAR(f.friction.fs_N / t.fs_N, 1.0, 0.03);
+  EXPECT_NEAR(f.friction.cs_m_per_s / t.cs_m_per_s, 1.0, 0.07);
+  const double b = s.plant.b_Ns_per_m;
+  EXPECT_NEAR((f.friction.fv_Ns_per_m + b) / (t.fv_Ns_per_m + b), 1.0, 0.01);
+  EXPECT_NEAR(f.load_N, s.load.value_N, 1.0);
+  EXPECT_GT(f.fs_se, 0.0);
+  const auto j = nlohmann::json::parse(identify::friction_json(f, "ramps"));
+  EXPECT_EQ(j["plateaus"].size(), f.plateaus.size());
+  EXPECT_TRUE(j["fc_given"].get<bool>());
+}
+
+TEST(IdentifyRamps, FrictionFitNeedsRampsAndPressure) {
+  const scenario::Scenario s = fast_axis();
+  identify::ExcitationSettings e;
+  identify::AxisLog log;
+  log.t_s = {0.0, 0.001};
+  log.current_mA = {0.0, 0.0};
+  log.position_m = {0.0, 0.0};
+  std::string m = expect_identify_error([&] { (void)identify::fit_friction(log, e, s); });
+  EXPECT_NE(m.find("excitation.signal must be \"velocity_ramps\""), std::string::npos) << m;
+  e.signal = identify::ExcitationSignal::VelocityRamps;
+  m = expect_identify_error([&] { (void)identify::fit_friction(log, e, s); });
+  EXPECT_NE(m.find("the log has no load_pressure_Pa column"), std::string::npos) << m;
+  log.load_pressure_Pa = {0.0, 0.0};
+  m = expect_identify_error([&] { (void)identify::fit_friction(log, e, s); });
+  EXPECT_NE(m.find("rows of the log after its settling (at least 10 are needed"), std::string::npos) << m;
+}
+
+// Position only (docs/identification.md): the chirp from 0.3 Hz at 10 mA (position loop 600 mA/m)
+// meets the targets where the band from 1 Hz did not (h3 6.8 %, a2 5.8 % worst of 20). Shrunk: 3
+// draws of 10 s.
+TEST(IdentifyRecovery, PositionOnlyLowStartChirpIsRecovered) {
+  if (kSanitized) GTEST_SKIP() << "slow under sanitizers";
+  const scenario::Scenario s = fast_axis();
+  identify::RecoveryOptions o;
+  o.draws = 3;
+  o.excitation.duration_s = 10.0;
+  o.excitation.log_pressure = false;
+  o.excitation.amplitude_mA = 10.0;
+  o.excitation.f_start_Hz = 0.3;
+  o.excitation.position_gain_mA_per_m = 600.0;  // holds the 0.3 Hz excursions inside half the stroke
+  const identify::RecoveryStudy r = identify::run_recovery_study(s, o);
+  for (const auto& d : r.draws) EXPECT_TRUE(d.error.empty()) << d.error;
+  for (const auto& g : r.groups) {
+    EXPECT_LT(g.worst_abs_rel_error, 0.05) << g.name;
+    EXPECT_GE(g.covered, 2u) << g.name;
+  }
+  EXPECT_LT(r.max_abs_position_m, 0.5 * s.axis.stroke_m);  // inside half the stroke
+  EXPECT_GT(r.max_abs_position_m, 5e-3);
+}
+
+// ---- the recovery study's targets: each rule of the verdict broken once
+
+TEST(IdentifyRecovery, VerdictNamesEachMissedTarget) {
+  identify::GroupSummary g;
+  g.name = "h3";
+  g.median_abs_rel_error = 0.019;
+  g.worst_abs_rel_error = 0.049;
+  g.covered = 17;
+  g.counted = 20;
+  EXPECT_EQ(identify::recovery_verdict(g, 20), "met");
+  g.worst_abs_rel_error = 0.068;
+  EXPECT_EQ(identify::recovery_verdict(g, 20), "not met: worst 6.8 % > 5 %");
+  g.worst_abs_rel_error = 0.04;
+  g.median_abs_rel_error = 0.025;
+  EXPECT_EQ(identify::recovery_verdict(g, 20), "not met: median 2.5 % > 2 %");
+  g.median_abs_rel_error = 0.01;
+  g.covered = 16;
+  EXPECT_EQ(identify::recovery_verdict(g, 20), "not met: interval 16 of 20 < 85 %");
+  g.covered = 18;
+  g.counted = 18;
+  EXPECT_EQ(identify::recovery_verdict(g, 20), "not met: 2 of 20 draws refused or failed");
 }
 
 // ---- the recovery study, shrunk (docs/identification.md has the full 20 draws of `ehs recovery`)
@@ -392,6 +676,7 @@ TEST(IdentifyRecovery, SeededDrawsAreRecovered) {
   EXPECT_NE(r.draws[0].truth[0], r.draws[1].truth[0]);
   const std::string md = identify::recovery_markdown(r);
   EXPECT_NE(md.find("| h2 |"), std::string::npos);
+  EXPECT_NE(md.find("Targets (docs/identification.md): median <= 2 %, worst <= 5 %"), std::string::npos) << md;
 }
 
 }  // namespace

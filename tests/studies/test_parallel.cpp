@@ -25,16 +25,18 @@ TEST(Parallel, EveryIndexOnceWhateverTheThreadCount) {
 }
 
 TEST(Parallel, TheFirstExceptionIsRethrownAndTheRestStop) {
+  // One thread: nothing after the failing index runs (deterministic).
   std::atomic<int> ran{0};
   ParallelOptions o;
+  auto body = [&](std::size_t i) {
+    ++ran;
+    if (i == 10) throw std::runtime_error("draw 10");
+  };
+  EXPECT_THROW(parallel_for(1000, o, body), std::runtime_error);
+  EXPECT_EQ(ran.load(), 11);
+  // Two threads: the exception still reaches the caller, after both threads stopped.
   o.threads = 2;
-  EXPECT_THROW(parallel_for(100000, o,
-                            [&](std::size_t i) {
-                              ++ran;
-                              if (i == 10) throw std::runtime_error("draw 10");
-                            }),
-               std::runtime_error);
-  EXPECT_LT(ran.load(), 100000);
+  EXPECT_THROW(parallel_for(1000, o, body), std::runtime_error);
 }
 
 TEST(Parallel, ProgressEndsAtTheCount) {
