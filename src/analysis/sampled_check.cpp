@@ -112,8 +112,10 @@ SampledCheckReport check_sampled_loop(const rt::HgesoControllerParams& p, const 
 }
 
 namespace {
-SampledCheckReport check_on(const SampledLoopLinearisation& lin, const rt::HgesoControllerParams& p,
-                            const sim::SampledLoopSpec& spec, const SampledCheckOptions& o) {
+
+/// The facts of the trajectory the check linearises along: completion, saturation, current.
+SampledCheckReport trajectory_facts(const SampledLoopLinearisation& lin, const rt::HgesoControllerParams& p,
+                                    const sim::SampledLoopSpec& spec) {
   SampledCheckReport r;
   const double Ts = p.axis.sample_time_s;
   r.sample_time_s = Ts;
@@ -125,7 +127,6 @@ SampledCheckReport check_on(const SampledLoopLinearisation& lin, const rt::Hgeso
   r.trajectory_message = run.message;
   r.saturated_samples = run.stats.saturated_samples;
   if (!run.trace.empty()) r.steady_peak_error_m = tracking_metrics(run.trace).steady_peak_error_m;
-  const std::size_t usable = lin.usable_samples();
   // After the first tenth: the start-up transient is the observer converging, not the design.
   const std::size_t first = std::max<std::size_t>(1, lin.points().size() / 10);
   for (std::size_t k = first; k < lin.points().size(); ++k) {
@@ -133,6 +134,14 @@ SampledCheckReport check_on(const SampledLoopLinearisation& lin, const rt::Hgeso
   }
   for (std::size_t k = std::max<std::size_t>(1, run.trace.size() / 10); k < run.trace.size(); ++k) r.max_current_mA = std::max(r.max_current_mA, std::abs(run.trace[k].u));
 
+  return r;
+}
+
+/// The windowed spectral radius at up to o.points instants after the first tenth; returns the
+/// sample indices used.
+std::vector<std::size_t> radii(const SampledLoopLinearisation& lin, const SampledCheckOptions& o, SampledCheckReport& r) {
+  const std::size_t usable = lin.usable_samples();
+  const std::size_t first = std::max<std::size_t>(1, lin.points().size() / 10);
   std::vector<std::size_t> pts;
   if (usable > first) {
     const std::size_t span = usable - first > o.window ? usable - first - o.window : 1;
@@ -155,8 +164,15 @@ SampledCheckReport check_on(const SampledLoopLinearisation& lin, const rt::Hgeso
     std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
     r.median_spectral_radius = sorted[sorted.size() / 2];
   }
+  return pts;
+}
 
-  if (o.margins && !pts.empty()) {
+/// The delay margin and the gain margins on b_u at the points `pts` (and the worst of them).
+void margins(const SampledLoopLinearisation& lin, const SampledCheckOptions& o, const std::vector<std::size_t>& pts,
+             SampledCheckReport& r) {
+  const double Ts = r.sample_time_s;
+  const double base = lin.base_delay_s();
+  {
     std::vector<std::size_t> mp;
     const std::size_t n = std::min(o.margin_points, pts.size());
     for (std::size_t i = 0; i < n; ++i) mp.push_back(pts[pts.size() * i / n]);
@@ -210,7 +226,11 @@ SampledCheckReport check_on(const SampledLoopLinearisation& lin, const rt::Hgeso
       r.gain_margin_high = 1.0;
     }
   }
+}
 
+/// The verdict and its reasons from the report's numbers.
+void verdict(const SampledCheckOptions& o, SampledCheckReport& r) {
+  const double Ts = r.sample_time_s;
   // Verdict.
   char buf[400];
   bool unstable = false, marginal = false;
@@ -254,6 +274,14 @@ SampledCheckReport check_on(const SampledLoopLinearisation& lin, const rt::Hgeso
     r.reasons.push_back("rule: " + rule);
   }
   r.verdict = unstable ? CheckVerdict::Unstable : marginal ? CheckVerdict::Marginal : CheckVerdict::Stable;
+}
+
+SampledCheckReport check_on(const SampledLoopLinearisation& lin, const rt::HgesoControllerParams& p,
+                            const sim::SampledLoopSpec& spec, const SampledCheckOptions& o) {
+  SampledCheckReport r = trajectory_facts(lin, p, spec);
+  const std::vector<std::size_t> pts = radii(lin, o, r);
+  if (o.margins && !pts.empty()) margins(lin, o, pts, r);
+  verdict(o, r);
   return r;
 }
 }  // namespace

@@ -20,6 +20,7 @@
 #include "ehs/sim/sensors.hpp"
 #include "ehs/sim/true_plant.hpp"
 #include "ehs/sim/two_chamber.hpp"
+#include "sampled_reference.hpp"
 
 namespace ehs::analysis {
 namespace {
@@ -132,46 +133,6 @@ SampledLoopLinearisation::SampledLoopLinearisation(const rt::HgesoControllerPara
   prepare(along_reference);
 }
 
-namespace {
-/// The reference trajectory: the true plant following x1d exactly. From (5),
-/// A_p x3 = m r'' + k r + b r' + F_L + F_F(r'), and from (6) the current that gives that x3'.
-sim::TraceRow reference_row(const sim::TruePlant& plant, const model::PlantParams& tp, const sim::FrictionParams& f,
-                            const sim::LoadParams& l, const rt::Reference& ref, const model::Coefficients& nominal,
-                            double t, double t_u) {
-  auto state = [&](double tt, double& x3dot) {
-    const rt::ReferenceSample r = ref.at(tt);
-    const double x3 = (tp.m_kg * r.rdd + tp.k_N_per_m * r.r + tp.b_Ns_per_m * r.rd + sim::load_force_N(l, tt) +
-                       sim::friction_force_N(f, r.rd)) / tp.Ap_m2;
-    x3dot = (tp.m_kg * r.rddd + tp.k_N_per_m * r.rd + tp.b_Ns_per_m * r.rdd + sim::load_force_rate_N_per_s(l, tt) +
-             sim::friction_slope_Ns_per_m(f, r.rd) * r.rdd) / tp.Ap_m2;
-    return sim::PlantState{r.r, r.rd, x3};
-  };
-  auto current = [&](const sim::PlantState& x, double x3dot) {
-    const model::Coefficients& c = plant.coefficients();
-    const double q = x3dot + c.h2 * x[1] + c.h3 * x[2];
-    const double drop = model::valve_drop_Pa(c, model::sgn(q), x[2]);
-    return q / (c.bu * std::sqrt(drop > 0.0 ? drop : 0.0) + 1e-300);
-  };
-  double x3dot = 0.0;
-  const sim::PlantState x = state(t, x3dot);
-  double x3dot_u = 0.0;
-  const double u = current(state(t_u, x3dot_u), x3dot_u);  // the held command: its mid-interval value
-  const auto z = plant.normal_form(x, current(x, x3dot), t, nominal);
-  sim::TraceRow row;
-  row.t = t;
-  row.x1d = x[0];
-  row.x1 = x[0];
-  row.x2 = x[1];
-  row.x3 = x[2];
-  row.u = u;
-  row.z1 = row.z1_hat = z[0];
-  row.z2 = row.z2_hat = z[1];
-  row.z3 = row.z3_hat = z[2];
-  row.z4 = row.z4_hat = z[3];
-  row.y = x[0];
-  return row;
-}
-}  // namespace
 
 void SampledLoopLinearisation::prepare(bool along_reference) {
   const double Ts0 = p_.axis.sample_time_s;
@@ -182,7 +143,7 @@ void SampledLoopLinearisation::prepare(bool along_reference) {
     pts_.clear();
     for (std::size_t k = 0; k <= n; ++k) {
       const double t = static_cast<double>(k) * Ts0;
-      pts_.push_back(reference_row(plant, spec_.true_params, spec_.friction, spec_.load, ref, c_, t, t + 0.5 * Ts0));
+      pts_.push_back(detail::reference_row(plant, spec_.true_params, spec_.friction, spec_.load, ref, c_, t, t + 0.5 * Ts0));
     }
     if (spec_.true_plant.model == sim::PlantModel::TwoChamber) {
       // The chamber pressures of the reference's load pressure, split as a steady motion's.

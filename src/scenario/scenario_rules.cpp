@@ -67,9 +67,8 @@ double min_abs_load_N(const sim::LoadParams& l) {
   return 0.0;
 }
 
-}  // namespace
-
-std::string joint_rules(const Scenario& s) {
+/// Text settings are one line of printable text.
+std::string text_rules(const Scenario& s) {
   // Text settings are one line of printable text: a control character (a newline above all) has
   // no place in a name or a one-line description, and multi-line strings are where a TOML
   // writer's quoting breaks (the resolved scenario must load again).
@@ -84,17 +83,11 @@ std::string joint_rules(const Scenario& s) {
       }
     }
   }
-  // The joint rules of the controller's settings: the real-time core's own (every controller's
-  // validate() calls them, so the C ABI and the configuration library refuse the same), here for
-  // every mode (a continuous run creates no sampled controller).
-  if (auto e = rt::check_joint_rules(s.plant, s.axis.rated_current_mA); !e.empty()) return e;
-  if (auto e = rt::check_compensated_load(s.plant, s.backstepping.gains.load_force_N); !e.empty()) return e;
-  // What remains below concerns the simulation only: the simulated plant, friction and load, the
-  // run's reference and duration.
-  const model::PlantParams& nominal = s.plant;
-  const model::PlantParams true_plant = s.uncertainty.apply(s.plant);
+  return {};
+}
 
-  // Uncertainty factors: the simulated plant stays within a factor of the nominal one.
+/// The uncertainty factors: the simulated plant stays within a factor of the nominal one.
+std::string uncertainty_rules(const Scenario& s) {
   {
     std::string e;
     param::for_each_number(const_cast<model::PlantParams&>(s.uncertainty.rel), [&](const param::Info& i, double& rel) {
@@ -108,10 +101,12 @@ std::string joint_rules(const Scenario& s) {
     });
     if (!e.empty()) return e;
   }
-  // The coefficients of (6) of the nominal and the simulated plant are PlantParams::validate()'s
-  // rules, checked (by key) before these.
+  return {};
+}
 
-  // Friction against the piston's largest force Ps Ap.
+/// Friction against the piston's largest force Ps Ap, and a tanh slope that a solver can follow.
+std::string friction_rules(const Scenario& s) {
+  const model::PlantParams& nominal = s.plant;
   const double piston_force_N = nominal.Ps_Pa * nominal.Ap_m2;
   const double max_friction_N = kMaxFrictionPerPistonForce * piston_force_N;
   auto friction_rule = [&](const char* key, double value_N, const char* unit, const char* what) -> std::string {
@@ -130,8 +125,12 @@ std::string joint_rules(const Scenario& s) {
                        s.friction.tanh_slope_s_per_m, kMaxTanhSlope_s_per_m);
   }
 
+  return {};
+}
+
+/// The sample count of a sampled run: bounded (and no overflowing conversion) before the run.
+std::string sample_count_rule(const Scenario& s) {
   const double duration = s.sim.run.duration_s;
-  // Sample count of a sampled run: bounded (and no overflowing conversion) before the run.
   if (s.sim.mode == SimMode::Sampled) {
     const double samples = std::floor(duration / s.axis.sample_time_s + 1e-9) + 1.0;
     if (!(samples <= static_cast<double>(s.sim.run.max_trace_rows))) {
@@ -143,7 +142,14 @@ std::string joint_rules(const Scenario& s) {
     }
   }
 
-  // The load against the supply pressure: |F_L| / Ap >= Ps means |P_L| at or beyond P_s.
+  return {};
+}
+
+/// The load against the supply pressure: |F_L| / Ap >= Ps means |P_L| at or beyond P_s.
+std::string load_rules(const Scenario& s) {
+  const double duration = s.sim.run.duration_s;
+  const model::PlantParams& nominal = s.plant;
+  const model::PlantParams true_plant = s.uncertainty.apply(s.plant);
   const double load_N = max_abs_load_N(s.load, duration);
   for (const auto* p : {&nominal, &true_plant}) {
     const double pl = load_N / p->Ap_m2;
@@ -156,6 +162,13 @@ std::string joint_rules(const Scenario& s) {
     }
   }
 
+  return {};
+}
+
+/// The reference within the stroke, and the flow it needs within the valve's at the rated current.
+std::string reference_rules(const Scenario& s) {
+  const double duration = s.sim.run.duration_s;
+  const model::PlantParams& nominal = s.plant;
   // The reference within the stroke.
   const ReferenceBounds rb = reference_bounds(s.reference, duration);
   if (rb.max_abs_position_m > s.axis.stroke_m) {
@@ -186,6 +199,24 @@ std::string joint_rules(const Scenario& s) {
           "Pa from the load); raise {} or slow the reference (reference.amplitude_m, reference.frequency_Hz)",
           key, i_rated, q_need, rb.max_abs_velocity_m_per_s, q_valve, pl, key);
     }
+  }
+  return {};
+}
+
+}  // namespace
+
+std::string joint_rules(const Scenario& s) {
+  if (auto e = text_rules(s); !e.empty()) return e;
+  // The joint rules of the controller's settings: the real-time core's own (every controller's
+  // validate() calls them, so the C ABI and the configuration library refuse the same), here for
+  // every mode (a continuous run creates no sampled controller).
+  if (auto e = rt::check_joint_rules(s.plant, s.axis.rated_current_mA); !e.empty()) return e;
+  if (auto e = rt::check_compensated_load(s.plant, s.backstepping.gains.load_force_N); !e.empty()) return e;
+  // What remains concerns the simulation only: the simulated plant, friction and load, the run's
+  // reference and duration. The coefficients of (6) of the nominal and the simulated plant are
+  // PlantParams::validate()'s rules, checked (by key) before these.
+  for (auto rule : {uncertainty_rules, friction_rules, sample_count_rule, load_rules, reference_rules}) {
+    if (auto e = rule(s); !e.empty()) return e;
   }
   return {};
 }
