@@ -5,7 +5,6 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -18,6 +17,7 @@
 #include "ehs/results/json_text.hpp"
 #include "ehs/rt/axis_controller.hpp"
 #include "ehs/scenario/controllers.hpp"
+#include "ehs/scenario/log_csv.hpp"
 
 namespace ehs::studies {
 namespace {
@@ -68,33 +68,6 @@ rt::AxisInput input_of(const std::vector<double>& row) {
   throw scenario::ScenarioError(fmt::format("replay log {}: {}", log, what));
 }
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
-  return s;
-}
-
-std::vector<std::string_view> split(std::string_view line) {
-  std::vector<std::string_view> out;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t c = line.find(',', start);
-    out.push_back(trim(line.substr(start, c == std::string_view::npos ? std::string_view::npos : c - start)));
-    if (c == std::string_view::npos) break;
-    start = c + 1;
-  }
-  return out;
-}
-
-std::optional<double> parse_number(std::string_view s) {
-  if (s.empty()) return std::nullopt;
-  if (s.front() == '+') s.remove_prefix(1);
-  double v = 0.0;
-  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (r.ec != std::errc() || r.ptr != s.data() + s.size()) return std::nullopt;
-  return v;
-}
-
 struct Log {
   std::vector<std::optional<std::size_t>> index;  ///< CSV column of each name, if present
   std::vector<std::string> header;                ///< the header it was found under
@@ -104,7 +77,7 @@ struct Log {
 
 /// The header row: where each column is; the required ones must be there.
 Log read_header(const std::string& path, const std::string& line, const std::map<std::string, std::string>& rename) {
-  const std::vector<std::string_view> head = split(line);
+  const std::vector<std::string_view> head = scenario::split_log_line(line);
   const LogColumns& cols = log_columns();
   const std::size_t n_cols = cols.names.size(), setpoint = cols.at("setpoint_m");
   Log log;
@@ -138,7 +111,7 @@ std::vector<double> read_row(const std::string& path, const Log& log, std::strin
                              double last_t) {
   const LogColumns& cols = log_columns();
   const std::size_t time = cols.at("time_s");
-  const std::vector<std::string_view> f = split(line);
+  const std::vector<std::string_view> f = scenario::split_log_line(line);
   std::vector<double> r(cols.names.size(), rt::AxisInput::kNotGiven);
   for (std::size_t c = 0; c < r.size(); ++c) {
     if (!log.index[c]) continue;
@@ -147,7 +120,7 @@ std::vector<double> read_row(const std::string& path, const Log& log, std::strin
       bad_log(path, fmt::format("line {}, column '{}': missing (the row has {} fields, the header {})", line_no,
                                 log.header[c], f.size(), log.header_fields));
     }
-    const auto v = parse_number(f[i]);
+    const auto v = scenario::parse_log_number(f[i]);
     const std::string cell(f[i].substr(0, 40));
     if (!v) bad_log(path, fmt::format("line {}, column '{}': '{}' is not a number", line_no, log.header[c], cell));
     if (std::isinf(*v) && c != time) {  // the time's own rule below says "must be finite"
@@ -176,7 +149,7 @@ Log read_log(std::istream& in, const std::string& path, const std::map<std::stri
   double last_t = -INFINITY;
   while (std::getline(in, line)) {
     ++line_no;
-    if (trim(line).empty()) continue;
+    if (scenario::trim_field(line).empty()) continue;
     log.rows.push_back(read_row(path, log, line, line_no, last_t));
     last_t = log.rows.back()[time];
   }
