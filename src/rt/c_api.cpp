@@ -15,12 +15,15 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <utility>
 
 #include "c_abi_map.hpp"
 #include "ehs/rt/conventional_backstepping.hpp"
 #include "ehs/rt/hgeso_controller.hpp"
 #include "ehs/rt/ladrc.hpp"
 #include "ehs/rt/pid.hpp"
+#include "ehs/rt/tunable_controller.hpp"
 
 using ehs::rt::Status;
 
@@ -38,8 +41,14 @@ static_assert(EHS_RT_NON_FINITE_COMMAND == static_cast<int>(Status::NonFiniteCom
 static_assert(EHS_RT_TIME_JUMP == static_cast<int>(Status::TimeJump));
 static_assert(EHS_RT_MAX_DIAGNOSTICS == ehs::rt::kMaxDiagnostics);
 
+/// The handle: the controller, and its run-time parameter interface kept at create (so that the
+/// update functions and ehs_rt_params_pending need no query of the controller's class).
 struct ehs_rt_controller {
+  template <class P>
+  static constexpr char kTag = 0;  ///< &kTag<P> names the parameter type P
   std::unique_ptr<ehs::rt::AxisController> impl;
+  ehs::rt::Tunable* tunable = nullptr;  ///< impl's TunableController<P> (null: none)
+  const void* params_tag = nullptr;     ///< &kTag<P> of that P
 };
 
 namespace {
@@ -53,6 +62,18 @@ void write_error(char* err, std::size_t n, const char* msg) {
   std::snprintf(err, n, "%s", msg);
 }
 
+/// struct_size against the struct's first version (rules 1, 4), for create and update.
+ehs_rt_status check_size(std::size_t struct_size, std::size_t min_size, char* err, std::size_t err_size) {
+  if (struct_size < min_size) {
+    const std::string m = "struct_size: must be at least " + std::to_string(min_size) +
+                          " (the first version of the struct; set it to sizeof the struct) (got " +
+                          std::to_string(struct_size) + ")";
+    write_error(err, err_size, m.c_str());
+    return EHS_RT_BAD_STRUCT_SIZE;
+  }
+  return EHS_RT_OK;
+}
+
 /// The common checks of every create function: pointers and struct_size (rules 1, 4).
 template <class CStruct>
 ehs_rt_status check_args(const CStruct* p, ehs_rt_controller** out, std::size_t min_size, char* err,
@@ -62,14 +83,7 @@ ehs_rt_status check_args(const CStruct* p, ehs_rt_controller** out, std::size_t 
     write_error(err, err_size, "ehs_rt_create: params and out must not be NULL");
     return EHS_RT_NULL_ARGUMENT;
   }
-  if (p->struct_size < min_size) {
-    const std::string m = "struct_size: must be at least " + std::to_string(min_size) +
-                          " (the first version of the struct; set it to sizeof the struct) (got " +
-                          std::to_string(p->struct_size) + ")";
-    write_error(err, err_size, m.c_str());
-    return EHS_RT_BAD_STRUCT_SIZE;
-  }
-  return EHS_RT_OK;
+  return check_size(p->struct_size, min_size, err, err_size);
 }
 
 /// ehs_rt_step's copy of the input struct: per field, where it is in ehs_rt_input and in AxisInput,
@@ -152,7 +166,12 @@ ehs_rt_status create(const CStruct* cp, std::size_t min_size, ehs_rt_controller*
     }
     auto* c = new ehs_rt_controller;
     try {
-      c->impl = std::make_unique<Controller>(p);
+      auto impl = std::make_unique<Controller>(p);
+      if constexpr (std::is_base_of_v<ehs::rt::TunableController<Params>, Controller>) {
+        c->tunable = static_cast<ehs::rt::TunableController<Params>*>(impl.get());
+        c->params_tag = &ehs_rt_controller::kTag<Params>;
+      }
+      c->impl = std::move(impl);
     } catch (...) {
       delete c;
       throw;
@@ -167,6 +186,47 @@ ehs_rt_status create(const CStruct* cp, std::size_t min_size, ehs_rt_controller*
   }
   write_error(err, err_size, "");
   return EHS_RT_OK;
+}
+
+// ---- Parameters at run time (ehs_rt.h, the block "Parameters at run time") ------------------
+// The C struct is read as ehs_rt_create_* reads it (params_from_c: fields beyond struct_size keep
+// their defaults, enumerations checked), then validated and derived outside the real-time path.
+
+/// The common part: arguments, the controller's type (its TunableController<Params>, kept at
+/// create), validation and publication.
+template <class Params, class CStruct>
+ehs_rt_status rt_update(ehs_rt_controller* ctl, const CStruct* cp, std::size_t min_size, char* err,
+                        std::size_t err_size, const char* type_name) {
+  if (ctl == nullptr || cp == nullptr) {
+    write_error(err, err_size, "ehs_rt_update: controller and params must not be NULL");
+    return EHS_RT_NULL_ARGUMENT;
+  }
+  if (auto s = check_size(cp->struct_size, min_size, err, err_size); s != EHS_RT_OK) return s;
+  try {
+    if (ctl->tunable == nullptr || ctl->params_tag != &ehs_rt_controller::kTag<Params>) {
+      const std::string m = std::string("ehs_rt_update: the controller is not a ") + type_name +
+                            " controller (use the update function of its own type)";
+      write_error(err, err_size, m.c_str());
+      return EHS_RT_INVALID_PARAMS;
+    }
+    // The tag says that tunable is the TunableController<Params> base of the controller.
+    auto* target = static_cast<ehs::rt::TunableController<Params>*>(ctl->tunable);
+    Params p;
+    if (const std::string pre = params_from_c(*cp, p); !pre.empty()) {
+      write_error(err, err_size, pre.c_str());
+      return EHS_RT_INVALID_PARAMS;
+    }
+    const ehs::rt::ParamsUpdate r = target->prepare_params(p);
+    write_error(err, err_size, r.message.c_str());
+    if (r.result == ehs::rt::ParamsUpdate::Result::Busy) return EHS_RT_PARAMS_PENDING;
+    return r.accepted() ? EHS_RT_OK : EHS_RT_INVALID_PARAMS;
+  } catch (const std::bad_alloc&) {
+    write_error(err, err_size, "ehs_rt_update: out of memory");
+    return EHS_RT_OUT_OF_MEMORY;
+  } catch (const std::exception& e) {
+    write_error(err, err_size, e.what());
+    return EHS_RT_INVALID_PARAMS;
+  }
 }
 
 }  // namespace
@@ -284,13 +344,13 @@ void ehs_rt_reset(ehs_rt_controller* c) {
 void ehs_rt_destroy(ehs_rt_controller* c) { delete c; }
 
 const char* ehs_rt_status_name(ehs_rt_status s) {
-  // On the int: EHS_RT_PARAMS_PENDING is a value outside the enum's list (added in ABI 1.3).
-  switch (static_cast<int>(s)) {
+  // The setup codes (below -99); the others are ehs::rt::Status's (static_asserts at the top).
+  switch (s) {
     case EHS_RT_INVALID_PARAMS: return "invalid_params";
     case EHS_RT_NULL_ARGUMENT: return "null_argument";
     case EHS_RT_OUT_OF_MEMORY: return "out_of_memory";
     case EHS_RT_BAD_STRUCT_SIZE: return "bad_struct_size";
-    case static_cast<int>(EHS_RT_PARAMS_PENDING): return "params_pending";
+    case EHS_RT_PARAMS_PENDING: return "params_pending";
     default: return ehs::rt::status_name(static_cast<Status>(static_cast<int>(s)));
   }
 }
@@ -307,89 +367,32 @@ const char* ehs_rt_diagnostic_unit(const ehs_rt_controller* c, int i) {
   return c->impl->diagnostics()[static_cast<std::size_t>(i)].unit.data();
 }
 
-}  // extern "C"
-
-// ---- Parameters at run time (ehs_rt.h, the block "Parameters at run time") ------------------
-// The C struct is read as ehs_rt_create_* reads it (params_from_c: fields beyond struct_size keep
-// their defaults, enumerations checked), then validated and derived outside the real-time path.
-namespace {
-
-/// The common part: arguments, the controller's type, validation and publication.
-template <class Controller, class CStruct>
-ehs_rt_status rt_update(ehs_rt_controller* ctl, const CStruct* cp, std::size_t min_size, char* err,
-                        std::size_t err_size, const char* type_name) {
-  if (ctl == nullptr || cp == nullptr) {
-    write_error(err, err_size, "ehs_rt_update: controller and params must not be NULL");
-    return EHS_RT_NULL_ARGUMENT;
-  }
-  if (cp->struct_size < min_size) {
-    const std::string m = "struct_size: must be at least " + std::to_string(min_size) +
-                          " (the first version of the struct; set it to sizeof the struct) (got " +
-                          std::to_string(cp->struct_size) + ")";
-    write_error(err, err_size, m.c_str());
-    return EHS_RT_BAD_STRUCT_SIZE;
-  }
-  try {
-    auto* target = dynamic_cast<Controller*>(ctl->impl.get());
-    if (target == nullptr) {
-      const std::string m = std::string("ehs_rt_update: the controller is not a ") + type_name +
-                            " controller (use the update function of its own type)";
-      write_error(err, err_size, m.c_str());
-      return EHS_RT_INVALID_PARAMS;
-    }
-    typename Controller::Params p;
-    if (const std::string pre = params_from_c(*cp, p); !pre.empty()) {
-      write_error(err, err_size, pre.c_str());
-      return EHS_RT_INVALID_PARAMS;
-    }
-    const ehs::rt::ParamsUpdate r = target->prepare_params(p);
-    write_error(err, err_size, r.message.c_str());
-    if (r.result == ehs::rt::ParamsUpdate::Result::Busy) return EHS_RT_PARAMS_PENDING;
-    return r.accepted() ? EHS_RT_OK : EHS_RT_INVALID_PARAMS;
-  } catch (const std::bad_alloc&) {
-    write_error(err, err_size, "ehs_rt_update: out of memory");
-    return EHS_RT_OUT_OF_MEMORY;
-  } catch (const std::exception& e) {
-    write_error(err, err_size, e.what());
-    return EHS_RT_INVALID_PARAMS;
-  }
-}
-
-}  // namespace
-
-extern "C" {
-
+// Parameters at run time (rt_update above).
 ehs_rt_status ehs_rt_update_params(ehs_rt_controller* ctl, const ehs_rt_params* cp, char* err, std::size_t err_size) {
-  return rt_update<ehs::rt::HgesoBacksteppingController>(ctl, cp, EHS_RT_PARAMS_MIN_SIZE, err, err_size,
-                                                         "proposed (ehs_rt_create)");
+  return rt_update<ehs::rt::HgesoControllerParams>(ctl, cp, EHS_RT_PARAMS_MIN_SIZE, err, err_size,
+                                                   "proposed (ehs_rt_create)");
 }
 
 ehs_rt_status ehs_rt_update_backstepping_params(ehs_rt_controller* ctl, const ehs_rt_backstepping_params* cp,
                                                 char* err, std::size_t err_size) {
-  return rt_update<ehs::rt::ConventionalBackstepping>(ctl, cp, EHS_RT_BACKSTEPPING_PARAMS_MIN_SIZE, err, err_size,
-                                                      "backstepping (ehs_rt_create_backstepping)");
+  return rt_update<ehs::rt::ConventionalBacksteppingParams>(ctl, cp, EHS_RT_BACKSTEPPING_PARAMS_MIN_SIZE, err,
+                                                            err_size, "backstepping (ehs_rt_create_backstepping)");
 }
 
 ehs_rt_status ehs_rt_update_pid_params(ehs_rt_controller* ctl, const ehs_rt_pid_params* cp, char* err,
                                        std::size_t err_size) {
-  return rt_update<ehs::rt::PidController>(ctl, cp, EHS_RT_PID_PARAMS_MIN_SIZE, err, err_size,
-                                           "PID (ehs_rt_create_pid)");
+  return rt_update<ehs::rt::PidControllerParams>(ctl, cp, EHS_RT_PID_PARAMS_MIN_SIZE, err, err_size,
+                                                 "PID (ehs_rt_create_pid)");
 }
 
 ehs_rt_status ehs_rt_update_ladrc_params(ehs_rt_controller* ctl, const ehs_rt_ladrc_params* cp, char* err,
                                          std::size_t err_size) {
-  return rt_update<ehs::rt::LadrcController>(ctl, cp, EHS_RT_LADRC_PARAMS_MIN_SIZE, err, err_size,
-                                             "LADRC (ehs_rt_create_ladrc)");
+  return rt_update<ehs::rt::LadrcControllerParams>(ctl, cp, EHS_RT_LADRC_PARAMS_MIN_SIZE, err, err_size,
+                                                   "LADRC (ehs_rt_create_ladrc)");
 }
 
 int ehs_rt_params_pending(const ehs_rt_controller* ctl) {
-  if (ctl == nullptr) return 0;
-  const ehs::rt::AxisController* a = ctl->impl.get();
-  if (const auto* h = dynamic_cast<const ehs::rt::HgesoBacksteppingController*>(a)) return h->params_pending() ? 1 : 0;
-  if (const auto* b = dynamic_cast<const ehs::rt::ConventionalBackstepping*>(a)) return b->params_pending() ? 1 : 0;
-  if (const auto* q = dynamic_cast<const ehs::rt::PidController*>(a)) return q->params_pending() ? 1 : 0;
-  if (const auto* l = dynamic_cast<const ehs::rt::LadrcController*>(a)) return l->params_pending() ? 1 : 0;
-  return 0;
+  return ctl != nullptr && ctl->tunable != nullptr && ctl->tunable->params_pending() ? 1 : 0;
 }
 
 }  // extern "C"

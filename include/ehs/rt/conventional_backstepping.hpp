@@ -139,7 +139,8 @@ struct ConventionalBacksteppingParams {
 /// baseline of docs/baselines.md.
 [[nodiscard]] ConventionalBacksteppingParams tuned_1khz_variant(ConventionalBacksteppingParams p) noexcept;
 
-class ConventionalBackstepping final : public SampledController<ConventionalBackstepping> {
+class ConventionalBackstepping final : public SampledController<ConventionalBackstepping>,
+                                       public TunableController<ConventionalBacksteppingParams> {
  public:
   /// Throws std::invalid_argument with params.validate() if it is not empty.
   explicit ConventionalBackstepping(const ConventionalBacksteppingParams& params);

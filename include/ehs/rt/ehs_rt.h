@@ -97,8 +97,12 @@ typedef enum ehs_rt_status {
   EHS_RT_INVALID_PARAMS = -100,     /* create: parameters rejected, see the message */
   EHS_RT_NULL_ARGUMENT = -101,      /* a required pointer was NULL */
   EHS_RT_OUT_OF_MEMORY = -102,      /* create: allocation failed */
-  EHS_RT_BAD_STRUCT_SIZE = -103     /* struct_size smaller than the struct's first version */
+  EHS_RT_BAD_STRUCT_SIZE = -103,    /* struct_size smaller than the struct's first version */
+  EHS_RT_PARAMS_PENDING = -104      /* update: a change published earlier waits for a step (since 1.3) */
 } ehs_rt_status;
+/* EHS_RT_PARAMS_PENDING was a macro (a cast of -104) before it joined the enum, with the same
+ * value and type: defined to itself so that `#ifdef EHS_RT_PARAMS_PENDING` keeps working. */
+#define EHS_RT_PARAMS_PENDING EHS_RT_PARAMS_PENDING
 
 typedef enum ehs_rt_reference_kind {
   EHS_RT_REFERENCE_SINE = 0,          /* offset + amplitude sin(2 pi f t + phase) */
@@ -182,12 +186,6 @@ int ehs_rt_diagnostic_count(const ehs_rt_controller* c);
 const char* ehs_rt_diagnostic_name(const ehs_rt_controller* c, int i);
 const char* ehs_rt_diagnostic_unit(const ehs_rt_controller* c, int i);
 
-#ifdef __cplusplus
-}
-#endif
-
-#endif /* EHS_RT_H */
-
 /* ---- Parameters at run time (docs/realtime-core.md, "Parameters at run time") ----------------
  * ehs_rt_update_*: validate a new parameter set for a running controller and publish it; it takes
  * effect at the start of the next ehs_rt_step() (the sample boundary), keeping every state
@@ -202,14 +200,6 @@ const char* ehs_rt_diagnostic_unit(const ehs_rt_controller* c, int i);
  * source), EHS_RT_PARAMS_PENDING (a change published earlier has not been taken by a step yet:
  * nothing changed, call again after the next sample), EHS_RT_NULL_ARGUMENT, EHS_RT_BAD_STRUCT_SIZE.
  */
-#ifndef EHS_RT_RUNTIME_PARAMS_H
-#define EHS_RT_RUNTIME_PARAMS_H
-#ifdef __cplusplus
-extern "C" {
-#endif
-
-#define EHS_RT_PARAMS_PENDING ((ehs_rt_status)-104)
-
 ehs_rt_status ehs_rt_update_params(ehs_rt_controller* c, const ehs_rt_params* p, char* err, size_t err_size);
 ehs_rt_status ehs_rt_update_backstepping_params(ehs_rt_controller* c, const ehs_rt_backstepping_params* p, char* err,
                                                 size_t err_size);
@@ -222,4 +212,5 @@ int ehs_rt_params_pending(const ehs_rt_controller* c);
 #ifdef __cplusplus
 }
 #endif
-#endif /* EHS_RT_RUNTIME_PARAMS_H */
+
+#endif /* EHS_RT_H */

@@ -86,7 +86,8 @@ struct HgesoControllerParams {
   }
 };
 
-class HgesoBacksteppingController final : public SampledController<HgesoBacksteppingController> {
+class HgesoBacksteppingController final : public SampledController<HgesoBacksteppingController>,
+                                          public TunableController<HgesoControllerParams> {
  public:
   /// Throws std::invalid_argument with params.validate() if it is not empty.
   explicit HgesoBacksteppingController(const HgesoControllerParams& params);

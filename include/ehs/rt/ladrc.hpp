@@ -124,7 +124,8 @@ struct LadrcControllerParams {
 /// Linear ADRC as a sampled position controller, with the shared fault policy. A rejected sample:
 /// the ESO only predicts with the applied (safe) current. Diagnostics: the ESO state
 /// (y, y', .., f) of dimension n + 1 (names from the order).
-class LadrcController final : public SampledController<LadrcController> {
+class LadrcController final : public SampledController<LadrcController>,
+                              public TunableController<LadrcControllerParams> {
  public:
   explicit LadrcController(const LadrcControllerParams& params);
   [[nodiscard]] std::span<const DiagnosticInfo> diagnostics() const noexcept override;

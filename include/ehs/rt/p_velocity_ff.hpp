@@ -52,7 +52,8 @@ struct PVelocityFfControllerParams {
 };
 
 /// Diagnostics: v_cmd (the commanded velocity), K_v (the flow gain used).
-class PVelocityFfController final : public SampledController<PVelocityFfController> {
+class PVelocityFfController final : public SampledController<PVelocityFfController>,
+                                    public TunableController<PVelocityFfControllerParams> {
  public:
   /// Throws std::invalid_argument with params.validate() if it is not empty.
   explicit PVelocityFfController(const PVelocityFfControllerParams& params);

@@ -106,7 +106,8 @@ struct PidControllerParams {
   [[nodiscard]] std::string validate() const;
 };
 
-class PidController final : public SampledController<PidController> {
+class PidController final : public SampledController<PidController>,
+                            public TunableController<PidControllerParams> {
  public:
   /// Throws std::invalid_argument with params.validate() if it is not empty.
   explicit PidController(const PidControllerParams& params);

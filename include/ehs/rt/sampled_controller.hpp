@@ -44,7 +44,9 @@
 // reads it only while it is ready (acquire) and then frees it (release). So one non-real-time
 // thread may call prepare_params() while another calls step(), without a lock. A second change
 // prepared before step() took the first is refused as Busy (nothing is overwritten).
-// A law with run-time parameters declares EHS_RT_RUNTIME_PARAMS_HOOKS(Params) and supplies
+// A law with run-time parameters derives from TunableController<Params> (tunable_controller.hpp:
+// the interface a host holds it by, e.g. the C ABI), declares EHS_RT_RUNTIME_PARAMS_HOOKS(Params)
+// (which implements prepare_params and params_pending on the frame's handoff) and supplies
 //   std::string law_prepare(const Params& p)   non-RT: its own rules, its derived quantities into
 //                                              its pending slot; may throw
 //   void law_adopt() noexcept                  RT: the pending slot into its running settings
@@ -63,6 +65,7 @@
 #include "ehs/rt/reference.hpp"
 #include "ehs/rt/sample_guard.hpp"
 #include "ehs/rt/setpoint_shaper.hpp"
+#include "ehs/rt/tunable_controller.hpp"
 
 namespace ehs::rt {
 
@@ -105,18 +108,6 @@ const Params& checked(const Params& p) {
   return p;
 }
 
-/// The answer of SampledController::prepare_params() (header comment).
-struct ParamsUpdate {
-  enum class Result {
-    Accepted,  ///< published: takes effect at the start of the next step()
-    Refused,   ///< invalid or not changeable at run time; the running parameters are kept
-    Busy,      ///< a change prepared earlier has not been taken by step() yet; nothing changed
-  };
-  Result result = Result::Accepted;
-  std::string message;  ///< why not accepted: names the field, the rule and the value
-  [[nodiscard]] bool accepted() const noexcept { return result == Result::Accepted; }
-};
-
 /// The flag of the single-slot handoff (header comment): an atomic that copies as its value, so
 /// that a controller stays copyable.
 class HandoffFlag {
@@ -137,14 +128,19 @@ class HandoffFlag {
   static_assert(std::atomic<std::uint8_t>::is_always_lock_free);
 };
 
-/// Declares the run-time parameter hooks of a law (header comment), with its parameter type;
-/// put it in the class's private section next to EHS_RT_SAMPLED_LAW_HOOKS.
-#define EHS_RT_RUNTIME_PARAMS_HOOKS(ParamsType) \
- public:                                        \
-  using Params = ParamsType;                    \
-                                                \
- private:                                       \
-  std::string law_prepare(const ParamsType& p); \
+/// Declares the run-time parameter hooks of a law (header comment), with its parameter type, and
+/// implements its TunableController<ParamsType> interface on the frame's handoff; put it in the
+/// class's private section next to EHS_RT_SAMPLED_LAW_HOOKS.
+#define EHS_RT_RUNTIME_PARAMS_HOOKS(ParamsType)                                                   \
+ public:                                                                                          \
+  using Params = ParamsType;                                                                      \
+  ::ehs::rt::ParamsUpdate prepare_params(const ParamsType& p) override {                          \
+    return this->prepare_runtime_params(p);                                                       \
+  }                                                                                               \
+  [[nodiscard]] bool params_pending() const noexcept override { return this->runtime_params_pending(); } \
+                                                                                                  \
+ private:                                                                                         \
+  std::string law_prepare(const ParamsType& p);                                                   \
   void law_adopt() noexcept
 
 /// Declares a law's hooks (the list in the header comment) in a class derived from
@@ -230,13 +226,21 @@ class SampledController : public AxisController {
     static_cast<Law&>(*this).law_reset();
   }
 
-  /// NOT real-time: validates p, computes the derived quantities and publishes them for the next
-  /// step() (header comment). p is the law's own parameter struct (Law::Params). What may not
-  /// change at run time: axis.sample_time_s (everything is discretised at it), and what a law
-  /// names in its own rules. Never throws.
+  [[nodiscard]] double sample_time_s() const noexcept final { return sample_time_s_; }
+  [[nodiscard]] const AxisSettings& axis() const noexcept { return axis_; }
+  [[nodiscard]] const SampleGuard& guard() const noexcept { return guard_; }
+
+ protected:
+  /// The law's prepare_params (EHS_RT_RUNTIME_PARAMS_HOOKS). NOT real-time: validates p,
+  /// computes the derived quantities and publishes them for the next step() (header comment).
+  /// p is the law's own parameter struct (Law::Params). What may not change at run time:
+  /// axis.sample_time_s (everything is discretised at it), and what a law names in its own
+  /// rules. Never throws.
   template <class P>
-  ParamsUpdate prepare_params(const P& p) {
+  ParamsUpdate prepare_runtime_params(const P& p) {
     static_assert(std::is_same_v<P, typename Law::Params>, "prepare_params takes the law's own parameter struct");
+    static_assert(std::is_base_of_v<TunableController<P>, Law>,
+                  "a law with run-time parameters derives from TunableController<Params>");
     using R = ParamsUpdate::Result;
     if (handoff_.ready()) {
       return {R::Busy, "a change prepared earlier has not been taken by step() yet (try again after the next sample)"};
@@ -262,14 +266,9 @@ class SampledController : public AxisController {
     handoff_.publish();
     return {};
   }
-  /// True from an accepted prepare_params() until the step() that takes it.
-  [[nodiscard]] bool params_pending() const noexcept { return handoff_.ready(); }
+  /// The law's params_pending(): true from an accepted prepare_params() until the step() that takes it.
+  [[nodiscard]] bool runtime_params_pending() const noexcept { return handoff_.ready(); }
 
-  [[nodiscard]] double sample_time_s() const noexcept final { return sample_time_s_; }
-  [[nodiscard]] const AxisSettings& axis() const noexcept { return axis_; }
-  [[nodiscard]] const SampleGuard& guard() const noexcept { return guard_; }
-
- protected:
   /// Assumes axis.validate() and reference.validate() are empty (the law's constructor checks).
   SampledController(const AxisSettings& axis, bool pressure_used, const ReferenceParams& reference)
       : sample_time_s_(axis.sample_time_s),
