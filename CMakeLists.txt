@@ -75,8 +75,14 @@ endfunction()
 
 ehs_layer(model)
 ehs_layer(rt)
+# The C ABI's internals (src/rt/c_abi/: the C <-> C++ mapping of the params and input structs,
+# the generated table), shared by the two C ABIs (rt's ehs_rt.h, config's ehs_config.h) and the
+# generator tools/gen_c_abi. Headers only, internal: never installed, linked only in the build tree.
+add_library(ehs_c_abi_internal INTERFACE)
+target_include_directories(ehs_c_abi_internal INTERFACE ${CMAKE_SOURCE_DIR}/src/rt/c_abi)
 # Eigen is header-only and used in the .cpp files only: not part of the installed rt target.
-target_link_libraries(ehs_rt PUBLIC ehs_model PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen>)
+target_link_libraries(ehs_rt PUBLIC ehs_model PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen>
+  $<BUILD_INTERFACE:ehs_c_abi_internal>)
 ehs_layer(sim)
 target_link_libraries(ehs_sim PUBLIC ehs_rt PRIVATE Boost::headers Eigen3::Eigen
   SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
@@ -94,7 +100,7 @@ if(EHS_BUILD_APPS)
   # The configuration library: rt parameters from a TOML/JSON text (toml++ and the rt core only).
   ehs_layer(config)
   target_link_libraries(ehs_config PUBLIC ehs_rt PRIVATE tomlplusplus::tomlplusplus
-    $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+    $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:ehs_c_abi_internal>)
   list(APPEND EHS_CONFIG_INSTALL_TARGETS ehs_config)
   # The toolkit above analysis, one library per job (docs/architecture.md):
   #   scenario  reading, validating and assembling a scenario file (toml++, the rules, the registry);

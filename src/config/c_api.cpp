@@ -11,7 +11,7 @@
 #include <type_traits>
 #include <utility>
 
-#include "../rt/c_abi_map.hpp"
+#include "c_abi_map.hpp"  // the C ABI internals (ehs_c_abi_internal, src/rt/c_abi/)
 #include "ehs/config/c_params.hpp"
 
 namespace ehs::config {
@@ -84,7 +84,7 @@ std::string c_literal(double x) {
 }
 
 // One row per controller parameter struct: its C struct and create function. The fields come
-// from the C ABI's own mapping (src/rt/c_abi_map.hpp: the descriptions against the generated table).
+// from the C ABI's own mapping (src/rt/c_abi/c_abi_map.hpp: the descriptions against the generated table).
 template <class P> struct CStructOf;
 template <> struct CStructOf<rt::HgesoControllerParams> {
   using type = ehs_rt_params;

@@ -13,7 +13,7 @@
 #include <type_traits>
 #include <vector>
 
-#include "../../src/rt/c_abi_map.hpp"
+#include "../../src/rt/c_abi/c_abi_map.hpp"  // the C ABI internals (ehs_c_abi_internal)
 #include "support/limit_malloc.hpp"
 #include "ehs/rt/ehs_rt.h"
 #include "ehs/rt/hgeso_controller.hpp"

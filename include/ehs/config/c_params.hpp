@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // A configuration as the C ABI's parameter struct (ehs_rt.h): for ehs_config_create_* and for
 // `ehs export --format c`. The fields are the C ABI's own mapping (the descriptions walked
-// against the generated table, src/rt/c_abi_map.hpp), so every field of the struct is covered;
+// against the generated table, src/rt/c_abi/c_abi_map.hpp), so every field of the struct is covered;
 // each field's unit and scenario key come from the descriptions.
 #pragma once
 

@@ -2,7 +2,7 @@
 // Internal to the C ABI (ehs_rt.h): which described parts of each C++ parameter struct make each
 // C params struct (and the input struct, AxisInput), and the C name of every field. One walk, read by two consumers:
 //   - tools/gen_c_abi.cpp, which writes the C declarations (include/ehs/rt/ehs_rt_params.h, with
-//     each field's unit, rule and meaning) and the mapping table (src/rt/c_abi_table.inc);
+//     each field's unit, rule and meaning) and the mapping table (src/rt/c_abi/c_abi_table.inc);
 //   - src/rt/c_api.cpp, which maps C <-> C++ by walking the same descriptions against that table.
 // A field added to a described struct (describe(), beside the struct) appears here without an
 // edit: regenerate (tools/gen_c_abi.cpp) and it is appended at the end of its C struct.
