@@ -110,8 +110,8 @@ TEST(StreamedSetpoint, PositionOnlyIsShapedAndTracked) {
 namespace {
 std::vector<std::pair<const char*, std::function<std::unique_ptr<AxisController>()>>> controllers() {
   // With the shaper (reference.shaper_bandwidth_rad_s finite): the stream's gap to the held
-  // position is closed smoothly; the fit, the default, is for a smooth stream and closes it as a
-  // step (EnableDisable.TheFitClosesTheGapAsAStep).
+  // position is closed smoothly; the fit, the default, through its start
+  // (EnableDisable.TheFitStartsFromTheHeldPositionSmoothly).
   constexpr double kShaper_rad_s = 100.0;
   return {{"proposed",
            [] {
@@ -181,35 +181,105 @@ TEST(EnableDisable, BumplessForEveryController) {
   }
 }
 
-// The default, the cubic fit, at the same enable in the middle of the move: the enable sample is
-// bumpless (the decay from 0), but the fit turns the 4 mm gap between the held position and the
-// stream into a step, spread over its 8-sample window: the command goes to the current limit for
-// a few samples (measured, printed), then the axis tracks again. docs/realtime-core.md says so.
-TEST(EnableDisable, TheFitClosesTheGapAsAStep) {
+namespace {
+struct EnableRun {
+  double max_normal_du = 0.0, du_at_enable = 0.0, max_du_after = 0.0, gap_m = 0.0, final_m = 0.0;
+};
+// Disabled from 0.3 s to 0.5 s in the middle of the move (the held position about 4 mm behind the
+// stream at the enable), then the largest command change per sample over the 300 samples after
+// the enable (the whole transition of the fit's start, and its hand-over).
+EnableRun enable_mid_move(double shaper_bandwidth_rad_s) {
   HgesoControllerParams p;
-  ASSERT_TRUE(std::isinf(p.reference.shaper_bandwidth_rad_s));
+  p.reference.shaper_bandwidth_rad_s = shaper_bandwidth_rad_s;
   HgesoBacksteppingController c(p);
   LinearPlant plant(kC, 1e-3);
   AxisOutput out;
-  double u_prev = 0.0, max_normal_du = 0.0, du_at_enable = 0.0, max_du_after = 0.0;
+  EnableRun e;
+  double u_prev = 0.0;
   const int disable_at = 300, enable_at = 500;
   for (int k = 0; k <= 2000; ++k) {
     AxisInput in{k * 1e-3, plant.z[0], 0.0};
     in.setpoint_m = profile(k * 1e-3);
     in.enabled = !(k >= disable_at && k < enable_at);
-    (void)c.step(in, out);
+    EXPECT_FALSE(is_error(c.step(in, out)));
+    EXPECT_TRUE(std::isfinite(out.current_mA) && std::isfinite(out.reference_m));
     const double du = std::fabs(out.current_mA - u_prev);
-    if (k > 100 && k < disable_at) max_normal_du = std::max(max_normal_du, du);
-    if (k == enable_at) du_at_enable = du;
-    if (k > enable_at && k <= enable_at + 5) max_du_after = std::max(max_du_after, du);
+    if (k > 100 && k < disable_at) e.max_normal_du = std::max(e.max_normal_du, du);
+    if (k == enable_at) {
+      e.du_at_enable = du;
+      e.gap_m = in.setpoint_m - plant.z[0];
+    }
+    if (k > enable_at && k <= enable_at + 300) e.max_du_after = std::max(e.max_du_after, du);
     u_prev = out.current_mA;
     plant.advance(out.current_mA);
   }
-  std::printf("[ measured ] the fit: max normal |du| %.4f mA, |du| at enable %.4f mA, max |du| over the next 5 samples "
-              "%.4f mA\n", max_normal_du, du_at_enable, max_du_after);
-  EXPECT_LE(du_at_enable, max_normal_du);
-  EXPECT_GT(max_du_after, 1.0);  // the step, unlike the shaper
-  EXPECT_NEAR(plant.z[0], 0.01, 2e-4);
+  e.final_m = plant.z[0];
+  return e;
+}
+}  // namespace
+
+// The default, the cubic fit, at the same enable in the middle of the move: the setpoint starts
+// at the held position and moves to the stream through the fit's start (setpoint_shaper.hpp:
+// the shaper at kTransitionBandwidth_rad_s, then a decaying offset on the fit, then the fit).
+// The largest command change per sample after the enable stays within 1 mA (the fit alone
+// closed the 4 mm gap as a step and went to the 50 mA limit), close to the shaper's at 100 rad/s.
+TEST(EnableDisable, TheFitStartsFromTheHeldPositionSmoothly) {
+  ASSERT_TRUE(std::isinf(HgesoControllerParams{}.reference.shaper_bandwidth_rad_s));
+  const EnableRun fit = enable_mid_move(INFINITY), shaper = enable_mid_move(100.0);
+  std::printf("[ measured ] enable mid-move, gap %.2f mm: max |du| per sample over the 300 samples after: the fit %.4f mA, "
+              "the shaper (100 rad/s) %.4f mA; max normal |du| %.4f mA\n",
+              fit.gap_m * 1e3, fit.max_du_after, shaper.max_du_after, fit.max_normal_du);
+  EXPECT_GT(fit.gap_m, 3.5e-3);  // the case: the stream 4 mm ahead of the held axis
+  EXPECT_LE(fit.du_at_enable, fit.max_normal_du);
+  EXPECT_LE(fit.max_du_after, 1.0);
+  EXPECT_LE(fit.max_du_after, 1.5 * shaper.max_du_after);
+  EXPECT_NEAR(fit.final_m, 0.01, 2e-4);
+}
+
+// The fit's start hands over: from a start 4 mm behind a moving stream (a 0 -> 10 mm cosine move
+// over 1 s), the phases go Shaping (the first kFitSamples - 1 samples), Blending, Fit; the
+// hand-over is no step, and from then on the fit's lag is at
+// most 2 samples while the stream still moves (|r - u| <= 2 Ts max|v|, |rd - u'| <= 2 Ts max|a|).
+TEST(SetpointShaper, TheFitsStartHandsOverToTheFitWithItsLag) {
+  const double Ts = 1e-3, T = 1.0, D = 0.01;
+  auto u = [&](double t) { return t < 0 ? 0.0 : t > T ? D : 0.5 * D * (1.0 - std::cos(M_PI * t / T)); };
+  auto ud = [&](double t) { return t < 0 || t > T ? 0.0 : 0.5 * D * M_PI / T * std::sin(M_PI * t / T); };
+  const double v_max = 0.5 * D * M_PI / T, a_max = 0.5 * D * (M_PI / T) * (M_PI / T);
+  SetpointShaper f(INFINITY, Ts);
+  const double t0 = 0.3;
+  f.initialise({u(t0) - 0.004, 0.0, 0.0, 0.0});
+  EXPECT_EQ(f.phase(), SetpointShaper::Phase::Shaping);
+  int handover = -1;
+  double lag_r = 0.0, lag_rd = 0.0, jump = 0.0;
+  ReferenceSample prev = f.sample();
+  for (int k = 1; k <= 700; ++k) {
+    const double t = t0 + k * Ts;
+    f.advance(u(t));
+    const ReferenceSample r = f.sample();
+    ASSERT_TRUE(std::isfinite(r.r) && std::isfinite(r.rd) && std::isfinite(r.rdd) && std::isfinite(r.rddd));
+    if (k < static_cast<int>(SetpointShaper::kFitSamples)) EXPECT_EQ(f.phase(), SetpointShaper::Phase::Shaping) << k;
+    if (k == static_cast<int>(SetpointShaper::kFitSamples)) EXPECT_EQ(f.phase(), SetpointShaper::Phase::Blending);
+    if (handover < 0 && f.phase() == SetpointShaper::Phase::Fit) {
+      handover = k;
+      // No step at the hand-over: the setpoint's change over this sample is the stream's, within
+      // what the stream covers in 2 periods.
+      jump = std::fabs((r.r - prev.r) - (u(t) - u(t - Ts)));
+    }
+    if (handover > 0 && f.phase() == SetpointShaper::Phase::Fit) {
+      EXPECT_EQ(f.phase(), SetpointShaper::Phase::Fit);
+      lag_r = std::max(lag_r, std::fabs(r.r - u(t)));
+      lag_rd = std::max(lag_rd, std::fabs(r.rd - ud(t)));
+    }
+    prev = r;
+  }
+  std::printf("[ measured ] the fit's start, 4 mm behind a moving stream: hand-over after %d samples; then peak |r - u| "
+              "%.3g um (%.3g periods at v_max), peak |rd - u'| %.3g mm/s; change at the hand-over beyond the stream's %.3g um\n",
+              handover, lag_r * 1e6, lag_r / (v_max * Ts), lag_rd * 1e3, jump * 1e6);
+  ASSERT_GT(handover, 0);
+  EXPECT_LT(handover, 400);  // while the stream still moves (it stops 700 samples after the start)
+  EXPECT_LE(lag_r, 2.0 * Ts * v_max);
+  EXPECT_LE(lag_rd, 2.0 * Ts * a_max);
+  EXPECT_LE(jump, 2.0 * Ts * v_max);
 }
 
 // Timing faults on a closed loop: every 50th sample dropped (the DAC holds the last command), and

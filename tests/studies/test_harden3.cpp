@@ -335,8 +335,10 @@ struct SmallPlant {  // as tests/rt/test_rt_setpoint.cpp: the nominal plant at r
   }
 };
 
-enum class Stream { Exact, Fit, Shaper, Default };
-// Peak |y - profile| over the whole run.
+enum class Stream { Exact, Fit, Shaper, Default, FitFromAway };
+// Peak |y - profile| over the whole run; FitFromAway: the fit with the axis at rest 2 mm away from
+// the stream at the start, so the fit's start (setpoint_shaper.hpp) closes the gap during the
+// 0.2 s at rest and hands over to the fit; the peak is then over the move (from 0.2 s on).
 double s_curve_error(Stream how) {
   HgesoControllerParams p;
   if (how != Stream::Default) p.reference.shaper_bandwidth_rad_s = how == Stream::Shaper ? 100.0 : INFINITY;
@@ -344,6 +346,9 @@ double s_curve_error(Stream how) {
   const double Ts = p.axis.sample_time_s;
   SmallPlant plant(ehs::model::derive_coefficients(p.plant), Ts);
   const auto prof = s_curve(Ts);
+  if (how == Stream::FitFromAway) plant.z[0] = 0.002;
+  const std::size_t from = how == Stream::FitFromAway ? 200 : 0;
+  EXPECT_EQ(prof[from].r, 0.0);  // the move starts at 0.2 s
   double peak = 0.0;
   AxisOutput out;
   for (std::size_t k = 0; k < prof.size(); ++k) {
@@ -355,7 +360,7 @@ double s_curve_error(Stream how) {
       in.setpoint_jerk_m_s3 = prof[k].rddd;
     }
     EXPECT_FALSE(is_error(c.step(in, out)));
-    peak = std::max(peak, std::fabs(plant.z[0] - prof[k].r));
+    if (k >= from) peak = std::max(peak, std::fabs(plant.z[0] - prof[k].r));
     plant.advance(out.current_mA);
   }
   return peak;
@@ -374,6 +379,37 @@ TEST(StreamedSetpointHarden, PositionOnlySCurveThroughTheFitTracksLikeExactDeriv
   EXPECT_LE(fit, 3.0 * exact);
   EXPECT_GT(shaper, 10.0 * exact);  // the shaper's 4/w = 40 ms lag, for contrast
   EXPECT_EQ(s_curve_error(Stream::Default), fit);  // the fit is the default
+  // From an axis 2 mm away: the fit's start closes the gap while the stream is at rest (0.2 s) and
+  // hands over as the move begins (SetpointShaperFit.TheStartHandsOverAsTheSCurveMoves): the same result.
+  const double away = s_curve_error(Stream::FitFromAway);
+  std::printf("[ measured ] S-curve with the axis 2 mm away at the start: peak |y - profile| over the move %.2f um (%.2f x "
+              "exact)\n", away * 1e6, away / exact);
+  EXPECT_LE(away, 3.0 * exact);
+}
+
+// The fit's start on the S-curve's stream from 2 mm away: it closes the gap while the stream is at
+// rest (0.2 s) and hands over to the fit as the move begins; from the hand-over on the setpoint is
+// the fit's (within 2 periods of the profile, as SetpointShaperFit.LagOnAnSCurveIsAtMostTwoSamples).
+TEST(SetpointShaperFit, TheStartHandsOverAsTheSCurveMoves) {
+  const double Ts = 1e-3, v_max = 0.1;
+  const auto prof = s_curve(Ts);
+  SetpointShaper f(INFINITY, Ts);
+  f.initialise({0.002, 0, 0, 0});
+  std::size_t handover = 0;
+  double peak_r = 0.0;
+  for (std::size_t k = 1; k < prof.size(); ++k) {
+    f.advance(prof[k].r);
+    if (handover == 0 && f.phase() == SetpointShaper::Phase::Fit) handover = k;
+    if (handover > 0) {
+      EXPECT_EQ(f.phase(), SetpointShaper::Phase::Fit);
+      peak_r = std::max(peak_r, std::fabs(f.sample().r - prof[k].r));
+    }
+  }
+  std::printf("[ measured ] the fit's start from 2 mm away on the S-curve's stream: hand-over after %zu samples, then peak "
+              "|r - r_profile| %.3g um\n", handover, peak_r * 1e6);
+  ASSERT_GT(handover, 0U);
+  EXPECT_LT(handover, 250U);  // as the move begins (at 200, with 50 ms of jerk)
+  EXPECT_LE(peak_r, 2.0 * Ts * v_max);
 }
 
 // The fit is the default on every door: the rt parameter structs, the C ABI's defaults (each
@@ -435,15 +471,22 @@ TEST(SetpointShaperFit, LagOnAnSCurveIsAtMostTwoSamples) {
   EXPECT_GT(shaper_r, 20.0 * Ts * v_max);
 }
 
-// The fit is exact on a cubic stream: its setpoint and derivatives at the newest sample.
+// The fit is exact on a cubic stream: its setpoint and derivatives at the newest sample, once
+// its start (setpoint_shaper.hpp) has handed over (the shaper of the start lags the cubic).
 TEST(SetpointShaperFit, ExactOnACubic) {
   const double Ts = 1e-3;
   SetpointShaper f(INFINITY, Ts);
   auto cubic = [](double t) { return ReferenceSample{0.01 + 0.1 * t + 0.5 * t * t + 20.0 * t * t * t / 6.0,
                                                       0.1 + t + 10.0 * t * t, 1.0 + 20.0 * t, 20.0}; };
   f.initialise(cubic(0.0));
-  for (int k = 1; k <= 20; ++k) {
+  int k = 0;
+  while (f.phase() != SetpointShaper::Phase::Fit && k < 1000) {
+    ++k;
     f.advance(cubic(k * Ts).r);
+  }
+  ASSERT_EQ(f.phase(), SetpointShaper::Phase::Fit) << "no hand-over in 1000 samples";
+  for (const int k0 = k; k <= k0 + 20; ++k) {
+    if (k > k0) f.advance(cubic(k * Ts).r);
     const ReferenceSample a = f.sample(), e = cubic(k * Ts);
     EXPECT_NEAR(a.r, e.r, 1e-12);
     EXPECT_NEAR(a.rd, e.rd, 1e-8);

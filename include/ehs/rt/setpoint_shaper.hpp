@@ -17,6 +17,23 @@
 // near a switch the estimate is spread over the window (kFitSamples - 1 = 7 periods). For a
 // smooth stream without noise; the shaper is the choice for a stepwise or noisy one. A late
 // sample fills the missed periods by linear interpolation.
+//
+// The fit's start (bandwidth inf): whenever the path starts from a given sample s (initialise():
+// the first sample from the measured position at rest, an enable, a restart after a long fault,
+// a change of bandwidth at run time, the fallback after a non-finite setpoint), the stream may be
+// far from s (enabling in the middle of a move: the held position 4 mm behind the stream). The
+// fit alone would close that gap as a step spread over its window. Instead the setpoint moves
+// from s to the stream in three phases:
+//   1. Shaping: the shaper w_t^4/(s + w_t)^4 at w_t = kTransitionBandwidth_rad_s runs from s with
+//      the stream as input, while the window fills with kFitSamples streamed positions.
+//   2. Blending: with a full window, the setpoint is the fit f plus an offset e = x - f taken at
+//      that sample (so r and its three derivatives are continuous), and e decays as the free
+//      response of the same filter, e <- Phi e (critically damped, smooth; the stream's motion
+//      itself is carried by the fit, without the shaper's lag 4/w_t).
+//   3. Fit: once |e_i| <= kHandoverTolerance_m w_t^i for every i, e is dropped (a change of at
+//      most that much) and the fit alone gives the setpoint, with its <= 2-sample lag.
+// A stream that is where s is and moves as s does hands over with e ~ 0 (at rest from the
+// start, the S-curve: identical to the fit alone).
 // Setup uses Eigen (in the .cpp); stepping is plain arrays: no allocation, no exceptions.
 #pragma once
 
@@ -31,6 +48,12 @@ namespace ehs::rt {
 class SetpointShaper {
  public:
   static constexpr std::size_t kFitSamples = 8;  ///< window of the cubic fit (bandwidth inf)
+  /// The fit's start: the bandwidth of the transition from the start sample to the stream.
+  static constexpr double kTransitionBandwidth_rad_s = 100.0;
+  /// The fit's start: the offset left when the fit takes over (position; derivative i: x w_t^i).
+  static constexpr double kHandoverTolerance_m = 1e-9;
+  /// Where the fit's start is (header comment); the shaper (finite bandwidth) is always Fit.
+  enum class Phase { Shaping, Blending, Fit };
 
   SetpointShaper() = default;
   /// Throws std::invalid_argument unless Ts is finite and > 0 and the bandwidth > 0 (inf = the
@@ -48,6 +71,7 @@ class SetpointShaper {
     Gamma_ = o.Gamma_;
     W_ = o.W_;
     Ts_ = o.Ts_;
+    wt_ = o.wt_;
     if (fit_ != o.fit_) {
       fit_ = o.fit_;
       initialise(now);
@@ -55,17 +79,25 @@ class SetpointShaper {
   }
   [[nodiscard]] ReferenceSample sample() const noexcept;
   [[nodiscard]] bool fit() const noexcept { return fit_; }
+  /// The fit's phase (header comment); Phase::Fit for the shaper.
+  [[nodiscard]] Phase phase() const noexcept { return phase_; }
 
  private:
   std::array<double, 16> Phi_{};
   std::array<double, 4> Gamma_{};
-  std::array<double, 4> x_{};
+  std::array<double, 4> x_{};  ///< the shaper's state; the fit's start: shaped (1.) or offset e (2.)
   // The cubic fit: weights (row d gives derivative d at the newest sample) over the window y_,
   // y_[0] the oldest.
   bool fit_ = false;
   double Ts_ = 0.0;
+  double wt_ = 0.0;  ///< the fit's transition bandwidth (kTransitionBandwidth_rad_s); 0 for the shaper
   std::array<double, 4 * kFitSamples> W_{};
   std::array<double, kFitSamples> y_{};
+  Phase phase_ = Phase::Fit;
+  std::size_t streamed_ = 0;  ///< streamed positions in the window since initialise() (to kFitSamples)
+  [[nodiscard]] ReferenceSample fit_sample() const noexcept;
+  /// One period of the discretised filter with u held.
+  [[nodiscard]] std::array<double, 4> step(const std::array<double, 4>& x, double u) const noexcept;
 };
 
 }  // namespace ehs::rt
