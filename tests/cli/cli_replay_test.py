@@ -119,15 +119,18 @@ class Replay(unittest.TestCase):
         self.assertTrue(all(b >= a - 1e-15 for a, b in zip(sp, sp[1:])))
         self.assertGreater(sp[-1], 0.0009)  # and reaches the streamed setpoint
         self.assertEqual(columns["columns"][3]["unit"], "mA")
-        # The default, the cubic fit over the last 8 samples: the streamed setpoint itself once 8
-        # samples of the constant are in its window (no lag), having overshot it after the step.
+        # The default, the cubic fit over the last 8 samples, starts from the measured position
+        # too (docs/realtime-core.md, the fit's start): it moves to the stream without the step's
+        # overshoot the fit alone would make, and hands over to the fit, which then gives the
+        # streamed setpoint itself (no lag).
         out = os.path.join(self.tmp, "stream_fit")
         r = self.replay(log, out)
         self.assertEqual(r.returncode, 0, r.stderr)
         sp = [float(r["setpoint"]) for r in self.read_replay(out)[0]]
         self.assertEqual(sp[0], 0.0)
-        self.assertGreater(max(sp), 0.001)
-        self.assertTrue(all(abs(x - 0.001) < 1e-15 for x in sp[9:]), sp[:12])
+        self.assertTrue(all(b >= a - 1e-15 for a, b in zip(sp, sp[1:])), sp[:12])
+        self.assertLessEqual(max(sp), 0.001 + 1e-15)
+        self.assertTrue(all(abs(x - 0.001) < 1e-15 for x in sp[-50:]), sp[-50:])
 
     def test_replaces_an_earlier_result_as_a_whole(self):
         out = os.path.join(self.tmp, "again")
