@@ -20,8 +20,8 @@
 //
 // The fit's start (bandwidth inf): whenever the path starts from a given sample s (initialise():
 // the first sample from the measured position at rest, an enable, a restart after a long fault,
-// a change of bandwidth at run time, the fallback after a non-finite setpoint), the stream may be
-// far from s (enabling in the middle of a move: the held position 4 mm behind the stream). The
+// a change from the shaper to the fit at run time, a non-finite setpoint's fallback), the stream
+// may be far from s (enabling mid-move: the held position 4 mm behind the stream). The
 // fit alone would close that gap as a step spread over its window. Instead the setpoint moves
 // from s to the stream in three phases:
 //   1. Shaping: the shaper w_t^4/(s + w_t)^4 at w_t = kTransitionBandwidth_rad_s runs from s with
@@ -32,8 +32,8 @@
 //      itself is carried by the fit, without the shaper's lag 4/w_t).
 //   3. Fit: once |e_i| <= kHandoverTolerance_m w_t^i for every i, e is dropped (a change of at
 //      most that much) and the fit alone gives the setpoint, with its <= 2-sample lag.
-// A stream that is where s is and moves as s does hands over with e ~ 0 (at rest from the
-// start, the S-curve: identical to the fit alone).
+// A stream at rest where s is (the S-curve, from the axis at rest there) hands over at the full
+// window with e ~ 0: the fit alone's result. A moving one hands over once e has decayed.
 // Setup uses Eigen (in the .cpp); stepping is plain arrays: no allocation, no exceptions.
 #pragma once
 
