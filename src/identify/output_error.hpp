@@ -1,0 +1,188 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The output error of the fit (ehs/identify/fit.hpp, step 2; docs/identification.md), private to
+// src/identify: the segments of the multiple shooting, their RK4 run under the held current, the
+// Huber-transformed residuals of one segment and the Ceres cost functions around them. The fit
+// (fit.cpp) and the held-out validation (validation.cpp) run the same simulate().
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <vector>
+
+#include "ehs/identify/fit.hpp"
+
+namespace ehs::identify::detail {
+
+// Everything a segment's cost needs, shared by all segments of one fit.
+template <class Model>
+struct Shared {
+  const AxisLog* log = nullptr;
+  typename Model::Known known;
+  std::array<double, Model::kGroups> start{};
+  std::array<double, Model::kGroups> scale{};  ///< non-log groups: value = scale * parameter
+  std::vector<int> substeps;                   ///< per interval k -> k+1
+  double sigma_y = 1e-6, sigma_p = 1e4;
+  double delta = 3.0;
+  std::array<double, Model::kStates> cont_sigma{};
+  bool pressure = false;
+};
+
+struct Segment {
+  std::size_t begin = 0, end = 0;  ///< residual samples [begin, end); next segment starts at `end`
+  bool has_next = false;
+};
+
+// The mean sampling interval of the log.
+inline double mean_dt(const AxisLog& log) {
+  return (log.t_s.back() - log.t_s.front()) / static_cast<double>(log.size() - 1);
+}
+
+inline double rms_of(const std::vector<double>& e) {
+  if (e.empty()) return 0.0;
+  double s = 0;
+  for (double v : e) s += v * v;
+  return std::sqrt(s / static_cast<double>(e.size()));
+}
+
+inline double max_abs_of(const std::vector<double>& e) {
+  double m = 0.0;
+  for (double v : e) m = std::max(m, std::abs(v));
+  return m;
+}
+
+// The RK4 sub-steps of every interval k -> k+1 of the log for a step of at most h_max; returns
+// the largest.
+inline std::size_t rk4_substeps(const AxisLog& log, double h_max, std::vector<int>& substeps) {
+  const std::size_t n = log.size();
+  substeps.assign(n - 1, 1);
+  std::size_t max_sub = 1;
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    substeps[k] = std::max(1, static_cast<int>(std::ceil((log.t_s[k + 1] - log.t_s[k]) / h_max - 1e-9)));
+    max_sub = std::max<std::size_t>(max_sub, static_cast<std::size_t>(substeps[k]));
+  }
+  return max_sub;
+}
+
+// Segments of L samples from `first` to n; a short remainder (under L / 2) joins the last one.
+inline std::vector<Segment> segments_of(std::size_t first, std::size_t n, std::size_t L) {
+  std::vector<Segment> segs;
+  for (std::size_t b = first; b < n;) {
+    std::size_t e = std::min(n, b + L);
+    if (n - e < L / 2) e = n;
+    segs.push_back({b, e, e < n});
+    b = e;
+  }
+  return segs;
+}
+
+// A segment's starting state (scaled by Model::kStateScale) read off the smoothed log at its row:
+// x, dx/dt, d2x/dt2 from the Savitzky-Golay filter; P_L from the pressure column (pl_logged) or,
+// without it, from the force balance (5) with the groups g; clamped to 0.95 P_s.
+template <class Model>
+std::array<double, Model::kStates> state_from_log(const typename Model::Known& known,
+                                                  const std::array<double, Model::kGroups>& g, double x, double v,
+                                                  double a, const double* pl_logged) {
+  double pl;
+  if (pl_logged != nullptr) {
+    pl = *pl_logged;
+  } else {
+    const double ff = sim::friction_force_N(known.friction, v);
+    pl = (a + g[Model::A1] * x + g[Model::A2] * v) / g[Model::A3] + (g[Model::FL] + ff) / known.Ap_m2;
+  }
+  std::array<double, Model::kStates> s{x, v, std::clamp(pl, -0.95 * known.Ps_Pa, 0.95 * known.Ps_Pa)};
+  for (std::size_t i = 0; i < Model::kStates; ++i) s[i] /= Model::kStateScale[i];  // the parameters are scaled states
+  return s;
+}
+
+template <class T>
+T huber(const T& e, double d) {
+  using std::abs;
+  using std::sqrt;
+  const T a = abs(e);
+  if (a <= T(d)) return e;
+  return e / a * sqrt(2.0 * d * a - d * d);
+}
+
+// The groups from the fitted parameters q: log groups start * exp(q), the others scale * q.
+template <class Model, class T>
+void groups_from(const Shared<Model>& s, const T* q, T* g) {
+  using std::exp;
+  for (std::size_t k = 0; k < Model::kGroups; ++k) {
+    g[k] = Model::kInfo[k].log_parameter ? s.start[k] * exp(q[k]) : s.scale[k] * q[k];
+  }
+}
+
+// Integrates segment `seg` from state x0 with fixed-step RK4 under the held current, calling
+// at_sample(k, x) at every residual sample and leaving the state at sample seg.end (if has_next)
+// in xe.
+template <class Model, class T, class F>
+void simulate(const Shared<Model>& s, const Segment& seg, const T* g, const T* x0, T* xe, F&& at_sample) {
+  constexpr std::size_t N = Model::kStates;
+  const AxisLog& log = *s.log;
+  std::array<T, N> x, k1, k2, k3, k4, tmp;
+  for (std::size_t i = 0; i < N; ++i) x[i] = x0[i] * Model::kStateScale[i];  // x0: scaled state
+  const std::size_t last = seg.has_next ? seg.end : seg.end - 1;
+  for (std::size_t k = seg.begin;; ++k) {
+    if (k < seg.end) at_sample(k, x.data());
+    if (k == last) break;
+    const double u = log.current_mA[k];
+    const int ns = s.substeps[k];
+    const double h = (log.t_s[k + 1] - log.t_s[k]) / ns;
+    for (int j = 0; j < ns; ++j) {
+      Model::rhs(s.known, g, x.data(), u, k1.data());
+      for (std::size_t i = 0; i < N; ++i) tmp[i] = x[i] + (0.5 * h) * k1[i];
+      Model::rhs(s.known, g, tmp.data(), u, k2.data());
+      for (std::size_t i = 0; i < N; ++i) tmp[i] = x[i] + (0.5 * h) * k2[i];
+      Model::rhs(s.known, g, tmp.data(), u, k3.data());
+      for (std::size_t i = 0; i < N; ++i) tmp[i] = x[i] + h * k3[i];
+      Model::rhs(s.known, g, tmp.data(), u, k4.data());
+      for (std::size_t i = 0; i < N; ++i) x[i] += (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    }
+  }
+  for (std::size_t i = 0; i < N; ++i) xe[i] = x[i];
+}
+
+// The residuals of one segment: Huber-transformed normalised position (and pressure) errors at
+// its samples, then (x1 given) the continuity of its end state with the next segment's start.
+template <class Model, class T>
+void segment_residuals(const Shared<Model>& s, const Segment& seg, const T* q, const T* x0, const T* x1,
+                       T* r) {
+  T g[Model::kGroups];
+  groups_from(s, q, g);
+  T xe[Model::kStates];
+  std::size_t i = 0;
+  const AxisLog& log = *s.log;
+  simulate(s, seg, g, x0, xe, [&](std::size_t k, const T* x) {
+    r[i++] = huber((x[0] - log.position_m[k]) / s.sigma_y, s.delta);
+    if (s.pressure) r[i++] = huber((x[2] - log.load_pressure_Pa[k]) / s.sigma_p, s.delta);
+  });
+  if (x1 != nullptr) {
+    for (std::size_t j = 0; j < Model::kStates; ++j)
+      r[i++] = (xe[j] - x1[j] * Model::kStateScale[j]) / s.cont_sigma[j];
+  }
+}
+
+template <class Model>
+struct SegmentCost {
+  const Shared<Model>* s;
+  Segment seg;
+  template <class T>
+  bool operator()(const T* q, const T* x0, const T* x1, T* r) const {
+    segment_residuals(*s, seg, q, x0, x1, r);
+    return true;
+  }
+};
+template <class Model>
+struct LastSegmentCost {
+  const Shared<Model>* s;
+  Segment seg;
+  template <class T>
+  bool operator()(const T* q, const T* x0, T* r) const {
+    segment_residuals(*s, seg, q, x0, static_cast<const T*>(nullptr), r);
+    return true;
+  }
+};
+
+}  // namespace ehs::identify::detail
