@@ -43,18 +43,59 @@ struct FitOptionFlags {
   void flag(bool& x, const param::Info& i) { cmd->add_option(flag(i), x, help(i))->capture_default_str(); }
 };
 
+struct IdentifyOptions {
+  std::string log, scenario, out;
+  std::vector<std::string> sets;
+  identify::FitOptions fit;
+  double sigmas = 3.0;
+  bool friction = false;
+  PlotOptions plots;
+};
+
+// --friction: the friction curve (33) fitted to the plateaus of a velocity_ramps log.
+int run_friction(const IdentifyOptions& opt, const identify::ExcitationSettings& ramps, const scenario::Scenario& s) {
+  const identify::AxisLog log = identify::read_axis_log(opt.log);
+  const identify::FrictionFit f = identify::fit_friction(log, ramps, s);
+  const auto& fr = f.friction;
+  results::publish_directory(opt.out, {results::OutputFile("friction.json", identify::friction_json(f, opt.log)),
+                                       results::OutputFile("friction.toml", identify::friction_toml(f, opt.log))});
+  fmt::print(
+      "{}: {} plateaus, force residual rms {:.3g} N\n  fv = {:.4g} +- {:.2g} N s/m (b = {:.4g} given)\n"
+      "  fc = {:.4g} {} N\n  fs = {:.4g} +- {:.2g} N\n  cs = {:.4g} +- {:.2g} m/s\n"
+      "  F_L = {:.4g} +- {:.2g} N\n-> {}\n",
+      opt.log, f.plateaus.size(), f.rms_force_N, fr.fv_Ns_per_m, f.fv_se, s.plant.b_Ns_per_m, fr.fc_N,
+      f.fc_given ? fmt::format("(given: at tanh_slope {:g} s/m the Coulomb term acts as viscous friction "
+                               "over these speeds)", fr.tanh_slope_s_per_m)
+                 : fmt::format("+- {:.2g}", f.fc_se),
+      fr.fs_N, f.fs_se, fr.cs_m_per_s, f.cs_se, f.load_N, f.load_se, opt.out);
+  return kExitOk;
+}
+
+// The groups' fit: DIR/identified.toml, fit.json, fit.csv (and the plots), and a summary.
+int run_groups(const IdentifyOptions& opt, const scenario::Scenario& s) {
+  const identify::AxisLog log = identify::read_axis_log(opt.log);
+  const identify::Identification id = identify::identify_axis(log, s, opt.fit, opt.log);
+  publish_results(opt.out, identify::identification_files(id, log, opt.sigmas), opt.plots);
+  fmt::print("{}: {} rows, {} segments, {} iterations, {:.2f} s; position residual rms {:.3g} um", opt.log,
+             log.size(), id.fit.segments, id.fit.iterations, id.fit.solve_time_s, id.fit.position.rms * 1e6);
+  if (id.fit.pressure.samples > 0) fmt::print(", pressure residual rms {:.3g} kPa", id.fit.pressure.rms * 1e-3);
+  fmt::print("\n");
+  for (const auto& g : id.fit.groups) {
+    if (g.fixed) {
+      fmt::print("  {:4} = {:.6g} {} (given: the scenario's value is 0, not fitted)\n", g.name, g.value, g.unit);
+    } else {
+      fmt::print("  {:4} = {:.6g} {} +- {:.3g} % (1 sigma)\n", g.name, g.value, g.unit, 100.0 * g.rel_std_error);
+    }
+  }
+  if (const std::string v = identify::validation_summary(id); !v.empty()) fmt::print("{}\n", v);
+  fmt::print("-> {}\n", opt.out);
+  return kExitOk;
+}
+
 }  // namespace
 
 void add_identify_command(CLI::App& app, Runner& run) {
-  struct Options {
-    std::string log, scenario, out;
-    std::vector<std::string> sets;
-    identify::FitOptions fit;
-    double sigmas = 3.0;
-    bool friction = false;
-    PlotOptions plots;
-  };
-  auto opt = std::make_shared<Options>();
+  auto opt = std::make_shared<IdentifyOptions>();
   opt->plots.scripts = {"plot_identify.py"};
   auto* cmd = app.add_subcommand("identify",
                                  "Fit the identifiable groups of model (6) to an excitation log; writes "
@@ -83,47 +124,10 @@ void add_identify_command(CLI::App& app, Runner& run) {
       const identify::ExcitationSettings ramps = identify::load_excitation(opt->scenario, all, overrides);
       const scenario::Scenario s = scenario::load_scenario(opt->scenario, overrides);
       try {
-        if (opt->friction) {
-          const identify::AxisLog log = identify::read_axis_log(opt->log);
-          const identify::FrictionFit f = identify::fit_friction(log, ramps, s);
-          const auto& fr = f.friction;
-          results::publish_directory(opt->out, {results::OutputFile("friction.json", identify::friction_json(f, opt->log)),
-                                           results::OutputFile("friction.toml", identify::friction_toml(f, opt->log))});
-          fmt::print(
-              "{}: {} plateaus, force residual rms {:.3g} N\n  fv = {:.4g} +- {:.2g} N s/m (b = {:.4g} given)\n"
-              "  fc = {:.4g} {} N\n  fs = {:.4g} +- {:.2g} N\n  cs = {:.4g} +- {:.2g} m/s\n"
-              "  F_L = {:.4g} +- {:.2g} N\n-> {}\n",
-              opt->log, f.plateaus.size(), f.rms_force_N, fr.fv_Ns_per_m, f.fv_se, s.plant.b_Ns_per_m, fr.fc_N,
-              f.fc_given ? fmt::format("(given: at tanh_slope {:g} s/m the Coulomb term acts as viscous friction "
-                                       "over these speeds)", fr.tanh_slope_s_per_m)
-                         : fmt::format("+- {:.2g}", f.fc_se),
-              fr.fs_N, f.fs_se, fr.cs_m_per_s, f.cs_se, f.load_N, f.load_se, opt->out);
-          return kExitOk;
-        }
-        const identify::AxisLog log = identify::read_axis_log(opt->log);
-        const identify::Identification id = identify::identify_axis(log, s, opt->fit, opt->log);
-        publish_results(opt->out, identify::identification_files(id, log, opt->sigmas), opt->plots);
-        fmt::print("{}: {} rows, {} segments, {} iterations, {:.2f} s; position residual rms {:.3g} um",
-                   opt->log, log.size(), id.fit.segments, id.fit.iterations, id.fit.solve_time_s,
-                   id.fit.position.rms * 1e6);
-        if (id.fit.pressure.samples > 0)
-          fmt::print(", pressure residual rms {:.3g} kPa", id.fit.pressure.rms * 1e-3);
-        fmt::print("\n");
-        for (const auto& g : id.fit.groups) {
-          if (g.fixed) {
-            fmt::print("  {:4} = {:.6g} {} (given: the scenario's value is 0, not fitted)\n", g.name, g.value,
-                       g.unit);
-          } else {
-            fmt::print("  {:4} = {:.6g} {} +- {:.3g} % (1 sigma)\n", g.name, g.value, g.unit,
-                       100.0 * g.rel_std_error);
-          }
-        }
-        if (const std::string v = identify::validation_summary(id); !v.empty()) fmt::print("{}\n", v);
-        fmt::print("-> {}\n", opt->out);
+        return opt->friction ? run_friction(*opt, ramps, s) : run_groups(*opt, s);
       } catch (const identify::IdentifyError& e) {
         throw scenario::ScenarioError(e.what());  // bad input: exit 2
       }
-      return kExitOk;
     };
   });
 }

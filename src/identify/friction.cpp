@@ -31,24 +31,16 @@ struct PlateauResidual {
   }
 };
 
-}  // namespace
+// The plateaus' force balance: mean velocity (slope of x over t), position and force A_p P_L over
+// the middle of every constant-velocity phase.
+struct Plateaus {
+  std::vector<double> v, x, force;
+};
 
-FrictionFit fit_friction(const AxisLog& log, const ExcitationSettings& e, const scenario::Scenario& s, double settle) {
-  if (e.signal != ExcitationSignal::VelocityRamps) {
-    throw IdentifyError(
-        "identify --friction: excitation.signal must be \"velocity_ramps\" (the plateaus' times come from the "
-        "scenario's [excitation] that made the log)");
-  }
-  if (!log.has_pressure()) {
-    throw IdentifyError(
-        "identify --friction: the log has no load_pressure_Pa column; the friction curve is fitted to the force "
-        "balance A_p P_L of each plateau (excitation.log_pressure = true)");
-  }
-  if (!(settle >= 0.0 && settle < 0.5)) throw IdentifyError("identify --friction: settle fraction must be in [0, 0.5)");
-  const std::vector<RampPhase> phases = ramp_schedule(e);
-  const double Ap = s.plant.Ap_m2, k = s.plant.k_N_per_m, slope = s.friction.tanh_slope_s_per_m;
-  FrictionFit out;
-  std::vector<double> vs, xs, fs;
+// The middle of each ramp of the schedule (a `settle` share cut at both ends), averaged.
+Plateaus plateau_averages(const AxisLog& log, const std::vector<RampPhase>& phases, double Ap, double settle,
+                          FrictionFit& out) {
+  Plateaus pl;
   for (std::size_t i = 1; i < phases.size(); ++i) {  // phases[0]: the first move to the start
     const RampPhase& ph = phases[i];
     if (ph.v_m_per_s == 0.0) continue;
@@ -77,35 +69,33 @@ FrictionFit fit_friction(const AxisLog& log, const ExcitationSettings& e, const 
     const double dn = static_cast<double>(n);
     const double v = (dn * stx - st * sx) / (dn * stt - st * st);
     const double x = sx / dn, force = Ap * sp / dn;
-    vs.push_back(v);
-    xs.push_back(x);
-    fs.push_back(force);
+    pl.v.push_back(v);
+    pl.x.push_back(x);
+    pl.force.push_back(force);
     out.plateaus.push_back({t0, t1, v, force, 0.0});
   }
-  const std::size_t m = vs.size();
-  if (m < 6) throw IdentifyError("identify --friction: fewer than 6 plateaus in the log (5 parameters are fitted)");
-  // At a gentle tanh slope (s |v| < 0.5 over every plateau: the paper's 1 s/m) tanh(s v) is s v
-  // within 8 %: the Coulomb term is s F_c v, one more viscous term, and F_c cannot be told from
-  // f_v. It is then given (the scenario's), and f_v, F_s, c_s are fitted with it.
-  double vmax = 0.0;
-  for (double v : vs) vmax = std::max(vmax, std::abs(v));
-  out.fc_given = slope * vmax < 0.5;
-  const double fc_given = s.friction.fc_N;
-  // Start: for c_s on a grid the balance is linear in (F_L, b + f_v, F_c, F_s); the best c_s goes on.
+  return pl;
+}
+
+// The start of the nonlinear fit: for c_s on a grid the balance is linear in (F_L, b + f_v, F_c,
+// F_s) (F_c given: in the other three); the c_s of the least squares' smallest cost goes on.
+Eigen::Matrix<double, 5, 1> linear_start(const Plateaus& pl, double k, double slope, bool fc_given, double fc) {
+  const std::size_t m = pl.v.size();
+  const std::vector<double>&vs = pl.v, &xs = pl.x, &fs = pl.force;
   double best = INFINITY;
   Eigen::Matrix<double, 5, 1> p0 = Eigen::Matrix<double, 5, 1>::Zero();
   for (double lcs = std::log(1e-3); lcs <= std::log(2.0); lcs += 0.05) {
     const double cs = std::exp(lcs);
-    const int nc = out.fc_given ? 3 : 4;
+    const int nc = fc_given ? 3 : 4;
     Eigen::MatrixXd A(m, nc);
     Eigen::VectorXd y(m);
     for (std::size_t j = 0; j < m; ++j) {
       const double th = std::tanh(slope * vs[j]), st = std::exp(-std::pow(vs[j] / cs, 2));
       const auto r = static_cast<Eigen::Index>(j);
       y[r] = fs[j] - k * xs[j];
-      if (out.fc_given) {
+      if (fc_given) {
         A.row(r) << 1.0, vs[j], th * st;
-        y[r] -= th * (1.0 - st) * fc_given;
+        y[r] -= th * (1.0 - st) * fc;
       } else {
         A.row(r) << 1.0, vs[j], th * (1.0 - st), th * st;
       }
@@ -114,13 +104,64 @@ FrictionFit fit_friction(const AxisLog& log, const ExcitationSettings& e, const 
     const double cost = (A * c - y).squaredNorm();
     if (cost < best) {
       best = cost;
-      if (out.fc_given) {
-        p0 << c[0], c[1], fc_given, c[2], lcs;
+      if (fc_given) {
+        p0 << c[0], c[1], fc, c[2], lcs;
       } else {
         p0 << c[0], c[1], c[2], c[3], lcs;
       }
     }
   }
+  return p0;
+}
+
+// The standard errors of the five parameters from Ceres' covariance scaled by the residual
+// variance (NaN where the covariance is not available).
+void standard_errors(ceres::Problem& problem, double* p, double ss, std::size_t m, FrictionFit& out) {
+  ceres::Covariance::Options co;
+  ceres::Covariance cov(co);
+  double C[25];
+  const std::vector<std::pair<const double*, const double*>> blocks{{p, p}};
+  if (cov.Compute(blocks, &problem) && cov.GetCovarianceBlock(p, p, C)) {
+    const double vf = ss / static_cast<double>(m - (out.fc_given ? 4 : 5));
+    auto se = [&](int i) { return std::sqrt(std::max(C[i * 5 + i] * vf, 0.0)); };
+    out.load_se = se(0);
+    out.fv_se = se(1);
+    out.fc_se = se(2);
+    out.fs_se = se(3);
+    out.cs_se = out.friction.cs_m_per_s * se(4);
+  } else {
+    out.load_se = out.fv_se = out.fc_se = out.fs_se = out.cs_se = std::numeric_limits<double>::quiet_NaN();
+  }
+}
+
+}  // namespace
+
+FrictionFit fit_friction(const AxisLog& log, const ExcitationSettings& e, const scenario::Scenario& s, double settle) {
+  if (e.signal != ExcitationSignal::VelocityRamps) {
+    throw IdentifyError(
+        "identify --friction: excitation.signal must be \"velocity_ramps\" (the plateaus' times come from the "
+        "scenario's [excitation] that made the log)");
+  }
+  if (!log.has_pressure()) {
+    throw IdentifyError(
+        "identify --friction: the log has no load_pressure_Pa column; the friction curve is fitted to the force "
+        "balance A_p P_L of each plateau (excitation.log_pressure = true)");
+  }
+  if (!(settle >= 0.0 && settle < 0.5)) throw IdentifyError("identify --friction: settle fraction must be in [0, 0.5)");
+  const double Ap = s.plant.Ap_m2, k = s.plant.k_N_per_m, slope = s.friction.tanh_slope_s_per_m;
+  FrictionFit out;
+  const Plateaus pl = plateau_averages(log, ramp_schedule(e), Ap, settle, out);
+  const std::vector<double>&vs = pl.v, &xs = pl.x, &fs = pl.force;
+  const std::size_t m = vs.size();
+  if (m < 6) throw IdentifyError("identify --friction: fewer than 6 plateaus in the log (5 parameters are fitted)");
+  // At a gentle tanh slope (s |v| < 0.5 over every plateau: the paper's 1 s/m) tanh(s v) is s v
+  // within 8 %: the Coulomb term is s F_c v, one more viscous term, and F_c cannot be told from
+  // f_v. It is then given (the scenario's), and f_v, F_s, c_s are fitted with it.
+  double vmax = 0.0;
+  for (double v : vs) vmax = std::max(vmax, std::abs(v));
+  out.fc_given = slope * vmax < 0.5;
+  const Eigen::Matrix<double, 5, 1> p0 = linear_start(pl, k, slope, out.fc_given, s.friction.fc_N);
+  // The nonlinear least squares of the plateaus' residuals from that start.
   if (!google::IsGoogleLoggingInitialized()) FLAGS_minloglevel = google::GLOG_ERROR;
   double p[5] = {p0[0], p0[1], p0[2], p0[3], p0[4]};
   ceres::Problem problem;
@@ -154,21 +195,7 @@ FrictionFit fit_friction(const AxisLog& log, const ExcitationSettings& e, const 
     ss += r * r;
   }
   out.rms_force_N = std::sqrt(ss / static_cast<double>(m));
-  ceres::Covariance::Options co;
-  ceres::Covariance cov(co);
-  double C[25];
-  const std::vector<std::pair<const double*, const double*>> blocks{{p, p}};
-  if (cov.Compute(blocks, &problem) && cov.GetCovarianceBlock(p, p, C)) {
-    const double vf = ss / static_cast<double>(m - (out.fc_given ? 4 : 5));
-    auto se = [&](int i) { return std::sqrt(std::max(C[i * 5 + i] * vf, 0.0)); };
-    out.load_se = se(0);
-    out.fv_se = se(1);
-    out.fc_se = se(2);
-    out.fs_se = se(3);
-    out.cs_se = out.friction.cs_m_per_s * se(4);
-  } else {
-    out.load_se = out.fv_se = out.fc_se = out.fs_se = out.cs_se = std::numeric_limits<double>::quiet_NaN();
-  }
+  standard_errors(problem, p, ss, m, out);
   return out;
 }
 
