@@ -116,9 +116,10 @@ void groups_from(const Shared<Model>& s, const T* q, T* g) {
 
 // Integrates segment `seg` from state x0 with fixed-step RK4 under the held current, calling
 // at_sample(k, x) at every residual sample and leaving the state at sample seg.end (if has_next)
-// in xe.
+// in xe. Flattened: GCC's own inlining left the Jet arithmetic of the RK4 stages out of line
+// once the fit's code was split over several files (bench/bench_identify.cpp about 50 % slower).
 template <class Model, class T, class F>
-void simulate(const Shared<Model>& s, const Segment& seg, const T* g, const T* x0, T* xe, F&& at_sample) {
+[[gnu::flatten]] void simulate(const Shared<Model>& s, const Segment& seg, const T* g, const T* x0, T* xe, F&& at_sample) {
   constexpr std::size_t N = Model::kStates;
   const AxisLog& log = *s.log;
   std::array<T, N> x, k1, k2, k3, k4, tmp;
