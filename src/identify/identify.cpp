@@ -13,36 +13,11 @@
 #include <sstream>
 #include <string_view>
 
+#include "ehs/scenario/log_csv.hpp"
+
 namespace ehs::identify {
 
 namespace {
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
-  return s;
-}
-
-std::vector<std::string_view> split(std::string_view line) {
-  std::vector<std::string_view> out;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t c = line.find(',', start);
-    out.push_back(trim(line.substr(start, c == std::string_view::npos ? std::string_view::npos : c - start)));
-    if (c == std::string_view::npos) break;
-    start = c + 1;
-  }
-  return out;
-}
-
-std::optional<double> parse_number(std::string_view s) {
-  if (s.empty()) return std::nullopt;
-  if (s.front() == '+') s.remove_prefix(1);
-  double v = 0.0;
-  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (r.ec != std::errc() || r.ptr != s.data() + s.size()) return std::nullopt;
-  return v;
-}
 
 [[noreturn]] void bad_log(const std::string& origin, const std::string& what) {
   throw IdentifyError(fmt::format("identify log {}: {}", origin, what));
@@ -54,7 +29,7 @@ AxisLog parse_axis_log(const std::string& text, const std::string& origin) {
   std::istringstream in(text);
   std::string line;
   if (!std::getline(in, line)) bad_log(origin, "is empty (a header row is required)");
-  const std::vector<std::string_view> head = split(line);
+  const std::vector<std::string_view> head = scenario::split_log_line(line);
   const char* wanted[] = {kLogTime, kLogCurrent, kLogPosition, kLogPressure};
   std::optional<std::size_t> idx[4];
   for (int c = 0; c < 4; ++c) {
@@ -74,8 +49,8 @@ AxisLog parse_axis_log(const std::string& text, const std::string& origin) {
   double last_t = -INFINITY;
   while (std::getline(in, line)) {
     ++line_no;
-    if (trim(line).empty()) continue;
-    const std::vector<std::string_view> f = split(line);
+    if (scenario::trim_field(line).empty()) continue;
+    const std::vector<std::string_view> f = scenario::split_log_line(line);
     for (int c = 0; c < 4; ++c) {
       if (!idx[c]) continue;
       const std::size_t i = *idx[c];
@@ -83,7 +58,7 @@ AxisLog parse_axis_log(const std::string& text, const std::string& origin) {
         bad_log(origin, fmt::format("line {}, column '{}': missing (the row has {} fields, the header {})",
                                     line_no, wanted[c], f.size(), head.size()));
       }
-      const auto v = parse_number(f[i]);
+      const auto v = scenario::parse_log_number(f[i]);
       if (!v) {
         bad_log(origin, fmt::format("line {}, column '{}': '{}' is not a number", line_no, wanted[c],
                                     std::string(f[i].substr(0, 40))));

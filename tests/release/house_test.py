@@ -94,6 +94,11 @@ def function_lengths(text):
     return found
 
 
+def read(path):
+    with open(path, encoding="utf-8") as f:
+        return f.read()
+
+
 def sources():
     files = []
     for top in ("src", "apps"):
@@ -123,19 +128,19 @@ class Scanner(unittest.TestCase):
 class House(unittest.TestCase):
     def test_no_file_over_400_lines(self):
         long = [f"{os.path.relpath(f, SRC)}: {n} lines" for f in sources()
-                if (n := sum(1 for _ in open(f, encoding="utf-8"))) > MAX_FILE_LINES]
+                if (n := read(f).count("\n")) > MAX_FILE_LINES]
         self.assertEqual(long, [], f"files over {MAX_FILE_LINES} lines")
 
     def test_no_function_over_80_lines(self):
         long = []
         for f in sources():
-            for start, n in function_lengths(open(f, encoding="utf-8").read()):
+            for start, n in function_lengths(read(f)):
                 if n > MAX_FUNCTION_LINES:
                     long.append(f"{os.path.relpath(f, SRC)}:{start}: {n} lines")
         self.assertEqual(long, [], f"functions over {MAX_FUNCTION_LINES} lines")
 
     def test_every_public_header_is_tested_or_listed(self):
-        readme = open(os.path.join(SRC, "tests", "README.md"), encoding="utf-8").read()
+        readme = read(os.path.join(SRC, "tests", "README.md"))
         listed = set(re.findall(r"^\| `(ehs/[\w/]+\.h(?:pp)?)` \|", readme, re.M))
         headers = public_headers()
         named = set()
@@ -152,7 +157,7 @@ class House(unittest.TestCase):
     def test_no_public_header_includes_boost_or_sundials(self):
         bad = []
         for h in public_headers():
-            for line in open(os.path.join(SRC, "include", h), encoding="utf-8"):
+            for line in read(os.path.join(SRC, "include", h)).split("\n"):
                 if re.match(r"\s*#\s*include\s*[<\"](boost|sundials|cvode|nvector|sunmatrix|sunlinsol)/", line):
                     bad.append(f"{h}: {line.strip()}")
         self.assertEqual(bad, [])
@@ -163,7 +168,7 @@ class House(unittest.TestCase):
             files = glob.glob(os.path.join(SRC, "src", lib, "*.*")) + glob.glob(os.path.join(SRC, "include", "ehs", lib, "*.*"))
             self.assertTrue(files, f"no files for the library {lib}")
             for f in files:
-                for ln, line in enumerate(open(f, encoding="utf-8"), 1):
+                for ln, line in enumerate(read(f).split("\n"), 1):
                     m = re.match(r'\s*#\s*include\s*"ehs/(\w+)/', line)
                     if m and m.group(1) != lib and m.group(1) not in below:
                         bad.append(f"{os.path.relpath(f, SRC)}:{ln}: {lib} includes ehs/{m.group(1)}/")
