@@ -8,9 +8,12 @@
 // profile.h (the excitation current alone, for a PLC: CSV and a C99 header) and excitation.json.
 #include <fmt/format.h>
 
+#include <nlohmann/json.hpp>
+
 #include "commands.hpp"
 #include "ehs/identify/excitation.hpp"
 #include "ehs/identify/identify.hpp"
+#include "ehs/results/json_text.hpp"
 #include "ehs/results/publication.hpp"
 
 namespace ehs::app {
@@ -18,19 +21,13 @@ namespace {
 
 // The settings as a flat JSON object, from their description.
 struct SettingsJson {
-  std::string* out;
-  void number(double& x, const param::Info& i, const param::Range&) {
-    *out += fmt::format("  \"{}\": {},\n", i.name, param::format_number(x));
-  }
-  void integer(int& x, const param::Info& i, const param::Range&) {
-    *out += fmt::format("  \"{}\": {},\n", i.name, x);
-  }
-  void flag(bool& x, const param::Info& i) {
-    *out += fmt::format("  \"{}\": {},\n", i.name, x ? "true" : "false");
-  }
+  nlohmann::ordered_json& out;
+  void number(double& x, const param::Info& i, const param::Range&) { out[i.name] = x; }
+  void integer(int& x, const param::Info& i, const param::Range&) { out[i.name] = x; }
+  void flag(bool& x, const param::Info& i) { out[i.name] = x; }
   template <class E>
   void choice(E& x, const param::Info& i, const param::Choices<E>& c) {
-    *out += fmt::format("  \"{}\": \"{}\",\n", i.name, c.name_of(x));
+    out[i.name] = c.name_of(x);
   }
 };
 
@@ -60,19 +57,19 @@ void add_excite_command(CLI::App& app, Runner& run) {
         fmt::print(stderr, "ehs: error: the excitation experiment stopped: {}\n", r.message);
         return kExitDiverged;
       }
-      std::string settings = "{\n";
-      SettingsJson j{&settings};
+      nlohmann::ordered_json settings = nlohmann::ordered_json::object();
+      SettingsJson j{settings};
       identify::ExcitationSettings copy = e;
       copy.describe(j);
-      settings += fmt::format("  \"sample_time_s\": {},\n  \"rows\": {}\n}}\n",
-                              param::format_number(s.axis.sample_time_s), r.log.size());
+      settings["sample_time_s"] = s.axis.sample_time_s;
+      settings["rows"] = r.log.size();
       const double kff = identify::ramp_feedforward_mA_per_m_per_s(s);
       results::publish_directory(
           opt->out,
           {results::OutputFile("log.csv", identify::axis_log_csv(r.log)),
            results::OutputFile("profile.csv", identify::excitation_profile_csv(e, s.axis.sample_time_s, kff)),
            results::OutputFile("profile.h", identify::excitation_profile_header(e, s.axis.sample_time_s, opt->file, kff)),
-           results::OutputFile("excitation.json", std::move(settings))});
+           results::OutputFile("excitation.json", results::json_text(settings))});
       fmt::print("{}: {} rows over {:.4g} s -> {}/log.csv\n", opt->file, r.log.size(),
                  r.log.t_s.empty() ? 0.0 : r.log.t_s.back(), opt->out);
       return kExitOk;
