@@ -13,6 +13,17 @@
 
 #include "ehs/identify/fit.hpp"
 
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define EHS_IDENTIFY_FLATTEN
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define EHS_IDENTIFY_FLATTEN
+#endif
+#endif
+#ifndef EHS_IDENTIFY_FLATTEN
+#define EHS_IDENTIFY_FLATTEN [[gnu::flatten]]
+#endif
+
 namespace ehs::identify::detail {
 
 // Everything a segment's cost needs, shared by all segments of one fit.
@@ -118,8 +129,10 @@ void groups_from(const Shared<Model>& s, const T* q, T* g) {
 // at_sample(k, x) at every residual sample and leaving the state at sample seg.end (if has_next)
 // in xe. Flattened: GCC's own inlining left the Jet arithmetic of the RK4 stages out of line
 // once the fit's code was split over several files (bench/bench_identify.cpp about 50 % slower).
+// Not in a sanitizer build: there (-O1 plus instrumentation) flattening makes this one file take
+// many minutes and gigabytes to compile, and speed is not what such a build is for.
 template <class Model, class T, class F>
-[[gnu::flatten]] void simulate(const Shared<Model>& s, const Segment& seg, const T* g, const T* x0, T* xe, F&& at_sample) {
+EHS_IDENTIFY_FLATTEN void simulate(const Shared<Model>& s, const Segment& seg, const T* g, const T* x0, T* xe, F&& at_sample) {
   constexpr std::size_t N = Model::kStates;
   const AxisLog& log = *s.log;
   std::array<T, N> x, k1, k2, k3, k4, tmp;
