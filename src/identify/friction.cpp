@@ -119,9 +119,19 @@ Eigen::Matrix<double, 5, 1> linear_start(const Plateaus& pl, double k, double sl
 void standard_errors(ceres::Problem& problem, double* p, double ss, std::size_t m, FrictionFit& out) {
   ceres::Covariance::Options co;
   ceres::Covariance cov(co);
-  double C[25];
+  // In the tangent space (F_c held: the four free parameters), lifted here: Ceres' own lift to the
+  // ambient space allocates through Eigen inline code, which an AddressSanitizer build compiles
+  // with its own aligned allocator against the library's free.
+  const std::vector<int> free = out.fc_given ? std::vector<int>{0, 1, 3, 4} : std::vector<int>{0, 1, 2, 3, 4};
+  const std::size_t nf = free.size();
+  double Ct[25];
+  double C[25] = {};
   const std::vector<std::pair<const double*, const double*>> blocks{{p, p}};
-  if (cov.Compute(blocks, &problem) && cov.GetCovarianceBlock(p, p, C)) {
+  const bool ok = cov.Compute(blocks, &problem) && cov.GetCovarianceBlockInTangentSpace(p, p, Ct);
+  for (std::size_t i = 0; ok && i < nf; ++i) {
+    for (std::size_t j = 0; j < nf; ++j) C[free[i] * 5 + free[j]] = Ct[i * nf + j];
+  }
+  if (ok) {
     const double vf = ss / static_cast<double>(m - (out.fc_given ? 4 : 5));
     auto se = [&](int i) { return std::sqrt(std::max(C[i * 5 + i] * vf, 0.0)); };
     out.load_se = se(0);
