@@ -30,7 +30,7 @@ void add_run_command(CLI::App& app, Runner& run) {
       options.format_trace_csv = true;           // overlaps the simulation (docs/outputs.md, "Speed")
       studies::RunOutcome o = studies::run_scenario(s, options);
       std::string warning;  // the pre-flight check's verdict (docs/design-tools.md)
-      const std::string verdict = studies::run_check_verdict(s, o.result, warning);
+      o.check_verdict = studies::run_check_verdict(s, o.result, warning);
       if (!warning.empty()) fmt::print(stderr, "ehs: warning: {}\n", warning);
       if (o.result.status == sim::RunStatus::Diverged) {
         fmt::print(stderr, "ehs: {}: {}\n", s.name, o.result.message);
@@ -41,7 +41,6 @@ void add_run_command(CLI::App& app, Runner& run) {
       const auto m = o.metrics;
       const double wall_s = o.wall_time_s;
       auto files = studies::run_files(s, std::move(o));
-      studies::add_check_verdict(files, verdict);
       publish_results(opt->out, files, no_plots);
       fmt::print("{}: steady peak error {:.4g} um, peak {:.4g} um, max |u| {:.4g} mA ({:.3f} s wall) -> {}\n", s.name,
                  m.steady_peak_error_m * 1e6, m.peak_error_m * 1e6, m.max_abs_current_mA, wall_s, opt->out);

@@ -268,15 +268,4 @@ std::string run_check_verdict(const scenario::Scenario& s, const sim::RunResult&
   return analysis::verdict_name(r.verdict);
 }
 
-void add_check_verdict(std::vector<results::OutputFile>& files, const std::string& verdict) {
-  if (verdict.empty()) return;
-  for (auto& f : files) {
-    const std::string& n = f.relative_path;
-    if (n.size() < 12 || n.compare(n.size() - 12, 12, "metrics.json") != 0) continue;
-    nlohmann::json j = nlohmann::json::parse(f.content);  // written by results::JsonObject: keys sorted
-    j["check_verdict"] = verdict;
-    f.content = results::json_text(j);
-  }
-}
-
 }  // namespace ehs::studies

@@ -177,11 +177,11 @@ void to_nominal_times(const std::string& path, Log& log, double Ts) {
 std::string csv_number(double v) { return std::isfinite(v) ? fmt::format("{}", v) : std::string(); }
 
 /// Runs the controller over the rows; fills the counts of r and returns replay.csv.
-std::string replay_rows(const scenario::Scenario& s, const Log& log, const ReplayOptions& o, ReplayResult& r) {
+std::string replay_rows(const scenario::Scenario& s, rt::AxisController& controller, const Log& log,
+                        const ReplayOptions& o, ReplayResult& r) {
   const LogColumns& lc = log_columns();
   const std::size_t kPosition = lc.at("position_m"), kCurrent = lc.at("current_mA");
-  const auto controller = scenario::make_controller(s);
-  controller->reset();
+  controller.reset();
   results::CsvWriter csv;
   for (const char* h : {"t", "setpoint", "position", "command", "status"}) csv.cell(h);
   if (r.logged_command) csv.cell("logged_command").cell("difference");
@@ -191,7 +191,7 @@ std::string replay_rows(const scenario::Scenario& s, const Log& log, const Repla
     rt::AxisInput in = input_of(v);
     if (o.adc) in.position_m = s.sensors.position.measure(v[kPosition], 0.0);
     rt::AxisOutput out;
-    const rt::Status st = controller->step(in, out);
+    const rt::Status st = controller.step(in, out);
     ++r.status_counts[rt::status_name(st)];
     if (static_cast<int>(st) >= 0) ++r.accepted;
     if (!std::isfinite(out.reference_m) || !std::isfinite(out.current_mA)) ++r.non_finite;
@@ -309,13 +309,14 @@ ReplayResult run_replay(const scenario::Scenario& s, std::istream& in, const std
     throw scenario::ScenarioError(s.name + ": sim.mode: replay needs a sampled controller (sim.mode = \"sampled\")");
   }
   Log log = read_log(in, log_path, o.columns);
-  if (o.nominal_times) to_nominal_times(log_path, log, scenario::make_controller(s)->sample_time_s());
+  const auto controller = scenario::make_controller(s);
+  if (o.nominal_times) to_nominal_times(log_path, log, controller->sample_time_s());
   const LogColumns& lc = log_columns();
   const bool streamed = log.index[lc.at("setpoint_m")].has_value();
   ReplayResult r;
   r.rows = log.rows.size();
   r.logged_command = log.index[lc.at("current_mA")].has_value();
-  std::string csv = replay_rows(s, log, o, r);
+  std::string csv = replay_rows(s, *controller, log, o, r);
   r.files.emplace_back("replay.csv", std::move(csv));
   r.files.emplace_back("replay.columns.json", columns_json(log, o, streamed, r.logged_command));
   r.files.emplace_back("summary.json", summary_json(s, log_path, log, o, streamed, r));

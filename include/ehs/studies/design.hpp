@@ -97,9 +97,5 @@ struct WorstCase {
 /// For `ehs run`: the quick check's verdict of a sampled proposed scenario ("" when the check does
 /// not apply: continuous mode or a baseline controller); `warning` is set when it is not stable.
 [[nodiscard]] std::string run_check_verdict(const scenario::Scenario& s, const sim::RunResult& run, std::string& warning);
-/// Adds the verdict to metrics.json among `files` (as "check_verdict"), if there is one.
-void add_check_verdict(std::vector<results::OutputFile>& files, const std::string& verdict);
-
-/// Adds "key": "value" to a flat JSON object's text (metrics.json).
 
 }  // namespace ehs::studies

@@ -43,6 +43,9 @@ struct RunOutcome {
   analysis::ComparisonMetrics comparison;  ///< with RunOptions::comparison only
   /// With RunOptions::format_trace_csv in continuous mode: trace.csv's text (results::trace_csv(result.trace)).
   std::string trace_csv;
+  /// The pre-flight check's verdict along this run (studies::run_check_verdict), if the caller made
+  /// one: metrics.json's "check_verdict" (left out if empty).
+  std::string check_verdict;
 };
 
 /// Simulates the scenario (continuous or sampled, by sim.mode). Throws scenario::ScenarioError on settings
