@@ -33,6 +33,19 @@ gtest_discover_tests(ehs_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 # command line end to end), tests/python/ (the one pytest tree: the Python package), tests/release/
 # (docs, packaging, installs, the C ABI's generated files), so that independent work does not edit
 # the same file.
+# One pytest file of tests/python/ as a ctest test, against the build tree's package and CLI:
+# ehs_pytest(NAME FILE TIMEOUT [ENV...]) (FILE relative to tests/python/; ENV: more variables).
+function(ehs_pytest name file timeout)
+  if(NOT (TARGET ehs_python AND TARGET ehs))
+    return()
+  endif()
+  add_test(NAME ${name}
+    COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/tests/python/${file})
+  string(JOIN ";" _env "PYTHONPATH=${CMAKE_BINARY_DIR}/python" "EHS_CLI=$<TARGET_FILE:ehs>"
+    "EHS_SOURCE_DIR=${CMAKE_SOURCE_DIR}" ${ARGN})
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${timeout} ENVIRONMENT "${_env}")
+endfunction()
+
 file(GLOB EHS_TEST_CMAKE CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake ${CMAKE_CURRENT_SOURCE_DIR}/*/*.cmake)
 foreach(f ${EHS_TEST_CMAKE})
   include(${f})

@@ -7,9 +7,6 @@ if(TARGET ehs AND TARGET ehs_identify)
   # EHS_SANITIZE: the 20 s workflow is skipped in sanitizer builds (tests/cli/cli_identify_test.py).
   set_tests_properties(cli_identify PROPERTIES TIMEOUT 300 ENVIRONMENT "EHS_SANITIZE=${EHS_SANITIZE}")
 endif()
-if(TARGET ehs_python AND TARGET ehs AND TARGET ehs_identify)
-  add_test(NAME python_identify
-    COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/tests/python/test_identify.py)
-  set_tests_properties(python_identify PROPERTIES TIMEOUT 300
-    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;EHS_CLI=$<TARGET_FILE:ehs>;EHS_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+if(TARGET ehs_identify)
+  ehs_pytest(python_identify test_identify.py 300)
 endif()
