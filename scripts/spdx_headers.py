@@ -7,7 +7,8 @@
 
 Source files: C/C++ (.c .h .cpp .hpp .inc, as /* ... */ in C files and headers, // in C++),
 Python (.py .pyi), shell (.sh) and CMake (.cmake, CMakeLists.txt), in the folders below. The
-generated C ABI files (include/ehs/rt/ehs_rt_params.h, src/rt/c_abi/c_abi_table.inc) get the line from
+generated C ABI files (include/ehs/rt/ehs_rt_params.h, src/rt/c_abi/c_abi_table.inc and
+c_abi_functions.inc, src/config/c_abi_config.inc) get the line from
 their generator, tools/gen_c_abi.cpp.
 """
 import os

@@ -75,6 +75,28 @@ void extras(const rt::LadrcControllerParams& p, const ControllerConfig&, Address
   walk(p.ladrc, "ladrc.", pm);
 }
 
+/// The own section of the first registry row whose Params is P ("" if none).
+template <class P, class... R>
+constexpr std::string_view law_section(rows::List<R...>) {
+  std::string_view name;
+  (
+      [&] {
+        if constexpr (std::is_same_v<typename R::Params, P> && rows::kHasOwnSection<R>) {
+          if (name.empty()) name = R::section.name;
+        }
+      }(),
+      ...);
+  return name;
+}
+/// A Params struct of the conventional members (c_abi_fields.hpp's generic describe_c): the
+/// plant's keys, and its law's under the row's own section.
+template <class P>
+  requires requires(const P& p) { p.law; }
+void extras(const P& p, const ControllerConfig&, AddressMap& pm, const AddressMap&) {
+  if constexpr (requires { p.plant; }) walk(p.plant, "plant.", pm);
+  walk(p.law, std::string(law_section<P>(rows::Registry{})) + ".", pm);
+}
+
 std::string c_literal(double x) {
   if (std::isnan(x)) return "NAN";
   if (std::isinf(x)) return x > 0 ? "INFINITY" : "-INFINITY";
@@ -83,29 +105,12 @@ std::string c_literal(double x) {
   return s;
 }
 
-// One row per controller parameter struct: its C struct and create function. The fields come
-// from the C ABI's own mapping (src/rt/c_abi/c_abi_map.hpp: the descriptions against the generated table).
-template <class P> struct CStructOf;
-template <> struct CStructOf<rt::HgesoControllerParams> {
-  using type = ehs_rt_params;
-  static constexpr const char* name = "ehs_rt_params";
-  static constexpr const char* create = "ehs_rt_create";
-};
-template <> struct CStructOf<rt::ConventionalBacksteppingParams> {
-  using type = ehs_rt_backstepping_params;
-  static constexpr const char* name = "ehs_rt_backstepping_params";
-  static constexpr const char* create = "ehs_rt_create_backstepping";
-};
-template <> struct CStructOf<rt::PidControllerParams> {
-  using type = ehs_rt_pid_params;
-  static constexpr const char* name = "ehs_rt_pid_params";
-  static constexpr const char* create = "ehs_rt_create_pid";
-};
-template <> struct CStructOf<rt::LadrcControllerParams> {
-  using type = ehs_rt_ladrc_params;
-  static constexpr const char* name = "ehs_rt_ladrc_params";
-  static constexpr const char* create = "ehs_rt_create_ladrc";
-};
+// Each controller parameter struct's C struct and create function: generated from the
+// registry's rows (tools/gen_c_abi.cpp). The fields come from the C ABI's own mapping
+// (src/rt/c_abi/c_abi_map.hpp: the descriptions against the generated table).
+template <class P>
+struct CStructOf;
+#include "c_abi_config.inc"
 
 template <class P>
 typename CStructOf<P>::type to_c_struct(const P& p) {
@@ -117,7 +122,7 @@ typename CStructOf<P>::type to_c_struct(const P& p) {
 template <class P>
 void fill(const P& params, const AddressMap& pm, CParams& out) {
   out.struct_name = CStructOf<P>::name;
-  out.create_function = CStructOf<P>::create;
+  out.create_function = CStructOf<P>::create_function;
   P& p = const_cast<P&>(params);  // the walk only reads; pm is keyed by these fields' addresses
   rt::c_abi::detail::for_each_c_field<typename CStructOf<P>::type>(
       p, [&](const rt::c_abi::Slot& s, const void* address, double value) {
@@ -132,21 +137,10 @@ void fill(const P& params, const AddressMap& pm, CParams& out) {
       });
 }
 
-ehs_rt_status create_c(const rt::HgesoControllerParams& p, ehs_rt_controller** out, char* err, std::size_t n) {
+template <class P>
+ehs_rt_status create_c(const P& p, ehs_rt_controller** out, char* err, std::size_t n) {
   const auto c = to_c_struct(p);
-  return ehs_rt_create(&c, out, err, n);
-}
-ehs_rt_status create_c(const rt::ConventionalBacksteppingParams& p, ehs_rt_controller** out, char* err, std::size_t n) {
-  const auto c = to_c_struct(p);
-  return ehs_rt_create_backstepping(&c, out, err, n);
-}
-ehs_rt_status create_c(const rt::PidControllerParams& p, ehs_rt_controller** out, char* err, std::size_t n) {
-  const auto c = to_c_struct(p);
-  return ehs_rt_create_pid(&c, out, err, n);
-}
-ehs_rt_status create_c(const rt::LadrcControllerParams& p, ehs_rt_controller** out, char* err, std::size_t n) {
-  const auto c = to_c_struct(p);
-  return ehs_rt_create_ladrc(&c, out, err, n);
+  return CStructOf<P>::create(&c, out, err, n);
 }
 
 void write_error(char* err, std::size_t n, const char* msg) {

@@ -19,10 +19,7 @@
 #include <utility>
 
 #include "c_abi_map.hpp"
-#include "ehs/rt/conventional_backstepping.hpp"
-#include "ehs/rt/hgeso_controller.hpp"
-#include "ehs/rt/ladrc.hpp"
-#include "ehs/rt/pid.hpp"
+#include "ehs/rt/conventional_backstepping.hpp"  // ehs_rt_default_backstepping_params' variants
 #include "ehs/rt/tunable_controller.hpp"
 
 using ehs::rt::Status;
@@ -237,10 +234,6 @@ uint32_t ehs_rt_abi_version(void) { return EHS_RT_ABI_VERSION; }
 
 const char* ehs_rt_library_version(void) { return EHS_VERSION_STRING; }
 
-void ehs_rt_default_params(ehs_rt_params* out) {
-  if (out != nullptr) params_to_c(ehs::rt::HgesoControllerParams{}, *out);
-}
-
 void ehs_rt_default_backstepping_params(ehs_rt_backstepping_params* out, ehs_rt_backstepping_variant variant) {
   if (out == nullptr) return;
   ehs::rt::ConventionalBacksteppingParams p;
@@ -249,39 +242,8 @@ void ehs_rt_default_backstepping_params(ehs_rt_backstepping_params* out, ehs_rt_
   params_to_c(p, *out);
 }
 
-void ehs_rt_default_pid_params(ehs_rt_pid_params* out) {
-  if (out != nullptr) params_to_c(ehs::rt::PidControllerParams{}, *out);
-}
-
-void ehs_rt_default_ladrc_params(ehs_rt_ladrc_params* out) {
-  if (out != nullptr) params_to_c(ehs::rt::LadrcControllerParams{}, *out);
-}
-
 void ehs_rt_default_input(ehs_rt_input* out) {
   if (out != nullptr) params_to_c(ehs::rt::AxisInput{}, *out);
-}
-
-ehs_rt_status ehs_rt_create(const ehs_rt_params* cp, ehs_rt_controller** out, char* err, std::size_t err_size) {
-  return create<ehs::rt::HgesoBacksteppingController, ehs::rt::HgesoControllerParams>(cp, EHS_RT_PARAMS_MIN_SIZE, out,
-                                                                                    err, err_size);
-}
-
-ehs_rt_status ehs_rt_create_backstepping(const ehs_rt_backstepping_params* cp, ehs_rt_controller** out, char* err,
-                                         std::size_t err_size) {
-  return create<ehs::rt::ConventionalBackstepping, ehs::rt::ConventionalBacksteppingParams>(
-      cp, EHS_RT_BACKSTEPPING_PARAMS_MIN_SIZE, out, err, err_size);
-}
-
-ehs_rt_status ehs_rt_create_pid(const ehs_rt_pid_params* cp, ehs_rt_controller** out, char* err,
-                                std::size_t err_size) {
-  return create<ehs::rt::PidController, ehs::rt::PidControllerParams>(cp, EHS_RT_PID_PARAMS_MIN_SIZE, out, err,
-                                                                      err_size);
-}
-
-ehs_rt_status ehs_rt_create_ladrc(const ehs_rt_ladrc_params* cp, ehs_rt_controller** out, char* err,
-                                  std::size_t err_size) {
-  return create<ehs::rt::LadrcController, ehs::rt::LadrcControllerParams>(cp, EHS_RT_LADRC_PARAMS_MIN_SIZE, out, err,
-                                                                          err_size);
 }
 
 ehs_rt_status ehs_rt_step(ehs_rt_controller* ctl, const ehs_rt_input* in, ehs_rt_output* out) {
@@ -367,33 +329,13 @@ const char* ehs_rt_diagnostic_unit(const ehs_rt_controller* c, int i) {
   return c->impl->diagnostics()[static_cast<std::size_t>(i)].unit.data();
 }
 
-// Parameters at run time (rt_update above).
-ehs_rt_status ehs_rt_update_params(ehs_rt_controller* ctl, const ehs_rt_params* cp, char* err, std::size_t err_size) {
-  return rt_update<ehs::rt::HgesoControllerParams>(ctl, cp, EHS_RT_PARAMS_MIN_SIZE, err, err_size,
-                                                   "proposed (ehs_rt_create)");
-}
-
-ehs_rt_status ehs_rt_update_backstepping_params(ehs_rt_controller* ctl, const ehs_rt_backstepping_params* cp,
-                                                char* err, std::size_t err_size) {
-  return rt_update<ehs::rt::ConventionalBacksteppingParams>(ctl, cp, EHS_RT_BACKSTEPPING_PARAMS_MIN_SIZE, err,
-                                                            err_size, "backstepping (ehs_rt_create_backstepping)");
-}
-
-ehs_rt_status ehs_rt_update_pid_params(ehs_rt_controller* ctl, const ehs_rt_pid_params* cp, char* err,
-                                       std::size_t err_size) {
-  return rt_update<ehs::rt::PidControllerParams>(ctl, cp, EHS_RT_PID_PARAMS_MIN_SIZE, err, err_size,
-                                                 "PID (ehs_rt_create_pid)");
-}
-
-ehs_rt_status ehs_rt_update_ladrc_params(ehs_rt_controller* ctl, const ehs_rt_ladrc_params* cp, char* err,
-                                         std::size_t err_size) {
-  return rt_update<ehs::rt::LadrcControllerParams>(ctl, cp, EHS_RT_LADRC_PARAMS_MIN_SIZE, err, err_size,
-                                                   "LADRC (ehs_rt_create_ladrc)");
-}
-
 int ehs_rt_params_pending(const ehs_rt_controller* ctl) {
   return ctl != nullptr && ctl->tunable != nullptr && ctl->tunable->params_pending() ? 1 : 0;
 }
 
 }  // extern "C"
+
+// Each controller's ehs_rt_default_*_params, ehs_rt_create*, ehs_rt_update_*_params (declared
+// extern "C" in ehs_rt_params.h): generated from the registry's rows over create() and rt_update().
+#include "c_abi_functions.inc"
 

@@ -156,13 +156,17 @@ class Export(unittest.TestCase):
         with open(scenario_path("experiment_1khz")) as f:
             base = f.read() + '\n[backstepping]\npressure = "observer"\n'
         seen = set()
-        for t in ["proposed", "backstepping", "backstepping_1khz", "backstepping_tuned", "pid", "ladrc"]:
+        # Every value of controller.type (the registry's rows; all have a C ABI struct).
+        keys = json.loads(ehs("keys", "--json").stdout)
+        types = next(k for k in keys if k["key"] == "controller.type")["choices"]
+        self.assertIn("p_vff", types)
+        for t in types:
             with self.subTest(controller=t):
                 p = self.path(f"{t}.toml")
                 with open(p, "w") as f:
                     f.write(base.replace('type = "proposed"', f'type = "{t}"'))
                 seen.add(tuple(self.steps_three_ways(p)))
-        self.assertEqual(len(seen), 6)  # six different controllers
+        self.assertEqual(len(seen), len(types))  # every one a different controller
 
     def test_c_output_names_every_field_with_unit(self):
         r = ehs("export", scenario_path("experiment_1khz"), "--format", "c", "--name", "axis1")

@@ -192,7 +192,9 @@ TEST(Config, Experiment1kHzStepsBitIdenticallyToTheScenarioController) {
 }
 
 TEST(Config, EveryControllerTypeStepsLikeTheScenarios) {
-  const std::string base = read_text(kScenario) + "\n[backstepping]\npressure = \"observer\"\n";
+  // Non-default settings in the sections of the rows' own (p_vff's): the configuration reads them.
+  const std::string base = read_text(kScenario) + "\n[backstepping]\npressure = \"observer\"\n" +
+                           "\n[p_vff]\nkp_1_s = 150.0\nvelocity_feedforward = 0.8\n";
   for (const std::string_view type : config::kControllerTypes) {
     SCOPED_TRACE(std::string(type));
     const std::string text = with(base, "type = \"proposed\"", "type = \"" + std::string(type) + "\"");
@@ -246,7 +248,7 @@ TEST(Config, BadValuesGiveTheMessagesOfEhsRun) {
   // registry also has those without a C ABI struct, config/controller_rows.hpp).
   EXPECT_EQ(config_message(with(text, "type = \"proposed\"", "type = \"propsed\"")),
             "controller.type: \"propsed\" is not allowed; one of: proposed, backstepping, backstepping_1khz, "
-            "backstepping_tuned, pid, ladrc (did you mean \"proposed\"?)");
+            "backstepping_tuned, pid, ladrc, p_vff (did you mean \"proposed\"?)");
 }
 
 TEST(Config, JsonIsTheSameKeys) {

@@ -13,6 +13,7 @@
 #include "ehs/rt/ehs_rt.h"
 #include "ehs/rt/hgeso_controller.hpp"
 #include "ehs/rt/ladrc.hpp"
+#include "ehs/rt/p_velocity_ff.hpp"
 #include "ehs/rt/pid.hpp"
 #include "ehs/version.hpp"
 
@@ -96,6 +97,33 @@ TEST(RtCAbi, EveryControllerStepsLikeItsCppClass) {
     LadrcController cpp(cp);
     expect_same_steps(h, cpp, 0);
     EXPECT_STREQ(ehs_rt_diagnostic_name(h, 2), "f_hat");
+    ehs_rt_destroy(h);
+  }
+  {
+    // The generated functions of a registry row's C struct (P + velocity feedforward).
+    ehs_rt_p_vff_params p;
+    ehs_rt_default_p_vff_params(&p);
+    EXPECT_EQ(p.struct_size, sizeof p);
+    EXPECT_EQ(p.kp_1_s, PVelocityFfParams{}.kp_1_s);
+    p.kp_1_s = 150.0;
+    p.velocity_feedforward = 0.8;
+    ASSERT_EQ(ehs_rt_create_p_vff(&p, &h, err, sizeof err), EHS_RT_OK) << err;
+    PVelocityFfControllerParams cp;
+    cp.law.kp_1_s = 150.0;
+    cp.law.velocity_feedforward = 0.8;
+    PVelocityFfController cpp(cp);
+    expect_same_steps(h, cpp, 0);
+    EXPECT_STREQ(ehs_rt_diagnostic_name(h, 0), cpp.diagnostics()[0].name.data());
+    // A refused value names its field; a struct_size below the first version is refused.
+    p.kp_1_s = -1.0;
+    ehs_rt_controller* bad = nullptr;
+    EXPECT_EQ(ehs_rt_update_p_vff_params(h, &p, err, sizeof err), EHS_RT_INVALID_PARAMS);
+    EXPECT_NE(std::string(err).find("kp_1_s"), std::string::npos) << err;
+    EXPECT_EQ(ehs_rt_create_p_vff(&p, &bad, err, sizeof err), EHS_RT_INVALID_PARAMS);
+    EXPECT_EQ(bad, nullptr);
+    p.kp_1_s = 150.0;
+    p.struct_size = EHS_RT_P_VFF_PARAMS_MIN_SIZE - 1;
+    EXPECT_EQ(ehs_rt_create_p_vff(&p, &bad, err, sizeof err), EHS_RT_BAD_STRUCT_SIZE);
     ehs_rt_destroy(h);
   }
   {

@@ -376,7 +376,7 @@ TEST(RtRuntimeParams, CAbi) {
   ehs_rt_pid_params pp;
   ehs_rt_default_pid_params(&pp);
   EXPECT_EQ(ehs_rt_update_pid_params(c, &pp, err, sizeof err), EHS_RT_INVALID_PARAMS);
-  EXPECT_NE(std::string(err).find("not a PID"), std::string::npos) << err;
+  EXPECT_NE(std::string(err).find("not a pid (ehs_rt_create_pid)"), std::string::npos) << err;
   EXPECT_EQ(ehs_rt_update_params(nullptr, &q, err, sizeof err), EHS_RT_NULL_ARGUMENT);
   q.struct_size = 8;
   EXPECT_EQ(ehs_rt_update_params(c, &q, err, sizeof err), EHS_RT_BAD_STRUCT_SIZE);

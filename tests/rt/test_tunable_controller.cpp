@@ -83,7 +83,7 @@ TEST(TunableController, EveryControllerWithRuntimeParamsThroughTheInterface) {
   }
 }
 
-// The C ABI: each of the four controller types against each of the four update functions; only
+// The C ABI: each of the five controller types against each of the five update functions; only
 // its own is accepted (and then pending until a step), the others are refused with the name of
 // the type they expect, leaving nothing pending.
 TEST(TunableController, CAbiRoutesEachUpdateToItsOwnControllerType) {
@@ -95,27 +95,36 @@ TEST(TunableController, CAbiRoutesEachUpdateToItsOwnControllerType) {
   ehs_rt_default_pid_params(&pp);
   ehs_rt_ladrc_params lp;
   ehs_rt_default_ladrc_params(&lp);
+  ehs_rt_p_vff_params vp;
+  ehs_rt_default_p_vff_params(&vp);
   char err[256];
   const auto update = [&](int type, ehs_rt_controller* c) {
     switch (type) {
       case 0: return ehs_rt_update_params(c, &hp, err, sizeof err);
       case 1: return ehs_rt_update_backstepping_params(c, &bp, err, sizeof err);
       case 2: return ehs_rt_update_pid_params(c, &pp, err, sizeof err);
-      default: return ehs_rt_update_ladrc_params(c, &lp, err, sizeof err);
+      case 3: return ehs_rt_update_ladrc_params(c, &lp, err, sizeof err);
+      default: return ehs_rt_update_p_vff_params(c, &vp, err, sizeof err);
     }
   };
-  const std::array<const char*, 4> names = {"proposed", "backstepping", "PID", "LADRC"};
-  for (int created = 0; created < 4; ++created) {
+  const auto create = [&](int type, ehs_rt_controller** c) {
+    switch (type) {
+      case 0: return ehs_rt_create(&hp, c, err, sizeof err);
+      case 1: return ehs_rt_create_backstepping(&bp, c, err, sizeof err);
+      case 2: return ehs_rt_create_pid(&pp, c, err, sizeof err);
+      case 3: return ehs_rt_create_ladrc(&lp, c, err, sizeof err);
+      default: return ehs_rt_create_p_vff(&vp, c, err, sizeof err);
+    }
+  };
+  // The registry's controller.type names (the generated functions' messages).
+  const std::array<const char*, 5> names = {"proposed", "backstepping", "pid", "ladrc", "p_vff"};
+  for (int created = 0; created < 5; ++created) {
     ehs_rt_controller* c = nullptr;
-    ehs_rt_status s = created == 0   ? ehs_rt_create(&hp, &c, err, sizeof err)
-                      : created == 1 ? ehs_rt_create_backstepping(&bp, &c, err, sizeof err)
-                      : created == 2 ? ehs_rt_create_pid(&pp, &c, err, sizeof err)
-                                     : ehs_rt_create_ladrc(&lp, &c, err, sizeof err);
-    ASSERT_EQ(s, EHS_RT_OK) << err;
-    for (int used = 0; used < 4; ++used) {
+    ASSERT_EQ(create(created, &c), EHS_RT_OK) << err;
+    for (int used = 0; used < 5; ++used) {
       if (used == created) continue;
       EXPECT_EQ(update(used, c), EHS_RT_INVALID_PARAMS) << created << " " << used;
-      EXPECT_NE(std::string(err).find(std::string("not a ") + names[static_cast<std::size_t>(used)]),
+      EXPECT_NE(std::string(err).find(std::string("not a ") + names[static_cast<std::size_t>(used)] + " ("),
                 std::string::npos)
           << err;
       EXPECT_EQ(ehs_rt_params_pending(c), 0);

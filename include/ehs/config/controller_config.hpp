@@ -23,6 +23,7 @@
 #include <string_view>
 #include <variant>
 
+#include "ehs/config/controller_rows.hpp"  // the registry: controller_types(), the own sections
 #include "ehs/model/describe.hpp"
 #include "ehs/model/plant_params.hpp"
 #include "ehs/rt/axis_controller.hpp"
@@ -41,11 +42,6 @@ class ConfigError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
-
-/// The controllers this library creates, in registry order: kControllerTypes of
-/// controller_rows.hpp (the registry's rows that have a C ABI struct; defined there, which this
-/// header includes at its end).
-[[nodiscard]] inline std::span<const std::string_view> controller_types() noexcept;
 
 /// The scenario's top-level sections that configure the simulation (and the design tools'
 /// sections a scenario file may carry), not the controller: a scenario file is accepted whole,
@@ -125,6 +121,19 @@ struct ControllerConfig {
   BacksteppingSection backstepping;
   rt::PidParams pid;
   rt::LadrcParams ladrc;
+  /// The sections of the registry's controllers that have their own (Row::Section of
+  /// controller_rows.hpp), described after the named ones.
+  rows::OwnSections<rows::Registry> own_sections;
+
+  /// A controller's own section: c.section<Row::Section>().
+  template <class T>
+  [[nodiscard]] T& section() noexcept {
+    return own_sections.get<T>();
+  }
+  template <class T>
+  [[nodiscard]] const T& section() const noexcept {
+    return own_sections.get<T>();
+  }
 
   template <class V>
   void describe(V& v) {
@@ -136,6 +145,7 @@ struct ControllerConfig {
     v.section(backstepping, {"backstepping", "-", "baseline (72), docs/baselines.md"});
     v.section(pid, {"pid", "-", "baseline PID, docs/baselines.md"});
     v.section(ladrc, {"ladrc", "-", "baseline linear ADRC, docs/baselines.md"});
+    own_sections.describe(v);
   }
 };
 
@@ -184,15 +194,8 @@ template <class S>
   return p;
 }
 
-/// The parameters of one rt controller.
-using ControllerParams = std::variant<rt::HgesoControllerParams, rt::ConventionalBacksteppingParams,
-                                      rt::PidControllerParams, rt::LadrcControllerParams>;
-
-/// The parameters of the controller `type` (a name of kControllerTypes; the backstepping
-/// variants applied). Throws ConfigError for an unknown type.
-[[nodiscard]] ControllerParams params_of(const ControllerConfig& c, std::string_view type);
-/// params_of(c, c.controller.type).
-[[nodiscard]] ControllerParams controller_params(const ControllerConfig& c);
+// ControllerParams (the parameters of one rt controller), params_of() and controller_params():
+// controller_rows.hpp, derived from the registry's rows.
 
 /// Empty if valid; else the first problem, as `ehs run` reports it: the field rules of each
 /// section, the observer design, and every controller's assembled parameters (prefixed
@@ -220,6 +223,3 @@ struct KeyValue {
 [[nodiscard]] std::vector<KeyValue> keys(const ControllerConfig& c);
 
 }  // namespace ehs::config
-
-// The registry rows (they use the sections and templates above); defines controller_types().
-#include "ehs/config/controller_rows.hpp"

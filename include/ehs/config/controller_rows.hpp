@@ -6,13 +6,15 @@
 //    the validation of a scenario, `ehs compare`'s default list, the key reference;
 //  - a controller's own scenario section (Row::Section, named in Row::section): the scenario holds it
 //    (scenario::Scenario::section<T>()) and describes it after the named sections;
-//  - this library: the controllers it creates are the rows whose Params has a C ABI struct
-//    (one of ControllerParams; kControllerTypes), the own sections of the others are skipped
-//    (kSimulationOnlySections), their controller.type refused.
-// The rows live here, beside the configuration library's sections, because both the scenario
-// (ehs::scenario, above) and this library read them; they use the rt core and the section templates of
-// controller_config.hpp only. A row's params() is a template over the section holder (a
-// Scenario, or a ControllerConfig for the rows with a C ABI struct).
+//  - this library: the controllers it creates are the rows that name a C ABI struct (Row::c_abi;
+//    ControllerParams, kControllerTypes), the own sections of the others are skipped
+//    (kSimulationOnlySections), their controller.type refused;
+//  - the C ABI: tools/gen_c_abi.cpp writes each named struct's C declarations and functions, their
+//    definitions in the rt library and this library's translation (CAbi below).
+// The rows live here, in the configuration library, because both the scenario (ehs::scenario,
+// above) and this library read them; they use the rt core only (controller_config.hpp, which
+// holds the rows' own sections, includes this header). A row's params() is a template over the
+// section holder (a Scenario or a ControllerConfig), found at its call.
 #pragma once
 
 #include <array>
@@ -25,13 +27,46 @@
 #include <utility>
 #include <variant>
 
-#include "ehs/config/controller_config.hpp"
+#include "ehs/model/describe.hpp"
+#include "ehs/rt/conventional_backstepping.hpp"
+#include "ehs/rt/hgeso_controller.hpp"
+#include "ehs/rt/ladrc.hpp"
 #include "ehs/rt/p_velocity_ff.hpp"
+#include "ehs/rt/pid.hpp"
+
+namespace ehs::config {
+// The translations of the sections into the rt parameter structs, over any section holder
+// (defined in controller_config.hpp, beside the sections).
+template <class S>
+[[nodiscard]] rt::HgesoControllerParams proposed_params(const S& s);
+template <class S>
+[[nodiscard]] rt::ConventionalBacksteppingParams backstepping_params(const S& s);
+template <class S>
+[[nodiscard]] rt::PidControllerParams pid_params(const S& s);
+template <class S>
+[[nodiscard]] rt::LadrcControllerParams ladrc_params(const S& s);
+}  // namespace ehs::config
 
 namespace ehs::config::rows {
 
 /// A row's rt types, and what it may leave out: no own section, sampled mode only, not compared
 /// by default.
+/// A row's C ABI (ehs_rt.h): its params struct and the symbols tools/gen_c_abi.cpp generates for
+/// it: the struct's declaration, ehs_rt_default_SYMBOL_params, ehs_rt_create_SYMBOL and
+/// ehs_rt_update_SYMBOL_params (an empty symbol: ehs_rt_default_params, ehs_rt_create,
+/// ehs_rt_update_params), their definitions in the rt library and the configuration library's
+/// translation into the struct. A row with `static constexpr CAbi c_abi{...}` is created by this
+/// library too. Rows may share a struct (the variants of (72)); the first row in registry order
+/// names it. The struct's fields: describe_c() of its Params (src/rt/c_abi/c_abi_fields.hpp; a
+/// Params struct of the members plant (optional), law, reference and axis needs no code there).
+struct CAbi {
+  std::string_view c_struct;  ///< e.g. "ehs_rt_pid_params"
+  std::string_view symbol;    ///< e.g. "pid"
+  std::string_view header;    ///< the rt header that declares Controller and Params
+  std::string_view what;      ///< one line for the C declarations
+  bool default_function = true;  ///< false: ehs_rt_default_* is written by hand (ehs_rt.h)
+};
+
 template <class C, class P>
 struct Row {
   using Controller = C;
@@ -52,12 +87,17 @@ struct Proposed : Row<rt::HgesoBacksteppingController, rt::HgesoControllerParams
   static constexpr std::string_view doc =
       "the paper's method: discrete HGESO (38) + backstepping (55) with the nonlinear gain (13)";
   static constexpr bool continuous = true, default_compared = true;
+  static constexpr CAbi c_abi{"ehs_rt_params", "", "ehs/rt/hgeso_controller.hpp",
+                              "the proposed controller: (55) + (13) gains, the discrete HGESO, the bound (k3 + k_d) Ts <= kappa"};
   static constexpr auto params = [](const auto& s) -> Params { return proposed_params(s); };
 };
 
 /// The three forms of the baseline (72).
 struct BacksteppingRow : Row<rt::ConventionalBackstepping, rt::ConventionalBacksteppingParams> {
   static constexpr std::string_view sections = "backstepping, plant, reference, axis";
+  /// One struct for the three forms; its ehs_rt_default_backstepping_params takes the variant.
+  static constexpr CAbi c_abi{"ehs_rt_backstepping_params", "backstepping", "ehs/rt/conventional_backstepping.hpp",
+                              "the baseline (72) (defaults: the printed variant)", false};
   /// The scenario's rule while it runs: the measured load pressure needs the simulated sensor.
   template <class S>
   static std::string check_selected(const S& s) {
@@ -93,6 +133,7 @@ struct Pid : Row<rt::PidController, rt::PidControllerParams> {
   static constexpr std::string_view name = "pid", doc = "PID with a filtered derivative and anti-windup",
                                     sections = "pid, reference, axis";
   static constexpr bool default_compared = true;
+  static constexpr CAbi c_abi{"ehs_rt_pid_params", "pid", "ehs/rt/pid.hpp", "PID; the output limit is +-rated_current_mA"};
   static constexpr auto params = [](const auto& s) -> Params { return pid_params(s); };
 };
 
@@ -101,6 +142,7 @@ struct Ladrc : Row<rt::LadrcController, rt::LadrcControllerParams> {
                                     doc = "linear ADRC of order 1-3 (discrete current-estimator ESO)",
                                     sections = "ladrc, plant, reference, axis";
   static constexpr bool default_compared = true;
+  static constexpr CAbi c_abi{"ehs_rt_ladrc_params", "ladrc", "ehs/rt/ladrc.hpp", "linear ADRC of order 1..3"};
   static constexpr auto params = [](const auto& s) -> Params { return ladrc_params(s); };
 };
 
@@ -110,6 +152,8 @@ struct PVelocityFf : Row<rt::PVelocityFfController, rt::PVelocityFfControllerPar
       "P + velocity feedforward through the nominal flow gain (the industrial position loop)";
   using Section = rt::PVelocityFfParams;
   static constexpr param::Info section{"p_vff", "-", "baseline P + velocity feedforward, docs/baselines.md"};
+  static constexpr CAbi c_abi{"ehs_rt_p_vff_params", "p_vff", "ehs/rt/p_velocity_ff.hpp",
+                              "P + velocity feedforward through the nominal flow gain"};
   static constexpr auto params = [](const auto& s) -> Params {
     return {s.axis, s.plant, s.template section<Section>(), s.reference};
   };
@@ -125,13 +169,29 @@ using Registry = List<Proposed, Backstepping, Backstepping1kHz, BacksteppingTune
 template <class R>
 inline constexpr bool kHasOwnSection = !std::is_void_v<typename R::Section>;
 
-template <class P, class Variant>
-struct IsAlternative;
-template <class P, class... A>
-struct IsAlternative<P, std::variant<A...>> : std::bool_constant<(std::is_same_v<P, A> || ...)> {};
-/// True if this library creates the row's controller: its Params has a C ABI struct.
+/// True if this library creates the row's controller: the row names a C ABI struct (c_abi).
 template <class R>
-inline constexpr bool kHasCStruct = IsAlternative<typename R::Params, ControllerParams>::value;
+inline constexpr bool kHasCStruct = requires { R::c_abi; };
+
+/// The Params of the rows with a C ABI struct, each once, in registry order.
+template <class Out, class... R>
+struct CParamsOf;
+template <class... P>
+struct CParamsOf<std::variant<P...>> {
+  using type = std::variant<P...>;
+};
+template <class... P, class R, class... Rest>
+struct CParamsOf<std::variant<P...>, R, Rest...> {
+  static constexpr bool add = kHasCStruct<R> && !(std::is_same_v<typename R::Params, P> || ...);
+  using type = typename CParamsOf<std::conditional_t<add, std::variant<P..., typename R::Params>, std::variant<P...>>,
+                                  Rest...>::type;
+};
+template <class L>
+struct ControllerParamsOf;
+template <class... R>
+struct ControllerParamsOf<List<R...>> {
+  using type = typename CParamsOf<std::variant<>, R...>::type;
+};
 
 /// The rows' own sections, in registry order (an empty placeholder for a row without one).
 template <class L>
@@ -196,16 +256,21 @@ struct SkippedHere {
     return R::section.name;
   }
 };
-template <class... R>
-constexpr bool own_sections_are_simulation_only(List<R...>) {
-  return !((kHasCStruct<R> && kHasOwnSection<R>) || ...);
-}
-static_assert(own_sections_are_simulation_only(Registry{}),
-              "a row with a C ABI struct reads the sections of ControllerConfig, not an own section");
 
 }  // namespace ehs::config::rows
 
 namespace ehs::config {
+
+struct ControllerConfig;
+
+/// The parameters of one rt controller: the Params of the rows with a C ABI struct.
+using ControllerParams = rows::ControllerParamsOf<rows::Registry>::type;
+
+/// The parameters of the controller `type` (a name of kControllerTypes; the backstepping
+/// variants applied). Throws ConfigError for an unknown type.
+[[nodiscard]] ControllerParams params_of(const ControllerConfig& c, std::string_view type);
+/// params_of(c, c.controller.type).
+[[nodiscard]] ControllerParams controller_params(const ControllerConfig& c);
 
 /// The controllers this library creates (the rows with a C ABI struct), in registry order.
 inline constexpr auto kControllerTypes = rows::select_names<rows::CreatedHere>(rows::Registry{});

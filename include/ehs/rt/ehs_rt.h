@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: BSD-3-Clause */
 /* C ABI of the real-time core for PLC and embedded hosts: every sampled controller of ehs::rt
  * (the proposed HGESO + nonlinear-gain backstepping, the conventional backstepping (72) and its
- * 1 kHz variants, PID, LADRC) behind one opaque handle. Plain C99.
+ * 1 kHz variants, PID, LADRC, P + velocity feedforward) behind one opaque handle. Plain C99.
  *
  *   ehs_rt_params p;
  *   ehs_rt_default_params(&p);            // the paper's settings, Ts = 1 ms; sets p.struct_size
@@ -46,9 +46,11 @@
  * setpoint's derivatives come from the cubic fit over the last 8 samples (no lag on a smooth
  * stream) unless a finite bandwidth selects the shaper w^4/(s+w)^4 (set 100 for the behaviour of
  * 1.1-1.6; a client that relies on the shaper checks ehs_rt_abi_version() >= 0x00010007 or sets
- * the field; docs/realtime-core.md).
+ * the field; docs/realtime-core.md); 0x00010008 added the P + velocity feedforward controller
+ * (ehs_rt_p_vff_params, ehs_rt_default_p_vff_params, ehs_rt_create_p_vff,
+ * ehs_rt_update_p_vff_params).
  *
- * TWO VERSIONS: the ABI version above (major.minor, 1.7) is the contract of this header; the
+ * TWO VERSIONS: the ABI version above (major.minor, 1.8) is the contract of this header; the
  * library version (ehs_rt_library_version(), e.g. "0.1.0") is the version of ehs itself,
  * project(VERSION) in CMakeLists.txt, which ehs --version, ehs.__version__ and the .pc files also
  * report. The SONAME libehs_rt.so.N carries the library's major version N. The two move together
@@ -79,7 +81,7 @@
 extern "C" {
 #endif
 
-#define EHS_RT_ABI_VERSION 0x00010007u
+#define EHS_RT_ABI_VERSION 0x00010008u
 
 typedef enum ehs_rt_status {
   EHS_RT_OK = 0,
@@ -115,10 +117,14 @@ typedef enum ehs_rt_backstepping_variant {
   EHS_RT_BACKSTEPPING_TUNED = 2    /* the 1 kHz variant with k0b = 1e5 */
 } ehs_rt_backstepping_variant;
 
+typedef struct ehs_rt_controller ehs_rt_controller; /* opaque */
+
 /* The params structs (ehs_rt_params, ehs_rt_backstepping_params, ehs_rt_pid_params,
- * ehs_rt_ladrc_params) with their first versions' sizes EHS_RT_*_PARAMS_MIN_SIZE, and one sample's
- * input ehs_rt_input (ehs::rt::AxisInput), generated from the descriptions of the C++ structs:
- * each field with its unit, rule and default. */
+ * ehs_rt_ladrc_params, ehs_rt_p_vff_params) with their first versions' sizes
+ * EHS_RT_*_PARAMS_MIN_SIZE, one sample's input ehs_rt_input (ehs::rt::AxisInput), and each
+ * controller's ehs_rt_default_*_params, ehs_rt_create* and ehs_rt_update_*_params: generated from
+ * the registry's rows and the descriptions of the C++ structs, each field with its unit, rule and
+ * default. */
 #include "ehs_rt_params.h"
 #if EHS_RT_PARAMS_LAYOUT_VERSION > EHS_RT_ABI_VERSION
 #error "a params or input field was appended (ehs_rt_params.h): raise EHS_RT_ABI_VERSION to EHS_RT_PARAMS_LAYOUT_VERSION"
@@ -142,30 +148,22 @@ typedef struct ehs_rt_output {
 #define EHS_RT_INPUT_MIN_SIZE (offsetof(ehs_rt_input, load_pressure_Pa) + sizeof(double))
 #define EHS_RT_OUTPUT_MIN_SIZE (offsetof(ehs_rt_output, status) + sizeof(ehs_rt_status))
 
-typedef struct ehs_rt_controller ehs_rt_controller; /* opaque */
-
 /* The library's ABI version (compare its major part with EHS_RT_ABI_VERSION >> 16). */
 uint32_t ehs_rt_abi_version(void);
 /* The library's version, "MAJOR.MINOR.PATCH" (ehs's own version, 0.x.y; since ABI 1.4): static
  * storage, never NULL. Its major part is the N of the SONAME libehs_rt.so.N. */
 const char* ehs_rt_library_version(void);
 
-/* Fill with the defaults of the C++ parameter structs and set struct_size = sizeof *p. */
-void ehs_rt_default_params(ehs_rt_params* p);
+/* ehs_rt_default_*_params (ehs_rt_params.h): fill with the defaults of the C++ parameter struct
+ * and set struct_size = sizeof *p. The baseline (72)'s takes the variant: */
 void ehs_rt_default_backstepping_params(ehs_rt_backstepping_params* p, ehs_rt_backstepping_variant variant);
-void ehs_rt_default_pid_params(ehs_rt_pid_params* p);
-void ehs_rt_default_ladrc_params(ehs_rt_ladrc_params* p);
 /* time 0, position 0, nothing else given, enabled; struct_size = sizeof *in. */
 void ehs_rt_default_input(ehs_rt_input* in);
 
-/* Validate p and create a controller. On EHS_RT_INVALID_PARAMS / EHS_RT_BAD_STRUCT_SIZE the message
+/* Create: ehs_rt_create, ehs_rt_create_backstepping, _pid, _ladrc, _p_vff (ehs_rt_params.h)
+ * validate p and create a controller. On EHS_RT_INVALID_PARAMS / EHS_RT_BAD_STRUCT_SIZE the message
  * naming the field and the rule is written to err (NUL-terminated, truncated to err_size; err may
  * be NULL) and *out is set to NULL. */
-ehs_rt_status ehs_rt_create(const ehs_rt_params* p, ehs_rt_controller** out, char* err, size_t err_size);
-ehs_rt_status ehs_rt_create_backstepping(const ehs_rt_backstepping_params* p, ehs_rt_controller** out, char* err,
-                                         size_t err_size);
-ehs_rt_status ehs_rt_create_pid(const ehs_rt_pid_params* p, ehs_rt_controller** out, char* err, size_t err_size);
-ehs_rt_status ehs_rt_create_ladrc(const ehs_rt_ladrc_params* p, ehs_rt_controller** out, char* err, size_t err_size);
 
 /* One sample. Never allocates; returns the status also written to out->status. If c or in is NULL,
  * or in->struct_size is too small, and out is valid, out is still written: current 0 mA, every
@@ -187,7 +185,8 @@ const char* ehs_rt_diagnostic_name(const ehs_rt_controller* c, int i);
 const char* ehs_rt_diagnostic_unit(const ehs_rt_controller* c, int i);
 
 /* ---- Parameters at run time (docs/realtime-core.md, "Parameters at run time") ----------------
- * ehs_rt_update_*: validate a new parameter set for a running controller and publish it; it takes
+ * ehs_rt_update_params, ehs_rt_update_backstepping_params, _pid_, _ladrc_, _p_vff_params
+ * (ehs_rt_params.h): validate a new parameter set for a running controller and publish it; it takes
  * effect at the start of the next ehs_rt_step() (the sample boundary), keeping every state
  * (observer estimates, integrators, setpoint shaper, fault counters), with no allocation in the
  * step. Call it from a NON-real-time thread (it validates, discretises and may allocate); one
@@ -200,12 +199,6 @@ const char* ehs_rt_diagnostic_unit(const ehs_rt_controller* c, int i);
  * source), EHS_RT_PARAMS_PENDING (a change published earlier has not been taken by a step yet:
  * nothing changed, call again after the next sample), EHS_RT_NULL_ARGUMENT, EHS_RT_BAD_STRUCT_SIZE.
  */
-ehs_rt_status ehs_rt_update_params(ehs_rt_controller* c, const ehs_rt_params* p, char* err, size_t err_size);
-ehs_rt_status ehs_rt_update_backstepping_params(ehs_rt_controller* c, const ehs_rt_backstepping_params* p, char* err,
-                                                size_t err_size);
-ehs_rt_status ehs_rt_update_pid_params(ehs_rt_controller* c, const ehs_rt_pid_params* p, char* err, size_t err_size);
-ehs_rt_status ehs_rt_update_ladrc_params(ehs_rt_controller* c, const ehs_rt_ladrc_params* p, char* err,
-                                         size_t err_size);
 /* 1 while a published change waits for the next step, else 0 (also for NULL). */
 int ehs_rt_params_pending(const ehs_rt_controller* c);
 

@@ -152,6 +152,23 @@ void describe_c(LadrcControllerParams& p, V& v) {
   block(v, p.axis);
 }
 
+/// Any other controller's params struct, by the members' conventional names: the plant (if it
+/// has one; the C names of ehs_rt_params), its law's own section (`law`, unprefixed), the
+/// reference (reference_*) and the axis. A controller whose Params is built this way needs no
+/// code here (controller_rows.hpp, CAbi).
+template <class P, class V>
+  requires requires(P& p) {
+    p.law;
+    p.reference;
+    p.axis;
+  }
+void describe_c(P& p, V& v) {
+  if constexpr (requires { p.plant; }) block(v, p.plant, {}, kPlantNames);
+  block(v, p.law);
+  block(v, p.reference, "reference_", kReferenceNames);
+  block(v, p.axis);
+}
+
 /// ehs_rt_input: one sample's input, its C names the described names (no prefix, no renames:
 /// the walk does not allocate, so ehs_rt_step uses it).
 template <class V>

@@ -152,6 +152,41 @@ inline constexpr ehs::rt::c_abi::Slot kSlots_ehs_rt_ladrc_params[] = {
 };
 [[maybe_unused]] inline std::span<const ehs::rt::c_abi::Slot> slots_of(const ehs_rt_ladrc_params*) { return kSlots_ehs_rt_ladrc_params; }
 
+inline constexpr ehs::rt::c_abi::Slot kSlots_ehs_rt_p_vff_params[] = {
+    {"m_kg", offsetof(ehs_rt_p_vff_params, m_kg), ehs::rt::c_abi::CType::Double},
+    {"k_N_per_m", offsetof(ehs_rt_p_vff_params, k_N_per_m), ehs::rt::c_abi::CType::Double},
+    {"b_Ns_per_m", offsetof(ehs_rt_p_vff_params, b_Ns_per_m), ehs::rt::c_abi::CType::Double},
+    {"Cd", offsetof(ehs_rt_p_vff_params, Cd), ehs::rt::c_abi::CType::Double},
+    {"Ap_m2", offsetof(ehs_rt_p_vff_params, Ap_m2), ehs::rt::c_abi::CType::Double},
+    {"beta_e_Pa", offsetof(ehs_rt_p_vff_params, beta_e_Pa), ehs::rt::c_abi::CType::Double},
+    {"Vt_m3", offsetof(ehs_rt_p_vff_params, Vt_m3), ehs::rt::c_abi::CType::Double},
+    {"Cil_m5_per_Ns", offsetof(ehs_rt_p_vff_params, Cil_m5_per_Ns), ehs::rt::c_abi::CType::Double},
+    {"Cel_m5_per_Ns", offsetof(ehs_rt_p_vff_params, Cel_m5_per_Ns), ehs::rt::c_abi::CType::Double},
+    {"w_m", offsetof(ehs_rt_p_vff_params, w_m), ehs::rt::c_abi::CType::Double},
+    {"rho_kg_per_m3", offsetof(ehs_rt_p_vff_params, rho_kg_per_m3), ehs::rt::c_abi::CType::Double},
+    {"kv_m_per_mA", offsetof(ehs_rt_p_vff_params, kv_m_per_mA), ehs::rt::c_abi::CType::Double},
+    {"Ps_Pa", offsetof(ehs_rt_p_vff_params, Ps_Pa), ehs::rt::c_abi::CType::Double},
+    {"area_ratio", offsetof(ehs_rt_p_vff_params, area_ratio), ehs::rt::c_abi::CType::Double},
+    {"kp_1_s", offsetof(ehs_rt_p_vff_params, kp_1_s), ehs::rt::c_abi::CType::Double},
+    {"velocity_feedforward", offsetof(ehs_rt_p_vff_params, velocity_feedforward), ehs::rt::c_abi::CType::Double},
+    {"flow_gain_at_load", offsetof(ehs_rt_p_vff_params, flow_gain_at_load), ehs::rt::c_abi::CType::Int},
+    {"reference_kind", offsetof(ehs_rt_p_vff_params, reference_kind), ehs::rt::c_abi::CType::Int},
+    {"reference_amplitude_m", offsetof(ehs_rt_p_vff_params, reference_amplitude_m), ehs::rt::c_abi::CType::Double},
+    {"reference_frequency_Hz", offsetof(ehs_rt_p_vff_params, reference_frequency_Hz), ehs::rt::c_abi::CType::Double},
+    {"reference_phase_rad", offsetof(ehs_rt_p_vff_params, reference_phase_rad), ehs::rt::c_abi::CType::Double},
+    {"reference_offset_m", offsetof(ehs_rt_p_vff_params, reference_offset_m), ehs::rt::c_abi::CType::Double},
+    {"reference_step_time_s", offsetof(ehs_rt_p_vff_params, reference_step_time_s), ehs::rt::c_abi::CType::Double},
+    {"reference_filter_bandwidth_rad_s", offsetof(ehs_rt_p_vff_params, reference_filter_bandwidth_rad_s), ehs::rt::c_abi::CType::Double},
+    {"reference_shaper_bandwidth_rad_s", offsetof(ehs_rt_p_vff_params, reference_shaper_bandwidth_rad_s), ehs::rt::c_abi::CType::Double},
+    {"reference_smooth_start_s", offsetof(ehs_rt_p_vff_params, reference_smooth_start_s), ehs::rt::c_abi::CType::Double},
+    {"sample_time_s", offsetof(ehs_rt_p_vff_params, sample_time_s), ehs::rt::c_abi::CType::Double},
+    {"stroke_m", offsetof(ehs_rt_p_vff_params, stroke_m), ehs::rt::c_abi::CType::Double},
+    {"rated_current_mA", offsetof(ehs_rt_p_vff_params, rated_current_mA), ehs::rt::c_abi::CType::Double},
+    {"fault_decay_s", offsetof(ehs_rt_p_vff_params, fault_decay_s), ehs::rt::c_abi::CType::Double},
+    {"reinit_after_faults", offsetof(ehs_rt_p_vff_params, reinit_after_faults), ehs::rt::c_abi::CType::Int},
+};
+[[maybe_unused]] inline std::span<const ehs::rt::c_abi::Slot> slots_of(const ehs_rt_p_vff_params*) { return kSlots_ehs_rt_p_vff_params; }
+
 inline constexpr ehs::rt::c_abi::Slot kSlots_ehs_rt_input[] = {
     {"time_s", offsetof(ehs_rt_input, time_s), ehs::rt::c_abi::CType::Double},
     {"position_m", offsetof(ehs_rt_input, position_m), ehs::rt::c_abi::CType::Double},
