@@ -19,7 +19,7 @@ std::string PVelocityFfControllerParams::validate(std::string_view law_prefix) c
 
 namespace {
 constexpr DiagnosticInfo kDiagnostics[] = {
-    {"v_cmd", "m/s", "commanded piston velocity kp (r - y) + kff r'"},
+    {"v_cmd", "m/s", "commanded piston velocity kp (r - y) + kff r' + kaff r''"},
     {"K_v", "m/s per mA", "flow gain of valve and cylinder used for the current"},
 };
 }  // namespace
@@ -49,7 +49,8 @@ void PVelocityFfController::predict_only(double) noexcept { v_cmd_ = gain_ = 0.0
 
 LawCommand PVelocityFfController::command(const AxisInput& in, const Setpoint& sp, double) noexcept {
   const ReferenceSample& r = sp.now();
-  v_cmd_ = p_.law.kp_1_s * (r.r - in.position_m) + p_.law.velocity_feedforward * r.rd;
+  v_cmd_ = p_.law.kp_1_s * (r.r - in.position_m) + p_.law.velocity_feedforward * r.rd +
+           p_.law.acceleration_feedforward_s * r.rdd;
   double dp = c_.Ps;  // the pressure drop across the metering edges (6): Ps - sgn(u) P_L
   if (p_.law.flow_gain_at_load && std::isfinite(in.load_pressure_Pa)) {
     dp = model::valve_drop_Pa(c_, v_cmd_ >= 0.0 ? 1.0 : -1.0, in.load_pressure_Pa);

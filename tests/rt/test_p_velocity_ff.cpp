@@ -35,6 +35,28 @@ TEST(PVelocityFf, CurrentIsCommandedVelocityOverFlowGain) {
   EXPECT_EQ(c.diagnostics()[0].name, "v_cmd");
 }
 
+// The acceleration feedforward adds kaff r'' to the commanded velocity: on r = A sin(w t + phi)
+// at t = 0, r'' = -A w^2 sin(phi).
+TEST(PVelocityFf, AccelerationFeedforwardAddsTheReferenceAcceleration) {
+  PVelocityFfControllerParams p;
+  p.reference.amplitude_m = 0.02;
+  p.reference.frequency_Hz = 0.5;
+  p.reference.phase_rad = 0.5 * M_PI;  // r(0) = A, r'(0) = 0, r''(0) = -A w^2
+  p.law.acceleration_feedforward_s = 0.01;
+  PVelocityFfController c(p);
+  AxisInput in;
+  in.position_m = 0.02;
+  AxisOutput out;
+  ASSERT_EQ(c.step(in, out), Status::Ok);
+  const double w = M_PI;
+  const double v_cmd = p.law.acceleration_feedforward_s * (-0.02 * w * w);
+  EXPECT_NEAR(out.diagnostics[0], v_cmd, 1e-12);
+  EXPECT_NEAR(out.current_mA, v_cmd / no_load_gain_m_s_per_mA(p.plant), 1e-9);
+  // Its rule: in [0, 1] s.
+  p.law.acceleration_feedforward_s = -0.01;
+  EXPECT_NE(p.validate().find("p_vff.acceleration_feedforward_s"), std::string::npos) << p.validate();
+}
+
 TEST(PVelocityFf, FlowGainAtLoadAndSaturation) {
   PVelocityFfControllerParams p;
   p.law.flow_gain_at_load = true;

@@ -358,6 +358,7 @@ typedef struct ehs_rt_p_vff_params {
   double area_ratio; /* [-] annulus-to-bore area ratio A_B / A_A: 1 double rod (the paper's (6)), 0.5-0.7 a typical single rod (then Ap is the bore area, P_L = p_A - area_ratio p_B, Vt the equivalent volume; docs/fidelity.md); in (0, 1]; default 1 */
   double kp_1_s; /* [1/s] position loop gain: commanded velocity per position error; finite and > 0; default 100 */
   double velocity_feedforward; /* [-] feedforward of the reference velocity dx1d/dt (1 = all); in [0, 2]; default 1 */
+  double acceleration_feedforward_s; /* [s] feedforward of the reference acceleration d2x1d/dt2 into the commanded velocity (0 = none; about 2 zeta_h / w_h offsets the lag of the hydraulic resonance); in [0, 1]; default 0 */
   int flow_gain_at_load; /* [-] compensate the flow gain for the measured load pressure (sensors.pressure; without a finite sample: the no-load gain); 0 or 1; default 0 */
   int reference_kind; /* [-] desired position x1d(t); one of: 0 = sine, 1 = step; default 0 */
   double reference_amplitude_m; /* [m] sine amplitude, or step height; finite; default 0.02 */
@@ -391,6 +392,7 @@ typedef struct ehs_rt_p_vff_params {
   X(double, area_ratio) \
   X(double, kp_1_s) \
   X(double, velocity_feedforward) \
+  X(double, acceleration_feedforward_s) \
   X(int, flow_gain_at_load) \
   X(int, reference_kind) \
   X(double, reference_amplitude_m) \

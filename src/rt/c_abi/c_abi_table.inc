@@ -169,6 +169,7 @@ inline constexpr ehs::rt::c_abi::Slot kSlots_ehs_rt_p_vff_params[] = {
     {"area_ratio", offsetof(ehs_rt_p_vff_params, area_ratio), ehs::rt::c_abi::CType::Double},
     {"kp_1_s", offsetof(ehs_rt_p_vff_params, kp_1_s), ehs::rt::c_abi::CType::Double},
     {"velocity_feedforward", offsetof(ehs_rt_p_vff_params, velocity_feedforward), ehs::rt::c_abi::CType::Double},
+    {"acceleration_feedforward_s", offsetof(ehs_rt_p_vff_params, acceleration_feedforward_s), ehs::rt::c_abi::CType::Double},
     {"flow_gain_at_load", offsetof(ehs_rt_p_vff_params, flow_gain_at_load), ehs::rt::c_abi::CType::Int},
     {"reference_kind", offsetof(ehs_rt_p_vff_params, reference_kind), ehs::rt::c_abi::CType::Int},
     {"reference_amplitude_m", offsetof(ehs_rt_p_vff_params, reference_amplitude_m), ehs::rt::c_abi::CType::Double},
