@@ -4,9 +4,9 @@
 the package found by scripts/_find_ehs.py (source tree: python/; installed: the prefix's
 Python package directory).
 
-usage: plot_results.py DIR [--jobs N] [--only runs|comparisons] [--quiet]
-       plot_results.py --stream DIR   (what `ehs reproduce` runs before its simulations: the
-                                       directories to draw are announced on stdin; ehs/plot/_tree.py)
+usage: plot_results.py DIR [--jobs N] [--only runs|comparisons] [--quiet] [--titles]
+(what `ehs reproduce` runs on its staging directory once the runs are written; the figures are
+drawn on a concurrent.futures process pool: ehs/plot/_tree.py)
 Exit status 0 every figure drawn, 1 a figure failed, 2 bad arguments or nothing to draw.
 Needs Debian's python3-matplotlib and python3-numpy (/usr/bin/python3). docs/figures.md.
 """

@@ -5,10 +5,9 @@
 // paper's value and the target beside each result. DIR is replaced as a whole, and only when
 // everything succeeded (every run and every figure): a failed reproduction leaves an existing DIR
 // untouched, exit 3 for a diverged run, 1 for a failed figure, 2 for bad input.
-// Order: every scenario is loaded and checked first; then the plotting process is started
-// (scripts/plot_results.py --stream, PlotStream: its imports overlap the runs) and told which
-// directories will come; each scenario is run, its files written into the staging directory and
-// the process told that they are ready, so its figures are drawn while the next ones run.
+// Order: every scenario is loaded and checked first; then each scenario is run and its files
+// written into the staging directory; then one plotting process (scripts/plot_results.py on the
+// staging directory, its figures drawn by a process pool: python/ehs/plot/_tree.py).
 // Progress goes to stdout one line per step (each scenario as it starts and ends, with its time;
 // then the plotting process's "plotting N figures" and one line per figure), flushed line by line
 // (main.cpp makes stdout line-buffered), so it reads the same on a terminal and through a pipe.
@@ -25,7 +24,6 @@
 #include "ehs/studies/compare.hpp"
 #include "ehs/results/publication.hpp"
 #include "ehs/studies/runner.hpp"
-#include "plot_stream.hpp"
 
 namespace ehs::app {
 namespace fs = std::filesystem;
@@ -169,7 +167,7 @@ void add_reproduce_command(CLI::App& app, Runner& run) {
   };
   auto opt = std::make_shared<Options>();
   opt->scenarios = data_dir("scenarios/paper");
-  opt->plots.scripts = {"plot_results.py"};  // every figure in one Python process (a pool of 2 workers)
+  opt->plots.scripts = {"plot_results.py"};  // every figure in one Python process (a pool of workers)
   auto* cmd = app.add_subcommand("reproduce", "Run the paper's scenarios, plot their figures, write DIR/summary.md");
   cmd->add_option("--out", opt->out, "results directory (replaced as a whole on success)")->required();
   cmd->add_option("--scenarios", opt->scenarios, "directory of scenario files")->capture_default_str();
@@ -181,23 +179,9 @@ void add_reproduce_command(CLI::App& app, Runner& run) {
       const auto secs_since = [](clock::time_point t0) { return std::chrono::duration<double>(clock::now() - t0).count(); };
       const std::vector<Item> items = load_items(opt->scenarios);
       results::Publication pub(opt->out);  // checks --out; staging directory beside it (ehs/results/publication.hpp)
-      // The plotting process starts now, so that its imports overlap the simulations; it draws
-      // each scenario's figures as soon as its files are written (plot_stream.hpp).
-      std::optional<PlotStream> plots;
-      if (opt->plots.enabled) {
-        plots.emplace(opt->plots, pub.staging_dir());
-        for (const auto& it : items) {
-          if (it.types.empty()) {
-            plots->expect(it.s.name, it.s.controller.type);
-            continue;
-          }
-          plots->expect(it.s.name, "comparison");
-          for (const auto& t : it.types) plots->expect(it.s.name + "/" + t, t);
-        }
-      }
       const std::size_t n = items.size();
       fmt::print("reproducing {} scenario{} of {} into {}{}\n", n, n == 1 ? "" : "s", opt->scenarios, opt->out,
-                 opt->plots.enabled ? ", figures drawn as each run is written" : " (no figures)");
+                 opt->plots.enabled ? ", figures after the runs" : " (no figures)");
       std::vector<SummaryRow> rows;
       std::vector<std::string> comparisons;
       for (std::size_t i = 0; i < n; ++i) {
@@ -205,22 +189,19 @@ void add_reproduce_command(CLI::App& app, Runner& run) {
         const auto t0 = clock::now();
         const std::string step = fmt::format("[{}/{}]", i + 1, n);
         const auto out = reproduce_item(items[i], step, rows, comparisons);
-        if (!out) return kExitDiverged;  // the plotting process is stopped, the staging directory removed
+        if (!out) return kExitDiverged;  // nothing published: the staging directory is removed
         pub.write(*out);
-        if (plots) plots->ready(s.name);
-        fmt::print("{} {}: done in {:.2f} s (files written{})\n", step, s.name, secs_since(t0),
-                   plots ? ", figures queued" : "");
+        fmt::print("{} {}: done in {:.2f} s (files written)\n", step, s.name, secs_since(t0));
       }
       pub.write({{"summary.md", summary_markdown(rows, comparisons)}});
       const double runs_s = secs_since(t_start);
-      if (plots) {
-        fmt::print("runs done in {:.2f} s; waiting for the figures\n", runs_s);
-        plots->finish();  // throws (exit 1) if any figure failed: nothing is published then
-        results::test_hook("plotted");
+      if (opt->plots.enabled) {
+        fmt::print("runs done in {:.2f} s; plotting the figures\n", runs_s);
+        plot_staging(pub, opt->plots);  // throws (exit 1) if any figure failed: nothing is published then
       }
       pub.commit();
       fmt::print("wrote {} (summary.md, {}one directory per scenario) in {:.1f} s (runs {:.2f} s)\n", opt->out,
-                 plots ? "figures, " : "", secs_since(t_start), runs_s);
+                 opt->plots.enabled ? "figures, " : "", secs_since(t_start), runs_s);
       return kExitOk;
     };
   });

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "ehs/results/output.hpp"
+#include "ehs/results/publication.hpp"
 
 namespace ehs::app {
 
@@ -57,14 +58,19 @@ void add_recovery_command(CLI::App& app, Runner& run);  // cmd_recovery.cpp
 
 /// How results directories get their figures: each script is run as `python script DIR`. The
 /// scripts are thin shims over the ehs.plot package (python/ehs/plot, docs/figures.md):
-/// plot_paper.py = run figures, plot_compare.py = comparison figures, plot_results.py = both in
-/// one process with a pool of worker processes (what `ehs reproduce` uses).
+/// plot_paper.py = run figures, plot_compare.py = comparison figures, plot_results.py = both
+/// (what `ehs reproduce` uses); each draws on a process pool of min(2, CPUs) workers.
 struct PlotOptions {
   bool enabled = true;
   std::string python = "/usr/bin/python3";
   std::vector<std::string> scripts = {"plot_paper.py"};  ///< under data_dir("scripts")
 };
 void add_plot_options(CLI::App& cmd, PlotOptions& plots);
+
+/// Runs each of `plots.scripts` on the staging directory of `pub` (Publication::run_helper: the
+/// plotting process and its workers are gone when it returns or throws), then test hook
+/// "plotted". Throws std::runtime_error naming the command (exit status, or why it could not start).
+void plot_staging(results::Publication& pub, const PlotOptions& plots);
 
 /// Writes `files` into `out` as a whole (staged, plotted, renamed); throws on failure, leaving
 /// an existing `out` untouched.

@@ -1,19 +1,27 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The signal handling of a publication: see publication_signals.hpp.
+// The signal handling of a publication and the helper process it runs (the plotting process):
+// see publication_signals.hpp.
 #include "publication_signals.hpp"
 
 #include <fcntl.h>
+#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/syscall.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
-#include <ctime>
 #include <stdexcept>
+#include <string>
+#include <system_error>
+#include <vector>
 
 #include "ehs/results/publication.hpp"
+
+extern char** environ;
 
 namespace ehs::results {
 namespace detail {
@@ -58,40 +66,14 @@ bool remove_tree_at(int at, const char* path, int depth) noexcept {
   return ::unlinkat(at, path, AT_REMOVEDIR) == 0;
 }
 
-void sleep_ms(long ms) noexcept {
-  struct timespec t {0, ms * 1000000L};
-  while (::nanosleep(&t, &t) != 0 && errno == EINTR) {
-  }
-}
-
-// SIGTERM to the helper group; its leader (our child) waited for, SIGKILL to the group after 2 s;
-// then the rest of the group (the leader's children, ours once orphaned) reaped and given 1 s to
-// vanish, SIGKILL to what is left after 0.5 s. Bounded: at most about 3 s in all.
+// SIGKILL to the helper's process group, then every process of it reaped: the leader (our
+// child) and its orphaned workers (ours too: run_helper makes this process a child subreaper
+// while a helper runs). Once it returns nothing of the group reads or writes the staging directory.
 void stop_helper_group() noexcept {
   const pid_t g = g_sig.helper_group;
   if (g <= 0) return;
-  ::kill(-g, SIGTERM);
-  bool leader_gone = false;
-  for (int i = 0; i < 400 && !leader_gone; ++i) {
-    int status = 0;
-    const pid_t r = ::waitpid(g, &status, WNOHANG);
-    leader_gone = r == g || (r < 0 && errno != EINTR);
-    if (!leader_gone) sleep_ms(5);
-  }
-  if (!leader_gone) {
-    ::kill(-g, SIGKILL);
-    int status = 0;
-    while (::waitpid(g, &status, 0) < 0 && errno == EINTR) {
-    }
-  }
-  // The leader's orphaned children are ours (spawn_helper makes this process a child subreaper):
-  // reaped here, so that the group is gone as soon as they are, not when init gets to them.
-  for (int i = 0; i < 200 && ::kill(-g, 0) == 0; ++i) {
-    if (i == 100) ::kill(-g, SIGKILL);
-    int status = 0;
-    while (::waitpid(-g, &status, WNOHANG) > 0) {
-    }
-    if (::kill(-g, 0) == 0) sleep_ms(5);
+  ::kill(-g, SIGKILL);
+  while (::waitpid(-g, nullptr, 0) > 0 || errno == EINTR) {
   }
   g_sig.helper_group = 0;
 }
@@ -144,6 +126,69 @@ void restore_handlers() {
 
 }  // namespace detail
 
-void stop_helper_group_on_signal(pid_t pgid) noexcept { detail::g_sig.helper_group = pgid > 0 ? pgid : 0; }
+namespace {
+
+// Starts the helper: a process group of its own (not the terminal's foreground group, so a Ctrl-C
+// reaches ehs alone, whose handler stops the group), stdout and stderr inherited, signals unblocked
+// and at their defaults, SIGTTOU and SIGTTIN ignored (a terminal with `stty tostop` would
+// otherwise stop it at its first progress line; posix_spawn cannot set SIG_IGN, so they are
+// ignored here around the spawn and inherited). The group is registered for the handler before
+// a signal can be taken. Returns the pid (= the group id); throws std::system_error.
+pid_t spawn_helper(std::vector<std::string> args) {
+  const detail::SignalsBlocked blocked;
+  ::prctl(PR_SET_CHILD_SUBREAPER, 1);  // the leader's orphans become ours (stop_helper_group)
+  struct sigaction ign {}, old_ttou {}, old_ttin {};
+  ign.sa_handler = SIG_IGN;
+  sigemptyset(&ign.sa_mask);
+  ::sigaction(SIGTTOU, &ign, &old_ttou);
+  ::sigaction(SIGTTIN, &ign, &old_ttin);
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t none, dfl;
+  sigemptyset(&none);
+  sigemptyset(&dfl);
+  for (int sig : {SIGPIPE, SIGINT, SIGTERM, SIGHUP}) sigaddset(&dfl, sig);
+  posix_spawnattr_setsigmask(&attr, &none);
+  posix_spawnattr_setsigdefault(&attr, &dfl);
+  posix_spawnattr_setpgroup(&attr, 0);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETPGROUP);
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::fflush(stdout);
+  std::fflush(stderr);
+  pid_t pid = -1;
+  const int rc = ::posix_spawnp(&pid, argv[0], nullptr, &attr, argv.data(), environ);
+  posix_spawnattr_destroy(&attr);
+  ::sigaction(SIGTTOU, &old_ttou, nullptr);
+  ::sigaction(SIGTTIN, &old_ttin, nullptr);
+  if (rc != 0) {
+    ::prctl(PR_SET_CHILD_SUBREAPER, 0);
+    throw std::system_error(rc, std::generic_category(), "cannot start " + args[0]);
+  }
+  detail::g_sig.helper_group = pid;
+  return pid;
+}
+
+}  // namespace
+
+int Publication::run_helper(std::vector<std::string> argv) {
+  const pid_t pid = spawn_helper(std::move(argv));
+  siginfo_t info{};
+  // The leader's exit, without reaping it: its zombie keeps the group id from being reused
+  // until the rest of the group is killed below.
+  while (::waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOWAIT) != 0 && errno == EINTR) {
+  }
+  const detail::SignalsBlocked blocked;
+  ::kill(-pid, SIGKILL);  // workers the leader left behind (it exits only after its pool did)
+  int status = -1;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  while (::waitpid(-pid, nullptr, 0) > 0 || errno == EINTR) {
+  }
+  detail::g_sig.helper_group = 0;
+  ::prctl(PR_SET_CHILD_SUBREAPER, 0);
+  return status;
+}
 
 }  // namespace ehs::results

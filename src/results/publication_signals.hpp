@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The signal handling of a publication (src/results/publication.cpp): SIGINT / SIGTERM / SIGHUP during
-// a publication stop the helper process group that writes into its staging directory (the
-// plotting process, results::stop_helper_group_on_signal), remove the staging directory (and put a
+// a publication kill and reap the helper process group that writes into its staging directory
+// (the plotting process, Publication::run_helper), remove the staging directory (and put a
 // moved-aside DIR back), then the signal takes its default action. Everything the handler uses is
-// async-signal-safe: fixed buffers, open/getdents64/unlinkat/rename, kill/waitpid/nanosleep.
-// Private to src/io.
+// async-signal-safe: fixed buffers, open/getdents64/unlinkat/rename, kill/waitpid.
+// Private to src/results.
 #pragma once
 
 #include <climits>

@@ -248,7 +248,7 @@ class Plots(unittest.TestCase):
             self.assertGreaterEqual(max(abs(lo), abs(hi)), umax, c["controller"])
 
     def test_a_reused_figure_draws_exactly_what_a_fresh_one_does(self):
-        # The tree and stream modes keep one figure per layout (_reuse.FigureCache) and draw the next
+        # Each worker of the pool keeps one figure per layout (_reuse.FigureCache) and draws the next
         # run of that layout into it: the SVG must be byte-for-byte that of a new figure.
         import io
 
@@ -294,15 +294,12 @@ class Plots(unittest.TestCase):
                 self.assertEqual(a.shape, b.shape)
                 self.assertEqual(int(np.abs(a.astype(int) - b).max()), 0)
 
-    def stream(self, root, lines, timeout=300):
-        env = dict(os.environ, PYTHONPATH=os.path.join(SRC, "python"))
-        return subprocess.run(["/usr/bin/python3", "-m", "ehs.plot", "--stream", root, "--jobs", "2"],
-                              input="".join(line + "\n" for line in lines), capture_output=True, text=True, env=env,
-                              timeout=timeout)
-
-    def test_stream_draws_what_is_announced_and_fails_honestly(self):
-        root = os.path.join(self.tmp, "stream")
-        shutil.rmtree(root, ignore_errors=True)
+    def test_the_pool_draws_every_figure_and_names_the_one_that_failed(self):
+        """python3 -m ehs.plot on a tree where one run's trace is broken: its figures fail (named
+        with the traceback on stderr, FAILED in their progress line), every other figure is still
+        drawn by the pool, and the exit status is 1; the same tree without it: exit 0."""
+        root = tempfile.mkdtemp(prefix="ehs-plots-pool-")  # not under self.tmp, which other tests walk
+        self.addCleanup(shutil.rmtree, root, True)
         good, bad = os.path.join(root, "good"), os.path.join(root, "bad")
         shutil.copytree(self.cont, good)
         shutil.copytree(self.cont, bad)
@@ -312,34 +309,29 @@ class Plots(unittest.TestCase):
             for name in os.listdir(d):
                 if name.endswith((".png", ".pdf", ".svg")):
                     os.remove(os.path.join(d, name))
-        r = self.stream(root, ["expect good proposed", "expect bad proposed", "ready good", "ready bad", "end"])
+        env = dict(os.environ, PYTHONPATH=os.path.join(SRC, "python"))
+
+        def draw(d):
+            return subprocess.run(["/usr/bin/python3", "-m", "ehs.plot", d, "--jobs", "2"], capture_output=True,
+                                  text=True, env=env, timeout=300)
+
+        r = draw(root)
         self.assertEqual(r.returncode, 1, r.stderr)
-        self.assertIn("plotting 4 figures", r.stdout)
-        self.assertIn("[ 4/4]", r.stdout)
+        self.assertIn("plotting 4 figures (png, pdf, svg) with 2 worker process(es)", r.stdout)
+        self.assertEqual(len([line for line in r.stdout.splitlines() if line.startswith("  [")]), 4, r.stdout)
         self.assertIn("plotted 2 of 4 figures", r.stdout)
-        self.assertIn("bad/position: failed", r.stderr)
+        self.assertRegex(r.stdout, r"bad/position \(.*\) FAILED")
+        self.assertIn("ehs.plot: bad/position: failed:", r.stderr)
+        self.assertIn("ehs.plot: bad/estimates: failed:", r.stderr)
+        self.assertIn("could not convert string", r.stderr)  # the traceback's reason
         for kind in ("position", "estimates"):
             for ext in ("png", "pdf", "svg"):
                 self.assertTrue(os.path.getsize(os.path.join(good, f"{kind}.{ext}")) > 0)
         self.assertFalse(os.path.exists(os.path.join(bad, "position.png")))
-        # All announced and drawn: exit 0.
-        r = self.stream(root, ["expect good proposed", "ready good", "end"])
+        shutil.rmtree(bad)
+        r = draw(root)
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertIn("plotted 2 of 2 figures", r.stdout)
-        # An announced directory that never came is a failure, not a success.
-        r = self.stream(root, ["expect good proposed", "expect other proposed", "ready good", "end"])
-        self.assertEqual(r.returncode, 1, r.stdout)
-        self.assertIn("4 figures expected, 2 drawn", r.stderr)
-        r = self.stream(root, ["expect good proposed", "end"])
-        self.assertEqual(r.returncode, 1, r.stdout)
-        self.assertIn("2 figures expected, 0 drawn", r.stderr)
-        # End of input without `end` (the caller gave up): stop, exit 1.
-        r = self.stream(root, ["expect good proposed", "ready good"])
-        self.assertEqual(r.returncode, 1)
-        self.assertNotIn("plotted", r.stdout)
-        r = self.stream(root, ["expect good proposed", "draw good"])
-        self.assertEqual(r.returncode, 2)
-        self.assertIn("malformed line", r.stderr)
 
     def test_reproduce_reports_progress_line_by_line_and_exits_honestly(self):
         scen = os.path.join(self.tmp, "scen_progress")
@@ -460,8 +452,8 @@ class Plots(unittest.TestCase):
         """SIGTERM while a plotting process and its worker are busy in the staging directory:
         ehs stops them (their process group) before it removes the directory, so neither sees it
         go nor writes into it while it goes. A stand-in interpreter (--python) writes and lists
-        files there without pause until it is killed; `ehs reproduce` (the streamed plotting) and
-        `ehs compare` (a plotting script run after the files) both."""
+        files there without pause until it is killed; `ehs reproduce` (plot_results.py) and `ehs
+        compare` (plot_paper.py, then plot_compare.py) both."""
         import signal
         import stat
         import threading
@@ -473,7 +465,7 @@ class Plots(unittest.TestCase):
 import os, signal, sys
 d = sys.argv[-1]  # the staging directory, as the plotting scripts get it
 if os.environ.get("PROBE_IGNORES_SIGTERM"):
-    signal.signal(signal.SIGTERM, signal.SIG_IGN)  # ehs must still end it (SIGKILL after 2 s)
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)  # ehs must still end it (it sends SIGKILL)
 os.fork()  # two writers, as the plotting process and its worker
 os.write(1, b"probing %d\\n" % os.getpid())  # one write: the two lines do not interleave
 n = 0
@@ -539,14 +531,147 @@ while True:
                 stop_s = time.monotonic() - t_signal
                 self.assertEqual(p.returncode, -signal.SIGTERM, err)
                 self.assertNotIn("PROBE", err)
-                # Ignoring SIGTERM: SIGKILL after 2 s (the bound is loose for a loaded machine).
-                self.assertLess(stop_s, 15 if ignores else 10)
-                if ignores:
-                    self.assertGreater(stop_s, 1.9)
+                # The group is killed (SIGKILL), so ignoring SIGTERM changes nothing (the bound is
+                # loose for a loaded machine).
+                self.assertLess(stop_s, 10)
                 self.assertEqual([n for n in os.listdir(parent) if not n.endswith(".lock")], [])
                 self.assertEqual(probes(parent), [])
                 watchdog.cancel()
 
+
+    def _short_fig1(self, name):
+        scen = os.path.join(self.tmp, name)
+        os.makedirs(scen, exist_ok=True)
+        with open(scenario("fig1_sine")) as f:
+            text = re.sub(r"(?m)^duration_s = .*$", "duration_s = 0.2", f.read())
+        with open(os.path.join(scen, "fig1_sine.toml"), "w") as f:
+            f.write(text)
+        return scen
+
+    def _stand_in(self, name, text):
+        import stat
+
+        path = os.path.join(self.tmp, name)
+        with open(path, "w") as f:
+            f.write(text)
+        os.chmod(path, stat.S_IRWXU)
+        return path
+
+    def test_a_failing_figure_publishes_nothing_and_exits_1(self):
+        """One figure job of the real pool fails (the real interpreter and ehs.plot, with the
+        estimates figure of fig1_sine made to raise in the workers): `ehs reproduce` exits 1
+        naming that figure, the previous result stays as it was, no staging directory is left and
+        no plotting process survives."""
+        failing = self._stand_in("failing_python", """#!/usr/bin/python3
+import os, runpy, sys
+script = sys.argv[1]
+sys.argv = sys.argv[1:]
+sys.path.insert(0, os.path.dirname(script))
+import _find_ehs  # the source tree's ehs, as the script finds it
+from ehs.plot import figures
+real = figures.estimates_figure
+def estimates_figure(run, **kw):
+    if os.path.basename(run.path) == "fig1_sine":
+        raise RuntimeError("injected failure of one figure job")
+    return real(run, **kw)
+figures.estimates_figure = estimates_figure  # the workers fork from here: they inherit it
+runpy.run_path(script, run_name="__main__")
+""")
+        scen = self._short_fig1("scen_failing")
+        parent = os.path.join(self.tmp, "failing_parent")
+        os.makedirs(parent, exist_ok=True)
+        out = os.path.join(parent, "r")
+        ehs("reproduce", "--scenarios", scen, "--out", out)
+        before = {n: os.path.getmtime(os.path.join(out, n)) for n in os.listdir(out)}
+        with open(os.path.join(out, "fig1_sine", "metrics.json")) as f:
+            metrics = f.read()
+        r = subprocess.run([EHS, "reproduce", "--scenarios", scen, "--out", out, "--python", failing],
+                           capture_output=True, text=True, timeout=300)
+        self.assertEqual(r.returncode, 1, r.stderr)
+        self.assertIn("plotting 2 figures", r.stdout)
+        self.assertIn("plotted 1 of 2 figures", r.stdout)  # the other figure was still drawn
+        self.assertIn("ehs.plot: fig1_sine/estimates: failed:", r.stderr)
+        self.assertIn("injected failure of one figure job", r.stderr)
+        self.assertIn("plotting failed (exit status 1)", r.stderr)
+        self.assertNotIn("wrote ", r.stdout)
+        self.assertEqual({n: os.path.getmtime(os.path.join(out, n)) for n in os.listdir(out)}, before)
+        with open(os.path.join(out, "fig1_sine", "metrics.json")) as f:
+            self.assertEqual(f.read(), metrics)
+        self.assertEqual(sorted(n for n in os.listdir(parent) if n != ".r.lock"), ["r"])
+        self.assertEqual(processes_naming(parent), [])
+
+    def test_no_plotting_process_survives_the_run(self):
+        """A plotting process that exits while a worker of its group still writes into the staging
+        directory (a pool's worker left behind): ehs kills and reaps the whole group before it goes
+        on, whether the plotting process succeeded (the result is published, and nothing writes into
+        it afterwards) or failed (nothing is published). Also after a normal run of the real pool."""
+        import time
+
+        leaver = self._stand_in("leaver_python", """#!/usr/bin/python3
+import os, sys, time
+d = sys.argv[-1]  # the staging directory, as the plotting scripts get it
+if os.fork() == 0:  # the worker: writes there until it is killed
+    os.close(1)  # not holding the test's pipes open: a surviving worker fails the test, not hangs it
+    os.close(2)
+    n = 0
+    while True:
+        try:
+            with open(os.path.join(d, "left-%d" % (n % 4)), "w") as f:
+                f.write(str(n))
+        except OSError:
+            pass
+        n += 1
+        time.sleep(0.005)
+time.sleep(0.3)  # the worker is writing
+sys.exit(int(os.environ.get("LEAVER_EXIT", "0")))
+""")
+        scen = self._short_fig1("scen_leaver")
+        for code in (0, 1):
+            with self.subTest(leader_exit=code):
+                parent = os.path.join(self.tmp, f"leaver_parent_{code}")
+                os.makedirs(parent, exist_ok=True)
+                out = os.path.join(parent, "r")
+                r = subprocess.run([EHS, "reproduce", "--scenarios", scen, "--out", out, "--python", leaver],
+                                   capture_output=True, text=True, timeout=120, env=dict(os.environ, LEAVER_EXIT=str(code)))
+                left = processes_naming(leaver, parent)  # at once: ehs reaped them before it exited
+                for pid in left:
+                    os.kill(int(pid), 9)
+                self.assertEqual(left, [], "a plotting process outlived ehs")
+                self.assertEqual(r.returncode, code, r.stderr)
+                if code == 0:
+                    def written(out=out):
+                        found = {}
+                        for n in os.listdir(out):
+                            if n.startswith("left-"):
+                                with open(os.path.join(out, n)) as f:
+                                    found[n] = f.read()
+                        return found
+
+                    snapshot = written()
+                    self.assertTrue(snapshot, "the stand-in worker did not write")
+                    time.sleep(0.2)
+                    self.assertEqual(written(), snapshot)
+                else:
+                    self.assertEqual([n for n in os.listdir(parent) if not n.endswith(".lock")], [])
+        # The real interpreter and pool: its workers are gone when ehs returns.
+        parent = os.path.join(self.tmp, "real_pool_parent")
+        os.makedirs(parent, exist_ok=True)
+        ehs("reproduce", "--scenarios", scen, "--out", os.path.join(parent, "r"))
+        self.assertEqual(processes_naming(parent), [])
+
+
+def processes_naming(*needles):
+    """The pids of the processes whose command line contains every one of `needles`."""
+    found = []
+    for pid in filter(str.isdigit, os.listdir("/proc")):
+        try:
+            with open(f"/proc/{pid}/cmdline", "rb") as f:
+                cmd = f.read()
+        except OSError:
+            continue
+        if all(n.encode() in cmd for n in needles):
+            found.append(pid)
+    return found
 
 if __name__ == "__main__":
     EHS, SRC = sys.argv[1], sys.argv[2]

@@ -10,14 +10,12 @@
 //   5. swap the staging directory in: renameat2(RENAME_EXCHANGE) where the file system has it (DIR
 //      is never absent), else DIR renamed aside to .DIR.old-<pid> and staging renamed to DIR;
 //   6. remove what was DIR, release the lock.
-// A failure at any step, SIGINT or SIGTERM (a handler stops the plotting process, then removes
-// the staging directory) leaves DIR as it was: the complete old result or, after step 5, the
+// A failure at any step, SIGINT, SIGTERM or SIGHUP (a handler stops the plotting process, then
+// removes the staging directory) leaves DIR as it was: the complete old result or, after step 5, the
 // complete new one. SIGKILL leaves a staging directory that step 2 of the next publication beside
 // DIR removes. Nothing outside DIR is written or removed except these siblings (and missing
 // parents of DIR, created).
 #pragma once
-
-#include <sys/types.h>
 
 #include <string>
 #include <vector>
@@ -46,17 +44,19 @@ class Publication {
   void write(const std::vector<OutputFile>& files);
   /// Steps 4-6. Throws std::runtime_error on failure (DIR then holds the old result).
   void commit();
+  /// Runs the helper `argv` (argv[0] searched on PATH; the plotting process, which writes into the
+  /// staging directory) in a process group of its own, with this process's stdout and stderr,
+  /// and waits for it. Returns its wait status once every process of its group is gone: the
+  /// workers it left behind are killed (SIGKILL) and reaped before this returns, and a SIGINT,
+  /// SIGTERM or SIGHUP meanwhile kills and reaps the group before the handler removes the staging
+  /// directory. So nothing of it reads or writes there when the staging directory goes. Throws
+  /// std::system_error if it cannot be started.
+  int run_helper(std::vector<std::string> argv);
 
  private:
   std::string dir_, parent_, name_, staging_;
   bool committed_ = false;
 };
-
-/// A helper process started in its own process group `pgid` (the plotting process) that writes
-/// into the staging directory: the SIGINT / SIGTERM / SIGHUP handler stops that group (SIGTERM,
-/// SIGKILL after 2 s) and waits for it before it removes the staging directory, so that nothing
-/// reads or writes there while it goes. 0 forgets it (call it once the helper has been waited for).
-void stop_helper_group_on_signal(pid_t pgid) noexcept;
 
 /// Publication of `files` as the whole directory `dir` (no plotting step).
 void publish_directory(const std::string& dir, const std::vector<OutputFile>& files);

@@ -1,8 +1,7 @@
 # SPDX-License-Identifier: BSD-3-Clause
 """ehs.plot: figures of `ehs run`, `ehs compare` and `ehs reproduce` result directories.
 
-    python3 -m ehs.plot DIR [--jobs N]     # every run / comparison directory at or below DIR
-    python3 -m ehs.plot --stream DIR       # directories announced on stdin (`ehs reproduce`; _tree)
+    python3 -m ehs.plot DIR [--jobs N]     # every run / comparison directory at or below DIR (_tree)
 
 From Python, the figures before they are saved (matplotlib Figure objects, Agg, no pyplot):
 

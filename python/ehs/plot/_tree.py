@@ -1,32 +1,23 @@
 # SPDX-License-Identifier: BSD-3-Clause
-"""Every figure of a results tree, drawn by a pool of worker processes (one task per figure).
+"""Every figure of a results tree, drawn by Python's own process pool (concurrent.futures), one
+task per figure.
 
-Two ways in:
-  python3 -m ehs.plot DIR        every figure at or below DIR (the directories exist already);
-  python3 -m ehs.plot --stream DIR
-                                 what `ehs reproduce` runs *before* its simulations: the process
-                                 imports matplotlib and starts its workers while they run, and
-                                 draws each scenario's figures as soon as its files are written.
-                                 It reads lines on stdin (the protocol below) and exits 0 only if
-                                 every figure was drawn.
+    python3 -m ehs.plot DIR [--jobs N] [--only runs|comparisons] [--quiet] [--titles]
 
-Stream protocol, one line each (paths relative to DIR, without spaces or newlines):
-  expect <rel> <controller>     a run directory that will come (its figures are counted from the
-                                controller: kinds_for), or `expect <rel> comparison`
-  ready <rel>                   <rel> and everything below it is written: draw its figures
-  end                           nothing more comes; finish and exit
-End of input without `end` means the caller gave up (a run failed, or it was interrupted): the
-workers are stopped, nothing more is drawn, exit 1.
+draws every figure at or below DIR: position (+ estimates for the proposed controller) for each
+directory with a trace.csv, a comparison for each comparison.json. One line per figure as it is
+done; a figure that fails is named with its traceback on stderr, the others are still drawn, and
+the exit status is 1. `ehs reproduce`, `ehs compare` (scripts/plot_*.py) run this on their staging
+directory once its files are written, in a process group of their own, and stop that group (this
+process and its workers) before the staging directory is removed (docs/outputs.md).
 """
 import argparse
 import multiprocessing
 import os
-import queue
-import signal
 import sys
-import threading
 import time
 import traceback
+from concurrent.futures import ProcessPoolExecutor, as_completed
 
 from . import comparison, figures
 from ._data import Run
@@ -113,55 +104,28 @@ def warm_up():
             fig.savefig(io.BytesIO(), format=ext)
 
 
-class Scheduler:
-    """Runs figure tasks on `jobs` forked workers (or in this process for jobs <= 1), at most one
-    outstanding per worker, the largest pending first: tasks that arrive while the workers are
-    busy are sorted before they start (longest-processing-time-first scheduling)."""
+def default_jobs():
+    """Worker processes when none are asked for: min(2, CPUs)."""
+    return min(2, os.cpu_count() or 1)
 
-    def __init__(self, jobs):
-        self.jobs = max(1, jobs)
-        self.events = queue.Queue()  # ("done", result) and, in stream mode, ("line", text)
-        self.pending = []
-        self.running = 0
-        self.pool = None
-        if self.jobs > 1:
-            warm_up()
-            # fork: the workers inherit the imported matplotlib and numpy instead of importing them.
-            self.pool = multiprocessing.get_context("fork").Pool(self.jobs)
 
-    def add(self, new_tasks):
-        self.pending += new_tasks
-        self.pending.sort(key=lambda x: (-COST[x[0]], x[1]))  # the largest first, then by name
-        self._dispatch()
-
-    def _dispatch(self):
-        if self.pool is None:
-            while self.pending:
-                self.events.put(("done", draw(self.pending.pop(0))))
-            return
-        while self.pending and self.running < self.jobs:
-            task = self.pending.pop(0)
-            self.running += 1
-            self.pool.apply_async(draw, (task,), callback=lambda r: self.events.put(("done", r)),
-                                  error_callback=lambda e, t=task: self.events.put(("done", (t, [], (0.0, 0.0), repr(e)))))
-
-    def finished(self, _result):
-        if self.pool is not None:
-            self.running -= 1
-        self._dispatch()
-
-    @property
-    def idle(self):
-        return not self.pending and self.running == 0
-
-    def close(self, abort=False):
-        if self.pool is None:
-            return
-        if abort:
-            self.pool.terminate()
-        else:
-            self.pool.close()
-        self.pool.join()
+def drawn(todo, jobs):
+    """Yields draw(task) for every task, as each figure is done: in this process for jobs <= 1,
+    else on a concurrent.futures.ProcessPoolExecutor of `jobs` forked workers. The tasks are
+    submitted largest first (tasks() sorts them) and the pool hands them out in that order, so the
+    workers finish together. A worker that dies fails its figure and those still queued."""
+    if jobs <= 1:
+        yield from map(draw, todo)
+        return
+    warm_up()
+    # fork: the workers inherit the imported matplotlib and numpy instead of importing them.
+    with ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("fork")) as pool:
+        futures = {pool.submit(draw, t): t for t in todo}
+        for fut in as_completed(futures):
+            try:
+                yield fut.result()
+            except Exception as e:  # BrokenProcessPool: a worker died (signal, out of memory)
+                yield futures[fut], [], (0.0, 0.0), f"{type(e).__name__}: {e}"
 
 
 def plot_tree(root, jobs=None, progress=None, only=None):
@@ -169,109 +133,14 @@ def plot_tree(root, jobs=None, progress=None, only=None):
     in this process). progress(done, total, task, seconds, error) is called after each figure.
     Returns (files written, [(task, error text)] of the figures that failed)."""
     todo = tasks(root, only)
-    sched = Scheduler(min(jobs or min(2, os.cpu_count() or 1), max(1, len(todo))))
     written, failed = [], []
-    try:
-        sched.add(todo)
-        for i in range(1, len(todo) + 1):
-            _, (task, paths, (secs, _cpu), err) = sched.events.get()
-            sched.finished(None)
-            written += paths
-            if err:
-                failed.append((task, err))
-            if progress:
-                progress(i, len(todo), task, secs, err)
-    finally:
-        sched.close()
+    for i, (task, paths, (secs, _cpu), err) in enumerate(drawn(todo, min(jobs or default_jobs(), max(1, len(todo)))), 1):
+        written += paths
+        if err:
+            failed.append((task, err))
+        if progress:
+            progress(i, len(todo), task, secs, err)
     return written, failed
-
-
-def _process_start():
-    """perf_counter() at this process's start (Linux: /proc/self/stat), else at the first call."""
-    try:
-        with open("/proc/self/stat") as f:
-            start_ticks = int(f.read().rsplit(")", 1)[1].split()[19])
-        age = time.clock_gettime(time.CLOCK_BOOTTIME) - start_ticks / os.sysconf("SC_CLK_TCK")
-        return time.perf_counter() - age
-    except (OSError, ValueError, IndexError, AttributeError):
-        return time.perf_counter()
-
-
-def _reader(stream, events):
-    for text in stream:
-        events.put(("line", text.rstrip("\n")))
-    events.put(("line", None))  # end of input
-
-
-def stream(root, jobs, infile, out):
-    """The --stream mode (module docstring). Returns the exit code: 0 every figure drawn, 1 a
-    figure failed or the input ended without `end`, 2 a malformed line."""
-    t0 = time.perf_counter()
-    sched = Scheduler(jobs)
-    started = time.perf_counter()
-    threading.Thread(target=_reader, args=(infile, sched.events), daemon=True).start()
-    expected, done, failed = {}, 0, []
-    total = None  # fixed at the first `ready`: every `expect` comes before it
-    cpu_figures = 0.0
-    ended = False
-
-    def say(text):
-        print(text, file=out, flush=True)
-
-    try:
-        while not (ended and sched.idle):
-            what, payload = sched.events.get()
-            if what == "done":
-                sched.finished(payload)
-                task, _, (secs, cpu), err = payload
-                done += 1
-                cpu_figures += cpu
-                rel = os.path.relpath(os.path.join(task[1], task[0]), root)
-                if err and not os.path.isdir(root):  # the caller gave up and removed it: stop quietly
-                    sched.close(abort=True)
-                    sched = None
-                    return 1
-                if err:
-                    failed.append((task, err))
-                    print(f"ehs.plot: {rel}: failed:\n{err}", file=sys.stderr, flush=True)
-                say(f"  [{done:>2}/{total if total is not None else '?'}] {rel} ({secs:.2f} s, CPU {cpu:.2f} s)"
-                    + (" FAILED" if err else ""))
-                continue
-            if payload is None:
-                if not ended:  # the caller gave up: stop at once, draw nothing more
-                    sched.close(abort=True)
-                    sched = None
-                    return 1
-                continue
-            words = payload.split()
-            if words[:1] == ["expect"] and len(words) == 3:
-                expected[words[1]] = words[2]
-            elif words[:1] == ["ready"] and len(words) == 2 and not ended:
-                if total is None:
-                    total = sum(1 if c == "comparison" else len(kinds_for(c)) for c in expected.values())
-                    say(f"plotting {total} figures (png, pdf, svg) with {sched.jobs} worker process(es), "
-                        f"each as its run is written (Python started, imported matplotlib and "
-                        f"forked them in {started - _process_start():.2f} s)")
-                sched.add(tasks(os.path.join(root, words[1])))
-            elif words == ["end"]:
-                ended = True
-            else:
-                print(f"ehs.plot --stream: malformed line {payload!r} (expect REL CONTROLLER | ready REL | end)",
-                      file=sys.stderr, flush=True)
-                sched.close(abort=True)
-                sched = None
-                return 2
-    finally:
-        if sched is not None:
-            sched.close()
-    if total is None:
-        total = sum(1 if c == "comparison" else len(kinds_for(c)) for c in expected.values())
-    if done != total:
-        print(f"ehs.plot: {total} figures expected, {done} drawn", file=sys.stderr, flush=True)
-        failed.append(None)
-    say(f"plotted {done - len([f for f in failed if f])} of {total} figures in {time.perf_counter() - t0:.1f} s "
-        f"(CPU: {cpu_figures:.1f} s drawing and saving, {time.process_time():.1f} s importing and dispatching)")
-    return 1 if failed else 0
 
 
 def main(argv=None):
@@ -282,8 +151,6 @@ def main(argv=None):
     p.add_argument("--jobs", type=int, default=None, help="worker processes (default: min(2, CPUs))")
     p.add_argument("--only", choices=KINDS, help="only the run figures, or only the comparison figures")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
-    p.add_argument("--stream", action="store_true",
-                   help="draw directories as stdin announces them (what `ehs reproduce` does; docs/figures.md)")
     p.add_argument("--titles", action="store_true",
                    help="titles inside the figures (default: none; the captions go to captions.md beside them)")
     a = p.parse_args(argv)
@@ -292,14 +159,6 @@ def main(argv=None):
     if not os.path.isdir(a.dir):
         print(f"ehs.plot: {a.dir}: not a directory", file=sys.stderr)
         return 2
-    jobs = a.jobs or min(2, os.cpu_count() or 1)
-    if a.stream:
-        # Stopped by the caller (ehs starts this process in a process group of its own and, on
-        # Ctrl-C or SIGTERM, stops the group before it removes what was staged): die quietly.
-        # Set before the workers fork, so they inherit it.
-        signal.signal(signal.SIGINT, signal.SIG_DFL)
-        signal.signal(signal.SIGTERM, signal.SIG_DFL)
-        return stream(a.dir, jobs, sys.stdin, open(os.devnull, "w") if a.quiet else sys.stdout)
     todo = tasks(a.dir, a.only)
     n = len(todo)
     if n == 0:
@@ -308,20 +167,19 @@ def main(argv=None):
         print(f"ehs.plot: no trace.csv or comparison.json at or below {a.dir}", file=sys.stderr)
         return 2
     t0 = time.perf_counter()
-    if not a.quiet:
-        print(f"plotting {n} figures (png, pdf, svg) with {min(jobs, n)} worker process(es)", flush=True)
-
-    def progress(i, total, task, secs, err):
-        if err:
-            print(f"ehs.plot: {os.path.relpath(task[1], a.dir)}/{task[0]}: failed:\n{err}", file=sys.stderr, flush=True)
-        if a.quiet:
-            return
+    jobs = min(a.jobs or default_jobs(), n)
+    say = (lambda text: None) if a.quiet else (lambda text: print(text, flush=True))
+    say(f"plotting {n} figures (png, pdf, svg) with {jobs} worker process(es)")
+    failed, cpu_figures = 0, 0.0
+    for i, (task, _, (secs, cpu), err) in enumerate(drawn(todo, jobs), 1):
         kind, d, _ = task
         rel = os.path.relpath(d, a.dir)
-        print(f"  [{i:>2}/{total}] {kind if rel == '.' else os.path.join(rel, kind)} ({secs:.2f} s)"
-              + (" FAILED" if err else ""), flush=True)
-
-    _, failed = plot_tree(a.dir, jobs=jobs, progress=progress, only=a.only)
-    if not a.quiet:
-        print(f"plotted {n - len(failed)} of {n} figures in {time.perf_counter() - t0:.1f} s", flush=True)
+        rel = kind if rel == "." else os.path.join(rel, kind)
+        cpu_figures += cpu
+        if err:
+            failed += 1
+            print(f"ehs.plot: {rel}: failed:\n{err}", file=sys.stderr, flush=True)
+        say(f"  [{i:>2}/{n}] {rel} ({secs:.2f} s, CPU {cpu:.2f} s)" + (" FAILED" if err else ""))
+    say(f"plotted {n - failed} of {n} figures in {time.perf_counter() - t0:.1f} s (CPU: {cpu_figures:.1f} s "
+        f"drawing and saving, {time.process_time():.1f} s importing and dispatching)")
     return 1 if failed else 0
