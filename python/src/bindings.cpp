@@ -327,7 +327,7 @@ class PyController {
         for (std::size_t k = 0; k < nd; ++k) dp[k][i] = out.diagnostics[k];
       }
     }
-    if (!full) return std::move(currents);
+    if (!full) return currents;
     py::dict d;
     d["current_mA"] = currents;
     d["reference_m"] = reference;
@@ -337,7 +337,7 @@ class PyController {
     py::dict named;  // as step()'s: the output's k_d (0 when disabled) and the diagnostic k_d differ
     for (std::size_t k = 0; k < nd; ++k) named[py::str(std::string(info[k].name))] = diag[k];
     d["diagnostics"] = named;
-    return std::move(d);
+    return d;
   }
 
   /// The names, units and meanings of the controller's diagnostics.

@@ -45,9 +45,10 @@ TEST(RtCInput, VersionOneLayoutIsUnchanged) {
   EXPECT_EQ(offsetof(ehs_rt_input, setpoint_jerk_m_s3), offsetof(InputV1_0, setpoint_jerk_m_s3));
   EXPECT_EQ(offsetof(ehs_rt_input, enabled), offsetof(InputV1_0, enabled));
   EXPECT_TRUE((std::is_same_v<decltype(ehs_rt_input::enabled), int>));
-  // Still 1.0: nothing appended to the input through ABI 1.7 (an appended field raises the ABI
-  // version, ehs_rt.h; 1.4 added a function, 1.5 and 1.6 params fields, 1.7 changed a default).
-  if (EHS_RT_ABI_VERSION <= 0x00010007u) EXPECT_EQ(sizeof(ehs_rt_input), sizeof(InputV1_0));
+  // Still 1.0: nothing appended to the input through ABI 1.8 (1.4 added a function, 1.5 and 1.6
+  // params fields, 1.7 changed a default, 1.8 added a controller). A field appended to the input
+  // raises the ABI version (ehs_rt.h) and must update this test.
+  EXPECT_EQ(sizeof(ehs_rt_input), sizeof(InputV1_0));
   EXPECT_EQ(EHS_RT_INPUT_MIN_SIZE, offsetof(InputV1_0, load_pressure_Pa) + sizeof(double));
 }
 

@@ -101,7 +101,9 @@ TEST(RtRuntimeParams, ChangedControllerEqualsOneCreatedWithTheNewGains) {
   HgesoBacksteppingController changed(p1), created(p2), kept(p1);
   double max_diff_kept = 0.0;
   for (int k = 0; k < 1000; ++k) {
-    if (k == 150) ASSERT_TRUE(changed.prepare_params(p2).accepted());
+    if (k == 150) {
+      ASSERT_TRUE(changed.prepare_params(p2).accepted());
+    }
     const AxisInput in = sample_at(k, measured(k), k >= 200);
     AxisOutput oc, on, ok;
     changed.step(in, oc);
@@ -162,7 +164,9 @@ TEST(RtRuntimeParams, PidKpChangeMidRunEqualsOneCreatedWithTheNewGain) {
   int compared = 0;
   double max_diff_before = 0.0;
   for (int k = 0; k < 1000; ++k) {
-    if (k == 400) ASSERT_TRUE(changed.prepare_params(p2).accepted());
+    if (k == 400) {
+      ASSERT_TRUE(changed.prepare_params(p2).accepted());
+    }
     const AxisInput in = sample_at(k, 0.99 * measured(k) + 1e-4);
     AxisOutput oc, on;
     changed.step(in, oc);

@@ -257,8 +257,12 @@ TEST(SetpointShaper, TheFitsStartHandsOverToTheFitWithItsLag) {
     f.advance(u(t));
     const ReferenceSample r = f.sample();
     ASSERT_TRUE(std::isfinite(r.r) && std::isfinite(r.rd) && std::isfinite(r.rdd) && std::isfinite(r.rddd));
-    if (k < static_cast<int>(SetpointShaper::kFitSamples)) EXPECT_EQ(f.phase(), SetpointShaper::Phase::Shaping) << k;
-    if (k == static_cast<int>(SetpointShaper::kFitSamples)) EXPECT_EQ(f.phase(), SetpointShaper::Phase::Blending);
+    if (k < static_cast<int>(SetpointShaper::kFitSamples)) {
+      EXPECT_EQ(f.phase(), SetpointShaper::Phase::Shaping) << k;
+    }
+    if (k == static_cast<int>(SetpointShaper::kFitSamples)) {
+      EXPECT_EQ(f.phase(), SetpointShaper::Phase::Blending);
+    }
     if (handover < 0 && f.phase() == SetpointShaper::Phase::Fit) {
       handover = k;
       // No step at the hand-over: the setpoint's change over this sample is the stream's, within
