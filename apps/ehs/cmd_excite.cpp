@@ -22,11 +22,11 @@ namespace {
 // The settings as a flat JSON object, from their description.
 struct SettingsJson {
   nlohmann::ordered_json& out;
-  void number(double& x, const param::Info& i, const param::Range&) { out[i.name] = x; }
-  void integer(int& x, const param::Info& i, const param::Range&) { out[i.name] = x; }
-  void flag(bool& x, const param::Info& i) { out[i.name] = x; }
+  void number(const double& x, const param::Info& i, const param::Range&) { out[i.name] = x; }
+  void integer(const int& x, const param::Info& i, const param::Range&) { out[i.name] = x; }
+  void flag(const bool& x, const param::Info& i) { out[i.name] = x; }
   template <class E>
-  void choice(E& x, const param::Info& i, const param::Choices<E>& c) {
+  void choice(const E& x, const param::Info& i, const param::Choices<E>& c) {
     out[i.name] = c.name_of(x);
   }
 };
@@ -59,8 +59,7 @@ void add_excite_command(CLI::App& app, Runner& run) {
       }
       nlohmann::ordered_json settings = nlohmann::ordered_json::object();
       SettingsJson j{settings};
-      identify::ExcitationSettings copy = e;
-      copy.describe(j);
+      param::describe(e, j);
       settings["sample_time_s"] = s.axis.sample_time_s;
       settings["rows"] = r.log.size();
       const double kff = identify::ramp_feedforward_mA_per_m_per_s(s);

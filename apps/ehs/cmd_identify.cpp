@@ -108,7 +108,7 @@ void add_identify_command(CLI::App& app, Runner& run) {
   cmd->add_option("--out", opt->out, "output directory")->required();
   cmd->add_option("--set", opt->sets, "override a scenario key (repeatable)");
   FitOptionFlags flags{cmd};
-  opt->fit.describe(flags);
+  param::describe(opt->fit, flags);
   cmd->add_option("--sigmas", opt->sigmas, "half-width of the [montecarlo] box in standard errors")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 100.0));

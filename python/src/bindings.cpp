@@ -391,7 +391,7 @@ struct FitOptionsFromDict {
 identify::FitOptions fit_options_of(const py::dict& d) {
   identify::FitOptions o;
   FitOptionsFromDict r{&d, 0, {}};
-  o.describe(r);
+  param::describe(o, r);
   if (r.used != d.size()) {
     for (const auto& [k, v] : d) {
       const std::string key = py::str(k);

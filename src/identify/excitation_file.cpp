@@ -73,7 +73,7 @@ class Reader {
     std::vector<std::string> names;
     ExcitationSettings e;
     KeyNames nv{&names};
-    e.describe(nv);
+    param::describe(e, nv);
     const auto& [key, g] = *given_.begin();
     const auto near = scenario::nearest_name(key, names);
     throw scenario::ScenarioError(
@@ -131,7 +131,7 @@ ExcitationSettings parse_excitation(const std::string& text, const std::string& 
   }
   ExcitationSettings e;
   Reader r(std::move(given));
-  e.describe(r);
+  param::describe(e, r);
   r.leftovers();
   return e;
 }
@@ -169,7 +169,7 @@ std::string excitation_keys_markdown() {
   KeyRows rows;
   rows.out = "| key | unit | default | rule | meaning |\n|---|---|---|---|---|\n";
   ExcitationSettings e;
-  e.describe(rows);
+  param::describe(e, rows);
   return rows.out;
 }
 

@@ -237,7 +237,7 @@ std::string fit_options_markdown() {
   OptionRows rows;
   rows.out = "| option | ehs.identify | unit | default | rule | meaning |\n|---|---|---|---|---|---|\n";
   FitOptions o;
-  o.describe(rows);
+  param::describe(o, rows);
   return rows.out;
 }
 

@@ -40,7 +40,7 @@ template <class... R>
 int expect_own_sections(config::rows::List<R...>) {
   scenario::Scenario s;
   SectionAddresses a;
-  s.describe(a);
+  param::describe(s, a);
   int checked = 0;
   (expect_own_section<R>(s, a, checked), ...);
   return checked;

@@ -62,14 +62,14 @@ struct ObserverSection {
   double bandwidth_rad_s = 5000.0;
   rt::HgesoGains gains;
   bool use_gains = false;
-  template <class V>
-  void describe(V& v) {
-    v.number(bandwidth_rad_s,
+  template <class Self, class V>
+  static void describe(Self& self, V& v) {
+    v.number(self.bandwidth_rad_s,
              {"bandwidth_rad_s", "rad/s",
               "HGESO pole placement: all poles of the error dynamics at -bandwidth (continuous), at "
               "exp(-bandwidth Ts) (sampled); excludes observer.l1..l4, epsilon"},
              param::positive());
-    v.inline_fields(gains);
+    v.inline_fields(self.gains);
   }
   /// The continuous observer gains actually used.
   [[nodiscard]] rt::HgesoGains resolved() const {
@@ -90,13 +90,13 @@ struct ControllerSection {
   /// overestimates the input gain, which widens the tolerated valve-gain range upward (docs/design-tools.md).
   double input_gain_factor = 1.0;
   std::span<const std::string_view> type_names{controller_types()};  ///< the rule of `type` (not a key)
-  template <class V>
-  void describe(V& v) {
-    v.keyword(type, {"type", "-", "controller of the run: the paper's method or a baseline (docs/baselines.md)"},
-              param::Names{type_names});
-    v.inline_fields(gains);
-    rt::describe_sampled_law(v, kappa, law_lead_samples);
-    rt::describe_input_gain_factor(v, input_gain_factor);
+  template <class Self, class V>
+  static void describe(Self& self, V& v) {
+    v.keyword(self.type, {"type", "-", "controller of the run: the paper's method or a baseline (docs/baselines.md)"},
+              param::Names{self.type_names});
+    v.inline_fields(self.gains);
+    rt::describe_sampled_law(v, self.kappa, self.law_lead_samples);
+    rt::describe_input_gain_factor(v, self.input_gain_factor);
   }
 };
 
@@ -107,11 +107,11 @@ struct BacksteppingSection {
   double velocity_filter_rad_s = 0.0;  ///< 0 = the raw forward difference, as printed
   rt::PressureSource pressure = rt::PressureSource::Sensor;
   double observer_bandwidth_rad_s = 2000.0;  ///< its discrete HGESO (pressure = "observer")
-  template <class V>
-  void describe(V& v) {
+  template <class Self, class V>
+  static void describe(Self& self, V& v) {
     using namespace param;
-    v.inline_fields(gains);
-    rt::describe_backstepping_options(v, velocity_filter_rad_s, pressure, observer_bandwidth_rad_s);
+    v.inline_fields(self.gains);
+    rt::describe_backstepping_options(v, self.velocity_filter_rad_s, self.pressure, self.observer_bandwidth_rad_s);
   }
 };
 
@@ -126,16 +126,16 @@ struct ControllerConfig {
   rt::PidParams pid;
   rt::LadrcParams ladrc;
 
-  template <class V>
-  void describe(V& v) {
-    v.section(plant, {"plant", "-", "nominal plant, Table I (the controller and observer use it)"});
-    v.section(observer, {"observer", "-", "HGESO (38)"});
-    v.section(controller, {"controller", "-", "controller type and the gains of (55), (13)"});
-    v.section(reference, {"reference", "-", "desired position x1d(t)"});
-    v.section(axis, {"axis", "-", "settings every sampled controller of the axis shares"});
-    v.section(backstepping, {"backstepping", "-", "baseline (72), docs/baselines.md"});
-    v.section(pid, {"pid", "-", "baseline PID, docs/baselines.md"});
-    v.section(ladrc, {"ladrc", "-", "baseline linear ADRC, docs/baselines.md"});
+  template <class Self, class V>
+  static void describe(Self& self, V& v) {
+    v.section(self.plant, {"plant", "-", "nominal plant, Table I (the controller and observer use it)"});
+    v.section(self.observer, {"observer", "-", "HGESO (38)"});
+    v.section(self.controller, {"controller", "-", "controller type and the gains of (55), (13)"});
+    v.section(self.reference, {"reference", "-", "desired position x1d(t)"});
+    v.section(self.axis, {"axis", "-", "settings every sampled controller of the axis shares"});
+    v.section(self.backstepping, {"backstepping", "-", "baseline (72), docs/baselines.md"});
+    v.section(self.pid, {"pid", "-", "baseline PID, docs/baselines.md"});
+    v.section(self.ladrc, {"ladrc", "-", "baseline linear ADRC, docs/baselines.md"});
   }
 };
 

@@ -152,15 +152,15 @@ struct OwnSections<List<R...>> {
     return std::get<T>(items);
   }
   /// v.section(...) of each own section (called from the holder's describe()).
-  template <class V>
-  void describe(V& v) {
-    walk(v, std::index_sequence_for<R...>{});
+  template <class Self, class V>
+  static void describe(Self& self, V& v) {
+    walk(self, v, std::index_sequence_for<R...>{});
   }
 
  private:
-  template <class V, std::size_t... I>
-  void walk(V& v, std::index_sequence<I...>) {
-    (walk_one<std::tuple_element_t<I, std::tuple<R...>>>(v, std::get<I>(items)), ...);
+  template <class Self, class V, std::size_t... I>
+  static void walk(Self& self, V& v, std::index_sequence<I...>) {
+    (walk_one<std::tuple_element_t<I, std::tuple<R...>>>(v, std::get<I>(self.items)), ...);
   }
   template <class X, class V, class T>
   static void walk_one(V& v, T& section) {

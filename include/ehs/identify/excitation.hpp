@@ -60,10 +60,10 @@ struct ExcitationSettings {
   double ramp_hold_s = 0.3;
   double ramp_position_gain_mA_per_m = 3000.0;
 
-  template <class V>
-  void describe(V& v) {
+  template <class Self, class V>
+  static void describe(Self& self, V& v) {
     using namespace param;
-    v.choice(signal,
+    v.choice(self.signal,
              {"signal", "-",
               "excitation on the valve current: exponential chirp, Schroeder multisine, PRBS, or constant-velocity "
               "ramps of the set point (the friction curve)"},
@@ -71,44 +71,44 @@ struct ExcitationSettings {
                                         {"multisine", ExcitationSignal::Multisine},
                                         {"prbs", ExcitationSignal::Prbs},
                                         {"velocity_ramps", ExcitationSignal::VelocityRamps}}});
-    v.number(amplitude_mA,
+    v.number(self.amplitude_mA,
              {"amplitude_mA", "mA", "peak current of the excitation (about 5-30 % of the rated current)"},
              positive());
-    v.number(f_start_Hz, {"f_start_Hz", "Hz", "lowest frequency of the band"}, positive("< f_end_Hz"));
-    v.number(f_end_Hz,
+    v.number(self.f_start_Hz, {"f_start_Hz", "Hz", "lowest frequency of the band"}, positive("< f_end_Hz"));
+    v.number(self.f_end_Hz,
              {"f_end_Hz", "Hz",
               "highest frequency of the band (up to about 0.7 of the hydraulic natural frequency)"},
              positive("> f_start_Hz, < half the sample rate"));
-    v.integer(tones, {"tones", "-", "number of tones of the multisine"}, closed(1, 1000));
-    v.number(duration_s, {"duration_s", "s", "length of the experiment (velocity_ramps: set by the plateaus, not used)"},
+    v.integer(self.tones, {"tones", "-", "number of tones of the multisine"}, closed(1, 1000));
+    v.number(self.duration_s, {"duration_s", "s", "length of the experiment (velocity_ramps: set by the plateaus, not used)"},
              half_open(0.0, 3600.0));
-    v.number(fade_s, {"fade_s", "s", "the excitation's amplitude rises linearly from 0 over this time"},
+    v.number(self.fade_s, {"fade_s", "s", "the excitation's amplitude rises linearly from 0 over this time"},
              non_negative());
-    v.number(position_gain_mA_per_m,
+    v.number(self.position_gain_mA_per_m,
              {"position_gain_mA_per_m", "mA/m",
               "gain K_p of the slow proportional position loop that keeps the piston in the stroke"},
              non_negative());
-    v.number(setpoint_m, {"setpoint_m", "m", "set point of the position loop"}, finite("inside the stroke"));
-    v.flag(log_pressure, {"log_pressure", "-", "the log has the load pressure (through sensors.pressure)"});
-    v.number(prbs_clock_s,
+    v.number(self.setpoint_m, {"setpoint_m", "m", "set point of the position loop"}, finite("inside the stroke"));
+    v.flag(self.log_pressure, {"log_pressure", "-", "the log has the load pressure (through sensors.pressure)"});
+    v.number(self.prbs_clock_s,
              {"prbs_clock_s", "s", "prbs: clock period of the shift register (flat band up to about 0.44 / clock)"},
              positive(">= the sample time"));
-    v.integer(prbs_register_bits,
+    v.integer(self.prbs_register_bits,
               {"prbs_register_bits", "-", "prbs: register length n (maximal length: period 2^n - 1 clocks)"},
               closed(2, 24));
-    v.integer(prbs_seed, {"prbs_seed", "-", "prbs: initial register state (the sequence's seed)"},
+    v.integer(self.prbs_seed, {"prbs_seed", "-", "prbs: initial register state (the sequence's seed)"},
               closed(1, 16777215, "< 2^prbs_register_bits"));
-    v.number(ramp_speed_min_m_per_s,
+    v.number(self.ramp_speed_min_m_per_s,
              {"ramp_speed_min_m_per_s", "m/s", "velocity_ramps: slowest plateau"}, positive("< ramp_speed_max_m_per_s"));
-    v.number(ramp_speed_max_m_per_s,
+    v.number(self.ramp_speed_max_m_per_s,
              {"ramp_speed_max_m_per_s", "m/s", "velocity_ramps: fastest plateau"}, positive());
-    v.integer(ramp_plateaus, {"ramp_plateaus", "-", "velocity_ramps: number of speeds (log-spaced), each both ways"},
+    v.integer(self.ramp_plateaus, {"ramp_plateaus", "-", "velocity_ramps: number of speeds (log-spaced), each both ways"},
               closed(2, 100));
-    v.number(ramp_travel_m,
+    v.number(self.ramp_travel_m,
              {"ramp_travel_m", "m", "velocity_ramps: each ramp runs from setpoint - travel to setpoint + travel"},
              positive("|setpoint| + travel inside half the stroke"));
-    v.number(ramp_hold_s, {"ramp_hold_s", "s", "velocity_ramps: hold at each end of a ramp"}, non_negative());
-    v.number(ramp_position_gain_mA_per_m,
+    v.number(self.ramp_hold_s, {"ramp_hold_s", "s", "velocity_ramps: hold at each end of a ramp"}, non_negative());
+    v.number(self.ramp_position_gain_mA_per_m,
              {"ramp_position_gain_mA_per_m", "mA/m", "velocity_ramps: gain of the position loop that tracks the ramps"},
              positive());
   }

@@ -140,26 +140,26 @@ struct FitOptions {
   bool equation_error_start = true;     ///< false: start from the nominal groups
   double validation_fraction = 0.0;     ///< share of the log (its end) held out of the fit, for validation
 
-  template <class V>
-  void describe(V& v) {
+  template <class Self, class V>
+  static void describe(Self& self, V& v) {
     using namespace param;
-    v.number(segment_s, {"segment_s", "s", "multiple-shooting segment length (also the validation's free-run horizon)"},
+    v.number(self.segment_s, {"segment_s", "s", "multiple-shooting segment length (also the validation's free-run horizon)"},
              closed(0.05, 5.0));
-    v.number(huber_delta, {"huber_delta", "-", "Huber threshold in noise levels of the residual"}, positive());
-    v.number(max_step_omega, {"max_step_omega", "-", "RK4 sub-step h with omega_n h <= this"}, half_open(0.0, 1.0));
-    v.integer(max_iterations, {"max_iterations", "-", "Levenberg-Marquardt iterations per pass"}, closed(1, 1000));
-    v.number(bound_factor, {"bound_factor", "-", "log groups are bounded to [start / f, start * f]"},
+    v.number(self.huber_delta, {"huber_delta", "-", "Huber threshold in noise levels of the residual"}, positive());
+    v.number(self.max_step_omega, {"max_step_omega", "-", "RK4 sub-step h with omega_n h <= this"}, half_open(0.0, 1.0));
+    v.integer(self.max_iterations, {"max_iterations", "-", "Levenberg-Marquardt iterations per pass"}, closed(1, 1000));
+    v.number(self.bound_factor, {"bound_factor", "-", "log groups are bounded to [start / f, start * f]"},
              greater_than(1.0));
-    v.number(max_relative_std_error,
+    v.number(self.max_relative_std_error,
              {"max_relative_std_error", "-",
               "a group with a larger relative standard error is refused as not identified"},
              positive());
-    v.integer(savgol_half_width,
+    v.integer(self.savgol_half_width,
               {"savgol_half_width", "-", "half window of the equation error's Savitzky-Golay filter [samples]"},
               closed(2, 200));
-    v.flag(equation_error_start,
+    v.flag(self.equation_error_start,
            {"equation_error_start", "-", "try the equation error's starting values beside the nominal ones"});
-    v.number(validation_fraction,
+    v.number(self.validation_fraction,
              {"validation_fraction", "-",
               "share of the log's rows, at its end, held out of the fit and used only to validate it (0: none)"},
              closed(0.0, 0.5, "the held-out part at least segment_s long"));

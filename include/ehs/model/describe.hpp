@@ -3,8 +3,8 @@
 //
 //   struct FrictionParams {
 //     double fc_N = 51.3;
-//     template <class V> void describe(V& v) {
-//       v.number(fc_N, {"fc", "N", "Coulomb friction f_c of (33)"}, param::non_negative());
+//     template <class Self, class V> static void describe(Self& self, V& v) {
+//       v.number(self.fc_N, {"fc", "N", "Coulomb friction f_c of (33)"}, param::non_negative());
 //     }
 //   };
 //
@@ -14,6 +14,8 @@
 // key is the path of nested names (section names joined by '.'), so a refusal names the key
 // without any rewriting of messages.
 //
+// Self is the struct or a const one (param::describe(obj, v) calls it): a visitor that only reads
+// takes const references (number(const double&, ...)) and walks a const object.
 // A visitor V provides (every call is optional for a struct; a visitor implements those it meets):
 //   v.number(double&, Info, Range)              real setting with its rule
 //   v.integer(Int&, Info, Range)                 integer setting (int, std::int64_t)
@@ -206,11 +208,19 @@ enum class TextRule {
   return true;
 }
 
-/// Calls obj.describe(v) on a const object too: describing does not change anything, the
-/// visitor decides whether it writes.
+/// Describes obj to v: T::describe(obj, v). A describe() is a static template over the object's
+/// constness (`template <class Self, class V> static void describe(Self& self, V& v)`), so a
+/// visitor that only reads walks a const object and gets const references, and one that writes
+/// needs a non-const object. (A struct with a plain member `describe(V&)` is described too,
+/// non-const only.)
 template <class T, class V>
-void describe(const T& obj, V& v) {
-  const_cast<T&>(obj).describe(v);
+void describe(T& obj, V& v) {
+  using Plain = std::remove_const_t<T>;
+  if constexpr (requires { Plain::describe(obj, v); }) {
+    Plain::describe(obj, v);
+  } else {
+    obj.describe(v);
+  }
 }
 
 /// Joins a key prefix ("" or "plant.") and a name.
@@ -286,22 +296,26 @@ namespace ehs::param {
 /// Calls f(info, x) for every real (double) field at the top level of obj and of its inlined
 /// fields, in description order (sections are not entered). For per-parameter operations such
 /// as the uncertainty of every plant parameter.
+/// (f gets a const double& for a const obj.)
 template <class F>
 class NumberWalker {
  public:
   explicit NumberWalker(F& f) : f_(f) {}
-  void number(double& x, const Info& i, const Range&) { f_(i, x); }
+  template <class D>
+  void number(D& x, const Info& i, const Range&) {
+    f_(i, x);
+  }
   template <class Int>
-  void integer(Int&, const Info&, const Range&) {}
-  void flag(bool&, const Info&) {}
+  void integer(const Int&, const Info&, const Range&) {}
+  void flag(const bool&, const Info&) {}
   template <class E>
-  void choice(E&, const Info&, const Choices<E>&) {}
-  void text(std::string&, const Info&, TextRule) {}
-  void keyword(std::string&, const Info&, const Names&) {}
+  void choice(const E&, const Info&, const Choices<E>&) {}
+  void text(const std::string&, const Info&, TextRule) {}
+  void keyword(const std::string&, const Info&, const Names&) {}
   template <class Sub>
   void section(Sub&, const Info&) {}
   template <class Sub>
-  void inline_fields(Sub& sub) { sub.describe(*this); }
+  void inline_fields(Sub& sub) { describe(sub, *this); }
 
  private:
   F& f_;
@@ -309,7 +323,7 @@ class NumberWalker {
 template <class T, class F>
 void for_each_number(T& obj, F f) {
   NumberWalker<F> w(f);
-  obj.describe(w);
+  describe(obj, w);
 }
 
 }  // namespace ehs::param

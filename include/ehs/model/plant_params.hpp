@@ -43,27 +43,27 @@ struct PlantParams {
   static constexpr double kMinBetaE_Pa = 1e7, kMaxBetaE_Pa = 1e10;
   static constexpr double kMinKv_m_per_mA = 1e-7, kMaxKv_m_per_mA = 1e-3;
 
-  template <class V>
-  void describe(V& v) {
+  template <class Self, class V>
+  static void describe(Self& self, V& v) {
     using namespace param;
-    v.number(m_kg, {"m", "kg", "piston + load mass"}, positive());
-    v.number(k_N_per_m, {"k", "N/m", "load spring"}, non_negative());
-    v.number(b_Ns_per_m, {"b", "N s/m", "viscous damping"}, non_negative());
-    v.number(Cd, {"Cd", "-", "discharge coefficient"}, positive());
-    v.number(Ap_m2, {"Ap", "m^2", "piston area"},
+    v.number(self.m_kg, {"m", "kg", "piston + load mass"}, positive());
+    v.number(self.k_N_per_m, {"k", "N/m", "load spring"}, non_negative());
+    v.number(self.b_Ns_per_m, {"b", "N s/m", "viscous damping"}, non_negative());
+    v.number(self.Cd, {"Cd", "-", "discharge coefficient"}, positive());
+    v.number(self.Ap_m2, {"Ap", "m^2", "piston area"},
              closed(kMinAp_m2, kMaxAp_m2, "1 mm^2 to 1 m^2: an area written in cm^2 or mm^2 is a unit slip"));
-    v.number(beta_e_Pa, {"beta_e", "Pa", "effective bulk modulus"},
+    v.number(self.beta_e_Pa, {"beta_e", "Pa", "effective bulk modulus"},
              closed(kMinBetaE_Pa, kMaxBetaE_Pa, "0.01 to 10 GPa: a modulus written in bar, MPa or GPa is a unit slip"));
-    v.number(Vt_m3, {"Vt", "m^3", "total actuator volume"}, positive());
-    v.number(Cil_m5_per_Ns, {"Cil", "m^5/(N s)", "internal leakage"}, non_negative());
-    v.number(Cel_m5_per_Ns, {"Cel", "m^5/(N s)", "external leakage"}, non_negative());
-    v.number(w_m, {"w", "m", "spool area gradient"}, positive());
-    v.number(rho_kg_per_m3, {"rho", "kg/m^3", "oil density"}, positive());
-    v.number(kv_m_per_mA, {"kv", "m/mA", "torque-motor gain"},
+    v.number(self.Vt_m3, {"Vt", "m^3", "total actuator volume"}, positive());
+    v.number(self.Cil_m5_per_Ns, {"Cil", "m^5/(N s)", "internal leakage"}, non_negative());
+    v.number(self.Cel_m5_per_Ns, {"Cel", "m^5/(N s)", "external leakage"}, non_negative());
+    v.number(self.w_m, {"w", "m", "spool area gradient"}, positive());
+    v.number(self.rho_kg_per_m3, {"rho", "kg/m^3", "oil density"}, positive());
+    v.number(self.kv_m_per_mA, {"kv", "m/mA", "torque-motor gain"},
              closed(kMinKv_m_per_mA, kMaxKv_m_per_mA, "0.1 um/mA to 1 mm/mA: a gain written in mm/mA or um/mA is a unit slip"));
-    v.number(Ps_Pa, {"Ps", "Pa", "supply pressure"},
+    v.number(self.Ps_Pa, {"Ps", "Pa", "supply pressure"},
              closed(kMinPs_Pa, kMaxPs_Pa, "1 to 1000 bar: a pressure written in bar or MPa is a unit slip"));
-    v.number(area_ratio,
+    v.number(self.area_ratio,
              {"area_ratio", "-",
               "annulus-to-bore area ratio A_B / A_A: 1 double rod (the paper's (6)), 0.5-0.7 a typical single rod "
               "(then Ap is the bore area, P_L = p_A - area_ratio p_B, Vt the equivalent volume; docs/fidelity.md)"},

@@ -83,19 +83,19 @@ struct AxisSettings {
   double fault_decay_s = 0.02;     ///< fault policy: decay time constant of the held current [s]
   int reinit_after_faults = 20;    ///< fault policy: re-initialise after more consecutive faults
 
-  template <class V>
-  void describe(V& v) {
+  template <class Self, class V>
+  static void describe(Self& self, V& v) {
     using namespace param;
-    v.number(sample_time_s, {"sample_time_s", "s", "controller sample time Ts (sampled mode)"},
+    v.number(self.sample_time_s, {"sample_time_s", "s", "controller sample time Ts (sampled mode)"},
              closed(kMinSampleTime_s, kMaxSampleTime_s, "<= sim.duration_s"));
-    v.number(stroke_m, {"stroke_m", "m",
+    v.number(self.stroke_m, {"stroke_m", "m",
                         "stroke: a sample with |y| beyond it is a fault; the simulation stops when |x1| exceeds it "
                         "(the rig: +-0.043 m)"},
              positive());
-    v.number(rated_current_mA, {"rated_current_mA", "mA", "the controller's command saturation"}, positive());
-    v.number(fault_decay_s, {"fault_decay_s", "s", "fault policy: decay time constant of the held current"},
+    v.number(self.rated_current_mA, {"rated_current_mA", "mA", "the controller's command saturation"}, positive());
+    v.number(self.fault_decay_s, {"fault_decay_s", "s", "fault policy: decay time constant of the held current"},
              positive());
-    v.integer(reinit_after_faults,
+    v.integer(self.reinit_after_faults,
               {"reinit_after_faults", "-", "fault policy: re-initialise the observer after more consecutive faults than this"},
               at_least(0.0));
   }
@@ -134,23 +134,28 @@ struct AxisInput {
   /// (tools/gen_c_abi.cpp; a new field goes at the end). The rules are what a host must give;
   /// step() does not run param::check: it checks the sample itself and answers a broken rule with
   /// its status (header comment). Any non-finite value of an optional field counts as not given.
+  template <class Self, class V>
+  static void describe(Self& self, V& v) {
+    using namespace param;
+    v.number(self.time_s, {"time_s", "s", "sample time stamp; one that is not finite or does not increase: time_not_advancing"},
+             finite());
+    v.number(self.position_m, {"position_m", "m", "measured piston position y; beyond +-stroke_m: out_of_stroke"},
+             finite("else non_finite_position"));
+    v.number(self.load_pressure_Pa, {"load_pressure_Pa", "Pa", "measured load pressure x3 (used by (72) with a sensor)"},
+             finite_or_nan("NaN = not measured"));
+    v.number(self.setpoint_m, {"setpoint_m", "m", "streamed setpoint x1d"}, finite_or_nan("NaN = the built-in reference"));
+    v.number(self.setpoint_velocity_m_s, {"setpoint_velocity_m_s", "m/s", "its first derivative"},
+             finite_or_nan("NaN = from the fit or the shaper"));
+    v.number(self.setpoint_acceleration_m_s2, {"setpoint_acceleration_m_s2", "m/s^2", "its second derivative"},
+             finite_or_nan("NaN = from the fit or the shaper"));
+    v.number(self.setpoint_jerk_m_s3, {"setpoint_jerk_m_s3", "m/s^3", "its third derivative"},
+             finite_or_nan("NaN = from the fit or the shaper"));
+    v.flag(self.enabled, {"enabled", "-", "false (0): 0 mA and status disabled, the observer keeps tracking"});
+  }
+  /// describe(*this, v), for the walks that spell in.describe(v) (the C ABI's, src/rt/c_abi/).
   template <class V>
   void describe(V& v) {
-    using namespace param;
-    v.number(time_s, {"time_s", "s", "sample time stamp; one that is not finite or does not increase: time_not_advancing"},
-             finite());
-    v.number(position_m, {"position_m", "m", "measured piston position y; beyond +-stroke_m: out_of_stroke"},
-             finite("else non_finite_position"));
-    v.number(load_pressure_Pa, {"load_pressure_Pa", "Pa", "measured load pressure x3 (used by (72) with a sensor)"},
-             finite_or_nan("NaN = not measured"));
-    v.number(setpoint_m, {"setpoint_m", "m", "streamed setpoint x1d"}, finite_or_nan("NaN = the built-in reference"));
-    v.number(setpoint_velocity_m_s, {"setpoint_velocity_m_s", "m/s", "its first derivative"},
-             finite_or_nan("NaN = from the fit or the shaper"));
-    v.number(setpoint_acceleration_m_s2, {"setpoint_acceleration_m_s2", "m/s^2", "its second derivative"},
-             finite_or_nan("NaN = from the fit or the shaper"));
-    v.number(setpoint_jerk_m_s3, {"setpoint_jerk_m_s3", "m/s^3", "its third derivative"},
-             finite_or_nan("NaN = from the fit or the shaper"));
-    v.flag(enabled, {"enabled", "-", "false (0): 0 mA and status disabled, the observer keeps tracking"});
+    describe(*this, v);
   }
 };
 

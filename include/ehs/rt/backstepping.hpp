@@ -41,18 +41,18 @@ struct BacksteppingGains {
   double kd_max_rad_s = std::numeric_limits<double>::infinity();  ///< bound on k_d (sampled loops)
   double dhat_max_m_s3 = std::numeric_limits<double>::infinity();  ///< bound on |d_hat| in (13), (15)
 
-  template <class V>
-  void describe(V& vis) {
+  template <class Self, class V>
+  static void describe(Self& self, V& vis) {
     using namespace param;
-    vis.number(k1, {"k1", "1/s", "backstepping gain k1 of (55)"}, positive());
-    vis.number(k2, {"k2", "1/s", "backstepping gain k2 of (55)"}, positive());
-    vis.number(k3, {"k3", "1/s", "backstepping gain k3 of (55) (Table I's \"k4 = 350\", docs/paper-deviations.md item 1)"},
+    vis.number(self.k1, {"k1", "1/s", "backstepping gain k1 of (55)"}, positive());
+    vis.number(self.k2, {"k2", "1/s", "backstepping gain k2 of (55)"}, positive());
+    vis.number(self.k3, {"k3", "1/s", "backstepping gain k3 of (55) (Table I's \"k4 = 350\", docs/paper-deviations.md item 1)"},
                positive());
-    vis.number(k4, {"k4", "s^2/m", "nonlinear gain factor of (13); 0 disables the nonlinear gain"}, non_negative());
-    vis.number(v, {"v", "m^2/s^6", "v of (13)"}, positive());
-    vis.number(kd_max_rad_s, {"kd_max_rad_s", "rad/s", "upper bound on k_d of (13); unbounded in continuous time"},
+    vis.number(self.k4, {"k4", "s^2/m", "nonlinear gain factor of (13); 0 disables the nonlinear gain"}, non_negative());
+    vis.number(self.v, {"v", "m^2/s^6", "v of (13)"}, positive());
+    vis.number(self.kd_max_rad_s, {"kd_max_rad_s", "rad/s", "upper bound on k_d of (13); unbounded in continuous time"},
                non_negative_or_inf());
-    vis.number(dhat_max_m_s3,
+    vis.number(self.dhat_max_m_s3,
                {"dhat_max_m_s3", "m/s^3",
                 "bound on the disturbance estimate |d_hat| that (15) compensates and (13) uses (limits a transient of "
                 "the observer, e.g. after a fault); 0 = no compensation"},

@@ -61,14 +61,14 @@ struct ConventionalBacksteppingGains {
   double k3b = 120.0;   ///< [1/s]
   double load_force_N = 1000.0;  ///< F_L in x3d (the paper: 1000 N)
 
-  template <class V>
-  void describe(V& v) {
+  template <class Self, class V>
+  static void describe(Self& self, V& v) {
     using namespace param;
-    v.number(k0b, {"k0b", "1/s", "integral gain of (72) (printed: 10)"}, non_negative());
-    v.number(k1b, {"k1b", "1/s", "gain k1b of (72) (printed: 1300)"}, positive());
-    v.number(k2b, {"k2b", "1/s", "gain k2b of (72) (printed: 6000)"}, positive());
-    v.number(k3b, {"k3b", "1/s", "gain k3b of (72) (printed: 120)"}, positive());
-    v.number(load_force_N, {"load_force_N", "N", "the load F_L that (72) compensates (a4 F_L)"}, finite());
+    v.number(self.k0b, {"k0b", "1/s", "integral gain of (72) (printed: 10)"}, non_negative());
+    v.number(self.k1b, {"k1b", "1/s", "gain k1b of (72) (printed: 1300)"}, positive());
+    v.number(self.k2b, {"k2b", "1/s", "gain k2b of (72) (printed: 6000)"}, positive());
+    v.number(self.k3b, {"k3b", "1/s", "gain k3b of (72) (printed: 120)"}, positive());
+    v.number(self.load_force_N, {"load_force_N", "N", "the load F_L that (72) compensates (a4 F_L)"}, finite());
   }
   [[nodiscard]] std::string validate(std::string_view prefix = {}) const { return param::check(*this, prefix); }
 };

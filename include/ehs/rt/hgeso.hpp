@@ -30,14 +30,14 @@ struct HgesoGains {
   [[nodiscard]] static HgesoGains from_bandwidth(double bandwidth_rad_s, double epsilon = 0.1) noexcept;
   /// The injection gains L_i = l_i / eps^i of (38).
   [[nodiscard]] std::array<double, 4> injection() const noexcept;
-  template <class V>
-  void describe(V& v) {
+  template <class Self, class V>
+  static void describe(Self& self, V& v) {
     using namespace param;
-    v.number(l[0], {"l1", "-", "HGESO gain l1 of (38); L1 = l1 / epsilon"}, finite());
-    v.number(l[1], {"l2", "-", "HGESO gain l2 of (38); L2 = l2 / epsilon^2"}, finite());
-    v.number(l[2], {"l3", "-", "HGESO gain l3 of (38); L3 = l3 / epsilon^3"}, finite());
-    v.number(l[3], {"l4", "-", "HGESO gain l4 of (38); L4 = l4 / epsilon^4"}, finite());
-    v.number(epsilon, {"epsilon", "-", "HGESO epsilon of (38)"}, positive());
+    v.number(self.l[0], {"l1", "-", "HGESO gain l1 of (38); L1 = l1 / epsilon"}, finite());
+    v.number(self.l[1], {"l2", "-", "HGESO gain l2 of (38); L2 = l2 / epsilon^2"}, finite());
+    v.number(self.l[2], {"l3", "-", "HGESO gain l3 of (38); L3 = l3 / epsilon^3"}, finite());
+    v.number(self.l[3], {"l4", "-", "HGESO gain l4 of (38); L4 = l4 / epsilon^4"}, finite());
+    v.number(self.epsilon, {"epsilon", "-", "HGESO epsilon of (38)"}, positive());
   }
   /// Empty if valid; else the first problem naming prefix + the field, e.g.
   /// "observer.l1..l4: A_eta is not Hurwitz (eigenvalue(s) with real part >= 0: 1.59e+03+0i) ...".

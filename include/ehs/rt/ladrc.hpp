@@ -50,17 +50,17 @@ struct LadrcParams {
   bool reference_feedforward = true;     ///< use r', .., r^(n) of the reference
 
   /// Everything but the sample time (which comes from the axis settings).
-  template <class V>
-  void describe(V& v) {
+  template <class Self, class V>
+  static void describe(Self& self, V& v) {
     using namespace param;
-    v.integer(order, {"order", "-", "order n of linear ADRC (ESO of order n + 1)"}, closed(1, 3));
-    v.number(controller_bandwidth_rad_s, {"controller_bandwidth_rad_s", "rad/s", "controller bandwidth omega_c"},
+    v.integer(self.order, {"order", "-", "order n of linear ADRC (ESO of order n + 1)"}, closed(1, 3));
+    v.number(self.controller_bandwidth_rad_s, {"controller_bandwidth_rad_s", "rad/s", "controller bandwidth omega_c"},
              positive());
-    v.number(observer_bandwidth_rad_s, {"observer_bandwidth_rad_s", "rad/s",
+    v.number(self.observer_bandwidth_rad_s, {"observer_bandwidth_rad_s", "rad/s",
                                         "ESO bandwidth omega_o (discrete poles at exp(-omega_o Ts))"}, positive());
-    v.number(b0, {"b0", "m/s^n per mA", "input gain b0 of the ESO; <= 0 takes K_q w_h^(n-1) of the nominal plant"},
+    v.number(self.b0, {"b0", "m/s^n per mA", "input gain b0 of the ESO; <= 0 takes K_q w_h^(n-1) of the nominal plant"},
              finite("<= 0: model default"));
-    v.flag(reference_feedforward, {"reference_feedforward", "-", "use the reference derivatives r', .., r^(n)"});
+    v.flag(self.reference_feedforward, {"reference_feedforward", "-", "use the reference derivatives r', .., r^(n)"});
   }
   /// Empty if valid; else the first problem naming prefix + the field, the rule and the value.
   [[nodiscard]] std::string validate(std::string_view prefix = {}) const;

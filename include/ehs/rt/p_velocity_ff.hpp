@@ -29,13 +29,13 @@ struct PVelocityFfParams {
   double velocity_feedforward = 1.0;   ///< kff on dx1d/dt [-]; 1 = the reference velocity
   bool flow_gain_at_load = false;      ///< use the measured load pressure in the flow gain
 
-  template <class V>
-  void describe(V& v) {
+  template <class Self, class V>
+  static void describe(Self& self, V& v) {
     using namespace param;
-    v.number(kp_1_s, {"kp_1_s", "1/s", "position loop gain: commanded velocity per position error"}, positive());
-    v.number(velocity_feedforward, {"velocity_feedforward", "-", "feedforward of the reference velocity dx1d/dt (1 = all)"},
+    v.number(self.kp_1_s, {"kp_1_s", "1/s", "position loop gain: commanded velocity per position error"}, positive());
+    v.number(self.velocity_feedforward, {"velocity_feedforward", "-", "feedforward of the reference velocity dx1d/dt (1 = all)"},
              closed(0.0, 2.0));
-    v.flag(flow_gain_at_load, {"flow_gain_at_load", "-",
+    v.flag(self.flow_gain_at_load, {"flow_gain_at_load", "-",
                                "compensate the flow gain for the measured load pressure (sensors.pressure; without a "
                                "finite sample: the no-load gain)"});
   }

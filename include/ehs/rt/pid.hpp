@@ -43,21 +43,21 @@ struct PidParams {
   double tracking_time_s = 0.05;     ///< Tt of back-calculation [s] (Astrom: sqrt(Ti Td) or ~Ti)
 
   /// The gains and filter (the sample time and output limits come from the axis settings).
-  template <class V>
-  void describe(V& v) {
+  template <class Self, class V>
+  static void describe(Self& self, V& v) {
     using namespace param;
-    v.number(kp, {"kp", "mA/m", "PID proportional gain"}, non_negative());
-    v.number(ki, {"ki", "mA/(m s)", "PID integral gain"}, non_negative());
-    v.number(kd, {"kd", "mA s/m", "PID derivative gain (on the measurement)"}, non_negative());
-    v.number(derivative_filter_s, {"derivative_filter_s", "s", "time constant Tf of the derivative filter"},
+    v.number(self.kp, {"kp", "mA/m", "PID proportional gain"}, non_negative());
+    v.number(self.ki, {"ki", "mA/(m s)", "PID integral gain"}, non_negative());
+    v.number(self.kd, {"kd", "mA s/m", "PID derivative gain (on the measurement)"}, non_negative());
+    v.number(self.derivative_filter_s, {"derivative_filter_s", "s", "time constant Tf of the derivative filter"},
              non_negative());
-    v.number(velocity_feedforward, {"velocity_feedforward", "mA/(m/s)", "feedforward gain on dx1d/dt (0 = plain PID)"},
+    v.number(self.velocity_feedforward, {"velocity_feedforward", "mA/(m/s)", "feedforward gain on dx1d/dt (0 = plain PID)"},
              finite());
-    v.choice(anti_windup, {"anti_windup", "-", "anti-windup at the output limits +-axis.rated_current_mA"},
+    v.choice(self.anti_windup, {"anti_windup", "-", "anti-windup at the output limits +-axis.rated_current_mA"},
              Choices<AntiWindup>{{{"back_calculation", AntiWindup::BackCalculation},
                                   {"conditional", AntiWindup::ConditionalIntegration},
                                   {"none", AntiWindup::None}}});
-    v.number(tracking_time_s, {"tracking_time_s", "s", "tracking time constant Tt of back-calculation"}, positive());
+    v.number(self.tracking_time_s, {"tracking_time_s", "s", "tracking time constant Tt of back-calculation"}, positive());
   }
   /// Empty if valid; else the first problem naming prefix + the field, the rule and the value.
   [[nodiscard]] std::string validate(std::string_view prefix = {}) const;

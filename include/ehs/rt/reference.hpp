@@ -54,25 +54,25 @@ struct ReferenceParams {
   /// Smooth start over [0, smooth_start_s] (header comment); 0 = off (the plain reference).
   double smooth_start_s = 0.0;
 
-  template <class V>
-  void describe(V& v) {
+  template <class Self, class V>
+  static void describe(Self& self, V& v) {
     using namespace param;
-    v.choice(kind, {"type", "-", "desired position x1d(t)"},
+    v.choice(self.kind, {"type", "-", "desired position x1d(t)"},
              Choices<ReferenceKind>{{{"sine", ReferenceKind::Sine}, {"step", ReferenceKind::SmoothedStep}}});
-    v.number(amplitude_m, {"amplitude_m", "m", "sine amplitude, or step height"}, finite());
-    v.number(frequency_Hz, {"frequency_Hz", "Hz", "sine frequency (0.02 sin(pi t): 0.5 Hz)"}, non_negative());
-    v.number(phase_rad, {"phase_rad", "rad", "sine phase"}, finite());
-    v.number(offset_m, {"offset_m", "m", "sine offset, or step start value"}, finite());
-    v.number(step_time_s, {"step_time_s", "s", "time of the step"}, non_negative());
-    v.number(filter_bandwidth_rad_s, {"filter_bandwidth_rad_s", "rad/s",
+    v.number(self.amplitude_m, {"amplitude_m", "m", "sine amplitude, or step height"}, finite());
+    v.number(self.frequency_Hz, {"frequency_Hz", "Hz", "sine frequency (0.02 sin(pi t): 0.5 Hz)"}, non_negative());
+    v.number(self.phase_rad, {"phase_rad", "rad", "sine phase"}, finite());
+    v.number(self.offset_m, {"offset_m", "m", "sine offset, or step start value"}, finite());
+    v.number(self.step_time_s, {"step_time_s", "s", "time of the step"}, non_negative());
+    v.number(self.filter_bandwidth_rad_s, {"filter_bandwidth_rad_s", "rad/s",
                                       "bandwidth of the 4th-order critically damped step prefilter"}, positive());
-    v.number(shaper_bandwidth_rad_s, {"shaper_bandwidth_rad_s", "rad/s",
+    v.number(self.shaper_bandwidth_rad_s, {"shaper_bandwidth_rad_s", "rad/s",
                                       "derivatives of a streamed position setpoint: inf = a cubic fit over the last 8 "
                                       "samples (no lag on a smooth stream); finite = the bandwidth w of the shaper "
                                       "w^4/(s+w)^4 (ramp lag 4/w; for a stepwise or noisy stream)"},
              param::Range{0.0, std::numeric_limits<double>::infinity(), false, true, true,
                           "inf = the cubic fit, docs/realtime-core.md"});
-    v.number(smooth_start_s, {"smooth_start_s", "s",
+    v.number(self.smooth_start_s, {"smooth_start_s", "s",
                               "smooth start: x1d - offset is faded in over [0, smooth_start_s] by a C3 smoothstep, "
                               "so x1d starts at rest (0 = off)"},
              non_negative());

@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <type_traits>
 
 #include "ehs/config/controller_config.hpp"
 #include "ehs/config/controller_rows.hpp"
@@ -48,22 +49,23 @@ class ScenarioError : public std::runtime_error {
 enum class SimMode { Continuous, Sampled };
 
 /// The scenario.* keys. They are Scenario::name and Scenario::description (read everywhere);
-/// this view describes them as one section.
+/// this view describes them as one section (Str: std::string, or const std::string for a const Scenario).
+template <class Str>
 struct ScenarioInfo {
-  std::string& name;
-  std::string& description;
-  template <class V>
-  void describe(V& v) {
-    v.text(name, {"name", "-", "short name of the run, used in file and directory names"}, param::TextRule::FileName);
-    v.text(description, {"description", "-", "one line on what the scenario shows"}, param::TextRule::Any);
+  Str& name;
+  Str& description;
+  template <class Self, class V>
+  static void describe(Self& self, V& v) {
+    v.text(self.name, {"name", "-", "short name of the run, used in file and directory names"}, param::TextRule::FileName);
+    v.text(self.description, {"description", "-", "one line on what the scenario shows"}, param::TextRule::Any);
   }
 };
 
 struct CompareSettings {
   std::string controllers;  ///< empty: not a comparison
-  template <class V>
-  void describe(V& v) {
-    v.text(controllers,
+  template <class Self, class V>
+  static void describe(Self& self, V& v) {
+    v.text(self.controllers,
            {"controllers", "-",
             "comma-separated controller.type names; if set, `ehs reproduce` compares them on this scenario (the "
             "default of `ehs compare --controllers`)"},
@@ -85,43 +87,43 @@ struct SimSettings {
   bool computation_delay = false;
   int delay_samples = 0;
   std::int64_t seed = 1;
-  template <class V>
-  void describe(V& v) {
+  template <class Self, class V>
+  static void describe(Self& self, V& v) {
     using namespace param;
-    v.choice(mode, {"mode", "-", "continuous-time loop (the paper's simulations) or sampled-data loop"},
+    v.choice(self.mode, {"mode", "-", "continuous-time loop (the paper's simulations) or sampled-data loop"},
              Choices<SimMode>{{{"continuous", SimMode::Continuous}, {"sampled", SimMode::Sampled}}});
-    v.inline_fields(run);
-    v.choice(sampled_integrator, {"sampled_integrator", "-", "sampled mode: embedded RK pair between samples (odeint)"},
+    v.inline_fields(self.run);
+    v.choice(self.sampled_integrator, {"sampled_integrator", "-", "sampled mode: embedded RK pair between samples (odeint)"},
              Choices<sim::SampledIntegrator>{{{"fehlberg78", sim::SampledIntegrator::Fehlberg78},
                                               {"dopri5", sim::SampledIntegrator::Dopri5}}});
-    v.flag(computation_delay,
+    v.flag(self.computation_delay,
            {"computation_delay", "-", "sampled mode: apply the command computed at sample k at k+1 (one-sample delay)"});
-    v.integer(delay_samples,
+    v.integer(self.delay_samples,
               {"delay_samples", "-",
                "sampled mode: further whole samples between the controller and the valve (a fieldbus cycle), after "
                "computation_delay"},
               closed(0, sim::kMaxDelaySamples));
-    v.integer(seed, {"seed", "-", "seed of every random draw (sensor noise); same seed, same run"}, at_least(0.0));
+    v.integer(self.seed, {"seed", "-", "seed of every random draw (sensor noise); same seed, same run"}, at_least(0.0));
   }
 };
 
 struct SensorSettings {
   sim::PositionSensorParams position;
   sim::PressureSensorParams pressure;
-  template <class V>
-  void describe(V& v) {
-    v.section(position, {"position", "-", "position sensor (sampled mode)"});
-    v.section(pressure, {"pressure", "-", "load-pressure sensor (sampled mode)"});
+  template <class Self, class V>
+  static void describe(Self& self, V& v) {
+    v.section(self.position, {"position", "-", "position sensor (sampled mode)"});
+    v.section(self.pressure, {"pressure", "-", "load-pressure sensor (sampled mode)"});
   }
 };
 
 struct ActuatorSettings {
   sim::ValveDriveParams drive;
   sim::SpoolParams spool;
-  template <class V>
-  void describe(V& v) {
-    v.inline_fields(drive);
-    v.section(spool, {"spool", "-", "servo-valve spool dynamics (sampled mode)"});
+  template <class Self, class V>
+  static void describe(Self& self, V& v) {
+    v.inline_fields(self.drive);
+    v.section(self.spool, {"spool", "-", "servo-valve spool dynamics (sampled mode)"});
   }
 };
 
@@ -160,27 +162,28 @@ struct Scenario {
     return own_sections.get<T>();
   }
 
-  template <class V>
-  void describe(V& v) {
-    ScenarioInfo info{name, description};
+  template <class Self, class V>
+  static void describe(Self& self, V& v) {
+    ScenarioInfo<std::conditional_t<std::is_const_v<Self>, const std::string, std::string>> info{self.name,
+                                                                                               self.description};
     v.section(info, {"scenario", "-", "what the run is"});
-    v.section(compare, {"compare", "-", "comparison of controllers on this scenario"});
-    v.section(plant, {"plant", "-", "nominal plant, Table I (the controller and observer use it)"});
-    v.section(uncertainty, {"uncertainty", "-", "relative deviations of the simulated plant from the nominal one"});
-    v.section(friction, {"friction", "-", "friction (33) of the simulated plant"});
-    v.section(load, {"load", "-", "load force F_L(t) on the simulated plant"});
-    v.section(true_plant, {"true_plant", "-", "the simulated plant's model: (6) or the two-chamber cylinder (docs/fidelity.md)"});
-    v.section(observer, {"observer", "-", "HGESO (38)"});
-    v.section(controller, {"controller", "-", "controller type and the gains of (55), (13)"});
-    v.section(reference, {"reference", "-", "desired position x1d(t)"});
-    v.section(axis, {"axis", "-", "settings every sampled controller of the axis shares"});
-    v.section(sim, {"sim", "-", "simulation"});
-    v.section(sensors, {"sensors", "-", "sensor models (sampled mode)"});
-    v.section(actuator, {"actuator", "-", "valve drive and spool (sampled mode)"});
-    v.section(backstepping, {"backstepping", "-", "baseline (72), docs/baselines.md"});
-    v.section(pid, {"pid", "-", "baseline PID, docs/baselines.md"});
-    v.section(ladrc, {"ladrc", "-", "baseline linear ADRC, docs/baselines.md"});
-    own_sections.describe(v);
+    v.section(self.compare, {"compare", "-", "comparison of controllers on this scenario"});
+    v.section(self.plant, {"plant", "-", "nominal plant, Table I (the controller and observer use it)"});
+    v.section(self.uncertainty, {"uncertainty", "-", "relative deviations of the simulated plant from the nominal one"});
+    v.section(self.friction, {"friction", "-", "friction (33) of the simulated plant"});
+    v.section(self.load, {"load", "-", "load force F_L(t) on the simulated plant"});
+    v.section(self.true_plant, {"true_plant", "-", "the simulated plant's model: (6) or the two-chamber cylinder (docs/fidelity.md)"});
+    v.section(self.observer, {"observer", "-", "HGESO (38)"});
+    v.section(self.controller, {"controller", "-", "controller type and the gains of (55), (13)"});
+    v.section(self.reference, {"reference", "-", "desired position x1d(t)"});
+    v.section(self.axis, {"axis", "-", "settings every sampled controller of the axis shares"});
+    v.section(self.sim, {"sim", "-", "simulation"});
+    v.section(self.sensors, {"sensors", "-", "sensor models (sampled mode)"});
+    v.section(self.actuator, {"actuator", "-", "valve drive and spool (sampled mode)"});
+    v.section(self.backstepping, {"backstepping", "-", "baseline (72), docs/baselines.md"});
+    v.section(self.pid, {"pid", "-", "baseline PID, docs/baselines.md"});
+    v.section(self.ladrc, {"ladrc", "-", "baseline linear ADRC, docs/baselines.md"});
+    param::describe(self.own_sections, v);
   }
 
   /// Empty if every setting is valid, alone and together; else the first problem, naming the

@@ -35,24 +35,24 @@ struct CvodeSettings {
   bool stability_limit_detection = true;      ///< CVODE's STALD (CVodeSetStabLimDet)
   CvodeLinearSolver linear_solver = CvodeLinearSolver::EigenLu;
 
-  template <class V>
-  void describe(V& v) {
+  template <class Self, class V>
+  static void describe(Self& self, V& v) {
     using namespace param;
-    v.integer(max_order, {"max_order", "-", "highest BDF order"}, closed(1.0, 5.0));
-    v.number(max_step_s, {"max_step_s", "s", "bound on CVODE's internal step (0 = none)"}, non_negative());
-    v.number(initial_step_s, {"initial_step_s", "s", "CVODE's first step (0 = estimated by CVODE)"}, non_negative());
-    v.integer(max_nonlinear_iterations, {"max_nonlinear_iterations", "-", "Newton iterations per step"},
+    v.integer(self.max_order, {"max_order", "-", "highest BDF order"}, closed(1.0, 5.0));
+    v.number(self.max_step_s, {"max_step_s", "s", "bound on CVODE's internal step (0 = none)"}, non_negative());
+    v.number(self.initial_step_s, {"initial_step_s", "s", "CVODE's first step (0 = estimated by CVODE)"}, non_negative());
+    v.integer(self.max_nonlinear_iterations, {"max_nonlinear_iterations", "-", "Newton iterations per step"},
               closed(1.0, 1000.0));
-    v.integer(jacobian_every_steps,
+    v.integer(self.jacobian_every_steps,
               {"jacobian_every_steps", "-", "re-evaluate the difference-quotient Jacobian at least this often"},
               closed(1.0, 1e9));
-    v.integer(setup_every_steps, {"setup_every_steps", "-", "re-factor the Newton matrix at least this often"},
+    v.integer(self.setup_every_steps, {"setup_every_steps", "-", "re-factor the Newton matrix at least this often"},
               closed(1.0, 1e9));
-    v.flag(stability_limit_detection,
+    v.flag(self.stability_limit_detection,
            {"stability_limit_detection", "-",
             "CVODE's BDF stability limit detection: lower the order where the step is bounded by stability, not "
             "accuracy"});
-    v.choice(linear_solver,
+    v.choice(self.linear_solver,
              {"linear_solver", "-",
               "solver of the Newton systems: eigen_lu (Eigen's LU, fixed-size) or sundials_dense (SUNLinSol_Dense)"},
              Choices<CvodeLinearSolver>{{{"eigen_lu", CvodeLinearSolver::EigenLu},
@@ -81,34 +81,34 @@ struct ContinuousSimParams {
   std::int64_t max_trace_rows = 1'000'000;
 
   /// The settings a scenario gives (stroke_m comes from the axis settings).
-  template <class V>
-  void describe(V& v) {
+  template <class Self, class V>
+  static void describe(Self& self, V& v) {
     using namespace param;
-    v.number(duration_s, {"duration_s", "s", "simulated time"}, positive());
-    v.number(rel_tol, {"rel_tol", "-", "relative tolerance of the error-controlled integration"}, open(0.0, 1.0));
-    v.number(abs_tol, {"abs_tol", "-", "absolute tolerance on the scaled state (docs/continuous-simulation.md)"},
+    v.number(self.duration_s, {"duration_s", "s", "simulated time"}, positive());
+    v.number(self.rel_tol, {"rel_tol", "-", "relative tolerance of the error-controlled integration"}, open(0.0, 1.0));
+    v.number(self.abs_tol, {"abs_tol", "-", "absolute tolerance on the scaled state (docs/continuous-simulation.md)"},
              positive());
-    v.number(output_interval_s, {"output_interval_s", "s",
+    v.number(self.output_interval_s, {"output_interval_s", "s",
                                  "interval between rows of trace.csv (sampled mode: a whole multiple of "
                                  "axis.sample_time_s; the metrics always use every sample)"},
              positive("<= duration_s"));
-    v.choice(integrator, {"integrator", "-",
+    v.choice(self.integrator, {"integrator", "-",
                           "continuous mode: dopri5 (explicit RK, odeint) or cvode_bdf (implicit BDF, SUNDIALS CVODE); "
                           "docs/continuous-simulation.md"},
              Choices<ContinuousIntegrator>{{{"dopri5", ContinuousIntegrator::Dopri5},
                                             {"cvode_bdf", ContinuousIntegrator::CvodeBdf}}});
-    v.number(max_steps_per_s, {"max_steps_per_s", "1/s",
+    v.number(self.max_steps_per_s, {"max_steps_per_s", "1/s",
                                "step budget: the run stops (exit 3) after more than this many integrator steps "
                                "(accepted and rejected) per simulated second, plus 1000"},
              positive());
-    v.number(max_wall_time_s, {"max_wall_time_s", "s",
+    v.number(self.max_wall_time_s, {"max_wall_time_s", "s",
                                "wall-time budget: the run stops (exit 3) when its integration takes longer than this"},
              {0.0, std::numeric_limits<double>::infinity(), false, true, true, ""});
-    v.integer(max_trace_rows, {"max_trace_rows", "-",
+    v.integer(self.max_trace_rows, {"max_trace_rows", "-",
                                "trace budget: a run with more output rows (sampled mode: samples) than this is "
                                "refused before it starts"},
               closed(1.0, 1e8));
-    v.section(cvode, {"cvode", "-",
+    v.section(self.cvode, {"cvode", "-",
                       "CVODE's settings (continuous mode, integrator = cvode_bdf), docs/continuous-simulation.md"});
   }
   /// Empty if valid; else the first problem naming prefix + the field, the rule and the value.

@@ -39,14 +39,14 @@ struct PositionSensorParams {
   double noise_std_m = 0.0;    ///< standard deviation of the additive noise [m]; 0 = none
   double filter_Hz = 0.0;      ///< first-order low-pass of the sensor electronics [Hz]; 0 = none
 
-  template <class V>
-  void describe(V& v) {
+  template <class Self, class V>
+  static void describe(Self& self, V& v) {
     using namespace param;
-    v.integer(adc_bits, {"adc_bits", "bit", "position ADC resolution"}, closed(0, kMaxConverterBits, "0 = ideal"));
-    v.number(adc_min_m, {"adc_min_m", "m", "lower end of the position ADC range"}, finite("< adc_max_m"));
-    v.number(adc_max_m, {"adc_max_m", "m", "upper end of the position ADC range"}, finite("> adc_min_m"));
-    v.number(noise_std_m, {"noise_std_m", "m", "std of additive Gaussian position noise"}, non_negative());
-    v.number(filter_Hz,
+    v.integer(self.adc_bits, {"adc_bits", "bit", "position ADC resolution"}, closed(0, kMaxConverterBits, "0 = ideal"));
+    v.number(self.adc_min_m, {"adc_min_m", "m", "lower end of the position ADC range"}, finite("< adc_max_m"));
+    v.number(self.adc_max_m, {"adc_max_m", "m", "upper end of the position ADC range"}, finite("> adc_min_m"));
+    v.number(self.noise_std_m, {"noise_std_m", "m", "std of additive Gaussian position noise"}, non_negative());
+    v.number(self.filter_Hz,
              {"filter_Hz", "Hz",
               "corner of a first-order low-pass in the sensor electronics (e.g. an LVDT demodulator), before the "
               "ADC, discretised at the sample time (exact pole, unit DC gain); sampled mode"},
@@ -64,12 +64,12 @@ struct PressureSensorParams {
   double noise_std_Pa = 0.0;   ///< standard deviation of the additive noise [Pa]; 0 = none
   int adc_bits = 0;            ///< resolution over [-P_s, P_s]; 0 = ideal
 
-  template <class V>
-  void describe(V& v) {
+  template <class Self, class V>
+  static void describe(Self& self, V& v) {
     using namespace param;
-    v.flag(enabled, {"enabled", "-", "a load-pressure sensor is fitted (else the controller gets NaN)"});
-    v.number(noise_std_Pa, {"noise_std_Pa", "Pa", "std of additive Gaussian pressure noise"}, non_negative());
-    v.integer(adc_bits, {"adc_bits", "bit", "pressure ADC resolution over +-P_s"},
+    v.flag(self.enabled, {"enabled", "-", "a load-pressure sensor is fitted (else the controller gets NaN)"});
+    v.number(self.noise_std_Pa, {"noise_std_Pa", "Pa", "std of additive Gaussian pressure noise"}, non_negative());
+    v.integer(self.adc_bits, {"adc_bits", "bit", "pressure ADC resolution over +-P_s"},
               closed(0, kMaxConverterBits, "0 = ideal"));
   }
   [[nodiscard]] std::string validate(std::string_view prefix = {}) const { return param::check(*this, prefix); }
@@ -82,12 +82,12 @@ struct ValveDriveParams {
   double dac_range_mA = 50.0;      ///< DAC full scale [mA]
   double rated_current_mA = 0.0;   ///< amplifier saturation [mA]; 0 = none
 
-  template <class V>
-  void describe(V& v) {
+  template <class Self, class V>
+  static void describe(Self& self, V& v) {
     using namespace param;
-    v.integer(dac_bits, {"dac_bits", "bit", "current DAC resolution"}, closed(0, kMaxConverterBits, "0 = ideal"));
-    v.number(dac_range_mA, {"dac_range_mA", "mA", "DAC full scale +-range"}, positive());
-    v.number(rated_current_mA, {"rated_current_mA", "mA", "amplifier saturation of the valve current"},
+    v.integer(self.dac_bits, {"dac_bits", "bit", "current DAC resolution"}, closed(0, kMaxConverterBits, "0 = ideal"));
+    v.number(self.dac_range_mA, {"dac_range_mA", "mA", "DAC full scale +-range"}, positive());
+    v.number(self.rated_current_mA, {"rated_current_mA", "mA", "amplifier saturation of the valve current"},
              non_negative("0 = none"));
   }
   [[nodiscard]] std::string validate(std::string_view prefix = {}) const { return param::check(*this, prefix); }
@@ -104,13 +104,13 @@ struct SpoolParams {
   double damping = 0.7;         ///< zeta, order 2 only [-]
 
   /// Every field is checked whatever the order: a NaN is never a sensible setting.
-  template <class V>
-  void describe(V& v) {
+  template <class Self, class V>
+  static void describe(Self& self, V& v) {
     using namespace param;
-    v.integer(order, {"order", "-", "servo-valve spool dynamics: 0 ideal (1), 1st or 2nd order"}, closed(0, 2));
-    v.number(bandwidth_Hz, {"bandwidth_Hz", "Hz", "spool corner (order 1) or natural (order 2) frequency"},
+    v.integer(self.order, {"order", "-", "servo-valve spool dynamics: 0 ideal (1), 1st or 2nd order"}, closed(0, 2));
+    v.number(self.bandwidth_Hz, {"bandwidth_Hz", "Hz", "spool corner (order 1) or natural (order 2) frequency"},
              positive());
-    v.number(damping, {"damping", "-", "spool damping ratio (order 2)"}, positive());
+    v.number(self.damping, {"damping", "-", "spool damping ratio (order 2)"}, positive());
   }
   [[nodiscard]] std::string validate(std::string_view prefix = {}) const { return param::check(*this, prefix); }
 };

@@ -33,15 +33,15 @@ struct FrictionParams {
   double cs_m_per_s = 0.07;
   double tanh_slope_s_per_m = 1.0;
 
-  template <class V>
-  void describe(V& v) {
+  template <class Self, class V>
+  static void describe(Self& self, V& v) {
     using namespace param;
-    v.number(fv_Ns_per_m, {"fv", "N s/m", "viscous friction coefficient f_v of (33)"}, non_negative());
-    v.number(fc_N, {"fc", "N", "Coulomb friction f_c of (33)"}, non_negative());
-    v.number(fs_N, {"fs", "N", "static friction f_s of (33)"}, non_negative());
-    v.number(cs_m_per_s, {"cs", "m/s", "Stribeck velocity c_s of (33) (exponent squared: docs/paper-deviations.md item 3)"},
+    v.number(self.fv_Ns_per_m, {"fv", "N s/m", "viscous friction coefficient f_v of (33)"}, non_negative());
+    v.number(self.fc_N, {"fc", "N", "Coulomb friction f_c of (33)"}, non_negative());
+    v.number(self.fs_N, {"fs", "N", "static friction f_s of (33)"}, non_negative());
+    v.number(self.cs_m_per_s, {"cs", "m/s", "Stribeck velocity c_s of (33) (exponent squared: docs/paper-deviations.md item 3)"},
              positive());
-    v.number(tanh_slope_s_per_m, {"tanh_slope", "s/m", "slope of tanh(slope * v) in (33); the paper prints 1"},
+    v.number(self.tanh_slope_s_per_m, {"tanh_slope", "s/m", "slope of tanh(slope * v) in (33); the paper prints 1"},
              non_negative());
   }
   [[nodiscard]] std::string validate(std::string_view prefix = {}) const { return param::check(*this, prefix); }
@@ -64,15 +64,15 @@ struct LoadParams {
   double amplitude_N = 0.0;
   double frequency_Hz = 0.0;
 
-  template <class V>
-  void describe(V& v) {
+  template <class Self, class V>
+  static void describe(Self& self, V& v) {
     using namespace param;
-    v.choice(kind, {"type", "-", "load force profile F_L(t)"},
+    v.choice(self.kind, {"type", "-", "load force profile F_L(t)"},
              Choices<LoadKind>{{{"constant", LoadKind::Constant}, {"step", LoadKind::Step}, {"sine", LoadKind::Sine}}});
-    v.number(value_N, {"value_N", "N", "constant value, step height, or sine mean of F_L"}, finite());
-    v.number(step_time_s, {"step_time_s", "s", "time of the load step (load.type = \"step\")"}, non_negative());
-    v.number(amplitude_N, {"amplitude_N", "N", "sine amplitude (load.type = \"sine\")"}, finite());
-    v.number(frequency_Hz, {"frequency_Hz", "Hz", "sine frequency (load.type = \"sine\")"}, non_negative());
+    v.number(self.value_N, {"value_N", "N", "constant value, step height, or sine mean of F_L"}, finite());
+    v.number(self.step_time_s, {"step_time_s", "s", "time of the load step (load.type = \"step\")"}, non_negative());
+    v.number(self.amplitude_N, {"amplitude_N", "N", "sine amplitude (load.type = \"sine\")"}, finite());
+    v.number(self.frequency_Hz, {"frequency_Hz", "Hz", "sine frequency (load.type = \"sine\")"}, non_negative());
   }
   [[nodiscard]] std::string validate(std::string_view prefix = {}) const { return param::check(*this, prefix); }
 };
@@ -87,9 +87,9 @@ struct Uncertainty {
   model::PlantParams rel{0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
 
   /// One relative deviation per plant parameter, named like it (uncertainty.m, ...), > -1.
-  template <class V>
-  void describe(V& v) {
-    param::for_each_number(rel, [&v](const param::Info& i, double& x) {
+  template <class Self, class V>
+  static void describe(Self& self, V& v) {
+    param::for_each_number(self.rel, [&v](const param::Info& i, auto& x) {
       const std::string doc = "relative deviation of the simulated plant's " + std::string(i.name) +
                               " (" + std::string(i.doc) + "): true = nominal * (1 + value)";
       v.number(x, {i.name, "-", doc}, param::greater_than(-1.0));

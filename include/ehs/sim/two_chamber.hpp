@@ -71,23 +71,23 @@ struct CylinderParams {
   ChamberVolumes volumes = ChamberVolumes::Stroke;
   double external_leakage_share = 0.0;  ///< share of C_el leaking from each chamber to tank, C_e = share C_el
 
-  template <class V>
-  void describe(V& v) {
+  template <class Self, class V>
+  static void describe(Self& self, V& v) {
     using namespace param;
-    v.number(stroke_m, {"stroke_m", "m", "cylinder stroke L: the piston moves in [-L/2, L/2]; end stops beyond"},
+    v.number(self.stroke_m, {"stroke_m", "m", "cylinder stroke L: the piston moves in [-L/2, L/2]; end stops beyond"},
              positive());
-    v.number(dead_volume_A_m3,
+    v.number(self.dead_volume_A_m3,
              {"dead_volume_A_m3", "m^3", "dead volume of chamber A (cylinder end, ports; the hose apart)"},
              detail::non_negative_or_nan("NaN = derived: equal dead volumes with V_A + V_B = plant V_t at mid-stroke"));
-    v.number(dead_volume_B_m3, {"dead_volume_B_m3", "m^3", "dead volume of chamber B (the hose apart)"},
+    v.number(self.dead_volume_B_m3, {"dead_volume_B_m3", "m^3", "dead volume of chamber B (the hose apart)"},
              detail::non_negative_or_nan("NaN = derived, as dead_volume_A_m3"));
-    v.number(hose_volume_A_m3, {"hose_volume_A_m3", "m^3", "volume of the hose or pipe between valve port A and chamber A"},
+    v.number(self.hose_volume_A_m3, {"hose_volume_A_m3", "m^3", "volume of the hose or pipe between valve port A and chamber A"},
              non_negative());
-    v.number(hose_volume_B_m3, {"hose_volume_B_m3", "m^3", "volume of the hose or pipe between valve port B and chamber B"},
+    v.number(self.hose_volume_B_m3, {"hose_volume_B_m3", "m^3", "volume of the hose or pipe between valve port B and chamber B"},
              non_negative());
-    v.choice(volumes, {"chamber_volumes", "-", "chamber volumes vary with the piston (stroke) or are frozen at mid-stroke (the assumption of (6))"},
+    v.choice(self.volumes, {"chamber_volumes", "-", "chamber volumes vary with the piston (stroke) or are frozen at mid-stroke (the assumption of (6))"},
              Choices<ChamberVolumes>{{{"stroke", ChamberVolumes::Stroke}, {"mid_stroke", ChamberVolumes::MidStroke}}});
-    v.number(external_leakage_share,
+    v.number(self.external_leakage_share,
              {"external_leakage_share", "-",
               "C_e = share * plant.Cel leaks from each chamber to tank; the rest, C_i = Cil + (1 - share) Cel / 2, "
               "crosses the piston (0: the P_L leakage of (6) exactly)"},
@@ -108,28 +108,28 @@ struct ServoValveParams {
   double null_leakage_m3_per_s = 0.0;  ///< P -> T flow at null, at supply pressure
   double transition_Pa = 0.0;          ///< p_cr of (F2); 0 = turbulent down to zero drop
 
-  template <class V>
-  void describe(V& v) {
+  template <class Self, class V>
+  static void describe(Self& self, V& v) {
     using namespace param;
-    v.choice(sizing, {"sizing", "-", "edge flow gain: the paper's C_d w k_v (plant.*) or a datasheet's rated flow"},
+    v.choice(self.sizing, {"sizing", "-", "edge flow gain: the paper's C_d w k_v (plant.*) or a datasheet's rated flow"},
              Choices<ValveSizing>{{{"paper", ValveSizing::Paper}, {"datasheet", ValveSizing::Datasheet}}});
-    v.number(rated_current_mA, {"rated_current_mA", "mA", "current of the rated (full) opening s = 1"}, positive());
-    v.number(rated_flow_m3_per_s,
+    v.number(self.rated_current_mA, {"rated_current_mA", "mA", "current of the rated (full) opening s = 1"}, positive());
+    v.number(self.rated_flow_m3_per_s,
              {"rated_flow_m3_per_s", "m^3/s", "sizing = datasheet: rated flow per edge at rated_drop_Pa and rated current"},
              positive());
-    v.number(rated_drop_Pa, {"rated_drop_Pa", "Pa", "sizing = datasheet: pressure drop per edge of the rated flow"},
+    v.number(self.rated_drop_Pa, {"rated_drop_Pa", "Pa", "sizing = datasheet: pressure drop per edge of the rated flow"},
              positive());
-    v.number(opening_limit, {"opening_limit", "-", "spool stroke as a fraction of the rated opening (flow saturation)"},
+    v.number(self.opening_limit, {"opening_limit", "-", "spool stroke as a fraction of the rated opening (flow saturation)"},
              Range{0.0, std::numeric_limits<double>::infinity(), false, true, true, "inf = none"});
-    v.number(lap_PA, {"lap_PA", "-", "lap of edge P->A, fraction of the rated opening (> 0 overlap, < 0 underlap)"},
+    v.number(self.lap_PA, {"lap_PA", "-", "lap of edge P->A, fraction of the rated opening (> 0 overlap, < 0 underlap)"},
              closed(-0.5, 0.5));
-    v.number(lap_BT, {"lap_BT", "-", "lap of edge B->T (as lap_PA)"}, closed(-0.5, 0.5));
-    v.number(lap_PB, {"lap_PB", "-", "lap of edge P->B (as lap_PA)"}, closed(-0.5, 0.5));
-    v.number(lap_AT, {"lap_AT", "-", "lap of edge A->T (as lap_PA)"}, closed(-0.5, 0.5));
-    v.number(null_leakage_m3_per_s,
+    v.number(self.lap_BT, {"lap_BT", "-", "lap of edge B->T (as lap_PA)"}, closed(-0.5, 0.5));
+    v.number(self.lap_PB, {"lap_PB", "-", "lap of edge P->B (as lap_PA)"}, closed(-0.5, 0.5));
+    v.number(self.lap_AT, {"lap_AT", "-", "lap of edge A->T (as lap_PA)"}, closed(-0.5, 0.5));
+    v.number(self.null_leakage_m3_per_s,
              {"null_leakage_m3_per_s", "m^3/s", "P->T leakage flow at null (ports blocked at half supply), at plant.Ps"},
              non_negative());
-    v.number(transition_Pa, {"transition_Pa", "Pa", "laminar transition p_cr of the edge flow (F2); 0 = none"},
+    v.number(self.transition_Pa, {"transition_Pa", "Pa", "laminar transition p_cr of the edge flow (F2); 0 = none"},
              non_negative());
   }
   [[nodiscard]] std::string validate(std::string_view prefix = {}) const { return param::check(*this, prefix); }
@@ -145,21 +145,21 @@ struct FluidParams {
   double relief_Pa = std::numeric_limits<double>::infinity();     ///< cracking pressure of the chamber relief valves
   double relief_gain_m3_per_s_Pa = 1e-10;  ///< relief flow per Pa above the cracking pressure
 
-  template <class V>
-  void describe(V& v) {
+  template <class Self, class V>
+  static void describe(Self& self, V& v) {
     using namespace param;
-    v.number(air_fraction, {"air_fraction", "-", "entrained air: volume fraction at atmospheric pressure (0.005 = 0.5 %)"},
+    v.number(self.air_fraction, {"air_fraction", "-", "entrained air: volume fraction at atmospheric pressure (0.005 = 0.5 %)"},
              closed(0.0, 0.2));
-    v.number(atmospheric_Pa, {"atmospheric_Pa", "Pa", "absolute pressure of the tank (pressures are gauge)"}, positive());
-    v.number(beta_hose_Pa, {"beta_hose_Pa", "Pa", "effective bulk modulus of the hose walls (F6)"},
+    v.number(self.atmospheric_Pa, {"atmospheric_Pa", "Pa", "absolute pressure of the tank (pressures are gauge)"}, positive());
+    v.number(self.beta_hose_Pa, {"beta_hose_Pa", "Pa", "effective bulk modulus of the hose walls (F6)"},
              Range{0.0, std::numeric_limits<double>::infinity(), false, true, true, "inf = rigid"});
-    v.number(beta_wall_Pa, {"beta_wall_Pa", "Pa", "effective bulk modulus of the cylinder walls (F6)"},
+    v.number(self.beta_wall_Pa, {"beta_wall_Pa", "Pa", "effective bulk modulus of the cylinder walls (F6)"},
              Range{0.0, std::numeric_limits<double>::infinity(), false, true, true, "inf = rigid"});
-    v.number(cavitation_Pa, {"cavitation_Pa", "Pa", "cavitation floor (gauge): no chamber pressure falls below it"},
+    v.number(self.cavitation_Pa, {"cavitation_Pa", "Pa", "cavitation floor (gauge): no chamber pressure falls below it"},
              finite("> -atmospheric_Pa"));
-    v.number(relief_Pa, {"relief_Pa", "Pa", "cracking pressure of the chamber relief valves (to tank)"},
+    v.number(self.relief_Pa, {"relief_Pa", "Pa", "cracking pressure of the chamber relief valves (to tank)"},
              Range{0.0, std::numeric_limits<double>::infinity(), false, true, true, "inf = none"});
-    v.number(relief_gain_m3_per_s_Pa, {"relief_gain_m3_per_s_Pa", "m^3/(s Pa)", "relief flow per Pa above relief_Pa"},
+    v.number(self.relief_gain_m3_per_s_Pa, {"relief_gain_m3_per_s_Pa", "m^3/(s Pa)", "relief flow per Pa above relief_Pa"},
              positive());
   }
   [[nodiscard]] std::string validate(std::string_view prefix = {}) const;
@@ -170,11 +170,11 @@ struct EndStopParams {
   double stiffness_N_per_m = 1e8;
   double damping_Ns_per_m = 6e4;
 
-  template <class V>
-  void describe(V& v) {
+  template <class Self, class V>
+  static void describe(Self& self, V& v) {
     using namespace param;
-    v.number(stiffness_N_per_m, {"stiffness_N_per_m", "N/m", "end-stop contact stiffness k_s (F9)"}, positive());
-    v.number(damping_Ns_per_m, {"damping_Ns_per_m", "N s/m", "end-stop contact damping c_s (F9)"}, non_negative());
+    v.number(self.stiffness_N_per_m, {"stiffness_N_per_m", "N/m", "end-stop contact stiffness k_s (F9)"}, positive());
+    v.number(self.damping_Ns_per_m, {"damping_Ns_per_m", "N s/m", "end-stop contact damping c_s (F9)"}, non_negative());
   }
   [[nodiscard]] std::string validate(std::string_view prefix = {}) const { return param::check(*this, prefix); }
 };
@@ -187,15 +187,15 @@ struct TruePlantSettings {
   FluidParams fluid;
   EndStopParams end_stops;
 
-  template <class V>
-  void describe(V& v) {
+  template <class Self, class V>
+  static void describe(Self& self, V& v) {
     using namespace param;
-    v.choice(model, {"model", "-", "simulated plant: the load-pressure model (6) or the two-chamber cylinder (docs/fidelity.md)"},
+    v.choice(self.model, {"model", "-", "simulated plant: the load-pressure model (6) or the two-chamber cylinder (docs/fidelity.md)"},
              Choices<PlantModel>{{{"load_pressure", PlantModel::LoadPressure}, {"two_chamber", PlantModel::TwoChamber}}});
-    v.section(cylinder, {"cylinder", "-", "two-chamber plant: cylinder volumes and stroke"});
-    v.section(valve, {"valve", "-", "two-chamber plant: the servo valve's metering edges"});
-    v.section(fluid, {"fluid", "-", "two-chamber plant: oil, air, hoses, cavitation, relief"});
-    v.section(end_stops, {"end_stops", "-", "two-chamber plant: end-stop contacts"});
+    v.section(self.cylinder, {"cylinder", "-", "two-chamber plant: cylinder volumes and stroke"});
+    v.section(self.valve, {"valve", "-", "two-chamber plant: the servo valve's metering edges"});
+    v.section(self.fluid, {"fluid", "-", "two-chamber plant: oil, air, hoses, cavitation, relief"});
+    v.section(self.end_stops, {"end_stops", "-", "two-chamber plant: end-stop contacts"});
   }
   [[nodiscard]] std::string validate(std::string_view prefix = {}) const;
 };
