@@ -5,34 +5,28 @@
 // configures the real-time core from a file. It depends on the real-time core and toml++ only
 // (not on the simulator or the scenario library); docs/packaging.md.
 //
-// The keys are walked from the same describe() descriptions as the scenario loader of `ehs run`
-// (the section structs of rt/ and model/, and the controller, observer and backstepping sections
-// below, which the scenario (ehs/scenario/schema.hpp) uses as they are). A refused value gives the same message as `ehs run`:
+// ControllerConfig is the controller part of a scenario, declared once: the scenario
+// (ehs/scenario/schema.hpp) is a ControllerConfig plus the simulation's sections. Its keys are
+// walked from the describe() descriptions of the sections (controller_sections.hpp, rt/,
+// model/), as `ehs run` walks them. A refused value gives the same message as `ehs run`:
 // "KEY: must be RULE (got VALUE)" (`ehs run` prefixes the file name).
 //
-// The translation from the sections to the rt parameter structs (proposed_params() etc.) is a
-// template over the section holder: ehs::scenario's assembly (a Scenario) and this library (a
-// ControllerConfig) use the same function.
+// The translation from the sections to the rt parameter structs (proposed_params() etc.,
+// controller_sections.hpp) is a template over the section holder: the scenario's assembly and
+// this library use the same function.
 #pragma once
 
 #include <array>
-#include <span>
 #include <memory>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
-#include <variant>
+#include <vector>
 
+#include "ehs/config/controller_rows.hpp"
+#include "ehs/config/controller_sections.hpp"
 #include "ehs/model/describe.hpp"
-#include "ehs/model/plant_params.hpp"
-#include "ehs/rt/axis_controller.hpp"
-#include "ehs/rt/backstepping.hpp"
-#include "ehs/rt/conventional_backstepping.hpp"
-#include "ehs/rt/hgeso.hpp"
-#include "ehs/rt/hgeso_controller.hpp"
-#include "ehs/rt/ladrc.hpp"
-#include "ehs/rt/pid.hpp"
-#include "ehs/rt/reference.hpp"
 
 namespace ehs::config {
 
@@ -42,80 +36,29 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// The controllers this library creates, in registry order: kControllerTypes of
-/// controller_rows.hpp (the registry's rows that have a C ABI struct; defined there, which this
-/// header includes at its end).
-[[nodiscard]] inline std::span<const std::string_view> controller_types() noexcept;
-
 /// The scenario's top-level sections that configure the simulation (and the design tools'
 /// sections a scenario file may carry), not the controller: a scenario file is accepted whole,
-/// these are skipped (a test checks the list against the scenario's sections).
+/// these are skipped. This library cannot see the scenario (it sits above): the list is kept here
+/// and tests/scenario/test_schema.cpp derives it from the scenario's sections and compares.
 inline constexpr std::array<std::string_view, 11> kSimulationSections{
     "scenario", "compare", "uncertainty", "friction", "load", "true_plant", "sim", "sensors", "actuator", "montecarlo",
     "excitation"};  // excitation: ehs excite's table (docs/identification.md)
 
-/// observer.*: the HGESO design, all poles at -bandwidth (pole placement), or the gains l1..l4,
-/// epsilon of (38) as given; which one is decided by the keys a file gives (use_gains is not a
-/// key). In a sampled controller the discrete HGESO is designed from the bandwidth; l1..l4,
-/// epsilon (the continuous gains of (38)) are refused. The scenario's [observer] is this struct.
-struct ObserverSection {
-  double bandwidth_rad_s = 5000.0;
-  rt::HgesoGains gains;
-  bool use_gains = false;
-  template <class Self, class V>
-  static void describe(Self& self, V& v) {
-    v.number(self.bandwidth_rad_s,
-             {"bandwidth_rad_s", "rad/s",
-              "HGESO pole placement: all poles of the error dynamics at -bandwidth (continuous), at "
-              "exp(-bandwidth Ts) (sampled); excludes observer.l1..l4, epsilon"},
-             param::positive());
-    v.inline_fields(self.gains);
-  }
-  /// The continuous observer gains actually used.
-  [[nodiscard]] rt::HgesoGains resolved() const {
-    return use_gains ? gains : rt::HgesoGains::from_bandwidth(bandwidth_rad_s);
-  }
-};
+namespace rows {
+/// v.section(...) of the own sections of the rows this library creates (those with a C ABI
+/// struct); the others are the scenario's only (kSimulationOnlySections).
+template <class Own, class V, class... R>
+void describe_created_own_sections(Own& own, V& v, List<R...>) {
+  (
+      [&] {
+        if constexpr (kHasOwnSection<R> && kHasCStruct<R>) v.section(own.template get<typename R::Section>(), R::section);
+      }(),
+      ...);
+}
+}  // namespace rows
 
-/// controller.*: the controller type, and the proposed controller (55) with (13) and, in sampled
-/// mode, its sample-rate settings. The scenario's [controller] is this struct, with the names of
-/// every registry row (controller_rows.hpp) as the rule of `type`; here controller_types().
-struct ControllerSection {
-  std::string type = "proposed";
-  rt::BacksteppingGains gains;
-  double kappa = 0.5;             ///< sampled: (k3 + k_d) Ts <= kappa
-  double law_lead_samples = 0.5;  ///< sampled: (55) on the estimate predicted this many periods ahead
-  /// sampled: the controller's model of the valve gain is input_gain_factor x plant.kv (the
-  /// observer's and the law's b_u, so beta of (9)); the simulated plant keeps plant.kv. > 1
-  /// overestimates the input gain, which widens the tolerated valve-gain range upward (docs/design-tools.md).
-  double input_gain_factor = 1.0;
-  std::span<const std::string_view> type_names{controller_types()};  ///< the rule of `type` (not a key)
-  template <class Self, class V>
-  static void describe(Self& self, V& v) {
-    v.keyword(self.type, {"type", "-", "controller of the run: the paper's method or a baseline (docs/baselines.md)"},
-              param::Names{self.type_names});
-    v.inline_fields(self.gains);
-    rt::describe_sampled_law(v, self.kappa, self.law_lead_samples);
-    rt::describe_input_gain_factor(v, self.input_gain_factor);
-  }
-};
-
-/// backstepping.*: the baseline (72) (controller.type = backstepping, backstepping_1khz,
-/// backstepping_tuned). The scenario's [backstepping] is this struct.
-struct BacksteppingSection {
-  rt::ConventionalBacksteppingGains gains;
-  double velocity_filter_rad_s = 0.0;  ///< 0 = the raw forward difference, as printed
-  rt::PressureSource pressure = rt::PressureSource::Sensor;
-  double observer_bandwidth_rad_s = 2000.0;  ///< its discrete HGESO (pressure = "observer")
-  template <class Self, class V>
-  static void describe(Self& self, V& v) {
-    using namespace param;
-    v.inline_fields(self.gains);
-    rt::describe_backstepping_options(v, self.velocity_filter_rad_s, self.pressure, self.observer_bandwidth_rad_s);
-  }
-};
-
-/// The controller-relevant part of a scenario, with the scenario's defaults.
+/// The controller-relevant part of a scenario, with the scenario's defaults. The scenario is one
+/// (scenario::Scenario derives from it), so each controller section is declared once, here.
 struct ControllerConfig {
   model::PlantParams plant;
   ObserverSection observer;
@@ -125,68 +68,44 @@ struct ControllerConfig {
   BacksteppingSection backstepping;
   rt::PidParams pid;
   rt::LadrcParams ladrc;
+  /// The sections of the registry's controllers that have their own (Row::Section of
+  /// controller_rows.hpp, e.g. p_vff's [p_vff]).
+  rows::OwnSections<rows::Registry> own_sections;
 
+  /// A controller's own section: c.section<Row::Section>().
+  template <class T>
+  [[nodiscard]] T& section() noexcept {
+    return own_sections.get<T>();
+  }
+  template <class T>
+  [[nodiscard]] const T& section() const noexcept {
+    return own_sections.get<T>();
+  }
+
+  // The sections' names and meanings, once (the scenario's describe() places them among its own).
+  static constexpr param::Info kPlant{"plant", "-", "nominal plant, Table I (the controller and observer use it)"};
+  static constexpr param::Info kObserver{"observer", "-", "HGESO (38)"};
+  static constexpr param::Info kController{"controller", "-", "controller type and the gains of (55), (13)"};
+  static constexpr param::Info kReference{"reference", "-", "desired position x1d(t)"};
+  static constexpr param::Info kAxis{"axis", "-", "settings every sampled controller of the axis shares"};
+  static constexpr param::Info kBackstepping{"backstepping", "-", "baseline (72), docs/baselines.md"};
+  static constexpr param::Info kPid{"pid", "-", "baseline PID, docs/baselines.md"};
+  static constexpr param::Info kLadrc{"ladrc", "-", "baseline linear ADRC, docs/baselines.md"};
+
+  /// The configuration's keys: its sections, then the own sections of the rows it creates.
   template <class Self, class V>
   static void describe(Self& self, V& v) {
-    v.section(self.plant, {"plant", "-", "nominal plant, Table I (the controller and observer use it)"});
-    v.section(self.observer, {"observer", "-", "HGESO (38)"});
-    v.section(self.controller, {"controller", "-", "controller type and the gains of (55), (13)"});
-    v.section(self.reference, {"reference", "-", "desired position x1d(t)"});
-    v.section(self.axis, {"axis", "-", "settings every sampled controller of the axis shares"});
-    v.section(self.backstepping, {"backstepping", "-", "baseline (72), docs/baselines.md"});
-    v.section(self.pid, {"pid", "-", "baseline PID, docs/baselines.md"});
-    v.section(self.ladrc, {"ladrc", "-", "baseline linear ADRC, docs/baselines.md"});
+    v.section(self.plant, kPlant);
+    v.section(self.observer, kObserver);
+    v.section(self.controller, kController);
+    v.section(self.reference, kReference);
+    v.section(self.axis, kAxis);
+    v.section(self.backstepping, kBackstepping);
+    v.section(self.pid, kPid);
+    v.section(self.ladrc, kLadrc);
+    rows::describe_created_own_sections(self.own_sections, v, rows::Registry{});
   }
 };
-
-// The translation of the sections into the rt parameter structs. S is anything with the
-// members of ControllerConfig (ehs::scenario::Scenario, ControllerConfig).
-template <class S>
-[[nodiscard]] rt::HgesoControllerParams proposed_params(const S& s) {
-  rt::HgesoControllerParams p;
-  p.axis = s.axis;
-  p.plant = s.plant;
-  p.gains = s.controller.gains;
-  p.reference = s.reference;
-  p.observer.bandwidth_rad_s = s.observer.bandwidth_rad_s;
-  p.kappa = s.controller.kappa;
-  p.law_lead_samples = s.controller.law_lead_samples;
-  p.input_gain_factor = s.controller.input_gain_factor;  // its own field: p.model_plant() applies it
-  return p;
-}
-template <class S>
-[[nodiscard]] rt::ConventionalBacksteppingParams backstepping_params(const S& s) {
-  rt::ConventionalBacksteppingParams p;
-  p.axis = s.axis;
-  p.plant = s.plant;
-  p.gains = s.backstepping.gains;
-  p.reference = s.reference;
-  p.velocity_filter_rad_s = s.backstepping.velocity_filter_rad_s;
-  p.pressure_source = s.backstepping.pressure;
-  p.observer.bandwidth_rad_s = s.backstepping.observer_bandwidth_rad_s;
-  return p;
-}
-template <class S>
-[[nodiscard]] rt::PidControllerParams pid_params(const S& s) {
-  rt::PidControllerParams p;
-  p.axis = s.axis;
-  p.pid = s.pid;
-  p.reference = s.reference;
-  return p;
-}
-template <class S>
-[[nodiscard]] rt::LadrcControllerParams ladrc_params(const S& s) {
-  rt::LadrcControllerParams p;
-  p.axis = s.axis;
-  p.plant = s.plant;
-  p.ladrc = s.ladrc;
-  p.reference = s.reference;
-  return p;
-}
-
-/// The parameters of one rt controller.
-using ControllerParams = std::variant<rt::HgesoControllerParams, rt::ConventionalBacksteppingParams,
-                                      rt::PidControllerParams, rt::LadrcControllerParams>;
 
 /// The parameters of the controller `type` (a name of kControllerTypes; the backstepping
 /// variants applied). Throws ConfigError for an unknown type.
@@ -220,6 +139,3 @@ struct KeyValue {
 [[nodiscard]] std::vector<KeyValue> keys(const ControllerConfig& c);
 
 }  // namespace ehs::config
-
-// The registry rows (they use the sections and templates above); defines controller_types().
-#include "ehs/config/controller_rows.hpp"

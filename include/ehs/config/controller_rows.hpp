@@ -4,14 +4,14 @@
 // derived from the rows:
 //  - ehs::scenario's registry (src/scenario/controllers.cpp): the values of controller.type, the factory,
 //    the validation of a scenario, `ehs compare`'s default list, the key reference;
-//  - a controller's own scenario section (Row::Section, named in Row::section): the scenario holds it
-//    (scenario::Scenario::section<T>()) and describes it after the named sections;
+//  - a controller's own scenario section (Row::Section, named in Row::section): the configuration
+//    holds it (ControllerConfig::section<T>(), so the scenario too) and describes it after the named sections;
 //  - this library: the controllers it creates are the rows whose Params has a C ABI struct
 //    (one of ControllerParams; kControllerTypes), the own sections of the others are skipped
 //    (kSimulationOnlySections), their controller.type refused.
 // The rows live here, beside the configuration library's sections, because both the scenario
 // (ehs::scenario, above) and this library read them; they use the rt core and the section templates of
-// controller_config.hpp only. A row's params() is a template over the section holder (a
+// controller_sections.hpp only. A row's params() is a template over the section holder (a
 // Scenario, or a ControllerConfig for the rows with a C ABI struct).
 #pragma once
 
@@ -25,7 +25,7 @@
 #include <utility>
 #include <variant>
 
-#include "ehs/config/controller_config.hpp"
+#include "ehs/config/controller_sections.hpp"
 #include "ehs/rt/p_velocity_ff.hpp"
 
 namespace ehs::config::rows {

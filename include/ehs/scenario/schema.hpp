@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The scenario: one run (plant, friction, load, uncertainty, observer, controller, reference,
-// axis, simulation, sensors, actuator, baselines) as a composition of the real parameter structs
-// of model/, rt/ and sim/. Each struct describes its own fields (describe(), beside the struct);
-// Scenario::describe() only names the sections. A scenario key is the path of names:
+// axis, simulation, sensors, actuator, baselines): the controller configuration
+// (config::ControllerConfig, whose sections it inherits) plus the simulation's sections, each the
+// real parameter struct of model/, rt/ or sim/. Each struct describes its own fields (describe(),
+// beside the struct); Scenario::describe() only names the sections. A scenario key is the path of names:
 // plant.m, controller.k1, sensors.position.adc_bits, ...
 //
 // This header is the lowest part of ehs::scenario: the schema types. Reading and writing TOML is in
@@ -18,7 +19,6 @@
 #include <type_traits>
 
 #include "ehs/config/controller_config.hpp"
-#include "ehs/config/controller_rows.hpp"
 #include "ehs/model/describe.hpp"
 #include "ehs/model/plant_params.hpp"
 #include "ehs/rt/axis_controller.hpp"
@@ -73,13 +73,6 @@ struct CompareSettings {
   }
 };
 
-/// [observer] and [controller] are the configuration library's sections (one description for
-/// the scenario and ehs_config); [controller]'s type names are the registry's.
-using ObserverSettings = config::ObserverSection;
-struct ControllerSettings : config::ControllerSection {
-  ControllerSettings() { type_names = controller_names(); }
-};
-
 struct SimSettings {
   SimMode mode = SimMode::Continuous;
   sim::ContinuousSimParams run;  ///< duration, tolerances, output interval, continuous integrator
@@ -127,62 +120,48 @@ struct ActuatorSettings {
   }
 };
 
-using BacksteppingSettings = config::BacksteppingSection;  ///< [backstepping], the baseline (72)
+/// A scenario is the controller configuration (config::ControllerConfig: plant, observer,
+/// controller, reference, axis, backstepping, pid, ladrc and the controllers' own sections, each
+/// declared once there) plus the simulation's sections. Its [controller]'s type may be any row of
+/// the registry (controller_names()), the configuration library's only those it creates.
+struct Scenario : config::ControllerConfig {
+  Scenario() { controller.type_names = controller_names(); }
 
-struct Scenario {
   std::string name = "scenario";  ///< scenario.name
   std::string description;        ///< scenario.description
   CompareSettings compare;
-  model::PlantParams plant;
   sim::Uncertainty uncertainty;
   sim::FrictionParams friction;
   sim::LoadParams load;
   sim::TruePlantSettings true_plant;
-  ObserverSettings observer;
-  ControllerSettings controller;
-  rt::ReferenceParams reference;
-  rt::AxisSettings axis;  ///< shared by every sampled controller of the axis
   SimSettings sim;
   SensorSettings sensors;
   ActuatorSettings actuator;
-  BacksteppingSettings backstepping;
-  rt::PidParams pid;
-  rt::LadrcParams ladrc;
-  /// The sections of the registry's controllers that have their own (Row::Section of
-  /// config/controller_rows.hpp), described after the named ones.
-  config::rows::OwnSections<config::rows::Registry> own_sections;
 
-  /// A controller's own section: s.section<Row::Section>().
-  template <class T>
-  [[nodiscard]] T& section() noexcept {
-    return own_sections.get<T>();
-  }
-  template <class T>
-  [[nodiscard]] const T& section() const noexcept {
-    return own_sections.get<T>();
-  }
-
+  /// Every key, the inherited sections among the simulation's in the order of the key reference
+  /// (docs/scenario-keys.md), the controllers' own sections last.
   template <class Self, class V>
   static void describe(Self& self, V& v) {
+    using C = config::ControllerConfig;
     ScenarioInfo<std::conditional_t<std::is_const_v<Self>, const std::string, std::string>> info{self.name,
                                                                                                self.description};
     v.section(info, {"scenario", "-", "what the run is"});
     v.section(self.compare, {"compare", "-", "comparison of controllers on this scenario"});
-    v.section(self.plant, {"plant", "-", "nominal plant, Table I (the controller and observer use it)"});
+    v.section(self.plant, C::kPlant);
     v.section(self.uncertainty, {"uncertainty", "-", "relative deviations of the simulated plant from the nominal one"});
     v.section(self.friction, {"friction", "-", "friction (33) of the simulated plant"});
     v.section(self.load, {"load", "-", "load force F_L(t) on the simulated plant"});
     v.section(self.true_plant, {"true_plant", "-", "the simulated plant's model: (6) or the two-chamber cylinder (docs/fidelity.md)"});
-    v.section(self.observer, {"observer", "-", "HGESO (38)"});
-    v.section(self.controller, {"controller", "-", "controller type and the gains of (55), (13)"});
-    v.section(self.reference, {"reference", "-", "desired position x1d(t)"});
-    v.section(self.axis, {"axis", "-", "settings every sampled controller of the axis shares"});
+    v.section(self.observer, C::kObserver);
+    v.section(self.controller, C::kController);
+    v.section(self.reference, C::kReference);
+    v.section(self.axis, C::kAxis);
     v.section(self.sim, {"sim", "-", "simulation"});
     v.section(self.sensors, {"sensors", "-", "sensor models (sampled mode)"});
     v.section(self.actuator, {"actuator", "-", "valve drive and spool (sampled mode)"});
-    v.section(self.backstepping, {"backstepping", "-", "baseline (72), docs/baselines.md"});
-    v.section(self.pid, {"pid", "-", "baseline PID, docs/baselines.md"});
-    v.section(self.ladrc, {"ladrc", "-", "baseline linear ADRC, docs/baselines.md"});
+    v.section(self.backstepping, C::kBackstepping);
+    v.section(self.pid, C::kPid);
+    v.section(self.ladrc, C::kLadrc);
     param::describe(self.own_sections, v);
   }
 
