@@ -5,7 +5,8 @@
 //         (struct_size first, each field with its unit and scenario key) and a create function
 //   json  the controller keys with their values, nested by section, and their units; read back
 //         by ehs_config_create_from_json
-// The scenario is loaded and validated as `ehs run` does; the output is written atomically.
+// The scenario is loaded and validated as `ehs run` does, then as the configuration library
+// validates a configuration (the scenario is one); the output is written atomically.
 #include <fmt/format.h>
 
 #include <cstdio>
@@ -149,12 +150,11 @@ void add_export_command(CLI::App& app, Runner& run) {
       std::vector<scenario::Override> overrides;
       for (const auto& s : opt->sets) overrides.push_back(scenario::parse_override(s));
       const scenario::Scenario s = scenario::load_scenario(opt->file, overrides);
-      // The controller part through the configuration library: the resolved scenario read back.
-      config::ControllerConfig c;
-      try {
-        c = config::parse_toml(scenario::to_toml(s));
-      } catch (const config::ConfigError& e) {
-        throw scenario::ScenarioError(fmt::format("{}: {}", opt->file, e.what()));
+      // The scenario is a controller configuration: exported as it is, under the configuration
+      // library's rules (its controller types, the observer designed from the bandwidth).
+      const config::ControllerConfig& c = s;
+      if (const std::string e = config::validate(c); !e.empty()) {
+        throw scenario::ScenarioError(fmt::format("{}: {}", opt->file, e));
       }
       const std::string text = opt->format == "c" ? export_c(c, s.name, opt->file, opt->name) : export_json(c);
       if (opt->out.empty()) {

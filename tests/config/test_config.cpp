@@ -305,5 +305,31 @@ TEST(Config, CStructCoversEveryFieldWithItsUnit) {
   EXPECT_GT(bytes + 16, sizeof(ehs_rt_params));
 }
 
+TEST(Config, AScenarioIsAConfigurationUnderTheLibrarysRules) {
+  // ehs export reads the configuration of a scenario from the scenario itself: the same keys and
+  // values as its resolved TOML read back by this library, and the same refusals.
+  scenario::Scenario s = scenario::load_scenario(kScenario, {{"controller.k1", "311.5"}, {"pid.kp", "7"}});
+  const config::ControllerConfig& c = s;
+  EXPECT_EQ(config::validate(c), "");
+  const config::ControllerConfig back = config::parse_toml(scenario::to_toml(s));
+  const auto a = config::keys(c), b = config::keys(back);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].key, b[i].key);
+    EXPECT_EQ(a[i].value, b[i].value) << a[i].key;
+    EXPECT_EQ(a[i].unit, b[i].unit) << a[i].key;
+  }
+  // A registry row this library does not create: refused as the reader refuses its name.
+  s.controller.type = "p_vff";
+  std::string read_back;
+  try {
+    (void)config::parse_toml(scenario::to_toml(s));
+  } catch (const config::ConfigError& e) {
+    read_back = e.what();
+  }
+  EXPECT_EQ(config::validate(c), read_back);
+  EXPECT_NE(read_back.find("controller.type: \"p_vff\" is not allowed"), std::string::npos) << read_back;
+}
+
 }  // namespace
 #endif
