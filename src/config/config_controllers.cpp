@@ -53,8 +53,7 @@ std::string validate(const ControllerConfig& c) {
   // A scenario is a configuration whose controller.type may name any registry row; this library
   // creates only kControllerTypes (the reader of a text refuses the others by the same message).
   if (const param::Names created{kControllerTypes}; !created.contains(c.controller.type)) {
-    return "controller.type: \"" + c.controller.type + "\" is not allowed; " + created.text() + " (did you mean \"" +
-           param::nearest(c.controller.type, created.items).name + "\"?)";
+    return "controller.type: " + param::not_allowed(c.controller.type, created);
   }
   if (c.observer.use_gains) {
     return "observer.l1..l4/epsilon: these are the continuous HGESO (38) gains; in sim.mode = \"sampled\" "

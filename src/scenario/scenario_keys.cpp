@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Writing scenarios and the key reference: the resolved scenario.toml (to_toml), `ehs keys`
-// (docs/scenario-keys.md), `ehs keys --json`; each walks the descriptions (scenario_paths.hpp).
+// (docs/scenario-keys.md), `ehs keys --json`; each lists the keys with the one lister
+// (param::KeyLister) and writes their values as TOML (scenario_paths.hpp).
 #include <fmt/format.h>
 
 #include <cmath>
@@ -27,31 +28,48 @@ std::string render_double(double d) {
   return s;
 }
 
+std::string toml_value(const param::KeyEntry& k) {
+  switch (k.kind) {
+    case param::KeyKind::Number: return render_double(k.number);
+    case param::KeyKind::Integer: return std::to_string(k.integer);
+    case param::KeyKind::Boolean: return k.flag ? "true" : "false";
+    case param::KeyKind::Choice:
+    case param::KeyKind::Text: break;
+  }
+  return quoted(k.text);
+}
+
+const char* kind_name(param::KeyKind k) {
+  switch (k) {
+    case param::KeyKind::Number: return "number";
+    case param::KeyKind::Integer: return "integer";
+    case param::KeyKind::Boolean: return "boolean";
+    case param::KeyKind::Choice: return "choice";
+    case param::KeyKind::Text: return "text";
+  }
+  return "";
+}
+
 std::string section_of(const std::string& key) {
   const auto dot = key.rfind('.');
   return dot == std::string::npos ? std::string() : key.substr(0, dot);
 }
 
-const Lister& default_keys() {
-  static const Lister l = [] {
-    Lister x;
-    Scenario s;
+const param::KeyLister& default_keys() {
+  static const param::KeyLister l = [] {
+    param::KeyLister x;
+    const Scenario s;
     param::describe(s, x);
     return x;
   }();
   return l;
 }
 
-const KeyRecord* find_key(const std::string& key) {
+const param::KeyEntry* find_key(const std::string& key) {
   for (const auto& k : default_keys().keys) {
     if (k.key == key) return &k;
   }
   return nullptr;
-}
-
-bool is_gain_key(const std::string& k) {
-  return k == "observer.l1" || k == "observer.l2" || k == "observer.l3" || k == "observer.l4" ||
-         k == "observer.epsilon";
 }
 
 }  // namespace detail
@@ -59,16 +77,16 @@ bool is_gain_key(const std::string& k) {
 using namespace detail;
 
 std::string to_toml(const Scenario& s) {
-  Lister l;
+  param::KeyLister l;
   param::describe(s, l);
   // One [section] per section path, in the order the sections first appear.
   std::vector<std::string> order;
   std::map<std::string, std::string> body;
   for (const auto& k : l.keys) {
-    if (s.observer.use_gains ? k.key == "observer.bandwidth_rad_s" : is_gain_key(k.key)) continue;
+    if (s.observer.use_gains ? k.key == "observer.bandwidth_rad_s" : param::is_observer_gain_key(k.key)) continue;
     const std::string sec = section_of(k.key);
     if (!body.count(sec)) order.push_back(sec);
-    body[sec] += fmt::format("{} = {}\n", k.key.substr(sec.size() + 1), k.value);
+    body[sec] += fmt::format("{} = {}\n", k.key.substr(sec.size() + 1), toml_value(k));
   }
   std::string out = "# Fully resolved scenario written by ehs; `ehs run` of this file reproduces the run.\n";
   for (const auto& sec : order) out += "\n[" + sec + "]\n" + body[sec];
@@ -81,7 +99,7 @@ std::vector<KeyInfo> scenario_keys() {
     const char* text_rule = k.text_rule == param::TextRule::FileName ? "file_name"
                             : k.text_rule == param::TextRule::List   ? "list"
                                                                      : "any";
-    KeyInfo i{k.key,           k.unit,           k.rule,           k.doc,           k.value,   kind_name(k.kind),
+    KeyInfo i{k.key,           k.unit,           k.rule,           k.doc,           toml_value(k), kind_name(k.kind),
               k.range.lo,      k.range.hi,       k.range.lo_closed, k.range.hi_closed, k.range.allow_inf, k.choices,
               text_rule};
     keys.push_back(std::move(i));

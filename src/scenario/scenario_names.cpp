@@ -1,9 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Messages for keys that are not in the schema: the renamed-key table and "did you mean".
-#include <fmt/format.h>
-
-#include <algorithm>
-#include <cctype>
+// Keys that are not in the schema: the renamed-key table (the reader names the new key) and
+// "did you mean".
 #include <utility>
 
 #include "scenario_paths.hpp"
@@ -23,20 +20,9 @@ constexpr std::pair<const char*, const char*> kRenamed[] = {
     {"actuator.spool_damping", "actuator.spool.damping"},
 };
 
-[[noreturn]] void unknown_key(const std::string& origin, const std::string& key) {
-  for (const auto& [old_key, new_key] : kRenamed) {
-    if (key == old_key) {
-      throw ScenarioError(fmt::format("{}: key '{}' was renamed to '{}'", origin, key, new_key));
-    }
-  }
-  std::vector<std::string> names;
-  for (const auto& k : default_keys().keys) names.push_back(k.key);
-  throw ScenarioError(fmt::format("{}: unknown key '{}'; did you mean '{}'? (`ehs keys` lists every key)", origin,
-                                  key, nearest_name(key, names).name));
-}
+config::KnownNames known_names() { return {default_keys(), kRenamed}; }
 
 }  // namespace detail
-
 
 NearestName nearest_name(const std::string& s, const std::vector<std::string>& names) {
   const param::Nearest n = param::nearest(s, names);

@@ -114,12 +114,13 @@ struct ControllerConfig {
 [[nodiscard]] ControllerParams controller_params(const ControllerConfig& c);
 
 /// Empty if valid; else the first problem, as `ehs run` reports it: the field rules of each
-/// section, the observer design, and every controller's assembled parameters (prefixed
-/// `controller.type = "NAME": `, as the scenario validation checks them whichever one runs).
+/// section, controller.type one of kControllerTypes (a scenario, which is a configuration, may
+/// name any registry row), the observer design, and every controller's assembled parameters
+/// (prefixed `controller.type = "NAME": `, as the scenario validation checks them whichever one runs).
 [[nodiscard]] std::string validate(const ControllerConfig& c);
 
 /// Reads a scenario TOML text (simulation sections skipped) / a JSON object with the same
-/// nesting. Unknown keys or sections, wrong types and refused values throw ConfigError. The
+/// nesting, with the reader the scenario loader uses (key_reader.hpp). Unknown keys or sections, wrong types and refused values throw ConfigError. The
 /// result is validated. A JSON top-level "units" object (written by `ehs export --format json`)
 /// is ignored; JSON having no infinity or NaN, the strings "inf", "-inf" and "nan" stand for them.
 [[nodiscard]] ControllerConfig parse_toml(std::string_view text);
@@ -135,7 +136,7 @@ struct KeyValue {
   enum class Kind { Number, Integer, Boolean, Text } kind = Kind::Number;
 };
 /// Every key of the configuration, in description order (observer.l1..l4, epsilon left out
-/// unless given).
+/// unless given): the one lister's (param::KeyLister, describe_walk.hpp), as the key reference lists them.
 [[nodiscard]] std::vector<KeyValue> keys(const ControllerConfig& c);
 
 }  // namespace ehs::config

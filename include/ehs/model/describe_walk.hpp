@@ -1,12 +1,14 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Walks over the descriptions (describe.hpp) that every text front end needs: the key path of a
-// field (PathVisitor) and the nearest known name for a misspelt one ("did you mean"). Shared by
+// field (PathVisitor), the one lister of every key (KeyLister) and the nearest known name for a
+// misspelt one ("did you mean"). Shared by
 // the scenario loader (ehs::scenario) and the configuration library (ehs::config). Standard library only.
 #pragma once
 
 #include <algorithm>
 #include <cctype>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -41,6 +43,77 @@ class PathVisitor {
  private:
   std::string prefix_;
 };
+
+/// What a described setting is, for the text front ends.
+enum class KeyKind { Number, Integer, Boolean, Choice, Text };
+
+/// One key of a description: its path, kind, unit, rule (as text and as data), meaning and value.
+struct KeyEntry {
+  std::string key;
+  KeyKind kind = KeyKind::Number;
+  std::string unit, rule, doc;
+  Range range{};                       ///< numbers and integers
+  std::vector<std::string> choices{};  ///< choices and keywords: the allowed names
+  TextRule text_rule = TextRule::Any;  ///< text
+  double number = 0.0;                 ///< the value of a number
+  std::int64_t integer = 0;            ///< of an integer
+  bool flag = false;                   ///< of a flag
+  std::string text{};                  ///< of a choice (its name, "?" if it has none), keyword or text
+};
+
+/// Every key of a description (and every section path), in description order: the one lister
+/// of both doors (the scenario's key reference and writer, the configuration library's keys()).
+/// It only reads: it walks a const object.
+class KeyLister : public PathVisitor<KeyLister> {
+ public:
+  std::vector<KeyEntry> keys;
+  std::vector<std::string> sections;
+
+  void number(const double& x, const Info& i, const Range& r) {
+    add(i, KeyKind::Number, r.text()).number = x;
+    keys.back().range = r;
+  }
+  template <class Int>
+  void integer(const Int& x, const Info& i, const Range& r) {
+    add(i, KeyKind::Integer, r.text(true)).integer = static_cast<std::int64_t>(x);
+    keys.back().range = r;
+  }
+  void flag(const bool& b, const Info& i) { add(i, KeyKind::Boolean, "true or false").flag = b; }
+  template <class E>
+  void choice(const E& e, const Info& i, const Choices<E>& c) {
+    const char* n = c.name_of(e);
+    add(i, KeyKind::Choice, c.text()).text = n ? n : "?";
+    for (const auto& [name, value] : c.items) keys.back().choices.emplace_back(name);
+  }
+  void text(const std::string& s, const Info& i, TextRule r) {
+    add(i, KeyKind::Text, text_rule_text(r)).text = s;
+    keys.back().text_rule = r;
+  }
+  void keyword(const std::string& s, const Info& i, const Names& n) {
+    add(i, KeyKind::Choice, n.text()).text = s;
+    for (const auto name : n.items) keys.back().choices.emplace_back(name);
+  }
+  void entered(const std::string& path) { sections.push_back(path); }
+
+ private:
+  KeyEntry& add(const Info& i, KeyKind k, std::string rule) {
+    KeyEntry e;
+    e.key = key_of(i);
+    e.kind = k;
+    e.unit = std::string(i.unit);
+    e.rule = std::move(rule);
+    e.doc = std::string(i.doc);
+    keys.push_back(std::move(e));
+    return keys.back();
+  }
+};
+
+/// The keys of the observer given by its gains (observer.l1..l4, observer.epsilon): a
+/// description lists them or observer.bandwidth_rad_s, whichever designs the observer.
+[[nodiscard]] inline bool is_observer_gain_key(std::string_view k) {
+  return k == "observer.l1" || k == "observer.l2" || k == "observer.l3" || k == "observer.l4" ||
+         k == "observer.epsilon";
+}
 
 /// Validates each section of a walk: its validate(prefix) where it has one (field rules and its
 /// own cross-field rules), else only the field rules; the prefix is the section's key. The first
@@ -88,6 +161,12 @@ template <class Names>
     if (const std::size_t d = edit_distance(s, t); d < best.distance) best = {t, d};
   }
   return best;
+}
+
+/// The refusal of a name that `names` does not hold:
+/// "\"S\" is not allowed; one of: A, B (did you mean \"A\"?)".
+[[nodiscard]] inline std::string not_allowed(const std::string& s, const Names& names) {
+  return "\"" + s + "\" is not allowed; " + names.text() + " (did you mean \"" + nearest(s, names.items).name + "\"?)";
 }
 
 }  // namespace ehs::param
