@@ -4,17 +4,17 @@
 // derived from the rows:
 //  - ehs::scenario's registry (src/scenario/controllers.cpp): the values of controller.type, the factory,
 //    the validation of a scenario, `ehs compare`'s default list, the key reference;
-//  - a controller's own scenario section (Row::Section, named in Row::section): the scenario holds it
-//    (scenario::Scenario::section<T>()) and describes it after the named sections;
+//  - a controller's own scenario section (Row::Section, named in Row::section): the configuration
+//    holds it (ControllerConfig::section<T>(), so the scenario too) and describes it after the named sections;
 //  - this library: the controllers it creates are the rows that name a C ABI struct (Row::c_abi;
 //    ControllerParams, kControllerTypes), the own sections of the others are skipped
 //    (kSimulationOnlySections), their controller.type refused;
 //  - the C ABI: tools/gen_c_abi.cpp writes each named struct's C declarations and functions, their
 //    definitions in the rt library and this library's translation (CAbi below).
-// The rows live here, in the configuration library, because both the scenario (ehs::scenario,
-// above) and this library read them; they use the rt core only (controller_config.hpp, which
-// holds the rows' own sections, includes this header). A row's params() is a template over the
-// section holder (a Scenario or a ControllerConfig), found at its call.
+// The rows live here, beside the configuration library's sections, because both the scenario
+// (ehs::scenario, above) and this library read them; they use the rt core and the section templates of
+// controller_sections.hpp only. A row's params() is a template over the section holder (a
+// Scenario or a ControllerConfig).
 #pragma once
 
 #include <array>
@@ -27,25 +27,8 @@
 #include <utility>
 #include <variant>
 
-#include "ehs/model/describe.hpp"
-#include "ehs/rt/conventional_backstepping.hpp"
-#include "ehs/rt/hgeso_controller.hpp"
-#include "ehs/rt/ladrc.hpp"
+#include "ehs/config/controller_sections.hpp"
 #include "ehs/rt/p_velocity_ff.hpp"
-#include "ehs/rt/pid.hpp"
-
-namespace ehs::config {
-// The translations of the sections into the rt parameter structs, over any section holder
-// (defined in controller_config.hpp, beside the sections).
-template <class S>
-[[nodiscard]] rt::HgesoControllerParams proposed_params(const S& s);
-template <class S>
-[[nodiscard]] rt::ConventionalBacksteppingParams backstepping_params(const S& s);
-template <class S>
-[[nodiscard]] rt::PidControllerParams pid_params(const S& s);
-template <class S>
-[[nodiscard]] rt::LadrcControllerParams ladrc_params(const S& s);
-}  // namespace ehs::config
 
 namespace ehs::config::rows {
 
@@ -212,15 +195,15 @@ struct OwnSections<List<R...>> {
     return std::get<T>(items);
   }
   /// v.section(...) of each own section (called from the holder's describe()).
-  template <class V>
-  void describe(V& v) {
-    walk(v, std::index_sequence_for<R...>{});
+  template <class Self, class V>
+  static void describe(Self& self, V& v) {
+    walk(self, v, std::index_sequence_for<R...>{});
   }
 
  private:
-  template <class V, std::size_t... I>
-  void walk(V& v, std::index_sequence<I...>) {
-    (walk_one<std::tuple_element_t<I, std::tuple<R...>>>(v, std::get<I>(items)), ...);
+  template <class Self, class V, std::size_t... I>
+  static void walk(Self& self, V& v, std::index_sequence<I...>) {
+    (walk_one<std::tuple_element_t<I, std::tuple<R...>>>(v, std::get<I>(self.items)), ...);
   }
   template <class X, class V, class T>
   static void walk_one(V& v, T& section) {
@@ -261,16 +244,8 @@ struct SkippedHere {
 
 namespace ehs::config {
 
-struct ControllerConfig;
-
 /// The parameters of one rt controller: the Params of the rows with a C ABI struct.
 using ControllerParams = rows::ControllerParamsOf<rows::Registry>::type;
-
-/// The parameters of the controller `type` (a name of kControllerTypes; the backstepping
-/// variants applied). Throws ConfigError for an unknown type.
-[[nodiscard]] ControllerParams params_of(const ControllerConfig& c, std::string_view type);
-/// params_of(c, c.controller.type).
-[[nodiscard]] ControllerParams controller_params(const ControllerConfig& c);
 
 /// The controllers this library creates (the rows with a C ABI struct), in registry order.
 inline constexpr auto kControllerTypes = rows::select_names<rows::CreatedHere>(rows::Registry{});
