@@ -321,16 +321,27 @@ TEST(Config, AScenarioIsAConfigurationUnderTheLibrarysRules) {
     EXPECT_EQ(a[i].value, b[i].value) << a[i].key;
     EXPECT_EQ(a[i].unit, b[i].unit) << a[i].key;
   }
-  // A registry row this library does not create: refused as the reader refuses its name.
+  // A row with its own section (p_vff, through the C ABI): its section read back too.
   s.controller.type = "p_vff";
+  s.section<rt::PVelocityFfParams>().kp_1_s = 123.0;
+  const config::ControllerConfig pv = config::parse_toml(scenario::to_toml(s));
+  EXPECT_EQ(pv.controller.type, "p_vff");
+  EXPECT_EQ(pv.section<rt::PVelocityFfParams>().kp_1_s, 123.0);
+  EXPECT_EQ(config::validate(c), "");
+  // A type the library does not create: refused by validate() as the reader refuses its name.
+  s.controller.type = "no_such";  // c is s
   std::string read_back;
   try {
     (void)config::parse_toml(scenario::to_toml(s));
   } catch (const config::ConfigError& e) {
     read_back = e.what();
   }
-  EXPECT_EQ(config::validate(c), read_back);
-  EXPECT_NE(read_back.find("controller.type: \"p_vff\" is not allowed"), std::string::npos) << read_back;
+  // (Every registry row is created here now, so the refusal of a row this library does not
+  // create has no case today; an unknown name is refused by both, naming the key and the value.)
+  const std::string validated = config::validate(c);
+  EXPECT_NE(read_back.find("controller.type: \"no_such\" is not allowed"), std::string::npos) << read_back;
+  EXPECT_EQ(validated.rfind("controller.type: ", 0), 0u) << validated;
+  EXPECT_NE(validated.find("\"no_such\""), std::string::npos) << validated;
 }
 
 }  // namespace

@@ -81,7 +81,7 @@ template <class... R>
 int config_sections(config::rows::List<R...>) {
   config::ControllerConfig c;
   SectionAddresses a;
-  c.describe(a);
+  ehs::param::describe(c, a);
   int held = 0;
   (expect_config_section<R>(c, a, held), ...);
   return held;

@@ -71,7 +71,7 @@ TEST(KeyReader, AnIntegerIsANumberOnlyWhereADoubleHoldsItExactly) {
 
 TEST(KeyReader, WhatTheDoorsDifferInIsAParameter) {
   // Skipped sections: the library skips the simulation's, the scenario loader the foreign tables.
-  EXPECT_EQ(config_error("[sim]\nmode = 1\n[p_vff]\nno_such = 2\n"), "accepted");
+  EXPECT_EQ(config_error("[sim]\nmode = 1\n[uncertainty]\nno_such = 2\n"), "accepted");
   EXPECT_EQ(scenario_error("[montecarlo]\nanything = [1, 2]\n"), "accepted");
   const config::Leaves l = config::read_toml("[a]\nx = 1\n[b]\ny = \"s\"\n", "t", [](std::string_view s) {
     return s == "a";
