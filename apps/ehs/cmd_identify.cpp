@@ -41,6 +41,27 @@ struct FitOptionFlags {
     cmd->add_option(flag(i), x, help(i))->capture_default_str();
   }
   void flag(bool& x, const param::Info& i) { cmd->add_option(flag(i), x, help(i))->capture_default_str(); }
+  // A choice: the name given, parsed after CLI11 (a name outside the list: exit 2 naming identify.KEY).
+  template <class E>
+  void choice(E& x, const param::Info& i, const param::Choices<E>& c) {
+    // The names are copied: the Choices' list is a temporary of describe().
+    std::vector<std::pair<std::string, E>> names;
+    for (const auto& [n, e] : c.items) names.emplace_back(n, e);
+    const std::string key = "identify." + std::string(i.name), rule = c.text();
+    cmd->add_option_function<std::string>(
+           flag(i),
+           [&x, names, key, rule](const std::string& v) {
+             for (const auto& [n, e] : names) {
+               if (n == v) {
+                 x = e;
+                 return;
+               }
+             }
+             throw CLI::ValidationError(key + ": must be " + rule + " (got \"" + v + "\")");
+           },
+           help(i) + " (" + rule + ")")
+        ->default_str(c.name_of(x));
+  }
 };
 
 struct IdentifyOptions {

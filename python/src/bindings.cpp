@@ -379,13 +379,24 @@ struct FitOptionsFromDict {
     try {
       x = (*d)[key].cast<T>();
     } catch (const py::cast_error&) {
-      throw scenario::ScenarioError("identify." + std::string(i.name) + ": must be a " +
-                              (std::is_same_v<T, bool> ? "bool" : (std::is_same_v<T, int> ? "int" : "number")));
+      throw scenario::ScenarioError(
+          "identify." + std::string(i.name) + ": must be a " +
+          (std::is_same_v<T, bool> ? "bool"
+                                   : (std::is_same_v<T, int> ? "int" : (std::is_same_v<T, std::string> ? "str" : "number"))));
     }
   }
   void number(double& x, const param::Info& i, const param::Range&) { take(x, i); }
   void integer(int& x, const param::Info& i, const param::Range&) { take(x, i); }
   void flag(bool& x, const param::Info& i) { take(x, i); }
+  template <class E>
+  void choice(E& x, const param::Info& i, const param::Choices<E>& c) {
+    std::string v = c.name_of(x);
+    take(v, i);
+    if (!c.parse(v, x)) {
+      throw scenario::ScenarioError("identify." + std::string(i.name) + ": must be " + c.text() + " (got \"" + v +
+                                    "\")");
+    }
+  }
 };
 
 identify::FitOptions fit_options_of(const py::dict& d) {

@@ -201,6 +201,11 @@ rt::Status ExcitationController::step(const rt::AxisInput& in, rt::AxisOutput& o
 ExcitationRun run_excitation(const scenario::Scenario& s, const ExcitationSettings& e) {
   if (auto err = e.validate(s.axis.sample_time_s, s.axis.stroke_m); !err.empty())
     throw scenario::ScenarioError(err);
+  if (e.log_chamber_pressures && s.true_plant.model != sim::PlantModel::TwoChamber) {
+    throw scenario::ScenarioError(
+        "excitation.log_chamber_pressures: needs true_plant.model = \"two_chamber\" (the load-pressure plant has "
+        "no chamber pressures)");
+  }
   sim::SampledLoopSpec spec = scenario::sampled_spec(s);
   const double kff = ramp_feedforward_mA_per_m_per_s(s);
   const double duration = ExcitationGenerator(e, kff).duration_s();
@@ -217,12 +222,17 @@ ExcitationRun run_excitation(const scenario::Scenario& s, const ExcitationSettin
   out.completed = r.status == sim::RunStatus::Completed;
   out.message = r.message;
   sim::GaussianNoise noise(sim::stream_seed(static_cast<std::uint64_t>(s.sim.seed), 0x1d));
+  sim::GaussianNoise chamber_noise(sim::stream_seed(static_cast<std::uint64_t>(s.sim.seed), 0x1e));
   for (const sim::TraceRow& row : r.trace) {
     out.log.t_s.push_back(row.t);
     out.log.current_mA.push_back(row.u);
     out.log.position_m.push_back(row.y);
     if (e.log_pressure) {
       out.log.load_pressure_Pa.push_back(s.sensors.pressure.measure(row.x3, noise.next(), s.plant.Ps_Pa));
+    }
+    if (e.log_chamber_pressures) {  // each transducer through sensors.pressure, its own noise stream
+      out.log.pressure_A_Pa.push_back(s.sensors.pressure.measure(row.p_A, chamber_noise.next(), s.plant.Ps_Pa));
+      out.log.pressure_B_Pa.push_back(s.sensors.pressure.measure(row.p_B, chamber_noise.next(), s.plant.Ps_Pa));
     }
     out.x1_true_m.push_back(row.x1);
     out.x3_true_Pa.push_back(row.x3);

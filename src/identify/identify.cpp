@@ -13,6 +13,7 @@
 #include <sstream>
 #include <string_view>
 
+#include "ehs/identify/model_two_chamber.hpp"
 #include "ehs/scenario/log_csv.hpp"
 
 namespace ehs::identify {
@@ -30,28 +31,31 @@ AxisLog parse_axis_log(const std::string& text, const std::string& origin) {
   std::string line;
   if (!std::getline(in, line)) bad_log(origin, "is empty (a header row is required)");
   const std::vector<std::string_view> head = scenario::split_log_line(line);
-  const char* wanted[] = {kLogTime, kLogCurrent, kLogPosition, kLogPressure};
-  std::optional<std::size_t> idx[4];
-  for (int c = 0; c < 4; ++c) {
+  const char* wanted[] = {kLogTime, kLogCurrent, kLogPosition, kLogPressure, kLogPressureA, kLogPressureB};
+  constexpr int kColumns = 6;
+  std::optional<std::size_t> idx[kColumns];
+  for (int c = 0; c < kColumns; ++c) {
     for (std::size_t i = 0; i < head.size(); ++i) {
       if (head[i] == wanted[c]) idx[c] = i;
     }
     if (c < 3 && !idx[c]) {
       bad_log(origin,
               fmt::format("line 1 (header): the required column '{}' is missing (required: {}, {}, {}; "
-                          "optional: {})",
-                          wanted[c], kLogTime, kLogCurrent, kLogPosition, kLogPressure));
+                          "optional: {}, {}, {})",
+                          wanted[c], kLogTime, kLogCurrent, kLogPosition, kLogPressure, kLogPressureA,
+                          kLogPressureB));
     }
   }
   AxisLog log;
-  std::vector<double>* dest[] = {&log.t_s, &log.current_mA, &log.position_m, &log.load_pressure_Pa};
+  std::vector<double>* dest[] = {&log.t_s,           &log.current_mA,    &log.position_m,
+                                 &log.load_pressure_Pa, &log.pressure_A_Pa, &log.pressure_B_Pa};
   std::size_t line_no = 1;
   double last_t = -INFINITY;
   while (std::getline(in, line)) {
     ++line_no;
     if (scenario::trim_field(line).empty()) continue;
     const std::vector<std::string_view> f = scenario::split_log_line(line);
-    for (int c = 0; c < 4; ++c) {
+    for (int c = 0; c < kColumns; ++c) {
       if (!idx[c]) continue;
       const std::size_t i = *idx[c];
       if (i >= f.size()) {
@@ -102,11 +106,14 @@ AxisLog read_axis_log(const std::string& path) {
 }
 
 std::string axis_log_csv(const AxisLog& log) {
-  std::string out = fmt::format("{},{},{}{}\n", kLogTime, kLogCurrent, kLogPosition,
-                                log.has_pressure() ? std::string(",") + kLogPressure : "");
+  const bool chambers = !log.pressure_A_Pa.empty() && !log.pressure_B_Pa.empty();
+  std::string out = fmt::format("{},{},{}{}{}\n", kLogTime, kLogCurrent, kLogPosition,
+                                log.has_pressure() ? std::string(",") + kLogPressure : "",
+                                chambers ? fmt::format(",{},{}", kLogPressureA, kLogPressureB) : "");
   for (std::size_t k = 0; k < log.size(); ++k) {
     out += fmt::format("{:.10g},{:.12g},{:.12g}", log.t_s[k], log.current_mA[k], log.position_m[k]);
     if (log.has_pressure()) out += fmt::format(",{:.10g}", log.load_pressure_Pa[k]);
+    if (chambers) out += fmt::format(",{:.10g},{:.10g}", log.pressure_A_Pa[k], log.pressure_B_Pa[k]);
     out += '\n';
   }
   return out;
@@ -126,6 +133,20 @@ Identification identify_axis(const AxisLog& log, const scenario::Scenario& s, co
   id.scenario = s;
   id.log_origin = origin;
   id.fit_options = o;
+  if (o.model == FitModel::TwoChamber) {
+    if (auto e = o.validate(); !e.empty()) throw IdentifyError(e);
+    using TC = ModelTwoChamber;
+    const TC::Known known = TC::known_of(s);
+    id.fit = fit_two_chamber(log, known, TC::groups_of(s.plant, s.true_plant, s.friction, s.load.value_N), o);
+    std::array<double, TC::kGroups> g{};
+    for (std::size_t k = 0; k < TC::kGroups; ++k) g[k] = id.fit.groups[k].value;
+    id.identified = TC::scenario_of(g, s);
+    id.identified.description = "identified (two-chamber model) from " + origin + ": " + s.description;
+    if (auto e = id.identified.validate(); !e.empty()) {
+      throw IdentifyError("identify: the estimate is not a valid two-chamber plant: " + e);
+    }
+    return id;
+  }
   id.fit = fit_model6(log, known_of(s), nominal_groups(s), o);
   std::array<double, Model6::kGroups> g{};
   for (std::size_t k = 0; k < Model6::kGroups; ++k) g[k] = id.fit.groups[k].value;

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ehs/identify/identify.hpp"
+#include "ehs/identify/model_two_chamber.hpp"
 #include "ehs/studies/design.hpp"
 
 namespace ehs::identify {
@@ -25,7 +26,45 @@ double combo_std(const FitResult& f, const std::vector<std::pair<std::size_t, do
 
 }  // namespace
 
+namespace {
+
+// The two-chamber fit's box: m (a3), k, b, beta_e (the mean of log c_A and log c_B: one bulk
+// modulus), Cil (C_i), kv (K) and the load.
+std::string two_chamber_box_toml(const Identification& id, double sigmas) {
+  using M = ModelTwoChamber;
+  const FitResult& f = id.fit;
+  struct Row {
+    const char* key;
+    double sd;
+  };
+  const Row rows[] = {
+      {"uncertainty.m", combo_std(f, {{M::A3, -1.0}})},
+      {"uncertainty.k", combo_std(f, {{M::A1, 1.0}, {M::A3, -1.0}})},
+      {"uncertainty.b", combo_std(f, {{M::A2, 1.0}, {M::A3, -1.0}})},
+      {"uncertainty.beta_e", combo_std(f, {{M::CA, 0.5}, {M::CB, 0.5}})},
+      {"uncertainty.Cil", combo_std(f, {{M::CI, 1.0}})},
+      {"uncertainty.kv", combo_std(f, {{M::KQ, 1.0}})},
+  };
+  std::string t = fmt::format(
+      "\n[montecarlo]  # +-{:g} standard errors of the two-chamber identification (docs/identification.md); "
+      "the controller keeps the estimate\ndefault_relative = 0.0\n\n[montecarlo.ranges]\n",
+      sigmas);
+  for (const Row& r : rows) {
+    t += fmt::format("\"{}\" = {{ distribution = \"uniform\", relative = {} }}\n", r.key,
+                     studies::exact(std::min(sigmas * r.sd, 0.9)));
+  }
+  const GroupEstimate& fl = f.groups[M::FL];
+  t += fmt::format("\"load.value_N\" = {{ distribution = \"uniform\", absolute = {}, center = {} }}\n",
+                   studies::exact(sigmas * fl.std_error), studies::exact(fl.value));
+  return t;
+}
+
+bool two_chamber(const Identification& id) { return id.fit_options.model == FitModel::TwoChamber; }
+
+}  // namespace
+
 std::string montecarlo_box_toml(const Identification& id, double sigmas) {
+  if (two_chamber(id)) return two_chamber_box_toml(id, sigmas);
   using M = Model6;
   const FitResult& f = id.fit;
   // Log-parameters: log m = log A_p - log a3, log k = log a1 + log m, log b = log a2 + log m,
@@ -59,6 +98,16 @@ std::string montecarlo_box_toml(const Identification& id, double sigmas) {
 }
 
 std::string identified_toml(const Identification& id, double sigmas) {
+  if (two_chamber(id)) {
+    return fmt::format(
+               "# The axis identified by `ehs identify --model two_chamber` from {} (docs/identification.md):\n"
+               "# [true_plant] is the two-chamber estimate (groups a1..C_i, F_L; A_A, alpha, P_s, the volumes' "
+               "geometry,\n# the valve's laps and null leakage, the spool and the friction as in the scenario "
+               "given; no air,\n# rigid hoses), [plant] its (6) equivalent, [montecarlo] spans +-{:g} standard "
+               "errors.\n",
+               id.log_origin, sigmas) +
+           scenario::to_toml(id.identified) + montecarlo_box_toml(id, sigmas);
+  }
   std::string head = fmt::format(
       "# The axis identified by `ehs identify` from {} (docs/identification.md): [plant] is the estimate\n"
       "# (groups a1..b_u and F_L of model (6); A_p, P_s, V_t, C_d, w, rho and the friction as in the "
@@ -78,7 +127,16 @@ json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 json groups_json(const Identification& id) {
   const FitResult& f = id.fit;
   json groups = json::array();
-  const auto truth_nominal = nominal_groups(id.scenario);
+  std::vector<double> truth_nominal;
+  if (two_chamber(id)) {
+    const auto& s = id.scenario;
+    const auto g = ModelTwoChamber::groups_of(s.plant, s.true_plant, s.friction, s.load.value_N);
+    truth_nominal.assign(g.begin(), g.end());
+  } else {
+    const auto g = nominal_groups(id.scenario);
+    truth_nominal.assign(g.begin(), g.end());
+  }
+  const GroupInfo* info = two_chamber(id) ? ModelTwoChamber::kInfo.data() : Model6::kInfo.data();
   for (std::size_t k = 0; k < f.groups.size(); ++k) {
     const GroupEstimate& g = f.groups[k];
     groups.push_back({{"name", g.name},
@@ -91,7 +149,7 @@ json groups_json(const Identification& id) {
                       {"relative_std_error", num(g.rel_std_error)},
                       {"ci95", {num(g.ci95_lo), num(g.ci95_hi)}},
                       {"parameter", g.fixed ? "given (nominal 0, not fitted)"
-                                                    : (Model6::kInfo[k].log_parameter ? "log" : "linear")},
+                                                    : (info[k].log_parameter ? "log" : "linear")},
                       {"information", num(g.param_std > 0 ? 1.0 / (g.param_std * g.param_std) : 0.0)}});
   }
   return groups;
@@ -114,7 +172,7 @@ json validation_json(const Identification& id) {
            {"position_max_abs_um", num(v.position_max_abs_m * 1e6)},
            {"nominal_position_rms_um", num(v.nominal_position_rms_m * 1e6)},
            {"nominal_position_max_abs_um", num(v.nominal_position_max_abs_m * 1e6)}};
-  if (!v.simulated_pressure_Pa.empty()) {
+  if (!v.simulated_pressures_Pa.empty()) {
     val["load_pressure_rms_kPa"] = num(v.pressure_rms_Pa * 1e-3);
     val["load_pressure_max_abs_kPa"] = num(v.pressure_max_abs_Pa * 1e-3);
   }
@@ -135,10 +193,21 @@ std::string fit_json(const Identification& id, double sigmas) {
   const FitResult& f = id.fit;
   json j;
   j["log"] = id.log_origin;
-  j["model"] = "eq. (6) with friction (33) given and a constant load";
+  j["model"] = two_chamber(id) ? "two-chamber (F1)-(F8) with the spool, friction (33) and geometry given, a "
+                                 "constant load"
+                               : "eq. (6) with friction (33) given and a constant load";
   j["given"] = {{"Ap_m2", id.scenario.plant.Ap_m2},
                 {"Ps_Pa", id.scenario.plant.Ps_Pa},
                 {"friction", "scenario's [friction]"}};
+  if (two_chamber(id)) {
+    const auto k = ModelTwoChamber::known_of(id.scenario);
+    j["given"]["area_ratio"] = k.area_ratio;
+    j["given"]["V_A_m3"] = k.V_A_m3;
+    j["given"]["V_B_m3"] = k.V_B_m3;
+    j["given"]["null_flow_coefficient"] = k.null_flow_coefficient;
+    j["given"]["transition_Pa"] = k.transition_Pa;
+    j["given"]["spool"] = "scenario's actuator.spool (the logged current through it)";
+  }
   j["start"] = f.start_source;
   j["groups"] = groups_json(id);
   json corr = json::array();
@@ -149,7 +218,8 @@ std::string fit_json(const Identification& id, double sigmas) {
   }
   j["correlation"] = corr;
   j["residuals"] = {{"position", residual_json(f.position, "m")}};
-  if (f.pressure.samples > 0) j["residuals"]["load_pressure"] = residual_json(f.pressure, "Pa");
+  if (f.pressure.samples > 0)
+    j["residuals"][two_chamber(id) ? "chamber_pressures" : "load_pressure"] = residual_json(f.pressure, "Pa");
   j["solver"] = {{"segments", f.segments},          {"rk4_substeps_per_sample", f.rk4_substeps},
                  {"iterations", f.iterations},      {"initial_cost", num(f.initial_cost)},
                  {"final_cost", num(f.final_cost)}, {"variance_factor", num(f.variance_factor)},
@@ -166,54 +236,42 @@ std::string fit_json(const Identification& id, double sigmas) {
                 {"Cel", p.Cel_m5_per_Ns},
                 {"kv", p.kv_m_per_mA},
                 {"load_N", id.identified.load.value_N}};
+  if (two_chamber(id)) {
+    j["plant"]["Vt"] = p.Vt_m3;
+    j["plant"]["dead_volume_B_m3"] = id.identified.true_plant.cylinder.dead_volume_B_m3;
+    j["plant"]["hose_volume_B_m3"] = id.identified.true_plant.cylinder.hose_volume_B_m3;
+  }
   return j.dump(2) + "\n";
 }
 
 std::string fit_csv(const Identification& id, const AxisLog& log) {
-  // The identified model over each segment of the fit from the fit's own segment start state:
-  // what the output error compared with the log.
+  // The identified model over each segment of the fit from the fit's own segment start state
+  // (what the output error compared with the log), then the validation's free runs (validation = 1).
   const FitResult& f = id.fit;
-  std::array<double, Model6::kGroups> g{};
-  for (std::size_t k = 0; k < Model6::kGroups; ++k) g[k] = f.groups[k].value;
-  const Model6::Known known = known_of(id.scenario);
-  const int sub = static_cast<int>(std::max<std::size_t>(1, f.rk4_substeps));
-  std::string out =
-      log.has_pressure()
-          ? "time_s,position_m,simulated_position_m,load_pressure_Pa,simulated_load_pressure_Pa,validation\n"
-          : "time_s,position_m,simulated_position_m,validation\n";
-  // The held-out rows: the validation's free runs (validation = 1).
   const Validation& v = f.validation;
-  std::string tail;
+  std::string out = "time_s,position_m,simulated_position_m";
+  for (const std::string& c : f.pressure_columns) out += "," + c + ",simulated_" + c;
+  out += ",validation\n";
+  auto column = [&](const std::string& name) -> const std::vector<double>& {
+    if (name == kLogPressureA) return log.pressure_A_Pa;
+    if (name == kLogPressureB) return log.pressure_B_Pa;
+    return log.load_pressure_Pa;
+  };
+  const std::size_t fitted = std::min(f.simulated_position_m.size(), log.size());
+  for (std::size_t k = 0; k < fitted; ++k) {
+    out += fmt::format("{:.10g},{:.10g},{:.10g}", log.t_s[k], log.position_m[k], f.simulated_position_m[k]);
+    for (std::size_t c = 0; c < f.pressure_columns.size(); ++c)
+      out += fmt::format(",{:.10g},{:.10g}", column(f.pressure_columns[c])[k], f.simulated_pressures_Pa[c][k]);
+    out += ",0\n";
+  }
   for (std::size_t i = 0; i < v.rows; ++i) {
     const std::size_t k = v.first_row + i;
-    tail += fmt::format("{:.10g},{:.10g},{:.10g}", log.t_s[k], log.position_m[k], v.simulated_position_m[i]);
-    if (log.has_pressure()) tail += fmt::format(",{:.10g},{:.10g}", log.load_pressure_Pa[k], v.simulated_pressure_Pa[i]);
-    tail += ",1\n";
+    out += fmt::format("{:.10g},{:.10g},{:.10g}", log.t_s[k], log.position_m[k], v.simulated_position_m[i]);
+    for (std::size_t c = 0; c < f.pressure_columns.size() && c < v.simulated_pressures_Pa.size(); ++c)
+      out += fmt::format(",{:.10g},{:.10g}", column(f.pressure_columns[c])[k], v.simulated_pressures_Pa[c][i]);
+    out += ",1\n";
   }
-  const std::size_t fitted = v.rows > 0 ? v.first_row : log.size();
-  std::array<double, 3> x{};
-  std::size_t seg = 0;
-  for (std::size_t k = 0; k < fitted; ++k) {
-    if (seg < f.segment_begin.size() && f.segment_begin[seg] == k) x = f.segment_states[seg++];
-    out += fmt::format("{:.10g},{:.10g},{:.10g}", log.t_s[k], log.position_m[k], x[0]);
-    if (log.has_pressure()) out += fmt::format(",{:.10g},{:.10g}", log.load_pressure_Pa[k], x[2]);
-    out += ",0\n";
-    if (k + 1 == fitted) break;
-    const double h = (log.t_s[k + 1] - log.t_s[k]) / sub;
-    const double u = log.current_mA[k];
-    for (int j = 0; j < sub; ++j) {
-      std::array<double, 3> k1, k2, k3, k4, tmp;
-      Model6::rhs(known, g.data(), x.data(), u, k1.data());
-      for (int i = 0; i < 3; ++i) tmp[i] = x[i] + 0.5 * h * k1[i];
-      Model6::rhs(known, g.data(), tmp.data(), u, k2.data());
-      for (int i = 0; i < 3; ++i) tmp[i] = x[i] + 0.5 * h * k2[i];
-      Model6::rhs(known, g.data(), tmp.data(), u, k3.data());
-      for (int i = 0; i < 3; ++i) tmp[i] = x[i] + h * k3[i];
-      Model6::rhs(known, g.data(), tmp.data(), u, k4.data());
-      for (int i = 0; i < 3; ++i) x[i] += h / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
-    }
-  }
-  return out + tail;
+  return out;
 }
 
 namespace {
@@ -230,6 +288,10 @@ struct OptionRows {
   void number(double& x, const param::Info& i, const param::Range& r) { row(i, param::format_number(x), r.text()); }
   void integer(int& x, const param::Info& i, const param::Range& r) { row(i, std::to_string(x), r.text(true)); }
   void flag(bool& x, const param::Info& i) { row(i, x ? "true" : "false", "true or false"); }
+  template <class E>
+  void choice(E& x, const param::Info& i, const param::Choices<E>& c) {
+    row(i, std::string("\"") + c.name_of(x) + "\"", c.text());
+  }
 };
 }  // namespace
 
@@ -248,7 +310,7 @@ std::string validation_summary(const Identification& id) {
       "validation on the held-out {:.4g} s to {:.4g} s ({} rows, not fitted; {} free runs of {:.4g} s from the "
       "logged state): position error rms {:.3g} um, max {:.3g} um",
       v.t_begin_s, v.t_end_s, v.rows, v.windows, v.horizon_s, v.position_rms_m * 1e6, v.position_max_abs_m * 1e6);
-  if (!v.simulated_pressure_Pa.empty())
+  if (!v.simulated_pressures_Pa.empty())
     t += fmt::format("; pressure error rms {:.3g} kPa, max {:.3g} kPa", v.pressure_rms_Pa * 1e-3, v.pressure_max_abs_Pa * 1e-3);
   t += fmt::format(" (the nominal plant: rms {:.3g} um, max {:.3g} um)", v.nominal_position_rms_m * 1e6,
                    v.nominal_position_max_abs_m * 1e6);

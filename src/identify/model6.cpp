@@ -40,6 +40,18 @@ model::PlantParams Model6::plant_of(const std::array<double, kGroups>& g, const 
   return p;
 }
 
+std::array<double, Model6::kStates> Model6::state_from_log(const Known& known, const std::array<double, kGroups>& g,
+                                                          double x, double v, double a, const double* p) {
+  double pl;
+  if (p != nullptr) {
+    pl = p[0];
+  } else {
+    const double ff = sim::friction_force_N(known.friction, v);
+    pl = (a + g[A1] * x + g[A2] * v) / g[A3] + (g[FL] + ff) / known.Ap_m2;
+  }
+  return {x, v, std::clamp(pl, -0.95 * known.Ps_Pa, 0.95 * known.Ps_Pa)};
+}
+
 std::string FitOptions::validate() const { return param::check(*this, "identify."); }
 
 // ---- Savitzky-Golay

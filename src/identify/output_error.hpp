@@ -34,10 +34,11 @@ struct Shared {
   std::array<double, Model::kGroups> start{};
   std::array<double, Model::kGroups> scale{};  ///< non-log groups: value = scale * parameter
   std::vector<int> substeps;                   ///< per interval k -> k+1
-  double sigma_y = 1e-6, sigma_p = 1e4;
+  double sigma_y = 1e-6;
+  std::array<double, 2> sigma_p{1e4, 1e4};  ///< per pressure channel
   double delta = 3.0;
   std::array<double, Model::kStates> cont_sigma{};
-  bool pressure = false;
+  std::size_t n_pressure = 0;  ///< pressure channels compared (Model::pressure_channels)
 };
 
 struct Segment {
@@ -88,21 +89,14 @@ inline std::vector<Segment> segments_of(std::size_t first, std::size_t n, std::s
   return segs;
 }
 
-// A segment's starting state (scaled by Model::kStateScale) read off the smoothed log at its row:
-// x, dx/dt, d2x/dt2 from the Savitzky-Golay filter; P_L from the pressure column (pl_logged) or,
-// without it, from the force balance (5) with the groups g; clamped to 0.95 P_s.
+// A segment's starting state (scaled by Model::kStateScale) read off the smoothed log at its row
+// (Model::state_from_log: x, dx/dt, d2x/dt2 from the Savitzky-Golay filter, the pressures from
+// the smoothed pressure channels p, or nullptr without them).
 template <class Model>
 std::array<double, Model::kStates> state_from_log(const typename Model::Known& known,
                                                   const std::array<double, Model::kGroups>& g, double x, double v,
-                                                  double a, const double* pl_logged) {
-  double pl;
-  if (pl_logged != nullptr) {
-    pl = *pl_logged;
-  } else {
-    const double ff = sim::friction_force_N(known.friction, v);
-    pl = (a + g[Model::A1] * x + g[Model::A2] * v) / g[Model::A3] + (g[Model::FL] + ff) / known.Ap_m2;
-  }
-  std::array<double, Model::kStates> s{x, v, std::clamp(pl, -0.95 * known.Ps_Pa, 0.95 * known.Ps_Pa)};
+                                                  double a, const double* p) {
+  std::array<double, Model::kStates> s = Model::state_from_log(known, g, x, v, a, p);
   for (std::size_t i = 0; i < Model::kStates; ++i) s[i] /= Model::kStateScale[i];  // the parameters are scaled states
   return s;
 }
@@ -170,7 +164,9 @@ void segment_residuals(const Shared<Model>& s, const Segment& seg, const T* q, c
   const AxisLog& log = *s.log;
   simulate(s, seg, g, x0, xe, [&](std::size_t k, const T* x) {
     r[i++] = huber((x[0] - log.position_m[k]) / s.sigma_y, s.delta);
-    if (s.pressure) r[i++] = huber((x[2] - log.load_pressure_Pa[k]) / s.sigma_p, s.delta);
+    for (std::size_t c = 0; c < s.n_pressure; ++c) {
+      r[i++] = huber((Model::pressure_output(x, c) - Model::pressure_column(log, c)[k]) / s.sigma_p[c], s.delta);
+    }
   });
   if (x1 != nullptr) {
     for (std::size_t j = 0; j < Model::kStates; ++j)

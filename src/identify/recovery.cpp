@@ -8,6 +8,7 @@
 #include <random>
 
 #include "ehs/identify/identify.hpp"
+#include "ehs/identify/model_two_chamber.hpp"
 #include "ehs/sim/sensors.hpp"
 
 namespace ehs::identify {
@@ -32,6 +33,18 @@ RecoveryStudy run_recovery_study(const scenario::Scenario& base, const RecoveryO
   }
   RecoveryStudy study;
   study.options = o;
+  // A two-chamber true plant: the two-chamber model's groups are fitted (the truth is defined for
+  // them), from a log with both chamber pressures; the valve's datasheet flow is drawn as well
+  // (uncertainty.kv does not reach a datasheet-sized valve).
+  const bool tc = base.true_plant.model == sim::PlantModel::TwoChamber;
+  RecoveryOptions ot = o;
+  if (tc) {
+    ot.excitation.log_chamber_pressures = true;
+    ot.fit.model = FitModel::TwoChamber;
+  }
+  const std::size_t n_groups = tc ? ModelTwoChamber::kGroups : Model6::kGroups;
+  for (std::size_t k = 0; k < n_groups; ++k)
+    study.group_names.emplace_back(tc ? ModelTwoChamber::kInfo[k].name : Model6::kInfo[k].name);
   study.half_stroke_m = 0.5 * base.axis.stroke_m;
   std::vector<double> times;
   for (std::size_t i = 0; i < o.draws; ++i) {
@@ -51,16 +64,29 @@ RecoveryStudy run_recovery_study(const scenario::Scenario& base, const RecoveryO
     RecoveryDraw d;
     d.index = i;
     const model::PlantParams truth = s.uncertainty.apply(s.plant);
-    const auto tg = Model6::groups_of(truth, s.load.value_N);
-    d.truth.assign(tg.begin(), tg.end());
-    const ExcitationRun run = run_excitation(s, o.excitation);
+    scenario::Scenario simulated = s;
+    if (tc && s.true_plant.valve.sizing == sim::ValveSizing::Datasheet) {
+      const double u = static_cast<double>(gen() >> 11) * 0x1.0p-53;
+      simulated.true_plant.valve.rated_flow_m3_per_s *= 1.0 + o.relative * (2.0 * u - 1.0);
+    }
+    if (tc) {
+      const auto tg = ModelTwoChamber::groups_of(truth, simulated.true_plant, s.friction, s.load.value_N);
+      d.truth.assign(tg.begin(), tg.end());
+    } else {
+      const auto tg = Model6::groups_of(truth, s.load.value_N);
+      d.truth.assign(tg.begin(), tg.end());
+    }
+    const ExcitationRun run = run_excitation(simulated, ot.excitation);
     for (double x : run.x1_true_m) d.max_abs_position_m = std::max(d.max_abs_position_m, std::abs(x));
     study.max_abs_position_m = std::max(study.max_abs_position_m, d.max_abs_position_m);
     if (!run.completed) {
       d.error = "excitation stopped: " + run.message;
     } else {
       try {
-        const FitResult f = fit_model6(run.log, known_of(s), nominal_groups(s), o.fit);
+        const FitResult f =
+            tc ? fit_two_chamber(run.log, ModelTwoChamber::known_of(s),
+                                 ModelTwoChamber::groups_of(s.plant, s.true_plant, s.friction, s.load.value_N), ot.fit)
+               : fit_model6(run.log, known_of(s), nominal_groups(s), o.fit);
         for (const auto& g : f.groups) {
           d.estimate.push_back(g.value);
           d.ci_lo.push_back(g.ci95_lo);
@@ -74,9 +100,9 @@ RecoveryStudy run_recovery_study(const scenario::Scenario& base, const RecoveryO
     }
     study.draws.push_back(std::move(d));
   }
-  for (std::size_t k = 0; k < Model6::kGroups; ++k) {
+  for (std::size_t k = 0; k < n_groups; ++k) {
     GroupSummary g;
-    g.name = Model6::kInfo[k].name;
+    g.name = study.group_names[k];
     std::vector<double> errs;
     for (const auto& d : study.draws) {
       if (!d.error.empty()) continue;
@@ -147,10 +173,10 @@ std::string recovery_markdown(const RecoveryStudy& r) {
 std::string recovery_csv(const RecoveryStudy& r) {
   std::string t = "draw,group,truth,estimate,relative_error,ci95_lo,ci95_hi,covered,fit_time_s,max_abs_position_m,error\n";
   for (const auto& d : r.draws) {
-    for (std::size_t k = 0; k < Model6::kGroups; ++k) {
+    for (std::size_t k = 0; k < r.group_names.size(); ++k) {
       if (d.error.empty()) {
         t += fmt::format("{},{},{:.10g},{:.10g},{:.6g},{:.10g},{:.10g},{},{:.4f},{:.6g},\n", d.index,
-                         Model6::kInfo[k].name, d.truth[k], d.estimate[k],
+                         r.group_names[k], d.truth[k], d.estimate[k],
                          (d.estimate[k] - d.truth[k]) / d.truth[k], d.ci_lo[k], d.ci_hi[k],
                          d.truth[k] >= d.ci_lo[k] && d.truth[k] <= d.ci_hi[k] ? 1 : 0, d.fit_time_s,
                          d.max_abs_position_m);
@@ -158,7 +184,7 @@ std::string recovery_csv(const RecoveryStudy& r) {
         std::string e = d.error;
         std::replace(e.begin(), e.end(), ',', ';');
         std::replace(e.begin(), e.end(), '"', '\'');
-        t += fmt::format("{},{},{:.10g},,,,,,,{:.6g},\"{}\"\n", d.index, Model6::kInfo[k].name, d.truth[k],
+        t += fmt::format("{},{},{:.10g},,,,,,,{:.6g},\"{}\"\n", d.index, r.group_names[k], d.truth[k],
                          d.max_abs_position_m, e);
       }
     }

@@ -50,6 +50,7 @@ struct ExcitationSettings {
   double position_gain_mA_per_m = 300.0;
   double setpoint_m = 0.0;
   bool log_pressure = true;
+  bool log_chamber_pressures = false;
   double prbs_clock_s = 0.002;
   int prbs_register_bits = 11;
   int prbs_seed = 1;
@@ -90,6 +91,10 @@ struct ExcitationSettings {
              non_negative());
     v.number(setpoint_m, {"setpoint_m", "m", "set point of the position loop"}, finite("inside the stroke"));
     v.flag(log_pressure, {"log_pressure", "-", "the log has the load pressure (through sensors.pressure)"});
+    v.flag(log_chamber_pressures,
+           {"log_chamber_pressures", "-",
+            "the log has p_A and p_B (pressure_A_Pa, pressure_B_Pa through sensors.pressure; true_plant.model = "
+            "two_chamber only): what identify --model two_chamber needs"});
     v.number(prbs_clock_s,
              {"prbs_clock_s", "s", "prbs: clock period of the shift register (flat band up to about 0.44 / clock)"},
              positive(">= the sample time"));

@@ -32,12 +32,24 @@
 
 namespace ehs::identify {
 
+/// The log's columns. Required: time_s (finite, strictly increasing), current_mA (the current
+/// applied on [t_k, t_k+1)), position_m; optional load_pressure_Pa and (the two-chamber fit) pressure_A_Pa, pressure_B_Pa. Other columns
+/// are ignored.
+inline constexpr const char* kLogTime = "time_s";
+inline constexpr const char* kLogCurrent = "current_mA";
+inline constexpr const char* kLogPosition = "position_m";
+inline constexpr const char* kLogPressure = "load_pressure_Pa";
+inline constexpr const char* kLogPressureA = "pressure_A_Pa";
+inline constexpr const char* kLogPressureB = "pressure_B_Pa";
+
 /// A logged experiment: one row per sample, the current held until the next sample.
 struct AxisLog {
   std::vector<double> t_s;
   std::vector<double> current_mA;
   std::vector<double> position_m;
   std::vector<double> load_pressure_Pa;  ///< empty: not logged
+  std::vector<double> pressure_A_Pa;     ///< chamber A (two-chamber fit); empty: not logged
+  std::vector<double> pressure_B_Pa;     ///< chamber B; empty: not logged
   [[nodiscard]] bool has_pressure() const noexcept { return !load_pressure_Pa.empty(); }
   [[nodiscard]] std::size_t size() const noexcept { return t_s.size(); }
 };
@@ -125,7 +137,38 @@ struct Model6 {
   [[nodiscard]] static double natural_frequency_rad_s(const std::array<double, kGroups>& g) {
     return std::sqrt(g[A1] + g[A3] * g[H2]);
   }
+  [[nodiscard]] static double natural_frequency_rad_s(const Known&, const std::array<double, kGroups>& g) {
+    return natural_frequency_rad_s(g);
+  }
+
+  // ---- what the generic output-error fit (src/identify/output_error.hpp) asks of a model
+  /// The pressure outputs compared with the log: P_L where logged.
+  [[nodiscard]] static std::size_t pressure_channels(const AxisLog& log) { return log.has_pressure() ? 1 : 0; }
+  [[nodiscard]] static const std::vector<double>& pressure_column(const AxisLog& log, std::size_t) {
+    return log.load_pressure_Pa;
+  }
+  [[nodiscard]] static const char* pressure_column_name(std::size_t) { return kLogPressure; }
+  template <class T>
+  static T pressure_output(const T* x, std::size_t) {
+    return x[2];
+  }
+  /// A segment's starting state (SI) read off the smoothed log: x, dx/dt, d2x/dt2 and the smoothed
+  /// pressure channels (nullptr: not logged; P_L then from the force balance (5) with the groups g).
+  [[nodiscard]] static std::array<double, kStates> state_from_log(const Known& known,
+                                                                  const std::array<double, kGroups>& g, double x,
+                                                                  double v, double a, const double* p);
+  /// The bounds of the fitted segment states (SI): P_L within +-0.98 P_s; false: unbounded.
+  static bool state_bounds(const Known& k, std::size_t i, double& lo, double& hi) {
+    if (i != 2) return false;
+    lo = -0.98 * k.Ps_Pa;
+    hi = 0.98 * k.Ps_Pa;
+    return true;
+  }
 };
+
+/// The plant model the fit identifies: (6) (one load pressure, ideal spool) or the two-chamber
+/// model (x, v, p_A, p_B; include/ehs/identify/model_two_chamber.hpp).
+enum class FitModel { LoadPressure, TwoChamber };
 
 /// Settings of the fit (docs/identification.md), described once: the CLI's options of `ehs identify`
 /// (--segment-s, ...), ehs.identify's keywords and the table in docs/identification.md come from here.
@@ -139,10 +182,16 @@ struct FitOptions {
   int savgol_half_width = 10;           ///< equation error: Savitzky-Golay half window [samples]
   bool equation_error_start = true;     ///< false: start from the nominal groups
   double validation_fraction = 0.0;     ///< share of the log (its end) held out of the fit, for validation
+  FitModel model = FitModel::LoadPressure;
 
   template <class V>
   void describe(V& v) {
     using namespace param;
+    v.choice(model,
+             {"model", "-",
+              "the model fitted: 6 (eq. (6), one load pressure) or two_chamber (x, v, p_A, p_B; needs the "
+              "pressure_A_Pa and pressure_B_Pa columns)"},
+             Choices<FitModel>{{{"6", FitModel::LoadPressure}, {"two_chamber", FitModel::TwoChamber}}});
     v.number(segment_s, {"segment_s", "s", "multiple-shooting segment length (also the validation's free-run horizon)"},
              closed(0.05, 5.0));
     v.number(huber_delta, {"huber_delta", "-", "Huber threshold in noise levels of the residual"}, positive());
@@ -180,7 +229,8 @@ struct Validation {
   double pressure_rms_Pa = 0.0, pressure_max_abs_Pa = 0.0;  ///< 0 without the pressure column
   /// The same windows run with the nominal groups (the scenario's plant before identification).
   double nominal_position_rms_m = 0.0, nominal_position_max_abs_m = 0.0;
-  std::vector<double> simulated_position_m, simulated_pressure_Pa;  ///< per held-out row
+  std::vector<double> simulated_position_m;                 ///< per held-out row
+  std::vector<std::vector<double>> simulated_pressures_Pa;  ///< per pressure channel, per held-out row
 };
 
 /// One identified group.
@@ -210,9 +260,13 @@ struct FitResult {
   double initial_cost = 0.0, final_cost = 0.0, variance_factor = 1.0;
   double solve_time_s = 0.0;
   std::string termination;  ///< Ceres' message
-  /// The fitted start state (x1, x2, x3 in SI) and first sample of every segment.
-  std::vector<std::array<double, 3>> segment_states;
+  /// The first sample of every segment.
   std::vector<std::size_t> segment_begin;
+  /// The identified model over each segment from its fitted start state, per fitted row: what the
+  /// output error compared with the log (position, and each logged pressure channel).
+  std::vector<double> simulated_position_m;
+  std::vector<std::vector<double>> simulated_pressures_Pa;
+  std::vector<std::string> pressure_columns;  ///< the log's columns of those channels
   std::size_t fit_rows = 0;  ///< rows [0, fit_rows) of the log were fitted
   Validation validation;     ///< rows = 0: no part held out
 };

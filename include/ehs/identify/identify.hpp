@@ -14,13 +14,6 @@
 
 namespace ehs::identify {
 
-/// The log's columns. Required: time_s (finite, strictly increasing), current_mA (the current
-/// applied on [t_k, t_k+1)), position_m; optional load_pressure_Pa. Other columns are ignored.
-inline constexpr const char* kLogTime = "time_s";
-inline constexpr const char* kLogCurrent = "current_mA";
-inline constexpr const char* kLogPosition = "position_m";
-inline constexpr const char* kLogPressure = "load_pressure_Pa";
-
 /// Reads a log CSV (one header row). Throws IdentifyError naming the file, line and column:
 /// missing file or column, a value that is not a finite number, a time that does not increase.
 [[nodiscard]] AxisLog read_axis_log(const std::string& path);

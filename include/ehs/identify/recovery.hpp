@@ -29,7 +29,7 @@ struct RecoveryOptions {
 
 struct RecoveryDraw {
   std::size_t index = 0;
-  std::vector<double> truth, estimate, ci_lo, ci_hi;  ///< per group (Model6 order)
+  std::vector<double> truth, estimate, ci_lo, ci_hi;  ///< per group (RecoveryStudy::group_names)
   double fit_time_s = 0.0;
   double max_abs_position_m = 0.0;  ///< the true piston's largest excursion in the experiment
   std::string error;  ///< non-empty: the identification refused or failed
@@ -43,6 +43,10 @@ struct GroupSummary {
 
 struct RecoveryStudy {
   RecoveryOptions options;
+  /// The fitted model's groups: Model6's, or ModelTwoChamber's for a scenario whose
+  /// true_plant.model is two_chamber (then the log has p_A, p_B, the fit is identify.model =
+  /// two_chamber and a datasheet valve's rated flow is drawn too).
+  std::vector<std::string> group_names;
   std::vector<RecoveryDraw> draws;
   std::vector<GroupSummary> groups;
   double median_fit_time_s = 0.0;

@@ -1,0 +1,163 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The two-chamber model of the fit (identify.model = "two_chamber"; docs/identification.md, "The
+// two-chamber fit"): the simulator's two-chamber plant (ehs/sim/two_chamber.hpp, (F1)-(F8)) in the
+// groups a fit can tell apart from position and the two chamber pressures, written in T for the
+// exact Jacobians of the output error (output_error.hpp). States x, v, p_A, p_B.
+//
+//   dx/dt   = v
+//   dv/dt   = (a3 / A_A) (A_A p_A - A_B p_B - F_L - F_F(v)) - a1 x - a2 v                 (F8)
+//   dp_A/dt = c_A V_A / (V_A + A_A x) (Q_A - A_A v - C_i (p_A - p_B) - C_e p_A)          (F4), (F5)
+//   dp_B/dt = c_B V_B / (V_B - A_B x) (Q_B + A_B v + C_i (p_A - p_B) - C_e p_B)
+//   Q_A = K (a_PA r(P_s - p_A) - a_AT r(p_A)),  Q_B = K (a_PB r(P_s - p_B) - a_BT r(p_B))  (F1)-(F3)
+//   r(dp) = dp / (dp^2 + p_cr^2)^(1/4)
+//
+// Given (the drawings and the datasheet): A_A, alpha = A_B / A_A, P_s, the friction curve (33), the
+// mid-stroke volumes V_A, V_B (dead + hose + half the swept volume: only the shape of the volumes'
+// change with x), the valve's rated current, opening limit, laps, null leakage K a_0 and laminar
+// transition p_cr, the external leakage C_e, and the spool's dynamics (actuator.spool: the logged
+// coil current goes through them before the fit, fit_two_chamber). Fitted: a1 = k/m, a2 = b/m,
+// a3 = A_A/m, c_A = beta_A / V_A and c_B = beta_B / V_B (the chambers' stiffness per volume: the
+// bulk modulus with hoses and air is one constant per chamber here), K (the edge flow coefficient
+// per unit of the rated opening), C_i (cross-piston leakage) and F_L.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <vector>
+
+#include "ehs/identify/fit.hpp"
+#include "ehs/scenario/scenario.hpp"
+#include "ehs/sim/sensors.hpp"
+#include "ehs/sim/two_chamber.hpp"
+
+namespace ehs::identify {
+
+struct ModelTwoChamber {
+  static constexpr std::size_t kStates = 4;
+  static constexpr std::size_t kGroups = 8;
+  static constexpr std::array<double, kStates> kStateScale{0.01, 0.1, 1e6, 1e6};
+  enum Group : std::size_t { A1, A2, A3, CA, CB, KQ, CI, FL };
+  static constexpr std::array<GroupInfo, kGroups> kInfo{{
+      {"a1", "1/s^2", "k/m: spring over mass", true,
+       "the spring needs position excursions of several mm at low frequency"},
+      {"a2", "1/s", "b/m: viscous damping over mass", true,
+       "damping needs velocity excitation across the band"},
+      {"a3", "m^2/kg", "A_A/m: bore area over mass (A_A given: the mass)", true,
+       "the mass needs acceleration: excitation up to the hydraulic natural frequency"},
+      {"c_A", "Pa/m^3", "beta_A / V_A: stiffness per volume of chamber A at mid-stroke", true,
+       "chamber A's stiffness needs p_A to vary with the flow"},
+      {"c_B", "Pa/m^3", "beta_B / V_B: stiffness per volume of chamber B at mid-stroke", true,
+       "chamber B's stiffness needs p_B to vary with the flow"},
+      {"K", "m^3/(s sqrt(Pa))", "the valve's edge flow coefficient per unit of the rated opening", true,
+       "the valve gain needs a varying current"},
+      {"C_i", "m^5/(N s)", "cross-piston leakage", true,
+       "leakage needs a pressure difference held over seconds (a load, or a longer log)"},
+      {"F_L", "N", "constant external load force", false, "the load needs a held pressure"},
+  }};
+
+  struct Known {
+    double Ap_m2 = 1e-3;       ///< A_A
+    double area_ratio = 1.0;   ///< alpha = A_B / A_A
+    double Ps_Pa = 12e6;
+    sim::FrictionParams friction;
+    double V_A_m3 = 1e-4, V_B_m3 = 1e-4;  ///< mid-stroke volumes (dead + hose + half the swept volume)
+    double rated_current_mA = 40.0, opening_limit = 1e9;
+    double lap_PA = 0, lap_BT = 0, lap_PB = 0, lap_AT = 0;
+    double null_flow_coefficient = 0.0;  ///< K a_0 of (F1): the datasheet's null leakage (not scaled by K)
+    double transition_Pa = 1e3;    ///< p_cr of (F2), at least 1 kPa (a finite derivative at dp = 0)
+    double Ce_m5_per_Ns = 0.0;     ///< external leakage of each chamber
+    sim::SpoolParams spool;        ///< between the logged coil current and the flow
+  };
+
+  template <class T>
+  static T root(const T& dp, double pcr) {
+    using std::sqrt;
+    return dp / sqrt(sqrt(dp * dp + pcr * pcr));
+  }
+
+  /// dx/dt for the groups g and the (spool's) current u [mA]. T: double or ceres::Jet.
+  template <class T>
+  static void rhs(const Known& k, const T* g, const T* x, double u, T* dx) {
+    using std::exp;
+    using std::tanh;
+    const auto& f = k.friction;
+    const T v = x[1];
+    const T q = v / f.cs_m_per_s;
+    const T ff =
+        f.fv_Ns_per_m * v + tanh(f.tanh_slope_s_per_m * v) * (f.fc_N + (f.fs_N - f.fc_N) * exp(-q * q));
+    const double s = std::clamp(u / k.rated_current_mA, -k.opening_limit, k.opening_limit);
+    const double aPA = std::max(s - k.lap_PA, 0.0), aBT = std::max(s - k.lap_BT, 0.0);
+    const double aPB = std::max(-s - k.lap_PB, 0.0), aAT = std::max(-s - k.lap_AT, 0.0);
+    const double AA = k.Ap_m2, AB = k.area_ratio * k.Ap_m2, pcr = k.transition_Pa, K0 = k.null_flow_coefficient;
+    const T pA = x[2], pB = x[3];
+    const T rPA = root(k.Ps_Pa - pA, pcr), rAT = root(pA, pcr), rPB = root(k.Ps_Pa - pB, pcr), rBT = root(pB, pcr);
+    const T QA = g[KQ] * (aPA * rPA - aAT * rAT) + K0 * (rPA - rAT);  // (F1)-(F3)
+    const T QB = g[KQ] * (aPB * rPB - aBT * rBT) + K0 * (rPB - rBT);
+    const T qi = g[CI] * (pA - pB);
+    dx[0] = v;
+    dx[1] = g[A3] / AA * (AA * pA - AB * pB - g[FL] - ff) - g[A1] * x[0] - g[A2] * v;           // (F8)
+    dx[2] = g[CA] * (k.V_A_m3 / (k.V_A_m3 + AA * x[0])) * (QA - AA * v - qi - k.Ce_m5_per_Ns * pA);  // (F5)
+    dx[3] = g[CB] * (k.V_B_m3 / (k.V_B_m3 - AB * x[0])) * (QB + AB * v + qi - k.Ce_m5_per_Ns * pB);
+  }
+
+  /// sqrt(a1 + (a3 / A_A)(A_A^2 c_A + A_B^2 c_B)) [rad/s] (sets the RK4 step).
+  [[nodiscard]] static double natural_frequency_rad_s(const Known& k, const std::array<double, kGroups>& g) {
+    const double AA = k.Ap_m2, AB = k.area_ratio * k.Ap_m2;
+    return std::sqrt(g[A1] + g[A3] / AA * (AA * AA * g[CA] + AB * AB * g[CB]));
+  }
+
+  // ---- what the generic output-error fit asks of a model: p_A and p_B are compared with the log
+  [[nodiscard]] static std::size_t pressure_channels(const AxisLog&) { return 2; }
+  [[nodiscard]] static const std::vector<double>& pressure_column(const AxisLog& log, std::size_t c) {
+    return c == 0 ? log.pressure_A_Pa : log.pressure_B_Pa;
+  }
+  [[nodiscard]] static const char* pressure_column_name(std::size_t c) { return c == 0 ? kLogPressureA : kLogPressureB; }
+  template <class T>
+  static T pressure_output(const T* x, std::size_t c) {
+    return x[2 + c];
+  }
+  /// x, v and the smoothed chamber pressures p (clamped to [-0.05, 1.05] P_s).
+  [[nodiscard]] static std::array<double, kStates> state_from_log(const Known& known,
+                                                                  const std::array<double, kGroups>& g, double x,
+                                                                  double v, double a, const double* p);
+  static bool state_bounds(const Known& k, std::size_t i, double& lo, double& hi) {
+    if (i < 2) return false;
+    lo = -0.05 * k.Ps_Pa;
+    hi = 1.05 * k.Ps_Pa;
+    return true;
+  }
+
+  /// What the fit takes from the scenario (its nominal [plant], [true_plant] geometry and valve,
+  /// [friction], actuator.spool). Throws IdentifyError naming the setting if the scenario cannot
+  /// give it (true_plant.model not two_chamber, dead volumes not given).
+  [[nodiscard]] static Known known_of(const scenario::Scenario& s);
+  /// The groups of a plant (params, [true_plant] settings, constant load): c_A, c_B with the
+  /// bulk modulus of (F6)-(F7) at mid-stroke and the at-rest chamber pressure of the load.
+  [[nodiscard]] static std::array<double, kGroups> groups_of(const model::PlantParams& p,
+                                                             const sim::TruePlantSettings& tp,
+                                                             const sim::FrictionParams& friction, double load_N);
+  /// The scenario whose simulated plant is the two-chamber plant of the groups g (identified.toml):
+  /// m, k, b, beta_e = c_A V_A (no air, rigid hoses and walls: one constant bulk modulus), chamber
+  /// B's dead volume from c_B, the valve in the paper's sizing with k_v from K (its null leakage as
+  /// given), C_il from C_i, the
+  /// constant load F_L; the controller's model [plant] gets the equivalent V_t = 4 beta_e /
+  /// (c_A + alpha^2 c_B). Throws IdentifyError if chamber B's volume cannot hold c_B.
+  [[nodiscard]] static scenario::Scenario scenario_of(const std::array<double, kGroups>& g,
+                                                      const scenario::Scenario& base);
+};
+
+/// The logged coil current through the spool's dynamics (actuator.spool; at rest at the first
+/// row): per interval [t_k, t_k+1) the mean of the spool's output, what the held-current RK4 of
+/// the fit needs. Order 0: the current itself.
+[[nodiscard]] std::vector<double> spool_current_mA(const AxisLog& log, const sim::SpoolParams& spool);
+
+/// Fits ModelTwoChamber to the log (its first 1 - validation_fraction of the rows: the current
+/// through known.spool first) and validates the estimate on the rest. The log must have the
+/// pressure_A_Pa and pressure_B_Pa columns (IdentifyError naming the missing one).
+[[nodiscard]] FitResult fit_two_chamber(const AxisLog& log, const ModelTwoChamber::Known& known,
+                                        const std::array<double, ModelTwoChamber::kGroups>& nominal,
+                                        const FitOptions& o = {});
+
+}  // namespace ehs::identify
