@@ -694,12 +694,13 @@ def _log_csv(log, what="identify"):
 
 
 def identify(log, scenario, *, overrides=None, segment_s=0.5, max_relative_std_error=0.2, validation_fraction=0.0,
-             fit_options=None, sigmas=3.0, **kw):
-    """``ehs identify LOG --scenario FILE``: fits the groups of model (6) to an excitation log.
+             model="6", fit_options=None, sigmas=3.0, **kw):
+    """``ehs identify LOG --scenario FILE``: fits the groups of model (6) (``model="6"``) or of the
+    two-chamber model (``model="two_chamber"``, docs/identification.md) to an excitation log.
 
     ``log``: a CSV path, CSV text, a DataFrame or a dict with the columns time_s, current_mA, position_m and
-    optionally load_pressure_Pa (read exactly as the CLI reads a file, so a bad value is named by
-    its line and column). ``scenario``: anything ``check`` takes (A_p, P_s and friction come from it).
+    optionally load_pressure_Pa, pressure_A_Pa, pressure_B_Pa (the two-chamber fit needs the last two;
+    read exactly as the CLI reads a file, so a bad value is named by its line and column). ``scenario``: anything ``check`` takes (A_p, P_s and friction come from it).
     ``validation_fraction``: the share of the log, at its end, held out of the fit and used to validate
     it (fit["validation"]: position error RMS and maximum in um). ``fit_options``: the fit's other
     settings by name (``ehs identify``'s options: huber_delta, max_iterations, bound_factor, ...; a
@@ -711,7 +712,7 @@ def identify(log, scenario, *, overrides=None, segment_s=0.5, max_relative_std_e
     src, sorigin, path, pairs = _source(scenario, overrides, kw)
     s = core.load_scenario(path, pairs) if path is not None else core.parse_scenario(src, sorigin, pairs)
     fit = {"segment_s": float(segment_s), "max_relative_std_error": float(max_relative_std_error),
-           "validation_fraction": float(validation_fraction)}
+           "validation_fraction": float(validation_fraction), "model": str(model)}
     fit.update(fit_options or {})  # a name given in fit_options wins over the keyword's default
     return Identification(core.identify(s, text, origin, fit, float(sigmas)))
 

@@ -28,8 +28,8 @@ double combo_std(const FitResult& f, const std::vector<std::pair<std::size_t, do
 
 namespace {
 
-// The two-chamber fit's box: m (a3), k, b, beta_e (the mean of log c_A and log c_B: one bulk
-// modulus), Cil (C_i), kv (K) and the load.
+// The two-chamber fit's box: m (a3), k, b, beta_e (from c_A: the oil's modulus with chamber A's
+// volume), Cil (C_i), kv (K) and the load.
 std::string two_chamber_box_toml(const Identification& id, double sigmas) {
   using M = ModelTwoChamber;
   const FitResult& f = id.fit;
@@ -41,7 +41,7 @@ std::string two_chamber_box_toml(const Identification& id, double sigmas) {
       {"uncertainty.m", combo_std(f, {{M::A3, -1.0}})},
       {"uncertainty.k", combo_std(f, {{M::A1, 1.0}, {M::A3, -1.0}})},
       {"uncertainty.b", combo_std(f, {{M::A2, 1.0}, {M::A3, -1.0}})},
-      {"uncertainty.beta_e", combo_std(f, {{M::CA, 0.5}, {M::CB, 0.5}})},
+      {"uncertainty.beta_e", combo_std(f, {{M::CA, 1.0}})},
       {"uncertainty.Cil", combo_std(f, {{M::CI, 1.0}})},
       {"uncertainty.kv", combo_std(f, {{M::KQ, 1.0}})},
   };
@@ -102,8 +102,8 @@ std::string identified_toml(const Identification& id, double sigmas) {
     return fmt::format(
                "# The axis identified by `ehs identify --model two_chamber` from {} (docs/identification.md):\n"
                "# [true_plant] is the two-chamber estimate (groups a1..C_i, F_L; A_A, alpha, P_s, the volumes' "
-               "geometry,\n# the valve's laps and null leakage, the spool and the friction as in the scenario "
-               "given; no air,\n# rigid hoses), [plant] its (6) equivalent, [montecarlo] spans +-{:g} standard "
+               "geometry,\n# the valve's laps and null leakage, the spool, air, hoses and the friction as in "
+               "the\n# scenario given), [plant] its (6) equivalent, [montecarlo] spans +-{:g} standard "
                "errors.\n",
                id.log_origin, sigmas) +
            scenario::to_toml(id.identified) + montecarlo_box_toml(id, sigmas);

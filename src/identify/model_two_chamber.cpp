@@ -62,32 +62,25 @@ M::Known M::known_of(const scenario::Scenario& s) {
   k.transition_Pa = std::max(tp.valve.transition_Pa, 1e3);
   k.Ce_m5_per_Ns = c.external_leakage_share * s.plant.Cel_m5_per_Ns;
   k.spool = s.actuator.spool;
+  k.hose_A_m3 = c.hose_volume_A_m3;
+  k.hose_B_m3 = c.hose_volume_B_m3;
+  k.air_fraction = tp.fluid.air_fraction;
+  k.atmospheric_Pa = tp.fluid.atmospheric_Pa;
+  k.inv_beta_hose = std::isfinite(tp.fluid.beta_hose_Pa) ? 1.0 / tp.fluid.beta_hose_Pa : 0.0;
+  k.inv_beta_wall = std::isfinite(tp.fluid.beta_wall_Pa) ? 1.0 / tp.fluid.beta_wall_Pa : 0.0;
   return k;
 }
 
 std::array<double, M::kGroups> M::groups_of(const model::PlantParams& p, const sim::TruePlantSettings& tp,
-                                             const sim::FrictionParams& friction, double load_N) {
-  sim::LoadParams load;
-  load.kind = sim::LoadKind::Constant;
-  load.value_N = load_N;
-  const sim::TwoChamberPlant plant(p, friction, load, tp);
-  const sim::ChamberState rest = plant.at_rest(0.0, 0.0, load_N / p.Ap_m2);
+                                             const sim::FrictionParams&, double load_N) {
   const auto& c = tp.cylinder;
   const double half = 0.5 * c.stroke_m, AA = p.Ap_m2, AB = p.area_ratio * p.Ap_m2;
-  // (F6) at mid-stroke, (F7) at the chamber's pressure at rest.
-  auto stiffness = [&](double pr, double V0, double Vh, double Ac) {
-    const double Vc = V0 + Ac * half, V = Vc + Vh;
-    double inv = 1.0 / plant.fluid_bulk_modulus_Pa(pr);
-    if (std::isfinite(tp.fluid.beta_hose_Pa)) inv += (Vh / V) / tp.fluid.beta_hose_Pa;
-    if (std::isfinite(tp.fluid.beta_wall_Pa)) inv += (Vc / V) / tp.fluid.beta_wall_Pa;
-    return 1.0 / inv / V;
-  };
   std::array<double, kGroups> g{};
   g[A1] = p.k_N_per_m / p.m_kg;
   g[A2] = p.b_Ns_per_m / p.m_kg;
   g[A3] = AA / p.m_kg;
-  g[CA] = stiffness(rest[2], c.dead_volume_A_m3, c.hose_volume_A_m3, AA);
-  g[CB] = stiffness(rest[3], c.dead_volume_B_m3, c.hose_volume_B_m3, AB);
+  g[CA] = p.beta_e_Pa / (c.dead_volume_A_m3 + c.hose_volume_A_m3 + AA * half);
+  g[CB] = p.beta_e_Pa / (c.dead_volume_B_m3 + c.hose_volume_B_m3 + AB * half);
   g[KQ] = edge_gain(p, tp.valve);
   g[CI] = cross_leakage(p, tp);
   g[FL] = load_N;
@@ -103,11 +96,8 @@ scenario::Scenario M::scenario_of(const std::array<double, kGroups>& g, const sc
   p.m_kg = AA / g[A3];
   p.k_N_per_m = g[A1] * p.m_kg;
   p.b_Ns_per_m = g[A2] * p.m_kg;
-  // One constant bulk modulus (the fit's c_A, c_B): no air, rigid hoses and walls.
+  // The oil's modulus from c_A and chamber A's volume; air, hoses and walls as given.
   const double beta = g[CA] * kn.V_A_m3;
-  tp.fluid.air_fraction = 0.0;
-  tp.fluid.beta_hose_Pa = std::numeric_limits<double>::infinity();
-  tp.fluid.beta_wall_Pa = std::numeric_limits<double>::infinity();
   p.beta_e_Pa = beta;
   // Chamber B's volume beta / c_B: its dead volume (then its hose) takes the difference.
   auto& c = tp.cylinder;

@@ -24,6 +24,63 @@ double median(std::vector<double> v) {
 
 }  // namespace
 
+namespace {
+
+// Draw i: the true plant (its numbers depend only on (seed, i): uniform in [-relative, relative]
+// per parameter; a two-chamber plant's datasheet valve flow too), its experiment and the fit.
+RecoveryDraw run_draw(const scenario::Scenario& base, const RecoveryOptions& o, std::size_t i, bool tc) {
+  scenario::Scenario s = base;
+  s.uncertainty = sim::Uncertainty{};
+  std::mt19937_64 gen(sim::stream_seed(o.seed, i));
+  param::for_each_number(s.uncertainty.rel, [&](const param::Info& info, double& x) {
+    const double u = static_cast<double>(gen() >> 11) * 0x1.0p-53;
+    // Given: the bore and area ratio (the drawing), the supply (its gauge).
+    if (info.name == "Ap" || info.name == "Ps" || info.name == "area_ratio") return;
+    x = o.relative * (2.0 * u - 1.0);
+  });
+  s.sim.seed = static_cast<std::int64_t>(sim::stream_seed(o.seed, 1000 + i) >> 1);
+  s.sensors.position.noise_std_m = o.position_noise_m;
+  s.sensors.pressure.noise_std_Pa = o.pressure_noise_Pa;
+  RecoveryDraw d;
+  d.index = i;
+  const model::PlantParams truth = s.uncertainty.apply(s.plant);
+  scenario::Scenario simulated = s;
+  if (tc && s.true_plant.valve.sizing == sim::ValveSizing::Datasheet) {
+    const double u = static_cast<double>(gen() >> 11) * 0x1.0p-53;
+    simulated.true_plant.valve.rated_flow_m3_per_s *= 1.0 + o.relative * (2.0 * u - 1.0);
+  }
+  if (tc) {
+    const auto tg = ModelTwoChamber::groups_of(truth, simulated.true_plant, s.friction, s.load.value_N);
+    d.truth.assign(tg.begin(), tg.end());
+  } else {
+    const auto tg = Model6::groups_of(truth, s.load.value_N);
+    d.truth.assign(tg.begin(), tg.end());
+  }
+  const ExcitationRun run = run_excitation(simulated, o.excitation);
+  for (double x : run.x1_true_m) d.max_abs_position_m = std::max(d.max_abs_position_m, std::abs(x));
+  if (!run.completed) {
+    d.error = "excitation stopped: " + run.message;
+    return d;
+  }
+  try {
+    const FitResult f =
+        tc ? fit_two_chamber(run.log, ModelTwoChamber::known_of(s),
+                             ModelTwoChamber::groups_of(s.plant, s.true_plant, s.friction, s.load.value_N), o.fit)
+           : fit_model6(run.log, known_of(s), nominal_groups(s), o.fit);
+    for (const auto& g : f.groups) {
+      d.estimate.push_back(g.value);
+      d.ci_lo.push_back(g.ci95_lo);
+      d.ci_hi.push_back(g.ci95_hi);
+    }
+    d.fit_time_s = f.solve_time_s;
+  } catch (const IdentifyError& e) {
+    d.error = e.what();
+  }
+  return d;
+}
+
+}  // namespace
+
 RecoveryStudy run_recovery_study(const scenario::Scenario& base, const RecoveryOptions& o) {
   if (o.draws < 1) throw scenario::ScenarioError("recovery: draws must be >= 1");
   if (!(o.relative >= 0.0 && o.relative < 1.0))
@@ -48,65 +105,26 @@ RecoveryStudy run_recovery_study(const scenario::Scenario& base, const RecoveryO
   study.half_stroke_m = 0.5 * base.axis.stroke_m;
   std::vector<double> times;
   for (std::size_t i = 0; i < o.draws; ++i) {
-    scenario::Scenario s = base;
-    s.uncertainty = sim::Uncertainty{};
-    // Draw i's numbers depend only on (seed, i): uniform in [-relative, relative] per parameter.
-    std::mt19937_64 gen(sim::stream_seed(o.seed, i));
-    param::for_each_number(s.uncertainty.rel, [&](const param::Info& info, double& x) {
-      const double u = static_cast<double>(gen() >> 11) * 0x1.0p-53;
-      // Given: the bore and area ratio (the drawing), the supply (its gauge).
-      if (info.name == "Ap" || info.name == "Ps" || info.name == "area_ratio") return;
-      x = o.relative * (2.0 * u - 1.0);
-    });
-    s.sim.seed = static_cast<std::int64_t>(sim::stream_seed(o.seed, 1000 + i) >> 1);
-    s.sensors.position.noise_std_m = o.position_noise_m;
-    s.sensors.pressure.noise_std_Pa = o.pressure_noise_Pa;
-    RecoveryDraw d;
-    d.index = i;
-    const model::PlantParams truth = s.uncertainty.apply(s.plant);
-    scenario::Scenario simulated = s;
-    if (tc && s.true_plant.valve.sizing == sim::ValveSizing::Datasheet) {
-      const double u = static_cast<double>(gen() >> 11) * 0x1.0p-53;
-      simulated.true_plant.valve.rated_flow_m3_per_s *= 1.0 + o.relative * (2.0 * u - 1.0);
-    }
-    if (tc) {
-      const auto tg = ModelTwoChamber::groups_of(truth, simulated.true_plant, s.friction, s.load.value_N);
-      d.truth.assign(tg.begin(), tg.end());
-    } else {
-      const auto tg = Model6::groups_of(truth, s.load.value_N);
-      d.truth.assign(tg.begin(), tg.end());
-    }
-    const ExcitationRun run = run_excitation(simulated, ot.excitation);
-    for (double x : run.x1_true_m) d.max_abs_position_m = std::max(d.max_abs_position_m, std::abs(x));
+    RecoveryDraw d = run_draw(base, ot, i, tc);
     study.max_abs_position_m = std::max(study.max_abs_position_m, d.max_abs_position_m);
-    if (!run.completed) {
-      d.error = "excitation stopped: " + run.message;
-    } else {
-      try {
-        const FitResult f =
-            tc ? fit_two_chamber(run.log, ModelTwoChamber::known_of(s),
-                                 ModelTwoChamber::groups_of(s.plant, s.true_plant, s.friction, s.load.value_N), ot.fit)
-               : fit_model6(run.log, known_of(s), nominal_groups(s), o.fit);
-        for (const auto& g : f.groups) {
-          d.estimate.push_back(g.value);
-          d.ci_lo.push_back(g.ci95_lo);
-          d.ci_hi.push_back(g.ci95_hi);
-        }
-        d.fit_time_s = f.solve_time_s;
-        times.push_back(f.solve_time_s);
-      } catch (const IdentifyError& e) {
-        d.error = e.what();
-      }
-    }
+    if (d.error.empty()) times.push_back(d.fit_time_s);
     study.draws.push_back(std::move(d));
   }
+  const double load_floor = 0.01 * base.plant.Ap_m2 * base.plant.Ps_Pa;
+  std::vector<bool> log_group;
+  for (std::size_t k = 0; k < n_groups; ++k)
+    log_group.push_back(tc ? ModelTwoChamber::kInfo[k].log_parameter : Model6::kInfo[k].log_parameter);
   for (std::size_t k = 0; k < n_groups; ++k) {
     GroupSummary g;
     g.name = study.group_names[k];
     std::vector<double> errs;
     for (const auto& d : study.draws) {
       if (!d.error.empty()) continue;
-      const double e = std::abs(d.estimate[k] - d.truth[k]) / std::abs(d.truth[k]);
+      // A group whose truth is 0 (no spring) is given as 0: no error. A load is judged against
+      // the force scale of the axis, 0.01 A_p P_s, where it is smaller (as its standard error).
+      const double diff = std::abs(d.estimate[k] - d.truth[k]);
+      const double scale = log_group[k] ? std::abs(d.truth[k]) : std::max(std::abs(d.truth[k]), load_floor);
+      const double e = scale != 0.0 ? diff / scale : (diff == 0.0 ? 0.0 : INFINITY);
       errs.push_back(e);
       g.worst_abs_rel_error = std::max(g.worst_abs_rel_error, e);
       g.covered += d.truth[k] >= d.ci_lo[k] && d.truth[k] <= d.ci_hi[k];
@@ -177,7 +195,7 @@ std::string recovery_csv(const RecoveryStudy& r) {
       if (d.error.empty()) {
         t += fmt::format("{},{},{:.10g},{:.10g},{:.6g},{:.10g},{:.10g},{},{:.4f},{:.6g},\n", d.index,
                          r.group_names[k], d.truth[k], d.estimate[k],
-                         (d.estimate[k] - d.truth[k]) / d.truth[k], d.ci_lo[k], d.ci_hi[k],
+                         d.truth[k] != 0.0 ? (d.estimate[k] - d.truth[k]) / d.truth[k] : d.estimate[k] - d.truth[k], d.ci_lo[k], d.ci_hi[k],
                          d.truth[k] >= d.ci_lo[k] && d.truth[k] <= d.ci_hi[k] ? 1 : 0, d.fit_time_s,
                          d.max_abs_position_m);
       } else {

@@ -36,8 +36,7 @@ constexpr bool kSanitized = false;
 constexpr bool kSanitized = false;
 #endif
 
-// The single-rod axis without air and with rigid hoses: one constant bulk modulus per chamber,
-// as the fitted model has it.
+// The single-rod axis as shipped, or without air and with rigid hoses.
 scenario::Scenario single_rod(bool air = false) {
   scenario::Scenario s =
       scenario::load_scenario(std::string(EHS_SOURCE_DIR) + "/scenarios/axes/single_rod_1khz.toml");
@@ -59,7 +58,7 @@ std::string identify_error(const std::function<void()>& f) {
 }
 
 TEST(IdentifyTwoChamber, RightHandSideIsTheSimulatorsPlant) {
-  const scenario::Scenario s = single_rod();
+  const scenario::Scenario s = single_rod(true);  // with air and hoses
   const auto g = TC::groups_of(s.plant, s.true_plant, s.friction, s.load.value_N);
   const TC::Known k = TC::known_of(s);
   const sim::TwoChamberPlant plant(s.plant, s.friction, s.load, s.true_plant);
@@ -117,7 +116,7 @@ TEST(IdentifyTwoChamber, SpoolOutputIsTheFirstOrderStep) {
 
 TEST(IdentifyTwoChamber, ShortLogOfAPerturbedPlantGivesItsGroups) {
   if (kSanitized) GTEST_SKIP() << "slow under sanitizers";
-  const scenario::Scenario s = single_rod();
+  const scenario::Scenario s = single_rod(true);
   // The true plant: mass, damping, oil, leakage and the valve's rated flow off the nominal.
   scenario::Scenario truth = s;
   truth.uncertainty.rel.m_kg = 0.15;

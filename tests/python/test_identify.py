@@ -73,3 +73,15 @@ def test_fit_option_rules_are_the_cli_rules(cli_run):
         ehs.identify(log, SCENARIO, validation_fraction=0.7)
     with pytest.raises(ehs.ScenarioError, match="identify.huber_deltaa: unknown setting"):
         ehs.identify(log, SCENARIO, fit_options={"huber_deltaa": 2.0})
+
+
+def test_model_option_and_its_rules_are_the_cli_ones(cli_run):
+    log, _ = cli_run
+    with pytest.raises(ehs.ScenarioError, match="identify.model: must be one of: 6, two_chamber"):
+        ehs.identify(log, SCENARIO, model="seven")
+    # The fast axis's scenario has no two-chamber plant: the same refusal as the CLI's.
+    with pytest.raises(ehs.ScenarioError, match=r"needs the scenario's true_plant.model = \"two_chamber\""):
+        ehs.identify(log, SCENARIO, model="two_chamber")
+    single_rod = os.path.join(SOURCE, "scenarios", "axes", "single_rod_1khz.toml")
+    with pytest.raises(ehs.ScenarioError, match="the log has no 'pressure_A_Pa' column"):
+        ehs.identify(log, single_rod, model="two_chamber")

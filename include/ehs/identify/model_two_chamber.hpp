@@ -6,19 +6,22 @@
 //
 //   dx/dt   = v
 //   dv/dt   = (a3 / A_A) (A_A p_A - A_B p_B - F_L - F_F(v)) - a1 x - a2 v                 (F8)
-//   dp_A/dt = c_A V_A / (V_A + A_A x) (Q_A - A_A v - C_i (p_A - p_B) - C_e p_A)          (F4), (F5)
-//   dp_B/dt = c_B V_B / (V_B - A_B x) (Q_B + A_B v + C_i (p_A - p_B) - C_e p_B)
+//   dp_A/dt = beta_A / (V_A + A_A x) (Q_A - A_A v - C_i (p_A - p_B) - C_e p_A)          (F4), (F5)
+//   dp_B/dt = beta_B / (V_B - A_B x) (Q_B + A_B v + C_i (p_A - p_B) - C_e p_B)
+//   1/beta_A = 1/beta_f(p_A) + (V_hA/V)/beta_hose + (V_cA/V)/beta_wall,  beta_f of (F7) with the
+//   oil's modulus c_A V_A (chamber B: c_B V_B)                                                (F6), (F7)
 //   Q_A = K (a_PA r(P_s - p_A) - a_AT r(p_A)),  Q_B = K (a_PB r(P_s - p_B) - a_BT r(p_B))  (F1)-(F3)
 //   r(dp) = dp / (dp^2 + p_cr^2)^(1/4)
 //
 // Given (the drawings and the datasheet): A_A, alpha = A_B / A_A, P_s, the friction curve (33), the
 // mid-stroke volumes V_A, V_B (dead + hose + half the swept volume: only the shape of the volumes'
 // change with x), the valve's rated current, opening limit, laps, null leakage K a_0 and laminar
-// transition p_cr, the external leakage C_e, and the spool's dynamics (actuator.spool: the logged
-// coil current goes through them before the fit, fit_two_chamber). Fitted: a1 = k/m, a2 = b/m,
-// a3 = A_A/m, c_A = beta_A / V_A and c_B = beta_B / V_B (the chambers' stiffness per volume: the
-// bulk modulus with hoses and air is one constant per chamber here), K (the edge flow coefficient
-// per unit of the rated opening), C_i (cross-piston leakage) and F_L.
+// transition p_cr, the external leakage C_e, the entrained air, the hoses' and walls' compliance
+// and the spool's dynamics (actuator.spool: the logged coil current goes through them before the
+// fit, fit_two_chamber). Fitted: a1 = k/m, a2 = b/m, a3 = A_A/m, c_A = beta_oil / V_A and c_B =
+// beta_oil / V_B (the oil's stiffness per mid-stroke volume of each chamber: two groups, so that
+// an error in either volume of the drawing is taken up), K (the edge flow coefficient per unit of
+// the rated opening), C_i (cross-piston leakage) and F_L.
 #pragma once
 
 #include <algorithm>
@@ -46,9 +49,9 @@ struct ModelTwoChamber {
        "damping needs velocity excitation across the band"},
       {"a3", "m^2/kg", "A_A/m: bore area over mass (A_A given: the mass)", true,
        "the mass needs acceleration: excitation up to the hydraulic natural frequency"},
-      {"c_A", "Pa/m^3", "beta_A / V_A: stiffness per volume of chamber A at mid-stroke", true,
+      {"c_A", "Pa/m^3", "beta_oil / V_A: the oil's stiffness per mid-stroke volume of chamber A", true,
        "chamber A's stiffness needs p_A to vary with the flow"},
-      {"c_B", "Pa/m^3", "beta_B / V_B: stiffness per volume of chamber B at mid-stroke", true,
+      {"c_B", "Pa/m^3", "beta_oil / V_B: the oil's stiffness per mid-stroke volume of chamber B", true,
        "chamber B's stiffness needs p_B to vary with the flow"},
       {"K", "m^3/(s sqrt(Pa))", "the valve's edge flow coefficient per unit of the rated opening", true,
        "the valve gain needs a varying current"},
@@ -68,6 +71,9 @@ struct ModelTwoChamber {
     double null_flow_coefficient = 0.0;  ///< K a_0 of (F1): the datasheet's null leakage (not scaled by K)
     double transition_Pa = 1e3;    ///< p_cr of (F2), at least 1 kPa (a finite derivative at dp = 0)
     double Ce_m5_per_Ns = 0.0;     ///< external leakage of each chamber
+    double hose_A_m3 = 0.0, hose_B_m3 = 0.0;  ///< hose volumes (part of V_A, V_B)
+    double air_fraction = 0.0, atmospheric_Pa = 101325.0;
+    double inv_beta_hose = 0.0, inv_beta_wall = 0.0;  ///< 1 / modulus; 0: rigid
     sim::SpoolParams spool;        ///< between the logged coil current and the flow
   };
 
@@ -75,6 +81,20 @@ struct ModelTwoChamber {
   static T root(const T& dp, double pcr) {
     using std::sqrt;
     return dp / sqrt(sqrt(dp * dp + pcr * pcr));
+  }
+
+  /// The chamber's effective bulk modulus (F6), (F7) at pressure p and volume V (hose Vh) for the
+  /// oil's modulus b (as sim::TwoChamberPlant).
+  template <class T>
+  static T bulk_modulus(const Known& k, const T& b, const T& p, const T& V, double Vh) {
+    T inv = 1.0 / b;
+    if (k.air_fraction > 0.0) {
+      T p_abs = p + k.atmospheric_Pa;
+      if (p_abs < T(1.0)) p_abs = T(1.0);
+      const T r = k.air_fraction * k.atmospheric_Pa / p_abs;
+      inv = (1.0 + r * b / p_abs) / (b * (1.0 + r));
+    }
+    return 1.0 / (inv + (Vh / V) * k.inv_beta_hose + ((V - Vh) / V) * k.inv_beta_wall);
   }
 
   /// dx/dt for the groups g and the (spool's) current u [mA]. T: double or ceres::Jet.
@@ -98,8 +118,11 @@ struct ModelTwoChamber {
     const T qi = g[CI] * (pA - pB);
     dx[0] = v;
     dx[1] = g[A3] / AA * (AA * pA - AB * pB - g[FL] - ff) - g[A1] * x[0] - g[A2] * v;           // (F8)
-    dx[2] = g[CA] * (k.V_A_m3 / (k.V_A_m3 + AA * x[0])) * (QA - AA * v - qi - k.Ce_m5_per_Ns * pA);  // (F5)
-    dx[3] = g[CB] * (k.V_B_m3 / (k.V_B_m3 - AB * x[0])) * (QB + AB * v + qi - k.Ce_m5_per_Ns * pB);
+    const T VA = k.V_A_m3 + AA * x[0], VB = k.V_B_m3 - AB * x[0];                              // (F4)
+    const T bA = bulk_modulus(k, T(g[CA] * k.V_A_m3), pA, VA, k.hose_A_m3);                     // (F6), (F7)
+    const T bB = bulk_modulus(k, T(g[CB] * k.V_B_m3), pB, VB, k.hose_B_m3);
+    dx[2] = bA / VA * (QA - AA * v - qi - k.Ce_m5_per_Ns * pA);  // (F5)
+    dx[3] = bB / VB * (QB + AB * v + qi - k.Ce_m5_per_Ns * pB);
   }
 
   /// sqrt(a1 + (a3 / A_A)(A_A^2 c_A + A_B^2 c_B)) [rad/s] (sets the RK4 step).
@@ -133,15 +156,14 @@ struct ModelTwoChamber {
   /// [friction], actuator.spool). Throws IdentifyError naming the setting if the scenario cannot
   /// give it (true_plant.model not two_chamber, dead volumes not given).
   [[nodiscard]] static Known known_of(const scenario::Scenario& s);
-  /// The groups of a plant (params, [true_plant] settings, constant load): c_A, c_B with the
-  /// bulk modulus of (F6)-(F7) at mid-stroke and the at-rest chamber pressure of the load.
+  /// The groups of a plant (params, [true_plant] settings, constant load): c_A = beta_e / V_A,
+  /// c_B = beta_e / V_B (plant.beta_e is the oil's modulus of sim::TwoChamberPlant).
   [[nodiscard]] static std::array<double, kGroups> groups_of(const model::PlantParams& p,
                                                              const sim::TruePlantSettings& tp,
                                                              const sim::FrictionParams& friction, double load_N);
   /// The scenario whose simulated plant is the two-chamber plant of the groups g (identified.toml):
-  /// m, k, b, beta_e = c_A V_A (no air, rigid hoses and walls: one constant bulk modulus), chamber
-  /// B's dead volume from c_B, the valve in the paper's sizing with k_v from K (its null leakage as
-  /// given), C_il from C_i, the
+  /// m, k, b, beta_e = c_A V_A, chamber B's dead volume (then its hose) from c_B, the valve in
+  /// the paper's sizing with k_v from K (its null leakage as given), C_il from C_i, the
   /// constant load F_L; the controller's model [plant] gets the equivalent V_t = 4 beta_e /
   /// (c_A + alpha^2 c_B). Throws IdentifyError if chamber B's volume cannot hold c_B.
   [[nodiscard]] static scenario::Scenario scenario_of(const std::array<double, kGroups>& g,
