@@ -148,29 +148,23 @@ std::vector<double> spool_current_mA(const AxisLog& log, const sim::SpoolParams&
   const double w = 2.0 * std::numbers::pi * sp.bandwidth_Hz;
   const std::size_t n = log.size();
   std::vector<double> out(n, 0.0);
-  // The spool state (i, di/dt) and the integral of i over the interval, by RK4 together.
-  double s[3] = {0.0, 0.0, 0.0};  // at rest
-  auto f = [&](const double* x, double u, double* dx) {
-    sim::spool_derivative(sp, w, x, u, dx);
-    dx[2] = x[0];
-  };
+  double s[2] = {0.0, 0.0};  // (i, di/dt) at rest
   for (std::size_t k = 0; k + 1 < n; ++k) {
+    out[k] = s[0];
     const double dt = log.t_s[k + 1] - log.t_s[k], u = log.current_mA[k];
     const int m = std::max(1, static_cast<int>(std::ceil(dt * w / 0.1)));
     const double h = dt / m;
-    s[2] = 0.0;
     for (int j = 0; j < m; ++j) {
-      double k1[3], k2[3], k3[3], k4[3], t[3];
-      f(s, u, k1);
-      for (int i = 0; i < 3; ++i) t[i] = s[i] + 0.5 * h * k1[i];
-      f(t, u, k2);
-      for (int i = 0; i < 3; ++i) t[i] = s[i] + 0.5 * h * k2[i];
-      f(t, u, k3);
-      for (int i = 0; i < 3; ++i) t[i] = s[i] + h * k3[i];
-      f(t, u, k4);
-      for (int i = 0; i < 3; ++i) s[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+      double k1[2], k2[2], k3[2], k4[2], t[2];
+      sim::spool_derivative(sp, w, s, u, k1);
+      for (int i = 0; i < 2; ++i) t[i] = s[i] + 0.5 * h * k1[i];
+      sim::spool_derivative(sp, w, t, u, k2);
+      for (int i = 0; i < 2; ++i) t[i] = s[i] + 0.5 * h * k2[i];
+      sim::spool_derivative(sp, w, t, u, k3);
+      for (int i = 0; i < 2; ++i) t[i] = s[i] + h * k3[i];
+      sim::spool_derivative(sp, w, t, u, k4);
+      for (int i = 0; i < 2; ++i) s[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
     }
-    out[k] = s[2] / dt;
   }
   out[n - 1] = s[0];
   return out;

@@ -138,14 +138,19 @@ EHS_IDENTIFY_FLATTEN void simulate(const Shared<Model>& s, const Segment& seg, c
     const double u = log.current_mA[k];
     const int ns = s.substeps[k];
     const double h = (log.t_s[k + 1] - log.t_s[k]) / ns;
+    // The input of each stage: held (Model6: the coil current on [t_k, t_k+1)), or linear between
+    // the samples (Model::kLinearInput: the spool's output, which moves within an interval).
+    const double du = Model::kLinearInput ? (log.current_mA[k + 1] - u) / ns : 0.0;
     for (int j = 0; j < ns; ++j) {
-      Model::rhs(s.known, g, x.data(), u, k1.data());
+      const double ua = Model::kLinearInput ? u + du * j : u;
+      const double um = Model::kLinearInput ? ua + 0.5 * du : u, ub = Model::kLinearInput ? ua + du : u;
+      Model::rhs(s.known, g, x.data(), ua, k1.data());
       for (std::size_t i = 0; i < N; ++i) tmp[i] = x[i] + (0.5 * h) * k1[i];
-      Model::rhs(s.known, g, tmp.data(), u, k2.data());
+      Model::rhs(s.known, g, tmp.data(), um, k2.data());
       for (std::size_t i = 0; i < N; ++i) tmp[i] = x[i] + (0.5 * h) * k2[i];
-      Model::rhs(s.known, g, tmp.data(), u, k3.data());
+      Model::rhs(s.known, g, tmp.data(), um, k3.data());
       for (std::size_t i = 0; i < N; ++i) tmp[i] = x[i] + h * k3[i];
-      Model::rhs(s.known, g, tmp.data(), u, k4.data());
+      Model::rhs(s.known, g, tmp.data(), ub, k4.data());
       for (std::size_t i = 0; i < N; ++i) x[i] += (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
     }
   }

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -104,11 +105,9 @@ TEST(IdentifyTwoChamber, SpoolOutputIsTheFirstOrderStep) {
   sp.bandwidth_Hz = 100.0;
   const auto i = identify::spool_current_mA(log, sp);
   const double w = 2.0 * std::numbers::pi * 100.0;
-  for (int k = 0; k < 20; ++k) {
-    const double t0 = 1e-3 * k, t1 = t0 + 1e-3;
-    // The mean of 10 (1 - exp(-w t)) over [t0, t1].
-    const double mean = 10.0 * (1.0 - (std::exp(-w * t0) - std::exp(-w * t1)) / (w * 1e-3));
-    EXPECT_NEAR(i[static_cast<std::size_t>(k)], mean, 1e-5) << k;  // RK4 at w h = 0.09: 3e-6
+  for (int k = 0; k <= 20; ++k) {
+    const double want = 10.0 * (1.0 - std::exp(-w * 1e-3 * k));  // the step response at the row
+    EXPECT_NEAR(i[static_cast<std::size_t>(k)], want, 1e-5) << k;  // RK4 at w h = 0.09
   }
   sp.order = 0;
   EXPECT_EQ(identify::spool_current_mA(log, sp), log.current_mA);
@@ -138,12 +137,12 @@ TEST(IdentifyTwoChamber, ShortLogOfAPerturbedPlantGivesItsGroups) {
   const identify::Identification id = identify::identify_axis(run.log, s, o, "perturbed single rod");
   const auto& gr = id.fit.groups;
   EXPECT_TRUE(gr[TC::A1].fixed);
-  // The hydraulic groups within 2 % (measured 0.03-0.9 %), the mass within 5 % (2.3 %, 1.4 % at 1
-  // sigma); b/m is not determined by 6 s (66 % at 1 sigma): its interval must hold the truth.
-  for (auto j : {TC::CA, TC::CB, TC::KQ, TC::CI}) {
+  // The hydraulic groups and the mass within 2 %; b/m is not determined by 6 s (tens of per cent
+  // at 1 sigma): its interval must hold the truth.
+  for (auto j : {TC::A3, TC::CA, TC::CB, TC::KQ, TC::CI}) {
     EXPECT_NEAR(gr[j].value / want[j], 1.0, 0.02) << gr[j].name << " " << gr[j].value << " vs " << want[j];
   }
-  EXPECT_NEAR(gr[TC::A3].value / want[TC::A3], 1.0, 0.05) << gr[TC::A3].value << " vs " << want[TC::A3];
+  for (const auto& g : gr) std::printf("  %s = %.6g (rel. std %.3g)\n", g.name.c_str(), g.value, g.rel_std_error);
   EXPECT_LT(gr[TC::A2].ci95_lo, want[TC::A2]);
   EXPECT_GT(gr[TC::A2].ci95_hi, want[TC::A2]);
   EXPECT_LT(std::abs(gr[TC::FL].value), 20.0);

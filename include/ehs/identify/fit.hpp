@@ -68,6 +68,7 @@ struct GroupInfo {
 struct Model6 {
   static constexpr std::size_t kStates = 3;
   static constexpr std::size_t kGroups = 7;
+  static constexpr bool kLinearInput = false;  ///< the logged current is held over each interval
   /// Typical magnitudes of (x1 [m], x2 [m/s], x3 [Pa]): the segment states are fitted as x / scale,
   /// so that the Jacobian's columns are of one order (the covariance's rank test needs that).
   static constexpr std::array<double, kStates> kStateScale{0.01, 0.1, 1e6};

@@ -40,6 +40,8 @@ namespace ehs::identify {
 struct ModelTwoChamber {
   static constexpr std::size_t kStates = 4;
   static constexpr std::size_t kGroups = 8;
+  /// The input is the spool's output at the samples (spool_current_mA), linear in between.
+  static constexpr bool kLinearInput = true;
   static constexpr std::array<double, kStates> kStateScale{0.01, 0.1, 1e6, 1e6};
   enum Group : std::size_t { A1, A2, A3, CA, CB, KQ, CI, FL };
   static constexpr std::array<GroupInfo, kGroups> kInfo{{
@@ -170,9 +172,9 @@ struct ModelTwoChamber {
                                                       const scenario::Scenario& base);
 };
 
-/// The logged coil current through the spool's dynamics (actuator.spool; at rest at the first
-/// row): per interval [t_k, t_k+1) the mean of the spool's output, what the held-current RK4 of
-/// the fit needs. Order 0: the current itself.
+/// The logged coil current (held over each interval) through the spool's dynamics
+/// (actuator.spool; at rest at the first row): the spool's output at each row, which the fit's
+/// RK4 takes as linear between the rows. Order 0: the current itself.
 [[nodiscard]] std::vector<double> spool_current_mA(const AxisLog& log, const sim::SpoolParams& spool);
 
 /// Fits ModelTwoChamber to the log (its first 1 - validation_fraction of the rows: the current
