@@ -313,6 +313,47 @@ class Identify(unittest.TestCase):
         self.assertIn("1 of 1", md)
 
 
+    def test_model_option_outside_its_rule_is_refused(self):
+        out = os.path.join(self.tmp, "out-badmodel")
+        r = ehs("identify", self.log, "--scenario", scenario(), "--out", out, "--model", "seven")
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn('identify.model: must be one of: 6, two_chamber (got "seven")', r.stderr)
+        self.assertFalse(os.path.exists(out))
+
+    def test_two_chamber_fit_end_to_end(self):
+        # The single-rod two-chamber axis: a 4 s multisine log with p_A and p_B, the two-chamber
+        # fit, and identified.toml runs on the identified two-chamber plant.
+        sr = os.path.join(SRC, "scenarios", "axes", "single_rod_1khz.toml")
+        ex = os.path.join(self.tmp, "sr-excite")
+        r = ehs("excite", sr, "--out", ex, "--set", "excitation.signal=multisine", "--set", "excitation.f_end_Hz=30",
+                "--set", "excitation.duration_s=4", "--set", "excitation.amplitude_mA=10",
+                "--set", "excitation.log_chamber_pressures=true")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        log = os.path.join(ex, "log.csv")
+        with open(log) as f:
+            self.assertEqual(f.readline().strip(),
+                             "time_s,current_mA,position_m,load_pressure_Pa,pressure_A_Pa,pressure_B_Pa")
+        # A log without the chamber pressures is refused naming the column, nothing written.
+        out = os.path.join(self.tmp, "sr-id-bad")
+        r = ehs("identify", self.log, "--scenario", sr, "--out", out, "--model", "two_chamber")
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("the log has no 'pressure_A_Pa' column", r.stderr)
+        self.assertFalse(os.path.exists(out))
+        out = os.path.join(self.tmp, "sr-id")
+        r = ehs("identify", log, "--scenario", sr, "--out", out, "--model", "two_chamber", "--no-plots",
+                "--max-relative-std-error", "10")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(os.path.join(out, "fit.json")) as f:
+            fit = json.load(f)
+        self.assertEqual([g["name"] for g in fit["groups"]], ["a1", "a2", "a3", "c_A", "c_B", "K", "C_i", "F_L"])
+        with open(os.path.join(out, "identified.toml"), "rb") as f:
+            idt = tomllib.load(f)
+        self.assertEqual(idt["true_plant"]["model"], "two_chamber")
+        self.assertAlmostEqual(idt["plant"]["m"], 20.0, delta=0.4)  # the shipped plant's 20 kg
+        r = ehs("run", os.path.join(out, "identified.toml"), "--out", os.path.join(self.tmp, "sr-run"))
+        self.assertEqual(r.returncode, 0, r.stderr)
+
+
 if __name__ == "__main__":
     EHS, SRC = sys.argv[1], sys.argv[2]
     unittest.main(argv=sys.argv[:1])
