@@ -11,6 +11,8 @@
 #include <cstddef>
 #include <vector>
 
+#include <ceres/ceres.h>
+
 #include "ehs/identify/fit.hpp"
 
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
@@ -157,14 +159,12 @@ EHS_IDENTIFY_FLATTEN void simulate(const Shared<Model>& s, const Segment& seg, c
   for (std::size_t i = 0; i < N; ++i) xe[i] = x[i];
 }
 
-// The residuals of one segment: Huber-transformed normalised position (and pressure) errors at
-// its samples, then (x1 given) the continuity of its end state with the next segment's start.
+// The Huber-transformed normalised position (and pressure) errors of one segment at its samples
+// (r), and its end state xe (if seg.has_next).
 template <class Model, class T>
-void segment_residuals(const Shared<Model>& s, const Segment& seg, const T* q, const T* x0, const T* x1,
-                       T* r) {
+void segment_outputs(const Shared<Model>& s, const Segment& seg, const T* q, const T* x0, T* r, T* xe) {
   T g[Model::kGroups];
   groups_from(s, q, g);
-  T xe[Model::kStates];
   std::size_t i = 0;
   const AxisLog& log = *s.log;
   simulate(s, seg, g, x0, xe, [&](std::size_t k, const T* x) {
@@ -173,31 +173,89 @@ void segment_residuals(const Shared<Model>& s, const Segment& seg, const T* q, c
       r[i++] = huber((Model::pressure_output(x, c) - Model::pressure_column(log, c)[k]) / s.sigma_p[c], s.delta);
     }
   });
-  if (x1 != nullptr) {
-    for (std::size_t j = 0; j < Model::kStates; ++j)
-      r[i++] = (xe[j] - x1[j] * Model::kStateScale[j]) / s.cont_sigma[j];
-  }
 }
 
-template <class Model>
-struct SegmentCost {
-  const Shared<Model>* s;
-  Segment seg;
-  template <class T>
-  bool operator()(const T* q, const T* x0, const T* x1, T* r) const {
-    segment_residuals(*s, seg, q, x0, x1, r);
-    return true;
-  }
-};
+// The last segment's cost (no next segment): its sample residuals.
 template <class Model>
 struct LastSegmentCost {
   const Shared<Model>* s;
   Segment seg;
   template <class T>
   bool operator()(const T* q, const T* x0, T* r) const {
-    segment_residuals(*s, seg, q, x0, static_cast<const T*>(nullptr), r);
+    T xe[Model::kStates];
+    segment_outputs(*s, seg, q, x0, r, xe);
     return true;
   }
+};
+
+// A segment with a next one, differentiated in (q, x0) only: its sample residuals, then its end
+// state xe (the rows the continuity is formed from, outside the automatic differentiation).
+template <class Model>
+struct SegmentEnd {
+  const Shared<Model>* s;
+  Segment seg;
+  std::size_t samples;  ///< sample residuals before xe
+  template <class T>
+  bool operator()(const T* q, const T* x0, T* r) const {
+    segment_outputs(*s, seg, q, x0, r, r + samples);
+    return true;
+  }
+};
+
+// The cost of a segment with a next one: SegmentEnd's sample residuals and the continuity
+// residuals (xe_j - x1_j scale_j) / sigma_j with the next segment's start x1. x1 enters only
+// there, linearly, so it is kept out of the Jets of the RK4 (G + NS derivatives instead of G + 2 NS:
+// about a quarter less arithmetic); the values and derivatives are the ones automatic
+// differentiation of the whole gave (the same operations: a Jet divided by a double is multiplied
+// by its inverse, a double divided).
+template <class Model>
+class SegmentCost final : public ceres::CostFunction {
+ public:
+  static constexpr int G = static_cast<int>(Model::kGroups), NS = static_cast<int>(Model::kStates);
+  SegmentCost(const Shared<Model>* s, const Segment& seg, int samples)
+      : s_(s), n_(samples), inner_(new SegmentEnd<Model>{s, seg, static_cast<std::size_t>(samples)}, samples + NS) {
+    set_num_residuals(n_ + NS);
+    *mutable_parameter_block_sizes() = {G, NS, NS};
+  }
+
+  bool Evaluate(double const* const* p, double* r, double** J) const override {
+    const int m = n_ + NS;
+    std::vector<double> jq(J != nullptr && J[0] != nullptr ? m * G : 0), jx(J != nullptr && J[1] != nullptr ? m * NS : 0);
+    double* jin[2] = {jq.empty() ? nullptr : jq.data(), jx.empty() ? nullptr : jx.data()};
+    const double* pin[2] = {p[0], p[1]};
+    if (!inner_.Evaluate(pin, r, J != nullptr ? jin : nullptr)) return false;
+    for (int j = 0; j < NS; ++j) {
+      const double sigma = s_->cont_sigma[static_cast<std::size_t>(j)], S = Model::kStateScale[static_cast<std::size_t>(j)];
+      const double inv = 1.0 / sigma, d = r[n_ + j] - p[2][j] * S;
+      r[n_ + j] = J != nullptr ? d * inv : d / sigma;
+    }
+    if (J == nullptr) return true;
+    scale_rows(jq, J[0], G);
+    scale_rows(jx, J[1], NS);
+    if (J[2] != nullptr) {
+      std::fill(J[2], J[2] + m * NS, 0.0);
+      for (int j = 0; j < NS; ++j) {
+        const double inv = 1.0 / s_->cont_sigma[static_cast<std::size_t>(j)];
+        J[2][(n_ + j) * NS + j] = (0.0 - Model::kStateScale[static_cast<std::size_t>(j)]) * inv;
+      }
+    }
+    return true;
+  }
+
+ private:
+  // The inner Jacobian (rows: samples, then xe) into out, the xe rows divided by sigma.
+  void scale_rows(const std::vector<double>& in, double* out, int cols) const {
+    if (out == nullptr) return;
+    std::copy(in.begin(), in.end(), out);
+    for (int j = 0; j < NS; ++j) {
+      const double inv = 1.0 / s_->cont_sigma[static_cast<std::size_t>(j)];
+      for (int c = 0; c < cols; ++c) out[(n_ + j) * cols + c] *= inv;
+    }
+  }
+
+  const Shared<Model>* s_;
+  int n_;
+  ceres::AutoDiffCostFunction<SegmentEnd<Model>, ceres::DYNAMIC, Model::kGroups, Model::kStates> inner_;
 };
 
 }  // namespace ehs::identify::detail

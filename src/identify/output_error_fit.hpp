@@ -182,8 +182,7 @@ class OutputErrorFit {
       const Segment& sg = segs_[j];
       const int nres = static_cast<int>((sg.end - sg.begin) * (1 + sh_->n_pressure) + (sg.has_next ? NS : 0));
       if (sg.has_next) {
-        auto* cf = new ceres::AutoDiffCostFunction<SegmentCost<Model>, ceres::DYNAMIC, G, NS, NS>(
-            new SegmentCost<Model>{sh_.get(), sg}, nres);
+        auto* cf = new SegmentCost<Model>(sh_.get(), sg, nres - static_cast<int>(NS));
         problem_->AddResidualBlock(cf, nullptr, q_.data(), states_[j].data(), states_[j + 1].data());
       } else {
         auto* cf = new ceres::AutoDiffCostFunction<LastSegmentCost<Model>, ceres::DYNAMIC, G, NS>(
