@@ -24,6 +24,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include "ehs/model/describe.hpp"
@@ -53,6 +54,34 @@ struct AxisLog {
   [[nodiscard]] bool has_pressure() const noexcept { return !load_pressure_Pa.empty(); }
   [[nodiscard]] std::size_t size() const noexcept { return t_s.size(); }
 };
+
+/// F_F(v) of (33) as the models' right-hand sides need it, in T: double, or a ceres::Jet (any type
+/// with the value .a and the derivatives .v). The value is sim::friction_force_N<true> (the tanh
+/// through std::exp, the same expression); a Jet's derivatives are dF/dv times v's, dF/dv written
+/// out below: one scaling of v's derivatives instead of the Jet arithmetic of the formula and a
+/// second transcendental (the fit's hottest lines: bench/bench_identify.cpp).
+inline double friction_and_slope(const sim::FrictionParams& f, double v, double& dfdv) noexcept {
+  const double q = v / f.cs_m_per_s;
+  const double y = f.tanh_slope_s_per_m * v;
+  const double th = sim::detail::tanh_via_exp(y);
+  const double e = std::exp(-q * q);
+  const double stick = f.fc_N + (f.fs_N - f.fc_N) * e;
+  dfdv = f.fv_Ns_per_m + f.tanh_slope_s_per_m * (1.0 - th * th) * stick -
+         th * (f.fs_N - f.fc_N) * e * 2.0 * q / f.cs_m_per_s;
+  return f.fv_Ns_per_m * v + th * stick;  // (33)
+}
+template <class T>
+T friction_force(const sim::FrictionParams& f, const T& v) {
+  double slope = 0.0;
+  if constexpr (std::is_same_v<T, double>) {
+    return friction_and_slope(f, v, slope);
+  } else {
+    const double value = friction_and_slope(f, v.a, slope);
+    T r = v * slope;
+    r.a = value;
+    return r;
+  }
+}
 
 /// How one identified group is described and parametrised.
 struct GroupInfo {
@@ -111,14 +140,9 @@ struct Model6 {
   /// dx/dt of (5)-(6) for the groups g and the held current u [mA]. T: double or ceres::Jet.
   template <class T>
   static void rhs(const Known& k, const T* g, const T* x, double u, T* dx) {
-    using std::exp;
     using std::sqrt;
-    using std::tanh;
-    const auto& f = k.friction;
     const T v = x[1];
-    const T q = v / f.cs_m_per_s;
-    const T ff =
-        f.fv_Ns_per_m * v + tanh(f.tanh_slope_s_per_m * v) * (f.fc_N + (f.fs_N - f.fc_N) * exp(-q * q));
+    const T ff = friction_force(k.friction, v);
     const T inv_m = g[A3] / k.Ap_m2;
     dx[0] = v;
     dx[1] = -g[A1] * x[0] - g[A2] * v + g[A3] * x[2] - inv_m * (g[FL] + ff);  // (5)

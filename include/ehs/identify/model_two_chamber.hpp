@@ -102,13 +102,8 @@ struct ModelTwoChamber {
   /// dx/dt for the groups g and the (spool's) current u [mA]. T: double or ceres::Jet.
   template <class T>
   static void rhs(const Known& k, const T* g, const T* x, double u, T* dx) {
-    using std::exp;
-    using std::tanh;
-    const auto& f = k.friction;
     const T v = x[1];
-    const T q = v / f.cs_m_per_s;
-    const T ff =
-        f.fv_Ns_per_m * v + tanh(f.tanh_slope_s_per_m * v) * (f.fc_N + (f.fs_N - f.fc_N) * exp(-q * q));
+    const T ff = friction_force(k.friction, v);
     const double s = std::clamp(u / k.rated_current_mA, -k.opening_limit, k.opening_limit);
     const double aPA = std::max(s - k.lap_PA, 0.0), aBT = std::max(s - k.lap_BT, 0.0);
     const double aPB = std::max(-s - k.lap_PB, 0.0), aAT = std::max(-s - k.lap_AT, 0.0);
