@@ -320,6 +320,7 @@ class Identify(unittest.TestCase):
         self.assertIn('identify.model: must be one of: 6, two_chamber (got "seven")', r.stderr)
         self.assertFalse(os.path.exists(out))
 
+    @unittest.skipIf(os.environ.get("EHS_SANITIZE"), "a two-chamber identification: slow under sanitizers")
     def test_two_chamber_fit_end_to_end(self):
         # The single-rod two-chamber axis: a 4 s multisine log with p_A and p_B, the two-chamber
         # fit, and identified.toml runs on the identified two-chamber plant.
