@@ -119,9 +119,10 @@ void add_identify_command(CLI::App& app, Runner& run) {
   auto opt = std::make_shared<IdentifyOptions>();
   opt->plots.scripts = {"plot_identify.py"};
   auto* cmd = app.add_subcommand("identify",
-                                 "Fit the identifiable groups of model (6) to an excitation log; writes "
+                                 "Fit the identifiable groups of model (6) or (--model two_chamber) of the two-chamber plant to an "
+                                 "excitation log; writes "
                                  "DIR/identified.toml, fit.json, fit.csv");
-  cmd->add_option("log", opt->log, "log CSV: time_s, current_mA, position_m [, load_pressure_Pa]")
+  cmd->add_option("log", opt->log, "log CSV: time_s, current_mA, position_m [, load_pressure_Pa, pressure_A_Pa, pressure_B_Pa]")
       ->required();
   cmd->add_option("--scenario", opt->scenario,
                   "scenario of the axis: A_p, P_s, friction and the nominal plant")

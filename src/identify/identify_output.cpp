@@ -172,9 +172,10 @@ json validation_json(const Identification& id) {
            {"position_max_abs_um", num(v.position_max_abs_m * 1e6)},
            {"nominal_position_rms_um", num(v.nominal_position_rms_m * 1e6)},
            {"nominal_position_max_abs_um", num(v.nominal_position_max_abs_m * 1e6)}};
-  if (!v.simulated_pressures_Pa.empty()) {
-    val["load_pressure_rms_kPa"] = num(v.pressure_rms_Pa * 1e-3);
-    val["load_pressure_max_abs_kPa"] = num(v.pressure_max_abs_Pa * 1e-3);
+  if (!v.simulated_pressures_Pa.empty()) {  // the two-chamber fit: over p_A and p_B together
+    const std::string what = two_chamber(id) ? "chamber_pressure" : "load_pressure";
+    val[what + "_rms_kPa"] = num(v.pressure_rms_Pa * 1e-3);
+    val[what + "_max_abs_kPa"] = num(v.pressure_max_abs_Pa * 1e-3);
   }
   return val;
 }
