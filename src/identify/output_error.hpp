@@ -141,11 +141,12 @@ EHS_IDENTIFY_FLATTEN void simulate(const Shared<Model>& s, const Segment& seg, c
     const int ns = s.substeps[k];
     const double h = (log.t_s[k + 1] - log.t_s[k]) / ns;
     // The input of each stage: held (Model6: the coil current on [t_k, t_k+1)), or linear between
-    // the samples (Model::kLinearInput: the spool's output, which moves within an interval).
-    const double du = Model::kLinearInput ? (log.current_mA[k + 1] - u) / ns : 0.0;
+    // the samples (Model::linear_input: the spool's output, which moves within an interval).
+    const bool linear = Model::linear_input(s.known);
+    const double du = linear ? (log.current_mA[k + 1] - u) / ns : 0.0;
     for (int j = 0; j < ns; ++j) {
-      const double ua = Model::kLinearInput ? u + du * j : u;
-      const double um = Model::kLinearInput ? ua + 0.5 * du : u, ub = Model::kLinearInput ? ua + du : u;
+      const double ua = linear ? u + du * j : u;
+      const double um = linear ? ua + 0.5 * du : u, ub = linear ? ua + du : u;
       Model::rhs(s.known, g, x.data(), ua, k1.data());
       for (std::size_t i = 0; i < N; ++i) tmp[i] = x[i] + (0.5 * h) * k1[i];
       Model::rhs(s.known, g, tmp.data(), um, k2.data());

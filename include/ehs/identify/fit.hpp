@@ -97,7 +97,7 @@ struct GroupInfo {
 struct Model6 {
   static constexpr std::size_t kStates = 3;
   static constexpr std::size_t kGroups = 7;
-  static constexpr bool kLinearInput = false;  ///< the logged current is held over each interval
+
   /// Typical magnitudes of (x1 [m], x2 [m/s], x3 [Pa]): the segment states are fitted as x / scale,
   /// so that the Jacobian's columns are of one order (the covariance's rank test needs that).
   static constexpr std::array<double, kStates> kStateScale{0.01, 0.1, 1e6};
@@ -167,6 +167,8 @@ struct Model6 {
   }
 
   // ---- what the generic output-error fit (src/identify/output_error.hpp) asks of a model
+  /// The input of the RK4: the logged current, held over each interval.
+  [[nodiscard]] static bool linear_input(const Known&) { return false; }
   /// The pressure outputs compared with the log: P_L where logged.
   [[nodiscard]] static std::size_t pressure_channels(const AxisLog& log) { return log.has_pressure() ? 1 : 0; }
   [[nodiscard]] static const std::vector<double>& pressure_column(const AxisLog& log, std::size_t) {

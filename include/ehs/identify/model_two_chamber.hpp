@@ -40,8 +40,7 @@ namespace ehs::identify {
 struct ModelTwoChamber {
   static constexpr std::size_t kStates = 4;
   static constexpr std::size_t kGroups = 8;
-  /// The input is the spool's output at the samples (spool_current_mA), linear in between.
-  static constexpr bool kLinearInput = true;
+
   static constexpr std::array<double, kStates> kStateScale{0.01, 0.1, 1e6, 1e6};
   enum Group : std::size_t { A1, A2, A3, CA, CB, KQ, CI, FL };
   static constexpr std::array<GroupInfo, kGroups> kInfo{{
@@ -129,6 +128,9 @@ struct ModelTwoChamber {
   }
 
   // ---- what the generic output-error fit asks of a model: p_A and p_B are compared with the log
+  /// The input of the RK4: with spool dynamics, their output at the rows (spool_current_mA), linear
+  /// in between; an ideal spool (order 0): the logged current, held over each interval.
+  [[nodiscard]] static bool linear_input(const Known& k) { return k.spool.order != 0; }
   [[nodiscard]] static std::size_t pressure_channels(const AxisLog&) { return 2; }
   [[nodiscard]] static const std::vector<double>& pressure_column(const AxisLog& log, std::size_t c) {
     return c == 0 ? log.pressure_A_Pa : log.pressure_B_Pa;
