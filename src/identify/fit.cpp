@@ -52,6 +52,7 @@ AxisLog head_of(const AxisLog& full, std::size_t n_fit) {
   part.load_pressure_Pa = head(full.load_pressure_Pa);
   part.pressure_A_Pa = head(full.pressure_A_Pa);
   part.pressure_B_Pa = head(full.pressure_B_Pa);
+  part.current_rate_mA_per_s = head(full.current_rate_mA_per_s);
   return part;
 }
 

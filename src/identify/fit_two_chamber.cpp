@@ -85,7 +85,7 @@ FitResult fit_two_chamber(const AxisLog& logged, const M::Known& known, const Gr
   }
   // The flow follows the spool's output, not the coil current: the given spool dynamics first.
   AxisLog full = logged;
-  full.current_mA = spool_current_mA(logged, known.spool);
+  full.current_mA = spool_current_mA(logged, known.spool, &full.current_rate_mA_per_s);
   const std::size_t n_val = held_out_rows(full, o);
   const std::size_t n_fit = full.size() - n_val;
   const AxisLog log = n_val > 0 ? head_of(full, n_fit) : full;

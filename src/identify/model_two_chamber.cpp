@@ -143,14 +143,17 @@ std::array<double, M::kStates> M::state_from_log(const Known& k, const std::arra
   return {x, v, std::clamp(pA, -0.04 * k.Ps_Pa, 1.04 * k.Ps_Pa), std::clamp(pB, -0.04 * k.Ps_Pa, 1.04 * k.Ps_Pa)};
 }
 
-std::vector<double> spool_current_mA(const AxisLog& log, const sim::SpoolParams& sp) {
+std::vector<double> spool_current_mA(const AxisLog& log, const sim::SpoolParams& sp, std::vector<double>* rate) {
+  if (rate != nullptr) rate->clear();
   if (sp.order == 0 || log.size() < 2) return log.current_mA;
+  if (rate != nullptr && sp.order == 2) rate->assign(log.size(), 0.0);
   const double w = 2.0 * std::numbers::pi * sp.bandwidth_Hz;
   const std::size_t n = log.size();
   std::vector<double> out(n, 0.0);
   double s[2] = {0.0, 0.0};  // (i, di/dt) at rest
   for (std::size_t k = 0; k + 1 < n; ++k) {
     out[k] = s[0];
+    if (rate != nullptr && !rate->empty()) (*rate)[k] = s[1];
     const double dt = log.t_s[k + 1] - log.t_s[k], u = log.current_mA[k];
     const int m = std::max(1, static_cast<int>(std::ceil(dt * w / 0.1)));
     const double h = dt / m;
@@ -167,6 +170,7 @@ std::vector<double> spool_current_mA(const AxisLog& log, const sim::SpoolParams&
     }
   }
   out[n - 1] = s[0];
+  if (rate != nullptr && !rate->empty()) (*rate)[n - 1] = s[1];
   return out;
 }
 

@@ -140,13 +140,20 @@ EHS_IDENTIFY_FLATTEN void simulate(const Shared<Model>& s, const Segment& seg, c
     const double u = log.current_mA[k];
     const int ns = s.substeps[k];
     const double h = (log.t_s[k + 1] - log.t_s[k]) / ns;
-    // The input of each stage: held (Model6: the coil current on [t_k, t_k+1)), or linear between
-    // the samples (Model::linear_input: the spool's output, which moves within an interval).
+    // The input of each stage: held (Model6: the coil current on [t_k, t_k+1)), or, for
+    // Model::linear_input (the spool's output, which moves within an interval), cubic between the
+    // rows from the values and rates there (AxisLog::current_rate_mA_per_s; linear without rates).
     const bool linear = Model::linear_input(s.known);
-    const double du = linear ? (log.current_mA[k + 1] - u) / ns : 0.0;
+    auto input = [&](double tau) {
+      if (!linear) return u;
+      const double u1 = log.current_mA[k + 1];
+      if (log.current_rate_mA_per_s.empty()) return u + (u1 - u) * tau;
+      const double dt = log.t_s[k + 1] - log.t_s[k], t2 = tau * tau, t3 = t2 * tau;
+      return (2.0 * t3 - 3.0 * t2 + 1.0) * u + (t3 - 2.0 * t2 + tau) * dt * log.current_rate_mA_per_s[k] +
+             (3.0 * t2 - 2.0 * t3) * u1 + (t3 - t2) * dt * log.current_rate_mA_per_s[k + 1];
+    };
     for (int j = 0; j < ns; ++j) {
-      const double ua = linear ? u + du * j : u;
-      const double um = linear ? ua + 0.5 * du : u, ub = linear ? ua + du : u;
+      const double ua = input(j / static_cast<double>(ns)), um = input((j + 0.5) / ns), ub = input((j + 1.0) / ns);
       Model::rhs(s.known, g, x.data(), ua, k1.data());
       for (std::size_t i = 0; i < N; ++i) tmp[i] = x[i] + (0.5 * h) * k1[i];
       Model::rhs(s.known, g, tmp.data(), um, k2.data());

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "ehs/identify/excitation.hpp"
 #include "ehs/identify/identify.hpp"
@@ -94,7 +95,7 @@ TEST(IdentifyTwoChamber, IdentifiedScenarioHasTheGroups) {
   EXPECT_EQ(scenario::to_toml(again), scenario::to_toml(id));
 }
 
-TEST(IdentifyTwoChamber, SpoolOutputIsTheFirstOrderStep) {
+TEST(IdentifyTwoChamber, SpoolOutputIsTheStepResponse) {
   identify::AxisLog log;
   for (int k = 0; k <= 20; ++k) {
     log.t_s.push_back(1e-3 * k);
@@ -109,8 +110,23 @@ TEST(IdentifyTwoChamber, SpoolOutputIsTheFirstOrderStep) {
     const double want = 10.0 * (1.0 - std::exp(-w * 1e-3 * k));  // the step response at the row
     EXPECT_NEAR(i[static_cast<std::size_t>(k)], want, 1e-5) << k;  // RK4 at w h = 0.09
   }
+  std::vector<double> rate;
+  (void)identify::spool_current_mA(log, sp, &rate);
+  EXPECT_TRUE(rate.empty());  // order 1: its rate jumps at the rows, none given
+  // Order 2 (damping 0.7): the step response and its rate at the rows, in closed form.
+  sp.order = 2;
+  const auto i2 = identify::spool_current_mA(log, sp, &rate);
+  ASSERT_EQ(rate.size(), log.size());
+  const double z = sp.damping, wd = w * std::sqrt(1.0 - z * z);
+  for (std::size_t k = 0; k <= 20; ++k) {
+    const double t = 1e-3 * static_cast<double>(k), e = std::exp(-z * w * t);
+    EXPECT_NEAR(i2[k], 10.0 * (1.0 - e * (std::cos(wd * t) + z / std::sqrt(1.0 - z * z) * std::sin(wd * t))), 1e-5)
+        << k;
+    EXPECT_NEAR(rate[k], 10.0 * w / std::sqrt(1.0 - z * z) * e * std::sin(wd * t), 1e-2) << k;
+  }
   sp.order = 0;
-  EXPECT_EQ(identify::spool_current_mA(log, sp), log.current_mA);
+  EXPECT_EQ(identify::spool_current_mA(log, sp, &rate), log.current_mA);
+  EXPECT_TRUE(rate.empty());
 }
 
 TEST(IdentifyTwoChamber, ShortLogOfAPerturbedPlantGivesItsGroups) {

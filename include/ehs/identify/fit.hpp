@@ -51,6 +51,9 @@ struct AxisLog {
   std::vector<double> load_pressure_Pa;  ///< empty: not logged
   std::vector<double> pressure_A_Pa;     ///< chamber A (two-chamber fit); empty: not logged
   std::vector<double> pressure_B_Pa;     ///< chamber B; empty: not logged
+  /// d(current)/dt at each row where the current is a smooth signal (the two-chamber fit's spool
+  /// output, spool_current_mA), for the RK4's cubic input; empty: none (not read from a file).
+  std::vector<double> current_rate_mA_per_s;
   [[nodiscard]] bool has_pressure() const noexcept { return !load_pressure_Pa.empty(); }
   [[nodiscard]] std::size_t size() const noexcept { return t_s.size(); }
 };

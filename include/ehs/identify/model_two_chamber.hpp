@@ -170,9 +170,11 @@ struct ModelTwoChamber {
 };
 
 /// The logged coil current (held over each interval) through the spool's dynamics
-/// (actuator.spool; at rest at the first row): the spool's output at each row, which the fit's
-/// RK4 takes as linear between the rows. Order 0: the current itself.
-[[nodiscard]] std::vector<double> spool_current_mA(const AxisLog& log, const sim::SpoolParams& spool);
+/// (actuator.spool; at rest at the first row): the spool's output at each row, and (rate, if given;
+/// order 2 only, whose rate is continuous; else left empty) its rate there, from which the fit's RK4
+/// interpolates it cubically between the rows (linearly for order 1). Order 0: the current itself.
+[[nodiscard]] std::vector<double> spool_current_mA(const AxisLog& log, const sim::SpoolParams& spool,
+                                                   std::vector<double>* rate = nullptr);
 
 /// Fits ModelTwoChamber to the log (its first 1 - validation_fraction of the rows: the current
 /// through known.spool first) and validates the estimate on the rest. The log must have the
