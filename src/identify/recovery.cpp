@@ -163,12 +163,14 @@ std::string recovery_markdown(const RecoveryStudy& r) {
     case ExcitationSignal::VelocityRamps: signal = "velocity_ramps"; break;
   }
   std::string t = fmt::format(
-      "{} draws (seed {}), plant parameters uniform within +-{:g} % (A_p, P_s given), {} excitation of {:g} "
+      "{} draws (seed {}), plant parameters uniform within +-{:g} % (A_p, P_s given{}), {} excitation of {:g} "
       "mA over "
       "{:g}-{:g} Hz for {:g} s, position noise {:g} um before the ADC, pressure noise {:g} kPa; {} draws "
       "refused or "
       "failed; median fit time {:.2f} s; the piston's largest excursion {:.3g} mm (half the stroke: {:.3g} mm).\n\n",
-      r.draws.size(), o.seed, 100.0 * o.relative, signal, o.excitation.amplitude_mA,
+      r.draws.size(), o.seed, 100.0 * o.relative,
+      r.group_names.size() == ModelTwoChamber::kGroups ? "; the two-chamber fit, with the valve's rated flow drawn too" : "",
+      signal, o.excitation.amplitude_mA,
       o.excitation.f_start_Hz, o.excitation.f_end_Hz, o.excitation.duration_s, o.position_noise_m * 1e6,
       o.pressure_noise_Pa * 1e-3, failed, r.median_fit_time_s, r.max_abs_position_m * 1e3, r.half_stroke_m * 1e3);
   t += "| group | median relative error | worst relative error | 95 % interval holds the truth | targets |\n";
