@@ -41,6 +41,27 @@ struct FitOptionFlags {
     cmd->add_option(flag(i), x, help(i))->capture_default_str();
   }
   void flag(bool& x, const param::Info& i) { cmd->add_option(flag(i), x, help(i))->capture_default_str(); }
+  // A choice: the name given, parsed after CLI11 (a name outside the list: exit 2 naming identify.KEY).
+  template <class E>
+  void choice(E& x, const param::Info& i, const param::Choices<E>& c) {
+    // The names are copied: the Choices' list is a temporary of describe().
+    std::vector<std::pair<std::string, E>> names;
+    for (const auto& [n, e] : c.items) names.emplace_back(n, e);
+    const std::string key = "identify." + std::string(i.name), rule = c.text();
+    cmd->add_option_function<std::string>(
+           flag(i),
+           [&x, names, key, rule](const std::string& v) {
+             for (const auto& [n, e] : names) {
+               if (n == v) {
+                 x = e;
+                 return;
+               }
+             }
+             throw CLI::ValidationError(key + ": must be " + rule + " (got \"" + v + "\")");
+           },
+           help(i) + " (" + rule + ")")
+        ->default_str(c.name_of(x));
+  }
 };
 
 struct IdentifyOptions {
@@ -98,9 +119,10 @@ void add_identify_command(CLI::App& app, Runner& run) {
   auto opt = std::make_shared<IdentifyOptions>();
   opt->plots.scripts = {"plot_identify.py"};
   auto* cmd = app.add_subcommand("identify",
-                                 "Fit the identifiable groups of model (6) to an excitation log; writes "
+                                 "Fit the identifiable groups of model (6) or (--model two_chamber) of the two-chamber plant to an "
+                                 "excitation log; writes "
                                  "DIR/identified.toml, fit.json, fit.csv");
-  cmd->add_option("log", opt->log, "log CSV: time_s, current_mA, position_m [, load_pressure_Pa]")
+  cmd->add_option("log", opt->log, "log CSV: time_s, current_mA, position_m [, load_pressure_Pa, pressure_A_Pa, pressure_B_Pa]")
       ->required();
   cmd->add_option("--scenario", opt->scenario,
                   "scenario of the axis: A_p, P_s, friction and the nominal plant")
