@@ -106,7 +106,7 @@ void KnownNames::unknown_key(const std::string& where, const std::string& key) c
   std::vector<std::string> names;
   for (const auto& k : described.keys) names.push_back(k.key);
   throw ConfigError(located(where, "unknown key '" + key + "'; did you mean '" + param::nearest(key, names).name +
-                                       "'? (`ehs keys` lists every key)"));
+                                       "'? (" + std::string(listed_in) + ")"));
 }
 
 void check_names(const Leaves& leaves, const KnownNames& known, const std::string& where) {
@@ -118,8 +118,8 @@ void check_names(const Leaves& leaves, const KnownNames& known, const std::strin
     if (known.is_section(t)) continue;
     if (known.is_key(t)) throw ConfigError(located(where, t + ": must be a single value, not a table"));
     throw ConfigError(located(where, "unknown section [" + t + "]; did you mean [" +
-                                         param::nearest(t, known.described.sections).name +
-                                         "]? (`ehs keys` lists every key)"));
+                                         param::nearest(t, known.described.sections).name + "]? (" +
+                                         std::string(known.listed_in) + ")"));
   }
   for (const auto& [key, value] : leaves.values) {
     if (!known.is_key(key)) known.unknown_key(where, key);

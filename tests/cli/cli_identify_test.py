@@ -217,7 +217,7 @@ class Identify(unittest.TestCase):
         self.assertIn("excitation.f_end_Hz: must be < half the sample rate, 500 Hz (got 900)", r.stderr)
         r = ehs("excite", scenario(), "--out", os.path.join(self.tmp, "bad"), "--set", "excitation.amplitud_mA=1")
         self.assertEqual(r.returncode, 2, r.stderr)
-        self.assertIn("did you mean excitation.amplitude_mA?", r.stderr)
+        self.assertIn("did you mean 'excitation.amplitude_mA'?", r.stderr)
         self.assertFalse(os.path.exists(os.path.join(self.tmp, "bad")))
 
     def test_validation_fraction_out_of_its_rule_is_refused(self):

@@ -426,23 +426,34 @@ TEST(IdentifyExcitation, BadSettingsAreNamed) {
     }
     return std::string();
   };
+  // The one reader of described keys (ehs/config/key_reader.hpp): the key, the rule, the value.
   EXPECT_EQ(msg("[excitation]\namplitud_mA = 1\n"),
-            "f.toml: excitation.amplitud_mA: unknown setting; did you mean excitation.amplitude_mA?");
+            "f.toml: unknown key 'excitation.amplitud_mA'; did you mean 'excitation.amplitude_mA'? "
+            "(docs/identification.md lists every excitation key)");
   EXPECT_EQ(msg("[excitation]\nsignal = \"prb\"\n"),
-            "f.toml: excitation.signal: must be one of: chirp, multisine, prbs, velocity_ramps (got prb)");
+            "f.toml: excitation.signal: \"prb\" is not allowed; one of: chirp, multisine, prbs, velocity_ramps");
+  EXPECT_EQ(msg("[excitation]\nduration_s = \"long\"\n"),
+            "f.toml: excitation.duration_s: must be a number in s (in (0, 3600]) (got 'long')");
+  EXPECT_EQ(msg("[excitation]\nprbs_register_bits = 4.5\n"),
+            "f.toml: excitation.prbs_register_bits: must be an integer (in 2..24) (got 4.5)");
+  EXPECT_EQ(msg("", {{"excitation.signl", "prbs"}}),
+            "--set: unknown key 'excitation.signl'; did you mean 'excitation.signal'? "
+            "(docs/identification.md lists every excitation key)");
+  EXPECT_EQ(msg("", {{"excitation.signal", "prb"}}),
+            "--set: excitation.signal: \"prb\" is not allowed; one of: chirp, multisine, prbs, velocity_ramps");
   EXPECT_EQ(msg("[excitation]\nsignal = \"prbs\"\nprbs_clock_s = 0.0005\n"),
             "excitation.prbs_clock_s: must be >= the sample time 0.001 s (got 0.0005)");
   EXPECT_EQ(msg("[excitation]\nsignal = \"prbs\"\nprbs_register_bits = 4\nprbs_seed = 16\n"),
             "excitation.prbs_seed: must be < 2^excitation.prbs_register_bits = 16 (got 16)");
   EXPECT_EQ(msg("[excitation]\nprbs_register_bits = 25\n"),
-            "excitation.prbs_register_bits: must be in 2..24 (got 25)");
+            "f.toml: excitation.prbs_register_bits: must be in 2..24 (got 25)");  // at the file: the reader checks the range
   EXPECT_EQ(msg("[excitation]\nprbs_seed = 0\n"),
-            "excitation.prbs_seed: must be in 1..16777215 (< 2^prbs_register_bits) (got 0)");
+            "f.toml: excitation.prbs_seed: must be in 1..16777215 (< 2^prbs_register_bits) (got 0)");
   EXPECT_EQ(msg("[excitation]\nsignal = \"velocity_ramps\"\nramp_speed_min_m_per_s = 0.2\n"),
             "excitation.ramp_speed_min_m_per_s: must be < excitation.ramp_speed_max_m_per_s = 0.15 (got 0.2)");
   EXPECT_EQ(msg("[excitation]\nsignal = \"velocity_ramps\"\nramp_travel_m = 0.02\nsetpoint_m = 0.005\n"),
             "excitation.ramp_travel_m: |setpoint_m| + travel must be inside half the stroke, < 0.0215 m (got 0.025)");
-  EXPECT_EQ(msg("[excitation]\nramp_plateaus = 1\n"), "excitation.ramp_plateaus: must be in 2..100 (got 1)");
+  EXPECT_EQ(msg("[excitation]\nramp_plateaus = 1\n"), "f.toml: excitation.ramp_plateaus: must be in 2..100 (got 1)");
   EXPECT_EQ(msg("", {{"excitation.amplitude_mA", "-1"}}),
             "excitation.amplitude_mA: must be finite and > 0 (got -1)");
   EXPECT_EQ(msg("[excitation]\nf_start_Hz = 10.0\nf_end_Hz = 5.0\n"),

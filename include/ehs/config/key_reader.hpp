@@ -172,10 +172,11 @@ using SkipSection = std::function<bool(std::string_view)>;
 struct KnownNames {
   const param::KeyLister& described;
   std::span<const std::pair<const char*, const char*>> renamed{};
+  std::string_view listed_in = "`ehs keys` lists every key";  ///< where the keys are listed, for the messages
   [[nodiscard]] bool is_key(const std::string& key) const;
   [[nodiscard]] bool is_section(const std::string& path) const;
   /// Throws ConfigError: "[WHERE: ]key 'OLD' was renamed to 'NEW'", or "[WHERE: ]unknown key
-  /// 'KEY'; did you mean 'NEAREST'? (`ehs keys` lists every key)".
+  /// 'KEY'; did you mean 'NEAREST'? (LISTED_IN)".
   [[noreturn]] void unknown_key(const std::string& where, const std::string& key) const;
 };
 
