@@ -150,7 +150,7 @@ PyRunResult run(const scenario::Scenario& s) {
   r.message = o.result.message;
   // The entries of metrics.json, from the function that writes it (results::metrics_json; a number
   // metrics.json leaves out because it is not finite is NaN here), and ehs run's check_verdict.
-  const results::JsonObject j = results::metrics_json(o.metrics, o.result.stats, s.name, o.wall_time_s);
+  const results::JsonObject j = results::metrics_json(o.metrics, o.result.stats, s, o.wall_time_s);
   for (const auto& [k, v] : j.strings) r.metrics[py::str(k)] = v;
   for (const auto& [k, v] : j.numbers) r.metrics[py::str(k)] = std::isfinite(v) ? v : std::nan("");
   {

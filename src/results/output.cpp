@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ehs/results/json_text.hpp"
+#include "ehs/scenario/controllers.hpp"
 #include "ehs/scenario/scenario.hpp"
 
 namespace ehs::results {
@@ -92,10 +93,10 @@ std::string JsonObject::dump() const {
   return json_text(t);
 }
 
-JsonObject metrics_json(const analysis::TrackingMetrics& m, const sim::RunStats& stats,
-                        const std::string& scenario_name, double wall_time_s) {
+JsonObject metrics_json(const analysis::TrackingMetrics& m, const sim::RunStats& stats, const scenario::Scenario& s,
+                        double wall_time_s) {
   JsonObject j;
-  j.strings = {{"scenario", scenario_name}};
+  j.strings = {{"scenario", s.name}, {"controller_label", std::string(scenario::controller(s.controller.type).label)}};
   j.numbers = {{"peak_error_m", m.peak_error_m},
                {"steady_peak_error_m", m.steady_peak_error_m},
                {"rms_error_m", m.rms_error_m},

@@ -30,7 +30,7 @@ std::string check(const Scenario& s) {
 }
 template <class R>
 constexpr ControllerRow row() {
-  ControllerRow r{R::name, R::doc, R::sections, make<R>, check<R>, R::continuous, R::default_compared};
+  ControllerRow r{R::name, R::label, R::doc, R::sections, make<R>, check<R>, R::continuous, R::default_compared};
   if constexpr (requires(const Scenario& s) { R::check_selected(s); })
     r.check_selected = R::template check_selected<Scenario>;
   return r;

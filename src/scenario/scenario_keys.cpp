@@ -117,8 +117,10 @@ std::string keys_markdown() {
   for (const auto& k : scenario_keys()) {
     md += fmt::format("| `{}` | {} | `{}` | {} | {} |\n", k.key, k.unit, k.default_value, k.rule, k.meaning);
   }
-  md += "\n## Controllers (`controller.type`)\n\n| name | parameters from | what |\n|---|---|---|\n";
-  for (const auto& c : controllers()) md += fmt::format("| `{}` | {} | {} |\n", c.name, c.sections, c.doc);
+  md += "\n## Controllers (`controller.type`)\n\n| name | label in figures | parameters from | what |\n|---|---|---|---|\n";
+  for (const auto& c : controllers()) {
+    md += fmt::format("| `{}` | {} | {} | {} |\n", c.name, c.label, c.sections, c.doc);
+  }
   return md;
 }
 

@@ -81,7 +81,9 @@ std::string comparison_json(const scenario::Scenario& s, const std::vector<Compa
   nlohmann::json list = nlohmann::json::array();
   for (const auto& r : runs) {
     const auto& m = r.metrics;
-    nlohmann::json t{{"controller", r.scenario.controller.type}, {"completed", m.completed}};
+    nlohmann::json t{{"controller", r.scenario.controller.type},
+                     {"label", std::string(scenario::controller(r.scenario.controller.type).label)},
+                     {"completed", m.completed}};
     if (!m.completed) t["message"] = m.message;
     // JSON has no NaN: an undefined value (e.g. the lag of a constant reference) is left out.
     const std::pair<const char*, double> numbers[] = {

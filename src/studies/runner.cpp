@@ -107,7 +107,7 @@ std::vector<results::OutputFile> files_of(const scenario::Scenario& s, const Run
                            [trace, n = results::trace_column_count(s)](results::ByteSink& out) { results::write_trace_csv(*trace, out, n); }));
   }
   files.emplace_back(prefix + "trace.columns.json", results::trace_columns_json(s));
-  results::JsonObject metrics = results::metrics_json(o.metrics, o.result.stats, s.name, o.wall_time_s);
+  results::JsonObject metrics = results::metrics_json(o.metrics, o.result.stats, s, o.wall_time_s);
   if (!o.check_verdict.empty()) metrics.strings.emplace_back("check_verdict", o.check_verdict);
   files.emplace_back(prefix + "metrics.json", metrics.dump());
   files.emplace_back(prefix + "scenario.toml", to_toml(s));

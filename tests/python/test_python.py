@@ -240,12 +240,18 @@ def test_diverged_run_reports_status_and_cli_message():
 
 
 def test_every_registry_controller_has_a_plot_label():
-    """The figures name every controller of the registry (`ehs keys`' controller table) by a label
-    of ehs.plot, so that a new controller cannot appear in a figure under its bare key unnoticed."""
+    """The figures name a controller by its registry row's label (`ehs keys`' controller table),
+    which ehs writes into metrics.json (controller_label) and ehs.plot reads: no list of names
+    in Python to forget a new controller in."""
     import re
-    from ehs.plot._data import CONTROLLER_NAMES
+    from ehs.plot._data import Run, controller_text
     text = subprocess.run([os.environ["EHS_CLI"], "keys"], check=True, capture_output=True, text=True).stdout
     table = text[text.index("## Controllers"):]
-    names = re.findall(r"^\| `(\w+)` \|", table, re.M)
-    assert len(names) >= 7
-    assert [n for n in names if n not in CONTROLLER_NAMES] == []
+    rows = dict(re.findall(r"^\| `(\w+)` \| ([^|]+?) \|", table, re.M))
+    assert len(rows) >= 7 and "p_vff" in rows
+    assert all(rows.values()) and len(set(rows.values())) == len(rows)  # each its own label
+    path = os.path.join(SOURCE, "scenarios", "paper", "experiment_1khz.toml")
+    for ctype in ("p_vff", "proposed"):
+        r = ehs.run(ehs.load(path, controller__type=ctype, sim__duration_s=0.05))
+        assert r.metrics["controller_label"] == rows[ctype]
+        assert controller_text(Run.from_result(r)) == rows[ctype]

@@ -59,7 +59,8 @@ struct Row {
   static constexpr bool continuous = false;        ///< also runs in sim.mode = "continuous"
   static constexpr bool default_compared = false;  ///< in `ehs compare`'s default list
 };
-// A row also has: name (the controller.type value), doc (one line for `ehs keys`), sections (the
+// A row also has: name (the controller.type value), label (its name in figures: metrics.json's
+// controller_label, ehs.plot), doc (one line for `ehs keys`), sections (the
 // scenario sections its parameters come from), params (a static callable: its Params from a
 // section holder) and, if some rule holds only while it runs, `template <class S> static
 // std::string check_selected(const S&)` (empty if valid).
@@ -67,6 +68,7 @@ struct Row {
 struct Proposed : Row<rt::HgesoBacksteppingController, rt::HgesoControllerParams> {
   static constexpr std::string_view name = "proposed",
                                     sections = "controller, observer, plant, reference, axis";
+  static constexpr std::string_view label = "proposed (55) + HGESO";
   static constexpr std::string_view doc =
       "the paper's method: discrete HGESO (38) + backstepping (55) with the nonlinear gain (13)";
   static constexpr bool continuous = true, default_compared = true;
@@ -94,12 +96,14 @@ struct BacksteppingRow : Row<rt::ConventionalBackstepping, rt::ConventionalBacks
 };
 struct Backstepping : BacksteppingRow {
   static constexpr std::string_view name = "backstepping", doc = "the baseline (72) with the printed gains";
+  static constexpr std::string_view label = "backstepping (72)";
   static constexpr bool default_compared = true;
   static constexpr auto params = [](const auto& s) -> Params { return backstepping_params(s); };
 };
 struct Backstepping1kHz : BacksteppingRow {
   static constexpr std::string_view name = "backstepping_1khz",
                                     doc = "(72) for a 1 kHz loop: k2b = 1500, velocity filter 300 rad/s";
+  static constexpr std::string_view label = "backstepping (72), 1 kHz variant";
   static constexpr auto params = [](const auto& s) -> Params {
     return rt::sampled_1khz_variant(backstepping_params(s));
   };
@@ -107,6 +111,7 @@ struct Backstepping1kHz : BacksteppingRow {
 struct BacksteppingTuned : BacksteppingRow {
   static constexpr std::string_view name = "backstepping_tuned",
                                     doc = "(72) for a 1 kHz loop with a working integral (also k0b = 1e5)";
+  static constexpr std::string_view label = "backstepping (72), tuned";
   static constexpr auto params = [](const auto& s) -> Params {
     return rt::tuned_1khz_variant(backstepping_params(s));
   };
@@ -115,6 +120,7 @@ struct BacksteppingTuned : BacksteppingRow {
 struct Pid : Row<rt::PidController, rt::PidControllerParams> {
   static constexpr std::string_view name = "pid", doc = "PID with a filtered derivative and anti-windup",
                                     sections = "pid, reference, axis";
+  static constexpr std::string_view label = "PID";
   static constexpr bool default_compared = true;
   static constexpr CAbi c_abi{"ehs_rt_pid_params", "pid", "ehs/rt/pid.hpp", "PID; the output limit is +-rated_current_mA"};
   static constexpr auto params = [](const auto& s) -> Params { return pid_params(s); };
@@ -124,6 +130,7 @@ struct Ladrc : Row<rt::LadrcController, rt::LadrcControllerParams> {
   static constexpr std::string_view name = "ladrc",
                                     doc = "linear ADRC of order 1-3 (discrete current-estimator ESO)",
                                     sections = "ladrc, plant, reference, axis";
+  static constexpr std::string_view label = "LADRC";
   static constexpr bool default_compared = true;
   static constexpr CAbi c_abi{"ehs_rt_ladrc_params", "ladrc", "ehs/rt/ladrc.hpp", "linear ADRC of order 1..3"};
   static constexpr auto params = [](const auto& s) -> Params { return ladrc_params(s); };
@@ -131,6 +138,7 @@ struct Ladrc : Row<rt::LadrcController, rt::LadrcControllerParams> {
 
 struct PVelocityFf : Row<rt::PVelocityFfController, rt::PVelocityFfControllerParams> {
   static constexpr std::string_view name = "p_vff", sections = "p_vff, plant, reference, axis";
+  static constexpr std::string_view label = "P + velocity feed-forward";
   static constexpr std::string_view doc =
       "P + velocity feedforward through the nominal flow gain (the industrial position loop)";
   using Section = rt::PVelocityFfParams;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "ehs/analysis/metrics.hpp"
+#include "ehs/scenario/schema.hpp"
 #include "ehs/sim/recorder.hpp"
 
 namespace ehs::results {
@@ -46,9 +47,10 @@ struct JsonObject {
   [[nodiscard]] std::string dump() const;
 };
 
-/// metrics.json content for one run.
+/// metrics.json content for one run of scenario s (its name, and its controller's label in
+/// figures from the registry: controller_label).
 [[nodiscard]] JsonObject metrics_json(const analysis::TrackingMetrics& m, const sim::RunStats& stats,
-                                      const std::string& scenario_name, double wall_time_s);
+                                      const scenario::Scenario& s, double wall_time_s);
 
 /// `ehs keys --json`: every scenario key with its unit, rule, default and bounds (a JSON array).
 [[nodiscard]] std::string keys_json();

@@ -20,6 +20,7 @@ namespace ehs::scenario {
 
 struct ControllerRow {
   std::string_view name;      ///< the controller.type value
+  std::string_view label;     ///< its name in figures and captions (metrics.json's controller_label)
   std::string_view doc;       ///< one line for `ehs keys` and the docs
   std::string_view sections;  ///< the scenario sections its parameters come from
   /// Builds the controller of a scenario; throws ScenarioError if its parameters are refused.

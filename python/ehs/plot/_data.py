@@ -175,16 +175,10 @@ def load_text(run):
     return f"load {_g(v)} N" if v else "no load"
 
 
-# Readable names of the values of controller.type (figures, captions).
-CONTROLLER_NAMES = {"proposed": "proposed (55) + HGESO", "backstepping": "backstepping (72)",
-                    "backstepping_1khz": "backstepping (72), 1 kHz variant",
-                    "backstepping_tuned": "backstepping (72), tuned", "pid": "PID", "ladrc": "LADRC",
-                    "p_vff": "P + velocity feed-forward"}
-
-
 def controller_text(run):
-    c = run.controller
-    return CONTROLLER_NAMES.get(c, c)
+    """The controller's name in figures and captions: the registry's label, which ehs writes into
+    metrics.json (controller_label); the bare controller.type for a run written without it."""
+    return run.metrics.get("controller_label") or run.controller
 
 
 def title_segments(run, label=None):

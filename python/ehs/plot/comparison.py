@@ -9,7 +9,7 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
-from ._data import CONTROLLER_NAMES, Run, startup_window_s, title_segments
+from ._data import Run, startup_window_s, title_segments
 from ._style import TWO_COLUMN_IN, fixed_grid, line, set_labels, style, title_block
 
 
@@ -63,7 +63,8 @@ def comparison_figure(comp_dir, width_in=TWO_COLUMN_IN):
             line(a0, t[m0], e[m0], color)
             line(a1, t[m1], e[m1], color)
             line(a2, t, d["u"], color, lw=0.5)
-            name = CONTROLLER_NAMES.get(c["controller"], c["controller"]) + ("" if c.get("completed", True) else " (stopped)")
+            # The registry's label (comparison.json's "label"), else the bare controller.type.
+            name = c.get("label", c["controller"]) + ("" if c.get("completed", True) else " (stopped)")
             a0.set_title(name, loc="left", fontweight="bold")
             set_labels(a0, ylabel="error [µm]", ylabel_in=0.45)
             peak = c.get("peak_error_m", float("nan")) * 1e6
