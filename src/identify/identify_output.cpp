@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 #include <nlohmann/json.hpp>
 
 #include "ehs/identify/identify.hpp"
@@ -28,16 +29,34 @@ double combo_std(const FitResult& f, const std::vector<std::pair<std::size_t, do
 
 namespace {
 
+// A [montecarlo] box of +-sigmas standard errors: the relative standard deviation of each
+// uncertainty key (a combination of the log groups), and the load from its group.
+struct BoxRow {
+  const char* key;
+  double sd;
+};
+std::string box_toml(const FitResult& f, std::span<const BoxRow> rows, std::size_t load_group, const char* what,
+                     double sigmas) {
+  std::string t = fmt::format(
+      "\n[montecarlo]  # +-{:g} standard errors of the {} (docs/identification.md); the controller keeps the "
+      "estimate\ndefault_relative = 0.0\n\n[montecarlo.ranges]\n",
+      sigmas, what);
+  for (const BoxRow& r : rows) {
+    t += fmt::format("\"{}\" = {{ distribution = \"uniform\", relative = {} }}\n", r.key,
+                     studies::exact(std::min(sigmas * r.sd, 0.9)));
+  }
+  const GroupEstimate& fl = f.groups[load_group];
+  t += fmt::format("\"load.value_N\" = {{ distribution = \"uniform\", absolute = {}, center = {} }}\n",
+                   studies::exact(sigmas * fl.std_error), studies::exact(fl.value));
+  return t;
+}
+
 // The two-chamber fit's box: m (a3), k, b, beta_e (from c_A: the oil's modulus with chamber A's
 // volume), Cil (C_i), kv (K) and the load.
 std::string two_chamber_box_toml(const Identification& id, double sigmas) {
   using M = ModelTwoChamber;
   const FitResult& f = id.fit;
-  struct Row {
-    const char* key;
-    double sd;
-  };
-  const Row rows[] = {
+  const BoxRow rows[] = {
       {"uncertainty.m", combo_std(f, {{M::A3, -1.0}})},
       {"uncertainty.k", combo_std(f, {{M::A1, 1.0}, {M::A3, -1.0}})},
       {"uncertainty.b", combo_std(f, {{M::A2, 1.0}, {M::A3, -1.0}})},
@@ -45,18 +64,7 @@ std::string two_chamber_box_toml(const Identification& id, double sigmas) {
       {"uncertainty.Cil", combo_std(f, {{M::CI, 1.0}})},
       {"uncertainty.kv", combo_std(f, {{M::KQ, 1.0}})},
   };
-  std::string t = fmt::format(
-      "\n[montecarlo]  # +-{:g} standard errors of the two-chamber identification (docs/identification.md); "
-      "the controller keeps the estimate\ndefault_relative = 0.0\n\n[montecarlo.ranges]\n",
-      sigmas);
-  for (const Row& r : rows) {
-    t += fmt::format("\"{}\" = {{ distribution = \"uniform\", relative = {} }}\n", r.key,
-                     studies::exact(std::min(sigmas * r.sd, 0.9)));
-  }
-  const GroupEstimate& fl = f.groups[M::FL];
-  t += fmt::format("\"load.value_N\" = {{ distribution = \"uniform\", absolute = {}, center = {} }}\n",
-                   studies::exact(sigmas * fl.std_error), studies::exact(fl.value));
-  return t;
+  return box_toml(f, rows, M::FL, "two-chamber identification", sigmas);
 }
 
 bool two_chamber(const Identification& id) { return id.fit_options.model == FitModel::TwoChamber; }
@@ -69,11 +77,7 @@ std::string montecarlo_box_toml(const Identification& id, double sigmas) {
   const FitResult& f = id.fit;
   // Log-parameters: log m = log A_p - log a3, log k = log a1 + log m, log b = log a2 + log m,
   // log beta_e = log h2 + const, log C_tl = log h3 - log h2 + const, log k_v = log b_u - log h2 + const.
-  struct Row {
-    const char* key;
-    double sd;
-  };
-  const Row rows[] = {
+  const BoxRow rows[] = {
       {"uncertainty.m", combo_std(f, {{M::A3, -1.0}})},
       {"uncertainty.k", combo_std(f, {{M::A1, 1.0}, {M::A3, -1.0}})},
       {"uncertainty.b", combo_std(f, {{M::A2, 1.0}, {M::A3, -1.0}})},
@@ -82,19 +86,7 @@ std::string montecarlo_box_toml(const Identification& id, double sigmas) {
       {"uncertainty.Cel", combo_std(f, {{M::H3, 1.0}, {M::H2, -1.0}})},
       {"uncertainty.kv", combo_std(f, {{M::BU, 1.0}, {M::H2, -1.0}})},
   };
-  std::string t = fmt::format(
-      "\n[montecarlo]  # +-{:g} standard errors of the identification (docs/identification.md); the "
-      "controller keeps "
-      "the estimate\ndefault_relative = 0.0\n\n[montecarlo.ranges]\n",
-      sigmas);
-  for (const Row& r : rows) {
-    t += fmt::format("\"{}\" = {{ distribution = \"uniform\", relative = {} }}\n", r.key,
-                     studies::exact(std::min(sigmas * r.sd, 0.9)));
-  }
-  const GroupEstimate& fl = f.groups[M::FL];
-  t += fmt::format("\"load.value_N\" = {{ distribution = \"uniform\", absolute = {}, center = {} }}\n",
-                   studies::exact(sigmas * fl.std_error), studies::exact(fl.value));
-  return t;
+  return box_toml(f, rows, M::FL, "identification", sigmas);
 }
 
 std::string identified_toml(const Identification& id, double sigmas) {
