@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The configuration library ehs_config: a real-time controller's parameters from a scenario
 // TOML text or a JSON text of the same keys (controller.type, controller.*, observer.*, plant.*,
-// axis.*, reference.*, backstepping.*, pid.*, ladrc.*), for a PLC or embedded host that
+// axis.*, reference.*, backstepping.*, pid.*, ladrc.*, p_vff.*), for a PLC or embedded host that
 // configures the real-time core from a file. It depends on the real-time core and toml++ only
 // (not on the simulator or the scenario library); docs/packaging.md.
 //

@@ -2,7 +2,7 @@
 /* C ABI of the ehs configuration library (libehs_config, docs/packaging.md): a real-time
  * controller of ehs_rt.h created from a scenario TOML text or a JSON text with the same keys
  * (controller.type, controller.*, observer.*, plant.*, axis.*, reference.*, backstepping.*,
- * pid.*, ladrc.*; a scenario's simulation sections are skipped). Plain C99.
+ * pid.*, ladrc.*, p_vff.*; a scenario's simulation sections are skipped). Plain C99.
  *
  *   char err[512];
  *   ehs_rt_controller* c = NULL;
@@ -10,7 +10,7 @@
  *   ... ehs_rt_step(c, &in, &out) every Ts ...
  *   ehs_rt_destroy(c);
  *
- * The controller is the one ehs_rt_create / ehs_rt_create_backstepping / _pid / _ladrc makes from
+ * The controller is the one ehs_rt_create / ehs_rt_create_backstepping / _pid / _ladrc / _p_vff makes from
  * the same parameters (the configuration is translated into those structs and passed to them).
  * A refused setting returns EHS_RT_INVALID_PARAMS with the message `ehs run` gives for the same
  * file without its file-name prefix: "KEY: must be RULE (got VALUE)". Nothing is allocated or
