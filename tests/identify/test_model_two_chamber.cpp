@@ -20,6 +20,7 @@
 #include "ehs/identify/excitation.hpp"
 #include "ehs/identify/identify.hpp"
 #include "ehs/scenario/scenario.hpp"
+#include "support/test_support.hpp"
 
 namespace {
 
@@ -50,13 +51,7 @@ scenario::Scenario single_rod(bool air = false) {
 }
 
 std::string identify_error(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const identify::IdentifyError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no IdentifyError";
-  return {};
+  return test::thrown_message<identify::IdentifyError>(f);
 }
 
 TEST(IdentifyTwoChamber, RightHandSideIsTheSimulatorsPlant) {

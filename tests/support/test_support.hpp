@@ -6,6 +6,7 @@
 // - Central differences.
 // - names_field_and_rule: a validate() message names the field ("section.key", optionally with
 //   its unit suffix) and states the rule.
+// - thrown_message<E>: the message of the E that a call throws (a failure if it throws none).
 #pragma once
 
 #include <gtest/gtest.h>
@@ -66,6 +67,18 @@ inline testing::AssertionResult names_field_and_rule(const std::string& msg, con
     return testing::AssertionFailure() << "'" << msg << "' does not state the rule '" << rule << "'";
   }
   return testing::AssertionSuccess();
+}
+
+/// The what() of the E that f() throws; a test failure (and "") if it throws none.
+template <class E, class F>
+std::string thrown_message(F&& f) {
+  try {
+    f();
+  } catch (const E& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no exception of the expected type";
+  return {};
 }
 
 }  // namespace ehs::test
