@@ -89,10 +89,13 @@ void decide_observer_design(ObserverSection& observer, const std::set<std::strin
   if (bandwidth) observer.use_gains = false;
 }
 
-bool KnownNames::is_key(const std::string& key) const {
+const param::KeyEntry* KnownNames::find(const std::string& key) const {
   const auto& k = described.keys;
-  return std::any_of(k.begin(), k.end(), [&](const param::KeyEntry& e) { return e.key == key; });
+  const auto it = std::find_if(k.begin(), k.end(), [&](const param::KeyEntry& e) { return e.key == key; });
+  return it == k.end() ? nullptr : &*it;
 }
+
+bool KnownNames::is_key(const std::string& key) const { return find(key) != nullptr; }
 
 bool KnownNames::is_section(const std::string& path) const {
   const auto& s = described.sections;

@@ -8,10 +8,10 @@
 #include <fstream>
 #include <sstream>
 #include <string_view>
-#include <variant>
 
 #include "ehs/config/key_reader.hpp"
 #include "ehs/identify/excitation.hpp"
+#include "ehs/scenario/scenario.hpp"
 #include "ehs/scenario/toml_limits.hpp"
 
 namespace ehs::identify {
@@ -38,24 +38,15 @@ const param::KeyLister& excitation_keys() {
   return keys;
 }
 
-// The excitation.* overrides as given values, located at "--set"; the others go to the scenario.
+// The excitation.* overrides as given values (scenario::given_overrides); the others go to the scenario.
 config::GivenValues excitation_overrides(const std::vector<scenario::Override>& overrides, const config::KnownNames& known,
                                          std::vector<scenario::Override>& scenario_overrides) {
-  config::GivenValues given;
+  std::vector<scenario::Override> mine;
   scenario_overrides.clear();
   for (const scenario::Override& o : overrides) {
-    if (o.key.rfind("excitation.", 0) != 0) {
-      scenario_overrides.push_back(o);
-      continue;
-    }
-    if (!known.is_key(o.key)) known.unknown_key("--set", o.key);
-    // One TOML value, or a bare word (a choice's name).
-    const scenario::OverrideValue parsed = scenario::parse_override_value(o.key, o.value);
-    config::GivenValue::Value v = o.value;
-    if (parsed.kind != scenario::OverrideValue::Kind::Raw) std::visit([&v](const auto& x) { v = x; }, parsed.value);
-    given[o.key] = config::given_value(std::move(v), "--set");
+    (o.key.rfind("excitation.", 0) == 0 ? mine : scenario_overrides).push_back(o);
   }
-  return given;
+  return scenario::given_overrides(mine, known);
 }
 
 }  // namespace

@@ -65,13 +65,6 @@ const param::KeyLister& default_keys() {
   return l;
 }
 
-const param::KeyEntry* find_key(const std::string& key) {
-  for (const auto& k : default_keys().keys) {
-    if (k.key == key) return &k;
-  }
-  return nullptr;
-}
-
 }  // namespace detail
 
 using namespace detail;

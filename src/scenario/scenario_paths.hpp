@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Internal to ehs::scenario: the scenario's keys, listed by the one lister of both doors
-// (param::KeyLister, ehs/model/describe_walk.hpp) with their values as TOML, the key lookup and
+// (param::KeyLister, ehs/model/describe_walk.hpp) with their values as TOML and
 // the names the reader knows (ehs/config/key_reader.hpp); shared by the reader
 // (scenario_toml.cpp), the writer and key reference (scenario_keys.cpp) and the renamed keys
 // (scenario_names.cpp).
@@ -25,8 +25,6 @@ namespace ehs::scenario::detail {
 
 /// Every key of a default scenario (and its sections), described once.
 [[nodiscard]] const param::KeyLister& default_keys();
-/// The key `key`, or nullptr.
-[[nodiscard]] const param::KeyEntry* find_key(const std::string& key);
 /// What the reader knows: the scenario's keys, and the keys renamed since (scenario_names.cpp).
 [[nodiscard]] config::KnownNames known_names();
 

@@ -28,32 +28,9 @@ bool is_foreign(std::string_view top) {
   return false;
 }
 
-// Each override as a given value, located at "--set" (a later one of the same key wins).
-config::GivenValues override_values(const std::vector<Override>& overrides) {
-  config::GivenValues given;
-  const config::KnownNames known = known_names();
-  for (const auto& o : overrides) {
-    const std::string where = "--set";
-    const param::KeyEntry* k = find_key(o.key);
-    if (!k) known.unknown_key(where, o.key);
-    // One TOML value, or a bare word for a text setting (toml_limits.hpp).
-    const OverrideValue parsed = parse_override_value(o.key, o.value);
-    if (parsed.kind == OverrideValue::Kind::Raw && k->kind != param::KeyKind::Choice && k->kind != param::KeyKind::Text) {
-      throw ScenarioError(
-          fmt::format("{}: {}: '{}' is not a {} (in {})", where, o.key, o.value, kind_name(k->kind), k->unit));
-    }
-    config::GivenValue::Value v = o.value;
-    if (parsed.kind != OverrideValue::Kind::Raw) {
-      std::visit([&v](const auto& x) { v = x; }, parsed.value);
-    }
-    given[o.key] = config::given_value(std::move(v), where);
-  }
-  return given;
-}
-
 // The overrides on s (the observer design decided again by what they name).
 void apply_to(Scenario& s, const std::vector<Override>& overrides) {
-  auto given = override_values(overrides);
+  auto given = given_overrides(overrides, known_names());
   const std::set<std::string> applied = config::assign_values(s, given);
   config::decide_observer_design(s.observer, applied, "--set");
 }
@@ -74,6 +51,27 @@ Scenario read(const std::string& toml_text, const std::string& origin, const std
 }
 
 }  // namespace
+
+config::GivenValues given_overrides(const std::vector<Override>& overrides, const config::KnownNames& known) {
+  config::GivenValues given;  // a later override of the same key wins
+  for (const auto& o : overrides) {
+    const std::string where = "--set";
+    const param::KeyEntry* k = known.find(o.key);
+    if (!k) known.unknown_key(where, o.key);
+    // One TOML value, or a bare word for a text setting (toml_limits.hpp).
+    const OverrideValue parsed = parse_override_value(o.key, o.value);
+    if (parsed.kind == OverrideValue::Kind::Raw && k->kind != param::KeyKind::Choice && k->kind != param::KeyKind::Text) {
+      throw ScenarioError(
+          fmt::format("{}: {}: '{}' is not a {} (in {})", where, o.key, o.value, kind_name(k->kind), k->unit));
+    }
+    config::GivenValue::Value v = o.value;
+    if (parsed.kind != OverrideValue::Kind::Raw) {
+      std::visit([&v](const auto& x) { v = x; }, parsed.value);
+    }
+    given[o.key] = config::given_value(std::move(v), where);
+  }
+  return given;
+}
 
 Override parse_override(const std::string& text) {
   const auto eq = text.find('=');

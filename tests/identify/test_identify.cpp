@@ -20,6 +20,7 @@
 #include "ehs/identify/recovery.hpp"
 #include "ehs/studies/design.hpp"
 #include "ehs/scenario/scenario.hpp"
+#include "support/test_support.hpp"
 
 namespace {
 
@@ -49,13 +50,7 @@ identify::ExcitationSettings short_chirp(double duration_s) {
 }
 
 std::string expect_identify_error(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const identify::IdentifyError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no IdentifyError";
-  return {};
+  return test::thrown_message<identify::IdentifyError>(f);
 }
 
 TEST(IdentifyModel6, GroupsAndPlantRoundTrip) {
@@ -439,6 +434,8 @@ TEST(IdentifyExcitation, BadSettingsAreNamed) {
   EXPECT_EQ(msg("", {{"excitation.signl", "prbs"}}),
             "--set: unknown key 'excitation.signl'; did you mean 'excitation.signal'? "
             "(docs/identification.md lists every excitation key)");
+  EXPECT_EQ(msg("", {{"excitation.duration_s", "long"}}),
+            "--set: excitation.duration_s: 'long' is not a number (in s)");  // the scenario's --set rule
   EXPECT_EQ(msg("", {{"excitation.signal", "prb"}}),
             "--set: excitation.signal: \"prb\" is not allowed; one of: chirp, multisine, prbs, velocity_ramps");
   EXPECT_EQ(msg("[excitation]\nsignal = \"prbs\"\nprbs_clock_s = 0.0005\n"),

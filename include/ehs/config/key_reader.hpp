@@ -173,6 +173,7 @@ struct KnownNames {
   const param::KeyLister& described;
   std::span<const std::pair<const char*, const char*>> renamed{};
   std::string_view listed_in = "`ehs keys` lists every key";  ///< where the keys are listed, for the messages
+  [[nodiscard]] const param::KeyEntry* find(const std::string& key) const;  ///< nullptr if unknown
   [[nodiscard]] bool is_key(const std::string& key) const;
   [[nodiscard]] bool is_section(const std::string& path) const;
   /// Throws ConfigError: "[WHERE: ]key 'OLD' was renamed to 'NEW'", or "[WHERE: ]unknown key

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "ehs/config/key_reader.hpp"
 #include "ehs/scenario/controllers.hpp"
 #include "ehs/scenario/schema.hpp"
 #include "ehs/rt/conventional_backstepping.hpp"
@@ -30,6 +31,12 @@ struct Override {
 };
 /// Parses "KEY=VALUE"; throws ScenarioError if there is no '='.
 [[nodiscard]] Override parse_override(const std::string& text);
+/// The overrides as the given values of a description whose keys `known` names, located at
+/// "--set" (a later one of the same key wins): an unknown key is refused naming the nearest
+/// (config::ConfigError), a value that is not one TOML value unless its key takes a choice or a
+/// text (ScenarioError). The scenario's --set, and other tables' (ehs excite's [excitation]).
+[[nodiscard]] config::GivenValues given_overrides(const std::vector<Override>& overrides,
+                                                  const config::KnownNames& known);
 
 /// The name of `names` nearest to `s` by edit distance (case-insensitive), for "did you mean".
 struct NearestName {
