@@ -28,6 +28,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "c_abi_fields.hpp"
@@ -104,7 +105,7 @@ std::string type_name() {
 }
 
 template <class Params>
-CStruct collect(const char* name, const char* what, Params p, bool min_size = true) {
+CStruct collect(std::string_view name, std::string_view what, Params p, bool min_size = true) {
   Collector c;
   describe_c(p, c);
   CStruct s;
@@ -128,13 +129,7 @@ void collect_rows(std::vector<CStruct>& out, config::rows::List<R...>) {
               return;
             }
           }
-          Collector c;
-          typename R::Params p{};
-          describe_c(p, c);
-          CStruct s;
-          s.name = a.c_struct;
-          s.what = a.what;
-          s.walk = std::move(c.fields);
+          CStruct s = collect(a.c_struct, a.what, typename R::Params{});
           s.controller = true;
           s.default_function = a.default_function;
           s.rows = R::name;
